@@ -1,0 +1,62 @@
+# SteerLab — one build for everything: libsteerlab, the steerlab CLI, steerlabd, tests, benches.
+cmake_minimum_required(VERSION 3.25)
+project(steerlab VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(SL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SL_WERROR "Treat warnings as errors" ON)
+option(SL_DDS "Build the DDS interface (Cyclone DDS)" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(SL_WERROR)
+  add_compile_options(-Werror)
+endif()
+# POSIX clocks, threads and strdup under -std=c11.
+add_compile_definitions(_POSIX_C_SOURCE=200809L)
+if(SL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+pkg_check_modules(MHD REQUIRED IMPORTED_TARGET libmicrohttpd)
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3)
+pkg_check_modules(CMINPACK REQUIRED IMPORTED_TARGET cminpack)
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+find_package(Threads REQUIRED)
+
+# SUNDIALS 6.4 from Debian: plain libraries (its CMake config drags in MPI targets).
+set(SL_SUNDIALS_LIBS)
+foreach(lib sundials_cvode sundials_nvecserial sundials_sunmatrixdense sundials_sunlinsoldense
+            sundials_sunnonlinsolfixedpoint)
+  find_library(SL_${lib} NAMES ${lib} REQUIRED)
+  list(APPEND SL_SUNDIALS_LIBS ${SL_${lib}})
+endforeach()
+
+enable_testing()
+
+add_subdirectory(lib)
+add_subdirectory(clients/cli)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/server/CMakeLists.txt)
+  add_subdirectory(server)
+endif()
+add_subdirectory(tests)
+
+# `cmake --build build --target bench` builds and runs every benchmark, printing figures.
+add_custom_target(bench)
+file(GLOB SL_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/bench/bench_*.c)
+foreach(src ${SL_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE steerlab)
+  add_custom_command(TARGET bench POST_BUILD COMMAND ${name} VERBATIM)
+  add_dependencies(bench ${name})
+endforeach()

@@ -1,0 +1,4 @@
+file(GLOB SL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
+add_executable(steerlab_cli ${SL_CLI_SOURCES})
+set_target_properties(steerlab_cli PROPERTIES OUTPUT_NAME steerlab)
+target_link_libraries(steerlab_cli PRIVATE steerlab)

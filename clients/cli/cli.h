@@ -1,0 +1,21 @@
+/* cli.h — the `steerlab` command's sub-commands (one file each). Each returns the process
+ * exit status: 0 success, 2 bad input (message on stderr), 1 model or system failure. */
+#ifndef SL_CLI_H
+#define SL_CLI_H
+
+#include "steerlab/error.h"
+
+int cli_models(int argc, char **argv);
+int cli_describe(int argc, char **argv);
+int cli_run(int argc, char **argv);
+
+/* Prints "steerlab: <message>" on stderr and returns the exit status for err->code. */
+int cli_fail(const sl_error *err);
+
+/* Prints a usage error on stderr and returns 2. */
+int cli_usage(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+/* Writes a whole buffer to stdout; returns 0 or 1 on a write error. */
+int cli_write_stdout(const char *data, size_t len);
+
+#endif

@@ -1,0 +1,86 @@
+/* cmd_models.c — `steerlab models` and `steerlab describe`: the registry's tables. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "steerlab/json.h"
+#include "steerlab/params.h"
+#include "steerlab/registry.h"
+
+static int print_buf(sl_buf *b)
+{
+    sl_buf_puts(b, "\n");
+    int rc = b->failed ? 1 : cli_write_stdout(b->data, b->len);
+    sl_buf_free(b);
+    return rc;
+}
+
+int cli_models(int argc, char **argv)
+{
+    int json = 0;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--json") == 0)
+            json = 1;
+        else
+            return cli_usage("models: unknown option '%s'", argv[i]);
+    }
+    if (json) {
+        sl_buf b = {0};
+        sl_json_models(&b);
+        return print_buf(&b);
+    }
+    for (size_t i = 0; sl_models[i]; i++)
+        printf("%-14s %s\n", sl_models[i]->name, sl_models[i]->title);
+    return 0;
+}
+
+static void print_quantities(const char *heading, const sl_quantity *q, size_t n)
+{
+    printf("\n%s\n", heading);
+    for (size_t i = 0; i < n; i++)
+        printf("  %-32s %-10s %s\n", q[i].name, q[i].unit, q[i].doc);
+}
+
+int cli_describe(int argc, char **argv)
+{
+    int json = 0;
+    const char *name = NULL;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--json") == 0)
+            json = 1;
+        else if (argv[i][0] == '-' || name)
+            return cli_usage("describe: unexpected argument '%s'", argv[i]);
+        else
+            name = argv[i];
+    }
+    if (name == NULL)
+        return cli_usage("describe: which model? (steerlab models lists them)");
+    const sl_model *m = sl_model_find(name);
+    if (m == NULL)
+        return cli_usage("unknown model '%s' (steerlab models lists them)", name);
+    if (json) {
+        sl_buf b = {0};
+        sl_json_model(&b, m);
+        return print_buf(&b);
+    }
+    printf("%s — %s\n\n%s\n\nSource: %s\n", m->name, m->title, m->doc, m->source);
+    printf("\nParameters\n");
+    for (size_t i = 0; i < m->nparams; i++) {
+        const sl_param *p = &m->params[i];
+        if (p->kind == SL_CHOICE) {
+            char opts[256] = "";
+            size_t used = 0;
+            for (size_t k = 0; p->choices[k] && used < sizeof opts; k++)
+                used += (size_t)snprintf(opts + used, sizeof opts - used, "%s%s", k ? "|" : "",
+                                         p->choices[k]);
+            printf("  %-32s %-10s default %-10s {%s}\n      %s\n", p->name, "",
+                   sl_param_choice_name(p, p->def), opts, p->doc);
+        } else {
+            printf("  %-32s %-10s default %-10g [%g, %g]\n      %s\n", p->name, p->unit, p->def,
+                   p->min, p->max, p->doc);
+        }
+    }
+    print_quantities("Channels", m->channels, m->nchannels);
+    print_quantities("Metrics", m->metrics, m->nmetrics);
+    return 0;
+}

@@ -1,0 +1,240 @@
+/* cmd_run.c — `steerlab run MODEL …`: one run in-process, no daemon needed.
+ *
+ * Parameters come from the model's defaults, then --params FILE.json (a run request document
+ * {"model":..,"params":{..},"output":{..}}), then each --set NAME=VALUE in order. The result is
+ * a readable table, or with --json the result document. --csv streams every frame to a file as
+ * it is computed; --series adds the whole series to the output. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "steerlab/json.h"
+#include "steerlab/params.h"
+#include "steerlab/registry.h"
+#include "steerlab/result.h"
+#include "steerlab/run.h"
+
+/* Reads a whole file into a NUL-terminated malloc'd buffer. */
+static char *read_file(const char *path, size_t *len, sl_error *err)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        sl_error_set(err, SL_EPARSE, "", "cannot open %s", path);
+        return NULL;
+    }
+    sl_buf b = {0};
+    char chunk[4096];
+    size_t n;
+    while ((n = fread(chunk, 1, sizeof chunk, f)) > 0)
+        sl_buf_append(&b, chunk, n);
+    fclose(f);
+    if (b.failed || b.data == NULL) {
+        sl_buf_free(&b);
+        sl_error_set(err, SL_EPARSE, "", "%s is empty or unreadable", path);
+        return NULL;
+    }
+    *len = b.len;
+    return sl_buf_take(&b);
+}
+
+/* Resolves "a,b,c" into channel indices. */
+static int parse_channels(const sl_model *m, const char *list, size_t *idx, size_t *n,
+                          sl_error *err)
+{
+    char copy[1024];
+    snprintf(copy, sizeof copy, "%s", list);
+    *n = 0;
+    for (char *save = NULL, *tok = strtok_r(copy, ",", &save); tok;
+         tok = strtok_r(NULL, ",", &save)) {
+        int c = sl_channel_index(m, tok);
+        if (c < 0)
+            return sl_error_set(err, SL_ENOTFOUND, tok, "unknown channel '%s' for model %s", tok,
+                                m->name);
+        if (*n >= SL_MAX_CHANNELS)
+            return sl_error_set(err, SL_EPARAM, "channels", "too many channels");
+        idx[(*n)++] = (size_t)c;
+    }
+    return 0;
+}
+
+static int parse_number_option(const char *opt, const char *text, double *out)
+{
+    char *end = NULL;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0')
+        return cli_usage("%s '%s' is not a number", opt, text);
+    *out = v;
+    return 0;
+}
+
+/* CSV sink: one line per frame, written as the frame arrives. */
+typedef struct csv_out {
+    FILE *f;
+    sl_buf line;
+} csv_out;
+
+static int csv_frame(void *ctx, double t, const double *values, size_t n)
+{
+    csv_out *c = ctx;
+    sl_buf_reset(&c->line);
+    sl_csv_frame(&c->line, t, values, n);
+    if (c->line.failed || fwrite(c->line.data, 1, c->line.len, c->f) != c->line.len)
+        return SL_EIO;
+    return 0;
+}
+
+/* Both CSV and series, when both were asked for. */
+typedef struct tee_out {
+    sl_sink a, b;
+} tee_out;
+
+static int tee_frame(void *ctx, double t, const double *values, size_t n)
+{
+    tee_out *tee = ctx;
+    int rc = tee->a.frame ? tee->a.frame(tee->a.ctx, t, values, n) : 0;
+    if (rc == 0 && tee->b.frame)
+        rc = tee->b.frame(tee->b.ctx, t, values, n);
+    return rc;
+}
+
+static void print_table(const sl_model *m, const double *metrics, const sl_run_options *opt,
+                        const sl_series *series)
+{
+    printf("%s — %s\n\n", m->name, m->title);
+    for (size_t i = 0; i < m->nmetrics; i++)
+        printf("  %-30s %16.8g  %s\n", m->metrics[i].name, metrics[i], m->metrics[i].unit);
+    if (series == NULL)
+        return;
+    size_t nch = opt->nchannels ? opt->nchannels : m->nchannels;
+    printf("\n%14s", "t");
+    for (size_t j = 0; j < nch; j++)
+        printf(" %16s", m->channels[opt->nchannels ? opt->channels[j] : j].name);
+    printf("\n");
+    for (size_t k = 0; k < series->len; k++) {
+        printf("%14.6g", series->t[k]);
+        for (size_t j = 0; j < nch; j++)
+            printf(" %16.8g", series->values[k * nch + j]);
+        printf("\n");
+    }
+}
+
+int cli_run(int argc, char **argv)
+{
+    if (argc < 2 || argv[1][0] == '-')
+        return cli_usage("run: which model? (steerlab models lists them)");
+    const sl_model *m = sl_model_find(argv[1]);
+    if (m == NULL)
+        return cli_usage("unknown model '%s' (steerlab models lists them)", argv[1]);
+
+    sl_request *req = calloc(1, sizeof *req);
+    if (req == NULL)
+        return 1;
+    sl_error err = {0};
+    int json = 0, want_series = 0, rc = 0;
+    const char *csv_path = NULL;
+    sl_params_defaults(m, req->params);
+    sl_run_options_init(&req->opt, m);
+    req->model = m;
+
+    /* --params first, whatever its position, so --set always overrides the file. */
+    for (int i = 2; i < argc; i++)
+        if (strcmp(argv[i], "--params") == 0) {
+            if (i + 1 >= argc) {
+                rc = cli_usage("--params needs a file");
+                goto done;
+            }
+            size_t len = 0;
+            char *text = read_file(argv[i + 1], &len, &err);
+            if (text == NULL || sl_json_parse_request(text, len, m, req, &err) != 0) {
+                free(text);
+                rc = cli_fail(&err);
+                goto done;
+            }
+            free(text);
+            want_series = req->series;
+        }
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        const char *next = i + 1 < argc ? argv[i + 1] : NULL;
+        int takes_value = strcmp(a, "--set") == 0 || strcmp(a, "--params") == 0 ||
+                          strcmp(a, "--csv") == 0 || strcmp(a, "--duration") == 0 ||
+                          strcmp(a, "--rate") == 0 || strcmp(a, "--channels") == 0;
+        if (takes_value && next == NULL) {
+            rc = cli_usage("%s needs a value", a);
+            goto done;
+        }
+        if (strcmp(a, "--set") == 0) {
+            if (sl_params_set_assignment(m, req->params, next, &err) != 0) {
+                rc = cli_fail(&err);
+                goto done;
+            }
+        } else if (strcmp(a, "--csv") == 0) {
+            csv_path = next;
+        } else if (strcmp(a, "--duration") == 0) {
+            if ((rc = parse_number_option(a, next, &req->opt.duration_s)))
+                goto done;
+        } else if (strcmp(a, "--rate") == 0) {
+            if ((rc = parse_number_option(a, next, &req->opt.sample_rate_hz)))
+                goto done;
+        } else if (strcmp(a, "--channels") == 0) {
+            if (parse_channels(m, next, req->channels, &req->opt.nchannels, &err) != 0) {
+                rc = cli_fail(&err);
+                goto done;
+            }
+            req->opt.channels = req->channels;
+        } else if (strcmp(a, "--json") == 0) {
+            json = 1;
+        } else if (strcmp(a, "--series") == 0) {
+            want_series = 1;
+        } else if (strcmp(a, "--params") != 0) {
+            rc = cli_usage("run: unknown option '%s'", a);
+            goto done;
+        }
+        if (takes_value)
+            i++;
+    }
+
+    size_t nch = req->opt.nchannels ? req->opt.nchannels : m->nchannels;
+    sl_series series;
+    sl_series_init(&series, nch);
+    csv_out csv = {0};
+    if (csv_path) {
+        csv.f = fopen(csv_path, "w");
+        if (csv.f == NULL) {
+            rc = cli_usage("cannot write %s", csv_path);
+            goto done;
+        }
+        sl_buf_reset(&csv.line);
+        sl_csv_header(&csv.line, m, &req->opt);
+        fwrite(csv.line.data, 1, csv.line.len, csv.f);
+    }
+    tee_out tee = {
+        .a = csv_path ? (sl_sink){.frame = csv_frame, .ctx = &csv} : (sl_sink){0},
+        .b = want_series ? sl_series_sink(&series) : (sl_sink){0},
+    };
+    sl_sink sink = {.frame = tee_frame, .ctx = &tee};
+    double metrics[SL_MAX_METRICS];
+    int run_rc = sl_run(m, req->params, &req->opt, &sink, metrics, &err);
+    if (csv.f && fclose(csv.f) != 0 && run_rc == 0)
+        run_rc = sl_error_set(&err, SL_EIO, "", "error writing %s", csv_path);
+    sl_buf_free(&csv.line);
+    if (run_rc != 0) {
+        rc = cli_fail(&err);
+        sl_series_free(&series);
+        goto done;
+    }
+    if (json) {
+        sl_buf b = {0};
+        sl_json_result(&b, m, req->params, metrics, &req->opt, want_series ? &series : NULL);
+        sl_buf_puts(&b, "\n");
+        rc = b.failed ? 1 : cli_write_stdout(b.data, b.len);
+        sl_buf_free(&b);
+    } else {
+        print_table(m, metrics, &req->opt, want_series ? &series : NULL);
+    }
+    sl_series_free(&series);
+done:
+    free(req);
+    return rc;
+}

@@ -1,0 +1,117 @@
+/* buf.c — growable text buffer with JSON-safe number and string writers. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "steerlab/buf.h"
+
+static int buf_reserve(sl_buf *b, size_t extra)
+{
+    if (b->failed)
+        return -1;
+    if (b->len + extra + 1 <= b->cap)
+        return 0;
+    size_t cap = b->cap ? b->cap : 256;
+    while (cap < b->len + extra + 1)
+        cap *= 2;
+    char *p = realloc(b->data, cap);
+    if (p == NULL) {
+        b->failed = 1;
+        return -1;
+    }
+    b->data = p;
+    b->cap = cap;
+    return 0;
+}
+
+void sl_buf_append(sl_buf *b, const char *s, size_t n)
+{
+    if (buf_reserve(b, n) != 0)
+        return;
+    memcpy(b->data + b->len, s, n);
+    b->len += n;
+    b->data[b->len] = '\0';
+}
+
+void sl_buf_puts(sl_buf *b, const char *s) { sl_buf_append(b, s, strlen(s)); }
+
+void sl_buf_printf(sl_buf *b, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    char small[256];
+    int n = vsnprintf(small, sizeof small, fmt, ap);
+    va_end(ap);
+    if (n < 0)
+        return;
+    if ((size_t)n < sizeof small) {
+        sl_buf_append(b, small, (size_t)n);
+        return;
+    }
+    if (buf_reserve(b, (size_t)n) != 0)
+        return;
+    va_start(ap, fmt);
+    vsnprintf(b->data + b->len, (size_t)n + 1, fmt, ap);
+    va_end(ap);
+    b->len += (size_t)n;
+}
+
+/* Shortest of %.15g/%.17g that reads back to the same double, so documents stay short for
+ * round numbers and exact for all others. */
+void sl_buf_number(sl_buf *b, double v)
+{
+    if (!isfinite(v)) {
+        sl_buf_append(b, "null", 4);
+        return;
+    }
+    char s[32];
+    int n = snprintf(s, sizeof s, "%.15g", v);
+    if (strtod(s, NULL) != v)
+        n = snprintf(s, sizeof s, "%.17g", v);
+    sl_buf_append(b, s, (size_t)n);
+}
+
+void sl_buf_json_string(sl_buf *b, const char *s)
+{
+    sl_buf_append(b, "\"", 1);
+    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+        switch (*p) {
+        case '"': sl_buf_append(b, "\\\"", 2); break;
+        case '\\': sl_buf_append(b, "\\\\", 2); break;
+        case '\n': sl_buf_append(b, "\\n", 2); break;
+        case '\r': sl_buf_append(b, "\\r", 2); break;
+        case '\t': sl_buf_append(b, "\\t", 2); break;
+        default:
+            if (*p < 0x20)
+                sl_buf_printf(b, "\\u%04x", *p);
+            else
+                sl_buf_append(b, (const char *)p, 1);
+        }
+    }
+    sl_buf_append(b, "\"", 1);
+}
+
+void sl_buf_reset(sl_buf *b)
+{
+    b->len = 0;
+    if (b->data)
+        b->data[0] = '\0';
+}
+
+void sl_buf_free(sl_buf *b)
+{
+    free(b->data);
+    b->data = NULL;
+    b->len = b->cap = 0;
+    b->failed = 0;
+}
+
+char *sl_buf_take(sl_buf *b)
+{
+    char *p = b->data;
+    b->data = NULL;
+    b->len = b->cap = 0;
+    return p;
+}

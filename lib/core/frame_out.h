@@ -1,0 +1,23 @@
+/* frame_out.h — private: the output a model writes to during sl_run (see model.h sl_emit). */
+#ifndef SL_FRAME_OUT_H
+#define SL_FRAME_OUT_H
+
+#include <time.h>
+
+#include "steerlab/model.h"
+
+struct sl_frame_out {
+    const sl_model *model;       /* constant */
+    const sl_run_options *opt;   /* constant: channel subset, limits, cancel flag */
+    const sl_sink *sink;         /* caller's sink, or NULL (metrics only) */
+    long frames;                 /* frames delivered so far */
+    long max_frames;             /* frames this run may deliver (from duration and rate) */
+    struct timespec deadline;    /* wall-time limit, when has_deadline */
+    int has_deadline;
+    double selected[SL_MAX_CHANNELS];
+};
+
+/* Non-zero once the wall-clock deadline has passed. */
+int sl__deadline_passed(const sl_frame_out *out);
+
+#endif

@@ -1,0 +1,538 @@
+/* json.c — the JSON documents: parsing of run requests and parameter objects (cJSON, used
+ * only here and in lib/doe/spec_json.c), and writing of model tables, result documents, stream lines and
+ * CSV (written directly into an sl_buf: faster than building a cJSON tree per frame).
+ *
+ * cJSON pitfalls handled: cJSON_ParseWithLengthOpts with our own end pointer (the global
+ * error pointer is not thread-safe); case-sensitive lookups only; duplicate keys rejected by
+ * walking each object; our own nesting limit; numbers checked for finiteness. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <cjson/cJSON.h>
+
+#include "json_util.h"
+#include "steerlab/json.h"
+#include "steerlab/params.h"
+#include "steerlab/registry.h"
+#include "steerlab/run.h"
+
+int sl__json_parse(const char *buf, size_t len, cJSON **out, sl_error *err)
+{
+    const char *end = NULL;
+    *out = NULL;
+    if (buf == NULL || len == 0)
+        return sl_error_set(err, SL_EPARSE, "", "empty document: expected a JSON object");
+    cJSON *root = cJSON_ParseWithLengthOpts(buf, len, &end, 0);
+    if (root == NULL) {
+        size_t at = end && end >= buf ? (size_t)(end - buf) : 0;
+        return sl_error_set(err, SL_EPARSE, "", "malformed JSON at byte %zu", at);
+    }
+    /* Only white space may follow the value. */
+    for (const char *p = end; p && p < buf + len; p++)
+        if (*p != ' ' && *p != '\n' && *p != '\r' && *p != '\t' && *p != '\0') {
+            cJSON_Delete(root);
+            return sl_error_set(err, SL_EPARSE, "", "trailing characters after the JSON value "
+                                                    "at byte %zu",
+                                (size_t)(p - buf));
+        }
+    int rc = sl__json_check_tree(root, 1, err);
+    if (rc != 0) {
+        cJSON_Delete(root);
+        return rc;
+    }
+    *out = root;
+    return 0;
+}
+
+int sl__json_check_tree(const cJSON *node, int depth, sl_error *err)
+{
+    if (depth > SL_JSON_MAX_DEPTH)
+        return sl_error_set(err, SL_EPARSE, "", "document nested deeper than %d levels",
+                            SL_JSON_MAX_DEPTH);
+    for (const cJSON *c = node->child; c; c = c->next) {
+        if (cJSON_IsObject(node) && c->string)
+            for (const cJSON *d = c->next; d; d = d->next)
+                if (d->string && strcmp(c->string, d->string) == 0)
+                    return sl_error_set(err, SL_EPARSE, c->string, "duplicate key '%s'",
+                                        c->string);
+        int rc = sl__json_check_tree(c, depth + 1, err);
+        if (rc != 0)
+            return rc;
+    }
+    return 0;
+}
+
+int sl__json_number(const cJSON *item, const char *name, double *out, sl_error *err)
+{
+    if (!cJSON_IsNumber(item))
+        return sl_error_set(err, SL_EPARSE, name, "%s must be a number", name);
+    if (!isfinite(item->valuedouble))
+        return sl_error_set(err, SL_EPARAM, name, "%s is not a finite number", name);
+    *out = item->valuedouble;
+    return 0;
+}
+
+/* One parameter value from JSON: a number, or for choices an option name. */
+static int apply_param(const sl_model *m, double *values, const cJSON *item, sl_error *err)
+{
+    const char *name = item->string;
+    int i = sl_param_index(m, name);
+    if (i < 0)
+        return sl_params_set_value(m, values, name, 0, err); /* unknown: closest names */
+    const sl_param *p = &m->params[i];
+    if (cJSON_IsString(item)) {
+        if (p->kind != SL_CHOICE)
+            return sl_error_set(err, SL_EPARSE, name, "%s must be a number, not a string", name);
+        return sl_params_set_text(m, values, name, item->valuestring, err);
+    }
+    double v;
+    int rc = sl__json_number(item, name, &v, err);
+    if (rc != 0)
+        return rc;
+    return sl_params_set_value(m, values, name, v, err);
+}
+
+int sl__json_apply_params_object(const sl_model *m, const cJSON *obj, double *values,
+                                 sl_error *err)
+{
+    if (!cJSON_IsObject(obj))
+        return sl_error_set(err, SL_EPARSE, "params", "params must be an object");
+    for (const cJSON *c = obj->child; c; c = c->next) {
+        int rc = apply_param(m, values, c, err);
+        if (rc != 0)
+            return rc;
+    }
+    return 0;
+}
+
+int sl_json_apply_params(const sl_model *m, const char *buf, size_t len, double *values,
+                         sl_error *err)
+{
+    cJSON *root;
+    int rc = sl__json_parse(buf, len, &root, err);
+    if (rc != 0)
+        return rc;
+    double tmp[SL_MAX_PARAMS];
+    memcpy(tmp, values, m->nparams * sizeof *tmp);
+    rc = sl__json_apply_params_object(m, root, tmp, err);
+    if (rc == 0)
+        memcpy(values, tmp, m->nparams * sizeof *tmp);
+    cJSON_Delete(root);
+    return rc;
+}
+
+static const char *const output_keys[] = {"duration_s", "sample_rate_hz", "channels", "series",
+                                          "rtol", "atol", "max_steps", "max_wall_s", NULL};
+
+static int unknown_key(const char *where, const char *key, const char *const *allowed,
+                       sl_error *err)
+{
+    char list[256] = "";
+    size_t used = 0;
+    for (size_t i = 0; allowed[i] && used < sizeof list; i++) {
+        int n = snprintf(list + used, sizeof list - used, "%s%s", i ? ", " : "", allowed[i]);
+        if (n < 0)
+            break;
+        used += (size_t)n;
+    }
+    return sl_error_set(err, SL_EPARSE, key, "unknown key '%s' in %s; allowed: %s", key, where,
+                        list);
+}
+
+static int key_allowed(const char *key, const char *const *allowed)
+{
+    for (size_t i = 0; allowed[i]; i++)
+        if (strcmp(allowed[i], key) == 0)
+            return 1;
+    return 0;
+}
+
+/* The "output" object of a run request into req->opt / req->channels / req->series. */
+static int parse_output(const cJSON *out, sl_request *req, sl_error *err)
+{
+    if (!cJSON_IsObject(out))
+        return sl_error_set(err, SL_EPARSE, "output", "output must be an object");
+    const sl_model *m = req->model;
+    for (const cJSON *c = out->child; c; c = c->next) {
+        const char *k = c->string;
+        double v = 0;
+        int rc = 0;
+        if (!key_allowed(k, output_keys))
+            return unknown_key("output", k, output_keys, err);
+        if (strcmp(k, "channels") == 0) {
+            if (!cJSON_IsArray(c))
+                return sl_error_set(err, SL_EPARSE, k, "output.channels must be an array of "
+                                                       "channel names");
+            size_t n = 0;
+            for (const cJSON *e = c->child; e; e = e->next) {
+                if (!cJSON_IsString(e))
+                    return sl_error_set(err, SL_EPARSE, k, "output.channels must hold strings");
+                int ci = sl_channel_index(m, e->valuestring);
+                if (ci < 0)
+                    return sl_error_set(err, SL_ENOTFOUND, e->valuestring,
+                                        "unknown channel '%s' for model %s", e->valuestring,
+                                        m->name);
+                if (n >= SL_MAX_CHANNELS)
+                    return sl_error_set(err, SL_EPARAM, k, "too many channels");
+                req->channels[n++] = (size_t)ci;
+            }
+            req->opt.channels = n ? req->channels : NULL;
+            req->opt.nchannels = n;
+            continue;
+        }
+        if (strcmp(k, "series") == 0) {
+            if (!cJSON_IsBool(c))
+                return sl_error_set(err, SL_EPARSE, k, "output.series must be true or false");
+            req->series = cJSON_IsTrue(c);
+            continue;
+        }
+        rc = sl__json_number(c, k, &v, err);
+        if (rc != 0)
+            return rc;
+        if (strcmp(k, "duration_s") == 0)
+            req->opt.duration_s = v;
+        else if (strcmp(k, "sample_rate_hz") == 0)
+            req->opt.sample_rate_hz = v;
+        else if (strcmp(k, "rtol") == 0)
+            req->opt.rtol = v;
+        else if (strcmp(k, "atol") == 0)
+            req->opt.atol = v;
+        else if (strcmp(k, "max_wall_s") == 0)
+            req->opt.max_wall_s = v;
+        else if (strcmp(k, "max_steps") == 0) {
+            if (v != floor(v) || v < 0 || v > 1e12)
+                return sl_error_set(err, SL_EPARAM, k, "max_steps = %g must be a whole number "
+                                                       ">= 0", v);
+            req->opt.max_steps = (long)v;
+        }
+    }
+    return 0;
+}
+
+static const char *const request_keys[] = {"model", "params", "output", NULL};
+
+int sl_json_parse_request(const char *buf, size_t len, const sl_model *default_model,
+                          sl_request *req, sl_error *err)
+{
+    memset(req, 0, sizeof *req);
+    cJSON *root;
+    int rc = sl__json_parse(buf, len, &root, err);
+    if (rc != 0)
+        return rc;
+    if (!cJSON_IsObject(root)) {
+        rc = sl_error_set(err, SL_EPARSE, "", "a run request must be a JSON object");
+        goto done;
+    }
+    for (const cJSON *c = root->child; c; c = c->next)
+        if (!key_allowed(c->string, request_keys)) {
+            rc = unknown_key("the request", c->string, request_keys, err);
+            goto done;
+        }
+    const cJSON *model = cJSON_GetObjectItemCaseSensitive(root, "model");
+    if (model) {
+        if (!cJSON_IsString(model)) {
+            rc = sl_error_set(err, SL_EPARSE, "model", "model must be a string");
+            goto done;
+        }
+        req->model = sl_model_find(model->valuestring);
+        if (req->model == NULL) {
+            rc = sl_error_set(err, SL_ENOTFOUND, "model", "unknown model '%s'",
+                              model->valuestring);
+            goto done;
+        }
+        if (default_model && req->model != default_model) {
+            rc = sl_error_set(err, SL_EPARSE, "model", "document is for model '%s', not '%s'",
+                              req->model->name, default_model->name);
+            goto done;
+        }
+    } else if (default_model) {
+        req->model = default_model;
+    } else {
+        rc = sl_error_set(err, SL_EPARSE, "model", "missing \"model\"");
+        goto done;
+    }
+    sl_params_defaults(req->model, req->params);
+    sl_run_options_init(&req->opt, req->model);
+    const cJSON *params = cJSON_GetObjectItemCaseSensitive(root, "params");
+    if (params && (rc = sl__json_apply_params_object(req->model, params, req->params, err)))
+        goto done;
+    const cJSON *output = cJSON_GetObjectItemCaseSensitive(root, "output");
+    if (output && (rc = parse_output(output, req, err)))
+        goto done;
+    if ((rc = sl_params_validate(req->model, req->params, err)))
+        goto done;
+    rc = sl_run_options_check(req->model, &req->opt, err);
+done:
+    cJSON_Delete(root);
+    return rc;
+}
+
+/* ---- writing ---- */
+
+static void quantity_table(sl_buf *b, const sl_quantity *q, size_t n)
+{
+    sl_buf_puts(b, "[");
+    for (size_t i = 0; i < n; i++) {
+        sl_buf_puts(b, i ? ",{\"name\":" : "{\"name\":");
+        sl_buf_json_string(b, q[i].name);
+        sl_buf_puts(b, ",\"unit\":");
+        sl_buf_json_string(b, q[i].unit);
+        sl_buf_puts(b, ",\"doc\":");
+        sl_buf_json_string(b, q[i].doc ? q[i].doc : "");
+        sl_buf_puts(b, "}");
+    }
+    sl_buf_puts(b, "]");
+}
+
+static const char *kind_name(sl_param_kind k)
+{
+    return k == SL_INTEGER ? "integer" : k == SL_CHOICE ? "choice" : "real";
+}
+
+void sl_json_model(sl_buf *b, const sl_model *m)
+{
+    sl_buf_puts(b, "{\"name\":");
+    sl_buf_json_string(b, m->name);
+    sl_buf_puts(b, ",\"title\":");
+    sl_buf_json_string(b, m->title);
+    sl_buf_puts(b, ",\"doc\":");
+    sl_buf_json_string(b, m->doc);
+    sl_buf_puts(b, ",\"source\":");
+    sl_buf_json_string(b, m->source);
+    sl_buf_puts(b, ",\"default_duration_s\":");
+    sl_buf_number(b, m->default_duration_s);
+    sl_buf_puts(b, ",\"default_sample_rate_hz\":");
+    sl_buf_number(b, m->default_sample_rate_hz);
+    sl_buf_puts(b, ",\"params\":[");
+    for (size_t i = 0; i < m->nparams; i++) {
+        const sl_param *p = &m->params[i];
+        sl_buf_puts(b, i ? ",{\"name\":" : "{\"name\":");
+        sl_buf_json_string(b, p->name);
+        sl_buf_puts(b, ",\"unit\":");
+        sl_buf_json_string(b, p->unit);
+        sl_buf_puts(b, ",\"kind\":");
+        sl_buf_json_string(b, kind_name(p->kind));
+        sl_buf_puts(b, ",\"default\":");
+        if (p->kind == SL_CHOICE) {
+            sl_buf_json_string(b, sl_param_choice_name(p, p->def));
+            sl_buf_puts(b, ",\"choices\":[");
+            for (size_t k = 0; p->choices && p->choices[k]; k++) {
+                if (k)
+                    sl_buf_puts(b, ",");
+                sl_buf_json_string(b, p->choices[k]);
+            }
+            sl_buf_puts(b, "]");
+        } else {
+            sl_buf_number(b, p->def);
+            sl_buf_puts(b, ",\"min\":");
+            sl_buf_number(b, p->min);
+            sl_buf_puts(b, ",\"max\":");
+            sl_buf_number(b, p->max);
+        }
+        sl_buf_puts(b, ",\"group\":");
+        sl_buf_json_string(b, p->group ? p->group : "");
+        sl_buf_puts(b, ",\"doc\":");
+        sl_buf_json_string(b, p->doc ? p->doc : "");
+        sl_buf_puts(b, "}");
+    }
+    sl_buf_puts(b, "],\"channels\":");
+    quantity_table(b, m->channels, m->nchannels);
+    sl_buf_puts(b, ",\"metrics\":");
+    quantity_table(b, m->metrics, m->nmetrics);
+    sl_buf_puts(b, "}");
+}
+
+void sl_json_models(sl_buf *b)
+{
+    sl_buf_puts(b, "{\"models\":[");
+    for (size_t i = 0; sl_models[i]; i++) {
+        if (i)
+            sl_buf_puts(b, ",");
+        sl_json_model(b, sl_models[i]);
+    }
+    sl_buf_puts(b, "]}");
+}
+
+void sl_json_params(sl_buf *b, const sl_model *m, const double *values)
+{
+    sl_buf_puts(b, "{");
+    for (size_t i = 0; i < m->nparams; i++) {
+        if (i)
+            sl_buf_puts(b, ",");
+        sl_buf_json_string(b, m->params[i].name);
+        sl_buf_puts(b, ":");
+        if (m->params[i].kind == SL_CHOICE)
+            sl_buf_json_string(b, sl_param_choice_name(&m->params[i], values[i]));
+        else
+            sl_buf_number(b, values[i]);
+    }
+    sl_buf_puts(b, "}");
+}
+
+void sl_json_metrics(sl_buf *b, const sl_model *m, const double *metrics)
+{
+    sl_buf_puts(b, "{");
+    for (size_t i = 0; i < m->nmetrics; i++) {
+        if (i)
+            sl_buf_puts(b, ",");
+        sl_buf_json_string(b, m->metrics[i].name);
+        sl_buf_puts(b, ":");
+        sl_buf_number(b, metrics[i]);
+    }
+    sl_buf_puts(b, "}");
+}
+
+/* The selected channels' rows (all when opt is NULL or selects none). */
+static const sl_quantity *selected_channel(const sl_model *m, const sl_run_options *opt,
+                                           size_t i)
+{
+    return opt && opt->nchannels ? &m->channels[opt->channels[i]] : &m->channels[i];
+}
+
+static size_t selected_count(const sl_model *m, const sl_run_options *opt)
+{
+    return opt && opt->nchannels ? opt->nchannels : m->nchannels;
+}
+
+void sl_json_channels(sl_buf *b, const sl_model *m, const sl_run_options *opt)
+{
+    sl_buf_puts(b, "[");
+    for (size_t i = 0; i < selected_count(m, opt); i++) {
+        const sl_quantity *q = selected_channel(m, opt, i);
+        sl_buf_puts(b, i ? ",{\"name\":" : "{\"name\":");
+        sl_buf_json_string(b, q->name);
+        sl_buf_puts(b, ",\"unit\":");
+        sl_buf_json_string(b, q->unit);
+        sl_buf_puts(b, "}");
+    }
+    sl_buf_puts(b, "]");
+}
+
+void sl_json_result(sl_buf *b, const sl_model *m, const double *params, const double *metrics,
+                    const sl_run_options *opt, const sl_series *series)
+{
+    sl_buf_puts(b, "{\"model\":");
+    sl_buf_json_string(b, m->name);
+    sl_buf_puts(b, ",\"params\":");
+    sl_json_params(b, m, params);
+    sl_buf_puts(b, ",\"metrics\":");
+    sl_json_metrics(b, m, metrics);
+    sl_buf_puts(b, ",\"channels\":");
+    sl_json_channels(b, m, opt);
+    if (series) {
+        sl_buf_puts(b, ",\"series\":{\"t\":[");
+        for (size_t k = 0; k < series->len; k++) {
+            if (k)
+                sl_buf_puts(b, ",");
+            sl_buf_number(b, series->t[k]);
+        }
+        sl_buf_puts(b, "]");
+        for (size_t j = 0; j < series->nch; j++) {
+            sl_buf_puts(b, ",");
+            sl_buf_json_string(b, selected_channel(m, opt, j)->name);
+            sl_buf_puts(b, ":[");
+            for (size_t k = 0; k < series->len; k++) {
+                if (k)
+                    sl_buf_puts(b, ",");
+                sl_buf_number(b, series->values[k * series->nch + j]);
+            }
+            sl_buf_puts(b, "]");
+        }
+        sl_buf_puts(b, "}");
+    }
+    sl_buf_puts(b, "}");
+}
+
+/* {"code":..,"message":..,"param":..} */
+static void error_body(sl_buf *b, const sl_error *err)
+{
+    sl_buf_puts(b, "{\"code\":");
+    sl_buf_json_string(b, sl_strerror(err->code));
+    sl_buf_puts(b, ",\"message\":");
+    sl_buf_json_string(b, err->message);
+    sl_buf_puts(b, ",\"param\":");
+    if (err->param[0])
+        sl_buf_json_string(b, err->param);
+    else
+        sl_buf_puts(b, "null");
+    sl_buf_puts(b, "}");
+}
+
+void sl_json_error(sl_buf *b, const sl_error *err)
+{
+    sl_buf_puts(b, "{\"error\":");
+    error_body(b, err);
+    sl_buf_puts(b, "}");
+}
+
+void sl_json_header_line(sl_buf *b, const sl_model *m, const double *params,
+                         const sl_run_options *opt)
+{
+    sl_buf_puts(b, "{\"type\":\"header\",\"model\":");
+    sl_buf_json_string(b, m->name);
+    sl_buf_puts(b, ",\"params\":");
+    sl_json_params(b, m, params);
+    sl_buf_puts(b, ",\"channels\":");
+    sl_json_channels(b, m, opt);
+    sl_buf_printf(b, ",\"frames\":%ld,\"duration_s\":",
+                  sl_frame_count(opt->duration_s, opt->sample_rate_hz));
+    sl_buf_number(b, opt->duration_s);
+    sl_buf_puts(b, ",\"sample_rate_hz\":");
+    sl_buf_number(b, opt->sample_rate_hz);
+    sl_buf_puts(b, "}\n");
+}
+
+void sl_json_frames_line(sl_buf *b, long seq, const double *t, const double *values,
+                         size_t nframes, size_t nch)
+{
+    sl_buf_printf(b, "{\"type\":\"frames\",\"seq\":%ld,\"t\":[", seq);
+    for (size_t k = 0; k < nframes; k++) {
+        if (k)
+            sl_buf_puts(b, ",");
+        sl_buf_number(b, t[k]);
+    }
+    sl_buf_puts(b, "],\"values\":[");
+    for (size_t k = 0; k < nframes; k++) {
+        sl_buf_puts(b, k ? ",[" : "[");
+        for (size_t j = 0; j < nch; j++) {
+            if (j)
+                sl_buf_puts(b, ",");
+            sl_buf_number(b, values[k * nch + j]);
+        }
+        sl_buf_puts(b, "]");
+    }
+    sl_buf_puts(b, "]}\n");
+}
+
+void sl_json_result_line(sl_buf *b, const sl_model *m, const double *metrics)
+{
+    sl_buf_puts(b, "{\"type\":\"result\",\"metrics\":");
+    sl_json_metrics(b, m, metrics);
+    sl_buf_puts(b, "}\n");
+}
+
+void sl_json_error_line(sl_buf *b, const sl_error *err)
+{
+    sl_buf_puts(b, "{\"type\":\"error\",\"error\":");
+    error_body(b, err);
+    sl_buf_puts(b, "}\n");
+}
+
+void sl_csv_header(sl_buf *b, const sl_model *m, const sl_run_options *opt)
+{
+    sl_buf_puts(b, "t");
+    for (size_t i = 0; i < selected_count(m, opt); i++) {
+        sl_buf_puts(b, ",");
+        sl_buf_puts(b, selected_channel(m, opt, i)->name);
+    }
+    sl_buf_puts(b, "\n");
+}
+
+void sl_csv_frame(sl_buf *b, double t, const double *values, size_t nch)
+{
+    sl_buf_printf(b, "%.10g", t);
+    for (size_t j = 0; j < nch; j++)
+        sl_buf_printf(b, ",%.10g", values[j]);
+    sl_buf_puts(b, "\n");
+}

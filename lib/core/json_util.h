@@ -1,0 +1,26 @@
+/* json_util.h — private helpers shared by the lib files that parse JSON with cJSON
+ * (lib/core/json.c and lib/doe/spec_json.c). Nothing outside lib/ includes this. */
+#ifndef SL_JSON_UTIL_H
+#define SL_JSON_UTIL_H
+
+#include <stddef.h>
+
+#include <cjson/cJSON.h>
+
+#include "steerlab/model.h"
+
+/* Parses buf[0..len) into *out: rejects malformed JSON, trailing garbage, nesting deeper
+ * than SL_JSON_MAX_DEPTH and duplicate keys. Caller cJSON_Delete()s *out. */
+int sl__json_parse(const char *buf, size_t len, cJSON **out, sl_error *err);
+
+/* Depth and duplicate-key check of a parsed tree. */
+int sl__json_check_tree(const cJSON *node, int depth, sl_error *err);
+
+/* A finite number, or SL_EPARSE/SL_EPARAM naming `name`. */
+int sl__json_number(const cJSON *item, const char *name, double *out, sl_error *err);
+
+/* Applies {"param": value, ...} to values (choices by name or index). */
+int sl__json_apply_params_object(const sl_model *m, const cJSON *obj, double *values,
+                                 sl_error *err);
+
+#endif

@@ -1,0 +1,254 @@
+/* params.c — parameter vectors: defaults, setting by name or text, the one validation, and
+ * "did you mean" suggestions for unknown names. */
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "steerlab/params.h"
+
+static size_t choice_count(const sl_param *p)
+{
+    size_t n = 0;
+    if (p->choices)
+        while (p->choices[n])
+            n++;
+    return n;
+}
+
+void sl_params_defaults(const sl_model *m, double *values)
+{
+    for (size_t i = 0; i < m->nparams; i++)
+        values[i] = m->params[i].def;
+}
+
+const char *sl_param_choice_name(const sl_param *p, double value)
+{
+    if (p->kind != SL_CHOICE || !(value >= 0) || value >= (double)choice_count(p) ||
+        value != floor(value))
+        return "";
+    return p->choices[(size_t)value];
+}
+
+/* Appends "a, b, c" of the choices to out (for messages). */
+static void choice_list(const sl_param *p, char *out, size_t len)
+{
+    size_t used = 0;
+    out[0] = '\0';
+    for (size_t i = 0; p->choices && p->choices[i] && used < len; i++) {
+        int n = snprintf(out + used, len - used, "%s%s", i ? ", " : "", p->choices[i]);
+        if (n < 0)
+            break;
+        used += (size_t)n;
+    }
+}
+
+int sl_param_check(const sl_param *p, double v, sl_error *err)
+{
+    if (!isfinite(v))
+        return sl_error_set(err, SL_EPARAM, p->name, "%s = %g is not a finite number", p->name,
+                            v);
+    if (p->kind == SL_CHOICE) {
+        size_t n = choice_count(p);
+        if (v != floor(v) || v < 0 || v >= (double)n) {
+            char list[256];
+            choice_list(p, list, sizeof list);
+            return sl_error_set(err, SL_EPARAM, p->name, "%s = %g is not one of: %s", p->name,
+                                v, list);
+        }
+        return 0;
+    }
+    if (p->kind == SL_INTEGER && v != floor(v))
+        return sl_error_set(err, SL_EPARAM, p->name, "%s = %g is not a whole number", p->name,
+                            v);
+    if (v < p->min || v > p->max)
+        return sl_error_set(err, SL_EPARAM, p->name,
+                            "%s = %g %s is out of range: allowed %g to %g %s", p->name, v,
+                            p->unit, p->min, p->max, p->unit);
+    return 0;
+}
+
+/* Levenshtein distance, capped inputs (names are short). */
+static size_t edit_distance(const char *a, const char *b)
+{
+    size_t la = strlen(a), lb = strlen(b);
+    if (la > 63)
+        la = 63;
+    if (lb > 63)
+        lb = 63;
+    size_t row[64];
+    for (size_t j = 0; j <= lb; j++)
+        row[j] = j;
+    for (size_t i = 1; i <= la; i++) {
+        size_t diag = row[0];
+        row[0] = i;
+        for (size_t j = 1; j <= lb; j++) {
+            size_t up = row[j];
+            size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+            size_t best = diag + cost;
+            if (row[j] + 1 < best)
+                best = row[j] + 1;
+            if (row[j - 1] + 1 < best)
+                best = row[j - 1] + 1;
+            row[j] = best;
+            diag = up;
+        }
+    }
+    return row[lb];
+}
+
+/* Distance used for suggestions: edit distance, but a name that contains the typed text (or
+ * shares its first word) counts as close, so `speed` suggests `speed_kph`. */
+static size_t name_distance(const char *typed, const char *name)
+{
+    size_t d = edit_distance(typed, name);
+    if (typed[0] && strstr(name, typed))
+        d = d < 2 ? d : 2;
+    return d;
+}
+
+size_t sl_params_closest(const sl_model *m, const char *name, char *out, size_t outlen,
+                         size_t max)
+{
+    size_t best[8];
+    size_t dist[8];
+    size_t nbest = 0;
+    if (max > 8)
+        max = 8;
+    for (size_t i = 0; i < m->nparams; i++) {
+        size_t d = name_distance(name, m->params[i].name);
+        size_t k = nbest;
+        while (k > 0 && dist[k - 1] > d)
+            k--;
+        if (k >= max)
+            continue;
+        if (nbest < max)
+            nbest++;
+        for (size_t j = nbest - 1; j > k; j--) {
+            best[j] = best[j - 1];
+            dist[j] = dist[j - 1];
+        }
+        best[k] = i;
+        dist[k] = d;
+    }
+    size_t used = 0;
+    if (outlen)
+        out[0] = '\0';
+    for (size_t k = 0; k < nbest && used < outlen; k++) {
+        int n = snprintf(out + used, outlen - used, "%s%s", k ? ", " : "",
+                         m->params[best[k]].name);
+        if (n < 0)
+            break;
+        used += (size_t)n;
+    }
+    return nbest;
+}
+
+static int unknown_param(const sl_model *m, const char *name, sl_error *err)
+{
+    char near[200];
+    sl_params_closest(m, name, near, sizeof near, 3);
+    return sl_error_set(err, SL_EPARSE, name,
+                        "unknown parameter '%s' for model %s; closest: %s", name, m->name, near);
+}
+
+int sl_params_set_value(const sl_model *m, double *values, const char *name, double value,
+                        sl_error *err)
+{
+    int i = sl_param_index(m, name);
+    if (i < 0)
+        return unknown_param(m, name, err);
+    int rc = sl_param_check(&m->params[i], value, err);
+    if (rc == 0)
+        values[i] = value;
+    return rc;
+}
+
+int sl_params_set_text(const sl_model *m, double *values, const char *name, const char *text,
+                       sl_error *err)
+{
+    int i = sl_param_index(m, name);
+    if (i < 0)
+        return unknown_param(m, name, err);
+    const sl_param *p = &m->params[i];
+    if (p->kind == SL_CHOICE) {
+        for (size_t k = 0; p->choices && p->choices[k]; k++)
+            if (strcmp(p->choices[k], text) == 0) {
+                values[i] = (double)k;
+                return 0;
+            }
+    }
+    errno = 0;
+    char *end = NULL;
+    double v = strtod(text, &end);
+    while (end && isspace((unsigned char)*end))
+        end++;
+    if (text[0] == '\0' || end == text || *end != '\0') {
+        if (p->kind == SL_CHOICE) {
+            char list[256];
+            choice_list(p, list, sizeof list);
+            return sl_error_set(err, SL_EPARSE, p->name, "%s = '%s' is not one of: %s",
+                                p->name, text, list);
+        }
+        return sl_error_set(err, SL_EPARSE, p->name,
+                            "%s = '%s' is not a number (expected %s in %g to %g %s)", p->name,
+                            text, p->kind == SL_INTEGER ? "a whole number" : "a number", p->min,
+                            p->max, p->unit);
+    }
+    return sl_params_set_value(m, values, name, v, err);
+}
+
+int sl_params_set_assignment(const sl_model *m, double *values, const char *assignment,
+                             sl_error *err)
+{
+    const char *eq = strchr(assignment, '=');
+    if (eq == NULL || eq == assignment)
+        return sl_error_set(err, SL_EPARSE, "", "'%s' is not of the form NAME=VALUE",
+                            assignment);
+    char name[SL_ERROR_PARAM_LEN];
+    size_t n = (size_t)(eq - assignment);
+    if (n >= sizeof name)
+        return sl_error_set(err, SL_EPARSE, "", "parameter name in '%s' is too long",
+                            assignment);
+    memcpy(name, assignment, n);
+    name[n] = '\0';
+    return sl_params_set_text(m, values, name, eq + 1, err);
+}
+
+int sl_params_validate(const sl_model *m, const double *values, sl_error *err)
+{
+    for (size_t i = 0; i < m->nparams; i++) {
+        int rc = sl_param_check(&m->params[i], values[i], err);
+        if (rc != 0)
+            return rc;
+    }
+    if (m->check)
+        return m->check(values, err);
+    return 0;
+}
+
+int sl_param_index(const sl_model *m, const char *name)
+{
+    for (size_t i = 0; i < m->nparams; i++)
+        if (strcmp(m->params[i].name, name) == 0)
+            return (int)i;
+    return -1;
+}
+
+int sl_channel_index(const sl_model *m, const char *name)
+{
+    for (size_t i = 0; i < m->nchannels; i++)
+        if (strcmp(m->channels[i].name, name) == 0)
+            return (int)i;
+    return -1;
+}
+
+int sl_metric_index(const sl_model *m, const char *name)
+{
+    for (size_t i = 0; i < m->nmetrics; i++)
+        if (strcmp(m->metrics[i].name, name) == 0)
+            return (int)i;
+    return -1;
+}

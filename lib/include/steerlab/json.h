@@ -1,0 +1,67 @@
+/* steerlab/json.h — the JSON documents (lib/core/json.c is the only user of cJSON).
+ *
+ * Result document (the same from CLI, HTTP and DDS):
+ *   {"model":"pull","params":{...every parameter...},"metrics":{...},
+ *    "channels":[{"name":..,"unit":..},...],"series":{"t":[...],"<channel>":[...]}}
+ * "series" only when a series is given. Choices print as their option names, NaN as null.
+ *
+ * Stream lines (NDJSON; each ends with '\n'):
+ *   {"type":"header","model":..,"params":{..},"channels":[..],"frames":N,"sample_rate_hz":..}
+ *   {"type":"frames","seq":k,"t":[..],"values":[[..],..]}     k = index of the first frame
+ *   {"type":"result","metrics":{..}}    or    {"type":"error","error":{..}} */
+#ifndef STEERLAB_JSON_H
+#define STEERLAB_JSON_H
+
+#include "steerlab/buf.h"
+#include "steerlab/model.h"
+#include "steerlab/result.h"
+
+/* Limits of accepted documents. */
+#define SL_JSON_MAX_DEPTH 16
+
+/* A parsed run request: {"model":..,"params":{..},"output":{"duration_s","sample_rate_hz",
+ * "channels":[names],"series":bool,"rtol","atol","max_steps"}}. params hold every value
+ * (defaults filled in), opt has defaults resolved and points into `channels`. */
+typedef struct sl_request {
+    const sl_model *model;
+    double params[SL_MAX_PARAMS];
+    sl_run_options opt;
+    size_t channels[SL_MAX_CHANNELS];
+    int series;
+} sl_request;
+
+/* Parses and validates a run request. `default_model` is used when the document has no
+ * "model" (NULL: "model" is required). Rejects malformed JSON, nesting deeper than
+ * SL_JSON_MAX_DEPTH, duplicate keys, unknown keys (with the closest names), wrong types,
+ * NaN/Inf, out-of-range and inconsistent values — one message naming the key. */
+int sl_json_parse_request(const char *buf, size_t len, const sl_model *default_model,
+                          sl_request *req, sl_error *err);
+
+/* Applies a parameter object {"name": value, ...} (choices by name or index) to values.
+ * Used for sweep bases and DDS. Does not run the model's consistency check. */
+int sl_json_apply_params(const sl_model *m, const char *buf, size_t len, double *values,
+                         sl_error *err);
+
+/* Documents (appended to b). */
+void sl_json_model(sl_buf *b, const sl_model *m);   /* full tables of one model */
+void sl_json_models(sl_buf *b);                      /* {"models":[<full tables>...]} */
+void sl_json_params(sl_buf *b, const sl_model *m, const double *values);  /* {"name":v,..} */
+void sl_json_metrics(sl_buf *b, const sl_model *m, const double *metrics); /* {"name":v,..} */
+void sl_json_channels(sl_buf *b, const sl_model *m, const sl_run_options *opt); /* [..] */
+void sl_json_result(sl_buf *b, const sl_model *m, const double *params, const double *metrics,
+                    const sl_run_options *opt, const sl_series *series);
+void sl_json_error(sl_buf *b, const sl_error *err); /* {"error":{"code","message","param"}} */
+
+/* Stream lines. */
+void sl_json_header_line(sl_buf *b, const sl_model *m, const double *params,
+                         const sl_run_options *opt);
+void sl_json_frames_line(sl_buf *b, long seq, const double *t, const double *values,
+                         size_t nframes, size_t nch);
+void sl_json_result_line(sl_buf *b, const sl_model *m, const double *metrics);
+void sl_json_error_line(sl_buf *b, const sl_error *err);
+
+/* CSV: a header line "t,<ch>,..." and one line per frame. */
+void sl_csv_header(sl_buf *b, const sl_model *m, const sl_run_options *opt);
+void sl_csv_frame(sl_buf *b, double t, const double *values, size_t nch);
+
+#endif

@@ -1,0 +1,137 @@
+/* steerlab/model.h — the model contract.
+ *
+ * A model is a constant descriptor (sl_model) that describes itself like an FMI model
+ * description: its parameter table, its channel table (time-history outputs) and its metric
+ * table (scalar results), each entry with a unit and a one-line meaning. Everything generic —
+ * validation, JSON schema, CLI --set, sweeps, the daemon's forms — is derived from these tables.
+ *
+ * Running: the caller fills a parameter vector in table order (sl_params_defaults, then
+ * sl_params_set… or the JSON parser), fills sl_run_options (sl_run_options_init), and calls
+ * sl_run() (lib/include/steerlab/run.h), which validates, applies the channel subset and the
+ * sample limit, and calls the model's run(). The model streams frames to the sink one at a
+ * time and never buffers a whole history.
+ *
+ * Frame timing (all models): frames are emitted at t_n = n / sample_rate_hz for
+ * n = 0 … N with N = floor(duration_s * sample_rate_hz + 1e-9), i.e. N + 1 frames including t = 0.
+ * Models whose frame axis is not time (a sweep of steering-wheel angle, say) still use t as the
+ * frame clock and say in their doc what t means. */
+#ifndef STEERLAB_MODEL_H
+#define STEERLAB_MODEL_H
+
+#include <stdatomic.h>
+#include <stddef.h>
+
+#include "steerlab/error.h"
+
+#define SL_MAX_PARAMS 160
+#define SL_MAX_CHANNELS 64
+#define SL_MAX_METRICS 96
+#define SL_COUNT(a) (sizeof(a) / sizeof((a)[0]))
+
+typedef enum sl_param_kind {
+    SL_REAL = 0,    /* any finite double in [min, max] */
+    SL_INTEGER = 1, /* a whole number in [min, max], stored as double */
+    SL_CHOICE = 2   /* an index into `choices`, stored as double; given by name in documents */
+} sl_param_kind;
+
+/* One row of a parameter table. Column by column:
+ *   name    unit-suffixed identifier (`speed_kph`, `caster_deg`, `rack_friction_n`)
+ *   unit    unit as printed ("km/h", "deg", "N", "1" for dimensionless, "" for choices)
+ *   kind    SL_REAL, SL_INTEGER or SL_CHOICE
+ *   def     default value (for a choice: the index of the default option)
+ *   min,max inclusive allowed range (for a choice: set automatically from `choices`)
+ *   choices NULL-terminated option names, for SL_CHOICE only
+ *   group   a heading for forms ("vehicle", "tyre", "steering", "input")
+ *   doc     one line: what the parameter means, and where the paper leaves it open, which
+ *           value was chosen and why */
+typedef struct sl_param {
+    const char *name;
+    const char *unit;
+    sl_param_kind kind;
+    double def, min, max;
+    const char *const *choices;
+    const char *group;
+    const char *doc;
+} sl_param;
+
+/* One row of a channel or metric table: unit-suffixed name, unit, one-line meaning. */
+typedef struct sl_quantity {
+    const char *name;
+    const char *unit;
+    const char *doc;
+} sl_quantity;
+
+/* Where frames go. frame() receives the frame time and the selected channel values (n of
+ * them, in the order the caller selected); it returns 0 to continue or non-zero to ask the
+ * model to stop (the run then ends with SL_ECANCELED unless the sink set its own error). */
+typedef struct sl_sink {
+    int (*frame)(void *ctx, double t, const double *values, size_t n);
+    void *ctx;
+} sl_sink;
+
+/* Options of one run. Zero means "model default" for the numeric tolerances and limits.
+ *   duration_s, sample_rate_hz  frame clock (see above); must be > 0
+ *   channels, nchannels         subset of channel indices to deliver, in that order; 0 = all
+ *   rtol, atol                  integrator tolerances (0: the model's own defaults)
+ *   max_steps                   integrator step limit over the whole run (0: 10,000,000)
+ *   max_samples                 limit on frames (0: 10,000,000) — checked before the run
+ *   max_wall_s                  wall-clock limit in seconds (0: none)
+ *   cancel                      raised (non-zero) by another thread to stop the run; may be NULL */
+typedef struct sl_run_options {
+    double duration_s;
+    double sample_rate_hz;
+    const size_t *channels;
+    size_t nchannels;
+    double rtol, atol;
+    long max_steps;
+    long max_samples;
+    double max_wall_s;
+    const atomic_int *cancel;
+} sl_run_options;
+
+/* The sink a model writes to: always the full channel vector in table order. sl_run() builds
+ * it around the caller's sink (subset, limits). Models call sl_emit() on it. */
+typedef struct sl_frame_out sl_frame_out;
+
+/* Hands one frame (all nchannels values, table order) to the run's output. Returns 0 to go on,
+ * or a negative code (SL_ECANCELED, SL_ELIMIT, SL_EIO) that the model returns as it is. */
+int sl_emit(sl_frame_out *out, double t, const double *values);
+
+/* Non-zero when the run's cancel flag is raised or its wall-time limit has passed; models
+ * with long loops that do not go through the integrator poll it. */
+int sl_should_stop(const sl_frame_out *out);
+
+typedef struct sl_model {
+    const char *name;   /* `stability`, `pull`, … */
+    const char *title;  /* one line for lists */
+    const char *doc;    /* a paragraph: what it computes, inputs, what t means, limits */
+    const char *source; /* the paper and the equations implemented */
+    const sl_param *params;
+    size_t nparams;
+    const sl_quantity *channels;
+    size_t nchannels;
+    const sl_quantity *metrics;
+    size_t nmetrics;
+    double default_duration_s;
+    double default_sample_rate_hz;
+    /* Optional: rejects inconsistent combinations (range checks are already done). */
+    int (*check)(const double *params, sl_error *err);
+    /* Runs the model: params in table order (validated), opt with defaults resolved, frames to
+     * out via sl_emit, metrics (nmetrics, table order; NaN where a metric does not exist, e.g.
+     * no critical speed in range) to metrics. Returns 0 or a negative SL_E… code with err set. */
+    int (*run)(const double *params, const sl_run_options *opt, sl_frame_out *out,
+               double *metrics, sl_error *err);
+} sl_model;
+
+/* Number of frames a run with these options delivers: floor(duration*rate + 1e-9) + 1. */
+long sl_frame_count(double duration_s, double sample_rate_hz);
+
+/* Time of frame n: n / rate (never accumulated). */
+double sl_frame_time(long n, double sample_rate_hz);
+
+/* Index of a parameter / channel / metric by exact name, or -1. */
+int sl_param_index(const sl_model *m, const char *name);
+int sl_channel_index(const sl_model *m, const char *name);
+int sl_metric_index(const sl_model *m, const char *name);
+
+#endif

@@ -1,0 +1,23 @@
+/* registry.c — the table of models, in display order. Adding a model: write
+ * lib/models/<name>.c exporting `const sl_model sl_model_<name>`, declare it here, add it to
+ * the table and to lib/CMakeLists.txt. Nothing else in the code base lists models. */
+#include <string.h>
+
+#include "steerlab/registry.h"
+
+//TMP extern const sl_model sl_model_stability;
+
+const sl_model *const sl_models[] = {
+//TMP    &sl_model_stability,
+    NULL,
+};
+
+size_t sl_model_count(void) { return SL_COUNT(sl_models) - 1; }
+
+const sl_model *sl_model_find(const char *name)
+{
+    for (size_t i = 0; sl_models[i]; i++)
+        if (strcmp(sl_models[i]->name, name) == 0)
+            return sl_models[i];
+    return NULL;
+}

@@ -1,0 +1,23 @@
+# Tests: every tests/unit/test_*.c is a cmocka program and a ctest; tests/cli/*.sh and
+# tests/api/*.sh drive the built binaries (black box).
+file(GLOB SL_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.c)
+foreach(src ${SL_UNIT_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  # Unit tests may reach lib's private headers (core/) to test internals.
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/lib/core)
+  target_link_libraries(${name} PRIVATE steerlab PkgConfig::CMOCKA PkgConfig::LAPACKE m)
+  add_test(NAME unit.${name} COMMAND ${name})
+  set_tests_properties(unit.${name} PROPERTIES TIMEOUT 300)
+endforeach()
+
+file(GLOB SL_SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh
+                                            ${CMAKE_CURRENT_SOURCE_DIR}/api/*.sh)
+foreach(script ${SL_SCRIPT_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  get_filename_component(dir ${script} DIRECTORY)
+  get_filename_component(kind ${dir} NAME)
+  add_test(NAME ${kind}.${name} COMMAND bash ${script})
+  set_tests_properties(${kind}.${name} PROPERTIES TIMEOUT 300
+    ENVIRONMENT "STEERLAB=$<TARGET_FILE:steerlab_cli>;BUILD_DIR=${PROJECT_BINARY_DIR};SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endforeach()
