@@ -17,8 +17,8 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 if(SL_WERROR)
   add_compile_options(-Werror)
 endif()
-# POSIX clocks, threads and strdup under -std=c11.
-add_compile_definitions(_POSIX_C_SOURCE=200809L)
+# POSIX clocks, threads, strdup and M_PI under -std=c11.
+add_compile_definitions(_POSIX_C_SOURCE=200809L _XOPEN_SOURCE=700)
 if(SL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
@@ -35,8 +35,7 @@ find_package(Threads REQUIRED)
 
 # SUNDIALS 6.4 from Debian: plain libraries (its CMake config drags in MPI targets).
 set(SL_SUNDIALS_LIBS)
-foreach(lib sundials_cvode sundials_nvecserial sundials_sunmatrixdense sundials_sunlinsoldense
-            sundials_sunnonlinsolfixedpoint)
+foreach(lib sundials_cvode sundials_nvecserial sundials_sunmatrixdense sundials_sunlinsoldense)
   find_library(SL_${lib} NAMES ${lib} REQUIRED)
   list(APPEND SL_SUNDIALS_LIBS ${SL_${lib}})
 endforeach()

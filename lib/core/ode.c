@@ -1,8 +1,8 @@
 /* ode.c — the integrator wrapper over SUNDIALS CVODE 6.4 (see steerlab/ode.h).
  *
- * One sl_ode owns a SUNContext, an N_Vector, and for BDF a dense matrix and linear solver
- * (for Adams a fixed-point nonlinear solver). sl_ode_reset uses CVodeReInit, so a worker that
- * runs many cases of a sweep creates the solver once. Cancellation and the wall-time limit are
+ * One sl_ode owns a SUNContext, an N_Vector, a dense matrix and a dense linear solver (Newton
+ * iteration for both BDF and Adams). sl_ode_reset uses CVodeReInit, so a worker that runs
+ * many cases of a sweep creates the solver once. Cancellation and the wall-time limit are
  * checked inside the right-hand side wrapper: a raised flag makes the RHS fail fatally, CVODE
  * returns at once, and the failure is reported as SL_ECANCELED / SL_ELIMIT. */
 #include <math.h>
@@ -13,7 +13,6 @@
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
-#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "frame_out.h"
 #include "steerlab/ode.h"
@@ -24,7 +23,6 @@ struct sl_ode {
     N_Vector y;
     SUNMatrix a;
     SUNLinearSolver ls;
-    SUNNonlinearSolver nls;
     size_t n;
     sl_rhs_fn rhs;
     void *user_data;
@@ -54,13 +52,21 @@ static int rhs_wrapper(sunrealtype t, N_Vector y, N_Vector ydot, void *data)
     return ode->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), ode->user_data);
 }
 
+static void silent_errors(int code, const char *module, const char *function, char *msg,
+                          void *data)
+{
+    (void)code;
+    (void)module;
+    (void)function;
+    (void)msg;
+    (void)data;
+}
+
 void sl_ode_destroy(sl_ode *ode)
 {
     if (ode == NULL)
         return;
     CVodeFree(&ode->cvode);
-    if (ode->nls)
-        SUNNonlinSolFree(ode->nls);
     if (ode->ls)
         SUNLinSolFree(ode->ls);
     if (ode->a)
@@ -96,16 +102,17 @@ int sl_ode_create(sl_ode **out, size_t n, sl_rhs_fn rhs, void *user_data, sl_ode
     if (CVodeSetUserData(ode->cvode, ode) != CV_SUCCESS ||
         CVodeSStolerances(ode->cvode, rtol, atol) != CV_SUCCESS)
         goto err_sundials;
-    if (method == SL_ODE_BDF) {
-        ode->a = SUNDenseMatrix((sunindextype)n, (sunindextype)n, ode->ctx);
-        ode->ls = ode->a ? SUNLinSol_Dense(ode->y, ode->a, ode->ctx) : NULL;
-        if (ode->ls == NULL || CVodeSetLinearSolver(ode->cvode, ode->ls, ode->a) != CV_SUCCESS)
-            goto err_sundials;
-    } else {
-        ode->nls = SUNNonlinSol_FixedPoint(ode->y, 0, ode->ctx);
-        if (ode->nls == NULL || CVodeSetNonlinearSolver(ode->cvode, ode->nls) != CV_SUCCESS)
-            goto err_sundials;
-    }
+    /* Newton with a dense direct solver for both methods: CVODE 6.4's fixed-point solver
+     * treats a fatal RHS failure as recoverable and shrinks the step until mxstep, so a
+     * failing model would hang instead of failing. The systems here are small (< 50 states),
+     * so the finite-difference Jacobian costs little. */
+    ode->a = SUNDenseMatrix((sunindextype)n, (sunindextype)n, ode->ctx);
+    ode->ls = ode->a ? SUNLinSol_Dense(ode->y, ode->a, ode->ctx) : NULL;
+    if (ode->ls == NULL || CVodeSetLinearSolver(ode->cvode, ode->ls, ode->a) != CV_SUCCESS)
+        goto err_sundials;
+    /* lib never prints: CVODE's messages are dropped, its return flag is reported instead. */
+    if (CVodeSetErrHandlerFn(ode->cvode, silent_errors, NULL) != CV_SUCCESS)
+        goto err_sundials;
     *out = ode;
     return 0;
 
@@ -170,9 +177,11 @@ int sl_ode_advance(sl_ode *ode, double tout, double *y, sl_error *err)
                 return sl_error_set(err, SL_ELIMIT, "max_steps",
                                     "integrator step limit max_steps = %ld reached at t = %g s",
                                     ode->max_steps, tret);
-            return sl_error_set(err, SL_ESOLVER, "",
-                                "CVODE failed at t = %g s (flag %d: %s)", tret, flag,
-                                CVodeGetReturnFlagName(flag));
+            char *name = CVodeGetReturnFlagName(flag); /* malloc'd by CVODE */
+            sl_error_set(err, SL_ESOLVER, "", "CVODE failed at t = %g s (flag %d: %s)", tret,
+                         flag, name ? name : "?");
+            free(name);
+            return SL_ESOLVER;
         }
         ode->t = tout;
     }

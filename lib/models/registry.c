@@ -5,10 +5,10 @@
 
 #include "steerlab/registry.h"
 
-//TMP extern const sl_model sl_model_stability;
+extern const sl_model sl_model_stability;
 
 const sl_model *const sl_models[] = {
-//TMP    &sl_model_stability,
+    &sl_model_stability,
     NULL,
 };
 

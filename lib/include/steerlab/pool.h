@@ -1,0 +1,40 @@
+/* steerlab/pool.h — the worker pool: a fixed set of threads taking jobs from a bounded queue.
+ *
+ * lib/run is the only place in lib with threads. A full queue refuses new work at once
+ * (SL_EBUSY) instead of making the caller wait; interfaces turn that into 429 / `busy`. Jobs
+ * run to completion; cancellation is the job's own business (its model's cancel flag). */
+#ifndef STEERLAB_POOL_H
+#define STEERLAB_POOL_H
+
+#include <stddef.h>
+
+#include "steerlab/error.h"
+
+typedef struct sl_pool sl_pool;
+
+/* A job: fn(arg) runs on a worker thread; `worker` is that thread's index in [0, workers),
+ * so a job can reuse per-worker state (an integrator, a SUNContext) without locking. */
+typedef void (*sl_job_fn)(void *arg, size_t worker);
+
+/* Starts `workers` threads (>= 1) and a queue of `queue_capacity` (>= 1) waiting jobs. */
+int sl_pool_create(sl_pool **out, size_t workers, size_t queue_capacity, sl_error *err);
+
+/* Queues fn(arg). Returns 0, or SL_EBUSY when the queue is full or the pool is shutting down
+ * (arg is then still the caller's). Never blocks on a full queue. */
+int sl_pool_submit(sl_pool *pool, sl_job_fn fn, void *arg);
+
+/* Like sl_pool_submit but waits for room (for batch drivers such as `steerlab sweep` that
+ * have nobody to answer 429 to). Returns SL_EBUSY only when the pool is shutting down. */
+int sl_pool_submit_wait(sl_pool *pool, sl_job_fn fn, void *arg);
+
+/* A snapshot of the queue depth and the number of workers running a job. */
+void sl_pool_stats(sl_pool *pool, size_t *queued, size_t *busy, size_t *workers);
+
+/* Waits until the queue is empty and no job is running. */
+void sl_pool_wait_idle(sl_pool *pool);
+
+/* Stops taking jobs, lets queued and running jobs finish, joins the threads, frees the pool.
+ * NULL is a no-op. */
+void sl_pool_destroy(sl_pool *pool);
+
+#endif

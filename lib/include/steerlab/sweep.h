@@ -1,0 +1,211 @@
+/* steerlab/sweep.h — sweeps: a spec, its cases fanned out over the worker pool, progress,
+ * cancellation, the result document, analyses, sharding and merging.
+ *
+ * The same code serves `POST /v1/sweeps` in steerlabd and `steerlab sweep` on the command
+ * line. A typical life:
+ *
+ *     sl_sweep_spec *spec;  sl_sweep *sw;
+ *     sl_sweep_spec_parse(body, len, NULL, max_cases, &spec, &err);   // 400/404/422 on error
+ *     sl_sweep_create(&sw, spec, NULL, &err);                         // takes spec
+ *     sl_sweep_start(sw, pool, 0, &err);                              // SL_EBUSY → 429
+ *     … sl_sweep_progress(sw, &p); sl_sweep_json(&buf, sw, SL_SWEEP_JSON_ALL); …  // any thread
+ *     sl_sweep_cancel(sw);                                            // DELETE
+ *     sl_sweep_wait(sw);  sl_sweep_destroy(sw);
+ *
+ * Spec document (lib/doe/README.md has every design with examples):
+ *   {"model":"stability",
+ *    "base":{"speed_kph":80, …},                       optional: parameters off their defaults
+ *    "design":{"type":"grid"|"oat"|"factorial"|"plackett_burman"|"lhs"|"cases", …},
+ *    "metrics":["name", …],                             optional: default every metric
+ *    "output":{"duration_s","sample_rate_hz","rtol","atol","max_steps","max_wall_s"}}  optional
+ *
+ * Each case is one sl_run() with a NULL sink (metrics only), one pool job. A failing case is
+ * recorded with its error and the sweep goes on. Thread safety: every function taking a
+ * running sweep may be called from any thread, except sl_sweep_destroy (one caller, not from a
+ * pool job of that sweep's pool). */
+#ifndef STEERLAB_SWEEP_H
+#define STEERLAB_SWEEP_H
+
+#include <stddef.h>
+
+#include "steerlab/buf.h"
+#include "steerlab/doe.h"
+#include "steerlab/model.h"
+#include "steerlab/pool.h"
+
+/* Finds a model by name; NULL for the lib registry (sl_model_find). Tests pass their own. */
+typedef const sl_model *(*sl_model_lookup)(const char *name);
+
+/* A parsed, validated sweep spec with its cases generated. Fields:
+ *   model      the model every case runs
+ *   base       the base parameter vector (defaults, then "base"), validated in full
+ *   opt        run options of every case ("output"; channels none, sink NULL, cancel set by
+ *              the sweep)
+ *   metrics    indices into model->metrics of the recorded metrics, nmetrics of them, in the
+ *              spec's order (every metric in table order when "metrics" is absent)
+ *   cases      the design's case set (cases.ncases is what a server checks against its limit)
+ *   text       the spec as canonical compact JSON (NUL-terminated); echoed in result documents
+ *              and compared by sl_sweep_merge
+ * Owned by the caller until handed to sl_sweep_create. */
+typedef struct sl_sweep_spec {
+    const sl_model *model;
+    double base[SL_MAX_PARAMS];
+    sl_run_options opt;
+    size_t metrics[SL_MAX_METRICS];
+    size_t nmetrics;
+    sl_caseset cases;
+    char *text;
+} sl_sweep_spec;
+
+/* Parses and validates a spec (lib/doe/spec_json.c): malformed JSON, depth, duplicate and
+ * unknown keys (with allowed names), unknown model/parameter/metric, wrong types, values out
+ * of range, a design larger than max_cases (SL_ELIMIT; 0 means SL_DOE_MAX_CASES) — one message
+ * naming the key. find NULL: the registry. *out is NULL on failure. */
+int sl_sweep_spec_parse(const char *buf, size_t len, sl_model_lookup find, size_t max_cases,
+                        sl_sweep_spec **out, sl_error *err);
+
+/* Frees a spec not handed to a sweep; NULL is a no-op. */
+void sl_sweep_spec_free(sl_sweep_spec *spec);
+
+/* A shard: the index-th (1-based) of count slices. Case i belongs to shard K of N when
+ * i mod N = K-1 (round robin, so slow regions of a design spread over the shards).
+ * {0, 0} and {1, 1} both mean the whole design. */
+typedef struct sl_shard {
+    size_t index, count;
+} sl_shard;
+
+/* Parses "K/N" (1 <= K <= N <= 100000). */
+int sl_shard_parse(const char *text, sl_shard *out, sl_error *err);
+
+typedef enum sl_case_status {
+    SL_CASE_PENDING = 0,
+    SL_CASE_RUNNING = 1,
+    SL_CASE_OK = 2,
+    SL_CASE_FAILED = 3,  /* the run returned an error (recorded), including per-run limits */
+    SL_CASE_CANCELED = 4 /* the sweep was canceled before or while this case ran */
+} sl_case_status;
+
+/* "pending", "running", "ok", "failed", "canceled". */
+const char *sl_case_status_name(sl_case_status st);
+
+typedef enum sl_sweep_state {
+    SL_SWEEP_CREATED = 0,  /* not started (a merged sweep is DONE straight away) */
+    SL_SWEEP_RUNNING = 1,
+    SL_SWEEP_DONE = 2,     /* every case ok or failed */
+    SL_SWEEP_CANCELED = 3  /* canceled; finished cases keep their results */
+} sl_sweep_state;
+
+/* "created", "running", "done", "canceled". */
+const char *sl_sweep_state_name(sl_sweep_state st);
+
+/* A consistent snapshot. total = cases of this sweep (its shard's share);
+ * done + failed + canceled + running + pending = total. elapsed_s since start (frozen at the
+ * end); eta_s = remaining cases × mean wall time per finished case / concurrency — NaN until
+ * a case has finished, 0 once finished. */
+typedef struct sl_sweep_progress {
+    sl_sweep_state state;
+    size_t total, done, failed, canceled, running, pending;
+    double elapsed_s;
+    double eta_s;
+} sl_sweep_progress;
+
+/* One case's outcome (a copy). index = the case's index in the whole design (shards keep the
+ * global numbering); metrics = the spec's nmetrics values in spec order, NaN unless ok (or
+ * where the model says the metric does not exist); error = the run's error when failed. */
+typedef struct sl_sweep_case {
+    size_t index;
+    sl_case_status status;
+    double wall_s;
+    double metrics[SL_MAX_METRICS];
+    sl_error error;
+} sl_sweep_case;
+
+typedef struct sl_sweep sl_sweep;
+
+/* Called on a pool thread after each case ends (k = the case's position in this sweep,
+ * 0 … total-1, last = 0) and once more when the whole sweep has ended (k = total, last = 1).
+ * Must not block or call sl_sweep_destroy/sl_sweep_wait. */
+typedef void (*sl_sweep_observer)(void *ctx, sl_sweep *sw, size_t k, int last);
+
+/* Creates a sweep of spec's cases (the shard's share when shard is non-NULL and count > 1).
+ * Takes ownership of spec, also on failure. Not started yet. */
+int sl_sweep_create(sl_sweep **out, sl_sweep_spec *spec, const sl_shard *shard, sl_error *err);
+
+/* Optional, before sl_sweep_start. */
+void sl_sweep_set_observer(sl_sweep *sw, sl_sweep_observer fn, void *ctx);
+
+/* Starts the cases on pool, at most `concurrency` at a time (0: the pool's worker count). Each
+ * case is its own pool job; a finished case queues the next with sl_pool_submit (and runs it
+ * in place when the queue is full, so a sweep never stalls and never blocks the caller).
+ * Returns 0, or SL_EBUSY when not even the first job could be queued (the sweep stays
+ * CREATED and may be started again), SL_EPARAM when already started. An empty shard
+ * finishes at once. */
+int sl_sweep_start(sl_sweep *sw, sl_pool *pool, size_t concurrency, sl_error *err);
+
+/* Raises the cancel flag: running cases stop through their model's cancel flag, pending ones
+ * are marked canceled. Returns at once; idempotent; no-op on a finished sweep. */
+void sl_sweep_cancel(sl_sweep *sw);
+
+/* Waits until no case of the sweep is running or queued (at once when never started). */
+void sl_sweep_wait(sl_sweep *sw);
+
+/* Waits at most timeout_s seconds; returns 1 when the sweep has ended, 0 on timeout. */
+int sl_sweep_wait_for(sl_sweep *sw, double timeout_s);
+
+void sl_sweep_get_progress(sl_sweep *sw, sl_sweep_progress *p);
+
+/* The spec (constant for the sweep's life). */
+const sl_sweep_spec *sl_sweep_spec_of(const sl_sweep *sw);
+
+/* Cases of this sweep (its shard's share). */
+size_t sl_sweep_case_count(const sl_sweep *sw);
+
+/* Copies case k (0 … count-1) into *out and, when params is non-NULL, its full parameter
+ * vector (model->nparams values). SL_ENOTFOUND for k out of range. */
+int sl_sweep_get_case(sl_sweep *sw, size_t k, sl_sweep_case *out, double *params,
+                      sl_error *err);
+
+/* Analysis of recorded metric r (0 … spec->nmetrics-1) over the finished cases (sl_doe_analyse
+ * on the design, NaN for cases without a value). Meaningful once the sweep has ended and covers
+ * the whole design; SL_EPARAM for a shard (merge the shards first), SL_ENOTFOUND for r out of
+ * range. */
+int sl_sweep_analyse(sl_sweep *sw, size_t r, sl_doe_analysis *out, sl_error *err);
+
+/* The result document, appended to b (a snapshot; callable while running):
+ *   {"sweep":{"model","design","ncases","shard":{"index","count"},"state"},
+ *    "spec":{…the spec…},
+ *    "factors":[{"name","unit","base","low","high"},…],
+ *    "progress":{"total","done","failed","canceled","running","pending","elapsed_s","eta_s"},
+ *    "cases":[{"case":i,"status":"ok","params":{factor:value,…},"metrics":{…}}
+ *             | {"case":i,"status":"failed","params":{…},"error":{"code","message","param"}},…],
+ *    "analyses":{"<metric>":{"n","mean","ss_total","residual_pct",
+ *                "factors":{"<param>":{"effect","mean_low","mean_high","ss",
+ *                                      "contribution_pct","sensitivity"}}},…} | null}
+ * One case per line and one analysis per line. "analyses" is null while running and for
+ * shards. flags: SL_SWEEP_JSON_CASES includes "cases", SL_SWEEP_JSON_ANALYSES "analyses"
+ * (left out entirely when the flag is clear). Choice levels print as their option names. */
+#define SL_SWEEP_JSON_CASES 1
+#define SL_SWEEP_JSON_ANALYSES 2
+#define SL_SWEEP_JSON_ALL 3
+void sl_sweep_json(sl_buf *b, sl_sweep *sw, int flags);
+
+/* CSV of the cases: "case,status,<factor>…,<metric>…,error" then one line per case. */
+void sl_sweep_csv(sl_buf *b, sl_sweep *sw);
+
+/* CSV of the analyses: "metric,factor,effect,mean_low,mean_high,ss,contribution_pct,
+ * sensitivity" (empty when analyses are not available, see sl_sweep_analyse). */
+void sl_sweep_analyses_csv(sl_buf *b, sl_sweep *sw);
+
+/* Joins shard result documents (sl_sweep_json output of `steerlab sweep --shard K/N` for
+ * every K of the same N and the same spec, in any order) into a finished sweep covering the
+ * whole design, whose "cases" and "analyses" equal those of the unsharded run byte for byte
+ * (progress times are the shards' sums; "sweep.shard" is {1,1}). Rejects
+ * documents of different specs, missing, repeated or unfinished shards, and case records
+ * that do not match the design (SL_EPARAM naming the document by its position). */
+int sl_sweep_merge(sl_sweep **out, const char *const *docs, const size_t *lens, size_t ndocs,
+                   sl_model_lookup find, sl_error *err);
+
+/* Cancels, waits, frees. NULL is a no-op. */
+void sl_sweep_destroy(sl_sweep *sw);
+
+#endif

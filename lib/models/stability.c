@@ -1,0 +1,666 @@
+/* stability.c — caster angle and straight-running steering stability: the linear 2-DOF bicycle
+ * model (sideslip β, yaw rate r) coupled with the steering degree of freedom δ about the
+ * kingpin, its exact stability analysis from the eigenvalues of the state matrix, and the
+ * step response integrated through sl_ode.
+ *
+ * Source: "Study on Caster Angle and Steering Stability of Racing Car" (seed 004):
+ *   eq. 1      roll load transfer  m_F a_y H = ½ (m_FL − m_FR) g L
+ *   eq. 2      modified 2-DOF with camber thrust of the load difference
+ *   eq. 3      linear 2-DOF vehicle (sideslip, yaw), I_z written as m·a·b
+ *   eq. 4      steering DOF about the kingpin: 2 ξ k1 (β + a r/v − δ) + I_δ δ'' = T
+ *   eq. 5      total trail ξ = ξ1 + R sin α
+ *   eq. 6      eq. 5 substituted in eq. 4
+ *   eq. 7      characteristic determinant of eq. 3 + eq. 4
+ *   eq. 8      closed-form minimum caster from Routh–Hurwitz
+ *   Table 1    sample vehicle (the defaults), Table 3 minimum caster at the corner speeds,
+ *   §5         the 80 km/h car: 3.82° caster unstable, 5° stable.
+ *
+ * Sign convention. The paper writes cornering stiffnesses k1, k2 < 0 (F = k·α with the slip
+ * angle α1 = β + a r/v − δ, α2 = β − b r/v). Here every stiffness is a positive magnitude
+ * C1 = −k1, C2 = −k2, so the axle forces are F1 = −C1 α1 = C1 (δ − β − a r/v) and
+ * F2 = −C2 α2 = C2 (b r/v − β), and eq. 3 reads m v (β' + r) = F1 + F2, I_z r' = a F1 − b F2.
+ * The kingpin moment of eq. 4, 2 ξ k1 α1 = −f ξ F1 with f the trail factor, so the steering
+ * equation is I_δ δ'' = T − f ξ F1 − c δ': a positive trail makes the front force turn the
+ * wheels back (restoring); a negative trail makes the straight-running car statically unstable.
+ *
+ * What the paper leaves open, and the values chosen:
+ *   - eq. 4 carries a factor 2 on ξ·k1 (two front tyres) while k1 in eq. 3 is the axle
+ *     stiffness; eq. 8 follows from eq. 7 only with that factor equal to 1. The factor is the
+ *     parameter trail_factor (default 2, as eq. 4 writes it); with f = 1 eq. 8 is the exact
+ *     boundary of the quartic (Hurwitz Δ3 = 0), with f = 2 the exact minimum trail is half of
+ *     eq. 8's. Both are reported (min_caster_deg exact, min_caster_eq8_deg as printed).
+ *   - I_z: eq. 3 writes m·a·b; yaw_inertia_kgm2 = 0 (default) means m·a·b.
+ *   - the pneumatic trail ξ1 is given only as a range −5…20 mm; default 0 mm.
+ *   - eq. 4 ignores friction and damping; steer_damping_nms_per_rad adds c δ' (default 0).
+ *   - eq. 2 leaves the camber-thrust coefficient, the camber angles, the CG height and the
+ *     track open (and mixes γ with γ_f, γ_r); with vehicle_model = camber_roll the axle camber
+ *     thrust is k_γ·|γ|·(N_outer − N_inner) toward the turn centre for negative camber, the
+ *     load difference from eq. 1: N_outer − N_inner = 2 m_axle a_y H / L. Values chosen:
+ *     k_γ 0.8 /rad, front/rear camber −1.5°/−1.0°, H 0.5 m, L 1.55 m (a 1600 kg car).
+ *   - the step input: either a kingpin torque step T (the "force step input" of §1) with the
+ *     steering free, or a steering-wheel angle step through a steering ratio with the steering
+ *     held rigidly (δ = θ_sw / i_s, the steering DOF removed: the fixed-control 2-DOF car).
+ *     Both are ideal steps at t = 0 from straight running; the paper's ADAMS ramp of 0.1 s is
+ *     not modelled. Steering ratio 15 (not in the paper), wheel step 30° (§4), torque 20 N·m.
+ *
+ * The stability metrics (stable, max_real_eig_per_s, damping, critical speed, minimum caster)
+ * are always those of the free-control system of eq. 7 (steering free, T the input), the
+ * paper's analysis; response_max_real_eig_per_s is that of the system actually integrated
+ * (the same for the torque input, the fixed-control 2-DOF car for the wheel-angle input). */
+#include <math.h>
+#include <string.h>
+
+#include "steerlab/linalg.h"
+#include "steerlab/ode.h"
+#include "steerlab/params.h"
+
+#define DEG (M_PI / 180.0)
+#define KPH (1.0 / 3.6)
+
+enum {
+    P_SPEED,
+    P_CASTER,
+    P_PNEUMATIC_TRAIL,
+    P_WHEEL_RADIUS,
+    P_TRAIL_FACTOR,
+    P_STEER_INERTIA,
+    P_STEER_DAMPING,
+    P_MASS,
+    P_A,
+    P_B,
+    P_YAW_INERTIA,
+    P_C1,
+    P_C2,
+    P_VEHICLE_MODEL,
+    P_CAMBER_COEFF,
+    P_CAMBER_FRONT,
+    P_CAMBER_REAR,
+    P_CG_HEIGHT,
+    P_TRACK,
+    P_INPUT,
+    P_TORQUE_STEP,
+    P_WHEEL_STEP,
+    P_STEERING_RATIO,
+    P_COUNT
+};
+
+enum { VM_LINEAR = 0, VM_CAMBER_ROLL = 1 };
+enum { IN_TORQUE = 0, IN_WHEEL_ANGLE = 1 };
+
+static const char *const vehicle_models[] = {"linear_2dof", "camber_roll", NULL};
+static const char *const inputs[] = {"kingpin_torque", "wheel_angle", NULL};
+
+static const sl_param params[] = {
+    [P_SPEED] = {"speed_kph", "km/h", SL_REAL, 80, 1, 300, NULL, "vehicle",
+                 "forward speed v (Table 1: 40…140 km/h; §5 analyses 80 km/h); the model is "
+                 "singular at 0 (terms 1/v), hence the minimum of 1 km/h"},
+    [P_CASTER] = {"caster_deg", "deg", SL_REAL, 3.82, -30, 60, NULL, "steering",
+                  "kingpin caster angle α (eq. 5); default 3.82°, the original car of §5"},
+    [P_PNEUMATIC_TRAIL] = {"pneumatic_trail_mm", "mm", SL_REAL, 0, -50, 100, NULL, "steering",
+                           "pneumatic trail ξ1 (eq. 5); Table 1 gives only the range −5…20 mm, "
+                           "0 chosen"},
+    [P_WHEEL_RADIUS] = {"wheel_radius_m", "m", SL_REAL, 0.37, 0.05, 2, NULL, "steering",
+                        "wheel radius R, caster trail R·sin α (eq. 5; Table 1: 370 mm)"},
+    [P_TRAIL_FACTOR] = {"trail_factor", "1", SL_REAL, 2, 0.1, 4, NULL, "steering",
+                        "factor f on ξ·k1 in the kingpin moment (eq. 4 writes 2, two tyres; "
+                        "eq. 8 is exact only for 1)"},
+    [P_STEER_INERTIA] = {"steer_inertia_kgm2", "kg·m²", SL_REAL, 30, 0.01, 1000, NULL,
+                         "steering", "moment of inertia I_δ of the steering about the kingpin "
+                                     "(eq. 4; Table 1: 30 kg·m²)"},
+    [P_STEER_DAMPING] = {"steer_damping_nms_per_rad", "N·m·s/rad", SL_REAL, 0, 0, 10000, NULL,
+                         "steering", "viscous steering damping c about the kingpin (eq. 4 "
+                                     "ignores it: default 0)"},
+    [P_MASS] = {"mass_kg", "kg", SL_REAL, 1600, 50, 50000, NULL, "vehicle",
+                "vehicle mass m (Table 1)"},
+    [P_A] = {"cg_to_front_m", "m", SL_REAL, 1.35, 0.05, 10, NULL, "vehicle",
+             "distance a from the centre of mass to the front axle (Table 1: 1350 mm)"},
+    [P_B] = {"cg_to_rear_m", "m", SL_REAL, 1.30, 0.05, 10, NULL, "vehicle",
+             "distance b from the centre of mass to the rear axle (Table 1: 1300 mm); the "
+             "wheelbase is l = a + b"},
+    [P_YAW_INERTIA] = {"yaw_inertia_kgm2", "kg·m²", SL_REAL, 0, 0, 1e6, NULL, "vehicle",
+                       "yaw moment of inertia I_z; 0 (default) means m·a·b as eq. 3 writes it "
+                       "(2808 kg·m² for Table 1)"},
+    [P_C1] = {"front_cornering_stiffness_n_per_rad", "N/rad", SL_REAL, 44950, 100, 1e7, NULL,
+              "tyre", "front axle cornering stiffness magnitude C1 = −k1 (Table 1)"},
+    [P_C2] = {"rear_cornering_stiffness_n_per_rad", "N/rad", SL_REAL, 55060, 100, 1e7, NULL,
+              "tyre", "rear axle cornering stiffness magnitude C2 = −k2 (Table 1)"},
+    [P_VEHICLE_MODEL] = {"vehicle_model", "", SL_CHOICE, VM_LINEAR, 0, 1, vehicle_models,
+                         "vehicle", "linear_2dof: eq. 3; camber_roll: eq. 2 with the roll load "
+                                    "transfer of eq. 1 and camber thrust"},
+    [P_CAMBER_COEFF] = {"camber_thrust_per_rad", "1/rad", SL_REAL, 0.8, 0, 5, NULL, "vehicle",
+                        "camber_roll only: camber thrust per unit wheel load per radian of "
+                        "camber (k_f·k_m of eq. 2, not given in the paper; 0.8 chosen)"},
+    [P_CAMBER_FRONT] = {"front_camber_deg", "deg", SL_REAL, -1.5, -10, 10, NULL, "vehicle",
+                        "camber_roll only: front static camber γ_f, negative = top inward "
+                        "(not given; −1.5° chosen)"},
+    [P_CAMBER_REAR] = {"rear_camber_deg", "deg", SL_REAL, -1.0, -10, 10, NULL, "vehicle",
+                       "camber_roll only: rear static camber γ_r, negative = top inward "
+                       "(not given; −1.0° chosen)"},
+    [P_CG_HEIGHT] = {"cg_height_m", "m", SL_REAL, 0.5, 0, 3, NULL, "vehicle",
+                     "camber_roll only: centre-of-mass height H of eq. 1 (not given; 0.5 m)"},
+    [P_TRACK] = {"track_m", "m", SL_REAL, 1.55, 0.3, 4, NULL, "vehicle",
+                 "camber_roll only: track width L of eq. 1 (not given; 1.55 m)"},
+    [P_INPUT] = {"input", "", SL_CHOICE, IN_TORQUE, 0, 1, inputs, "input",
+                 "kingpin_torque: torque step at t = 0, steering free; wheel_angle: "
+                 "steering-wheel angle step at t = 0, steering held rigidly"},
+    [P_TORQUE_STEP] = {"torque_step_nm", "N·m", SL_REAL, 20, -1000, 1000, NULL, "input",
+                       "kingpin_torque: size of the step of T (eq. 4); the model is linear, "
+                       "so only gains scale with it"},
+    [P_WHEEL_STEP] = {"wheel_angle_step_deg", "deg", SL_REAL, 30, -720, 720, NULL, "input",
+                      "wheel_angle: size of the steering-wheel angle step (§4: 30°)"},
+    [P_STEERING_RATIO] = {"steering_ratio", "1", SL_REAL, 15, 1, 100, NULL, "input",
+                          "wheel_angle: steering-wheel angle / road-wheel angle δ (not in the "
+                          "paper; 15 chosen)"},
+};
+
+enum {
+    C_SIDESLIP,
+    C_YAW_RATE,
+    C_STEER,
+    C_STEER_RATE,
+    C_LAT_ACC,
+    C_FRONT_SLIP,
+    C_REAR_SLIP,
+    C_FRONT_FORCE,
+    C_REAR_FORCE,
+    C_ALIGNING,
+    C_COUNT
+};
+
+static const sl_quantity channels[] = {
+    [C_SIDESLIP] = {"sideslip_deg", "deg", "sideslip angle β at the centre of mass"},
+    [C_YAW_RATE] = {"yaw_rate_deg_per_s", "deg/s", "yaw rate r (ω_r of eq. 3)"},
+    [C_STEER] = {"steer_angle_deg", "deg", "front wheel steer angle δ about the kingpin"},
+    [C_STEER_RATE] = {"steer_rate_deg_per_s", "deg/s", "steer rate δ' (0 for wheel_angle)"},
+    [C_LAT_ACC] = {"lateral_accel_m_per_s2", "m/s²", "lateral acceleration a_y = v (β' + r)"},
+    [C_FRONT_SLIP] = {"front_slip_deg", "deg",
+                      "front slip angle α1 = β + a r/v − δ (the paper's sign)"},
+    [C_REAR_SLIP] = {"rear_slip_deg", "deg", "rear slip angle α2 = β − b r/v (the paper's sign)"},
+    [C_FRONT_FORCE] = {"front_force_n", "N", "front axle lateral force F1 = −C1 α1 (+ camber "
+                                             "thrust for camber_roll)"},
+    [C_REAR_FORCE] = {"rear_force_n", "N", "rear axle lateral force F2 = −C2 α2 (+ camber "
+                                           "thrust for camber_roll)"},
+    [C_ALIGNING] = {"aligning_moment_nm", "N·m",
+                    "moment of the front slip force about the kingpin, f ξ C1 (−α1) (eq. 4), "
+                    "positive when it steers the wheels back toward δ = 0 from δ > 0"},
+};
+
+enum {
+    M_STABLE,
+    M_MAX_REAL,
+    M_MIN_DAMPING,
+    M_MIN_DAMPING_FREQ,
+    M_CRITICAL_SPEED,
+    M_MIN_CASTER,
+    M_MIN_CASTER_EQ8,
+    M_TOTAL_TRAIL,
+    M_RESPONSE_MAX_REAL,
+    M_YAW_GAIN,
+    M_OVERSHOOT,
+    M_PEAK_TIME,
+    M_REACTION_TIME,
+    M_COUNT
+};
+
+static const sl_quantity metrics[] = {
+    [M_STABLE] = {"stable", "1",
+                  "1 when every eigenvalue of the free-control state matrix (eq. 3 + 4) has a "
+                  "negative real part, else 0"},
+    [M_MAX_REAL] = {"max_real_eig_per_s", "1/s",
+                    "largest real part of the free-control eigenvalues (> 0: unstable)"},
+    [M_MIN_DAMPING] = {"min_damping_ratio", "1",
+                       "least damping ratio −Re λ/|λ| over the free-control eigenvalues"},
+    [M_MIN_DAMPING_FREQ] = {"min_damping_freq_hz", "Hz",
+                            "damped frequency |Im λ|/2π of the least damped eigenvalue"},
+    [M_CRITICAL_SPEED] = {"critical_speed_kph", "km/h",
+                          "lowest speed in 1…300 km/h where max_real_eig_per_s crosses 0 (at "
+                          "this caster), to 0.01 km/h; NaN: none in 0…300 km/h"},
+    [M_MIN_CASTER] = {"min_caster_deg", "deg",
+                      "exact minimum caster for stability at this speed (eigenvalues), to "
+                      "0.001°; NaN: no caster in −90…90° is stable"},
+    [M_MIN_CASTER_EQ8] = {"min_caster_eq8_deg", "deg",
+                          "minimum caster by eq. 8 as printed (exact only for trail_factor 1, "
+                          "I_z = m·a·b, no damping, linear_2dof, above the speed where it turns "
+                          "positive); NaN when the arcsine has no value"},
+    [M_TOTAL_TRAIL] = {"total_trail_mm", "mm", "total trail ξ = ξ1 + R sin α (eq. 5)"},
+    [M_RESPONSE_MAX_REAL] = {"response_max_real_eig_per_s", "1/s",
+                             "largest real part of the system integrated for the step "
+                             "(= max_real_eig_per_s for kingpin_torque; fixed-control 2-DOF "
+                             "for wheel_angle)"},
+    [M_YAW_GAIN] = {"yaw_gain_ss", "1/s or rad/(N·m·s)",
+                    "closed-form steady-state yaw rate per unit input: per radian of steering-"
+                    "wheel angle (wheel_angle) or per N·m of kingpin torque (kingpin_torque); "
+                    "NaN when the integrated system is unstable"},
+    [M_OVERSHOOT] = {"overshoot_pct", "%",
+                     "yaw-rate overshoot (peak/steady − 1)·100 (the paper's Fig. 8 quotes "
+                     "peak/steady·100, i.e. 100 + this); NaN when unstable"},
+    [M_PEAK_TIME] = {"peak_time_s", "s",
+                     "time of the yaw-rate peak (parabola through the frames); NaN when there "
+                     "is no overshoot or the system is unstable"},
+    [M_REACTION_TIME] = {"reaction_time_s", "s",
+                         "first time the yaw rate reaches 90 % of its steady state (linear "
+                         "interpolation between frames); NaN if never or unstable"},
+};
+
+/* The vehicle in SI, resolved from the parameter vector. */
+typedef struct veh {
+    double v;          /* speed, m/s */
+    double m, a, b, l; /* mass, axle distances, wheelbase */
+    double iz;         /* yaw inertia */
+    double c1, c2;     /* axle cornering stiffness magnitudes */
+    double xi1, r;     /* pneumatic trail, wheel radius */
+    double xi;         /* total trail (eq. 5) */
+    double f;          /* trail factor of eq. 4 */
+    double idelta, c;  /* steering inertia and damping */
+    double gf, gr;     /* camber thrust "masses": axle camber force = g·a_y (eq. 1–2), kg */
+} veh;
+
+/* Resolves a parameter vector into SI values. */
+static void veh_from_params(const double *p, veh *w)
+{
+    w->v = p[P_SPEED] * KPH;
+    w->m = p[P_MASS];
+    w->a = p[P_A];
+    w->b = p[P_B];
+    w->l = w->a + w->b;
+    w->iz = p[P_YAW_INERTIA] > 0 ? p[P_YAW_INERTIA] : w->m * w->a * w->b; /* eq. 3: m·a·b */
+    w->c1 = p[P_C1];
+    w->c2 = p[P_C2];
+    w->xi1 = p[P_PNEUMATIC_TRAIL] * 1e-3;
+    w->r = p[P_WHEEL_RADIUS];
+    w->xi = w->xi1 + w->r * sin(p[P_CASTER] * DEG); /* eq. 5 */
+    w->f = p[P_TRAIL_FACTOR];
+    w->idelta = p[P_STEER_INERTIA];
+    w->c = p[P_STEER_DAMPING];
+    w->gf = w->gr = 0;
+    if ((int)p[P_VEHICLE_MODEL] == VM_CAMBER_ROLL) {
+        /* eq. 1: N_outer − N_inner = 2 m_axle a_y H / L; eq. 2: camber thrust k_γ γ ΔN, toward
+         * the turn centre for negative camber, so F_γ = −k_γ γ · 2 m_axle H / L · a_y. */
+        double mf = w->m * w->b / w->l, mr = w->m * w->a / w->l;
+        double k = p[P_CAMBER_COEFF], h = p[P_CG_HEIGHT], track = p[P_TRACK];
+        w->gf = -k * p[P_CAMBER_FRONT] * DEG * 2 * mf * h / track;
+        w->gr = -k * p[P_CAMBER_REAR] * DEG * 2 * mr * h / track;
+    }
+}
+
+/* The linear dynamics, one place for the simulation and the state matrix:
+ * x = [β, r, δ, δ'], kingpin torque tq; writes dx and (if non-NULL) the axle forces and a_y. */
+static void dynamics(const veh *w, const double x[4], double tq, double dx[4], double *f1_out,
+                     double *f2_out, double *ay_out)
+{
+    double beta = x[0], r = x[1], delta = x[2], rate = x[3];
+    double f1 = w->c1 * (delta - beta - w->a * r / w->v); /* −k1 α1, α1 = β + a r/v − δ */
+    double f2 = w->c2 * (w->b * r / w->v - beta);         /* −k2 α2, α2 = β − b r/v */
+    double me = w->m - w->gf - w->gr;
+    double ay = (f1 + f2) / me;                   /* eq. 3 / eq. 2: m v (β' + r) = ΣF */
+    dx[0] = ay / w->v - r;
+    dx[1] = (w->a * f1 - w->b * f2 + (w->a * w->gf - w->b * w->gr) * ay) / w->iz; /* eq. 3/2 */
+    dx[2] = rate;
+    dx[3] = (tq - w->f * w->xi * f1 - w->c * rate) / w->idelta; /* eq. 4/6 (+ damping) */
+    if (f1_out)
+        *f1_out = f1 + w->gf * ay;
+    if (f2_out)
+        *f2_out = f2 + w->gr * ay;
+    if (ay_out)
+        *ay_out = ay;
+}
+
+/* State matrix of the free-control system (4×4, row-major) or, with fixed = 1, of the
+ * fixed-control 2-DOF car (2×2, δ held): built column by column from dynamics(). */
+static size_t state_matrix(const veh *w, int fixed, double *a)
+{
+    size_t n = fixed ? 2 : 4;
+    for (size_t j = 0; j < n; j++) {
+        double x[4] = {0, 0, 0, 0}, dx[4];
+        x[j] = 1;
+        dynamics(w, x, 0, dx, NULL, NULL, NULL);
+        for (size_t i = 0; i < n; i++)
+            a[i * n + j] = dx[i];
+    }
+    return n;
+}
+
+typedef struct eig_summary {
+    double max_real, min_zeta, min_zeta_hz;
+} eig_summary;
+
+/* Eigenvalues of the free (fixed = 0) or fixed-control system, summarised. */
+static int analyse(const veh *w, int fixed, eig_summary *s, sl_error *err)
+{
+    double a[16], re[4], im[4];
+    size_t n = state_matrix(w, fixed, a);
+    int rc = sl_eigenvalues(n, a, re, im, err);
+    if (rc != 0)
+        return rc;
+    s->max_real = -INFINITY;
+    s->min_zeta = INFINITY;
+    s->min_zeta_hz = NAN;
+    for (size_t i = 0; i < n; i++) {
+        double mod = hypot(re[i], im[i]);
+        double zeta = mod > 0 ? -re[i] / mod : 0;
+        if (re[i] > s->max_real)
+            s->max_real = re[i];
+        if (zeta < s->min_zeta) {
+            s->min_zeta = zeta;
+            s->min_zeta_hz = fabs(im[i]) / (2 * M_PI);
+        }
+    }
+    return 0;
+}
+
+/* Largest real part of the free-control eigenvalues of w at speed v (m/s). */
+static int max_real_at_speed(const veh *w0, double v, double *out, sl_error *err)
+{
+    veh w = *w0;
+    w.v = v;
+    eig_summary s;
+    int rc = analyse(&w, 0, &s, err);
+    *out = s.max_real;
+    return rc;
+}
+
+#define CRIT_LO_KPH 1.0
+#define CRIT_HI_KPH 300.0
+#define CRIT_STEP_KPH 10.0
+#define CRIT_TOL_KPH 0.01
+
+/* The lowest speed in [1, 300] km/h at which the largest real part changes sign: a scan at
+ * 10 km/h steps brackets the first change, bisection narrows it to 0.01 km/h. NaN when the
+ * sign never changes (a stable window narrower than the scan step would be missed). */
+static int critical_speed(const veh *w, double *out, sl_error *err)
+{
+    double lo = CRIT_LO_KPH, mlo;
+    int rc = max_real_at_speed(w, lo * KPH, &mlo, err);
+    if (rc != 0)
+        return rc;
+    *out = NAN;
+    for (double k = 1; lo < CRIT_HI_KPH; k++) {
+        double hi = fmin(CRIT_LO_KPH + k * CRIT_STEP_KPH, CRIT_HI_KPH), mhi;
+        if ((rc = max_real_at_speed(w, hi * KPH, &mhi, err)) != 0)
+            return rc;
+        if ((mlo < 0) != (mhi < 0)) {
+            int lo_stable = mlo < 0;
+            while (hi - lo > CRIT_TOL_KPH) {
+                double mid = 0.5 * (lo + hi), mm;
+                if ((rc = max_real_at_speed(w, mid * KPH, &mm, err)) != 0)
+                    return rc;
+                if ((mm < 0) == lo_stable)
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            *out = 0.5 * (lo + hi);
+            return 0;
+        }
+        lo = hi;
+        mlo = mhi;
+    }
+    return 0;
+}
+
+/* Non-zero when the free-control system with caster alpha (rad) is stable. */
+static int stable_with_caster(const veh *w0, double alpha, int *stable, sl_error *err)
+{
+    veh w = *w0;
+    w.xi = w.xi1 + w.r * sin(alpha); /* eq. 5 */
+    eig_summary s;
+    int rc = analyse(&w, 0, &s, err);
+    *stable = s.max_real < 0;
+    return rc;
+}
+
+#define CASTER_TOL_DEG 0.001
+
+/* Minimum caster (deg) for stability at the vehicle's speed, by bisection over −90…90°
+ * (stability rises with trail: the Hurwitz conditions of eq. 7 bound ξ from below). NaN when
+ * even 90° is unstable; −90 when every caster is stable. */
+static int min_caster(const veh *w, double *out, sl_error *err)
+{
+    int st;
+    int rc = stable_with_caster(w, 90 * DEG, &st, err);
+    if (rc != 0)
+        return rc;
+    if (!st) {
+        *out = NAN;
+        return 0;
+    }
+    if ((rc = stable_with_caster(w, -90 * DEG, &st, err)) != 0)
+        return rc;
+    if (st) {
+        *out = -90;
+        return 0;
+    }
+    double lo = -90, hi = 90;
+    while (hi - lo > CASTER_TOL_DEG) {
+        double mid = 0.5 * (lo + hi);
+        if ((rc = stable_with_caster(w, mid * DEG, &st, err)) != 0)
+            return rc;
+        if (st)
+            hi = mid;
+        else
+            lo = mid;
+    }
+    *out = 0.5 * (lo + hi);
+    return 0;
+}
+
+/* Eq. 8 as printed, with the stiffnesses as positive magnitudes (the reading under which the
+ * minimum caster rises with speed, as Fig. 3 and Table 3 show):
+ *   α = asin( I_δ (C1 a + C2 b) / (C1 m a b R) · (2 − C2 l² / (m a v²)) − ξ1 / R ). */
+static double min_caster_eq8(const veh *w)
+{
+    double s = w->idelta * (w->c1 * w->a + w->c2 * w->b) / (w->c1 * w->m * w->a * w->b * w->r) *
+                   (2 - w->c2 * w->l * w->l / (w->m * w->a * w->v * w->v)) -
+               w->xi1 / w->r;
+    return fabs(s) <= 1 ? asin(s) / DEG : NAN;
+}
+
+/* Closed-form steady-state yaw rate per unit input. With G_f, G_r the camber "masses"
+ * (0 for linear_2dof) and m_e = m − G_f − G_r, the steady state of eq. 2/3 gives
+ * F1 = (b m − l G_f) v r / l and F2 = (a m − l G_r) v r / l, hence
+ *   wheel_angle:    r/θ_sw = (v/l) / (1 + K v²) / i_s,
+ *                   K = [(b m − l G_f)/C1 − (a m − l G_r)/C2] / l²
+ *   kingpin_torque: T = f ξ F1 (eq. 4 at rest), r/T = l / (f ξ v (b m − l G_f)). */
+static double yaw_gain_closed_form(const veh *w, int input, double ratio)
+{
+    double bf = w->b * w->m - w->l * w->gf, ar = w->a * w->m - w->l * w->gr;
+    if (input == IN_WHEEL_ANGLE) {
+        double k = (bf / w->c1 - ar / w->c2) / (w->l * w->l);
+        return w->v / w->l / (1 + k * w->v * w->v) / ratio;
+    }
+    return w->l / (w->f * w->xi * w->v * bf);
+}
+
+/* What the step response needs during the run. */
+typedef struct step_ctx {
+    veh w;
+    int input;
+    double tq;        /* kingpin torque, N·m (kingpin_torque) */
+    double delta_cmd; /* road-wheel angle, rad (wheel_angle) */
+    /* running statistics of the yaw rate (normalised by the steady state) */
+    double r_ss;
+    long n;
+    double prev_t, prev_q, prev2_t, prev2_q; /* last two normalised samples */
+    double peak_q, peak_t, peak_prev_q, peak_next_q, peak_dt;
+    int peak_open; /* the next sample is the right neighbour of the current peak */
+    double reaction_t;
+} step_ctx;
+
+/* Right-hand side: the state is [β, r, δ, δ'] for kingpin_torque, [β, r] for wheel_angle. */
+static int rhs(double t, const double y[], double dydt[], void *user_data)
+{
+    (void)t;
+    const step_ctx *s = user_data;
+    double dx[4];
+    if (s->input == IN_WHEEL_ANGLE) {
+        double x[4] = {y[0], y[1], s->delta_cmd, 0};
+        dynamics(&s->w, x, 0, dx, NULL, NULL, NULL);
+        dydt[0] = dx[0];
+        dydt[1] = dx[1];
+    } else {
+        dynamics(&s->w, y, s->tq, dydt, NULL, NULL, NULL);
+    }
+    return 0;
+}
+
+/* Channel values at one frame, and the yaw-rate statistics. */
+static int output(double t, const double y[], double *values, void *user_data)
+{
+    step_ctx *s = user_data;
+    double x[4], dx[4], f1, f2, ay;
+    if (s->input == IN_WHEEL_ANGLE) {
+        x[0] = y[0];
+        x[1] = y[1];
+        x[2] = s->delta_cmd;
+        x[3] = 0;
+    } else {
+        memcpy(x, y, sizeof x);
+    }
+    dynamics(&s->w, x, s->input == IN_TORQUE ? s->tq : 0, dx, &f1, &f2, &ay);
+    const veh *w = &s->w;
+    double alpha1 = x[0] + w->a * x[1] / w->v - x[2];
+    values[C_SIDESLIP] = x[0] / DEG;
+    values[C_YAW_RATE] = x[1] / DEG;
+    values[C_STEER] = x[2] / DEG;
+    values[C_STEER_RATE] = x[3] / DEG;
+    values[C_LAT_ACC] = ay;
+    values[C_FRONT_SLIP] = alpha1 / DEG;
+    values[C_REAR_SLIP] = (x[0] - w->b * x[1] / w->v) / DEG;
+    values[C_FRONT_FORCE] = f1;
+    values[C_REAR_FORCE] = f2;
+    values[C_ALIGNING] = -w->f * w->xi * w->c1 * alpha1;
+
+    /* statistics on q = r / r_ss */
+    double q = s->r_ss != 0 ? x[1] / s->r_ss : 0;
+    if (s->peak_open) {
+        s->peak_next_q = q;
+        s->peak_open = 0;
+    }
+    if (s->n > 0 && isnan(s->reaction_t) && q >= 0.9 && s->prev_q < 0.9)
+        s->reaction_t = s->prev_t + (0.9 - s->prev_q) / (q - s->prev_q) * (t - s->prev_t);
+    if (s->n > 0 && q > s->peak_q) {
+        s->peak_q = q;
+        s->peak_t = t;
+        s->peak_prev_q = s->prev_q;
+        s->peak_dt = t - s->prev_t;
+        s->peak_next_q = NAN;
+        s->peak_open = 1;
+    }
+    s->prev2_t = s->prev_t;
+    s->prev2_q = s->prev_q;
+    s->prev_t = t;
+    s->prev_q = q;
+    s->n++;
+    return 0;
+}
+
+/* Peak of the normalised yaw rate, refined by the parabola through the peak frame and its two
+ * neighbours (when both exist); writes the peak value and its time. */
+static void refine_peak(const step_ctx *s, double *q, double *t)
+{
+    *q = s->peak_q;
+    *t = s->peak_t;
+    if (isnan(s->peak_next_q) || !(s->peak_dt > 0))
+        return;
+    double y0 = s->peak_prev_q, y1 = s->peak_q, y2 = s->peak_next_q;
+    double den = y0 - 2 * y1 + y2;
+    if (!(den < 0))
+        return;
+    double u = 0.5 * (y0 - y2) / den; /* vertex offset in steps, within [−1/2, 1/2] */
+    *q = y1 - 0.25 * (y0 - y2) * u;
+    *t = s->peak_t + u * s->peak_dt;
+}
+
+static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, double *m,
+               sl_error *err)
+{
+    step_ctx s;
+    memset(&s, 0, sizeof s);
+    veh_from_params(p, &s.w);
+    s.input = (int)p[P_INPUT];
+    s.tq = p[P_TORQUE_STEP];
+    s.delta_cmd = p[P_WHEEL_STEP] * DEG / p[P_STEERING_RATIO];
+    const veh *w = &s.w;
+
+    eig_summary free_sys, resp_sys;
+    int rc = analyse(w, 0, &free_sys, err);
+    if (rc != 0)
+        return rc;
+    m[M_STABLE] = free_sys.max_real < 0;
+    m[M_MAX_REAL] = free_sys.max_real;
+    m[M_MIN_DAMPING] = free_sys.min_zeta;
+    m[M_MIN_DAMPING_FREQ] = free_sys.min_zeta_hz;
+    if ((rc = critical_speed(w, &m[M_CRITICAL_SPEED], err)) != 0)
+        return rc;
+    if ((rc = min_caster(w, &m[M_MIN_CASTER], err)) != 0)
+        return rc;
+    m[M_MIN_CASTER_EQ8] = min_caster_eq8(w);
+    m[M_TOTAL_TRAIL] = w->xi * 1e3;
+    int fixed = s.input == IN_WHEEL_ANGLE;
+    if (fixed) {
+        if ((rc = analyse(w, 1, &resp_sys, err)) != 0)
+            return rc;
+    } else {
+        resp_sys = free_sys;
+    }
+    m[M_RESPONSE_MAX_REAL] = resp_sys.max_real;
+    int resp_stable = resp_sys.max_real < 0;
+
+    double gain = yaw_gain_closed_form(w, s.input, p[P_STEERING_RATIO]);
+    double u = fixed ? p[P_WHEEL_STEP] * DEG : s.tq;
+    s.r_ss = gain * u;
+    s.reaction_t = NAN;
+    s.peak_q = -INFINITY;
+    s.peak_next_q = NAN;
+
+    size_t n = fixed ? 2 : 4;
+    sl_ode *ode = NULL;
+    double y[4] = {0, 0, 0, 0}, values[C_COUNT];
+    if ((rc = sl_ode_create(&ode, n, rhs, &s, SL_ODE_ADAMS, 1e-8, 1e-12, err)) != 0)
+        return rc;
+    if ((rc = sl_ode_reset(ode, 0.0, y, opt, out, err)) != 0)
+        goto cleanup;
+    if ((rc = sl_ode_stream(ode, opt, output, &s, y, values, out, err)) != 0)
+        goto cleanup;
+
+    if (resp_stable && s.r_ss != 0) {
+        double pq, pt;
+        refine_peak(&s, &pq, &pt);
+        m[M_YAW_GAIN] = gain;
+        m[M_OVERSHOOT] = pq > 1 ? (pq - 1) * 100 : 0;
+        m[M_PEAK_TIME] = pq > 1 ? pt : NAN;
+        m[M_REACTION_TIME] = s.reaction_t;
+    }
+
+cleanup:
+    sl_ode_destroy(ode);
+    return rc;
+}
+
+const sl_model sl_model_stability = {
+    .name = "stability",
+    .title = "Caster angle and straight-running steering stability (2-DOF + steering DOF)",
+    .doc = "Linear bicycle model (sideslip, yaw) coupled with the steering rotation about the "
+           "kingpin, whose moment is the front lateral force times the total trail "
+           "ξ1 + R sin(caster). Stability from the eigenvalues of the free-control state "
+           "matrix; critical speed and minimum caster by bisection on them; eq. 8's closed "
+           "form beside it. A step of kingpin torque (steering free) or steering-wheel angle "
+           "(steering held) from straight running is integrated; t is time from the step. "
+           "See lib/models/stability.md.",
+    .source = "Study on Caster Angle and Steering Stability of Racing Car (seed 004), eq. 1–8, "
+              "Table 1, Table 3",
+    .params = params,
+    .nparams = SL_COUNT(params),
+    .channels = channels,
+    .nchannels = SL_COUNT(channels),
+    .metrics = metrics,
+    .nmetrics = SL_COUNT(metrics),
+    .default_duration_s = 10,
+    .default_sample_rate_hz = 100,
+    .check = NULL,
+    .run = run,
+};
+
+_Static_assert(SL_COUNT(params) == P_COUNT, "parameter table and enum differ");
+_Static_assert(SL_COUNT(channels) == C_COUNT, "channel table and enum differ");
+_Static_assert(SL_COUNT(metrics) == M_COUNT, "metric table and enum differ");

@@ -1,0 +1,72 @@
+/* srv.h — private: steerlabd's configuration, the application context shared by its modules,
+ * and the logfmt logger (implemented in main.c). */
+#ifndef SRV_H
+#define SRV_H
+
+#include <stdatomic.h>
+#include <stddef.h>
+
+#include "steerlab/pool.h"
+
+enum { SRV_LOG_DEBUG = 0, SRV_LOG_INFO = 1, SRV_LOG_WARN = 2, SRV_LOG_ERROR = 3 };
+
+/* The daemon's configuration: every field has a flag and an environment variable (main.c's
+ * option table documents them with their defaults). Constant once the daemon runs. */
+typedef struct srv_config {
+    char listen_host[64];      /* address to bind, numeric IPv4 ("127.0.0.1", "0.0.0.0") */
+    unsigned port;             /* TCP port; 0 picks a free one (see port_file) */
+    char port_file[256];       /* if set, the bound port is written there once listening */
+    size_t workers;            /* model worker threads */
+    size_t queue;              /* jobs waiting for a worker before 429 */
+    size_t http_threads;       /* libmicrohttpd thread-pool size */
+    size_t max_body;           /* request body bytes (413 above) */
+    long max_samples;          /* frames per run (422 limit_exceeded above) */
+    long max_series_samples;   /* frames per run when the series is collected in memory */
+    long max_steps;            /* integrator steps per run (server default and cap) */
+    double max_wall_s;         /* wall-clock seconds per run (server default and cap) */
+    size_t max_streams;        /* concurrent streaming responses (429 above) */
+    size_t max_connections;    /* open connections in total */
+    size_t max_conn_per_client;/* open connections per client IP address */
+    unsigned timeout_s;        /* idle connection timeout (request read, keep-alive) */
+    size_t max_cases;          /* cases per sweep (422 above) */
+    size_t stream_buffer;      /* bytes queued per stream before the model waits */
+    double stream_stall_s;     /* longest wait of a model on a full stream buffer */
+    size_t stream_batch;       /* frames per NDJSON `frames` line at most */
+    double grace_s;            /* on SIGTERM: time running jobs get before they are canceled */
+    size_t keep_jobs;          /* finished runs kept for GET /v1/runs/{id} */
+    char cors_origins[512];    /* comma-separated allowed origins, "*" for any, "" for none */
+    int log_level;             /* SRV_LOG_… */
+    int dds_domain;            /* DDS domain id (DDS is not built yet) */
+    char dds_config[256];      /* Cyclone DDS configuration file */
+    int no_dds;                /* --no-dds */
+} srv_config;
+
+typedef struct srv_jobs srv_jobs;
+typedef struct srv_sweeps srv_sweeps;
+typedef struct srv_metrics srv_metrics;
+typedef struct srv_http srv_http;
+
+/* What every module sees. Pointers are constant after start-up. */
+typedef struct srv_app {
+    const srv_config *cfg;
+    sl_pool *pool;
+    srv_jobs *jobs;
+    srv_sweeps *sweeps;   /* NULL when the sweep executor is not built */
+    srv_metrics *metrics;
+    srv_http *http;
+    atomic_int stopping;  /* raised on SIGTERM/SIGINT: new work is refused with 503 */
+} srv_app;
+
+/* One logfmt line on stderr: `ts=… level=… msg=<msg> <fields>`, fields already formatted
+ * as `key=value` pairs by the caller (use srv_log_quote for free text). Thread-safe. */
+void srv_log(int level, const char *msg, const char *fields_fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+int srv_log_enabled(int level);
+
+/* Quotes s as a logfmt value into dst (always NUL-terminated) and returns dst. */
+const char *srv_log_quote(char *dst, size_t n, const char *s);
+
+/* Seconds on the monotonic clock. */
+double srv_now(void);
+
+#endif

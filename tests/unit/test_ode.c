@@ -1,0 +1,210 @@
+/* test_ode.c — the integrator wrapper and the run path: a damped oscillator against its closed
+ * form (Adams and BDF), the stiff Robertson problem against published reference values, frame
+ * counts, channel subsets, step/sample limits, cancellation and solver failure. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "steerlab/params.h"
+#include "steerlab/result.h"
+#include "steerlab/run.h"
+#include "toy_model.h"
+
+/* Oscillator through sl_run: every frame within 1e-6 of the closed form. The model asks CVODE
+ * for rtol 1e-9 / atol 1e-12; 1e-6 absolute on a unit amplitude leaves three decades for the
+ * global error growth over 5 s (about 1.6 periods at 2 rad/s). */
+static void oscillator_closed_form(void **state)
+{
+    (void)state;
+    for (int method = 0; method < 2; method++) {
+        double p[TOY_NPARAMS], metrics[TOY_NMETRICS];
+        sl_params_defaults(&toy_model, p);
+        p[TOY_METHOD] = method;
+        sl_run_options opt;
+        sl_run_options_init(&opt, &toy_model);
+        sl_series s;
+        sl_series_init(&s, TOY_NCH);
+        sl_sink sink = sl_series_sink(&s);
+        sl_error err;
+        assert_int_equal(sl_run(&toy_model, p, &opt, &sink, metrics, &err), 0);
+        assert_int_equal(s.len, 101); /* 5 s at 20 Hz: frames 0..100 */
+        double worst = 0;
+        for (size_t k = 0; k < s.len; k++) {
+            assert_true(s.t[k] == (double)k / 20.0); /* t = n/rate, never accumulated */
+            double e = fabs(s.values[k * TOY_NCH] - toy_exact(2.0, 0.1, 1.0, s.t[k]));
+            if (e > worst)
+                worst = e;
+        }
+        assert_true(worst < 1e-6);
+        assert_true(fabs(metrics[TOY_M_XEND] - toy_exact(2.0, 0.1, 1.0, 5.0)) < 1e-6);
+        sl_series_free(&s);
+    }
+}
+
+/* Robertson's chemical kinetics, the classic stiff test:
+ *   y1' = -0.04 y1 + 1e4 y2 y3,  y2' = 0.04 y1 - 1e4 y2 y3 - 3e7 y2²,  y3' = 3e7 y2²
+ * Reference at t = 40 (Hairer & Wanner, Solving ODEs II, and the CVODE example cvRoberts_dns):
+ *   y1 = 0.7158270687193267, y2 = 9.185534764557630e-06, y3 = 0.2841637457458885.
+ * With rtol 1e-8 / atol 1e-14 BDF must agree to 1e-5 relative in every component. */
+static int robertson(double t, const double y[], double f[], void *user)
+{
+    (void)t;
+    (void)user;
+    f[0] = -0.04 * y[0] + 1e4 * y[1] * y[2];
+    f[2] = 3e7 * y[1] * y[1];
+    f[1] = -f[0] - f[2];
+    return 0;
+}
+
+static void robertson_reference(void **state)
+{
+    (void)state;
+    sl_ode *ode = NULL;
+    sl_error err;
+    assert_int_equal(sl_ode_create(&ode, 3, robertson, NULL, SL_ODE_BDF, 1e-8, 1e-14, &err), 0);
+    double y[3] = {1, 0, 0};
+    assert_int_equal(sl_ode_reset(ode, 0.0, y, NULL, NULL, &err), 0);
+    assert_int_equal(sl_ode_advance(ode, 40.0, y, &err), 0);
+    const double ref[3] = {0.7158270687193267, 9.185534764557630e-06, 0.2841637457458885};
+    for (int i = 0; i < 3; i++)
+        assert_true(fabs(y[i] - ref[i]) / ref[i] < 1e-5);
+    /* Reusing the integrator (CVodeReInit) gives the same answer again. */
+    double y2[3] = {1, 0, 0};
+    assert_int_equal(sl_ode_reset(ode, 0.0, y2, NULL, NULL, &err), 0);
+    assert_int_equal(sl_ode_advance(ode, 40.0, y2, &err), 0);
+    assert_true(fabs(y2[0] - y[0]) < 1e-12);
+    sl_ode_destroy(ode);
+    sl_ode_destroy(NULL);
+}
+
+static void frame_counts(void **state)
+{
+    (void)state;
+    assert_int_equal(sl_frame_count(1.0, 100.0), 101);
+    assert_int_equal(sl_frame_count(0.999, 100.0), 100);
+    assert_int_equal(sl_frame_count(0.3, 10.0), 4); /* 0.3*10 = 2.9999999999999996 */
+    assert_int_equal(sl_frame_count(10.0, 0.1), 2);
+}
+
+static int count_frame(void *ctx, double t, const double *v, size_t n)
+{
+    (void)t;
+    (void)v;
+    size_t *c = ctx;
+    c[0]++;
+    c[1] = n;
+    return 0;
+}
+
+static void channel_subset(void **state)
+{
+    (void)state;
+    double p[TOY_NPARAMS], metrics[TOY_NMETRICS];
+    sl_params_defaults(&toy_model, p);
+    sl_run_options opt;
+    sl_run_options_init(&opt, &toy_model);
+    size_t sel[1] = {TOY_CH_V};
+    opt.channels = sel;
+    opt.nchannels = 1;
+    opt.duration_s = 0.3;
+    opt.sample_rate_hz = 10;
+    size_t counts[2] = {0, 0};
+    sl_sink sink = {.frame = count_frame, .ctx = counts};
+    sl_error err;
+    assert_int_equal(sl_run(&toy_model, p, &opt, &sink, metrics, &err), 0);
+    assert_int_equal(counts[0], 4);
+    assert_int_equal(counts[1], 1);
+    size_t bad[1] = {7};
+    opt.channels = bad;
+    assert_int_equal(sl_run(&toy_model, p, &opt, &sink, metrics, &err), SL_ENOTFOUND);
+}
+
+static void limits(void **state)
+{
+    (void)state;
+    double p[TOY_NPARAMS], metrics[TOY_NMETRICS];
+    sl_params_defaults(&toy_model, p);
+    sl_run_options opt;
+    sl_run_options_init(&opt, &toy_model);
+    sl_error err;
+    opt.max_steps = 5;
+    assert_int_equal(sl_run(&toy_model, p, &opt, NULL, metrics, &err), SL_ELIMIT);
+    assert_string_equal(err.param, "max_steps");
+    opt.max_steps = 0;
+    opt.max_samples = 100; /* 101 frames asked for */
+    assert_int_equal(sl_run(&toy_model, p, &opt, NULL, metrics, &err), SL_ELIMIT);
+    opt.max_samples = 0;
+    opt.duration_s = -1;
+    assert_int_equal(sl_run(&toy_model, p, &opt, NULL, metrics, &err), SL_EPARAM);
+    assert_string_equal(err.param, "duration_s");
+    opt.duration_s = 1;
+    opt.sample_rate_hz = NAN;
+    assert_int_equal(sl_run(&toy_model, p, &opt, NULL, metrics, &err), SL_EPARAM);
+    /* invalid parameters never reach the model */
+    opt.sample_rate_hz = 10;
+    p[TOY_OMEGA] = 1e9;
+    assert_int_equal(sl_run(&toy_model, p, &opt, NULL, metrics, &err), SL_EPARAM);
+}
+
+static int cancel_after_three(void *ctx, double t, const double *v, size_t n)
+{
+    (void)t;
+    (void)v;
+    (void)n;
+    atomic_int *flag = ctx;
+    static _Thread_local int seen;
+    if (++seen == 3)
+        atomic_store(flag, 1);
+    return 0;
+}
+
+static void cancellation(void **state)
+{
+    (void)state;
+    double p[TOY_NPARAMS], metrics[TOY_NMETRICS];
+    sl_params_defaults(&toy_model, p);
+    sl_run_options opt;
+    sl_run_options_init(&opt, &toy_model);
+    atomic_int flag = 0;
+    opt.cancel = &flag;
+    sl_sink sink = {.frame = cancel_after_three, .ctx = &flag};
+    sl_error err;
+    assert_int_equal(sl_run(&toy_model, p, &opt, &sink, metrics, &err), SL_ECANCELED);
+    assert_true(isnan(metrics[TOY_M_XEND])); /* no metrics from a canceled run */
+}
+
+static int failing_rhs(double t, const double y[], double f[], void *user)
+{
+    (void)user;
+    f[0] = -y[0];
+    return t > 0.5 ? -1 : 0;
+}
+
+static void solver_failure(void **state)
+{
+    (void)state;
+    sl_ode *ode = NULL;
+    sl_error err;
+    assert_int_equal(sl_ode_create(&ode, 1, failing_rhs, NULL, SL_ODE_ADAMS, 1e-6, 1e-9, &err),
+                     0);
+    double y[1] = {1};
+    assert_int_equal(sl_ode_reset(ode, 0.0, y, NULL, NULL, &err), 0);
+    assert_int_equal(sl_ode_advance(ode, 1.0, y, &err), SL_ESOLVER);
+    assert_non_null(strstr(err.message, "CVODE failed"));
+    sl_ode_destroy(ode);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(oscillator_closed_form), cmocka_unit_test(robertson_reference),
+        cmocka_unit_test(frame_counts),           cmocka_unit_test(channel_subset),
+        cmocka_unit_test(limits),                 cmocka_unit_test(cancellation),
+        cmocka_unit_test(solver_failure),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
