@@ -18,7 +18,7 @@ packages=(
   build-essential cmake pkg-config
   libcjson-dev libmicrohttpd-dev libsundials-dev liblapacke-dev libfftw3-dev
   libcminpack-dev libcmocka-dev cyclonedds-dev cyclonedds-tools
-  curl wrk procps
+  libcurl4-openssl-dev curl wrk procps
 )
 
 install_missing() {

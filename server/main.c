@@ -429,6 +429,8 @@ int main(int argc, char **argv)
 err_port:
     srv_http_stop(&app);
 err_http:
+    sl_pool_destroy(app.pool); /* joins the workers: no job runs after this */
+    app.pool = NULL;
     srv_sweeps_destroy(app.sweeps);
 err_sweeps:
     sl_pool_destroy(app.pool);

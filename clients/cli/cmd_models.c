@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "http_client.h"
 #include "steerlab/json.h"
 #include "steerlab/params.h"
 #include "steerlab/registry.h"
@@ -15,15 +16,32 @@ static int print_buf(sl_buf *b)
     return rc;
 }
 
+/* --server: GET path from the daemon and print its JSON. */
+static int remote_get(const char *server, const char *path)
+{
+    sl_buf response = {0};
+    long status = 0;
+    int rc = cli_http("GET", server, path, NULL, &response, &status);
+    if (rc == 0)
+        rc = cli_http_finish(&response, status);
+    sl_buf_free(&response);
+    return rc;
+}
+
 int cli_models(int argc, char **argv)
 {
     int json = 0;
+    const char *server = NULL;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--json") == 0)
             json = 1;
+        else if (strcmp(argv[i], "--server") == 0 && i + 1 < argc)
+            server = argv[++i];
         else
             return cli_usage("models: unknown option '%s'", argv[i]);
     }
+    if (server)
+        return remote_get(server, "/v1/models");
     if (json) {
         sl_buf b = {0};
         sl_json_models(&b);
@@ -44,10 +62,12 @@ static void print_quantities(const char *heading, const sl_quantity *q, size_t n
 int cli_describe(int argc, char **argv)
 {
     int json = 0;
-    const char *name = NULL;
+    const char *name = NULL, *server = NULL;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--json") == 0)
             json = 1;
+        else if (strcmp(argv[i], "--server") == 0 && i + 1 < argc)
+            server = argv[++i];
         else if (argv[i][0] == '-' || name)
             return cli_usage("describe: unexpected argument '%s'", argv[i]);
         else
@@ -55,6 +75,11 @@ int cli_describe(int argc, char **argv)
     }
     if (name == NULL)
         return cli_usage("describe: which model? (steerlab models lists them)");
+    if (server) {
+        char path[256];
+        snprintf(path, sizeof path, "/v1/models/%s", name);
+        return remote_get(server, path);
+    }
     const sl_model *m = sl_model_find(name);
     if (m == NULL)
         return cli_usage("unknown model '%s' (steerlab models lists them)", name);

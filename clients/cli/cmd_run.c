@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "http_client.h"
 #include "steerlab/json.h"
 #include "steerlab/params.h"
 #include "steerlab/registry.h"
@@ -119,6 +120,44 @@ static void print_table(const sl_model *m, const double *metrics, const sl_run_o
     }
 }
 
+/* --server: the same request, validated locally first (so bad input exits 2 without a round
+ * trip), sent to POST /v1/runs; the daemon's result document is printed as it comes. */
+static int run_remote(const char *server, const sl_request *req, int want_series)
+{
+    sl_error err;
+    if (sl_params_validate(req->model, req->params, &err) != 0 ||
+        sl_run_options_check(req->model, &req->opt, &err) != 0)
+        return cli_fail(&err);
+    const sl_model *m = req->model;
+    sl_buf body = {0}, response = {0};
+    sl_buf_puts(&body, "{\"model\":");
+    sl_buf_json_string(&body, m->name);
+    sl_buf_puts(&body, ",\"params\":");
+    sl_json_params(&body, m, req->params);
+    sl_buf_puts(&body, ",\"output\":{\"duration_s\":");
+    sl_buf_number(&body, req->opt.duration_s);
+    sl_buf_puts(&body, ",\"sample_rate_hz\":");
+    sl_buf_number(&body, req->opt.sample_rate_hz);
+    sl_buf_printf(&body, ",\"series\":%s", want_series ? "true" : "false");
+    if (req->opt.nchannels) {
+        sl_buf_puts(&body, ",\"channels\":[");
+        for (size_t i = 0; i < req->opt.nchannels; i++) {
+            if (i)
+                sl_buf_puts(&body, ",");
+            sl_buf_json_string(&body, m->channels[req->opt.channels[i]].name);
+        }
+        sl_buf_puts(&body, "]");
+    }
+    sl_buf_puts(&body, "}}");
+    long status = 0;
+    int rc = body.failed ? 1 : cli_http("POST", server, "/v1/runs", body.data, &response, &status);
+    if (rc == 0)
+        rc = cli_http_finish(&response, status);
+    sl_buf_free(&body);
+    sl_buf_free(&response);
+    return rc;
+}
+
 int cli_run(int argc, char **argv)
 {
     if (argc < 2 || argv[1][0] == '-')
@@ -133,6 +172,7 @@ int cli_run(int argc, char **argv)
     sl_error err = {0};
     int json = 0, want_series = 0, rc = 0;
     const char *csv_path = NULL;
+    const char *server = NULL;
     sl_params_defaults(m, req->params);
     sl_run_options_init(&req->opt, m);
     req->model = m;
@@ -159,7 +199,8 @@ int cli_run(int argc, char **argv)
         const char *next = i + 1 < argc ? argv[i + 1] : NULL;
         int takes_value = strcmp(a, "--set") == 0 || strcmp(a, "--params") == 0 ||
                           strcmp(a, "--csv") == 0 || strcmp(a, "--duration") == 0 ||
-                          strcmp(a, "--rate") == 0 || strcmp(a, "--channels") == 0;
+                          strcmp(a, "--rate") == 0 || strcmp(a, "--channels") == 0 ||
+                          strcmp(a, "--server") == 0;
         if (takes_value && next == NULL) {
             rc = cli_usage("%s needs a value", a);
             goto done;
@@ -171,6 +212,8 @@ int cli_run(int argc, char **argv)
             }
         } else if (strcmp(a, "--csv") == 0) {
             csv_path = next;
+        } else if (strcmp(a, "--server") == 0) {
+            server = next;
         } else if (strcmp(a, "--duration") == 0) {
             if ((rc = parse_number_option(a, next, &req->opt.duration_s)))
                 goto done;
@@ -193,6 +236,16 @@ int cli_run(int argc, char **argv)
         }
         if (takes_value)
             i++;
+    }
+
+    if (server) {
+        if (csv_path) {
+            rc = cli_usage("--csv is not available with --server (stream NDJSON from the "
+                           "daemon instead)");
+            goto done;
+        }
+        rc = run_remote(server, req, want_series);
+        goto done;
     }
 
     size_t nch = req->opt.nchannels ? req->opt.nchannels : m->nchannels;

@@ -7,11 +7,14 @@
 
 static const char usage[] =
     "usage: steerlab COMMAND [ARGS]\n"
-    "  models [--json]                      list the models\n"
-    "  describe MODEL [--json]              parameter, channel and metric tables\n"
+    "  models [--json] [--server URL]       list the models\n"
+    "  describe MODEL [--json] [--server URL]  parameter, channel and metric tables\n"
     "  run MODEL [--set NAME=VALUE]... [--params FILE.json] [--json] [--series]\n"
     "            [--csv FILE] [--duration S] [--rate HZ] [--channels a,b,...]\n"
+    "            [--server URL]\n"
     "                                       run a model in-process and print its result\n"
+    "--server URL sends the request to a steerlabd (e.g. http://127.0.0.1:8080) and prints\n"
+    "its JSON answer\n"
     "exit status: 0 success, 2 bad input (message on stderr), 1 model failure\n";
 
 /* Column by column: sub-command name, handler. */

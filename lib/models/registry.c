@@ -6,9 +6,11 @@
 #include "steerlab/registry.h"
 
 extern const sl_model sl_model_stability;
+extern const sl_model sl_model_eps;
 
 const sl_model *const sl_models[] = {
     &sl_model_stability,
+    &sl_model_eps,
     NULL,
 };
 

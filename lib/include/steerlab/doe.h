@@ -49,7 +49,7 @@ uint64_t sl_rng_below(sl_rng *r, uint64_t n);
 /* ---- Coded 2-level matrices (entries +1 / -1, row-major, runs × k) ------------------------ */
 
 /* Non-zero when a Plackett–Burman design of `runs` runs is offered: every multiple of 4 from
- * 4 to SL_DOE_PB_MAX_RUNS except 52, 92, 100, 104 and 116 (no construction here gives those;
+ * 4 to SL_DOE_PB_MAX_RUNS except 52, 92, 100 and 116 (no construction here gives those;
  * lib/doe/README.md lists how each size is built). */
 int sl_doe_pb_supported(size_t runs);
 

@@ -100,8 +100,8 @@ const char *sl_sweep_state_name(sl_sweep_state st);
 
 /* A consistent snapshot. total = cases of this sweep (its shard's share);
  * done + failed + canceled + running + pending = total. elapsed_s since start (frozen at the
- * end); eta_s = remaining cases × mean wall time per finished case / concurrency — NaN until
- * a case has finished, 0 once finished. */
+ * end); eta_s = elapsed_s × (cases not yet finished) / (cases finished) — the observed
+ * throughput so far; NaN until a case has finished, 0 once the sweep has ended. */
 typedef struct sl_sweep_progress {
     sl_sweep_state state;
     size_t total, done, failed, canceled, running, pending;
