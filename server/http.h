@@ -43,8 +43,12 @@ const char *srv_ex_arg(const srv_ex *ex, size_t i);
 void srv_ex_add_header(srv_ex *ex, const char *name, const char *value);
 /* Answers with status and the text in body (taken: body is emptied). */
 void srv_ex_reply(srv_ex *ex, int status, const char *content_type, sl_buf *body);
-/* Answers {"error":{…}} with the status of err->code. */
+/* Answers {"error":{…}} with the status of err->code (429 also sends Retry-After). */
 void srv_ex_reply_error(srv_ex *ex, const sl_error *err);
+/* Answers {"error":{"code":code,"message":…,"param":param}} with an explicit status, for the
+ * HTTP-level errors that have no SL_E… code (405, 413, 501, 503). param may be NULL. */
+void srv_ex_reply_status(srv_ex *ex, int status, const char *code, const char *param,
+                         const char *fmt, ...) __attribute__((format(printf, 5, 6)));
 /* Answers 200 with a body read from s as it is written (takes the caller's reader
  * reference to s, which http.c drops with srv_stream_close_reader when the response ends). */
 void srv_ex_reply_stream(srv_ex *ex, srv_stream *s, const char *content_type);

@@ -19,6 +19,7 @@ typedef enum srv_job_state {
 } srv_job_state;
 
 typedef struct srv_job srv_job;
+typedef struct srv_stream srv_stream;
 
 const char *srv_job_state_name(srv_job_state s);
 

@@ -264,7 +264,6 @@ void srv_stream_end(srv_stream *s, const sl_model *m, const double *metrics,
         s->resume(s->waker_arg);
     }
     pthread_mutex_unlock(&s->lock);
-    srv_stream_unref(s);
 }
 
 void srv_stream_set_waker(srv_stream *s, void (*suspend)(void *), void (*resume)(void *),

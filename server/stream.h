@@ -34,7 +34,7 @@ void srv_stream_on_close(srv_stream *s, void (*fn)(void *arg), void *arg);
 
 /* Writer side (one thread). begin writes the header line; sink batches frames; end flushes
  * and writes the result line (err NULL) or the error line, then marks the end of the
- * stream and drops the writer's reference. Returns 0 or SL_EIO / SL_ECANCELED. */
+ * stream (the writer then drops its reference with srv_stream_unref). Returns 0 or SL_EIO / SL_ECANCELED. */
 int srv_stream_begin(srv_stream *s, const sl_model *m, const double *params,
                      const sl_run_options *opt);
 sl_sink srv_stream_sink(srv_stream *s);

@@ -13,6 +13,10 @@ static const char usage[] =
     "            [--csv FILE] [--duration S] [--rate HZ] [--channels a,b,...]\n"
     "            [--server URL]\n"
     "                                       run a model in-process and print its result\n"
+    "  sweep SPEC.json [--workers N] [--shard K/N] [--json|--csv|--analyses-csv]\n"
+    "            [--progress]                run a sweep spec in-process on N workers\n"
+    "  merge SHARD.json... [--json|--csv|--analyses-csv|--table]\n"
+    "                                       join shard outputs into the whole sweep\n"
     "--server URL sends the request to a steerlabd (e.g. http://127.0.0.1:8080) and prints\n"
     "its JSON answer\n"
     "exit status: 0 success, 2 bad input (message on stderr), 1 model failure\n";
@@ -25,6 +29,8 @@ static const struct {
     {"models", cli_models},
     {"describe", cli_describe},
     {"run", cli_run},
+    {"sweep", cli_sweep},
+    {"merge", cli_merge},
 };
 
 int cli_fail(const sl_error *err)

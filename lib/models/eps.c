@@ -186,7 +186,7 @@ static const sl_param params[] = {
                     "shaft the tooth stiffness is referred to: motor (worm) shaft — stable, the "
                     "default — or wheel (column) shaft, which puts the reflected motor inertia "
                     "on a 700 N·m/rad spring (see eps.md)"},
-    [P_CWG] = {"worm_damping_nm_s_per_rad", "N·m/(rad/s)", SL_REAL, 0, 0, 1e6, NULL, "motor",
+    [P_CWG] = {"worm_damping_nm_s_per_rad", "N·m/(rad/s)", SL_REAL, 0.03, 0, 1e6, NULL, "motor",
                "tooth damping on the same shaft as the stiffness (not given; 0)"},
     [P_JH] = {"handwheel_inertia_kgm2", "kg·m²", SL_REAL, 0.04, 1e-5, 10, NULL, "column",
               "handwheel inertia (not in Table 2; 0.04 kg·m², a typical handwheel)"},
@@ -273,7 +273,9 @@ static const sl_quantity channels[] = {
     [C_HW_TORQUE] = {"handwheel_torque_nm", "N·m",
                      "driver torque at the steering wheel (torsion bar + column friction + "
                      "handwheel inertia; §5.4's 'total steering force')"},
-    [C_TB_TORQUE] = {"torsion_bar_torque_nm", "N·m", "torque sensor reading T_tb, eq. (1)"},
+    [C_TB_TORQUE] = {"torsion_bar_torque_nm", "N·m",
+                     "torque sensor reading Kts·(θh − θc), eq. (1): the twist, without the "
+                     "bar's damping torque; the assist law's input"},
     [C_CURRENT] = {"assist_current_a", "A",
                    "motor current (electric) or current command (simplified)"},
     [C_CURRENT_CMD] = {"current_command_a", "A", "assist-law output I_cmd, eq. (3)"},
@@ -363,7 +365,7 @@ typedef struct eps_ctx {
 
 /* Algebraic quantities at (t, y), shared by the RHS and the output. */
 typedef struct eps_aux {
-    double th, wh, ah, tin, tb, tlc, tw, tg, icmd, u, speed, fhw, fm, fr, ftl, ftr, trl, trr;
+    double th, wh, ah, tin, ts, tb, tlc, tw, tg, icmd, u, speed, fhw, fm, fr, ftl, ftr, trl, trr;
     double tdrv, tpin;
 } eps_aux;
 
@@ -457,8 +459,10 @@ static void evaluate(const eps_ctx *c, double t, const double y[], eps_aux *a)
         a->tin = s;
     }
     a->speed = vehicle_speed_kph(c, t);
-    a->tb = c->kts * (a->th - y[Y_TC]) + c->cts * (a->wh - y[Y_WC]);          /* (1) */
-    a->icmd = sl_assist_current(&c->assist, a->tb, a->speed);                 /* (3) */
+    /* The sensor reads the twist (1); the bar also transmits its damping torque. */
+    a->ts = c->kts * (a->th - y[Y_TC]);                                        /* (1) */
+    a->tb = a->ts + c->cts * (a->wh - y[Y_WC]);
+    a->icmd = sl_assist_current(&c->assist, a->ts, a->speed);                 /* (3) */
     a->fhw = sl_friction_force(&c->f_hw, a->wh, y[Y_ZH]);
     a->tlc = c->klc * (y[Y_TC] - y[Y_XR] / c->rp) + c->clc * (y[Y_WC] - y[Y_VR] / c->rp); /* (5) */
     a->fm = 0;
@@ -582,7 +586,7 @@ static void accumulate(eps_ctx *c, double t, const eps_aux *a, double motor, dou
     peak(&c->pk_pin, a->tpin);
     peak(&c->pk_motor, motor);
     peak(&c->pk_drv, a->tdrv);
-    peak(&c->pk_tb, a->tb);
+    peak(&c->pk_tb, a->ts);
     peak(&c->pk_cur, cur);
     peak(&c->pk_worm, a->tw);
     peak(&c->pk_th, th);
@@ -591,13 +595,13 @@ static void accumulate(eps_ctx *c, double t, const eps_aux *a, double motor, dou
     peak(&c->pk_tr, a->trl);
     if (c->have_prev) {
         double dth = th - c->prev_th;
-        c->area += 0.5 * (a->tb + c->prev_tb) * dth;
+        c->area += 0.5 * (a->ts + c->prev_tb) * dth;
         c->area_drv += 0.5 * (a->tdrv + c->prev_hw) * dth;
         if (c->prev_th < 0 && th >= 0) {
-            c->t_up = c->prev_tb + (a->tb - c->prev_tb) * (-c->prev_th) / dth;
+            c->t_up = c->prev_tb + (a->ts - c->prev_tb) * (-c->prev_th) / dth;
             c->n_up++;
         } else if (c->prev_th > 0 && th <= 0) {
-            c->t_down = c->prev_tb + (a->tb - c->prev_tb) * (-c->prev_th) / dth;
+            c->t_down = c->prev_tb + (a->ts - c->prev_tb) * (-c->prev_th) / dth;
             c->n_down++;
         }
     }
@@ -605,13 +609,13 @@ static void accumulate(eps_ctx *c, double t, const eps_aux *a, double motor, dou
     if (c->kind == IN_ANGLE && fabs(th) < lim && a->wh != 0) {
         int b = a->wh > 0;
         c->sx[b] += th;
-        c->sy[b] += a->tb;
+        c->sy[b] += a->ts;
         c->sxx[b] += th * th;
-        c->sxy[b] += th * a->tb;
+        c->sxy[b] += th * a->ts;
         c->sn[b] += 1;
     }
     c->prev_th = th;
-    c->prev_tb = a->tb;
+    c->prev_tb = a->ts;
     c->prev_hw = a->tdrv;
     c->have_prev = 1;
 }
@@ -625,7 +629,7 @@ static int output(double t, const double y[], double *v, void *user_data)
     double motor = c->kt * cur;
     v[C_HW_ANGLE] = a.th / DEG;
     v[C_HW_TORQUE] = a.tdrv;
-    v[C_TB_TORQUE] = a.tb;
+    v[C_TB_TORQUE] = a.ts;
     v[C_CURRENT] = cur;
     v[C_CURRENT_CMD] = a.icmd;
     v[C_MOTOR_TORQUE] = motor;

@@ -6,11 +6,17 @@
 #include "steerlab/registry.h"
 
 extern const sl_model sl_model_stability;
+extern const sl_model sl_model_pull;
+extern const sl_model sl_model_chain;
 extern const sl_model sl_model_eps;
+extern const sl_model sl_model_nibble;
 
 const sl_model *const sl_models[] = {
     &sl_model_stability,
+    &sl_model_pull,
+    &sl_model_chain,
     &sl_model_eps,
+    &sl_model_nibble,
     NULL,
 };
 

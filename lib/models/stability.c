@@ -54,7 +54,8 @@
 #include "steerlab/ode.h"
 #include "steerlab/params.h"
 
-#define DEG (M_PI / 180.0)
+#define PI 3.14159265358979323846
+#define DEG (PI / 180.0)
 #define KPH (1.0 / 3.6)
 
 enum {
@@ -342,106 +343,182 @@ static int analyse(const veh *w, int fixed, eig_summary *s, sl_error *err)
             s->max_real = re[i];
         if (zeta < s->min_zeta) {
             s->min_zeta = zeta;
-            s->min_zeta_hz = fabs(im[i]) / (2 * M_PI);
+            s->min_zeta_hz = fabs(im[i]) / (2 * PI);
         }
     }
     return 0;
 }
 
-/* Largest real part of the free-control eigenvalues of w at speed v (m/s). */
-static int max_real_at_speed(const veh *w0, double v, double *out, sl_error *err)
+/* Stability of the state matrix a (n = 2 or 4) by the Routh–Hurwitz conditions on its
+ * characteristic polynomial λ^n + c[n−1] λ^(n−1) + … + c[0] (Faddeev–LeVerrier): every root has
+ * a negative real part iff n = 2: c1, c0 > 0; n = 4: all c_i > 0 and
+ * Δ3 = c3 c2 c1 − c1² − c3² c0 > 0. It decides the same question as "largest real part of the
+ * eigenvalues < 0" some 50 times faster than dgeev, so the searches below bracket with it and
+ * let the eigenvalues decide the last digits. */
+static int hurwitz_stable(size_t n, const double *a)
+{
+    double mk[16] = {0}, c[5];
+    c[n] = 1;
+    for (size_t k = 1; k <= n; k++) {
+        /* M_k = A M_(k−1) + c_(n−k+1) I;  c_(n−k) = −tr(A M_k) / k */
+        double next[16];
+        for (size_t i = 0; i < n; i++)
+            for (size_t j = 0; j < n; j++) {
+                double sum = 0;
+                for (size_t q = 0; q < n; q++)
+                    sum += a[i * n + q] * mk[q * n + j];
+                next[i * n + j] = sum + (i == j ? c[n - k + 1] : 0);
+            }
+        memcpy(mk, next, n * n * sizeof *mk);
+        double tr = 0;
+        for (size_t i = 0; i < n; i++) {
+            double d = 0;
+            for (size_t q = 0; q < n; q++)
+                d += a[i * n + q] * mk[q * n + i];
+            tr += d;
+        }
+        c[n - k] = -tr / (double)k;
+    }
+    for (size_t i = 0; i < n; i++)
+        if (!(c[i] > 0))
+            return 0;
+    if (n == 2)
+        return 1;
+    return c[3] * c[2] * c[1] - c[1] * c[1] - c[3] * c[3] * c[0] > 0;
+}
+
+/* The free-control system of w with speed v (m/s) and caster alpha (rad). */
+static veh variant(const veh *w0, double v, double alpha)
 {
     veh w = *w0;
     w.v = v;
-    eig_summary s;
-    int rc = analyse(&w, 0, &s, err);
-    *out = s.max_real;
-    return rc;
-}
-
-#define CRIT_LO_KPH 1.0
-#define CRIT_HI_KPH 300.0
-#define CRIT_STEP_KPH 10.0
-#define CRIT_TOL_KPH 0.01
-
-/* The lowest speed in [1, 300] km/h at which the largest real part changes sign: a scan at
- * 10 km/h steps brackets the first change, bisection narrows it to 0.01 km/h. NaN when the
- * sign never changes (a stable window narrower than the scan step would be missed). */
-static int critical_speed(const veh *w, double *out, sl_error *err)
-{
-    double lo = CRIT_LO_KPH, mlo;
-    int rc = max_real_at_speed(w, lo * KPH, &mlo, err);
-    if (rc != 0)
-        return rc;
-    *out = NAN;
-    for (double k = 1; lo < CRIT_HI_KPH; k++) {
-        double hi = fmin(CRIT_LO_KPH + k * CRIT_STEP_KPH, CRIT_HI_KPH), mhi;
-        if ((rc = max_real_at_speed(w, hi * KPH, &mhi, err)) != 0)
-            return rc;
-        if ((mlo < 0) != (mhi < 0)) {
-            int lo_stable = mlo < 0;
-            while (hi - lo > CRIT_TOL_KPH) {
-                double mid = 0.5 * (lo + hi), mm;
-                if ((rc = max_real_at_speed(w, mid * KPH, &mm, err)) != 0)
-                    return rc;
-                if ((mm < 0) == lo_stable)
-                    lo = mid;
-                else
-                    hi = mid;
-            }
-            *out = 0.5 * (lo + hi);
-            return 0;
-        }
-        lo = hi;
-        mlo = mhi;
-    }
-    return 0;
-}
-
-/* Non-zero when the free-control system with caster alpha (rad) is stable. */
-static int stable_with_caster(const veh *w0, double alpha, int *stable, sl_error *err)
-{
-    veh w = *w0;
     w.xi = w.xi1 + w.r * sin(alpha); /* eq. 5 */
+    return w;
+}
+
+/* Stability of a variant: by Hurwitz (exact = 0) or by the eigenvalues (exact = 1). */
+static int variant_stable(const veh *w, int exact, int *stable, sl_error *err)
+{
+    if (!exact) {
+        double a[16];
+        size_t n = state_matrix(w, 0, a);
+        *stable = hurwitz_stable(n, a);
+        return 0;
+    }
     eig_summary s;
-    int rc = analyse(&w, 0, &s, err);
+    int rc = analyse(w, 0, &s, err);
     *stable = s.max_real < 0;
     return rc;
 }
 
-#define CASTER_TOL_DEG 0.001
+/* Bisection on a stability boundary along one coordinate x (speed in km/h or caster in
+ * degrees): set(x) builds the variant and [lo, hi] brackets a change of stability. Hurwitz
+ * narrows the bracket to `tol`; the eigenvalues (LAPACKE) then confirm it — the largest real
+ * part must have opposite signs at its two ends, so the boundary is the eigenvalues' one to
+ * within tol. Should they not confirm it (round-off right at the boundary), the eigenvalues
+ * bisect the whole original bracket themselves. Writes the midpoint of the final bracket. */
+typedef veh (*variant_fn)(const veh *w, double x);
 
-/* Minimum caster (deg) for stability at the vehicle's speed, by bisection over −90…90°
- * (stability rises with trail: the Hurwitz conditions of eq. 7 bound ξ from below). NaN when
- * even 90° is unstable; −90 when every caster is stable. */
-static int min_caster(const veh *w, double *out, sl_error *err)
+static int bisect_boundary(const veh *w, variant_fn set, double lo, double hi, double tol,
+                           double *out, sl_error *err)
 {
-    int st;
-    int rc = stable_with_caster(w, 90 * DEG, &st, err);
-    if (rc != 0)
-        return rc;
-    if (!st) {
-        *out = NAN;
-        return 0;
-    }
-    if ((rc = stable_with_caster(w, -90 * DEG, &st, err)) != 0)
-        return rc;
-    if (st) {
-        *out = -90;
-        return 0;
-    }
-    double lo = -90, hi = 90;
-    while (hi - lo > CASTER_TOL_DEG) {
+    double lo0 = lo, hi0 = hi;
+    int slo, s, rc;
+    veh t = set(w, lo);
+    variant_stable(&t, 0, &slo, err);
+    while (hi - lo > tol) {
         double mid = 0.5 * (lo + hi);
-        if ((rc = stable_with_caster(w, mid * DEG, &st, err)) != 0)
-            return rc;
-        if (st)
-            hi = mid;
-        else
+        t = set(w, mid);
+        variant_stable(&t, 0, &s, err);
+        if (s == slo)
             lo = mid;
+        else
+            hi = mid;
+    }
+    int elo, ehi;
+    t = set(w, lo);
+    if ((rc = variant_stable(&t, 1, &elo, err)) != 0)
+        return rc;
+    t = set(w, hi);
+    if ((rc = variant_stable(&t, 1, &ehi, err)) != 0)
+        return rc;
+    if (elo == ehi) {
+        lo = lo0;
+        hi = hi0;
+        t = set(w, lo);
+        if ((rc = variant_stable(&t, 1, &elo, err)) != 0)
+            return rc;
+        while (hi - lo > tol) {
+            double mid = 0.5 * (lo + hi);
+            t = set(w, mid);
+            if ((rc = variant_stable(&t, 1, &s, err)) != 0)
+                return rc;
+            if (s == elo)
+                lo = mid;
+            else
+                hi = mid;
+        }
     }
     *out = 0.5 * (lo + hi);
     return 0;
+}
+
+static veh at_speed_kph(const veh *w, double kph)
+{
+    return variant(w, kph * KPH, asin((w->xi - w->xi1) / w->r));
+}
+
+#define CRIT_LO_KPH 1.0
+#define CRIT_HI_KPH 300.0
+#define CRIT_STEP_KPH 5.0
+#define CRIT_TOL_KPH 0.01
+
+/* The lowest speed in [1, 300] km/h at which the stability of the free-control system
+ * changes (the largest real part crosses 0, either way): a scan at 5 km/h steps brackets the
+ * first change, bisection narrows it to 0.01 km/h. NaN when it never changes; a stable or
+ * unstable window narrower than the scan step would be missed. */
+static int critical_speed(const veh *w, double *out, sl_error *err)
+{
+    *out = NAN;
+    double lo = CRIT_LO_KPH;
+    int slo, shi;
+    veh t = at_speed_kph(w, lo);
+    variant_stable(&t, 0, &slo, err);
+    for (double k = 1; lo < CRIT_HI_KPH; k++) {
+        double hi = fmin(CRIT_LO_KPH + k * CRIT_STEP_KPH, CRIT_HI_KPH);
+        t = at_speed_kph(w, hi);
+        variant_stable(&t, 0, &shi, err);
+        if (slo != shi)
+            return bisect_boundary(w, at_speed_kph, lo, hi, CRIT_TOL_KPH, out, err);
+        lo = hi;
+    }
+    return 0;
+}
+
+static veh with_caster_deg(const veh *w, double deg) { return variant(w, w->v, deg * DEG); }
+
+#define CASTER_TOL_DEG 0.001
+
+/* Minimum caster (deg) for stability at the vehicle's speed: the boundary between −90° and
+ * 90° (stability rises with the trail ξ: eq. 7's Hurwitz conditions bound ξ from below, and
+ * ξ rises with the caster over −90…90°). NaN when even 90° is unstable; −90 when every caster
+ * is stable. */
+static int min_caster(const veh *w, double *out, sl_error *err)
+{
+    int s_hi, s_lo;
+    veh t = with_caster_deg(w, 90);
+    variant_stable(&t, 0, &s_hi, err);
+    t = with_caster_deg(w, -90);
+    variant_stable(&t, 0, &s_lo, err);
+    if (!s_hi) {
+        *out = NAN;
+        return 0;
+    }
+    if (s_lo) {
+        *out = -90;
+        return 0;
+    }
+    return bisect_boundary(w, with_caster_deg, -90, 90, CASTER_TOL_DEG, out, err);
 }
 
 /* Eq. 8 as printed, with the stiffnesses as positive magnitudes (the reading under which the
@@ -616,7 +693,12 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
     size_t n = fixed ? 2 : 4;
     sl_ode *ode = NULL;
     double y[4] = {0, 0, 0, 0}, values[C_COUNT];
-    if ((rc = sl_ode_create(&ode, n, rhs, &s, SL_ODE_ADAMS, 1e-8, 1e-12, err)) != 0)
+    /* Default tolerances: rtol 1e-6 and an absolute tolerance scaled to the size of the
+     * response (the states start at 0, so atol decides the early steps): 1e-6 of the steady
+     * yaw rate, or of 1e-3 rad/s when there is no finite steady state. The run's rtol/atol
+     * override both. */
+    double scale = isfinite(s.r_ss) && s.r_ss != 0 ? fabs(s.r_ss) : 1e-3;
+    if ((rc = sl_ode_create(&ode, n, rhs, &s, SL_ODE_ADAMS, 1e-6, 1e-6 * scale, err)) != 0)
         return rc;
     if ((rc = sl_ode_reset(ode, 0.0, y, opt, out, err)) != 0)
         goto cleanup;

@@ -23,7 +23,8 @@ double sl_ep_friction_alpha(const sl_ep_friction *p, double z, double v)
 double sl_ep_friction_rate(const sl_ep_friction *p, double z, double v)
 {
     double zss = p->slip_force / p->stiffness;
-    return v * (1.0 - sl_ep_friction_alpha(p, z, v) * z / zss);
+    /* z_ss carries the sign of v (Dupont et al.'s f_ss(v)): ż = v − α |v| z / z_ss. */
+    return v - sl_ep_friction_alpha(p, z, v) * fabs(v) * z / zss;
 }
 
 double sl_ep_friction_force(const sl_ep_friction *p, double z, double zdot)

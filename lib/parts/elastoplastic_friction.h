@@ -6,7 +6,7 @@
  * State z is the deflection of the series spring (m, or rad for a rotary element); v is the
  * relative sliding velocity of the two faces. The element transmits
  *     f = k z + c ż                                              (spring in series, damping c)
- *     ż = v (1 − α(z, v) z / z_ss),        z_ss = f_slip / k     (the deflection while slipping)
+ *     ż = v − α(z, v) |v| z / z_ss,        z_ss = f_slip / k     (the deflection while slipping)
  *     α = 0                                   when v and z have opposite signs (unloading), or
  *                                             |z| <= z_ba = r_ba z_ss (the elastic range)
  *     α = ½ + ½ sin(π (|z| − (z_ss + z_ba)/2) / (z_ss − z_ba))    for z_ba < |z| < z_ss

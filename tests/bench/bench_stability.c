@@ -17,7 +17,16 @@
 #include "../../lib/models/stability.c"
 #include "steerlab/run.h"
 
-static double now_s(void)
+/* Process CPU time: the figures are per CPU-second of this single thread, so other work on
+ * the machine (the 2 cores here are shared) does not lower them; wall time is printed too. */
+static double cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double wall_s(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -58,7 +67,7 @@ int main(void)
     p[P_CASTER] = 5;
 
     /* 1. analyses: vary the speed over 40…140 km/h (Table 1) so no two are alike */
-    double acc = 0, t0 = now_s(), elapsed;
+    double acc = 0, t0 = cpu_s(), w0 = wall_s(), elapsed;
     long n = 0;
     do {
         for (int k = 0; k < 200; k++, n++) {
@@ -68,11 +77,11 @@ int main(void)
                 return 1;
             }
         }
-        elapsed = now_s() - t0;
+        elapsed = cpu_s() - t0;
     } while (elapsed < 2.0);
     printf("bench_stability: %.0f full analyses/s (eigenvalues + critical speed + minimum "
-           "caster; %ld in %.2f s; checksum %.6g)\n",
-           (double)n / elapsed, n, elapsed, acc);
+           "caster; %ld in %.2f s CPU, %.2f s wall; checksum %.6g)\n",
+           (double)n / elapsed, n, elapsed, wall_s() - w0, acc);
 
     /* 2. 10-second step responses through the contract */
     p[P_SPEED] = 80;
@@ -83,7 +92,8 @@ int main(void)
     sl_sink sink = {.frame = count_frame, .ctx = &frames};
     sl_error err;
     n = 0;
-    t0 = now_s();
+    t0 = cpu_s();
+    w0 = wall_s();
     do {
         for (int k = 0; k < 20; k++, n++) {
             p[P_CASTER] = 5 + (double)(n % 100) * 0.1;
@@ -92,10 +102,11 @@ int main(void)
                 return 1;
             }
         }
-        elapsed = now_s() - t0;
+        elapsed = cpu_s() - t0;
     } while (elapsed < 2.0);
     printf("bench_stability: %.0f step responses/s (%.0f s each at %.0f Hz, %ld runs, %ld "
-           "frames in %.2f s)\n",
-           (double)n / elapsed, opt.duration_s, opt.sample_rate_hz, n, frames, elapsed);
+           "frames in %.2f s CPU, %.2f s wall)\n",
+           (double)n / elapsed, opt.duration_s, opt.sample_rate_hz, n, frames, elapsed,
+           wall_s() - w0);
     return 0;
 }

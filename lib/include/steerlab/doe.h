@@ -174,7 +174,8 @@ void sl_caseset_free(sl_caseset *cs);
  *   sensitivity   normalised sensitivity ((y_M - y_R)/y_R) / ((P_M - P_R)/P_R), the signed
  *                 reading of paper 000 eq. (23), averaged over the factor's levels against the
  *                 reference P_R = base value, y_R = y at the base (oat: the base case; other
- *                 designs: the mean of y where the factor sits at its level nearest the base);
+ *                 designs, or oat without a base value: the level means interpolated linearly
+ *                 at the base value, the nearest level when the base lies outside them);
  *                 NaN where y_R or P_R is 0 or the factor never leaves its base
  *   nlevels       distinct levels (lhs: bins) that held at least one value
  * sl_doe_analysis: n cases used, their mean and total sum of squares Σ (y - mean)^2, and

@@ -14,6 +14,8 @@
  * X_k = Σ_j w_j x_j e^{−2πijk/nfft} and P_k = c_k |X_k|² / (fs Σ_j w_j²) with c_k = 1 at
  * k = 0 and k = nfft/2 and 2 in between; segments are averaged. Hence Σ_k P_k · fs/nfft equals
  * the mean-removed variance of the signal (Parseval), and a sine of amplitude A carries A²/2.
+ * The mean removal takes a windowed constant out of each segment, which also lowers bin 1 (by
+ * ~18 % for white noise); read bins >= 2 as the spectrum proper.
  *
  * Threads: FFTW's planner is not thread-safe (only fftw_execute is), so lib/core/spectrum.c
  * serialises plan creation and destruction with one static mutex — the single documented

@@ -1,0 +1,173 @@
+/* cmd_sweep.c — `steerlab sweep SPEC.json [--workers N] [--shard K/N] [--json|--csv|
+ * --analyses-csv] [--progress]`: a sweep in-process on a worker pool, no daemon needed.
+ *
+ * The spec is the same document `POST /v1/sweeps` takes (lib/doe/README.md). --shard K/N runs
+ * only the cases i with i mod N = K-1; its --json output is what `steerlab merge` joins.
+ * Output: a readable summary and the analyses (default), the result document (--json), the
+ * per-case table (--csv) or the analyses table (--analyses-csv). Failed cases are part of the
+ * output and do not change the exit status; a bad spec exits 2. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "steerlab/sweep.h"
+
+char *cli_sweep_read(const char *path, size_t *len, sl_error *err)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        sl_error_set(err, SL_EPARSE, "", "cannot open %s", path);
+        return NULL;
+    }
+    sl_buf b = {0};
+    char chunk[65536];
+    size_t n;
+    while ((n = fread(chunk, 1, sizeof chunk, f)) > 0)
+        sl_buf_append(&b, chunk, n);
+    fclose(f);
+    if (b.failed || b.data == NULL) {
+        sl_buf_free(&b);
+        sl_error_set(err, SL_EPARSE, "", "%s is empty or unreadable", path);
+        return NULL;
+    }
+    *len = b.len;
+    return sl_buf_take(&b);
+}
+
+/* The readable form: one summary line, the failed cases, the analyses per metric. */
+static void print_summary(sl_sweep *sw)
+{
+    const sl_sweep_spec *sp = sl_sweep_spec_of(sw);
+    const sl_model *m = sp->model;
+    sl_sweep_progress p;
+    sl_sweep_get_progress(sw, &p);
+    printf("sweep of %s, %s design: %zu cases, %zu ok, %zu failed, %zu canceled in %.3f s\n",
+           m->name, sl_design_kind_name(sp->cases.kind), p.total, p.done, p.failed, p.canceled,
+           p.elapsed_s);
+    for (size_t k = 0; k < p.total; k++) {
+        sl_sweep_case c;
+        if (sl_sweep_get_case(sw, k, &c, NULL, NULL) == 0 && c.status == SL_CASE_FAILED)
+            printf("  case %zu failed: %s\n", c.index, c.error.message);
+    }
+    sl_doe_analysis *a = malloc(sizeof *a);
+    if (a == NULL)
+        return;
+    for (size_t r = 0; r < sp->nmetrics; r++) {
+        if (sl_sweep_analyse(sw, r, a, NULL) != 0)
+            break;
+        const sl_quantity *q = &m->metrics[sp->metrics[r]];
+        printf("\n%s [%s]: n = %zu, mean = %.6g, residual = %.3g %%\n", q->name, q->unit, a->n,
+               a->mean, a->residual_pct);
+        printf("  %-36s %14s %14s %14s\n", "factor", "effect", "contribution%", "sensitivity");
+        for (size_t j = 0; j < sp->cases.nfactors; j++) {
+            const sl_doe_effect *e = &a->factor[j];
+            printf("  %-36s %14.6g %14.4g %14.6g\n", m->params[sp->cases.param[j]].name,
+                   e->effect, e->contribution_pct, e->sensitivity);
+        }
+    }
+    free(a);
+}
+
+int cli_sweep_output(sl_sweep *sw, int format)
+{
+    if (format == CLI_SWEEP_TABLE) {
+        print_summary(sw);
+        return fflush(stdout) == 0 ? 0 : 1;
+    }
+    sl_buf b = {0};
+    if (format == CLI_SWEEP_JSON) {
+        sl_sweep_json(&b, sw, SL_SWEEP_JSON_ALL);
+        sl_buf_puts(&b, "\n");
+    } else if (format == CLI_SWEEP_CSV) {
+        sl_sweep_csv(&b, sw);
+    } else {
+        sl_sweep_analyses_csv(&b, sw);
+    }
+    int rc = b.failed ? 1 : cli_write_stdout(b.data, b.len);
+    sl_buf_free(&b);
+    return rc;
+}
+
+int cli_sweep_format_option(const char *arg, int *format)
+{
+    if (strcmp(arg, "--json") == 0)
+        *format = CLI_SWEEP_JSON;
+    else if (strcmp(arg, "--csv") == 0)
+        *format = CLI_SWEEP_CSV;
+    else if (strcmp(arg, "--analyses-csv") == 0)
+        *format = CLI_SWEEP_ANALYSES_CSV;
+    else
+        return 0;
+    return 1;
+}
+
+int cli_sweep(int argc, char **argv)
+{
+    const char *path = NULL;
+    int format = CLI_SWEEP_TABLE, progress = 0;
+    long nproc = sysconf(_SC_NPROCESSORS_ONLN);
+    size_t workers = nproc > 0 ? (size_t)nproc : 1;
+    sl_shard shard = {1, 1};
+    sl_error err = {0};
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (cli_sweep_format_option(a, &format))
+            continue;
+        if (strcmp(a, "--progress") == 0) {
+            progress = 1;
+        } else if (strcmp(a, "--workers") == 0 || strcmp(a, "--shard") == 0) {
+            if (i + 1 >= argc)
+                return cli_usage("%s needs a value", a);
+            const char *v = argv[++i];
+            if (a[2] == 'w') {
+                char *end = NULL;
+                long n = strtol(v, &end, 10);
+                if (end == v || *end || n < 1 || n > 1024)
+                    return cli_usage("--workers '%s' must be a whole number from 1 to 1024", v);
+                workers = (size_t)n;
+            } else if (sl_shard_parse(v, &shard, &err) != 0) {
+                return cli_fail(&err);
+            }
+        } else if (a[0] == '-' || path) {
+            return cli_usage("sweep: unexpected argument '%s'", a);
+        } else {
+            path = a;
+        }
+    }
+    if (path == NULL)
+        return cli_usage("sweep: which spec? (steerlab sweep SPEC.json)");
+
+    int rc = 0;
+    size_t len = 0;
+    char *text = cli_sweep_read(path, &len, &err);
+    sl_sweep_spec *spec = NULL;
+    sl_sweep *sw = NULL;
+    sl_pool *pool = NULL;
+    if (text == NULL || sl_sweep_spec_parse(text, len, NULL, 0, &spec, &err) != 0) {
+        free(text);
+        return cli_fail(&err);
+    }
+    free(text);
+    if (sl_sweep_create(&sw, spec, &shard, &err) != 0 ||
+        sl_pool_create(&pool, workers, 2 * workers, &err) != 0 ||
+        sl_sweep_start(sw, pool, workers, &err) != 0) {
+        rc = cli_fail(&err);
+        goto done;
+    }
+    while (!sl_sweep_wait_for(sw, progress ? 0.5 : 3600)) {
+        if (!progress)
+            continue;
+        sl_sweep_progress p;
+        sl_sweep_get_progress(sw, &p);
+        fprintf(stderr, "steerlab: %zu/%zu done, %zu failed, %.1f s, eta %.1f s\n",
+                p.done + p.failed, p.total, p.failed, p.elapsed_s, isnan(p.eta_s) ? 0 : p.eta_s);
+    }
+    rc = cli_sweep_output(sw, format);
+done:
+    sl_sweep_destroy(sw);
+    sl_pool_destroy(pool);
+    return rc;
+}

@@ -1,0 +1,113 @@
+/* steerlab_qos.h — the QoS of every steerlab DDS topic, in one place, for steerlabd
+ * (server/dds.c), the test bench (clients/bench), `steerlab run --dds` and the tests, so both
+ * ends of a topic always ask for what the other offers. README.md ("DDS interface") has the
+ * same table in prose. Header-only (static inline); include after <dds/dds.h>.
+ *
+ * Every writer sends XCDR1 only (the types are @final without @optional, DESIGN.md) and every
+ * reader accepts XCDR1 (and XCDR2 for Cyclone peers), so an XCDR1-only DDS (Fast DDS 2.9)
+ * reads and writes them.
+ *
+ * Topic            reliability          durability       history            limits
+ * RunRequest       reliable, block 1 s  volatile         keep-all           reader 1024 samples
+ * RunStatus        reliable             transient-local  keep-last 1/key    —
+ * FrameBatch       reliable, block      volatile         keep-all           64 batches per run
+ *                  SL_DDS_FRAME_BLOCK                                       on the writer, 4096
+ *                  per write                                                on the reader
+ * FrameBatch paced same + deadline (SL_DDS_PACED_DEADLINE, offered by the paced writer)
+ * RunResult        reliable             transient-local  keep-last 1/key    —
+ * SweepRequest     as RunRequest
+ * SweepProgress    as RunStatus
+ * SweepCaseResult  reliable             transient-local  keep-last 1/key    (key: sweep, case)
+ */
+#ifndef STEERLAB_QOS_H
+#define STEERLAB_QOS_H
+
+#include <dds/dds.h>
+
+#define SL_DDS_TOPIC_RUN_REQUEST "steerlab/RunRequest"
+#define SL_DDS_TOPIC_RUN_STATUS "steerlab/RunStatus"
+#define SL_DDS_TOPIC_FRAME_BATCH "steerlab/FrameBatch"
+#define SL_DDS_TOPIC_RUN_RESULT "steerlab/RunResult"
+#define SL_DDS_TOPIC_SWEEP_REQUEST "steerlab/SweepRequest"
+#define SL_DDS_TOPIC_SWEEP_PROGRESS "steerlab/SweepProgress"
+#define SL_DDS_TOPIC_SWEEP_CASE "steerlab/SweepCaseResult"
+
+/* RunStatus.state / SweepProgress.state values beyond the job states. */
+enum { SL_DDS_QUEUED = 0, SL_DDS_RUNNING = 1, SL_DDS_DONE = 2, SL_DDS_FAILED = 3,
+       SL_DDS_CANCELED = 4, SL_DDS_REJECTED = 5 };
+
+/* Longest a single FrameBatch write waits for room in the writer's history (the reliable
+ * max_blocking_time). The daemon retries a timed-out write until its stall budget is spent. */
+#define SL_DDS_FRAME_BLOCK DDS_MSECS(200)
+/* Unacknowledged batches per run the frame writer keeps before a write blocks. */
+#define SL_DDS_FRAME_WRITER_DEPTH 64
+/* Batches a frame reader holds before it stops acknowledging (then the writer blocks). */
+#define SL_DDS_FRAME_READER_DEPTH 4096
+/* The deadline the paced FrameBatch writer offers per run: a paced run publishes a batch at
+ * least every half of it while it keeps up with the wall clock. A reader that requests this
+ * deadline (or a longer one) matches only the paced writer. */
+#define SL_DDS_PACED_DEADLINE DDS_MSECS(100)
+
+/* Sends XCDR1 (writers) / accepts XCDR1 and XCDR2 (readers). */
+static inline void sl_dds_qos_repr(dds_qos_t *q, int writer)
+{
+    dds_data_representation_id_t r[2] = {DDS_DATA_REPRESENTATION_XCDR1,
+                                         DDS_DATA_REPRESENTATION_XCDR2};
+    dds_qset_data_representation(q, writer ? 1 : 2, r);
+}
+
+/* Requests (RunRequest, SweepRequest): reliable, keep-all, volatile — a request is an
+ * action, a daemon that starts later must not replay old ones. */
+static inline dds_qos_t *sl_dds_qos_request(int writer)
+{
+    dds_qos_t *q = dds_create_qos();
+    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+    dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+    if (!writer)
+        dds_qset_resource_limits(q, 1024, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+    /* Disposing a request cancels its run; unregistering alone (a client that ends) does
+     * not, so auto-dispose is off. */
+    if (writer)
+        dds_qset_writer_data_lifecycle(q, false);
+    sl_dds_qos_repr(q, writer);
+    return q;
+}
+
+/* State (RunStatus, RunResult, SweepProgress, SweepCaseResult): reliable, transient-local,
+ * keep-last 1 per key — a late joiner gets the latest sample of every kept instance. A
+ * keep-last writer never blocks (Cyclone pushes out the oldest sample), so these are written
+ * from listeners too. */
+static inline dds_qos_t *sl_dds_qos_state(int writer)
+{
+    dds_qos_t *q = dds_create_qos();
+    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+    dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+    dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+    if (writer)
+        dds_qset_writer_data_lifecycle(q, false);
+    sl_dds_qos_repr(q, writer);
+    return q;
+}
+
+/* FrameBatch: reliable, keep-all, bounded. paced: the writer offers SL_DDS_PACED_DEADLINE;
+ * a reader passes paced = 1 to request it (it then only matches the paced writer). */
+static inline dds_qos_t *sl_dds_qos_frames(int writer, int paced)
+{
+    dds_qos_t *q = dds_create_qos();
+    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, SL_DDS_FRAME_BLOCK);
+    dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+    if (writer)
+        dds_qset_resource_limits(q, 16 * SL_DDS_FRAME_WRITER_DEPTH, DDS_LENGTH_UNLIMITED,
+                                 SL_DDS_FRAME_WRITER_DEPTH);
+    else
+        dds_qset_resource_limits(q, SL_DDS_FRAME_READER_DEPTH, DDS_LENGTH_UNLIMITED,
+                                 SL_DDS_FRAME_READER_DEPTH);
+    if (paced)
+        dds_qset_deadline(q, SL_DDS_PACED_DEADLINE);
+    sl_dds_qos_repr(q, writer);
+    return q;
+}
+
+#endif

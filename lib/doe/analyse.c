@@ -1,0 +1,216 @@
+/* analyse.c — analyses of one metric over a case set: main effects, percent contribution and
+ * normalised sensitivity (definitions in steerlab/doe.h and lib/doe/README.md).
+ *
+ * Everything is computed from level groups: for each factor the usable cases (finite y) are
+ * grouped by the factor's value (Latin hypercube: by stratum bin), giving per level its count,
+ * mean factor value and mean response. Main effects and sums of squares come from the level
+ * means; for orthogonal 2-level designs (factorial, Plackett–Burman) this is the classical
+ * ANOVA of main effects: SS_j = N/4 · effect_j², and 100·SS_j/SS_total is MINITAB's
+ * "% contribution" that paper 001 §4 reads off its 48-run Plackett–Burman screening. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "steerlab/doe.h"
+
+typedef struct point {
+    double key, x, y;
+} point;
+
+typedef struct level {
+    double x;  /* mean factor value in the group */
+    double y;  /* mean response */
+    size_t n;
+} level;
+
+static int by_key(const void *a, const void *b)
+{
+    double ka = ((const point *)a)->key, kb = ((const point *)b)->key;
+    return (ka > kb) - (ka < kb);
+}
+
+/* Groups points[0..n) (sorted here by key) into levels; returns the number of levels. Sums run
+ * in key order, then case order within a key (qsort is not stable, so ties are broken by x and
+ * y which equal within a non-LHS key; for LHS bins the sum order follows the sorted keys, and
+ * the same inputs always give the same order). */
+static size_t group(point *pts, size_t n, level *out)
+{
+    qsort(pts, n, sizeof *pts, by_key);
+    size_t nl = 0;
+    for (size_t i = 0; i < n;) {
+        size_t k = i;
+        double sx = 0, sy = 0;
+        while (k < n && pts[k].key == pts[i].key) {
+            sx += pts[k].x;
+            sy += pts[k].y;
+            k++;
+        }
+        out[nl].n = k - i;
+        out[nl].x = sx / (double)(k - i);
+        out[nl].y = sy / (double)(k - i);
+        nl++;
+        i = k;
+    }
+    return nl;
+}
+
+/* Normalised sensitivity, the signed reading of paper 000 eq. (23):
+ *     S_l = ((y_l - y_R) / y_R) / ((P_l - P_R) / P_R)
+ * averaged over the levels l with P_l != P_R. The reference (P_R, y_R) is given by the caller
+ * when it is known (oat: the base case); otherwise it is the base value with y interpolated
+ * linearly between the level means around it (the nearest level when the base lies outside the
+ * levels). NaN when P_R or y_R is 0 or not finite, or no level differs from the reference. */
+static double sensitivity(const level *lv, size_t nl, double p_ref, double y_ref)
+{
+    if (nl == 0)
+        return NAN;
+    if (isnan(y_ref)) {
+        if (p_ref <= lv[0].x) {
+            p_ref = lv[0].x, y_ref = lv[0].y;
+        } else if (p_ref >= lv[nl - 1].x) {
+            p_ref = lv[nl - 1].x, y_ref = lv[nl - 1].y;
+        } else {
+            for (size_t l = 0; l + 1 < nl; l++)
+                if (lv[l].x <= p_ref && p_ref <= lv[l + 1].x) {
+                    double w = (p_ref - lv[l].x) / (lv[l + 1].x - lv[l].x);
+                    y_ref = lv[l].y + w * (lv[l + 1].y - lv[l].y);
+                    break;
+                }
+        }
+    }
+    if (!(p_ref != 0 && y_ref != 0 && isfinite(p_ref) && isfinite(y_ref)))
+        return NAN;
+    double sum = 0;
+    size_t m = 0;
+    for (size_t l = 0; l < nl; l++) {
+        if (lv[l].x == p_ref)
+            continue;
+        sum += ((lv[l].y - y_ref) / y_ref) / ((lv[l].x - p_ref) / p_ref);
+        m++;
+    }
+    return m ? sum / (double)m : NAN;
+}
+
+static void set_nan(sl_doe_effect *e)
+{
+    e->effect = e->mean_low = e->mean_high = e->ss = NAN;
+    e->contribution_pct = e->sensitivity = NAN;
+    e->nlevels = 0;
+}
+
+/* Latin hypercube bins per factor: ⌊√n⌋, at least 2 — enough cases per bin for a mean, enough
+ * bins to follow a curved main effect. */
+static size_t lhs_bins(size_t n)
+{
+    size_t b = (size_t)floor(sqrt((double)n));
+    return b < 2 ? 2 : b;
+}
+
+int sl_doe_analyse(const sl_caseset *cs, const double *y, sl_doe_analysis *out, sl_error *err)
+{
+    memset(out, 0, sizeof *out);
+    out->nfactors = cs->nfactors;
+    double sum = 0;
+    size_t n = 0;
+    for (size_t i = 0; i < cs->ncases; i++)
+        if (isfinite(y[i])) {
+            sum += y[i];
+            n++;
+        }
+    out->n = n;
+    out->mean = n ? sum / (double)n : NAN;
+    out->ss_total = NAN;
+    out->residual_pct = NAN;
+    for (size_t j = 0; j < cs->nfactors; j++)
+        set_nan(&out->factor[j]);
+    if (n < 2)
+        return 0;
+    double ss = 0;
+    for (size_t i = 0; i < cs->ncases; i++)
+        if (isfinite(y[i]))
+            ss += (y[i] - out->mean) * (y[i] - out->mean);
+    out->ss_total = ss;
+
+    point *pts = malloc(n * sizeof *pts);
+    level *lv = malloc(n * sizeof *lv);
+    if (pts == NULL || lv == NULL) {
+        free(pts);
+        free(lv);
+        return sl_error_set(err, SL_ENOMEM, "", "out of memory analysing %zu cases", n);
+    }
+    size_t nf = cs->nfactors;
+    double y_base = NAN;
+    if (cs->kind == SL_DESIGN_OAT)
+        for (size_t i = 0; i < cs->ncases; i++)
+            if (cs->varied[i] == -1 && isfinite(y[i]))
+                y_base = y[i];
+    double ss_factors = 0;
+    for (size_t j = 0; j < nf; j++) {
+        sl_doe_effect *e = &out->factor[j];
+        size_t np = 0;
+        double lo = cs->low[j], hi = cs->high[j];
+        size_t bins = lhs_bins(n);
+        double half_sum[2] = {0, 0};
+        size_t half_n[2] = {0, 0};
+        for (size_t i = 0; i < cs->ncases; i++) {
+            if (!isfinite(y[i]))
+                continue;
+            if (cs->kind == SL_DESIGN_OAT && cs->varied[i] != -1 && cs->varied[i] != (long)j)
+                continue;
+            double x = cs->values[i * nf + j];
+            double key = x;
+            if (cs->kind == SL_DESIGN_LHS) {
+                double u = hi > lo ? (x - lo) / (hi - lo) : 0;
+                double b = floor(u * (double)bins);
+                key = b < 0 ? 0 : (b > (double)(bins - 1) ? (double)(bins - 1) : b);
+                int upper = x >= 0.5 * (lo + hi);
+                half_sum[upper] += y[i];
+                half_n[upper]++;
+            }
+            pts[np++] = (point){key, x, y[i]};
+        }
+        if (np < 1)
+            continue;
+        size_t nl = group(pts, np, lv);
+        e->nlevels = nl;
+        if (cs->kind == SL_DESIGN_LHS) {
+            e->mean_low = half_n[0] ? half_sum[0] / (double)half_n[0] : NAN;
+            e->mean_high = half_n[1] ? half_sum[1] / (double)half_n[1] : NAN;
+        } else {
+            e->mean_low = lv[0].y;
+            e->mean_high = lv[nl - 1].y;
+        }
+        e->effect = nl > 1 || cs->kind == SL_DESIGN_LHS ? e->mean_high - e->mean_low : NAN;
+        double s = 0;
+        if (cs->kind == SL_DESIGN_OAT) {
+            /* One-at-a-time: the spread of this factor's own cases (with the base case). */
+            double my = 0;
+            for (size_t k = 0; k < np; k++)
+                my += pts[k].y;
+            my /= (double)np;
+            for (size_t k = 0; k < np; k++)
+                s += (pts[k].y - my) * (pts[k].y - my);
+        } else {
+            for (size_t l = 0; l < nl; l++)
+                s += (double)lv[l].n * (lv[l].y - out->mean) * (lv[l].y - out->mean);
+        }
+        e->ss = s;
+        ss_factors += s;
+        e->sensitivity = sensitivity(lv, nl, cs->base[j],
+                                     cs->kind == SL_DESIGN_OAT ? y_base : NAN);
+    }
+    /* Percent contribution: of the total sum of squares, or for one-at-a-time of the summed
+     * factor spreads (its cases share no common variance to split). */
+    double denom = cs->kind == SL_DESIGN_OAT ? ss_factors : out->ss_total;
+    double total_pct = 0;
+    for (size_t j = 0; j < nf; j++) {
+        sl_doe_effect *e = &out->factor[j];
+        e->contribution_pct = denom > 0 && isfinite(e->ss) ? 100.0 * e->ss / denom : NAN;
+        if (isfinite(e->contribution_pct))
+            total_pct += e->contribution_pct;
+    }
+    out->residual_pct = denom > 0 ? (cs->kind == SL_DESIGN_OAT ? 0.0 : 100.0 - total_pct) : NAN;
+    free(pts);
+    free(lv);
+    return 0;
+}

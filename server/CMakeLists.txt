@@ -1,0 +1,27 @@
+# steerlabd — the daemon (HTTP/JSON on libmicrohttpd). Sweeps are compiled in once lib/run has
+# the sweep executor (lib/run/sweep.c); until then the sweep routes answer 501.
+add_executable(steerlabd main.c http.c routes.c jobs.c stream.c metrics.c)
+target_link_libraries(steerlabd PRIVATE steerlab PkgConfig::MHD PkgConfig::CJSON Threads::Threads)
+if(EXISTS ${PROJECT_SOURCE_DIR}/lib/run/sweep.c AND
+   EXISTS ${PROJECT_SOURCE_DIR}/lib/include/steerlab/sweep.h)
+  target_compile_definitions(steerlabd PRIVATE SRV_HAVE_SWEEP=1)
+endif()
+
+# tests/api/client.c: a small streaming client for the black-box tests (many concurrent
+# streams, frame order checks, disconnects, slow readers).
+add_executable(steerlab_api_client ${PROJECT_SOURCE_DIR}/tests/api/client.c)
+target_link_libraries(steerlab_api_client PRIVATE PkgConfig::CJSON Threads::Threads)
+add_dependencies(steerlabd steerlab_api_client)
+
+# HTTP bench: steerlabd against a minimal fixed-JSON libmicrohttpd server, measured with wrk.
+add_executable(mhd_fixed ${PROJECT_SOURCE_DIR}/tests/bench/mhd_fixed.c)
+target_link_libraries(mhd_fixed PRIVATE PkgConfig::MHD)
+add_custom_target(bench_http
+  COMMAND env STEERLABD=$<TARGET_FILE:steerlabd> MHD_FIXED=$<TARGET_FILE:mhd_fixed>
+          CLIENT=$<TARGET_FILE:steerlab_api_client>
+          bash ${PROJECT_SOURCE_DIR}/tests/bench/bench_http.sh
+  DEPENDS steerlabd mhd_fixed steerlab_api_client
+  USES_TERMINAL VERBATIM)
+# The top-level `bench` target is created after this directory is read: attach to it at the
+# end of the top-level directory.
+cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL add_dependencies bench bench_http)

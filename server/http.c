@@ -1,0 +1,544 @@
+/* http.c — libmicrohttpd glue, nothing else: the daemon (internal polling thread pool with
+ * epoll, suspend/resume), request bodies with their size cap, the exchange handed to the
+ * router, replies with CORS headers, deferred replies, streaming responses, the per-request
+ * log line and counter.
+ *
+ * libmicrohttpd pitfalls handled here: no default body cap (we count bytes and answer 413,
+ * early when Content-Length says so); no default timeout or per-IP limit (set from the
+ * config); a content reader must not return 0 in internal-polling mode unless it suspended
+ * its connection first (srv_stream_read returns 0 only after our suspend callback ran), and
+ * suspended connections neither time out nor may outlive MHD_stop_daemon (every stream is
+ * aborted, which resumes it, before the daemon stops). No PostProcessor: bodies are JSON. */
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <pthread.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <microhttpd.h>
+
+#include "http.h"
+#include "metrics.h"
+#include "routes.h"
+#include "steerlab/json.h"
+#include "stream.h"
+
+#define MAX_HEADERS 8
+#define STREAM_BLOCK (64 * 1024)
+
+/* One streaming response; lives from srv_ex_reply_stream to the response's free callback. */
+typedef struct sresp {
+    srv_stream *s;                 /* constant: the reader's reference */
+    struct MHD_Connection *conn;   /* constant */
+    srv_http *http;                /* constant */
+    struct sresp *prev, *next;     /* http->lock */
+} sresp;
+
+struct srv_http {
+    struct MHD_Daemon *daemon;     /* constant while running */
+    unsigned port;                 /* constant */
+    pthread_mutex_t lock;
+    sresp *streams;                /* lock: open streaming responses */
+    size_t nstreams;               /* lock */
+};
+
+struct srv_ex {
+    srv_app *app;                  /* constant */
+    struct MHD_Connection *conn;   /* constant */
+    const char *method, *url;      /* constant: libmicrohttpd's, valid for the request */
+    char *body;                    /* HTTP thread of the request */
+    size_t len, cap;
+    int too_large;
+    const char *route;             /* route pattern for logs and metrics */
+    const char *args[SRV_MAX_ARGS];
+    char argbuf[256];
+    size_t nargs;
+    struct {
+        char name[40];
+        char value[256];
+    } hdr[MAX_HEADERS];
+    size_t nhdr;
+    struct MHD_Response *resp;     /* the reply, once made */
+    int status;
+    double t0;
+    pthread_mutex_t lock;          /* guards woken, suspended (deferred replies) */
+    int deferred, woken, suspended;
+    srv_resume_fn resume;
+    void *resume_arg;
+};
+
+/* ---- the exchange ---- */
+
+const char *srv_ex_method(const srv_ex *ex) { return ex->method; }
+const char *srv_ex_path(const srv_ex *ex) { return ex->url; }
+
+const char *srv_ex_header(const srv_ex *ex, const char *name)
+{
+    return MHD_lookup_connection_value(ex->conn, MHD_HEADER_KIND, name);
+}
+
+const char *srv_ex_query(const srv_ex *ex, const char *name)
+{
+    return MHD_lookup_connection_value(ex->conn, MHD_GET_ARGUMENT_KIND, name);
+}
+
+const char *srv_ex_body(const srv_ex *ex, size_t *len)
+{
+    *len = ex->len;
+    return ex->body ? ex->body : "";
+}
+
+void srv_ex_set_route(srv_ex *ex, const char *route, const char *const *args, size_t nargs)
+{
+    ex->route = route;
+    size_t used = 0;
+    ex->nargs = 0;
+    for (size_t i = 0; i < nargs && i < SRV_MAX_ARGS; i++) {
+        size_t n = strlen(args[i]);
+        if (used + n + 1 > sizeof ex->argbuf)
+            break;
+        memcpy(ex->argbuf + used, args[i], n + 1);
+        ex->args[ex->nargs++] = ex->argbuf + used;
+        used += n + 1;
+    }
+}
+
+const char *srv_ex_arg(const srv_ex *ex, size_t i) { return i < ex->nargs ? ex->args[i] : ""; }
+
+void srv_ex_add_header(srv_ex *ex, const char *name, const char *value)
+{
+    if (ex->nhdr == MAX_HEADERS)
+        return;
+    snprintf(ex->hdr[ex->nhdr].name, sizeof ex->hdr[0].name, "%s", name);
+    snprintf(ex->hdr[ex->nhdr].value, sizeof ex->hdr[0].value, "%s", value);
+    ex->nhdr++;
+}
+
+void srv_ex_reply(srv_ex *ex, int status, const char *content_type, sl_buf *body)
+{
+    if (ex->resp)
+        return;
+    if (body->failed) {
+        sl_buf_free(body);
+        sl_buf_puts(body, "{\"error\":{\"code\":\"out_of_memory\",\"message\":\"out of memory "
+                          "writing the response\",\"param\":null}}");
+        status = 503;
+        content_type = "application/json";
+    }
+    size_t len = body->len;
+    char *data = sl_buf_take(body);
+    ex->resp = MHD_create_response_from_buffer(len, data ? data : (char *)"",
+                                               data ? MHD_RESPMEM_MUST_FREE
+                                                    : MHD_RESPMEM_PERSISTENT);
+    if (ex->resp == NULL) {
+        free(data);
+        return;
+    }
+    ex->status = status;
+    MHD_add_response_header(ex->resp, MHD_HTTP_HEADER_CONTENT_TYPE, content_type);
+}
+
+void srv_ex_reply_error(srv_ex *ex, const sl_error *err)
+{
+    sl_buf b = {0};
+    sl_json_error(&b, err);
+    if (err->code == SL_EBUSY)
+        srv_ex_add_header(ex, MHD_HTTP_HEADER_RETRY_AFTER, "1");
+    srv_ex_reply(ex, sl_error_http_status(err->code), "application/json", &b);
+}
+
+void srv_ex_reply_status(srv_ex *ex, int status, const char *code, const char *param,
+                         const char *fmt, ...)
+{
+    char msg[SL_ERROR_MESSAGE_LEN];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    sl_buf b = {0};
+    sl_buf_puts(&b, "{\"error\":{\"code\":");
+    sl_buf_json_string(&b, code);
+    sl_buf_puts(&b, ",\"message\":");
+    sl_buf_json_string(&b, msg);
+    sl_buf_puts(&b, ",\"param\":");
+    if (param)
+        sl_buf_json_string(&b, param);
+    else
+        sl_buf_puts(&b, "null");
+    sl_buf_puts(&b, "}}");
+    if (status == 503 || status == 429)
+        srv_ex_add_header(ex, MHD_HTTP_HEADER_RETRY_AFTER, "1");
+    srv_ex_reply(ex, status, "application/json", &b);
+}
+
+/* ---- streaming responses ---- */
+
+static void stream_suspend(void *arg)
+{
+    sresp *r = arg;
+    MHD_suspend_connection(r->conn);
+}
+
+static void stream_resume(void *arg)
+{
+    sresp *r = arg;
+    MHD_resume_connection(r->conn);
+}
+
+static ssize_t stream_reader(void *cls, uint64_t pos, char *buf, size_t max)
+{
+    (void)pos;
+    sresp *r = cls;
+    ssize_t n = srv_stream_read(r->s, buf, max);
+    return n < 0 ? MHD_CONTENT_READER_END_OF_STREAM : n; /* 0 only once suspended */
+}
+
+static void stream_free(void *cls)
+{
+    sresp *r = cls;
+    srv_http *h = r->http;
+    pthread_mutex_lock(&h->lock);
+    if (r->prev)
+        r->prev->next = r->next;
+    else
+        h->streams = r->next;
+    if (r->next)
+        r->next->prev = r->prev;
+    h->nstreams--;
+    pthread_mutex_unlock(&h->lock);
+    srv_stream_close_reader(r->s); /* cancels the run when it has not finished */
+    free(r);
+}
+
+void srv_ex_reply_stream(srv_ex *ex, srv_stream *s, const char *content_type)
+{
+    srv_http *h = ex->app->http;
+    sresp *r = calloc(1, sizeof *r);
+    if (r == NULL) {
+        srv_stream_close_reader(s);
+        return;
+    }
+    r->s = s;
+    r->conn = ex->conn;
+    r->http = h;
+    srv_stream_set_waker(s, stream_suspend, stream_resume, r);
+    ex->resp = MHD_create_response_from_callback(MHD_SIZE_UNKNOWN, STREAM_BLOCK, stream_reader, r,
+                                                 stream_free);
+    if (ex->resp == NULL) {
+        srv_stream_close_reader(s);
+        free(r);
+        return;
+    }
+    pthread_mutex_lock(&h->lock);
+    r->next = h->streams;
+    if (h->streams)
+        h->streams->prev = r;
+    h->streams = r;
+    h->nstreams++;
+    pthread_mutex_unlock(&h->lock);
+    ex->status = 200;
+    MHD_add_response_header(ex->resp, MHD_HTTP_HEADER_CONTENT_TYPE, content_type);
+    MHD_add_response_header(ex->resp, MHD_HTTP_HEADER_CACHE_CONTROL, "no-cache");
+    MHD_add_response_header(ex->resp, "X-Accel-Buffering", "no");
+}
+
+size_t srv_http_streams(const srv_app *app)
+{
+    srv_http *h = app->http;
+    if (h == NULL)
+        return 0;
+    pthread_mutex_lock(&h->lock);
+    size_t n = h->nstreams;
+    pthread_mutex_unlock(&h->lock);
+    return n;
+}
+
+/* ---- deferred replies ---- */
+
+void srv_ex_defer(srv_ex *ex, srv_resume_fn resume, void *arg)
+{
+    ex->deferred = 1;
+    ex->resume = resume;
+    ex->resume_arg = arg;
+}
+
+void srv_ex_wake(void *arg)
+{
+    srv_ex *ex = arg;
+    pthread_mutex_lock(&ex->lock);
+    ex->woken = 1;
+    if (ex->suspended) {
+        ex->suspended = 0;
+        MHD_resume_connection(ex->conn);
+    }
+    pthread_mutex_unlock(&ex->lock); /* on_completed takes the lock before freeing ex */
+}
+
+/* ---- the daemon's callbacks ---- */
+
+/* Origin allowed by --cors-origins ("*" or an exact entry of the comma list). */
+static int origin_allowed(const char *list, const char *origin)
+{
+    size_t n = strlen(origin);
+    for (const char *p = list; *p;) {
+        size_t len = strcspn(p, ",");
+        while (len && *p == ' ')
+            p++, len--;
+        size_t l = len;
+        while (l && p[l - 1] == ' ')
+            l--;
+        if ((l == 1 && *p == '*') || (l == n && strncmp(p, origin, n) == 0))
+            return 1;
+        p += len;
+        if (*p == ',')
+            p++;
+    }
+    return 0;
+}
+
+static enum MHD_Result queue_reply(srv_ex *ex)
+{
+    if (ex->resp == NULL) {
+        sl_buf b = {0};
+        sl_buf_puts(&b, "{\"error\":{\"code\":\"model_failed\",\"message\":\"internal error: no "
+                        "reply\",\"param\":null}}");
+        srv_ex_reply(ex, 500, "application/json", &b);
+        if (ex->resp == NULL)
+            return MHD_NO;
+    }
+    for (size_t i = 0; i < ex->nhdr; i++)
+        MHD_add_response_header(ex->resp, ex->hdr[i].name, ex->hdr[i].value);
+    const char *origin = srv_ex_header(ex, "Origin");
+    if (origin && ex->app->cfg->cors_origins[0] &&
+        origin_allowed(ex->app->cfg->cors_origins, origin)) {
+        MHD_add_response_header(ex->resp, "Access-Control-Allow-Origin", origin);
+        MHD_add_response_header(ex->resp, "Vary", "Origin");
+        MHD_add_response_header(ex->resp, "Access-Control-Expose-Headers",
+                                "Location, Retry-After, X-Run-Id");
+        if (strcmp(ex->method, "OPTIONS") == 0) {
+            const char *allow = MHD_get_response_header(ex->resp, MHD_HTTP_HEADER_ALLOW);
+            MHD_add_response_header(ex->resp, "Access-Control-Allow-Methods",
+                                    allow ? allow : "GET, POST, DELETE");
+            MHD_add_response_header(ex->resp, "Access-Control-Allow-Headers",
+                                    "Content-Type, Accept");
+            MHD_add_response_header(ex->resp, "Access-Control-Max-Age", "600");
+        }
+    }
+    enum MHD_Result rc = MHD_queue_response(ex->conn, (unsigned)ex->status, ex->resp);
+    MHD_destroy_response(ex->resp); /* the connection holds its own reference */
+    ex->resp = NULL;
+    return rc;
+}
+
+/* The method as a constant string (metrics keep label pointers beyond the request). */
+static const char *const_method(const char *m)
+{
+    static const char *const known[] = {"GET", "HEAD", "POST", "PUT", "DELETE", "OPTIONS",
+                                        "PATCH", NULL};
+    for (size_t i = 0; known[i]; i++)
+        if (strcmp(m, known[i]) == 0)
+            return known[i];
+    return "OTHER";
+}
+
+static enum MHD_Result on_access(void *cls, struct MHD_Connection *conn, const char *url,
+                                 const char *method, const char *version,
+                                 const char *upload, size_t *upload_size, void **con_cls)
+{
+    (void)version;
+    srv_app *app = cls;
+    srv_ex *ex = *con_cls;
+    size_t max_body = app->cfg->max_body;
+    if (ex == NULL) {
+        ex = calloc(1, sizeof *ex);
+        if (ex == NULL)
+            return MHD_NO;
+        ex->app = app;
+        ex->conn = conn;
+        ex->method = const_method(method);
+        ex->url = url;
+        ex->route = "unmatched";
+        ex->t0 = srv_now();
+        pthread_mutex_init(&ex->lock, NULL);
+        *con_cls = ex;
+        const char *cl = MHD_lookup_connection_value(conn, MHD_HEADER_KIND,
+                                                     MHD_HTTP_HEADER_CONTENT_LENGTH);
+        if (cl && strtoull(cl, NULL, 10) > max_body) {
+            ex->too_large = 1;
+            srv_ex_reply_status(ex, 413, "limit_exceeded", "body",
+                                "request body of %s bytes is above the limit of %zu bytes", cl,
+                                max_body);
+            return queue_reply(ex);
+        }
+        return MHD_YES;
+    }
+    if (*upload_size) {
+        if (!ex->too_large && ex->len + *upload_size > max_body) {
+            ex->too_large = 1;
+            free(ex->body);
+            ex->body = NULL;
+            ex->len = ex->cap = 0;
+        }
+        if (!ex->too_large) {
+            if (ex->len + *upload_size + 1 > ex->cap) {
+                size_t cap = ex->cap ? ex->cap : 4096;
+                while (cap < ex->len + *upload_size + 1)
+                    cap *= 2;
+                char *nb = realloc(ex->body, cap);
+                if (nb == NULL)
+                    return MHD_NO;
+                ex->body = nb;
+                ex->cap = cap;
+            }
+            memcpy(ex->body + ex->len, upload, *upload_size);
+            ex->len += *upload_size;
+            ex->body[ex->len] = '\0';
+        }
+        *upload_size = 0;
+        return MHD_YES;
+    }
+    if (ex->deferred) {
+        pthread_mutex_lock(&ex->lock);
+        int woken = ex->woken;
+        pthread_mutex_unlock(&ex->lock);
+        if (!woken) /* spurious: should not happen while suspended */
+            return MHD_YES;
+        ex->deferred = 0;
+        ex->resume(app, ex, ex->resume_arg);
+    } else if (ex->too_large) {
+        srv_ex_reply_status(ex, 413, "limit_exceeded", "body",
+                            "request body is above the limit of %zu bytes", max_body);
+    } else {
+        srv_route(app, ex);
+    }
+    if (ex->resp == NULL && ex->deferred) {
+        pthread_mutex_lock(&ex->lock);
+        if (!ex->woken) {
+            ex->suspended = 1;
+            MHD_suspend_connection(conn);
+            pthread_mutex_unlock(&ex->lock);
+            return MHD_YES;
+        }
+        pthread_mutex_unlock(&ex->lock);
+        ex->deferred = 0; /* woken before we could suspend: reply now */
+        ex->resume(app, ex, ex->resume_arg);
+    }
+    return queue_reply(ex);
+}
+
+static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
+                         enum MHD_RequestTerminationCode toe)
+{
+    (void)conn;
+    srv_app *app = cls;
+    srv_ex *ex = *con_cls;
+    if (ex == NULL)
+        return;
+    *con_cls = NULL;
+    pthread_mutex_lock(&ex->lock); /* a waker may still be inside srv_ex_wake */
+    pthread_mutex_unlock(&ex->lock);
+    int status = ex->status ? ex->status : 0;
+    srv_metrics_request(app->metrics, ex->route, ex->method, status); /* constant strings */
+    if (srv_log_enabled(SRV_LOG_INFO)) {
+        char path[300];
+        srv_log(SRV_LOG_INFO, "request", "method=%s path=%s route=%s status=%d dur_ms=%.3f "
+                "bytes_in=%zu end=%s", ex->method, srv_log_quote(path, sizeof path, ex->url),
+                ex->route, status, (srv_now() - ex->t0) * 1e3, ex->len,
+                toe == MHD_REQUEST_TERMINATED_COMPLETED_OK ? "ok"
+                : toe == MHD_REQUEST_TERMINATED_TIMEOUT_REACHED ? "timeout"
+                : toe == MHD_REQUEST_TERMINATED_CLIENT_ABORT ? "client_abort"
+                : toe == MHD_REQUEST_TERMINATED_DAEMON_SHUTDOWN ? "shutdown" : "error");
+    }
+    if (ex->resp)
+        MHD_destroy_response(ex->resp);
+    pthread_mutex_destroy(&ex->lock);
+    free(ex->body);
+    free(ex);
+}
+
+static void mhd_logger(void *cls, const char *fmt, va_list ap)
+{
+    (void)cls;
+    char msg[512], q[600];
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    size_t n = strlen(msg);
+    while (n && (msg[n - 1] == '\n' || msg[n - 1] == '\r'))
+        msg[--n] = '\0';
+    srv_log(SRV_LOG_WARN, "libmicrohttpd", "detail=%s", srv_log_quote(q, sizeof q, msg));
+}
+
+int srv_http_start(srv_app *app)
+{
+    const srv_config *c = app->cfg;
+    srv_http *h = calloc(1, sizeof *h);
+    if (h == NULL)
+        return -1;
+    pthread_mutex_init(&h->lock, NULL);
+    app->http = h;
+    struct sockaddr_in sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sin_family = AF_INET;
+    sa.sin_port = htons((uint16_t)c->port);
+    if (inet_pton(AF_INET, c->listen_host, &sa.sin_addr) != 1) {
+        srv_log(SRV_LOG_ERROR, "startup_failed", "what=listen host=%s reason=\"not a numeric "
+                "IPv4 address\"", c->listen_host);
+        return -1;
+    }
+    unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL |
+                     MHD_ALLOW_SUSPEND_RESUME | MHD_USE_ERROR_LOG;
+    h->daemon = MHD_start_daemon(
+        flags, (uint16_t)c->port, NULL, NULL, on_access, app,
+        MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&sa,
+        MHD_OPTION_THREAD_POOL_SIZE, (unsigned)c->http_threads,
+        MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)c->timeout_s,
+        MHD_OPTION_CONNECTION_LIMIT, (unsigned)c->max_connections,
+        MHD_OPTION_PER_IP_CONNECTION_LIMIT, (unsigned)c->max_conn_per_client,
+        MHD_OPTION_NOTIFY_COMPLETED, on_completed, app,
+        MHD_OPTION_EXTERNAL_LOGGER, mhd_logger, NULL,
+        MHD_OPTION_LISTEN_BACKLOG_SIZE, 1024u,
+        MHD_OPTION_END);
+    if (h->daemon == NULL) {
+        srv_log(SRV_LOG_ERROR, "startup_failed", "what=listen addr=%s:%u reason=\"could not "
+                "bind or start libmicrohttpd\"", c->listen_host, c->port);
+        return -1;
+    }
+    const union MHD_DaemonInfo *info = MHD_get_daemon_info(h->daemon, MHD_DAEMON_INFO_BIND_PORT);
+    h->port = info ? info->port : c->port;
+    return 0;
+}
+
+unsigned srv_http_port(const srv_app *app) { return app->http ? app->http->port : 0; }
+
+void srv_http_quiesce(srv_app *app)
+{
+    if (app->http && app->http->daemon) {
+        MHD_socket s = MHD_quiesce_daemon(app->http->daemon);
+        if (s != MHD_INVALID_SOCKET)
+            close(s);
+    }
+}
+
+void srv_http_stop(srv_app *app)
+{
+    srv_http *h = app->http;
+    if (h == NULL)
+        return;
+    if (h->daemon) {
+        /* Every stream ends; a suspended one is resumed so it can finish. */
+        pthread_mutex_lock(&h->lock);
+        for (sresp *r = h->streams; r; r = r->next)
+            srv_stream_abort(r->s);
+        pthread_mutex_unlock(&h->lock);
+        for (int i = 0; i < 100 && srv_http_streams(app) > 0; i++)
+            nanosleep(&(struct timespec){.tv_nsec = 10000000L}, NULL);
+        MHD_stop_daemon(h->daemon);
+    }
+    pthread_mutex_destroy(&h->lock);
+    free(h);
+    app->http = NULL;
+}

@@ -1,0 +1,426 @@
+/* routes.c — the route table and its handlers. Every model goes through the same generic
+ * path: sl_json_parse_request → the server's limits → a pool job running sl_run → the result
+ * document, or the NDJSON / SSE stream when the client asks for one with Accept. No model is
+ * named here. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "http.h"
+#include "jobs.h"
+#include "metrics.h"
+#include "routes.h"
+#include "stream.h"
+#include "sweeps.h"
+#include "steerlab/json.h"
+#include "steerlab/registry.h"
+
+typedef void (*srv_handler)(srv_app *app, srv_ex *ex);
+
+static void get_index(srv_app *app, srv_ex *ex);
+static void get_healthz(srv_app *app, srv_ex *ex);
+static void get_metrics(srv_app *app, srv_ex *ex);
+static void get_models(srv_app *app, srv_ex *ex);
+static void get_model(srv_app *app, srv_ex *ex);
+static void post_run(srv_app *app, srv_ex *ex);
+static void get_run(srv_app *app, srv_ex *ex);
+static void delete_run(srv_app *app, srv_ex *ex);
+static void post_sweep(srv_app *app, srv_ex *ex);
+static void get_sweep(srv_app *app, srv_ex *ex);
+static void delete_sweep(srv_app *app, srv_ex *ex);
+
+/* The routes. Column by column:
+ *   method   HTTP method (GET also answers HEAD)
+ *   path     pattern; a `{name}` segment matches any one segment, passed as argument 0, 1, …
+ *   handler  answers the exchange, at once or deferred (http.h)
+ *   doc      one line for GET / and the README
+ * Ends with { .path = NULL }. */
+static const struct route {
+    const char *method;
+    const char *path;
+    srv_handler handler;
+    const char *doc;
+} routes[] = {
+    {.method = "GET", .path = "/", .handler = get_index, .doc = "this index of routes"},
+    {.method = "GET", .path = "/healthz", .handler = get_healthz,
+     .doc = "liveness and load: workers, queue, streams (503 while stopping)"},
+    {.method = "GET", .path = "/metrics", .handler = get_metrics,
+     .doc = "Prometheus text: requests, jobs by state, queue, workers, run durations, frames"},
+    {.method = "GET", .path = "/v1/models", .handler = get_models,
+     .doc = "every registered model with its parameter, channel and metric tables"},
+    {.method = "GET", .path = "/v1/models/{name}", .handler = get_model,
+     .doc = "one model's tables"},
+    {.method = "POST", .path = "/v1/runs", .handler = post_run,
+     .doc = "run a model: result document, or a stream with Accept: application/x-ndjson | "
+            "text/event-stream; ?wait=false answers 202 at once"},
+    {.method = "GET", .path = "/v1/runs/{id}", .handler = get_run,
+     .doc = "a run's state, timing and (when done) result"},
+    {.method = "DELETE", .path = "/v1/runs/{id}", .handler = delete_run,
+     .doc = "cancel a queued or running run"},
+    {.method = "POST", .path = "/v1/sweeps", .handler = post_sweep,
+     .doc = "start a sweep over a design of experiments (202)"},
+    {.method = "GET", .path = "/v1/sweeps/{id}", .handler = get_sweep,
+     .doc = "progress, cases, analyses; ?format=csv[&table=analyses]"},
+    {.method = "DELETE", .path = "/v1/sweeps/{id}", .handler = delete_sweep,
+     .doc = "cancel a sweep"},
+    {.path = NULL},
+};
+
+/* ---- matching ---- */
+
+/* Matches path against pattern; fills args (pointers into buf) for {…} segments. */
+static int match(const char *pattern, const char *path, char *buf, size_t buflen,
+                 const char **args, size_t *nargs)
+{
+    *nargs = 0;
+    size_t used = 0;
+    const char *p = pattern, *q = path;
+    while (*p && *q) {
+        if (*p == '{') {
+            const char *pe = strchr(p, '}');
+            size_t n = strcspn(q, "/");
+            if (pe == NULL || n == 0 || *nargs == SRV_MAX_ARGS || used + n + 1 > buflen)
+                return 0;
+            memcpy(buf + used, q, n);
+            buf[used + n] = '\0';
+            args[(*nargs)++] = buf + used;
+            used += n + 1;
+            p = pe + 1;
+            q += n;
+        } else if (*p == *q) {
+            p++, q++;
+        } else {
+            return 0;
+        }
+    }
+    return *p == '\0' && *q == '\0';
+}
+
+const char *srv_route_allow(const char *path, char *buf, size_t n)
+{
+    char tmp[256];
+    const char *args[SRV_MAX_ARGS];
+    size_t nargs, used = 0;
+    buf[0] = '\0';
+    for (const struct route *r = routes; r->path; r++) {
+        if (!match(r->path, path, tmp, sizeof tmp, args, &nargs))
+            continue;
+        int k = snprintf(buf + used, n - used, "%s%s%s", used ? ", " : "", r->method,
+                         strcmp(r->method, "GET") == 0 ? ", HEAD" : "");
+        if (k > 0 && (size_t)k < n - used)
+            used += (size_t)k;
+    }
+    if (used == 0)
+        return NULL;
+    snprintf(buf + used, n - used, ", OPTIONS");
+    return buf;
+}
+
+void srv_route(srv_app *app, srv_ex *ex)
+{
+    const char *method = srv_ex_method(ex);
+    const char *path = srv_ex_path(ex);
+    const char *want = strcmp(method, "HEAD") == 0 ? "GET" : method;
+    char tmp[256], allow[128];
+    const char *args[SRV_MAX_ARGS];
+    size_t nargs;
+    const struct route *found = NULL;
+    for (const struct route *r = routes; r->path; r++)
+        if (match(r->path, path, tmp, sizeof tmp, args, &nargs)) {
+            found = r;
+            if (strcmp(r->method, want) == 0) {
+                srv_ex_set_route(ex, r->path, args, nargs);
+                r->handler(app, ex);
+                return;
+            }
+        }
+    if (found == NULL) {
+        srv_ex_reply_status(ex, 404, "not_found", NULL, "no route for %s %s (GET / lists them)",
+                            method, path);
+        return;
+    }
+    srv_ex_set_route(ex, found->path, args, 0);
+    srv_route_allow(path, allow, sizeof allow);
+    srv_ex_add_header(ex, "Allow", allow);
+    if (strcmp(method, "OPTIONS") == 0) {
+        sl_buf b = {0};
+        srv_ex_reply(ex, 204, "text/plain", &b);
+        return;
+    }
+    srv_ex_reply_status(ex, 405, "method_not_allowed", NULL,
+                        "%s is not allowed on %s (allowed: %s)", method, path, allow);
+}
+
+/* ---- helpers ---- */
+
+static void reply_json(srv_ex *ex, int status, sl_buf *b)
+{
+    srv_ex_reply(ex, status, "application/json", b);
+}
+
+static int refuse_when_stopping(srv_app *app, srv_ex *ex)
+{
+    if (!atomic_load(&app->stopping))
+        return 0;
+    srv_ex_reply_status(ex, 503, "unavailable", NULL, "steerlabd is shutting down");
+    return 1;
+}
+
+/* ---- handlers ---- */
+
+static void get_index(srv_app *app, srv_ex *ex)
+{
+    (void)app;
+    sl_buf b = {0};
+    sl_buf_puts(&b, "{\"service\":\"steerlabd\",\"routes\":[");
+    for (const struct route *r = routes; r->path; r++) {
+        sl_buf_puts(&b, r == routes ? "{\"method\":" : ",{\"method\":");
+        sl_buf_json_string(&b, r->method);
+        sl_buf_puts(&b, ",\"path\":");
+        sl_buf_json_string(&b, r->path);
+        sl_buf_puts(&b, ",\"doc\":");
+        sl_buf_json_string(&b, r->doc);
+        sl_buf_puts(&b, "}");
+    }
+    sl_buf_puts(&b, "]}");
+    reply_json(ex, 200, &b);
+}
+
+static void get_healthz(srv_app *app, srv_ex *ex)
+{
+    size_t queued = 0, busy = 0, workers = 0;
+    sl_pool_stats(app->pool, &queued, &busy, &workers);
+    int stopping = atomic_load(&app->stopping);
+    sl_buf b = {0};
+    sl_buf_printf(&b, "{\"status\":\"%s\",\"models\":%zu,\"workers\":%zu,\"busy\":%zu,"
+                      "\"queued\":%zu,\"queue_capacity\":%zu,\"streams\":%zu,"
+                      "\"sweeps\":%s,\"dds\":\"not_built\"}",
+                  stopping ? "stopping" : "ok", sl_model_count(), workers, busy, queued,
+                  app->cfg->queue, srv_http_streams(app), app->sweeps ? "true" : "false");
+    reply_json(ex, stopping ? 503 : 200, &b);
+}
+
+static void get_metrics(srv_app *app, srv_ex *ex)
+{
+    sl_buf b = {0};
+    srv_metrics_render(app->metrics, app, &b);
+    srv_ex_reply(ex, 200, "text/plain; version=0.0.4; charset=utf-8", &b);
+}
+
+static void get_models(srv_app *app, srv_ex *ex)
+{
+    (void)app;
+    sl_buf b = {0};
+    sl_json_models(&b);
+    reply_json(ex, 200, &b);
+}
+
+static void get_model(srv_app *app, srv_ex *ex)
+{
+    (void)app;
+    const sl_model *m = sl_model_find(srv_ex_arg(ex, 0));
+    if (m == NULL) {
+        sl_error err;
+        sl_error_set(&err, SL_ENOTFOUND, "name", "unknown model '%s' (GET /v1/models lists "
+                     "them)", srv_ex_arg(ex, 0));
+        srv_ex_reply_error(ex, &err);
+        return;
+    }
+    sl_buf b = {0};
+    sl_json_model(&b, m);
+    reply_json(ex, 200, &b);
+}
+
+/* Which stream format the Accept header asks for, or -1 for the plain result document. */
+static int stream_format(const char *accept)
+{
+    if (accept == NULL)
+        return -1;
+    if (strstr(accept, "application/x-ndjson") || strstr(accept, "application/jsonl"))
+        return SRV_STREAM_NDJSON;
+    if (strstr(accept, "text/event-stream"))
+        return SRV_STREAM_SSE;
+    return -1;
+}
+
+static void add_run_headers(srv_ex *ex, const char *id)
+{
+    char loc[64];
+    snprintf(loc, sizeof loc, "/v1/runs/%s", id);
+    srv_ex_add_header(ex, "Location", loc);
+    srv_ex_add_header(ex, "X-Run-Id", id);
+}
+
+/* Deferred half of POST /v1/runs: the job has finished; answer with its document. */
+static void run_finished(srv_app *app, srv_ex *ex, void *arg)
+{
+    (void)app;
+    srv_job *job = arg;
+    sl_buf b = {0};
+    int status = srv_job_reply(job, &b);
+    add_run_headers(ex, srv_job_id(job));
+    if (status == 429)
+        srv_ex_add_header(ex, "Retry-After", "1");
+    reply_json(ex, status, &b);
+    srv_job_unref(job);
+}
+
+static void post_run(srv_app *app, srv_ex *ex)
+{
+    if (refuse_when_stopping(app, ex))
+        return;
+    size_t len;
+    const char *body = srv_ex_body(ex, &len);
+    sl_request req;
+    sl_error err;
+    sl_error_clear(&err);
+    if (sl_json_parse_request(body, len, NULL, &req, &err) != 0 ||
+        srv_jobs_limit(app->jobs, &req, &err) != 0) {
+        srv_ex_reply_error(ex, &err);
+        return;
+    }
+    srv_job *job = NULL;
+    int format = stream_format(srv_ex_header(ex, "Accept"));
+    if (format >= 0) {
+        if (srv_http_streams(app) >= app->cfg->max_streams) {
+            sl_error_set(&err, SL_EBUSY, "", "%zu streams are open, the limit is %zu; retry "
+                         "later", srv_http_streams(app), app->cfg->max_streams);
+            srv_ex_reply_error(ex, &err);
+            return;
+        }
+        srv_stream *s = srv_stream_create(format, app->cfg->stream_buffer,
+                                          app->cfg->stream_stall_s, app->cfg->stream_batch);
+        if (s == NULL) {
+            sl_error_set(&err, SL_ENOMEM, "", "out of memory creating a stream");
+            srv_ex_reply_error(ex, &err);
+            return;
+        }
+        if (srv_jobs_start(app->jobs, &req, s, NULL, NULL, &job, &err) != 0) {
+            srv_stream_close_reader(s);
+            srv_ex_reply_error(ex, &err);
+            return;
+        }
+        add_run_headers(ex, srv_job_id(job));
+        srv_ex_reply_stream(ex, s, format == SRV_STREAM_SSE ? "text/event-stream"
+                                                            : "application/x-ndjson");
+        srv_job_unref(job);
+        return;
+    }
+    const char *wait = srv_ex_query(ex, "wait");
+    if (wait && (strcmp(wait, "false") == 0 || strcmp(wait, "0") == 0)) {
+        if (srv_jobs_start(app->jobs, &req, NULL, NULL, NULL, &job, &err) != 0) {
+            srv_ex_reply_error(ex, &err);
+            return;
+        }
+        add_run_headers(ex, srv_job_id(job));
+        sl_buf b = {0};
+        srv_job_json(job, &b);
+        srv_job_unref(job);
+        reply_json(ex, 202, &b);
+        return;
+    }
+    if (srv_jobs_start(app->jobs, &req, NULL, srv_ex_wake, ex, &job, &err) != 0) {
+        srv_ex_reply_error(ex, &err);
+        return;
+    }
+    srv_ex_defer(ex, run_finished, job);
+}
+
+static srv_job *find_run(srv_app *app, srv_ex *ex)
+{
+    srv_job *job = srv_jobs_find(app->jobs, srv_ex_arg(ex, 0));
+    if (job == NULL) {
+        sl_error err;
+        sl_error_set(&err, SL_ENOTFOUND, "id", "no run '%s' (finished runs are kept until %zu "
+                     "newer ones have finished)", srv_ex_arg(ex, 0), app->cfg->keep_jobs);
+        srv_ex_reply_error(ex, &err);
+    }
+    return job;
+}
+
+static void get_run(srv_app *app, srv_ex *ex)
+{
+    srv_job *job = find_run(app, ex);
+    if (job == NULL)
+        return;
+    sl_buf b = {0};
+    srv_job_json(job, &b);
+    srv_job_unref(job);
+    reply_json(ex, 200, &b);
+}
+
+static void delete_run(srv_app *app, srv_ex *ex)
+{
+    srv_job *job = find_run(app, ex);
+    if (job == NULL)
+        return;
+    srv_job_state before = srv_job_cancel(job);
+    sl_buf b = {0};
+    srv_job_json(job, &b);
+    srv_job_unref(job);
+    /* 202: the cancel flag is raised and the run ends shortly; 200: it had already ended. */
+    reply_json(ex, before < SRV_JOB_DONE ? 202 : 200, &b);
+}
+
+static int sweeps_built(srv_app *app, srv_ex *ex)
+{
+    if (app->sweeps)
+        return 1;
+    srv_ex_reply_status(ex, 501, "not_implemented", NULL,
+                        "sweeps are not built into this steerlabd (lib/run/sweep.c missing)");
+    return 0;
+}
+
+static void post_sweep(srv_app *app, srv_ex *ex)
+{
+    if (refuse_when_stopping(app, ex) || !sweeps_built(app, ex))
+        return;
+    size_t len;
+    const char *body = srv_ex_body(ex, &len);
+    char id[32];
+    sl_error err;
+    sl_error_clear(&err);
+    sl_buf b = {0};
+    if (srv_sweeps_start(app->sweeps, body, len, id, sizeof id, &b, &err) != 0) {
+        sl_buf_free(&b);
+        srv_ex_reply_error(ex, &err);
+        return;
+    }
+    char loc[64];
+    snprintf(loc, sizeof loc, "/v1/sweeps/%s", id);
+    srv_ex_add_header(ex, "Location", loc);
+    reply_json(ex, 202, &b);
+}
+
+static void show_sweep(srv_app *app, srv_ex *ex, int cancel)
+{
+    if (!sweeps_built(app, ex))
+        return;
+    const char *fmt = srv_ex_query(ex, "format");
+    const char *table = srv_ex_query(ex, "table");
+    int format = 0;
+    if (fmt && strcmp(fmt, "csv") == 0)
+        format = table && strcmp(table, "analyses") == 0 ? 2 : 1;
+    else if (fmt && strcmp(fmt, "json") != 0) {
+        srv_ex_reply_status(ex, 400, "parse_error", "format",
+                            "format = '%s' is not one of json, csv", fmt);
+        return;
+    }
+    if (table && strcmp(table, "cases") != 0 && strcmp(table, "analyses") != 0) {
+        srv_ex_reply_status(ex, 400, "parse_error", "table",
+                            "table = '%s' is not one of cases, analyses", table);
+        return;
+    }
+    sl_error err;
+    sl_buf b = {0};
+    if (srv_sweeps_show(app->sweeps, srv_ex_arg(ex, 0), format, cancel, &b, &err) != 0) {
+        sl_buf_free(&b);
+        srv_ex_reply_error(ex, &err);
+        return;
+    }
+    srv_ex_reply(ex, cancel ? 202 : 200, format ? "text/csv; charset=utf-8" : "application/json",
+                 &b);
+}
+
+static void get_sweep(srv_app *app, srv_ex *ex) { show_sweep(app, ex, 0); }
+static void delete_sweep(srv_app *app, srv_ex *ex) { show_sweep(app, ex, 1); }

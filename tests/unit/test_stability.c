@@ -1,0 +1,508 @@
+/* test_stability.c — the `stability` model (lib/models/stability.c) against its paper,
+ * "Study on Caster Angle and Steering Stability of Racing Car" (seed 004), through the public
+ * contract only (sl_model_find, sl_run).
+ *
+ * Independent closed forms used as references (derived in lib/models/stability.md from the
+ * characteristic quartic of eq. 3 + eq. 4 with I_z = m·a·b, no damping, linear_2dof):
+ *   ξ0 = I_δ (a C1 + b C2) / (C1 m a b)                                   [m]
+ *   exact minimum trail at speed v:   ξ_min = ξ0 (2 − C2 l² / (m a v²)) / f, and ξ > 0
+ *   eq. 8 as printed:                 R sin α + ξ1 = ξ0 (2 − C2 l² / (m a v²))   (f = 1)
+ *   critical speed for trail ξ:       v_c = sqrt( C2 l² / (m a (2 − f ξ / ξ0)) ), 0 < fξ/ξ0 < 2
+ *   steady-state yaw gains:           r/δ = (v/l) / (1 + K v²), K = m (b/C1 − a/C2) / l²
+ *                                     r/T = l / (f ξ m v b)
+ * Table 1 values are typed here again (not read from the model) so a wrong default fails. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "steerlab/params.h"
+#include "steerlab/registry.h"
+#include "steerlab/run.h"
+
+#define PI 3.14159265358979323846
+#define DEG (PI / 180.0)
+
+/* Table 1 */
+static const double T1_M = 1600, T1_A = 1.35, T1_B = 1.30, T1_C1 = 44950, T1_C2 = 55060,
+                    T1_ID = 30, T1_R = 0.37;
+#define T1_L (T1_A + T1_B)
+
+static const sl_model *model(void)
+{
+    const sl_model *m = sl_model_find("stability");
+    assert_non_null(m);
+    return m;
+}
+
+static double xi0(void) { return T1_ID * (T1_A * T1_C1 + T1_B * T1_C2) / (T1_C1 * T1_M * T1_A * T1_B); }
+
+static double speed_term(double kph)
+{
+    double v = kph / 3.6;
+    return 2 - T1_C2 * T1_L * T1_L / (T1_M * T1_A * v * v);
+}
+
+/* Collects the yaw-rate channel and frame times. */
+typedef struct collect {
+    int yaw;   /* channel index */
+    long n, cap;
+    double *t, *r;
+} collect;
+
+static int collect_frame(void *ctx, double t, const double *values, size_t n)
+{
+    collect *c = ctx;
+    assert_true((size_t)c->yaw < n);
+    if (c->n == c->cap) {
+        c->cap = c->cap ? 2 * c->cap : 1024;
+        c->t = realloc(c->t, (size_t)c->cap * sizeof *c->t);
+        c->r = realloc(c->r, (size_t)c->cap * sizeof *c->r);
+        assert_non_null(c->t);
+        assert_non_null(c->r);
+    }
+    c->t[c->n] = t;
+    c->r[c->n] = values[c->yaw];
+    c->n++;
+    return 0;
+}
+
+static void collect_free(collect *c)
+{
+    free(c->t);
+    free(c->r);
+    memset(c, 0, sizeof *c);
+}
+
+/* Runs the model with "name=value" overrides (NULL-terminated list of strings); metrics into
+ * m (model->nmetrics), frames into c when non-NULL. duration/rtol 0 = model defaults. */
+static void run_with(double *metrics, collect *c, double duration, double rtol,
+                     const char *const *sets)
+{
+    const sl_model *m = model();
+    double p[SL_MAX_PARAMS];
+    sl_error err;
+    sl_params_defaults(m, p);
+    for (size_t i = 0; sets && sets[i]; i++) {
+        int rc = sl_params_set_assignment(m, p, sets[i], &err);
+        if (rc != 0)
+            fail_msg("%s: %s", sets[i], err.message);
+    }
+    sl_run_options opt;
+    sl_run_options_init(&opt, m);
+    if (duration > 0)
+        opt.duration_s = duration;
+    opt.rtol = rtol;
+    if (rtol > 0)
+        opt.atol = rtol * 1e-3;
+    sl_sink sink = {.frame = collect_frame, .ctx = c};
+    if (c)
+        c->yaw = sl_channel_index(m, "yaw_rate_deg_per_s");
+    int rc = sl_run(m, p, &opt, c ? &sink : NULL, metrics, &err);
+    if (rc != 0)
+        fail_msg("run failed: %s", err.message);
+}
+
+static double metric(const double *metrics, const char *name)
+{
+    int i = sl_metric_index(model(), name);
+    if (i < 0)
+        fail_msg("metric %s missing", name);
+    return metrics[i];
+}
+
+#define SETS(...) ((const char *const[]){__VA_ARGS__, NULL})
+
+/* The names the issue, the tests and the bars rely on exist, with units. */
+static void test_names(void **state)
+{
+    (void)state;
+    const sl_model *m = model();
+    const char *params[] = {"speed_kph", "caster_deg", "pneumatic_trail_mm", "trail_factor",
+                            "steer_damping_nms_per_rad", "input"};
+    const char *metrics[] = {"stable", "max_real_eig_per_s", "critical_speed_kph",
+                             "min_caster_deg", "min_caster_eq8_deg", "yaw_gain_ss",
+                             "overshoot_pct", "peak_time_s", "reaction_time_s"};
+    for (size_t i = 0; i < SL_COUNT(params); i++)
+        assert_true(sl_param_index(m, params[i]) >= 0);
+    for (size_t i = 0; i < SL_COUNT(metrics); i++)
+        assert_true(sl_metric_index(m, metrics[i]) >= 0);
+    assert_int_equal(m->params[sl_param_index(m, "input")].kind, SL_CHOICE);
+    for (size_t i = 0; i < m->nparams; i++) {
+        assert_non_null(m->params[i].unit);
+        assert_true(strlen(m->params[i].doc) > 10);
+    }
+    for (size_t i = 0; i < m->nchannels; i++)
+        assert_true(strlen(m->channels[i].unit) > 0);
+    assert_true(m->default_duration_s == 10);
+}
+
+/* Defaults run; exactly sl_frame_count frames at t_n = n / rate. */
+static void test_frames(void **state)
+{
+    (void)state;
+    double mt[SL_MAX_METRICS];
+    collect c = {0};
+    run_with(mt, &c, 0, 0, NULL);
+    const sl_model *m = model();
+    long n = sl_frame_count(m->default_duration_s, m->default_sample_rate_hz);
+    assert_int_equal(c.n, n);
+    for (long k = 0; k < c.n; k++)
+        assert_true(c.t[k] == (double)k / m->default_sample_rate_hz);
+    assert_true(c.r[0] == 0); /* straight running before the step */
+    collect_free(&c);
+}
+
+/* Sign convention: the default car (Table 1, 3.82° caster, ξ1 = 0) is stable at moderate
+ * speed (Fig. 3: the required caster is small at low speed). A sign error in the aligning
+ * moment or the tyre forces makes these unstable. A negative total trail must be unstable
+ * (the kingpin moment then steers the wheels further out). */
+static void test_stable_at_moderate_speed(void **state)
+{
+    (void)state;
+    double mt[SL_MAX_METRICS];
+    const char *speeds[] = {"speed_kph=30", "speed_kph=40", "speed_kph=60"};
+    for (size_t i = 0; i < SL_COUNT(speeds); i++) {
+        run_with(mt, NULL, 0, 0, SETS(speeds[i]));
+        assert_true(metric(mt, "stable") == 1);
+        assert_true(metric(mt, "max_real_eig_per_s") < 0);
+        assert_true(metric(mt, "min_damping_ratio") > 0);
+    }
+    run_with(mt, NULL, 0, 0, SETS("speed_kph=40", "caster_deg=0", "pneumatic_trail_mm=-5"));
+    assert_true(metric(mt, "stable") == 0);
+    assert_true(metric(mt, "max_real_eig_per_s") > 0);
+}
+
+/* Eq. 8 against the exact boundary (eigenvalues). With trail_factor 1 (and eq. 3's I_z =
+ * m·a·b, no damping) eq. 8 is exactly the Hurwitz boundary of eq. 7: the two minimum casters
+ * agree to the bisection tolerance (0.001°; 0.002° allowed for the midpoint). With eq. 4's
+ * factor 2 the exact minimum trail is half of eq. 8's: R sin α_exact + ξ1 = (R sin α_eq8 +
+ * ξ1)/2, checked to 0.01 mm (0.001° of caster is 0.0065 mm of trail). */
+static void test_eq8_vs_exact(void **state)
+{
+    (void)state;
+    double mt[SL_MAX_METRICS];
+    const char *speeds[] = {"speed_kph=50", "speed_kph=80", "speed_kph=100", "speed_kph=140"};
+    const char *trails[] = {"pneumatic_trail_mm=-5", "pneumatic_trail_mm=0",
+                            "pneumatic_trail_mm=20"};
+    for (size_t i = 0; i < SL_COUNT(speeds); i++)
+        for (size_t j = 0; j < SL_COUNT(trails); j++) {
+            double xi1 = atof(strchr(trails[j], '=') + 1) * 1e-3;
+            run_with(mt, NULL, 0.01, 0, SETS(speeds[i], trails[j], "trail_factor=1"));
+            double exact = metric(mt, "min_caster_deg"), eq8 = metric(mt, "min_caster_eq8_deg");
+            assert_true(fabs(exact - eq8) < 0.002);
+            /* eq. 8 evaluated here from Table 1 */
+            double kph = atof(strchr(speeds[i], '=') + 1);
+            double ref = asin((xi0() * speed_term(kph) - xi1) / T1_R) / DEG;
+            assert_true(fabs(eq8 - ref) < 1e-9);
+
+            run_with(mt, NULL, 0.01, 0, SETS(speeds[i], trails[j]));
+            double exact2 = metric(mt, "min_caster_deg");
+            double trail_exact = T1_R * sin(exact2 * DEG) + xi1;
+            double trail_eq8 = T1_R * sin(metric(mt, "min_caster_eq8_deg") * DEG) + xi1;
+            assert_true(fabs(trail_exact - 0.5 * trail_eq8) < 1e-5);
+        }
+}
+
+/* Critical speed (bracketing + bisection to 0.01 km/h) against the closed form, and the
+ * eigenvalues' sign on either side of it. Default car: 3.82°, ξ1 = 0, f = 2. */
+static void test_critical_speed(void **state)
+{
+    (void)state;
+    double mt[SL_MAX_METRICS];
+    run_with(mt, NULL, 0.01, 0, NULL);
+    double xi = T1_R * sin(3.82 * DEG);
+    double vc = sqrt(T1_C2 * T1_L * T1_L / (T1_M * T1_A * (2 - 2 * xi / xi0()))) * 3.6;
+    double got = metric(mt, "critical_speed_kph");
+    assert_true(fabs(got - vc) < 0.01);
+    char below[64], above[64];
+    snprintf(below, sizeof below, "speed_kph=%.6f", got - 0.02);
+    snprintf(above, sizeof above, "speed_kph=%.6f", got + 0.02);
+    run_with(mt, NULL, 0.01, 0, SETS(below));
+    assert_true(metric(mt, "max_real_eig_per_s") < 0);
+    run_with(mt, NULL, 0.01, 0, SETS(above));
+    assert_true(metric(mt, "max_real_eig_per_s") > 0);
+    /* 5° (§5's modified car): f ξ / ξ0 > 2, stable at every speed → none in 0…300 km/h */
+    run_with(mt, NULL, 0.01, 0, SETS("caster_deg=5"));
+    assert_true(isnan(metric(mt, "critical_speed_kph")));
+    run_with(mt, NULL, 0.01, 0, SETS("caster_deg=5", "speed_kph=300"));
+    assert_true(metric(mt, "stable") == 1);
+    /* negative trail: unstable at every speed → none */
+    run_with(mt, NULL, 0.01, 0, SETS("caster_deg=-2"));
+    assert_true(isnan(metric(mt, "critical_speed_kph")));
+    /* steering damping raises the critical speed (eq. 4 without damping is the worst case) */
+    run_with(mt, NULL, 0.01, 0, SETS("steer_damping_nms_per_rad=20"));
+    assert_true(metric(mt, "critical_speed_kph") > got + 1);
+}
+
+/* Table 3 (minimum caster at 30/40/50/60/80 km/h) is not reproducible from eq. 8 and Table 1
+ * with any ξ1 of the stated −5…20 mm (see stability.md for all readings tried). Printed here
+ * beside the model for the record; asserted is what the physics guarantees:
+ *  - the exact minimum caster never falls as speed rises, and rises strictly above the speed
+ *    where eq. 8's bracket (2 − C2 l²/(m a v²)) turns positive (34.06 km/h), for every ξ1 of
+ *    the range;
+ *  - Table 3's 80 km/h verdicts of §5 (3.82° unstable, 5° stable): with eq. 4's factor 2 both
+ *    hold exactly for ξ1 < ξ1* = ξ0·speed_term/2 − R sin 3.82° ≈ 1.09 mm, i.e. on −5…1.09 mm
+ *    of the paper's range; at ξ1 = 20 mm the 3.82° car is stable. */
+static void test_table3(void **state)
+{
+    (void)state;
+    static const double kph[] = {30, 40, 50, 60, 80};
+    static const double table3[] = {0.84, 1.56, 2.34, 2.91, 4.68};
+    static const double xi1s[] = {-5, 0, 20};
+    double mt[SL_MAX_METRICS];
+    char s_speed[64], s_trail[64];
+    printf("Table 3 vs model (min caster, deg): speed | paper | exact f=2 at xi1 -5/0/20 mm | "
+           "eq.8 at xi1 -5/0/20 mm\n");
+    for (size_t i = 0; i < SL_COUNT(kph); i++) {
+        double ex[3], e8[3];
+        for (size_t j = 0; j < SL_COUNT(xi1s); j++) {
+            snprintf(s_speed, sizeof s_speed, "speed_kph=%g", kph[i]);
+            snprintf(s_trail, sizeof s_trail, "pneumatic_trail_mm=%g", xi1s[j]);
+            run_with(mt, NULL, 0.01, 0, SETS(s_speed, s_trail));
+            ex[j] = metric(mt, "min_caster_deg");
+            e8[j] = metric(mt, "min_caster_eq8_deg");
+        }
+        printf("  %3.0f km/h | %5.2f | %6.2f %6.2f %6.2f | %6.2f %6.2f %6.2f\n", kph[i],
+               table3[i], ex[0], ex[1], ex[2], e8[0], e8[1], e8[2]);
+    }
+
+    for (size_t j = 0; j < SL_COUNT(xi1s); j++) {
+        double prev = -INFINITY;
+        for (double v = 20; v <= 140; v += 10) {
+            snprintf(s_speed, sizeof s_speed, "speed_kph=%g", v);
+            snprintf(s_trail, sizeof s_trail, "pneumatic_trail_mm=%g", xi1s[j]);
+            run_with(mt, NULL, 0.01, 0, SETS(s_speed, s_trail));
+            double a = metric(mt, "min_caster_deg");
+            assert_true(a >= prev - 0.002);
+            if (v > 35)
+                assert_true(a > prev + 0.01);
+            prev = a;
+        }
+    }
+
+    /* the 80 km/h verdicts */
+    double xi1_star = xi0() * speed_term(80) / 2 - T1_R * sin(3.82 * DEG);
+    assert_true(xi1_star > 1.0e-3 && xi1_star < 1.2e-3);
+    const char *ok_trails[] = {"pneumatic_trail_mm=-5", "pneumatic_trail_mm=0",
+                               "pneumatic_trail_mm=1"};
+    for (size_t j = 0; j < SL_COUNT(ok_trails); j++) {
+        run_with(mt, NULL, 0.01, 0, SETS("speed_kph=80", "caster_deg=3.82", ok_trails[j]));
+        assert_true(metric(mt, "stable") == 0);
+        run_with(mt, NULL, 0.01, 0, SETS("speed_kph=80", "caster_deg=5", ok_trails[j]));
+        assert_true(metric(mt, "stable") == 1);
+    }
+    run_with(mt, NULL, 0.01, 0, SETS("speed_kph=80", "caster_deg=3.82", "pneumatic_trail_mm=1.2"));
+    assert_true(metric(mt, "stable") == 1);
+    run_with(mt, NULL, 0.01, 0, SETS("speed_kph=80", "caster_deg=3.82", "pneumatic_trail_mm=20"));
+    assert_true(metric(mt, "stable") == 1);
+}
+
+/* Closed-form steady-state yaw gain against the simulated steady state, relative 1e-6: runs of
+ * 60 s with rtol 1e-10 (the slowest stable mode here decays at ≥ 1.1 /s, so the transient is
+ * below e^−60 of the step by then). Also against the textbook forms typed above. */
+static void test_yaw_gain(void **state)
+{
+    (void)state;
+    double mt[SL_MAX_METRICS];
+    collect c = {0};
+
+    /* wheel angle: 30° through ratio 15 at 80 km/h, caster irrelevant (steering held) */
+    run_with(mt, &c, 60, 1e-10, SETS("input=wheel_angle", "caster_deg=5"));
+    double gain = metric(mt, "yaw_gain_ss");
+    double r_sim = c.r[c.n - 1] * DEG / (30 * DEG);
+    assert_true(fabs(r_sim - gain) < 1e-6 * fabs(gain));
+    double v = 80 / 3.6, k = T1_M * (T1_B / T1_C1 - T1_A / T1_C2) / (T1_L * T1_L);
+    assert_true(fabs(gain - v / T1_L / (1 + k * v * v) / 15) < 1e-12 * gain);
+    collect_free(&c);
+
+    /* kingpin torque: 20 N·m at 80 km/h, caster 5° */
+    run_with(mt, &c, 60, 1e-10, SETS("caster_deg=5"));
+    gain = metric(mt, "yaw_gain_ss");
+    r_sim = c.r[c.n - 1] * DEG / 20;
+    assert_true(fabs(r_sim - gain) < 1e-6 * fabs(gain));
+    double xi = T1_R * sin(5 * DEG);
+    assert_true(fabs(gain - T1_L / (2 * xi * T1_M * v * T1_B)) < 1e-12 * gain);
+    collect_free(&c);
+
+    /* eq. 2 (camber thrust, roll load transfer): closed form vs simulation, both inputs */
+    run_with(mt, &c, 60, 1e-10, SETS("caster_deg=5", "vehicle_model=camber_roll"));
+    gain = metric(mt, "yaw_gain_ss");
+    assert_true(fabs(c.r[c.n - 1] * DEG / 20 - gain) < 1e-6 * fabs(gain));
+    collect_free(&c);
+    run_with(mt, &c, 60, 1e-10, SETS("input=wheel_angle", "vehicle_model=camber_roll"));
+    gain = metric(mt, "yaw_gain_ss");
+    assert_true(fabs(c.r[c.n - 1] / 30 - gain) < 1e-6 * fabs(gain));
+    collect_free(&c);
+}
+
+/* The time history agrees with the eigen-analysis: the default car (3.82°, 80 km/h, unstable,
+ * λ_max > 0) diverges at the eigenvalue's rate — the envelope of r − r_ss over 15…20 s is
+ * e^(10 λ) times that over 5…10 s, within 10 % on the exponent (the window maxima sit within
+ * half a period of the envelope); a stable car settles. */
+static double window_max_dev(const collect *c, double t0, double t1, double r_ss)
+{
+    double mx = 0;
+    for (long k = 0; k < c->n; k++)
+        if (c->t[k] >= t0 && c->t[k] <= t1)
+            mx = fmax(mx, fabs(c->r[k] - r_ss));
+    return mx;
+}
+
+static void test_history_matches_eigenvalues(void **state)
+{
+    (void)state;
+    double mt[SL_MAX_METRICS];
+    collect c = {0};
+    run_with(mt, &c, 20, 0, NULL);
+    double lambda = metric(mt, "max_real_eig_per_s");
+    assert_true(lambda > 0.05);
+    assert_true(isnan(metric(mt, "yaw_gain_ss")));
+    /* r_ss of the closed form r/T = l/(f ξ m v b), in deg/s */
+    double r_ss = T1_L / (2 * T1_R * sin(3.82 * DEG) * T1_M * (80 / 3.6) * T1_B) * 20 / DEG;
+    double early = window_max_dev(&c, 5, 10, r_ss), late = window_max_dev(&c, 15, 20, r_ss);
+    double rate = log(late / early) / 10;
+    assert_true(fabs(rate - lambda) < 0.1 * lambda);
+    collect_free(&c);
+
+    run_with(mt, &c, 20, 0, SETS("caster_deg=5"));
+    assert_true(metric(mt, "stable") == 1);
+    double ss = metric(mt, "yaw_gain_ss") * 20 / DEG;
+    assert_true(window_max_dev(&c, 19, 20, ss) < 1e-4 * fabs(ss));
+    collect_free(&c);
+
+    /* wheel-angle input: the steering is held, so the free-control instability does not reach
+     * the integrated (fixed-control) system, which settles */
+    run_with(mt, &c, 20, 0, SETS("input=wheel_angle"));
+    assert_true(metric(mt, "stable") == 0);
+    assert_true(metric(mt, "response_max_real_eig_per_s") < 0);
+    ss = metric(mt, "yaw_gain_ss") * 30;
+    assert_true(window_max_dev(&c, 19, 20, ss) < 1e-4 * fabs(ss));
+    collect_free(&c);
+}
+
+/* The paper's claim (§1, §5): yaw-rate overshoot and reaction time fall as caster rises, at 80
+ * and 100 km/h. It holds for the kingpin-torque step (steering free) over the stable casters
+ * 5…20°; for the steering-wheel angle step with the steering held the caster does not enter
+ * the integrated equations at all, so both are independent of caster — the claim does not
+ * hold there. */
+static void test_overshoot_claim(void **state)
+{
+    (void)state;
+    static const double casters[] = {5, 6, 8, 10, 15, 20};
+    double mt[SL_MAX_METRICS];
+    char s_speed[64], s_caster[64];
+    for (int sp = 80; sp <= 100; sp += 20) {
+        double prev_os = INFINITY, prev_rt = INFINITY, os0 = NAN, rt0 = NAN;
+        snprintf(s_speed, sizeof s_speed, "speed_kph=%d", sp);
+        for (size_t i = 0; i < SL_COUNT(casters); i++) {
+            snprintf(s_caster, sizeof s_caster, "caster_deg=%g", casters[i]);
+            run_with(mt, NULL, 0, 0, SETS(s_speed, s_caster));
+            assert_true(metric(mt, "stable") == 1);
+            double os = metric(mt, "overshoot_pct"), rt = metric(mt, "reaction_time_s");
+            assert_true(os < prev_os);
+            assert_true(rt < prev_rt);
+            assert_true(metric(mt, "peak_time_s") > rt);
+            prev_os = os;
+            prev_rt = rt;
+
+            run_with(mt, NULL, 0, 0, SETS(s_speed, s_caster, "input=wheel_angle"));
+            double wos = metric(mt, "overshoot_pct"), wrt = metric(mt, "reaction_time_s");
+            if (i == 0) {
+                os0 = wos;
+                rt0 = wrt;
+            }
+            assert_true(fabs(wos - os0) <= 1e-9 * fabs(os0));
+            assert_true(fabs(wrt - rt0) <= 1e-9 * rt0);
+        }
+    }
+}
+
+/* Overshoot, peak time and reaction time at the default 100 Hz (parabolic peak, linear 90 %
+ * crossing between frames) against the same response sampled at 20 kHz and read directly by
+ * this test (largest sample, first sample at or above 90 %): peak and reaction times within
+ * 1e-4 s (half the 20 kHz step plus the 100 Hz interpolation error), overshoot within 0.05
+ * percentage points. */
+static void test_response_metrics(void **state)
+{
+    (void)state;
+    const char *inputs[] = {"input=kingpin_torque", "input=wheel_angle"};
+    for (size_t i = 0; i < SL_COUNT(inputs); i++) {
+        double mt[SL_MAX_METRICS], fine[SL_MAX_METRICS];
+        run_with(mt, NULL, 0, 0, SETS("caster_deg=8", inputs[i]));
+        collect c = {0};
+        const sl_model *m = model();
+        double p[SL_MAX_PARAMS];
+        sl_error err;
+        sl_params_defaults(m, p);
+        assert_int_equal(sl_params_set_assignment(m, p, "caster_deg=8", &err), 0);
+        assert_int_equal(sl_params_set_assignment(m, p, inputs[i], &err), 0);
+        sl_run_options opt;
+        sl_run_options_init(&opt, m);
+        opt.sample_rate_hz = 20000;
+        c.yaw = sl_channel_index(m, "yaw_rate_deg_per_s");
+        sl_sink sink = {.frame = collect_frame, .ctx = &c};
+        assert_int_equal(sl_run(m, p, &opt, &sink, fine, &err), 0);
+        double u = i == 0 ? 20 : 30 * DEG;
+        double r_ss = metric(mt, "yaw_gain_ss") * u / DEG;
+        long kmax = 0, k90 = -1;
+        for (long k = 0; k < c.n; k++) {
+            if (c.r[k] / r_ss > c.r[kmax] / r_ss)
+                kmax = k;
+            if (k90 < 0 && c.r[k] / r_ss >= 0.9)
+                k90 = k;
+        }
+        assert_true(k90 > 0);
+        double os = (c.r[kmax] / r_ss - 1) * 100;
+        assert_true(os > 0);
+        assert_true(fabs(metric(mt, "overshoot_pct") - os) < 0.05);
+        assert_true(fabs(metric(mt, "peak_time_s") - c.t[kmax]) < 1e-4);
+        assert_true(fabs(metric(mt, "reaction_time_s") - c.t[k90]) < 1e-4);
+        collect_free(&c);
+    }
+}
+
+/* camber_roll with zero camber thrust is the linear 2-DOF car; bad values are rejected. */
+static void test_variants_and_validation(void **state)
+{
+    (void)state;
+    const sl_model *m = model();
+    double a[SL_MAX_METRICS], b[SL_MAX_METRICS];
+    run_with(a, NULL, 0, 0, SETS("caster_deg=6"));
+    run_with(b, NULL, 0, 0, SETS("caster_deg=6", "vehicle_model=camber_roll",
+                                 "camber_thrust_per_rad=0"));
+    for (size_t i = 0; i < m->nmetrics; i++)
+        assert_true((isnan(a[i]) && isnan(b[i])) || a[i] == b[i]);
+    run_with(b, NULL, 0, 0, SETS("caster_deg=6", "vehicle_model=camber_roll"));
+    assert_true(metric(b, "yaw_gain_ss") != metric(a, "yaw_gain_ss"));
+
+    double p[SL_MAX_PARAMS];
+    sl_error err;
+    sl_params_defaults(m, p);
+    assert_int_equal(sl_params_set_text(m, p, "speed_kph", "0", &err), SL_EPARAM);
+    assert_int_not_equal(sl_params_set_text(m, p, "input", "banana", &err), 0);
+    assert_int_equal(sl_params_set_text(m, p, "input", "wheel_angle", &err), 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_names),
+        cmocka_unit_test(test_frames),
+        cmocka_unit_test(test_stable_at_moderate_speed),
+        cmocka_unit_test(test_eq8_vs_exact),
+        cmocka_unit_test(test_critical_speed),
+        cmocka_unit_test(test_table3),
+        cmocka_unit_test(test_yaw_gain),
+        cmocka_unit_test(test_history_matches_eigenvalues),
+        cmocka_unit_test(test_overshoot_claim),
+        cmocka_unit_test(test_response_metrics),
+        cmocka_unit_test(test_variants_and_validation),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
