@@ -24,7 +24,11 @@
 #include <stdio.h>
 #include <string.h>
 
-#ifndef SL_HAVE_DDS
+#include "jobs.h"
+
+/* Without Cyclone DDS (SL_DDS=OFF), or while jobs.h lacks the job-output hook, steerlabd
+ * runs without DDS and says so in its start-up line. */
+#if !defined(SL_HAVE_DDS) || !defined(SRV_HAVE_JOB_OUTPUT)
 
 struct srv_dds {
     int unused;
@@ -46,7 +50,11 @@ void srv_dds_stop(srv_dds *dds, double grace_s)
 const char *srv_dds_describe(const srv_dds *dds, char *buf, size_t n)
 {
     (void)dds;
+#ifdef SL_HAVE_DDS
+    snprintf(buf, n, "no_job_output_hook");
+#else
     snprintf(buf, n, "not_built");
+#endif
     return buf;
 }
 
@@ -62,7 +70,6 @@ const char *srv_dds_describe(const srv_dds *dds, char *buf, size_t n)
 
 #include <dds/dds.h>
 
-#include "jobs.h"
 #include "steerlab.h"
 #include "steerlab_qos.h"
 #include "steerlab/json.h"
@@ -79,6 +86,10 @@ const char *srv_dds_describe(const srv_dds *dds, char *buf, size_t n)
 #define MAX_PACE 1000.0
 #define KEEP_SWEEPS 16        /* finished sweeps kept (their instances stay registered) */
 #define PATH_LEN 1024
+/* Paced mode: wall-clock seconds of frames per batch, 0.8 of the offered deadline — a run
+ * whose throughput drops below 0.8 of its pace (or that stalls) misses the deadline, with
+ * 20 ms left for scheduling jitter of a run on time. */
+#define PACED_SLOT (0.8 * (double)SL_DDS_PACED_DEADLINE * 1e-9)
 
 typedef struct drun drun;
 typedef struct dsweep dsweep;
@@ -294,12 +305,12 @@ static int out_begin(void *ctx, srv_job *job, const sl_run_options *opt, sl_erro
 }
 
 /* Paced mode: waits until frame time t is due on the wall clock, publishing an (empty)
- * batch every half deadline meanwhile so a reader's deadline only lapses when the daemon
+ * batch every PACED_SLOT meanwhile so a reader's deadline only lapses when the daemon
  * really falls behind. Returns like flush_batch. */
 static int pace_wait(drun *r, double t)
 {
     double due = r->t_start + t / r->pace;
-    double half = (double)SL_DDS_PACED_DEADLINE * 1e-9 / 2;
+    double half = PACED_SLOT;
     for (;;) {
         double now = srv_now();
         if (now >= due) {
@@ -323,6 +334,12 @@ static int pace_wait(drun *r, double t)
     }
 }
 
+/* Frames to the buffer; a batch goes out when full, and besides: free running, at least
+ * every FLUSH_S of wall time; paced, at the end of each slot of PACED_SLOT × pace of frame
+ * time, i.e. when the slot's last frame is due on the wall clock. A paced model that computes
+ * at less than 0.8 of the pace completes its slots late, so its batches are more than a
+ * deadline apart and the reader's requested deadline lapses: that is how a bench sees it fall
+ * behind (RunStatus.lag_s says by how much, also for smaller lags). */
 static int out_frame(void *ctx, double t, const double *values, size_t n)
 {
     drun *r = ctx;
@@ -332,8 +349,17 @@ static int out_frame(void *ctx, double t, const double *values, size_t n)
     r->tbuf[r->fill] = t;
     memcpy(r->vbuf + r->fill * r->nch, values, n * sizeof *values);
     r->fill++;
-    double limit = r->pace > 0 ? (double)SL_DDS_PACED_DEADLINE * 1e-9 / 2 : FLUSH_S;
-    if (r->fill == r->batch || srv_now() - r->last_flush >= limit)
+    if (r->fill == r->batch)
+        return flush_batch(r, 0);
+    if (r->pace > 0) {
+        double slot = PACED_SLOT * r->pace; /* frame time */
+        long long next = r->first + (long long)r->fill;                    /* next frame */
+        double t_next = (double)next / r->req.opt.sample_rate_hz;
+        if (floor(t_next / slot) > floor(t / slot))
+            return flush_batch(r, 0);
+        return 0;
+    }
+    if (srv_now() - r->last_flush >= FLUSH_S)
         return flush_batch(r, 0);
     return 0;
 }
@@ -365,6 +391,10 @@ static void out_end(void *ctx, srv_job *job, srv_job_state state, const double *
     int rc = 0;
     if (r->tbuf) { /* begin ran: close the frame stream with a last batch */
         rc = flush_batch(r, 1);
+        /* The writer forgets the instance (its samples still go out): no deadline is
+         * watched for a finished run, and the daemon holds no state per past run. */
+        steerlab_FrameBatch key = {.request_id = r->id};
+        dds_unregister_instance(r->writer, &key);
         if (rc == SL_EIO && state == SRV_JOB_DONE) {
             state = SRV_JOB_FAILED;
             sl_error_set(&err, SL_EIO, "", "the final FrameBatch of %s could not be written",
@@ -574,6 +604,11 @@ static void on_run_request(srv_dds *d, const steerlab_RunRequest *s)
         r->req.opt.channels = r->req.channels;
     r->pace = pace;
     r->batch = batch;
+    if (pace > 0) { /* a paced slot is one batch, so a late slot is a late sample */
+        double per_slot = ceil(req.opt.sample_rate_hz * PACED_SLOT * pace) + 1;
+        if (per_slot > (double)r->batch)
+            r->batch = per_slot < MAX_BATCH ? (size_t)per_slot : MAX_BATCH;
+    }
     r->writer = pace > 0 ? d->wr_paced : d->wr_frames;
     r->state = SL_DDS_QUEUED;
     srv_job_output o = {.begin = out_begin,

@@ -359,11 +359,13 @@ int srv_jobs_start(srv_jobs *jobs, const sl_request *req, srv_stream *stream,
 
     if (stream) {
         srv_stream_ref(stream); /* the writer's */
+        srv_stream_set_cancel(stream, &job->cancel);
         srv_stream_on_close(stream, stream_closed, job);
     }
     if (sl_pool_submit(jobs->app->pool, job_main, job) != 0) {
         if (stream) {
             srv_stream_on_close(stream, NULL, NULL);
+            srv_stream_set_cancel(stream, NULL);
             srv_stream_unref(stream);
         }
         pthread_mutex_lock(&jobs->lock);

@@ -36,6 +36,7 @@ struct srv_stream {
     void (*suspend)(void *);    /* constant once reading starts */
     void (*resume)(void *);     /* constant once reading starts */
     void *waker_arg;            /* constant once reading starts */
+    const atomic_int *cancel;   /* constant once the job runs: the run's cancel flag */
     void (*on_close)(void *);   /* constant once the job runs */
     void *close_arg;            /* constant once the job runs */
     /* Writer-only state (the one worker thread running the job). */
@@ -101,6 +102,13 @@ void srv_stream_unref(srv_stream *s)
 
 int srv_stream_format(const srv_stream *s) { return s->format; }
 
+void srv_stream_set_cancel(srv_stream *s, const atomic_int *cancel)
+{
+    pthread_mutex_lock(&s->lock);
+    s->cancel = cancel;
+    pthread_mutex_unlock(&s->lock);
+}
+
 void srv_stream_on_close(srv_stream *s, void (*fn)(void *arg), void *arg)
 {
     pthread_mutex_lock(&s->lock);
@@ -147,13 +155,23 @@ static int push(srv_stream *s, const char *data, size_t len, int wait)
     memcpy(c->data, data, len);
     int rc = 0;
     pthread_mutex_lock(&s->lock);
-    if (wait && s->queued >= s->cap && !s->aborted && !atomic_load(&s->reader_gone)) {
-        struct timespec until = deadline_after(s->stall_s);
-        while (s->queued >= s->cap && !s->aborted && !atomic_load(&s->reader_gone) && rc == 0)
-            if (pthread_cond_timedwait(&s->room, &s->lock, &until) != 0 && s->queued >= s->cap)
+    if (wait && s->queued >= s->cap) {
+        /* Wait for room in slices of 50 ms, so a raised cancel flag (DELETE, shutdown) ends
+         * the wait promptly too; give up after stall_s. */
+        double until = srv_now() + s->stall_s;
+        while (s->queued >= s->cap && !s->aborted && !atomic_load(&s->reader_gone) &&
+               !(s->cancel && atomic_load(s->cancel)) && rc == 0) {
+            double left = until - srv_now();
+            if (left <= 0) {
                 rc = SL_EIO;
+                break;
+            }
+            struct timespec slice = deadline_after(left < 0.05 ? left : 0.05);
+            pthread_cond_timedwait(&s->room, &s->lock, &slice);
+        }
     }
-    if (rc == 0 && (s->aborted || atomic_load(&s->reader_gone)))
+    if (rc == 0 && (s->aborted || atomic_load(&s->reader_gone) ||
+                    (s->cancel && atomic_load(s->cancel))))
         rc = SL_ECANCELED;
     if (rc == 0) {
         if (s->tail)

@@ -14,6 +14,7 @@
 #ifndef SRV_STREAM_H
 #define SRV_STREAM_H
 
+#include <stdatomic.h>
 #include <stddef.h>
 #include <sys/types.h>
 
@@ -28,6 +29,10 @@ srv_stream *srv_stream_create(int format, size_t cap, double stall_s, size_t bat
 void srv_stream_ref(srv_stream *s);
 void srv_stream_unref(srv_stream *s);
 int srv_stream_format(const srv_stream *s);
+
+/* The run's cancel flag: a writer waiting for room gives up (SL_ECANCELED) once it is raised.
+ * The flag must outlive the writer's use of the stream. */
+void srv_stream_set_cancel(srv_stream *s, const atomic_int *cancel);
 
 /* Called once when the reader closes (before srv_stream_close_reader returns). */
 void srv_stream_on_close(srv_stream *s, void (*fn)(void *arg), void *arg);

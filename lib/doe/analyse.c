@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "steerlab/doe.h"
+#include "steerlab/sensitivity.h"
 
 typedef struct point {
     double key, x, y;
@@ -54,13 +55,15 @@ static size_t group(point *pts, size_t n, level *out)
     return nl;
 }
 
-/* Normalised sensitivity, the signed reading of paper 000 eq. (23):
- *     S_l = ((y_l - y_R) / y_R) / ((P_l - P_R) / P_R)
+/* Normalised sensitivity, the signed reading of paper 000 eq. (23) (steerlab/sensitivity.h,
+ * lib/doe/sensitivity.c — one implementation for the whole library):
+ *     S_l = ((y_l - y_R) / |y_R|) / ((P_l - P_R) / |P_R|)
  * averaged over the levels l with P_l != P_R. The reference (P_R, y_R) is given by the caller
  * when it is known (oat: the base case); otherwise it is the base value with y interpolated
  * linearly between the level means around it (the nearest level when the base lies outside the
  * levels). NaN when P_R or y_R is 0 or not finite, or no level differs from the reference. */
-static double sensitivity(const level *lv, size_t nl, double p_ref, double y_ref)
+static double sensitivity(const level *lv, size_t nl, double p_ref, double y_ref, double *xs,
+                          double *ys)
 {
     if (nl == 0)
         return NAN;
@@ -78,17 +81,12 @@ static double sensitivity(const level *lv, size_t nl, double p_ref, double y_ref
                 }
         }
     }
-    if (!(p_ref != 0 && y_ref != 0 && isfinite(p_ref) && isfinite(y_ref)))
+    for (size_t l = 0; l < nl; l++)
+        xs[l] = lv[l].x, ys[l] = lv[l].y;
+    double mean = NAN;
+    if (sl_sensitivity_normalised(xs, ys, nl, p_ref, y_ref, NULL, &mean, NULL) != 0)
         return NAN;
-    double sum = 0;
-    size_t m = 0;
-    for (size_t l = 0; l < nl; l++) {
-        if (lv[l].x == p_ref)
-            continue;
-        sum += ((lv[l].y - y_ref) / y_ref) / ((lv[l].x - p_ref) / p_ref);
-        m++;
-    }
-    return m ? sum / (double)m : NAN;
+    return mean;
 }
 
 static void set_nan(sl_doe_effect *e)
@@ -133,9 +131,12 @@ int sl_doe_analyse(const sl_caseset *cs, const double *y, sl_doe_analysis *out, 
 
     point *pts = malloc(n * sizeof *pts);
     level *lv = malloc(n * sizeof *lv);
-    if (pts == NULL || lv == NULL) {
+    double *xs = malloc(n * sizeof *xs), *ys = malloc(n * sizeof *ys);
+    if (pts == NULL || lv == NULL || xs == NULL || ys == NULL) {
         free(pts);
         free(lv);
+        free(xs);
+        free(ys);
         return sl_error_set(err, SL_ENOMEM, "", "out of memory analysing %zu cases", n);
     }
     size_t nf = cs->nfactors;
@@ -197,7 +198,7 @@ int sl_doe_analyse(const sl_caseset *cs, const double *y, sl_doe_analysis *out, 
         e->ss = s;
         ss_factors += s;
         e->sensitivity = sensitivity(lv, nl, cs->base[j],
-                                     cs->kind == SL_DESIGN_OAT ? y_base : NAN);
+                                     cs->kind == SL_DESIGN_OAT ? y_base : NAN, xs, ys);
     }
     /* Percent contribution: of the total sum of squares, or for one-at-a-time of the summed
      * factor spreads (its cases share no common variance to split). */
@@ -212,5 +213,7 @@ int sl_doe_analyse(const sl_caseset *cs, const double *y, sl_doe_analysis *out, 
     out->residual_pct = denom > 0 ? (cs->kind == SL_DESIGN_OAT ? 0.0 : 100.0 - total_pct) : NAN;
     free(pts);
     free(lv);
+    free(xs);
+    free(ys);
     return 0;
 }

@@ -176,7 +176,7 @@ static int oat_factor(const sl_model *m, size_t p, const double *base, const cJS
         return rc;
     const cJSON *mn = get(item, "min"), *mx = get(item, "max"), *st = get(item, "steps");
     const cJSON *dl = get(item, "delta"), *rl = get(item, "rel");
-    double steps, a, b, d;
+    double steps = 0, a = 0, b = 0, d = 0;
     if (st == NULL)
         return sl_error_set(err, SL_EPARSE, name, "%s: \"steps\" (number of levels) is missing",
                             name);
@@ -200,6 +200,10 @@ static int oat_factor(const sl_model *m, size_t p, const double *base, const cJS
         if ((rc = sl__json_number(rl, "rel", &d, err)))
             return rc;
         a = base[p] * (1 - d), b = base[p] * (1 + d);
+        if (a > b) {
+            double t = a;
+            a = b, b = t;
+        }
     }
     if (!(a < b))
         return sl_error_set(err, SL_EPARAM, name, "%s: the range %g to %g is empty", name, a, b);
@@ -240,7 +244,7 @@ static int range_factor(const sl_model *m, size_t p, const double *base, const c
                             lhs ? "%s: give \"min\" and \"max\""
                                 : "%s: give exactly one of low+high, delta or rel",
                             name);
-    double d;
+    double d = 0;
     if (a || b) {
         if (!a || !b)
             return sl_error_set(err, SL_EPARSE, name, "%s: both ends of the range are needed",
@@ -277,7 +281,7 @@ static int read_factors(const sl_model *m, const double *base, const cJSON *desi
         if (f->nf >= SL_DOE_MAX_FACTORS)
             return sl_error_set(err, SL_ELIMIT, "factors", "more than %d factors",
                                 SL_DOE_MAX_FACTORS);
-        size_t p;
+        size_t p = 0;
         int rc = factor_param(m, c->string, &p, err);
         if (rc != 0)
             return rc;
@@ -324,7 +328,7 @@ static int read_cases(const sl_model *m, const double *base, const cJSON *design
         if (!cJSON_IsObject(c))
             return sl_error_set(err, SL_EPARSE, "cases", "each case must be an object");
         for (const cJSON *k = c->child; k; k = k->next) {
-            size_t p;
+            size_t p = 0;
             int rc = factor_param(m, k->string, &p, err);
             if (rc != 0)
                 return rc;
@@ -634,7 +638,7 @@ static int read_case(const cJSON *c, const sl_sweep_spec *spec, sl__doc_case *dc
 {
     static const char *const keys[] = {"case", "status", "params", "metrics", "error", NULL};
     int rc = 0;
-    double idx;
+    double idx = 0;
     if (!cJSON_IsObject(c))
         return sl_error_set(err, SL_EPARSE, "cases", "each case record must be an object");
     if ((rc = check_keys(c, "a case record", keys, err)))
@@ -701,7 +705,7 @@ int sl__doc_parse(const char *buf, size_t len, sl_model_lookup find, sl__doc *ou
         rc = sl_error_set(err, SL_EPARSE, "sweep", "the result has no sweep.shard / sweep.state");
         goto done;
     }
-    double k, n;
+    double k = 0, n = 0;
     if ((rc = whole(get(shard, "index"), "shard.index", 1, 100000, &k, err)) ||
         (rc = whole(get(shard, "count"), "shard.count", 1, 100000, &n, err)))
         goto done;

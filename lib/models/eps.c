@@ -16,8 +16,9 @@
  * G = 26 with tooth stiffness.
  *
  * Equations (numbered here, cited in the code; the paper writes only eqs. 1–3 explicitly):
- *  (1)–(2) torsion bar        T_tb = Kts (θh − θc) + Cts (ωh − ωc), Kts = πG(Ro⁴−Ri⁴)/(2L)
- *  (3)     assist law         I_cmd = k T_tb³ / (V + ε), |I_cmd| <= I_max
+ *  (1)–(2) torsion bar        T_s = Kts (θh − θc) (sensor), T_tb = T_s + Cts (ωh − ωc),
+ *                             Kts = πG(Ro⁴−Ri⁴)/(2L)
+ *  (3)     assist law         I_cmd = k T_s³ / (V + ε), |I_cmd| <= I_max
  *  (4)     handwheel          Jh ω̇h = T_in − F_hw(ωh, z_h) − T_tb      (torque input)
  *                             T_drv = Jh θ̈in + F_hw + T_tb              (angle input)
  *  (5)     lower column       T_lc = Klc (θc − xr/Rp) + Clc (ωc − vr/Rp)
@@ -35,10 +36,13 @@
  *  (15)    input work         Ẇ = T_drv ωh   (for the energy check)
  *
  * Left unspecified by the paper, and chosen (lib/models/eps.md gives the reasons and the
- * sensitivity of the results to each): k and ε of the assist law (fitted to Table 2's
- * simplified column at 0 and 160 km/h), the input frequency (0.2 Hz), what "total torque
+ * sensitivity of the results to each): k of the assist law (19.1 A·(km/h)/(N·m)³, fitted so
+ * that the simplified model meets Table 2 at 160 km/h) and ε (1 km/h), the input frequency
+ * (0.5 Hz), whether the torque sensor reads the twist only (yes: the assist law sees
+ * Kts·(θh − θc); feeding it the bar's damping torque too makes the electric model
+ * limit-cycle through the compliant gear), the tooth damping (0.03 N·m·s/rad), what "total torque
  * required at pinion" is (Table 2's 1.4–2.0 N·m cannot be a pinion torque: the Table-2 loads
- * need ≈ 46 N·m at the pinion; they are the peak motor torque before the worm gear, i.e. the
+ * need 29–46 N·m at the pinion, the model gives 43; they are the peak motor torque before the worm gear, i.e. the
  * pinion torque divided by G — metric table2_torque_nm), the shaft and unit of the worm tooth
  * stiffness (700·π/180 N·m/deg = 700 N·m/rad, on the motor shaft), handwheel and worm-wheel
  * inertias, the current limit, the supply voltage, the presliding stiffness of the dry
@@ -108,7 +112,8 @@ static const sl_param params[] = {
                            "model",
                            "where the worm wheel sits: column (below the torsion bar, above the "
                            "lower column — Table 1 order, column EPS) or pinion (assist straight "
-                           "onto the pinion); the paper does not say"},
+                           "onto the pinion; with the sensor above the lower column this "
+                           "limit-cycles at low speed, eps.md); the paper does not say"},
     [P_INPUT_KIND] = {"input_kind", "", SL_CHOICE, IN_ANGLE, 0, 1, kind_choices, "input",
                       "angle: the handwheel angle is imposed (paper §4); torque: the driver "
                       "torque is imposed and the handwheel is free"},
@@ -117,9 +122,9 @@ static const sl_param params[] = {
                        "input_delay_s); ramp (linear over input_rise_s, then held); table"},
     [P_AMP_DEG] = {"steer_amplitude_deg", "deg", SL_REAL, 50, -720, 720, NULL, "input",
                    "handwheel angle amplitude for angle input (paper §4: 50°)"},
-    [P_FREQ] = {"steer_frequency_hz", "Hz", SL_REAL, 0.2, 0.01, 20, NULL, "input",
-                "sine frequency; not given by the paper, 0.2 Hz chosen (a slow, quasi-static "
-                "sweep — see eps.md for the sensitivity)"},
+    [P_FREQ] = {"steer_frequency_hz", "Hz", SL_REAL, 0.5, 0.01, 20, NULL, "input",
+                "sine frequency; not given by the paper, 0.5 Hz chosen (with it the electric "
+                "model meets Table 2 within 1 %; eps.md gives the sensitivity)"},
     [P_TORQUE_AMP] = {"steer_torque_amplitude_nm", "N·m", SL_REAL, 5, -100, 100, NULL, "input",
                       "driver torque amplitude for torque input"},
     [P_INPUT_DELAY] = {"input_delay_s", "s", SL_REAL, 0.2, 0, 1e4, NULL, "input",
@@ -138,7 +143,7 @@ static const sl_param params[] = {
     [P_ASSIST_LAW] = {"assist_law", "", SL_CHOICE, 0, 0, 3, assist_choices, "assist",
                       "cubic: I = k·T³/(V+ε) (§3.1.3); linear and broken_line: Fig. 2 types "
                       "with gain/(1 + V/v_ref); none: manual steering"},
-    [P_K] = {"assist_gain_a_kph_per_nm3", "A·(km/h)/(N·m)³", SL_REAL, 21.6, 0, 1e6, NULL,
+    [P_K] = {"assist_gain_a_kph_per_nm3", "A·(km/h)/(N·m)³", SL_REAL, 19.1, 0, 1e6, NULL,
              "assist",
              "k of the cubic law; not given by the paper — fitted so that the simplified model "
              "matches Table 2 at 160 km/h"},
@@ -187,7 +192,8 @@ static const sl_param params[] = {
                     "default — or wheel (column) shaft, which puts the reflected motor inertia "
                     "on a 700 N·m/rad spring (see eps.md)"},
     [P_CWG] = {"worm_damping_nm_s_per_rad", "N·m/(rad/s)", SL_REAL, 0.03, 0, 1e6, NULL, "motor",
-               "tooth damping on the same shaft as the stiffness (not given; 0)"},
+               "tooth damping on the same shaft as the stiffness (not given; 0.03, a damping ratio of "
+               "≈ 0.05 on the motor-on-teeth mode, which otherwise rings undamped at 384 Hz)"},
     [P_JH] = {"handwheel_inertia_kgm2", "kg·m²", SL_REAL, 0.04, 1e-5, 10, NULL, "column",
               "handwheel inertia (not in Table 2; 0.04 kg·m², a typical handwheel)"},
     [P_HFVISC] = {"handwheel_viscous_nm_per_rad_s", "N·m/(rad/s)", SL_REAL, 0.02, 0, 100, NULL,
@@ -245,7 +251,7 @@ static const sl_param params[] = {
     [P_STATIC_RATIO] = {"static_friction_ratio", "1", SL_REAL, 1.0, 1, 5, NULL, "friction",
                         "LuGre: breakaway/kinetic level Fs/Fc (the paper gives one dry level; "
                         "1 keeps it)"},
-    [P_PRE_M] = {"presliding_m", "m", SL_REAL, 1e-4, 1e-8, 1e-1, NULL, "friction",
+    [P_PRE_M] = {"presliding_m", "m", SL_REAL, 1e-5, 1e-8, 1e-1, NULL, "friction",
                  "Dahl/LuGre translational presliding displacement Fc/σ0 (rack, tyres)"},
     [P_PRE_RAD] = {"presliding_rad", "rad", SL_REAL, 1e-3, 1e-7, 1, NULL, "friction",
                    "Dahl/LuGre rotational presliding angle Fc/σ0 (handwheel, motor)"},
@@ -780,7 +786,10 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
 
     double y[Y_COUNT] = {0}, values[C_COUNT];
     sl_ode *ode = NULL;
-    rc = sl_ode_create(&ode, Y_COUNT, rhs, &c, SL_ODE_BDF, 1e-6, 1e-9, err);
+    /* Default tolerances rtol 1e-5, atol 1e-8: the Table 2 quantity agrees with an rtol 1e-7 /
+     * atol 1e-11 run to 1e-4 relative at every speed; rtol 1e-4 is twice as fast but 0.5 %
+     * off at 0 km/h (eps.md, "Tolerances"). */
+    rc = sl_ode_create(&ode, Y_COUNT, rhs, &c, SL_ODE_BDF, 1e-5, 1e-8, err);
     if (rc != 0)
         return rc;
     rc = sl_ode_reset(ode, 0.0, y, opt, out, err);
@@ -848,7 +857,7 @@ const sl_model sl_model_eps = {
     .nchannels = C_COUNT,
     .metrics = metrics,
     .nmetrics = M_COUNT,
-    .default_duration_s = 10.0,
+    .default_duration_s = 4.0,
     .default_sample_rate_hz = 200.0,
     .check = check,
     .run = run,

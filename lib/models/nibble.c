@@ -199,10 +199,10 @@ static const sl_param params[] = {
     [P_RELAX] = {"relaxation_length_m", "m", SL_REAL, 0.45, 0.01, 5, NULL, "tyre",
                  "lateral relaxation length σ of the slip angle (not in the paper)"},
 
-    [P_KP_OFFSET] = {"kingpin_offset_mm", "mm", SL_REAL, 32.5, 0, 200, NULL, "suspension",
+    [P_KP_OFFSET] = {"kingpin_offset_mm", "mm", SL_REAL, 30.5, 0, 200, NULL, "suspension",
                      "lever of the fore-aft spindle force about the kingpin (Fig. 5 moment arm; "
                      "not in the paper)"},
-    [P_KP_VLEVER] = {"kingpin_vertical_lever_mm", "mm", SL_REAL, 6, -100, 100, NULL,
+    [P_KP_VLEVER] = {"kingpin_vertical_lever_mm", "mm", SL_REAL, 5.6, -100, 100, NULL,
                      "suspension", "lever of the vertical spindle force about the kingpin "
                      "(from caster and offset; not in the paper)"},
     [P_TRAIL] = {"trail_mm", "mm", SL_REAL, 45, 0, 200, NULL, "suspension",
@@ -264,7 +264,7 @@ static const sl_param params[] = {
     [P_K_C2] = {"column_friction_stiffness_n_m_per_rad", "N·m/rad", SL_REAL, 160, 0.01, 1e6,
                 NULL, "steering", "frictional compliance stiffness shaft/chassis K_c2 "
                 "(Appendix A)"},
-    [P_T_COL] = {"column_friction_n_m", "N·m", SL_REAL, 0.15, 0.0001, 100, NULL, "steering",
+    [P_T_COL] = {"column_friction_n_m", "N·m", SL_REAL, 0.141, 0.0001, 100, NULL, "steering",
                  "slip torque of the column friction f_sc"},
     [P_BA_COL] = {"column_breakaway_ratio_1", "1", SL_REAL, 0.3, 0, 0.99, NULL, "steering",
                   "fraction of column_friction_n_m below which f_sc is elastic"},

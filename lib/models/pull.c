@@ -103,7 +103,7 @@ static const sl_param params[] = {
                     "net conicity force of the front pair (0: the pair cancels, §2.2)"},
     [P_TP] = {"pneumatic_trail_mm", "mm", SL_REAL, 30, 5, 100, NULL, "tyre",
               "pneumatic trail t_p of eq. 6 (not in the paper)"},
-    [P_CALPHA] = {"cornering_stiffness_n_per_deg", "N/deg", SL_REAL, CALPHA_FIT, 100, 20000, NULL,
+    [P_CALPHA] = {"cornering_stiffness_n_per_deg", "N/deg", SL_REAL, CALPHA_FIT, 0, 20000, NULL,
                   "tyre", "cornering stiffness per front tyre, eq. 7 small-slip slope (CALIBRATED)"},
     [P_CC] = {"camber_coeff_per_rad", "1/rad", SL_REAL, 0.4, 0, 5, NULL, "tyre",
               "camber stiffness coefficient C_C of eq. 8 (not in the paper; ~30 N/deg per tyre)"},
@@ -247,10 +247,9 @@ static int evaluate(const double *p, double *m, double *kappa_out, double *front
 
     sl_chain_side lh, rh;
     int rc = side_geometry(p, +1, &lh, err);
-    if (rc == 0)
-        rc = side_geometry(p, -1, &rh, err);
     if (rc != 0)
         return rc;
+    sl_chain_side_mirror(&lh, &rh); /* the RH hard points are the LH ones mirrored */
 
     /* Front wheel loads on the bank; the right wheel is downhill. */
     double fzl, fzr;
@@ -312,9 +311,9 @@ static int evaluate(const double *p, double *m, double *kappa_out, double *front
     double rack = sl_rack_force(tl.rack_n, tr.rack_n, 0.0);            /* 001 eq. 8 */
     sl_upper_chain up_nf, up;
     sl_column nofric = {0};
-    sl_upper_chain_eval(&uj, &nofric, rpn, p[P_EFF], rack, 0.0, 0.0, &up_nf);
-    sl_upper_chain_eval(&uj, &col, rpn, p[P_EFF], sl_stick_residual(rack, p[P_RACKF]), 0.0, 0.0,
-                        &up); /* 001 eq. 8–9 with friction */
+    sl_upper_chain_at(&ujs, &nofric, rpn, p[P_EFF], rack, 0.0, &up_nf);
+    sl_upper_chain_at(&ujs, &col, rpn, p[P_EFF], sl_stick_residual(rack, p[P_RACKF]), 0.0,
+                      &up); /* 001 eq. 8–9 with friction */
     m[M_HOLD] = up.sw_nm;
     m[M_HOLD_NOFRIC] = up_nf.sw_nm;
     m[M_HOLD_RACK] = rack;

@@ -10,6 +10,7 @@ extern const sl_model sl_model_pull;
 extern const sl_model sl_model_chain;
 extern const sl_model sl_model_eps;
 extern const sl_model sl_model_nibble;
+extern const sl_model sl_model_returnability;
 
 const sl_model *const sl_models[] = {
     &sl_model_stability,
@@ -17,6 +18,7 @@ const sl_model *const sl_models[] = {
     &sl_model_chain,
     &sl_model_eps,
     &sl_model_nibble,
+    &sl_model_returnability,
     NULL,
 };
 

@@ -46,7 +46,11 @@
  * The stability metrics (stable, max_real_eig_per_s, damping, critical speed, minimum caster)
  * are always those of the free-control system of eq. 7 (steering free, T the input), the
  * paper's analysis; response_max_real_eig_per_s is that of the system actually integrated
- * (the same for the torque input, the fixed-control 2-DOF car for the wheel-angle input). */
+ * (the same for the torque input, the fixed-control 2-DOF car for the wheel-angle input).
+ * Critical speed and minimum caster are searched along speed / caster with the Routh–Hurwitz
+ * conditions of the same state matrix (cheap) and the final bracket is confirmed by the
+ * eigenvalues (LAPACKE), so the boundary reported is the eigenvalues' one. The derivation of
+ * the exact boundary, the Table 3 comparison and the claims checked are in stability.md. */
 #include <math.h>
 #include <string.h>
 
@@ -233,8 +237,9 @@ static const sl_quantity metrics[] = {
                     "wheel angle (wheel_angle) or per N·m of kingpin torque (kingpin_torque); "
                     "NaN when the integrated system is unstable"},
     [M_OVERSHOOT] = {"overshoot_pct", "%",
-                     "yaw-rate overshoot (peak/steady − 1)·100 (the paper's Fig. 8 quotes "
-                     "peak/steady·100, i.e. 100 + this); NaN when unstable"},
+                     "yaw-rate overshoot (peak/steady − 1)·100 within the run (the paper's "
+                     "Fig. 8 quotes peak/steady·100, i.e. 100 + this); 0 below 0.001 % "
+                     "(integrator noise); NaN when unstable"},
     [M_PEAK_TIME] = {"peak_time_s", "s",
                      "time of the yaw-rate peak (parabola through the frames); NaN when there "
                      "is no overshoot or the system is unstable"},
@@ -323,6 +328,7 @@ static size_t state_matrix(const veh *w, int fixed, double *a)
 
 typedef struct eig_summary {
     double max_real, min_zeta, min_zeta_hz;
+    int stable; /* max_real < −1e-9·max|λ|: a root on the axis (e.g. ξ = 0) counts unstable */
 } eig_summary;
 
 /* Eigenvalues of the free (fixed = 0) or fixed-control system, summarised. */
@@ -336,8 +342,10 @@ static int analyse(const veh *w, int fixed, eig_summary *s, sl_error *err)
     s->max_real = -INFINITY;
     s->min_zeta = INFINITY;
     s->min_zeta_hz = NAN;
+    double max_mod = 0;
     for (size_t i = 0; i < n; i++) {
         double mod = hypot(re[i], im[i]);
+        max_mod = fmax(max_mod, mod);
         double zeta = mod > 0 ? -re[i] / mod : 0;
         if (re[i] > s->max_real)
             s->max_real = re[i];
@@ -346,6 +354,7 @@ static int analyse(const veh *w, int fixed, eig_summary *s, sl_error *err)
             s->min_zeta_hz = fabs(im[i]) / (2 * PI);
         }
     }
+    s->stable = s->max_real < -1e-9 * max_mod;
     return 0;
 }
 
@@ -407,7 +416,7 @@ static int variant_stable(const veh *w, int exact, int *stable, sl_error *err)
     }
     eig_summary s;
     int rc = analyse(w, 0, &s, err);
-    *stable = s.max_real < 0;
+    *stable = s.stable;
     return rc;
 }
 
@@ -484,7 +493,7 @@ static int critical_speed(const veh *w, double *out, sl_error *err)
     int slo, shi;
     veh t = at_speed_kph(w, lo);
     variant_stable(&t, 0, &slo, err);
-    for (double k = 1; lo < CRIT_HI_KPH; k++) {
+    for (int k = 1; lo < CRIT_HI_KPH; k++) {
         double hi = fmin(CRIT_LO_KPH + k * CRIT_STEP_KPH, CRIT_HI_KPH);
         t = at_speed_kph(w, hi);
         variant_stable(&t, 0, &shi, err);
@@ -557,7 +566,7 @@ typedef struct step_ctx {
     /* running statistics of the yaw rate (normalised by the steady state) */
     double r_ss;
     long n;
-    double prev_t, prev_q, prev2_t, prev2_q; /* last two normalised samples */
+    double prev_t, prev_q; /* the previous frame's time and normalised yaw rate */
     double peak_q, peak_t, peak_prev_q, peak_next_q, peak_dt;
     int peak_open; /* the next sample is the right neighbour of the current peak */
     double reaction_t;
@@ -608,7 +617,7 @@ static int output(double t, const double y[], double *values, void *user_data)
     values[C_ALIGNING] = -w->f * w->xi * w->c1 * alpha1;
 
     /* statistics on q = r / r_ss */
-    double q = s->r_ss != 0 ? x[1] / s->r_ss : 0;
+    double q = isfinite(s->r_ss) && s->r_ss != 0 ? x[1] / s->r_ss : 0;
     if (s->peak_open) {
         s->peak_next_q = q;
         s->peak_open = 0;
@@ -623,8 +632,6 @@ static int output(double t, const double y[], double *values, void *user_data)
         s->peak_next_q = NAN;
         s->peak_open = 1;
     }
-    s->prev2_t = s->prev_t;
-    s->prev2_q = s->prev_q;
     s->prev_t = t;
     s->prev_q = q;
     s->n++;
@@ -648,6 +655,25 @@ static void refine_peak(const step_ctx *s, double *q, double *t)
     *t = s->peak_t + u * s->peak_dt;
 }
 
+/* Rejects combinations the ranges cannot: with camber_roll, the camber thrust of the load
+ * transfer must stay well below the inertial force (m − G_f − G_r > m/2), or eq. 2 would
+ * describe a car that corners by itself. */
+static int check(const double *p, sl_error *err)
+{
+    veh w;
+    veh_from_params(p, &w);
+    if (!(w.m - w.gf - w.gr > 0.5 * w.m))
+        return sl_error_set(err, SL_EPARAM, "camber_thrust_per_rad",
+                            "camber_thrust_per_rad = %g with front_camber_deg = %g, "
+                            "rear_camber_deg = %g, cg_height_m = %g, track_m = %g gives a "
+                            "camber force of %g·a_y kg, more than half of mass_kg = %g",
+                            p[P_CAMBER_COEFF], p[P_CAMBER_FRONT], p[P_CAMBER_REAR],
+                            p[P_CG_HEIGHT], p[P_TRACK], w.gf + w.gr, w.m);
+    return 0;
+}
+
+#define OVERSHOOT_NOISE 1e-5
+
 static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, double *m,
                sl_error *err)
 {
@@ -663,7 +689,7 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
     int rc = analyse(w, 0, &free_sys, err);
     if (rc != 0)
         return rc;
-    m[M_STABLE] = free_sys.max_real < 0;
+    m[M_STABLE] = free_sys.stable;
     m[M_MAX_REAL] = free_sys.max_real;
     m[M_MIN_DAMPING] = free_sys.min_zeta;
     m[M_MIN_DAMPING_FREQ] = free_sys.min_zeta_hz;
@@ -681,7 +707,7 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
         resp_sys = free_sys;
     }
     m[M_RESPONSE_MAX_REAL] = resp_sys.max_real;
-    int resp_stable = resp_sys.max_real < 0;
+    int resp_stable = resp_sys.stable;
 
     double gain = yaw_gain_closed_form(w, s.input, p[P_STEERING_RATIO]);
     double u = fixed ? p[P_WHEEL_STEP] * DEG : s.tq;
@@ -694,23 +720,26 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
     sl_ode *ode = NULL;
     double y[4] = {0, 0, 0, 0}, values[C_COUNT];
     /* Default tolerances: rtol 1e-6 and an absolute tolerance scaled to the size of the
-     * response (the states start at 0, so atol decides the early steps): 1e-6 of the steady
+     * response (the states start at 0, so atol decides the early steps): 1e-5 of the steady
      * yaw rate, or of 1e-3 rad/s when there is no finite steady state. The run's rtol/atol
      * override both. */
     double scale = isfinite(s.r_ss) && s.r_ss != 0 ? fabs(s.r_ss) : 1e-3;
-    if ((rc = sl_ode_create(&ode, n, rhs, &s, SL_ODE_ADAMS, 1e-6, 1e-6 * scale, err)) != 0)
+    if ((rc = sl_ode_create(&ode, n, rhs, &s, SL_ODE_ADAMS, 1e-6, 1e-5 * scale, err)) != 0)
         return rc;
     if ((rc = sl_ode_reset(ode, 0.0, y, opt, out, err)) != 0)
         goto cleanup;
     if ((rc = sl_ode_stream(ode, opt, output, &s, y, values, out, err)) != 0)
         goto cleanup;
 
-    if (resp_stable && s.r_ss != 0) {
+    if (resp_stable && isfinite(gain))
+        m[M_YAW_GAIN] = gain;
+    if (resp_stable && isfinite(s.r_ss) && s.r_ss != 0) {
         double pq, pt;
         refine_peak(&s, &pq, &pt);
-        m[M_YAW_GAIN] = gain;
-        m[M_OVERSHOOT] = pq > 1 ? (pq - 1) * 100 : 0;
-        m[M_PEAK_TIME] = pq > 1 ? pt : NAN;
+        /* below 0.001 % an "overshoot" is integrator noise on a monotone approach */
+        int overshoots = pq > 1 + OVERSHOOT_NOISE;
+        m[M_OVERSHOOT] = overshoots ? (pq - 1) * 100 : 0;
+        m[M_PEAK_TIME] = overshoots ? pt : NAN;
         m[M_REACTION_TIME] = s.reaction_t;
     }
 
@@ -739,7 +768,7 @@ const sl_model sl_model_stability = {
     .nmetrics = SL_COUNT(metrics),
     .default_duration_s = 10,
     .default_sample_rate_hz = 100,
-    .check = NULL,
+    .check = check,
     .run = run,
 };
 

@@ -57,8 +57,17 @@ void sl_upper_chain_eval(const sl_ujoint_pair *uj, const sl_column *col, double 
                          double efficiency, double rack_force_n, double theta_sw,
                          double steer_rate, sl_upper_chain *out)
 {
-    sl_ujoint_eval(uj, theta_sw, &out->uj); /* eq. 14 */
-    out->uj_ratio = out->uj.ratio;
+    sl_ujoint_state ujs;
+    sl_ujoint_eval(uj, theta_sw, &ujs); /* eq. 14 */
+    sl_upper_chain_at(&ujs, col, pinion_radius_m, efficiency, rack_force_n, steer_rate, out);
+}
+
+void sl_upper_chain_at(const sl_ujoint_state *ujs, const sl_column *col, double pinion_radius_m,
+                       double efficiency, double rack_force_n, double steer_rate,
+                       sl_upper_chain *out)
+{
+    out->uj = *ujs;
+    out->uj_ratio = ujs->ratio;
     /* 001 eq. 9 with i_rack = 2π R_pn: F i / 2π = F R_pn. */
     out->pinion_nm = sl_sw_restoring_torque(rack_force_n, 2.0 * PI * pinion_radius_m,
                                             efficiency, 0.0);

@@ -71,4 +71,10 @@ void sl_upper_chain_eval(const sl_ujoint_pair *uj, const sl_column *col, double 
                          double efficiency, double rack_force_n, double theta_sw,
                          double steer_rate, sl_upper_chain *out);
 
+/* The same with the UJ state already evaluated (sl_ujoint_eval at this angle), for callers that
+ * pass several rack forces through one steering-wheel angle. */
+void sl_upper_chain_at(const sl_ujoint_state *ujs, const sl_column *col, double pinion_radius_m,
+                       double efficiency, double rack_force_n, double steer_rate,
+                       sl_upper_chain *out);
+
 #endif

@@ -58,3 +58,19 @@ void sl_chain_side_transmit(const sl_chain_side *s, const sl_wheel_loads *loads,
     out->tierod_n = out->km.total / (s->link.r_kp * s->link.cos_theta1);    /* eq. 7 */
     out->rack_n = out->tierod_n * s->link.cos_theta2;                       /* eq. 8 term */
 }
+
+void sl_chain_side_mirror(const sl_chain_side *s, sl_chain_side *out)
+{
+    out->side = -s->side;
+    out->axis.point = sl_v3_mirror(s->axis.point);
+    out->axis.unit = sl_v3_mirror(s->axis.unit);
+    out->wheel.wheel_centre = sl_v3_mirror(s->wheel.wheel_centre);
+    out->wheel.contact = sl_v3_mirror(s->wheel.contact);
+    out->wheel.lateral_centre = sl_v3_mirror(s->wheel.lateral_centre);
+    out->link = s->link;
+    out->link.foot = sl_v3_mirror(s->link.foot);
+    out->link.t_arm = sl_v3_scale(sl_v3_mirror(s->link.t_arm), -1.0); /* pseudovector */
+    out->link.n_tierod = sl_v3_mirror(s->link.n_tierod);
+    out->link.cos_theta1 = -s->link.cos_theta1;
+    out->link.cos_theta2 = -s->link.cos_theta2;
+}

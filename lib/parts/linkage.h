@@ -65,6 +65,12 @@ typedef struct sl_side_points {
 int sl_chain_side_init(sl_chain_side *s, int side, const sl_side_points *hp, sl_vec3 rack_unit,
                        sl_error *err);
 
+/* The mirror image (y → −y) of an initialised side, for a symmetric car: the same as
+ * sl_chain_side_init on the mirrored hard points with the same rack unit ŷ, at a fraction of the
+ * cost (the test checks the equality). Scalars keep their values; vectors are mirrored; the
+ * arm's motion direction (a cross product) and the signed cosines change sign. */
+void sl_chain_side_mirror(const sl_chain_side *s, sl_chain_side *out);
+
 /* Transmission of one side's loads (001 eq. 1–8, no friction):
  *   km           kingpin moments term by term (eq. 1–6)
  *   tierod_n     tie-rod axial force along n_tierod (eq. 7), N

@@ -50,8 +50,8 @@ int sl_rm_closure_init(sl_rm_closure *cl, const sl_kingpin_axis *axis, sl_vec3 t
 
 /* Knuckle angle phi at rack travel x (m along rack_unit), on the assembly branch that holds
  * phi0 at x = 0, and dphi/dx (rad/m). P cos φ + Q sin φ = S is solved in closed form.
- * Returns 0, or SL_ERANGE-like SL_ESOLVER when the rod cannot reach (travel beyond the
- * linkage's dead point). */
+ * Returns 0, or SL_ESOLVER when the rod cannot reach (travel beyond the linkage's dead
+ * point). */
 int sl_rm_closure_solve(const sl_rm_closure *cl, double x, double *phi, double *dphi_dx);
 
 /* Outer joint position at knuckle angle phi. */

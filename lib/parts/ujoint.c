@@ -17,10 +17,21 @@ double sl_ujoint_torque_ratio(double theta_in, double tilt)
     return (s * s + c * c * k * k) / c; /* eq. 14, one factor */
 }
 
+/* One joint at input angle θ (sin s, cos k) and tilt cosine c: its output angle and torque
+ * ratio from one set of trigonometric values. */
+static double joint(double theta, double s, double k, double c, double *ratio)
+{
+    double q = c * k * k + s * s;
+    *ratio = (s * s + c * c * k * k) / c; /* eq. 14, one factor */
+    return theta + atan2(s * k * (1.0 - c), q);
+}
+
 void sl_ujoint_eval(const sl_ujoint_pair *uj, double theta_c, sl_ujoint_state *out)
 {
-    out->theta_b = sl_ujoint_output_angle(theta_c, uj->tilt_ca_rad) + uj->phase_ab_rad; /* eq. 14 */
-    out->theta_u = sl_ujoint_output_angle(out->theta_b, uj->tilt_bu_rad);               /* eq. 14 */
-    out->ratio = sl_ujoint_torque_ratio(out->theta_b, uj->tilt_bu_rad) *
-                 sl_ujoint_torque_ratio(theta_c, uj->tilt_ca_rad); /* eq. 14 */
+    double g1, g2;
+    double b = joint(theta_c, sin(theta_c), cos(theta_c), cos(uj->tilt_ca_rad), &g1);
+    out->theta_b = b + uj->phase_ab_rad; /* eq. 14 */
+    out->theta_u = joint(out->theta_b, sin(out->theta_b), cos(out->theta_b),
+                         cos(uj->tilt_bu_rad), &g2); /* eq. 14 */
+    out->ratio = g2 * g1; /* eq. 14 */
 }

@@ -7,8 +7,8 @@
  * for the next case (so other work queued meanwhile — single runs, other sweeps — gets its
  * turn) or, when the queue is full, runs the next case in place, so a sweep never stalls on
  * its own and never has to wait for queue room. The last chain to end finishes the sweep. The
- * starter holds one chain reference while it queues the first jobs, so a sweep whose first
- * jobs finish before the others are queued cannot finish twice. */
+ * starter holds the sweep's lock while it queues the first jobs, so no job can end before the
+ * chain count is known (a sweep cannot finish twice, nor inside sl_sweep_start). */
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -38,7 +38,7 @@ struct sl_sweep {
     double *wall;            /* lock: per case, seconds */
     sl_error **errors;       /* lock: per case, NULL unless failed */
     size_t next;             /* lock: next case to claim */
-    size_t chains;           /* lock: live chain jobs (+1 for the starter while starting) */
+    size_t chains;           /* lock: live chain jobs */
     size_t n_ok, n_failed, n_canceled, n_running; /* lock */
     sl_sweep_state state;    /* lock */
     int ended;               /* lock: no job touches the sweep any more */
@@ -269,27 +269,26 @@ int sl_sweep_start(sl_sweep *sw, sl_pool *pool, size_t concurrency, sl_error *er
     sw->concurrency = concurrency;
     sw->state = SL_SWEEP_RUNNING;
     clock_gettime(CLOCK_MONOTONIC, &sw->t0);
-    sw->chains = 1; /* the starter's reference */
-    size_t want = concurrency < sw->total ? concurrency : sw->total;
-    for (size_t c = 0; c < want; c++) {
-        sw->chains++;
+    /* The lock stays held while the first jobs are queued: they cannot claim a case (or end)
+     * before the chain count is set, so the finishing of the sweep — and the observer's last
+     * call — always happens on a pool thread, never inside this call (sl_pool_submit takes
+     * only the pool's lock, and no pool code holds it while running a job). */
+    size_t want = concurrency < sw->total ? concurrency : sw->total, queued = 0;
+    while (queued < want && sl_pool_submit(pool, chain_job, sw) == 0)
+        queued++;
+    if (sw->total > 0 && queued == 0) {
+        sw->state = SL_SWEEP_CREATED;
+        sw->pool = NULL;
         pthread_mutex_unlock(&sw->lock);
-        int rc = sl_pool_submit(pool, chain_job, sw);
-        pthread_mutex_lock(&sw->lock);
-        if (rc == 0)
-            continue;
-        sw->chains--;
-        if (c == 0) {
-            /* Nothing queued: nobody else has seen the sweep running. */
-            sw->state = SL_SWEEP_CREATED;
-            sw->chains = 0;
-            sw->pool = NULL;
-            pthread_mutex_unlock(&sw->lock);
-            return sl_error_set(err, SL_EBUSY, "", "the job queue is full; try again later");
-        }
-        break;
+        return sl_error_set(err, SL_EBUSY, "", "the job queue is full; try again later");
     }
-    chain_end_locked(sw); /* drops the starter's reference (finishes an empty sweep) */
+    if (sw->total == 0) {
+        sw->chains = 1;
+        chain_end_locked(sw); /* an empty shard ends at once (unlocks) */
+        return 0;
+    }
+    sw->chains = queued;
+    pthread_mutex_unlock(&sw->lock);
     return 0;
 }
 

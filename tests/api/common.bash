@@ -49,7 +49,7 @@ ok() { echo "ok   - $*"; }
 bad() { echo "FAIL - $*"; FAILS=$((FAILS + 1)); }
 check() { # check DESCRIPTION COMMAND...
   local d=$1; shift
-  if "$@"; then ok "$d"; else bad "$d"; fi
+  if "$@" >/dev/null 2>&1; then ok "$d"; else bad "$d"; fi
 }
 
 # http METHOD PATH [BODY] [extra curl args...]: prints the status, body in $TMP/body,

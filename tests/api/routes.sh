@@ -13,16 +13,16 @@ P=$(curl -s --max-time 10 "$URL/v1/models/$M" | jq -r '[.params[] | select(.kind
 PMAX=$(curl -s --max-time 10 "$URL/v1/models/$M" | jq -r --arg p "$P" '.params[] | select(.name == $p) | .max')
 
 expect_status "GET / lists the routes" 200 GET /
-check "index names POST /v1/runs" jq -e '.routes | any(.path == "/v1/runs" and .method == "POST")' "$TMP/body" >/dev/null
+check "index names POST /v1/runs" jq -e '.routes | any(.path == "/v1/runs" and .method == "POST")' "$TMP/body"
 expect_status "HEAD /healthz" 200 HEAD /healthz -I
 expect_status "GET /healthz" 200 GET /healthz
-check "healthz says ok with workers" jq -e '.status == "ok" and .workers >= 1' "$TMP/body" >/dev/null
+check "healthz says ok with workers" jq -e '.status == "ok" and .workers >= 1' "$TMP/body"
 expect_status "GET /v1/models" 200 GET /v1/models
-check "models list every model with tables" jq -e '(.models | length) >= 1 and all(.models[]; (.params | length) > 0 and (.channels | length) > 0 and (.metrics | length) > 0)' "$TMP/body" >/dev/null
+check "models list every model with tables" jq -e '(.models | length) >= 1 and all(.models[]; (.params | length) > 0 and (.channels | length) > 0 and (.metrics | length) > 0)' "$TMP/body"
 expect_status "GET /v1/models/$M" 200 GET "/v1/models/$M"
-check "model document is $M" jq -e --arg m "$M" '.name == $m' "$TMP/body" >/dev/null
+check "model document is $M" jq -e --arg m "$M" '.name == $m' "$TMP/body"
 expect_status "unknown model" 404 GET /v1/models/no_such_model
-check "404 names the parameter" jq -e '.error.code == "not_found" and .error.param == "name"' "$TMP/body" >/dev/null
+check "404 names the parameter" jq -e '.error.code == "not_found" and .error.param == "name"' "$TMP/body"
 
 # 404 versus 405
 expect_status "unknown route" 404 GET /v1/nothing
@@ -32,7 +32,7 @@ check "405 carries Allow: GET" grep -qi '^Allow: GET, HEAD, OPTIONS' "$TMP/heade
 expect_status "wrong method on /v1/runs" 405 GET /v1/runs
 check "405 on /v1/runs allows POST" grep -qi '^Allow: POST' "$TMP/headers"
 expect_status "PUT on a run" 405 PUT /v1/runs/r-1 '{}'
-check "405 code" jq -e '.error.code == "method_not_allowed"' "$TMP/body" >/dev/null
+check "405 code" jq -e '.error.code == "method_not_allowed"' "$TMP/body"
 
 # CORS
 got=$(http OPTIONS /v1/runs "" -H 'Origin: http://dash.example' -H 'Access-Control-Request-Method: POST')
@@ -44,32 +44,32 @@ check "other origins get no CORS header" bash -c "! grep -qi '^Access-Control-Al
 
 # POST /v1/runs: the result document
 expect_status "run $M with defaults" 200 POST /v1/runs "{\"model\":\"$M\"}"
-check "result document: model, params, metrics, channels" jq -e --arg m "$M" '.model == $m and (.params | length) > 0 and (.metrics | type) == "object" and (.channels | length) > 0' "$TMP/body" >/dev/null
+check "result document: model, params, metrics, channels" jq -e --arg m "$M" '.model == $m and (.params | length) > 0 and (.metrics | type) == "object" and (.channels | length) > 0' "$TMP/body"
 RID=$(header X-Run-Id)
 check "run id in X-Run-Id and Location" test -n "$RID" -a "$(header Location)" = "/v1/runs/$RID"
 expect_status "GET the finished run" 200 GET "/v1/runs/$RID"
-check "run document: done with its result" jq -e --arg id "$RID" '.id == $id and .state == "done" and .result.model != null and .finished_s >= .created_s' "$TMP/body" >/dev/null
+check "run document: done with its result" jq -e --arg id "$RID" '.id == $id and .state == "done" and .result.model != null and .finished_s >= .created_s' "$TMP/body"
 expect_status "DELETE a finished run (nothing to cancel)" 200 DELETE "/v1/runs/$RID"
-check "still done" jq -e '.state == "done"' "$TMP/body" >/dev/null
+check "still done" jq -e '.state == "done"' "$TMP/body"
 expect_status "unknown run" 404 GET /v1/runs/r-999999
 expect_status "malformed run id" 404 GET /v1/runs/xyz
 expect_status "DELETE unknown run" 404 DELETE /v1/runs/r-999999
 
 expect_status "series on request" 200 POST /v1/runs "{\"model\":\"$M\",\"output\":{\"duration_s\":1,\"sample_rate_hz\":10,\"series\":true}}"
-check "series has 11 samples of t" jq -e '.series.t | length == 11' "$TMP/body" >/dev/null
+check "series has 11 samples of t" jq -e '.series.t | length == 11' "$TMP/body"
 CH=$(curl -s --max-time 10 "$URL/v1/models/$M" | jq -r '.channels[0].name')
 expect_status "channel subset" 200 POST /v1/runs "{\"model\":\"$M\",\"output\":{\"duration_s\":1,\"sample_rate_hz\":10,\"series\":true,\"channels\":[\"$CH\"]}}"
-check "only the chosen channel" jq -e --arg c "$CH" '(.channels | length) == 1 and .channels[0].name == $c and (.series | has($c))' "$TMP/body" >/dev/null
+check "only the chosen channel" jq -e --arg c "$CH" '(.channels | length) == 1 and .channels[0].name == $c and (.series | has($c))' "$TMP/body"
 
 # 400: parse errors, each naming the key
 expect_status "malformed JSON" 400 POST /v1/runs '{"model":'
 expect_status "empty body" 400 POST /v1/runs ''
 expect_status "not an object" 400 POST /v1/runs '[1,2]'
 expect_status "unknown top-level key" 400 POST /v1/runs "{\"model\":\"$M\",\"paramz\":{}}"
-check "unknown key is named" jq -e '.error.param == "paramz"' "$TMP/body" >/dev/null
+check "unknown key is named" jq -e '.error.param == "paramz"' "$TMP/body"
 expect_status "duplicate key" 400 POST /v1/runs "{\"model\":\"$M\",\"model\":\"$M\"}"
 expect_status "unknown parameter" 400 POST /v1/runs "{\"model\":\"$M\",\"params\":{\"no_such_param\":1}}"
-check "unknown parameter is named" jq -e '.error.param == "no_such_param"' "$TMP/body" >/dev/null
+check "unknown parameter is named" jq -e '.error.param == "no_such_param"' "$TMP/body"
 expect_status "wrong type" 400 POST /v1/runs "{\"model\":\"$M\",\"params\":{\"$P\":\"fast\"}}"
 deep=$(printf '{"a":%.0s' $(seq 1 40))1$(printf '}%.0s' $(seq 1 40))
 expect_status "nesting deeper than the limit" 400 POST /v1/runs "$deep"
@@ -80,15 +80,15 @@ expect_status "unknown channel" 404 POST /v1/runs "{\"model\":\"$M\",\"output\":
 # 422: values and limits
 big=$(jq -n --argjson m "$PMAX" '$m * 10 + 1000')
 expect_status "parameter above its range" 422 POST /v1/runs "{\"model\":\"$M\",\"params\":{\"$P\":$big}}"
-check "422 names the parameter and range" jq -e --arg p "$P" '.error.code == "invalid_param" and .error.param == $p and (.error.message | test("range|max|above"))' "$TMP/body" >/dev/null
+check "422 names the parameter and range" jq -e --arg p "$P" '.error.code == "invalid_param" and .error.param == $p and (.error.message | test("range|max|above"))' "$TMP/body"
 expect_status "negative duration" 422 POST /v1/runs "{\"model\":\"$M\",\"output\":{\"duration_s\":-1}}"
 expect_status "samples above --max-samples" 422 POST /v1/runs "{\"model\":\"$M\",\"output\":{\"duration_s\":100000,\"sample_rate_hz\":10}}"
-check "limit error names duration_s" jq -e '.error.code == "limit_exceeded" and .error.param == "duration_s"' "$TMP/body" >/dev/null
+check "limit error names duration_s" jq -e '.error.code == "limit_exceeded" and .error.param == "duration_s"' "$TMP/body"
 expect_status "max_wall_s above the server's" 422 POST /v1/runs "{\"model\":\"$M\",\"output\":{\"max_wall_s\":1000}}"
-check "names max_wall_s" jq -e '.error.param == "max_wall_s"' "$TMP/body" >/dev/null
+check "names max_wall_s" jq -e '.error.param == "max_wall_s"' "$TMP/body"
 expect_status "max_steps above the server's" 422 POST /v1/runs "{\"model\":\"$M\",\"output\":{\"max_steps\":1e9}}"
 expect_status "wall-time limit reached" 422 POST /v1/runs "$(long_body 0.3)"
-check "wall-time error" jq -e '.error.code == "limit_exceeded"' "$TMP/body" >/dev/null
+check "wall-time error" jq -e '.error.code == "limit_exceeded"' "$TMP/body"
 
 # 413: by Content-Length, and by counting a chunked body
 pad=$(head -c 8000 /dev/zero | tr '\0' ' ')

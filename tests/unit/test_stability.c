@@ -330,14 +330,24 @@ static void test_yaw_gain(void **state)
     assert_true(fabs(gain - T1_L / (2 * xi * T1_M * v * T1_B)) < 1e-12 * gain);
     collect_free(&c);
 
-    /* eq. 2 (camber thrust, roll load transfer): closed form vs simulation, both inputs */
+    /* eq. 2 (camber thrust, roll load transfer): closed form vs simulation, both inputs, and
+     * vs the steady state of eq. 1–2 written here: the axle camber force is G·a_y with
+     * G = −k_γ γ 2 m_axle H / L (defaults k_γ 0.8 /rad, γ_f −1.5°, γ_r −1°, H 0.5 m,
+     * L 1.55 m), giving r/T = l / (f ξ v (b m − l G_f)) and
+     * r/δ = (v/l) / (1 + K' v²), K' = [(b m − l G_f)/C1 − (a m − l G_r)/C2] / l². */
+    double gf = -0.8 * (-1.5 * DEG) * 2 * (T1_M * T1_B / T1_L) * 0.5 / 1.55;
+    double gr = -0.8 * (-1.0 * DEG) * 2 * (T1_M * T1_A / T1_L) * 0.5 / 1.55;
     run_with(mt, &c, 60, 1e-10, SETS("caster_deg=5", "vehicle_model=camber_roll"));
     gain = metric(mt, "yaw_gain_ss");
     assert_true(fabs(c.r[c.n - 1] * DEG / 20 - gain) < 1e-6 * fabs(gain));
+    assert_true(fabs(gain - T1_L / (2 * xi * v * (T1_B * T1_M - T1_L * gf))) < 1e-12 * gain);
     collect_free(&c);
     run_with(mt, &c, 60, 1e-10, SETS("input=wheel_angle", "vehicle_model=camber_roll"));
     gain = metric(mt, "yaw_gain_ss");
     assert_true(fabs(c.r[c.n - 1] / 30 - gain) < 1e-6 * fabs(gain));
+    double kp = ((T1_B * T1_M - T1_L * gf) / T1_C1 - (T1_A * T1_M - T1_L * gr) / T1_C2) /
+                (T1_L * T1_L);
+    assert_true(fabs(gain - v / T1_L / (1 + kp * v * v) / 15) < 1e-12 * gain);
     collect_free(&c);
 }
 
@@ -425,16 +435,18 @@ static void test_overshoot_claim(void **state)
 
 /* Overshoot, peak time and reaction time at the default 100 Hz (parabolic peak, linear 90 %
  * crossing between frames) against the same response sampled at 20 kHz and read directly by
- * this test (largest sample, first sample at or above 90 %): peak and reaction times within
- * 1e-4 s (half the 20 kHz step plus the 100 Hz interpolation error), overshoot within 0.05
- * percentage points. */
+ * this test (largest sample, first sample at or above 90 %), both integrated with rtol 1e-10 so
+ * that only the reading of the frames is compared: peak and reaction times within 1e-4 s (the
+ * 20 kHz step is 5e-5 s, plus the 100 Hz interpolation error), overshoot within 0.05
+ * percentage points. (At the default tolerances the integrator adds up to ~1e-4 s to the
+ * peak time, whose maximum is flat, and ~1e-3 percentage points to the overshoot.) */
 static void test_response_metrics(void **state)
 {
     (void)state;
     const char *inputs[] = {"input=kingpin_torque", "input=wheel_angle"};
     for (size_t i = 0; i < SL_COUNT(inputs); i++) {
         double mt[SL_MAX_METRICS], fine[SL_MAX_METRICS];
-        run_with(mt, NULL, 0, 0, SETS("caster_deg=8", inputs[i]));
+        run_with(mt, NULL, 0, 1e-10, SETS("caster_deg=8", inputs[i]));
         collect c = {0};
         const sl_model *m = model();
         double p[SL_MAX_PARAMS];
@@ -445,6 +457,8 @@ static void test_response_metrics(void **state)
         sl_run_options opt;
         sl_run_options_init(&opt, m);
         opt.sample_rate_hz = 20000;
+        opt.rtol = 1e-10;
+        opt.atol = 1e-13;
         c.yaw = sl_channel_index(m, "yaw_rate_deg_per_s");
         sl_sink sink = {.frame = collect_frame, .ctx = &c};
         assert_int_equal(sl_run(m, p, &opt, &sink, fine, &err), 0);
@@ -489,6 +503,35 @@ static void test_variants_and_validation(void **state)
     assert_int_equal(sl_params_set_text(m, p, "input", "wheel_angle", &err), 0);
 }
 
+/* Contract: a sink that asks to stop ends the run with SL_ECANCELED after exactly the frames
+ * it accepted; a channel subset delivers only those channels. */
+static int stop_after_5(void *ctx, double t, const double *values, size_t n)
+{
+    (void)t;
+    (void)values;
+    long *count = ctx;
+    assert_int_equal(n, 1);
+    return ++*count >= 5;
+}
+
+static void test_sink_stop(void **state)
+{
+    (void)state;
+    const sl_model *m = model();
+    double p[SL_MAX_PARAMS], mt[SL_MAX_METRICS];
+    sl_error err;
+    sl_params_defaults(m, p);
+    sl_run_options opt;
+    sl_run_options_init(&opt, m);
+    size_t ch = (size_t)sl_channel_index(m, "aligning_moment_nm");
+    opt.channels = &ch;
+    opt.nchannels = 1;
+    long count = 0;
+    sl_sink sink = {.frame = stop_after_5, .ctx = &count};
+    assert_int_equal(sl_run(m, p, &opt, &sink, mt, &err), SL_ECANCELED);
+    assert_int_equal(count, 5);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -503,6 +546,7 @@ int main(void)
         cmocka_unit_test(test_overshoot_claim),
         cmocka_unit_test(test_response_metrics),
         cmocka_unit_test(test_variants_and_validation),
+        cmocka_unit_test(test_sink_stop),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

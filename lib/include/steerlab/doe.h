@@ -171,8 +171,9 @@ void sl_caseset_free(sl_caseset *cs);
  *   contribution_pct  100 ss / ss_total — MINITAB's "% contribution" (Seq SS / total SS),
  *                 as used for the Plackett–Burman screening of paper 001 §4 (oat: 100 ss / Σ ss
  *                 over the factors, since one-at-a-time cases share no total variance)
- *   sensitivity   normalised sensitivity ((y_M - y_R)/y_R) / ((P_M - P_R)/P_R), the signed
- *                 reading of paper 000 eq. (23), averaged over the factor's levels against the
+ *   sensitivity   normalised sensitivity ((y_M - y_R)/|y_R|) / ((P_M - P_R)/|P_R|), the
+ *                 signed reading of paper 000 eq. (23) (sl_sensitivity_normalised in
+ *                 steerlab/sensitivity.h), averaged over the factor's levels against the
  *                 reference P_R = base value, y_R = y at the base (oat: the base case; other
  *                 designs, or oat without a base value: the level means interpolated linearly
  *                 at the base value, the nearest level when the base lies outside them);

@@ -124,7 +124,9 @@ typedef struct sl_sweep sl_sweep;
 
 /* Called on a pool thread after each case ends (k = the case's position in this sweep,
  * 0 … total-1, last = 0) and once more when the whole sweep has ended (k = total, last = 1).
- * Must not block or call sl_sweep_destroy/sl_sweep_wait. */
+ * Never called from inside sl_sweep_start (except for a shard with no cases, which ends at
+ * once) nor sl_sweep_cancel, so a caller may hold its own lock around those. Must not block
+ * or call sl_sweep_destroy/sl_sweep_wait. */
 typedef void (*sl_sweep_observer)(void *ctx, sl_sweep *sw, size_t k, int last);
 
 /* Creates a sweep of spec's cases (the shard's share when shard is non-NULL and count > 1).

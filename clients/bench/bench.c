@@ -1,0 +1,547 @@
+/* bench.c — steerlab-bench: a DDS test bench against a running steerlabd.
+ *
+ *   steerlab-bench run MODEL [--set NAME=VALUE]... [--duration S] [--rate HZ]
+ *                  [--channels a,b] [--batch N] [--pace R] [--count N] [--sequential]
+ *                  [--csv FILE] [--id PREFIX] [--timeout S] [--paced-reader]
+ *                  [--stall-after N --stall-for S] [--reader-depth N] [--cancel-after S]
+ *   steerlab-bench sweep SPEC.json [--csv FILE] [--concurrency N] [--id ID] [--timeout S]
+ *   steerlab-bench status [--timeout S] [--want ID]   (a late-joining status reader)
+ *
+ * `run` submits --count requests (at once, or one after another with --sequential), follows
+ * their RunStatus, FrameBatch and RunResult samples, checks the frame sequence of each run
+ * (seq without gap or duplicate, contiguous frame indices, t_n = n / rate, a closing batch,
+ * the frame count the daemon reports), optionally writes the frames as CSV, and prints one
+ * `key=value` line per run plus a summary (latency from request to first batch, throughput).
+ * Exit status: 0 every run done and continuous; 2 a run was rejected (its validation message
+ * on stderr); 1 otherwise (failed, canceled, a continuity fault, a timeout).
+ *
+ * `sweep` sends the spec document (the same as POST /v1/sweeps) and collects the
+ * SweepCaseResult samples into CSV (case,status,<param>…,<metric>…).
+ *
+ * Every participant reads CYCLONEDDS_URI; unset, the loopback configuration of the source
+ * tree is used. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "ddsclient.h"
+#include "steerlab_qos.h"
+
+#define MAX_RUNS 256
+#define MAX_PARAMS 160
+
+static void usage(void)
+{
+    fputs("usage: steerlab-bench run MODEL [--set NAME=VALUE]... [--duration S] [--rate HZ]\n"
+          "         [--channels a,b] [--batch N] [--pace R] [--count N] [--sequential]\n"
+          "         [--csv FILE] [--id PREFIX] [--timeout S] [--paced-reader]\n"
+          "         [--stall-after N --stall-for S] [--reader-depth N] [--cancel-after S]\n"
+          "       steerlab-bench sweep SPEC.json [--csv FILE] [--concurrency N] [--id ID]\n"
+          "         [--timeout S]\n"
+          "       steerlab-bench status [--timeout S] [--want ID]\n"
+          "options --domain N (DDS domain, default 0); CYCLONEDDS_URI picks the config\n",
+          stderr);
+}
+
+static int num(const char *opt, const char *text, double *out)
+{
+    char *end = NULL;
+    double v = strtod(text ? text : "", &end);
+    if (text == NULL || end == text || *end) {
+        fprintf(stderr, "steerlab-bench: %s '%s' is not a number\n", opt, text ? text : "");
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+/* CSV of frames: "t,<ch>…" for one run, "request_id,t,<ch>…" for several. */
+typedef struct csv_ctx {
+    FILE *f;
+    int with_id;
+    int header_done;
+    sl_ddsc_run *first;
+} csv_ctx;
+
+static int csv_frame(void *ctx, const char *id, double t, const double *v, size_t nch)
+{
+    csv_ctx *c = ctx;
+    if (!c->header_done) {
+        fputs(c->with_id ? "request_id,t" : "t", c->f);
+        for (size_t j = 0; j < nch; j++)
+            fprintf(c->f, ",%s", j < c->first->nch ? c->first->channels[j] : "?");
+        fputc('\n', c->f);
+        c->header_done = 1;
+    }
+    if (c->with_id)
+        fprintf(c->f, "%s,", id);
+    fprintf(c->f, "%.17g", t);
+    for (size_t j = 0; j < nch; j++)
+        fprintf(c->f, ",%.17g", v[j]);
+    fputc('\n', c->f);
+    return ferror(c->f) ? 1 : 0;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double percentile(double *v, size_t n, double p)
+{
+    if (n == 0)
+        return 0;
+    qsort(v, n, sizeof *v, cmp_double);
+    size_t k = (size_t)(p * (double)(n - 1) + 0.5);
+    return v[k < n ? k : n - 1];
+}
+
+static void print_run(const sl_ddsc_run *r)
+{
+    printf("request=%s state=%d frames=%lld expected=%lld status_frames=%lld batches=%lld "
+           "gaps=%lld dups=%lld misplaced=%lld bad_times=%lld last=%d result=%d "
+           "latency_first_ms=%.3f wall_s=%.3f",
+           r->id, r->state, r->frames, r->frames_total, r->status_frames, r->batches, r->gaps,
+           r->dups, r->misplaced, r->bad_times, r->saw_last, r->saw_result,
+           r->t_first > 0 ? (r->t_first - r->t_submit) * 1e3 : -1.0,
+           r->t_end > 0 ? r->t_end - r->t_submit : -1.0);
+    if (r->error_code)
+        printf(" error=%s", r->error_name);
+    if (r->lag_s > 0)
+        printf(" lag_s=%.4f", r->lag_s);
+    printf(" max_gap_ms=%.1f", r->max_gap_s * 1e3);
+    for (size_t j = 0; j < r->nmetrics && j < 8; j++)
+        printf(" %s=%.6g", r->metric_names[j], r->metrics[j]);
+    putchar('\n');
+}
+
+/* A run is good when done and its frame sequence is intact. */
+static int run_ok(const sl_ddsc_run *r)
+{
+    return r->complete && r->state == SL_DDS_DONE && r->gaps == 0 && r->dups == 0 &&
+           r->misplaced == 0 && r->bad_times == 0 && r->saw_last && r->saw_result &&
+           r->frames == r->status_frames && r->frames == r->frames_total;
+}
+
+static int cmd_run(int argc, char **argv, int domain)
+{
+    if (argc < 2 || argv[1][0] == '-') {
+        usage();
+        return 2;
+    }
+    static steerlab_Param params[MAX_PARAMS];
+    static char *chan_names[64];
+    size_t nparams = 0, nchan = 0;
+    steerlab_RunRequest req;
+    memset(&req, 0, sizeof req);
+    req.model = argv[1];
+    req.client = "steerlab-bench";
+    double count = 1, timeout = 60, stall_after = 0, stall_for = 0, reader_depth = 0,
+           cancel_after = 0, batch = 0;
+    int sequential = 0, paced_reader = 0;
+    const char *csv_path = NULL, *prefix = NULL;
+    char chan_copy[1024] = "";
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int rc = 0, takes = 1;
+        if (strcmp(a, "--set") == 0 && v) {
+            const char *eq = strchr(v, '=');
+            if (eq == NULL || nparams >= MAX_PARAMS) {
+                fprintf(stderr, "steerlab-bench: --set wants NAME=VALUE, not '%s'\n", v);
+                return 2;
+            }
+            params[nparams].name = strndup(v, (size_t)(eq - v));
+            char *end = NULL;
+            double x = strtod(eq + 1, &end);
+            if (end != eq + 1 && *end == '\0') {
+                params[nparams].value = x;
+                params[nparams].text = "";
+            } else {
+                params[nparams].text = (char *)eq + 1;
+            }
+            nparams++;
+        } else if (strcmp(a, "--duration") == 0)
+            rc = num(a, v, &req.duration_s);
+        else if (strcmp(a, "--rate") == 0)
+            rc = num(a, v, &req.sample_rate_hz);
+        else if (strcmp(a, "--pace") == 0)
+            rc = num(a, v, &req.pace);
+        else if (strcmp(a, "--batch") == 0)
+            rc = num(a, v, &batch);
+        else if (strcmp(a, "--count") == 0)
+            rc = num(a, v, &count);
+        else if (strcmp(a, "--timeout") == 0)
+            rc = num(a, v, &timeout);
+        else if (strcmp(a, "--stall-after") == 0)
+            rc = num(a, v, &stall_after);
+        else if (strcmp(a, "--stall-for") == 0)
+            rc = num(a, v, &stall_for);
+        else if (strcmp(a, "--reader-depth") == 0)
+            rc = num(a, v, &reader_depth);
+        else if (strcmp(a, "--cancel-after") == 0)
+            rc = num(a, v, &cancel_after);
+        else if (strcmp(a, "--csv") == 0 && v)
+            csv_path = v;
+        else if (strcmp(a, "--id") == 0 && v)
+            prefix = v;
+        else if (strcmp(a, "--channels") == 0 && v) {
+            snprintf(chan_copy, sizeof chan_copy, "%s", v);
+            for (char *save = NULL, *t = strtok_r(chan_copy, ",", &save); t && nchan < 64;
+                 t = strtok_r(NULL, ",", &save))
+                chan_names[nchan++] = t;
+        } else if (strcmp(a, "--sequential") == 0) {
+            sequential = 1;
+            takes = 0;
+        } else if (strcmp(a, "--paced-reader") == 0) {
+            paced_reader = 1;
+            takes = 0;
+        } else {
+            fprintf(stderr, "steerlab-bench: unknown option '%s' (or missing value)\n", a);
+            usage();
+            return 2;
+        }
+        if (rc)
+            return 2;
+        if (takes) {
+            if (v == NULL) {
+                fprintf(stderr, "steerlab-bench: %s needs a value\n", a);
+                return 2;
+            }
+            i++;
+        }
+    }
+    if (count < 1 || count > MAX_RUNS) {
+        fprintf(stderr, "steerlab-bench: --count must be 1 … %d\n", MAX_RUNS);
+        return 2;
+    }
+    req.params._length = req.params._maximum = (uint32_t)nparams;
+    req.params._buffer = params;
+    req.channels._length = req.channels._maximum = (uint32_t)nchan;
+    req.channels._buffer = chan_names;
+    req.batch_frames = (uint32_t)batch;
+
+    sl_ddsc_options o = {.domain = domain, .paced_reader = paced_reader,
+                         .reader_depth = (int)reader_depth};
+    sl_ddsc *c = NULL;
+    char msg[256];
+    if (sl_ddsc_create(&c, &o, msg, sizeof msg) != 0) {
+        fprintf(stderr, "steerlab-bench: %s\n", msg);
+        return 1;
+    }
+    int status = 1;
+    size_t n = (size_t)count;
+    sl_ddsc_run *runs = calloc(n, sizeof *runs);
+    sl_ddsc_run **ptrs = calloc(n, sizeof *ptrs);
+    double *lat = calloc(n, sizeof *lat);
+    csv_ctx csv = {0};
+    if (runs == NULL || ptrs == NULL || lat == NULL)
+        goto done;
+    if (sl_ddsc_wait_daemon(c, timeout < 10 ? timeout : 10, 0) != 0) {
+        fprintf(stderr, "steerlab-bench: no steerlabd found on DDS domain %d within %g s\n",
+                domain, timeout < 10 ? timeout : 10);
+        goto done;
+    }
+    if (csv_path) {
+        csv.f = fopen(csv_path, "w");
+        if (csv.f == NULL) {
+            fprintf(stderr, "steerlab-bench: cannot write %s\n", csv_path);
+            goto done;
+        }
+        csv.with_id = n > 1;
+        csv.first = &runs[0];
+    }
+    char pfx[64];
+    if (prefix)
+        snprintf(pfx, sizeof pfx, "%s", prefix);
+    else
+        snprintf(pfx, sizeof pfx, "bench-%ld", (long)getpid());
+    double t0 = sl_ddsc_now();
+    int pumped = 0;
+    for (size_t i = 0; i < n; i++) {
+        char id[160];
+        snprintf(id, sizeof id, "%s-%zu", pfx, i);
+        req.request_id = id;
+        ptrs[i] = &runs[i];
+        int rc = sl_ddsc_submit(c, &req, &runs[i]);
+        if (rc != 0) {
+            fprintf(stderr, "steerlab-bench: writing RunRequest %s failed (%d)\n", id, rc);
+            goto done;
+        }
+        if (sequential) {
+            pumped = sl_ddsc_pump(c, &ptrs[i], 1, timeout, 0, csv.f ? csv_frame : NULL, &csv);
+            if (pumped == 1)
+                break;
+        }
+    }
+    if (!sequential) {
+        if (cancel_after > 0) {
+            pumped = sl_ddsc_pump(c, ptrs, n, cancel_after, 0, NULL, NULL);
+            for (size_t i = 0; i < n; i++)
+                if (!runs[i].complete)
+                    sl_ddsc_cancel(c, runs[i].id);
+        }
+        if (stall_after > 0) {
+            pumped = sl_ddsc_pump(c, ptrs, n, timeout, (long long)stall_after,
+                                  csv.f ? csv_frame : NULL, &csv);
+            if (pumped == 2) {
+                printf("stalled after_batches=%lld for_s=%g\n", runs[0].batches, stall_for);
+                fflush(stdout);
+                struct timespec ts = {.tv_sec = (time_t)stall_for,
+                                      .tv_nsec = (long)((stall_for - (double)(time_t)stall_for) * 1e9)};
+                nanosleep(&ts, NULL);
+            }
+        }
+        pumped = sl_ddsc_pump(c, ptrs, n, timeout, 0, csv.f ? csv_frame : NULL, &csv);
+    }
+    double wall = sl_ddsc_now() - t0;
+    size_t good = 0, rejected = 0, nlat = 0;
+    long long frames = 0, bytes = 0, batches = 0;
+    for (size_t i = 0; i < n; i++) {
+        sl_ddsc_run *r = &runs[i];
+        print_run(r);
+        if (r->state == SL_DDS_REJECTED) {
+            fprintf(stderr, "steerlab-bench: %s rejected: %s\n", r->id, r->message);
+            rejected++;
+        } else if (r->error_code) {
+            fprintf(stderr, "steerlab-bench: %s %s: %s\n", r->id, r->error_name, r->message);
+        }
+        good += run_ok(r);
+        frames += r->frames;
+        bytes += r->bytes;
+        batches += r->batches;
+        if (r->t_first > 0)
+            lat[nlat++] = (r->t_first - r->t_submit) * 1e3;
+    }
+    printf("summary runs=%zu ok=%zu rejected=%zu timeout=%d wall_s=%.3f frames=%lld "
+           "batches=%lld samples_per_s=%.1f frames_per_s=%.1f mb_per_s=%.3f "
+           "latency_first_ms_median=%.3f latency_first_ms_p99=%.3f deadline_missed=%ld\n",
+           n, good, rejected, pumped == 1, wall, frames, batches, (double)batches / wall,
+           (double)frames / wall, (double)bytes / wall / 1e6, percentile(lat, nlat, 0.5),
+           percentile(lat, nlat, 0.99), sl_ddsc_deadline_missed(c));
+    status = good == n ? 0 : rejected > 0 && good + rejected == n ? 2 : 1;
+done:
+    if (csv.f && fclose(csv.f) != 0)
+        status = 1;
+    for (size_t i = 0; runs && i < n; i++)
+        sl_ddsc_run_free(&runs[i]);
+    free(runs);
+    free(ptrs);
+    free(lat);
+    for (size_t i = 0; i < nparams; i++)
+        free((char *)params[i].name);
+    sl_ddsc_destroy(c);
+    return status;
+}
+
+/* ---- sweep ---- */
+
+typedef struct case_csv {
+    FILE *f;
+    int header_done;
+} case_csv;
+
+static int case_line(void *ctx, const steerlab_SweepCaseResult *s)
+{
+    case_csv *c = ctx;
+    if (c->f == NULL)
+        return 0;
+    if (!c->header_done) {
+        fputs("case,status", c->f);
+        for (uint32_t i = 0; i < s->params._length; i++)
+            fprintf(c->f, ",%s", s->params._buffer[i].name);
+        for (uint32_t i = 0; i < s->metrics._length; i++)
+            fprintf(c->f, ",%s", s->metrics._buffer[i].name);
+        fputs(",error\n", c->f);
+        c->header_done = 1;
+    }
+    fprintf(c->f, "%u,%s", (unsigned)s->case_index, s->status_name);
+    for (uint32_t i = 0; i < s->params._length; i++) {
+        const steerlab_Param *p = &s->params._buffer[i];
+        if (p->text && p->text[0])
+            fprintf(c->f, ",%s", p->text);
+        else
+            fprintf(c->f, ",%.17g", p->value);
+    }
+    for (uint32_t i = 0; i < s->metrics._length; i++)
+        fprintf(c->f, ",%.17g", s->metrics._buffer[i].value);
+    fprintf(c->f, ",\"%s\"\n", s->message ? s->message : "");
+    return 0;
+}
+
+static char *read_all(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL)
+        return NULL;
+    size_t cap = 4096, len = 0;
+    char *buf = malloc(cap);
+    size_t k;
+    while (buf && (k = fread(buf + len, 1, cap - len - 1, f)) > 0) {
+        len += k;
+        if (cap - len < 2) {
+            char *nb = realloc(buf, cap * 2);
+            if (nb == NULL) {
+                free(buf);
+                buf = NULL;
+                break;
+            }
+            buf = nb;
+            cap *= 2;
+        }
+    }
+    fclose(f);
+    if (buf)
+        buf[len] = '\0';
+    return buf;
+}
+
+static int cmd_sweep(int argc, char **argv, int domain)
+{
+    if (argc < 2) {
+        usage();
+        return 2;
+    }
+    const char *csv_path = NULL, *id = NULL;
+    double timeout = 120, conc = 0;
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (v == NULL) {
+            fprintf(stderr, "steerlab-bench: %s needs a value\n", a);
+            return 2;
+        }
+        if (strcmp(a, "--csv") == 0)
+            csv_path = v;
+        else if (strcmp(a, "--id") == 0)
+            id = v;
+        else if (strcmp(a, "--timeout") == 0) {
+            if (num(a, v, &timeout))
+                return 2;
+        } else if (strcmp(a, "--concurrency") == 0) {
+            if (num(a, v, &conc))
+                return 2;
+        } else {
+            fprintf(stderr, "steerlab-bench: unknown option '%s'\n", a);
+            return 2;
+        }
+        i++;
+    }
+    char *spec = read_all(argv[1]);
+    if (spec == NULL) {
+        fprintf(stderr, "steerlab-bench: cannot read %s\n", argv[1]);
+        return 2;
+    }
+    char idbuf[64];
+    if (id == NULL) {
+        snprintf(idbuf, sizeof idbuf, "sweep-%ld", (long)getpid());
+        id = idbuf;
+    }
+    sl_ddsc_options o = {.domain = domain};
+    sl_ddsc *c = NULL;
+    char msg[256];
+    int status = 1;
+    case_csv csv = {0};
+    if (sl_ddsc_create(&c, &o, msg, sizeof msg) != 0) {
+        fprintf(stderr, "steerlab-bench: %s\n", msg);
+        free(spec);
+        return 1;
+    }
+    if (sl_ddsc_wait_daemon(c, 10, 1) != 0) {
+        fprintf(stderr, "steerlab-bench: no steerlabd found on DDS domain %d\n", domain);
+        goto done;
+    }
+    if (csv_path && (csv.f = fopen(csv_path, "w")) == NULL) {
+        fprintf(stderr, "steerlab-bench: cannot write %s\n", csv_path);
+        goto done;
+    }
+    sl_ddsc_sweep sw;
+    if (sl_ddsc_submit_sweep(c, id, spec, (unsigned)conc, &sw) != 0) {
+        fprintf(stderr, "steerlab-bench: writing SweepRequest failed\n");
+        goto done;
+    }
+    int rc = sl_ddsc_pump_sweep(c, &sw, timeout, case_line, &csv);
+    printf("sweep=%s state=%d total=%u done=%u failed=%u canceled=%u cases_received=%zu "
+           "timeout=%d wall_s=%.3f\n", sw.id, sw.state, sw.total, sw.done, sw.failed,
+           sw.canceled, sw.cases_seen, rc == 1, sw.t_end > 0 ? sw.t_end - sw.t_submit : -1);
+    if (sw.state == SL_DDS_REJECTED) {
+        fprintf(stderr, "steerlab-bench: sweep %s rejected: %s\n", sw.id, sw.message);
+        status = 2;
+    } else {
+        status = rc == 0 && sw.state == SL_DDS_DONE &&
+                         sw.cases_seen == (size_t)sw.total && sw.total > 0
+                     ? 0
+                     : 1;
+    }
+done:
+    if (csv.f && fclose(csv.f) != 0)
+        status = 1;
+    free(spec);
+    sl_ddsc_destroy(c);
+    return status;
+}
+
+/* ---- status ---- */
+
+static void print_status(void *ctx, const steerlab_RunStatus *s)
+{
+    (void)ctx;
+    printf("status request=%s job=%s model=%s state=%s frames=%lld/%lld error=%s message=\"%s\"\n",
+           s->request_id, s->job_id, s->model, s->state_name, (long long)s->frames,
+           (long long)s->frames_total, s->error_name[0] ? s->error_name : "-", s->message);
+}
+
+static int cmd_status(int argc, char **argv, int domain)
+{
+    double timeout = 3;
+    const char *want = NULL;
+    for (int i = 1; i + 1 < argc; i += 2) {
+        if (strcmp(argv[i], "--timeout") == 0) {
+            if (num(argv[i], argv[i + 1], &timeout))
+                return 2;
+        } else if (strcmp(argv[i], "--want") == 0) {
+            want = argv[i + 1];
+        } else {
+            fprintf(stderr, "steerlab-bench: unknown option '%s'\n", argv[i]);
+            return 2;
+        }
+    }
+    sl_ddsc_options o = {.domain = domain};
+    sl_ddsc *c = NULL;
+    char msg[256];
+    if (sl_ddsc_create(&c, &o, msg, sizeof msg) != 0) {
+        fprintf(stderr, "steerlab-bench: %s\n", msg);
+        return 1;
+    }
+    long n = sl_ddsc_read_status(c, timeout, want, print_status, NULL);
+    printf("summary status_samples=%ld daemon_alive=%d\n", n, sl_ddsc_daemon_alive(c));
+    sl_ddsc_destroy(c);
+    return n > 0 ? 0 : 1;
+}
+
+int main(int argc, char **argv)
+{
+    int domain = 0;
+    /* --domain N anywhere. */
+    for (int i = 1; i + 1 < argc; i++)
+        if (strcmp(argv[i], "--domain") == 0) {
+            domain = atoi(argv[i + 1]);
+            memmove(&argv[i], &argv[i + 2], (size_t)(argc - i - 2) * sizeof *argv);
+            argc -= 2;
+            break;
+        }
+    if (argc < 2) {
+        usage();
+        return 2;
+    }
+    setvbuf(stdout, NULL, _IOLBF, 0);
+    if (strcmp(argv[1], "run") == 0)
+        return cmd_run(argc - 1, argv + 1, domain);
+    if (strcmp(argv[1], "sweep") == 0)
+        return cmd_sweep(argc - 1, argv + 1, domain);
+    if (strcmp(argv[1], "status") == 0)
+        return cmd_status(argc - 1, argv + 1, domain);
+    usage();
+    return 2;
+}

@@ -1,0 +1,819 @@
+/* returnability.c — the low-speed steering return test (hands released after a held steer)
+ * with friction, laterality between the two directions, and the parameters of the DOE.
+ *
+ * Source: Kim et al., "Sensitivity Analysis of Steering Wheel Return-ability at Low Speed"
+ * (seed 001):
+ *   eq. 1–6   kingpin moment of each contact-patch force, by projection of (r × F) on n_KP,
+ *             evaluated at every instant on the TURNED knuckle (the contact point R, the
+ *             wheel centre WC and the centre of lateral force R1 rotate with it about the
+ *             kingpin axis); eq. 5's aligning moment is carried by R1, which sits the
+ *             pneumatic trail behind R (lib/parts/kingpin.h)
+ *   eq. 7     tie-rod force per side, M_KP / ((r_T × n_tierod)·n_KP), on the closed linkage
+ *   eq. 8     rack force = Σ tie-rod components along the rack − rack friction
+ *   eq. 9     steering-wheel torque = F_rack i/(2π) − column friction; the steering DOF has
+ *             inertia (wheel, rack, knuckles reflected) and viscous damping
+ *   eq. 10    F_y = C_α α + C_γ γ: slip part by a simplified magic formula (§3; slope C_α at
+ *             zero), camber part linear; both scale with the wheel's own load
+ *   eq. 11–12 the slip part acts at R1 (caster + pneumatic trail), the camber part at R (caster
+ *             trail only) — in vector form through eq. 2
+ *   eq. 13    NOT used as the model: its per-side form and the caster-trail·kingpin-inclination
+ *             term it lacks are derived from eq. 1 in lib/parts/return_moments.h and checked
+ *             against the exact projection in tests/unit/test_returnability.c
+ *   §3        friction C1·tanh(C2·v) in rack, column and strut bearings (Fig. 7), a viscous
+ *             part, and a direction-dependent extra rack friction (the "additional friction
+ *             force on the left or right direction of rack movement"); no power assist
+ *   Fig. 1, 4 the test: hold at max_steer_deg until steady, release, measure where the wheel
+ *             stops; after the counter-clockwise steer first, then after the clockwise steer
+ *   Table 1   every factor is a parameter, LH and RH separately
+ * Sign convention (the one under which eq. 13 agrees with Table 2): SAE, steering-wheel angle
+ * and road-wheel angles positive to the right (clockwise). Geometry is computed in kingpin.h's
+ * vehicle axes (x forward, y left, z up), where a knuckle rotation about the upward kingpin
+ * axis is positive to the LEFT; the channels convert.
+ *
+ * What the paper leaves open, and what was chosen (every value in the table and in
+ * lib/models/returnability.md): the car (1500 kg mid-size sedan, 2.8 m wheelbase, 60 % front),
+ * the McPherson hard points (kingpin inclination 13°, caster 4.5°, caster trail 24 mm, scrub
+ * 15 mm), the tyre (cornering stiffness 17 /rad × load, camber stiffness 1 /rad × load,
+ * pneumatic trail 30 mm), the vehicle (a two-track yaw/sideslip model at constant speed with
+ * the load transfer of its lateral acceleration), the inertias and dampings, the tanh slopes
+ * (one regularising rate friction_reg_rate_deg_s at the wheel for all elements), how a spring
+ * rate changes the wheel loads (same free length: the preload difference warps the car and
+ * shifts load diagonally), where the occupants sit (left-hand drive), column friction in N·m
+ * (Table 1 prints "N"), and the time frame of a run (t: both tests back to back, the first
+ * half of the duration after CCW steer, the second after CW). */
+#include <math.h>
+#include <string.h>
+
+#include "../parts/friction.h"
+#include "../parts/kingpin.h"
+#include "../parts/rack_pinion.h"
+#include "../parts/column.h"
+#include "../parts/return_moments.h"
+#include "steerlab/model.h"
+#include "steerlab/ode.h"
+
+#define PI 3.14159265358979323846
+#define DEG (PI / 180.0)
+#define MM 1e-3
+#define G 9.80665
+#define KGF_PER_MM (G * 1e3) /* 1 kgf/mm in N/m */
+#define METRIC_RATE_HZ 200.0 /* grid on which peak rate and settling are sampled */
+
+enum {
+    P_SPEED, P_MAX_STEER, P_HOLD, P_SETTLE,
+    P_RATIO, P_RACK_FRIC, P_RACK_DIR, P_RACK_DAMP, P_COL_FRIC, P_COL_DAMP,
+    P_STRUT_LH, P_STRUT_RH, P_FRIC_REG, P_J_SW, P_RACK_MASS, P_J_KP,
+    P_MASS, P_PASS, P_PASS_MASS, P_WB, P_CG_A, P_CG_H, P_IZ,
+    P_SPRING_LH, P_SPRING_RH, P_MOTION, P_ARB_F, P_ROLL_R,
+    P_RADIUS, P_KALPHA, P_KGAMMA, P_MU, P_MF_C, P_PTRAIL, P_RR,
+    P_CAMBER_LH, P_CAMBER_RH, P_TOE_LH, P_TOE_RH,
+    P_LCA_X, P_LCA_Y, P_LCA_Z, P_STRUT_X, P_STRUT_Y, P_STRUT_Z,
+    P_TRO_X, P_TRO_Y, P_TRO_Z, P_TRI_X, P_TRI_Y, P_TRI_Z,
+    P_WC_X, P_WC_Y, P_WC_Z,
+    P_STRUT_DX_LH, P_STRUT_DX_RH, P_LCA_DX_LH, P_LCA_DX_RH, P_TRO_DX_LH, P_TRO_DX_RH,
+    P_WC_DX_LH, P_WC_DX_RH, P_WC_DY_LH, P_WC_DY_RH, P_WC_DZ_LH, P_WC_DZ_RH,
+    P_COUNT
+};
+
+static const sl_param params[] = {
+    [P_SPEED] = {"speed_kph", "km/h", SL_REAL, 24, 1, 80, NULL, "input",
+                 "vehicle speed, held constant (Fig. 8: 24 km/h)"},
+    [P_MAX_STEER] = {"max_steer_deg", "deg", SL_REAL, 180, 5, 450, NULL, "input",
+                     "steering-wheel angle held before release, each direction (Fig. 8: 180°)"},
+    [P_HOLD] = {"hold_s", "s", SL_REAL, 1.5, 0.1, 30, NULL, "input",
+                "time the wheel is held at max_steer_deg so the car settles into its steady "
+                "turn (the paper: 'until steady'; chosen 1.5 s, > 5 yaw time constants)"},
+    [P_SETTLE] = {"settle_rate_deg_s", "deg/s", SL_REAL, 1.0, 0.01, 100, NULL, "input",
+                  "steering-wheel rate below which the wheel counts as settled (time to "
+                  "settle; not in the paper)"},
+    [P_RATIO] = {"gear_ratio_mm_per_rev", "mm/rev", SL_REAL, 50, 20, 100, NULL, "steering",
+                 "steering gear ratio i: rack travel per steering-wheel revolution (Table 1 "
+                 "no. 7; value not given, 50 mm/rev chosen, overall ratio ≈ 18)"},
+    [P_RACK_FRIC] = {"rack_friction_n", "N", SL_REAL, 150, 0, 3000, NULL, "steering",
+                     "rack friction C1 of the tanh law, the rack pulling force (§5.2.1: about "
+                     "150 N; Table 1 no. 5)"},
+    [P_RACK_DIR] = {"rack_friction_dir_n", "N", SL_REAL, 0, -500, 500, NULL, "steering",
+                    "extra rack friction while the rack moves to the left (+y: clockwise "
+                    "wheel rotation, i.e. while returning from a CCW steer); negative: extra "
+                    "friction moving to the right (§3 helix clearance; 0 by default)"},
+    [P_RACK_DAMP] = {"rack_damping_n_s_per_m", "N·s/m", SL_REAL, 300, 0, 1e5, NULL,
+                     "steering", "viscous rack friction (§3 'viscous friction model'; chosen)"},
+    [P_COL_FRIC] = {"column_friction_nm", "N·m", SL_REAL, 0.3, 0, 20, NULL, "steering",
+                    "column friction C1 of the tanh law, lumped column + MDPS motor (Table 1 "
+                    "no. 6 prints the unit N; a torque is meant; 0.3 N·m chosen)"},
+    [P_COL_DAMP] = {"column_damping_nm_s_per_rad", "N·m·s/rad", SL_REAL, 0.02, 0, 10, NULL,
+                    "steering", "viscous column friction (chosen)"},
+    [P_STRUT_LH] = {"strut_friction_lh_nm", "N·m", SL_REAL, 1.0, 0, 50, NULL, "steering",
+                    "LH strut (top-mount bearing + lower ball joint) friction about the "
+                    "kingpin axis, tanh C1 (Table 1 no. 23; 1 N·m chosen)"},
+    [P_STRUT_RH] = {"strut_friction_rh_nm", "N·m", SL_REAL, 1.0, 0, 50, NULL, "steering",
+                    "RH strut friction about the kingpin axis (Table 1 no. 24)"},
+    [P_FRIC_REG] = {"friction_reg_rate_deg_s", "deg/s", SL_REAL, 0.02, 1e-4, 100, NULL,
+                    "steering",
+                    "tanh slope of every friction element: each reaches tanh(1) = 76 % of its "
+                    "C1 when the steering wheel turns at this rate (C2 = 1/that element "
+                    "speed; Fig. 7 gives no C2; a small value keeps the creep after stopping "
+                    "below 0.1° over the test)"},
+    [P_J_SW] = {"sw_inertia_kgm2", "kg·m²", SL_REAL, 0.04, 1e-4, 2, NULL, "steering",
+                "steering wheel + column inertia (chosen)"},
+    [P_RACK_MASS] = {"rack_mass_kg", "kg", SL_REAL, 2.5, 0, 50, NULL, "steering",
+                     "rack + tie-rod mass (chosen)"},
+    [P_J_KP] = {"kingpin_inertia_kgm2", "kg·m²", SL_REAL, 1.0, 0, 20, NULL, "steering",
+                "wheel + knuckle inertia about each kingpin axis (chosen)"},
+    [P_MASS] = {"mass_kg", "kg", SL_REAL, 1500, 500, 5000, NULL, "vehicle",
+                "vehicle mass without occupants (mid-size sedan; chosen)"},
+    [P_PASS] = {"passengers", "person", SL_INTEGER, 1, 0, 5, NULL, "vehicle",
+                "number of occupants (Table 1 no. 8): driver (front left, LHD), front "
+                "passenger, rear left, rear right, rear centre, in that order"},
+    [P_PASS_MASS] = {"passenger_mass_kg", "kg", SL_REAL, 75, 0, 200, NULL, "vehicle",
+                     "mass of one occupant (chosen)"},
+    [P_WB] = {"wheelbase_m", "m", SL_REAL, 2.8, 1.5, 5, NULL, "vehicle", "wheelbase (chosen)"},
+    [P_CG_A] = {"cg_to_front_axle_m", "m", SL_REAL, 1.1, 0.2, 4.5, NULL, "vehicle",
+                "CG of the empty car behind the front axle (1.1 of 2.8 m: 61 % front)"},
+    [P_CG_H] = {"cg_height_m", "m", SL_REAL, 0.55, 0.2, 2, NULL, "vehicle",
+                "CG height, for lateral load transfer (chosen)"},
+    [P_IZ] = {"yaw_inertia_kgm2", "kg·m²", SL_REAL, 2500, 200, 20000, NULL, "vehicle",
+              "yaw moment of inertia (chosen)"},
+    [P_SPRING_LH] = {"spring_lh_kgf_per_mm", "kgf/mm", SL_REAL, 2.6, 0.5, 20, NULL, "vehicle",
+                     "LH front spring constant (Table 1 no. 9; 2.6 kgf/mm chosen). Springs "
+                     "share one free length, so a stiffer spring carries more preload"},
+    [P_SPRING_RH] = {"spring_rh_kgf_per_mm", "kgf/mm", SL_REAL, 2.6, 0.5, 20, NULL, "vehicle",
+                     "RH front spring constant (Table 1 no. 10)"},
+    [P_MOTION] = {"spring_motion_ratio", "1", SL_REAL, 0.95, 0.3, 1.5, NULL, "vehicle",
+                  "spring-to-wheel motion ratio; wheel rate = k·ratio² (McPherson ≈ 0.95)"},
+    [P_ARB_F] = {"arb_front_n_per_mm", "N/mm", SL_REAL, 12, 0, 200, NULL, "vehicle",
+                 "front anti-roll bar as a wheel rate per side in roll (chosen)"},
+    [P_ROLL_R] = {"rear_roll_rate_n_per_mm", "N/mm", SL_REAL, 30, 1, 500, NULL, "vehicle",
+                  "rear roll rate per corner, spring + bar (four-link rear; chosen)"},
+    [P_RADIUS] = {"tyre_radius_m", "m", SL_REAL, 0.31, 0.2, 0.6, NULL, "tyre",
+                  "loaded tyre radius: the contact point is the lowest point of the wheel "
+                  "circle of this radius (215/55 R17 class; chosen)"},
+    [P_KALPHA] = {"cornering_stiffness_per_load_1_per_rad", "1/rad", SL_REAL, 17, 1, 60, NULL,
+                  "tyre", "C_α / F_z of eq. 10 (≈ 1400 N/deg at 4.7 kN; chosen)"},
+    [P_KGAMMA] = {"camber_stiffness_per_load_1_per_rad", "1/rad", SL_REAL, 1.0, 0, 10, NULL,
+                  "tyre", "C_γ / F_z of eq. 10 (≈ 80 N/deg at 4.7 kN; chosen)"},
+    [P_MU] = {"tyre_mu", "1", SL_REAL, 0.9, 0.1, 2, NULL, "tyre",
+              "peak friction D/F_z of the simplified magic formula (§3; chosen)"},
+    [P_MF_C] = {"tyre_shape_c", "1", SL_REAL, 1.3, 1, 2, NULL, "tyre",
+                "shape factor C of the simplified magic formula (B = C_α/(C D))"},
+    [P_PTRAIL] = {"pneumatic_trail_mm", "mm", SL_REAL, 30, 0, 100, NULL, "tyre",
+                  "pneumatic trail ξ_p of eq. 11 (R1 behind R; chosen)"},
+    [P_RR] = {"rolling_resistance_1", "1", SL_REAL, 0.012, 0, 0.1, NULL, "tyre",
+              "rolling-resistance coefficient: backward force at R (eq. 4) and, the car "
+              "being front-wheel drive, the tractive force at WC (eq. 3) that drives it"},
+    [P_CAMBER_LH] = {"camber_lh_deg", "deg", SL_REAL, -0.5, -5, 5, NULL, "alignment",
+                     "LH initial camber, positive top outward (Table 1 no. 3; tolerance "
+                     "±0.5° §5.1.1; nominal −0.5° chosen). Set by turning the wheel about its "
+                     "centre, so the contact point moves"},
+    [P_CAMBER_RH] = {"camber_rh_deg", "deg", SL_REAL, -0.5, -5, 5, NULL, "alignment",
+                     "RH initial camber (Table 1 no. 4)"},
+    [P_TOE_LH] = {"toe_lh_deg", "deg", SL_REAL, 0.1, -2, 2, NULL, "alignment",
+                  "LH initial toe, positive toe-in (Table 1 no. 1; tolerance ±0.1° §5.1.1; "
+                  "0.1° chosen): the knuckle angle at rack centre, set by the tie-rod length"},
+    [P_TOE_RH] = {"toe_rh_deg", "deg", SL_REAL, 0.1, -2, 2, NULL, "alignment",
+                  "RH initial toe (Table 1 no. 2)"},
+    [P_LCA_X] = {"lca_x_mm", "mm", SL_REAL, 13.8, -300, 300, NULL, "hardpoints",
+                 "lower ball joint B, x forward of the axle line (LH; RH mirrored)"},
+    [P_LCA_Y] = {"lca_y_mm", "mm", SL_REAL, 748, 200, 1200, NULL, "hardpoints",
+                 "lower ball joint B, distance outboard of the centre line"},
+    [P_LCA_Z] = {"lca_z_mm", "mm", SL_REAL, 130, 0, 600, NULL, "hardpoints",
+                 "lower ball joint B, height above the ground"},
+    [P_STRUT_X] = {"strut_x_mm", "mm", SL_REAL, -34.2, -300, 300, NULL, "hardpoints",
+                   "strut top mount, x (with B: caster 4.5°)"},
+    [P_STRUT_Y] = {"strut_y_mm", "mm", SL_REAL, 607.1, 200, 1200, NULL, "hardpoints",
+                   "strut top mount, outboard distance (with B: kingpin inclination 13°)"},
+    [P_STRUT_Z] = {"strut_z_mm", "mm", SL_REAL, 740, 300, 1500, NULL, "hardpoints",
+                   "strut top mount, height"},
+    [P_TRO_X] = {"tierod_x_mm", "mm", SL_REAL, -135, -400, 400, NULL, "hardpoints",
+                 "outer tie-rod joint T, x (rear-mounted steering arm, ≈ 145 mm)"},
+    [P_TRO_Y] = {"tierod_y_mm", "mm", SL_REAL, 700, 200, 1200, NULL, "hardpoints",
+                 "outer tie-rod joint, outboard distance"},
+    [P_TRO_Z] = {"tierod_z_mm", "mm", SL_REAL, 200, 0, 800, NULL, "hardpoints",
+                 "outer tie-rod joint, height"},
+    [P_TRI_X] = {"rack_joint_x_mm", "mm", SL_REAL, -140, -400, 400, NULL, "hardpoints",
+                 "inner tie-rod joint (rack end) at rack centre, x"},
+    [P_TRI_Y] = {"rack_joint_y_mm", "mm", SL_REAL, 370, 0, 1000, NULL, "hardpoints",
+                 "inner tie-rod joint, outboard distance"},
+    [P_TRI_Z] = {"rack_joint_z_mm", "mm", SL_REAL, 205, 0, 800, NULL, "hardpoints",
+                 "inner tie-rod joint, height"},
+    [P_WC_X] = {"wheel_x_mm", "mm", SL_REAL, 0, -300, 300, NULL, "hardpoints",
+                "wheel centre WC, x (the axle line)"},
+    [P_WC_Y] = {"wheel_y_mm", "mm", SL_REAL, 790, 300, 1300, NULL, "hardpoints",
+                "wheel centre, outboard distance (half track)"},
+    [P_WC_Z] = {"wheel_z_mm", "mm", SL_REAL, 310, 100, 700, NULL, "hardpoints",
+                "wheel centre, height (= loaded radius, so the ground is at 0)"},
+    [P_STRUT_DX_LH] = {"strut_dx_lh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+                       "LH strut top mount x shift, forward positive (Table 1 no. 11; "
+                       "ADAMS/Car's x points rearward, so its sign is the opposite)"},
+    [P_STRUT_DX_RH] = {"strut_dx_rh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+                       "RH strut top mount x shift, forward positive (Table 1 no. 12)"},
+    [P_LCA_DX_LH] = {"lca_dx_lh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+                     "LH lower ball joint x shift, forward positive (Table 1 no. 13)"},
+    [P_LCA_DX_RH] = {"lca_dx_rh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+                     "RH lower ball joint x shift, forward positive (Table 1 no. 14)"},
+    [P_TRO_DX_LH] = {"tierod_dx_lh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+                     "LH outer tie-rod joint x shift, forward positive (Table 1 no. 15)"},
+    [P_TRO_DX_RH] = {"tierod_dx_rh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+                     "RH outer tie-rod joint x shift, forward positive (Table 1 no. 16)"},
+    [P_WC_DX_LH] = {"wheel_dx_lh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+                    "LH wheel centre x shift, forward positive (Table 1 no. 17)"},
+    [P_WC_DX_RH] = {"wheel_dx_rh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+                    "RH wheel centre x shift, forward positive (Table 1 no. 18)"},
+    [P_WC_DY_LH] = {"wheel_dy_lh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+                    "LH wheel centre lateral shift, outboard positive (Table 1 no. 19)"},
+    [P_WC_DY_RH] = {"wheel_dy_rh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+                    "RH wheel centre lateral shift, outboard positive (Table 1 no. 20)"},
+    [P_WC_DZ_LH] = {"wheel_dz_lh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+                    "LH wheel centre height shift, up positive (Table 1 no. 22)"},
+    [P_WC_DZ_RH] = {"wheel_dz_rh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+                    "RH wheel centre height shift, up positive (Table 1 no. 21)"},
+};
+
+enum {
+    C_TEST, C_RELEASED, C_SW, C_SW_RATE, C_RW_LH, C_RW_RH, C_RACK, C_RESTORE, C_SW_TORQUE,
+    C_FRIC_RACK, C_FRIC_COL, C_FRIC_STRUT_LH, C_FRIC_STRUT_RH, C_KP_LH, C_KP_RH, C_AY, C_YAW,
+    C_FZ_LH, C_FZ_RH, C_COUNT
+};
+
+static const sl_quantity channels[] = {
+    [C_TEST] = {"test_1", "1", "0 during the test after CCW steer (first half of t), 1 after "
+                               "CW steer (second half)"},
+    [C_RELEASED] = {"released_1", "1", "0 while the wheel is held, 1 after release"},
+    [C_SW] = {"sw_angle_deg", "deg", "steering-wheel angle, positive clockwise (right)"},
+    [C_SW_RATE] = {"sw_rate_deg_s", "deg/s", "steering-wheel angular velocity"},
+    [C_RW_LH] = {"road_wheel_lh_deg", "deg",
+                 "LH road-wheel heading on the ground, positive right (toe included)"},
+    [C_RW_RH] = {"road_wheel_rh_deg", "deg", "RH road-wheel heading, positive right"},
+    [C_RACK] = {"rack_force_n", "N",
+                "Σ tie-rod forces along the rack (eq. 7–8 before rack friction), positive "
+                "pushing the wheel clockwise"},
+    [C_RESTORE] = {"restoring_torque_nm", "N·m",
+                   "restoring torque the tyres put on the steering wheel, F_rack i/2π without "
+                   "any friction, positive clockwise"},
+    [C_SW_TORQUE] = {"sw_torque_nm", "N·m",
+                     "net steering-wheel torque of eq. 9 (all friction and damping "
+                     "included), positive clockwise; 0 while held"},
+    [C_FRIC_RACK] = {"rack_friction_n", "N", "rack friction force (tanh + direction + viscous)"},
+    [C_FRIC_COL] = {"column_friction_nm", "N·m", "column friction torque (tanh + viscous)"},
+    [C_FRIC_STRUT_LH] = {"strut_friction_lh_nm", "N·m", "LH strut friction about the kingpin"},
+    [C_FRIC_STRUT_RH] = {"strut_friction_rh_nm", "N·m", "RH strut friction about the kingpin"},
+    [C_KP_LH] = {"kingpin_moment_lh_nm", "N·m",
+                 "LH kingpin moment of the tyre forces (eq. 6), positive turning the wheel right"},
+    [C_KP_RH] = {"kingpin_moment_rh_nm", "N·m", "RH kingpin moment (eq. 6), positive right"},
+    [C_AY] = {"lateral_accel_mps2", "m/s²", "lateral acceleration u·r, positive right"},
+    [C_YAW] = {"yaw_rate_deg_s", "deg/s", "yaw rate, positive right"},
+    [C_FZ_LH] = {"wheel_load_lh_n", "N", "LH front wheel load (static + load transfer)"},
+    [C_FZ_RH] = {"wheel_load_rh_n", "N", "RH front wheel load"},
+};
+
+enum {
+    M_REM_CCW, M_REM_CW, M_LAT, M_PEAK_CCW, M_PEAK_CW, M_SETTLE_CCW, M_SETTLE_CW,
+    M_TQ_CCW, M_TQ_CW, M_RW_MAX, M_RATIO, M_TRAIL_LH, M_TRAIL_RH, M_SCRUB_LH, M_SCRUB_RH,
+    M_CASTER_LH, M_CASTER_RH, M_KPI_LH, M_KPI_RH, M_FZ_LH, M_FZ_RH, M_COUNT
+};
+
+static const sl_quantity metrics[] = {
+    [M_REM_CCW] = {"remaining_angle_ccw_deg", "deg",
+                   "Fig. 4(a): steering-wheel angle left at the end of the test after the "
+                   "counter-clockwise steer, positive while still on the CCW side"},
+    [M_REM_CW] = {"remaining_angle_cw_deg", "deg",
+                  "Fig. 4(b): angle left after the clockwise steer, positive on the CW side"},
+    [M_LAT] = {"laterality_deg", "deg",
+               "Fig. 4: (b) − (a); positive: the CW (right-turn) steer returns worse, i.e. "
+               "the left turn is the well-restored direction"},
+    [M_PEAK_CCW] = {"peak_rate_ccw_deg_s", "deg/s",
+                    "peak restoring angular velocity after the CCW steer (towards centre)"},
+    [M_PEAK_CW] = {"peak_rate_cw_deg_s", "deg/s", "peak restoring angular velocity after CW"},
+    [M_SETTLE_CCW] = {"settle_time_ccw_s", "s",
+                      "time from release until the wheel rate stays below settle_rate_deg_s "
+                      "(CCW test; NaN if it never does within the test)"},
+    [M_SETTLE_CW] = {"settle_time_cw_s", "s", "time to settle after the CW steer"},
+    [M_TQ_CCW] = {"restoring_torque_ccw_nm", "N·m",
+                  "restoring torque at the steering wheel at release (towards centre, "
+                  "friction-free), CCW test"},
+    [M_TQ_CW] = {"restoring_torque_cw_nm", "N·m", "restoring torque at release, CW test"},
+    [M_RW_MAX] = {"road_wheel_at_max_deg", "deg",
+                  "mean road-wheel angle at the held clockwise max_steer_deg"},
+    [M_RATIO] = {"overall_ratio_1", "1", "steering-wheel angle per road-wheel angle at centre"},
+    [M_TRAIL_LH] = {"caster_trail_lh_mm", "mm",
+                    "LH caster trail: kingpin ground point ahead of the contact point"},
+    [M_TRAIL_RH] = {"caster_trail_rh_mm", "mm", "RH caster trail"},
+    [M_SCRUB_LH] = {"scrub_radius_lh_mm", "mm",
+                    "LH kingpin offset at the ground d: contact point outboard of the "
+                    "kingpin's ground point"},
+    [M_SCRUB_RH] = {"scrub_radius_rh_mm", "mm", "RH kingpin offset at the ground"},
+    [M_CASTER_LH] = {"caster_lh_deg", "deg", "LH caster angle ν"},
+    [M_CASTER_RH] = {"caster_rh_deg", "deg", "RH caster angle"},
+    [M_KPI_LH] = {"kingpin_inclination_lh_deg", "deg", "LH kingpin inclination λ"},
+    [M_KPI_RH] = {"kingpin_inclination_rh_deg", "deg", "RH kingpin inclination"},
+    [M_FZ_LH] = {"static_load_lh_n", "N", "LH front wheel load standing still"},
+    [M_FZ_RH] = {"static_load_rh_n", "N", "RH front wheel load standing still"},
+};
+
+/* One front corner, constant during a run. index 0 = LH (side +1), 1 = RH (side −1). */
+typedef struct corner {
+    int side;
+    sl_rm_closure link;   /* kingpin axis (through B, upward) and tie-rod closure */
+    sl_vec3 wc0;          /* wheel centre at knuckle angle 0 */
+    sl_vec3 spin0;        /* spin axis, pointing to the vehicle's left, at knuckle angle 0 */
+    double fz_static;     /* N */
+    sl_friction strut;    /* strut friction about the kingpin axis (rate rad/s) */
+} corner;
+
+/* Everything one evaluation of the state needs (constant) and produces (scratch). */
+typedef struct rt {
+    corner c[2];
+    double u;                 /* speed, m/s */
+    double m, iz, a, b, h;    /* mass, yaw inertia, CG to front / rear axle, CG height */
+    double track;             /* front track, m */
+    double roll_share_f;      /* front share of the roll stiffness */
+    double fz_rear;           /* rear axle load, N */
+    double lead;              /* rack travel per steering-wheel radian, m/rad (i / 2π) */
+    double radius, kalpha, kgamma, mu, mfc, ptrail, rr, fx_drive;
+    double j_sw, m_rack, j_kp;
+    double rack_dir;          /* extra rack friction moving +y, N */
+    double rack_c2;           /* s/m */
+    sl_friction rack, column;
+    int held;                 /* 1: steering wheel held (θ̇ = 0) */
+} rt;
+
+/* What eval() reports about one state (SAE signs: positive = clockwise / right). */
+typedef struct eval_out {
+    double sw_torque;   /* net eq. 9 torque on the released wheel, N·m */
+    double restore;     /* tyre part F_tierod,rack · i/2π, N·m */
+    double rack;        /* Σ tie-rod forces along the rack, N */
+    double fric_rack, fric_col, fric_strut[2];
+    double kp[2];       /* kingpin moments (tyre forces), right positive */
+    double rw[2];       /* road-wheel headings, rad, right positive */
+    double fz[2];
+    double j_eq;        /* reflected inertia, kg·m² */
+    double fy_sum, mz_sum; /* vehicle-frame lateral force (left +) and yaw moment (left +) */
+} eval_out;
+
+/* Simplified magic formula of §3: D sin(C atan(B α)), slope B C D = C_α at zero. */
+static double slip_force(const rt *w, double fz, double alpha)
+{
+    double d = w->mu * fz;
+    double bb = w->kalpha / (w->mfc * w->mu);
+    return d * sin(w->mfc * atan(bb * alpha));
+}
+
+/* Evaluates the whole chain at state y = (θ, ω, v, r) [ISO v, r: left positive; θ, ω:
+ * clockwise positive]. Returns 0, or 1 when the linkage cannot close at this rack travel
+ * (recoverable: CVODE retries with a smaller step). */
+static int eval(const rt *w, const double y[], eval_out *o)
+{
+    double theta = y[0], omega = w->held ? 0.0 : y[1], v = y[2], r = y[3];
+    double x = theta * w->lead, xdot = omega * w->lead;   /* rack travel, +y (left) */
+    double ay = w->u * r;                                 /* left positive */
+    double dfz = w->m * ay * w->h * w->roll_share_f / w->track; /* to the outer wheel */
+    o->rack = 0;
+    o->j_eq = w->j_sw + w->m_rack * w->lead * w->lead;
+    o->fy_sum = 0;
+    o->mz_sum = 0;
+    for (int k = 0; k < 2; k++) {
+        const corner *c = &w->c[k];
+        const sl_kingpin_axis *ax = &c->link.axis;
+        double phi, dphi_dx;
+        if (sl_rm_closure_solve(&c->link, x, &phi, &dphi_dx) != 0)
+            return 1;
+        sl_vec3 wc = sl_rm_rotate_point(ax, c->wc0, phi);
+        sl_vec3 s = sl_rm_rotate_dir(ax, c->spin0, phi);
+        sl_vec3 head = sl_v3_unit(sl_v3_cross(s, sl_v3(0, 0, 1)));  /* forward, horizontal */
+        sl_vec3 lat = sl_v3_cross(sl_v3(0, 0, 1), head);            /* left, horizontal */
+        sl_vec3 upw = sl_v3_cross(head, s);                         /* wheel-plane up */
+        double lean = asin(fmax(-1.0, fmin(1.0, sl_v3_dot(upw, lat)))); /* top to the left */
+        sl_vec3 p = sl_rm_disc_contact(wc, s, w->radius);           /* R */
+        sl_vec3 r1 = sl_v3_sub(p, sl_v3_scale(head, w->ptrail));    /* R1 */
+        double fz = c->fz_static - (double)c->side * dfz;
+        /* slip angle from the wheel's own velocity (contact point, CG at x = −a) */
+        double vx = w->u - r * p.y, vy = v + r * (w->a + p.x);
+        double psi = atan2(head.y, head.x);
+        double alpha = psi - atan2(vy, vx);
+        double fs = slip_force(w, fz, alpha);           /* eq. 10, slip part */
+        double fc = w->kgamma * fz * lean;              /* eq. 10, camber part */
+        double frr = w->rr * fz;
+        /* eq. 1–4 (eq. 5 through R1): moments about +n_KP, left positive */
+        double mkp = sl_kingpin_moment(ax, p, sl_v3(0, 0, fz))                      /* 1 */
+                     + sl_kingpin_moment(ax, r1, sl_v3_scale(lat, fs))              /* 2, 11 */
+                     + sl_kingpin_moment(ax, p, sl_v3_scale(lat, fc))               /* 2, 12 */
+                     + sl_kingpin_moment(ax, wc, sl_v3_scale(head, w->fx_drive))    /* 3 */
+                     + sl_kingpin_moment(ax, p, sl_v3_scale(head, -frr));           /* 4 */
+        double phidot = dphi_dx * xdot;
+        double tstrut = sl_friction_force(&c->strut, phidot, 0.0);
+        /* eq. 7: tie-rod force balancing the net kingpin moment; eq. 8: its rack component */
+        sl_vec3 tp = sl_rm_closure_outer(&c->link, phi);
+        sl_vec3 ip = sl_v3_add(c->link.i0, sl_v3_scale(c->link.e, x));
+        sl_vec3 ntr = sl_v3_unit(sl_v3_sub(ip, tp));        /* outer → inner */
+        double lever = sl_v3_dot(sl_v3_cross(sl_v3_sub(tp, ax->point), ntr), ax->unit);
+        if (!(fabs(lever) > 1e-4))
+            return 1;
+        double ftr = (mkp - tstrut) / lever;                /* eq. 7 */
+        o->rack += ftr * sl_v3_dot(ntr, c->link.e);         /* eq. 8 term */
+        double dphi_dtheta = dphi_dx * w->lead;
+        o->j_eq += w->j_kp * dphi_dtheta * dphi_dtheta;
+        o->kp[k] = -mkp;
+        o->fric_strut[k] = -tstrut;
+        o->rw[k] = -psi;
+        o->fz[k] = fz;
+        /* vehicle-frame force and yaw moment about the CG */
+        sl_vec3 f = sl_v3_add(sl_v3_scale(lat, fs + fc), sl_v3_scale(head, w->fx_drive - frr));
+        double xr = w->a + p.x;
+        o->fy_sum += f.y;
+        o->mz_sum += xr * f.y - p.y * f.x;
+    }
+    /* rear axle (lumped, no toe or camber) */
+    double alpha_r = -atan2(v - w->b * r, w->u);
+    double fyr = slip_force(w, w->fz_rear, alpha_r);
+    o->fy_sum += fyr;
+    o->mz_sum += -w->b * fyr;
+    /* rack friction: tanh + viscous + extra in the +y direction (smooth one-sided) */
+    /* ½·th·(1 ± th) is ≈ th for motion in the favoured direction and ≈ 0 against it */
+    double th = tanh(w->rack_c2 * xdot);
+    double extra = w->rack_dir >= 0 ? w->rack_dir * 0.5 * th * (1.0 + th)
+                                    : -w->rack_dir * 0.5 * th * (1.0 - th);
+    o->fric_rack = sl_friction_force(&w->rack, xdot, 0.0) + extra;
+    o->fric_col = sl_friction_force(&w->column, omega, 0.0);
+    o->restore = o->rack * w->lead;
+    double f_rack = sl_rack_force(o->rack, 0.0, o->fric_rack);              /* eq. 8 */
+    o->sw_torque = sl_sw_restoring_torque(f_rack, 2 * PI * w->lead, 1.0, o->fric_col); /* 9 */
+    return 0;
+}
+
+static int rhs(double t, const double y[], double dydt[], void *user_data)
+{
+    (void)t;
+    const rt *w = user_data;
+    eval_out o;
+    if (eval(w, y, &o) != 0)
+        return 1;
+    if (w->held) {
+        dydt[0] = 0;
+        dydt[1] = 0;
+    } else {
+        dydt[0] = y[1];
+        dydt[1] = o.sw_torque / o.j_eq;
+    }
+    dydt[2] = o.fy_sum / w->m - w->u * y[3];  /* m (v̇ + u r) = ΣF_y */
+    dydt[3] = o.mz_sum / w->iz;               /* I_z ṙ = ΣM_z */
+    return 0;
+}
+
+/* Channel vector of a state; test = 0/1. */
+static void fill_channels(const rt *w, const double y[], int test, double *val)
+{
+    eval_out o;
+    if (eval(w, y, &o) != 0) {
+        for (size_t i = 0; i < C_COUNT; i++)
+            val[i] = NAN;
+        return;
+    }
+    val[C_TEST] = test;
+    val[C_RELEASED] = !w->held;
+    val[C_SW] = y[0] / DEG;
+    val[C_SW_RATE] = (w->held ? 0.0 : y[1]) / DEG;
+    val[C_RW_LH] = o.rw[0] / DEG;
+    val[C_RW_RH] = o.rw[1] / DEG;
+    val[C_RACK] = o.rack;
+    val[C_RESTORE] = o.restore;
+    val[C_SW_TORQUE] = w->held ? 0.0 : o.sw_torque;
+    val[C_FRIC_RACK] = o.fric_rack;
+    val[C_FRIC_COL] = o.fric_col;
+    val[C_FRIC_STRUT_LH] = o.fric_strut[0];
+    val[C_FRIC_STRUT_RH] = o.fric_strut[1];
+    val[C_KP_LH] = o.kp[0];
+    val[C_KP_RH] = o.kp[1];
+    val[C_AY] = -w->u * y[3];
+    val[C_YAW] = -y[3] / DEG;
+    val[C_FZ_LH] = o.fz[0];
+    val[C_FZ_RH] = o.fz[1];
+}
+
+/* Builds the run-time description from the parameter vector: hard points with their LH/RH
+ * shifts, kingpin axes, tie-rod closures (rod length from the toe), static wheel loads, tyre
+ * and friction constants. Returns 0 or SL_EPARAM naming the parameter at fault. */
+static int setup(const double *p, rt *w, sl_error *err)
+{
+    memset(w, 0, sizeof *w);
+    w->u = p[P_SPEED] / 3.6;
+    w->lead = p[P_RATIO] * MM / (2 * PI);
+    w->radius = p[P_RADIUS];
+    w->kalpha = p[P_KALPHA];
+    w->kgamma = p[P_KGAMMA];
+    w->mu = p[P_MU];
+    w->mfc = p[P_MF_C];
+    w->ptrail = p[P_PTRAIL] * MM;
+    w->rr = p[P_RR];
+    w->j_sw = p[P_J_SW];
+    w->m_rack = p[P_RACK_MASS];
+    w->j_kp = p[P_J_KP];
+    w->h = p[P_CG_H];
+    w->iz = p[P_IZ];
+    w->track = 2 * p[P_WC_Y] * MM;
+
+    /* Masses: the empty car plus the occupants at their seats (SAE left-hand drive). */
+    static const double seat_x[5] = {1.25, 1.25, 2.10, 2.10, 2.10}; /* m behind front axle */
+    static const double seat_y[5] = {0.37, -0.37, 0.38, -0.38, 0.0}; /* m, left positive */
+    double wb = p[P_WB], mass = p[P_MASS];
+    double m = mass, mx = mass * p[P_CG_A], my = 0;
+    int npass = (int)p[P_PASS];
+    for (int i = 0; i < npass; i++) {
+        m += p[P_PASS_MASS];
+        mx += p[P_PASS_MASS] * fmin(seat_x[i], wb);
+        my += p[P_PASS_MASS] * seat_y[i];
+    }
+    w->m = m;
+    w->a = mx / m;
+    w->b = wb - w->a;
+    double fz_front = m * G * w->b / wb;
+    w->fz_rear = m * G - fz_front;
+
+    /* Roll stiffness split and the preload warp of unequal springs (same free length). */
+    double kw_l = p[P_SPRING_LH] * KGF_PER_MM * p[P_MOTION] * p[P_MOTION];
+    double kw_r = p[P_SPRING_RH] * KGF_PER_MM * p[P_MOTION] * p[P_MOTION];
+    double kf = 0.5 * (kw_l + kw_r) + 2 * p[P_ARB_F] * 1e3;
+    double kr = p[P_ROLL_R] * 1e3;
+    w->roll_share_f = kf / (kf + kr);
+    double corner_empty = 0.5 * mass * G * (wb - p[P_CG_A]) / wb;
+    double dpre = (kw_l - kw_r) / (0.5 * (kw_l + kw_r)) * corner_empty; /* ΔP_L − ΔP_R */
+    double warp = dpre * kr / (2 * (kf + kr));
+    double roll_front = w->roll_share_f * G * my / w->track; /* occupants' roll moment */
+    w->c[0].fz_static = 0.5 * fz_front + roll_front + warp;
+    w->c[1].fz_static = 0.5 * fz_front - roll_front - warp;
+    w->fx_drive = 0.5 * w->rr * m * G; /* FWD: the front pair drives the rolling resistance */
+
+    /* Friction: tanh C1 from the parameters, C2 from one regularising steering-wheel rate. */
+    double wreg = p[P_FRIC_REG] * DEG;
+    w->rack = (sl_friction){.law = SL_FRICTION_TANH, .c1 = p[P_RACK_FRIC],
+                            .c2 = 1.0 / (wreg * w->lead), .fv = p[P_RACK_DAMP]};
+    w->rack_c2 = w->rack.c2;
+    w->rack_dir = p[P_RACK_DIR];
+    w->column = (sl_friction){.law = SL_FRICTION_TANH, .c1 = p[P_COL_FRIC], .c2 = 1.0 / wreg,
+                              .fv = p[P_COL_DAMP]};
+
+    const int dx_strut[2] = {P_STRUT_DX_LH, P_STRUT_DX_RH};
+    const int dx_lca[2] = {P_LCA_DX_LH, P_LCA_DX_RH};
+    const int dx_tro[2] = {P_TRO_DX_LH, P_TRO_DX_RH};
+    const int dx_wc[2] = {P_WC_DX_LH, P_WC_DX_RH};
+    const int dy_wc[2] = {P_WC_DY_LH, P_WC_DY_RH};
+    const int dz_wc[2] = {P_WC_DZ_LH, P_WC_DZ_RH};
+    const int camber[2] = {P_CAMBER_LH, P_CAMBER_RH};
+    const int toe[2] = {P_TOE_LH, P_TOE_RH};
+    const int strut[2] = {P_STRUT_LH, P_STRUT_RH};
+    for (int k = 0; k < 2; k++) {
+        corner *c = &w->c[k];
+        int sd = k == 0 ? 1 : -1;
+        c->side = sd;
+        sl_vec3 bj = sl_v3((p[P_LCA_X] + p[dx_lca[k]]) * MM, sd * p[P_LCA_Y] * MM,
+                           p[P_LCA_Z] * MM);
+        sl_vec3 top = sl_v3((p[P_STRUT_X] + p[dx_strut[k]]) * MM, sd * p[P_STRUT_Y] * MM,
+                            p[P_STRUT_Z] * MM);
+        sl_vec3 tro = sl_v3((p[P_TRO_X] + p[dx_tro[k]]) * MM, sd * p[P_TRO_Y] * MM,
+                            p[P_TRO_Z] * MM);
+        sl_vec3 tri = sl_v3(p[P_TRI_X] * MM, sd * p[P_TRI_Y] * MM, p[P_TRI_Z] * MM);
+        c->wc0 = sl_v3((p[P_WC_X] + p[dx_wc[k]]) * MM, sd * (p[P_WC_Y] + p[dy_wc[k]]) * MM,
+                       (p[P_WC_Z] + p[dz_wc[k]]) * MM);
+        double g = p[camber[k]] * DEG; /* top outward positive */
+        /* spin axis pointing left; camber turns the wheel about its centre */
+        c->spin0 = sl_v3(0, cos(g), -sd * sin(g));
+        sl_kingpin_axis ax;
+        int rc = sl_kingpin_axis_from_points(bj, top, &ax, err);
+        if (rc != 0)
+            return rc;
+        /* toe-in turns the LH wheel right (negative about +z) and the RH wheel left */
+        rc = sl_rm_closure_init(&c->link, &ax, tro, tri, sl_v3(0, 1, 0),
+                                -sd * p[toe[k]] * DEG, err);
+        if (rc != 0)
+            return rc;
+        c->strut = (sl_friction){.law = SL_FRICTION_TANH, .c1 = p[strut[k]], .c2 = 1.0};
+        if (c->fz_static <= 0)
+            return sl_error_set(err, SL_EPARAM, "passengers",
+                                "the %s front wheel load is %g N; it must be positive",
+                                k == 0 ? "LH" : "RH", c->fz_static);
+    }
+    /* strut friction C2 from the knuckle rate at the regularising wheel rate */
+    for (int k = 0; k < 2; k++) {
+        double phi, dphi_dx;
+        if (sl_rm_closure_solve(&w->c[k].link, 0.0, &phi, &dphi_dx) != 0)
+            return sl_error_set(err, SL_EPARAM, "rack_joint_y_mm",
+                                "the tie rod does not close at rack centre");
+        w->c[k].strut.c2 = 1.0 / (wreg * fabs(dphi_dx) * w->lead);
+    }
+    /* the linkage must reach the held angle on both sides, with margin */
+    double xmax = 1.05 * p[P_MAX_STEER] * DEG * w->lead;
+    for (int k = 0; k < 2; k++)
+        for (int sg = -1; sg <= 1; sg += 2) {
+            double phi, d;
+            if (sl_rm_closure_solve(&w->c[k].link, sg * xmax, &phi, &d) != 0 ||
+                !(fabs(phi) < 60 * DEG))
+                return sl_error_set(err, SL_EPARAM, "max_steer_deg",
+                                    "max_steer_deg = %g needs %g mm of rack travel, beyond "
+                                    "the reach of the %s tie rod",
+                                    p[P_MAX_STEER], xmax / MM, k == 0 ? "LH" : "RH");
+        }
+    return 0;
+}
+
+/* Static geometry metrics of one side: caster trail and scrub at the ground through the
+ * straight-ahead contact point, caster and inclination of the axis. */
+static void geometry_metrics(const rt *w, int k, double *trail, double *scrub, double *nu,
+                             double *lambda)
+{
+    const corner *c = &w->c[k];
+    const sl_kingpin_axis *ax = &c->link.axis;
+    double phi = c->link.phi0;
+    sl_vec3 wc = sl_rm_rotate_point(ax, c->wc0, phi);
+    sl_vec3 s = sl_rm_rotate_dir(ax, c->spin0, phi);
+    sl_vec3 p = sl_rm_disc_contact(wc, s, w->radius);
+    sl_vec3 g = sl_kingpin_axis_at_height(ax, p.z);
+    *trail = (g.x - p.x) / MM;
+    *scrub = (double)c->side * (p.y - g.y) / MM;
+    sl_kingpin_angles(ax, c->side, nu, lambda);
+    *nu /= DEG;
+    *lambda /= DEG;
+}
+
+static int check(const double *p, sl_error *err)
+{
+    if (!(p[P_CG_A] < p[P_WB]))
+        return sl_error_set(err, SL_EPARAM, "cg_to_front_axle_m",
+                            "cg_to_front_axle_m = %g must be less than wheelbase_m = %g",
+                            p[P_CG_A], p[P_WB]);
+    if (!(p[P_STRUT_Z] > p[P_LCA_Z] + 50))
+        return sl_error_set(err, SL_EPARAM, "strut_z_mm",
+                            "strut_z_mm = %g must be at least 50 mm above lca_z_mm = %g",
+                            p[P_STRUT_Z], p[P_LCA_Z]);
+    return 0;
+}
+
+typedef struct test_stats {
+    double remaining, peak, settle, torque;
+} test_stats;
+
+/* Runs one return test on [t_a, t_b]: hold at theta0 until t_a + hold, release, integrate.
+ * Emits the frames n (global index, advanced in place) whose time falls in the test, samples
+ * the rate on a METRIC_RATE_HZ grid after release. */
+static int one_test(sl_ode *ode, rt *w, const sl_run_options *opt, sl_frame_out *out,
+                    double theta0, int test, double t_a, double t_b, double hold,
+                    double settle_rate, int last, long *n, long nframes, test_stats *st,
+                    sl_error *err)
+{
+    double y[4] = {theta0, 0, 0, 0}, val[C_COUNT];
+    double dir = theta0 > 0 ? 1.0 : -1.0;
+    double rate = opt->sample_rate_hz;
+    w->held = 1;
+    int rc = sl_ode_reset(ode, t_a, y, opt, out, err);
+    if (rc != 0)
+        return rc;
+    double t_r = t_a + hold;
+#define FRAME_T() (*n < nframes ? sl_frame_time(*n, rate) : INFINITY)
+#define IN_TEST(t) ((last) ? (t) < INFINITY : (t) < t_b)
+    double tf = FRAME_T();
+    while (IN_TEST(tf) && tf < t_r) {
+        if ((rc = sl_ode_advance(ode, tf, y, err)) != 0)
+            return rc;
+        fill_channels(w, y, test, val);
+        if ((rc = sl_emit(out, tf, val)) != 0)
+            return rc;
+        ++*n;
+        tf = FRAME_T();
+    }
+    if ((rc = sl_ode_advance(ode, t_r, y, err)) != 0)
+        return rc;
+    y[1] = 0;
+    eval_out o;
+    if (eval(w, y, &o) != 0)
+        return sl_error_set(err, SL_ESOLVER, "max_steer_deg",
+                            "linkage does not close at the held angle");
+    st->torque = -dir * o.restore; /* towards centre positive */
+    w->held = 0;
+    if ((rc = sl_ode_reset(ode, t_r, y, opt, out, err)) != 0)
+        return rc;
+    double hm = 1.0 / METRIC_RATE_HZ, t_end = t_b;
+    if (last && nframes > 0)
+        t_end = fmax(t_b, sl_frame_time(nframes - 1, rate));
+    double peak = 0, t_moving = t_r;
+    int moving_at_end = 0;
+    for (long j = 1;; j++) {
+        double tm = t_r + (double)j * hm;
+        if (tm > t_end)
+            tm = t_end;
+        double tout = (IN_TEST(tf) && tf < tm) ? tf : tm;
+        if ((rc = sl_ode_advance(ode, tout, y, err)) != 0)
+            return rc;
+        if (IN_TEST(tf) && tout == tf) {
+            fill_channels(w, y, test, val);
+            if ((rc = sl_emit(out, tf, val)) != 0)
+                return rc;
+            ++*n;
+            tf = FRAME_T();
+            if (tout < tm) {
+                j--; /* the grid point is still ahead */
+                continue;
+            }
+        }
+        double wr = -dir * y[1] / DEG;
+        if (wr > peak)
+            peak = wr;
+        moving_at_end = fabs(y[1]) / DEG > settle_rate;
+        if (moving_at_end)
+            t_moving = tm;
+        if (tm >= t_end)
+            break;
+    }
+#undef FRAME_T
+#undef IN_TEST
+    st->remaining = dir * y[0] / DEG;
+    st->peak = peak;
+    st->settle = moving_at_end ? NAN : t_moving - t_r;
+    return 0;
+}
+
+static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, double *metrics,
+               sl_error *err)
+{
+    rt w;
+    sl_ode *ode = NULL;
+    int rc = setup(p, &w, err);
+    if (rc != 0)
+        return rc;
+    double half = 0.5 * opt->duration_s, hold = p[P_HOLD];
+    if (!(half >= hold + 0.5))
+        return sl_error_set(err, SL_EPARAM, "duration_s",
+                            "duration_s = %g leaves %g s per test; each test needs hold_s = %g "
+                            "plus at least 0.5 s after release",
+                            opt->duration_s, half, hold);
+    rc = sl_ode_create(&ode, 4, rhs, &w, SL_ODE_BDF, 1e-6, 1e-9, err);
+    if (rc != 0)
+        return rc;
+    long n = 0, nframes = sl_frame_count(opt->duration_s, opt->sample_rate_hz);
+    test_stats st[2];
+    double amax = p[P_MAX_STEER] * DEG;
+    rc = one_test(ode, &w, opt, out, -amax, 0, 0.0, half, hold, p[P_SETTLE], 0, &n, nframes,
+                  &st[0], err);
+    if (rc != 0)
+        goto cleanup;
+    rc = one_test(ode, &w, opt, out, amax, 1, half, opt->duration_s, hold, p[P_SETTLE], 1, &n,
+                  nframes, &st[1], err);
+    if (rc != 0)
+        goto cleanup;
+
+    metrics[M_REM_CCW] = st[0].remaining;
+    metrics[M_REM_CW] = st[1].remaining;
+    metrics[M_LAT] = st[1].remaining - st[0].remaining; /* Fig. 4: (b) − (a) */
+    metrics[M_PEAK_CCW] = st[0].peak;
+    metrics[M_PEAK_CW] = st[1].peak;
+    metrics[M_SETTLE_CCW] = st[0].settle;
+    metrics[M_SETTLE_CW] = st[1].settle;
+    metrics[M_TQ_CCW] = st[0].torque;
+    metrics[M_TQ_CW] = st[1].torque;
+    {
+        double y[4] = {amax, 0, 0, 0}, dphi[2];
+        eval_out o;
+        w.held = 1;
+        metrics[M_RW_MAX] = eval(&w, y, &o) == 0 ? 0.5 * (o.rw[0] + o.rw[1]) / DEG : NAN;
+        for (int k = 0; k < 2; k++) {
+            double phi;
+            sl_rm_closure_solve(&w.c[k].link, 0.0, &phi, &dphi[k]);
+        }
+        metrics[M_RATIO] = 1.0 / (0.5 * (fabs(dphi[0]) + fabs(dphi[1])) * w.lead);
+        geometry_metrics(&w, 0, &metrics[M_TRAIL_LH], &metrics[M_SCRUB_LH],
+                         &metrics[M_CASTER_LH], &metrics[M_KPI_LH]);
+        geometry_metrics(&w, 1, &metrics[M_TRAIL_RH], &metrics[M_SCRUB_RH],
+                         &metrics[M_CASTER_RH], &metrics[M_KPI_RH]);
+        metrics[M_FZ_LH] = w.c[0].fz_static;
+        metrics[M_FZ_RH] = w.c[1].fz_static;
+    }
+cleanup:
+    sl_ode_destroy(ode);
+    return rc;
+}
+
+const sl_model sl_model_returnability = {
+    .name = "returnability",
+    .title = "Low-speed steering return test: remaining angle and laterality with friction",
+    .doc = "Hands-off return of the steering wheel at low speed (seed 001 Fig. 1, 4): the wheel "
+           "is held at max_steer_deg while the car settles into its turn, then released; the "
+           "steering DOF (wheel, rack, knuckles) returns under the kingpin moments of the "
+           "vertical, lateral and longitudinal tyre forces computed on the turned knuckle from "
+           "the hard points (eq. 1–6), through tie rods, rack and column (eq. 7–9), against "
+           "tanh friction in rack, column and strut bearings (§3), while a two-track car at "
+           "constant speed supplies slip angles and load transfer. t runs through both tests: "
+           "the first half of the duration is the test after a counter-clockwise steer, the "
+           "second half after a clockwise one. Remaining angles, laterality (Fig. 4: (b) − (a)), "
+           "peak return rate, time to settle, restoring torque at release, and the static "
+           "geometry are metrics. See lib/models/returnability.md.",
+    .source = "Kim et al., Sensitivity Analysis of Steering Wheel Return-ability at Low Speed "
+              "(seed 001): eq. 1–12, eq. 13 (checked, extended by the caster-trail term), §3 "
+              "friction, Fig. 4 metrics, Table 1 factors",
+    .params = params,
+    .nparams = SL_COUNT(params),
+    .channels = channels,
+    .nchannels = SL_COUNT(channels),
+    .metrics = metrics,
+    .nmetrics = SL_COUNT(metrics),
+    .default_duration_s = 12.0,
+    .default_sample_rate_hz = 50.0,
+    .check = check,
+    .run = run,
+};

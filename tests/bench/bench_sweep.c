@@ -1,0 +1,117 @@
+/* bench_sweep.c — sweep throughput over the worker pool with 1 and 2 workers, and the
+ * speed-up (issue 8 target: >= 1.8x on the 2-core machine).
+ *
+ * The sweep is a 400-case Latin hypercube of the `stability` model (caster, speed, mass,
+ * pneumatic trail; 5 s step response at the model's default output rate, metrics only) — the
+ * same path `POST /v1/sweeps` and `steerlab sweep` take: spec parse, one pool job per case,
+ * sl_run with a NULL sink. Each configuration runs 3 times after a warm-up; the best time is
+ * reported (the least disturbed by other processes). Usage: bench_sweep [CASES] [DURATION_S]. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <time.h>
+
+#include "steerlab/sweep.h"
+
+/* Process CPU time (user + system) in seconds: with the wall time it tells a sweep that does
+ * not scale (CPU per case grows: contention) from a machine busy with other work (CPU per case
+ * flat, wall time long). */
+static double cpu_s(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    return (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
+           (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
+}
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* Runs the spec once on a fresh pool of `workers`; returns the wall time or -1. */
+static double run_once(const char *spec_text, size_t workers, size_t *ncases, double *cpu)
+{
+    sl_sweep_spec *spec = NULL;
+    sl_sweep *sw = NULL;
+    sl_pool *pool = NULL;
+    sl_error err = {0};
+    double t = -1;
+    if (sl_sweep_spec_parse(spec_text, strlen(spec_text), NULL, 0, &spec, &err) != 0 ||
+        sl_sweep_create(&sw, spec, NULL, &err) != 0 ||
+        sl_pool_create(&pool, workers, 2 * workers, &err) != 0) {
+        fprintf(stderr, "bench_sweep: %s\n", err.message);
+        goto done;
+    }
+    double t0 = now_s(), c0 = cpu_s();
+    if (sl_sweep_start(sw, pool, workers, &err) != 0) {
+        fprintf(stderr, "bench_sweep: %s\n", err.message);
+        goto done;
+    }
+    sl_sweep_wait(sw);
+    t = now_s() - t0;
+    *cpu = cpu_s() - c0;
+    sl_sweep_progress p;
+    sl_sweep_get_progress(sw, &p);
+    *ncases = p.total;
+    if (p.done != p.total)
+        fprintf(stderr, "bench_sweep: %zu of %zu cases failed\n", p.total - p.done, p.total);
+done:
+    sl_sweep_destroy(sw);
+    sl_pool_destroy(pool);
+    return t;
+}
+
+/* The 1-minute load average, so a figure taken on a busy machine says so. */
+static const char *load_average(void)
+{
+    static char text[32] = "unknown";
+    FILE *f = fopen("/proc/loadavg", "r");
+    if (f) {
+        if (fscanf(f, "%31s", text) != 1)
+            snprintf(text, sizeof text, "unknown");
+        fclose(f);
+    }
+    return text;
+}
+
+int main(int argc, char **argv)
+{
+    long cases = argc > 1 ? strtol(argv[1], NULL, 10) : 400;
+    double duration = argc > 2 ? strtod(argv[2], NULL) : 5.0;
+    if (cases < 2)
+        cases = 2;
+    char spec[1024];
+    snprintf(spec, sizeof spec,
+             "{\"model\":\"stability\",\"design\":{\"type\":\"lhs\",\"samples\":%ld,\"seed\":1,"
+             "\"factors\":{\"caster_deg\":[3,8],\"speed_kph\":[40,140],\"mass_kg\":[1300,1900],"
+             "\"pneumatic_trail_mm\":[0,20]}},\"metrics\":[\"max_real_eig_per_s\","
+             "\"overshoot_pct\"],\"output\":{\"duration_s\":%g}}",
+             cases, duration);
+    size_t n = 0;
+    double cpu = 0, best_cpu[3] = {0, 0, 0};
+    if (run_once(spec, 1, &n, &cpu) < 0) /* warm-up (and a check that the spec runs) */
+        return 1;
+    double best[3] = {0, 1e300, 1e300};
+    for (int rep = 0; rep < 3; rep++)
+        for (size_t w = 1; w <= 2; w++) {
+            double t = run_once(spec, w, &n, &cpu);
+            if (t < 0)
+                return 1;
+            if (t < best[w])
+                best[w] = t, best_cpu[w] = cpu;
+        }
+    double r1 = (double)n / best[1], r2 = (double)n / best[2];
+    printf("bench_sweep: stability LHS, %zu cases, %.3g s step response each, metrics only\n",
+           n, duration);
+    printf("  1 worker : %8.1f cases/s  (%.3f s wall, %.3f ms CPU per case)\n", r1, best[1],
+           1e3 * best_cpu[1] / (double)n);
+    printf("  2 workers: %8.1f cases/s  (%.3f s wall, %.3f ms CPU per case)\n", r2, best[2],
+           1e3 * best_cpu[2] / (double)n);
+    printf("  speed-up : %.2fx  (target >= 1.8x on 2 cores; load average now %s)\n", r2 / r1,
+           load_average());
+    return 0;
+}

@@ -1,0 +1,408 @@
+/* test_eps.c — the `eps` model against its paper (seed 002: Mohsina, Dubal, Salunkhe, Lanka,
+ * "Effect of rack friction, column friction and vehicle speed on EPS — a methodology").
+ *
+ * Golden comparisons name the paper's table or chart and the tolerance with its reason. The
+ * unspecified choices (lib/models/eps.md): k fitted so that the simplified model meets Table 2
+ * at 160 km/h (one number); ε = 1 km/h; input 50°, 0.5 Hz; "total torque at pinion" read as
+ * the peak motor torque (table2_torque_nm). Everything else in Table 2 is predicted. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "steerlab/params.h"
+#include "steerlab/registry.h"
+#include "steerlab/result.h"
+#include "steerlab/run.h"
+
+static const sl_model *eps(void)
+{
+    const sl_model *m = sl_model_find("eps");
+    assert_non_null(m);
+    return m;
+}
+
+/* Runs eps with the defaults plus NULL-terminated "name=value" overrides; metrics into met,
+ * frames into s when s is not NULL. opt_in (may be NULL) replaces the default options. */
+static void run_eps(const char *const *set, const sl_run_options *opt_in, double *met,
+                    sl_series *s)
+{
+    const sl_model *m = eps();
+    double p[SL_MAX_PARAMS];
+    sl_error err;
+    sl_params_defaults(m, p);
+    for (size_t i = 0; set && set[i]; i++) {
+        int rc = sl_params_set_assignment(m, p, set[i], &err);
+        if (rc != 0)
+            fail_msg("%s: %s", set[i], err.message);
+    }
+    sl_run_options opt;
+    sl_run_options_init(&opt, m);
+    if (opt_in)
+        opt = *opt_in;
+    sl_sink sink = {0};
+    if (s) {
+        sl_series_init(s, m->nchannels);
+        sink = sl_series_sink(s);
+    }
+    int rc = sl_run(m, p, &opt, s ? &sink : NULL, met, &err);
+    if (rc != 0)
+        fail_msg("eps run failed (%d): %s", rc, err.message);
+}
+
+static double metric(const double *met, const char *name)
+{
+    int i = sl_metric_index(eps(), name);
+    assert_true(i >= 0);
+    return met[i];
+}
+
+static size_t channel(const char *name)
+{
+    int i = sl_channel_index(eps(), name);
+    assert_true(i >= 0);
+    return (size_t)i;
+}
+
+/* Table 2 of the results (§5.1): total torque required at pinion, N·m. */
+static const double speeds[5] = {0, 75, 100, 125, 160};
+static const double paper_simplified[5] = {1.78553, 1.57493, 1.52488, 1.47183, 1.41354};
+static const double paper_electric[5] = {1.96849, 1.80816, 1.79233, 1.77146, 1.75173};
+
+/* Table 2 (results): the trend — decreasing with speed in both models, electric above
+ * simplified at every speed — and the magnitudes. Tolerances: the electric column, which was
+ * not fitted, within 2 % (measured ≤ 0.9 %; 2 % covers the integrator and the choice of the
+ * frequency, which was picked from a 0.1–2 Hz scan); the simplified column within the issue's
+ * 10 % (measured −8.9 % at 0 km/h falling to 0 at 160 km/h, the fitted point): at low speed
+ * the motor carries almost all the load and our simplified model cannot exceed
+ * pinion torque / G ≈ 43.5/26 = 1.67 N·m, below the paper's 1.79 — the paper's simplified
+ * model must load the pinion more than Table 2's loads allow (eps.md). */
+static void table2_speed_sweep(void **state)
+{
+    (void)state;
+    double simp[5], elec[5], met[SL_MAX_METRICS];
+    char sp[32];
+    for (int k = 0; k < 5; k++) {
+        snprintf(sp, sizeof sp, "speed_kph=%g", speeds[k]);
+        const char *s1[] = {"variant=simplified", sp, NULL};
+        run_eps(s1, NULL, met, NULL);
+        simp[k] = metric(met, "table2_torque_nm");
+        const char *s2[] = {"variant=electric", sp, NULL};
+        run_eps(s2, NULL, met, NULL);
+        elec[k] = metric(met, "table2_torque_nm");
+        print_message("Table 2 at %3.0f km/h: simplified %.4f (paper %.4f, %+5.1f %%), electric "
+                      "%.4f (paper %.4f, %+5.1f %%)\n",
+                      speeds[k], simp[k], paper_simplified[k],
+                      100 * (simp[k] / paper_simplified[k] - 1), elec[k], paper_electric[k],
+                      100 * (elec[k] / paper_electric[k] - 1));
+        assert_true(elec[k] > simp[k]);
+        assert_true(fabs(elec[k] / paper_electric[k] - 1) < 0.02);
+        assert_true(fabs(simp[k] / paper_simplified[k] - 1) < 0.10);
+        if (k > 0) {
+            assert_true(simp[k] < simp[k - 1]);
+            assert_true(elec[k] < elec[k - 1]);
+        }
+    }
+}
+
+/* The trap of the issue: Table 2's loads alone need at the pinion at least
+ * Rp·(2·tFdry + rFdry) = 0.007·(2·2000 + 150) = 29 N·m, so 1.4–2.0 N·m cannot be a pinion
+ * torque. The physical pinion torque must exceed that bound; Table 2's quantity is the motor
+ * torque, i.e. about (pinion torque − driver torque)/G (within 5 %: motor friction and
+ * inertia, on the order of 0.1–0.3 N·m, are the difference). */
+static void pinion_torque_is_not_table2(void **state)
+{
+    (void)state;
+    double met[SL_MAX_METRICS];
+    const char *s[] = {"variant=simplified", "speed_kph=100", NULL};
+    run_eps(s, NULL, met, NULL);
+    double pin = metric(met, "pinion_torque_nm");
+    assert_true(pin > 0.007 * (2 * 2000 + 150));
+    assert_true(pin < 0.007 * 2 * (2000 + 200e3 * 0.007 * 50 * M_PI / 180) + 0.007 * 150 + 1);
+    double t2 = metric(met, "table2_torque_nm");
+    double tb = metric(met, "peak_torsion_bar_torque_nm");
+    assert_true(fabs(t2 / ((pin - tb) / 26) - 1) < 0.05);
+}
+
+/* Chart 4: steering ratio ≈ 30°/1.5° ≈ 20; tolerance ±10 % (read off a chart). Both
+ * variants, 0 and 160 km/h. */
+static void steering_ratio_chart4(void **state)
+{
+    (void)state;
+    const char *cases[4][3] = {{"variant=simplified", "speed_kph=0", NULL},
+                               {"variant=simplified", "speed_kph=160", NULL},
+                               {"variant=electric", "speed_kph=0", NULL},
+                               {"variant=electric", "speed_kph=160", NULL}};
+    for (int k = 0; k < 4; k++) {
+        double met[SL_MAX_METRICS];
+        run_eps(cases[k], NULL, met, NULL);
+        double r = metric(met, "steering_ratio");
+        print_message("steering ratio (%s, %s): %.2f\n", cases[k][0], cases[k][1], r);
+        assert_true(fabs(r / 20 - 1) < 0.10);
+    }
+}
+
+/* Chart 7: the hysteresis loop (steering angle vs steering torque) of the electric model
+ * encloses more area than the simplified one, at every speed of Table 2 (a strict inequality;
+ * the paper gives no numbers). */
+static void hysteresis_chart7(void **state)
+{
+    (void)state;
+    char sp[32];
+    for (int k = 0; k < 5; k++) {
+        double ms[SL_MAX_METRICS], me[SL_MAX_METRICS];
+        snprintf(sp, sizeof sp, "speed_kph=%g", speeds[k]);
+        const char *s1[] = {"variant=simplified", sp, NULL};
+        const char *s2[] = {"variant=electric", sp, NULL};
+        run_eps(s1, NULL, ms, NULL);
+        run_eps(s2, NULL, me, NULL);
+        double a = metric(ms, "hysteresis_area_deg_nm"), b = metric(me, "hysteresis_area_deg_nm");
+        print_message("hysteresis at %3.0f km/h: simplified %.1f, electric %.1f deg·N·m\n",
+                      speeds[k], a, b);
+        assert_true(isfinite(a) && a > 0);
+        assert_true(b > a);
+        assert_true(metric(me, "hysteresis_width_nm") > metric(ms, "hysteresis_width_nm"));
+    }
+}
+
+/* §5.2–5.4: rack, column and motor friction each raise the torque required (rack friction
+ * ×2: pinion torque; column friction ×4: driver torque; motor friction ×4: motor torque). */
+static void frictions_raise_the_torque(void **state)
+{
+    (void)state;
+    double base[SL_MAX_METRICS], more[SL_MAX_METRICS];
+    const char *b[] = {"variant=electric", NULL};
+    run_eps(b, NULL, base, NULL);
+    const char *r[] = {"variant=electric", "rack_friction_n=300", NULL};
+    run_eps(r, NULL, more, NULL);
+    assert_true(metric(more, "pinion_torque_nm") > metric(base, "pinion_torque_nm") + 0.5);
+    const char *c[] = {"variant=electric", "column_friction_nm=0.6", NULL};
+    run_eps(c, NULL, more, NULL);
+    assert_true(metric(more, "peak_driver_torque_nm") > metric(base, "peak_driver_torque_nm") + 0.2);
+    const char *mf[] = {"variant=electric", "motor_friction_nm=0.16", NULL};
+    run_eps(mf, NULL, more, NULL);
+    assert_true(metric(more, "table2_torque_nm") > metric(base, "table2_torque_nm") + 0.05);
+}
+
+/* Energy: with every friction and damping set to zero and no assist, the mechanical energy
+ * stored equals the work the driver has done (torque input, 10 s), to 1e-5 of the largest
+ * stored energy (the integrator runs at rtol 1e-9, atol 1e-12). */
+static void energy_is_conserved(void **state)
+{
+    (void)state;
+    const char *s[] = {"variant=simplified", "assist_law=none", "input_kind=torque",
+                       "steer_torque_amplitude_nm=5", "steer_frequency_hz=0.5",
+                       "handwheel_viscous_nm_per_rad_s=0", "column_friction_nm=0",
+                       "torsion_bar_damping_nm_per_rpm=0", "lower_column_damping_nm_per_rpm=0",
+                       "rack_friction_n=0", "rack_viscous_n_per_m_s=0",
+                       "tie_rod_damping_n_per_m_s=0", "tyre_friction_n=0",
+                       "tyre_viscous_n_per_m_s=0", NULL};
+    sl_run_options opt;
+    sl_run_options_init(&opt, eps());
+    opt.duration_s = 10;
+    opt.rtol = 1e-9;
+    opt.atol = 1e-12;
+    double met[SL_MAX_METRICS];
+    sl_series ser;
+    run_eps(s, &opt, met, &ser);
+    size_t ne = channel("stored_energy_j"), nw = channel("input_work_j"), nch = ser.nch;
+    double emax = 0, worst = 0;
+    for (size_t k = 0; k < ser.len; k++)
+        emax = fmax(emax, ser.values[k * nch + ne]);
+    for (size_t k = 0; k < ser.len; k++)
+        worst = fmax(worst, fabs(ser.values[k * nch + ne] - ser.values[k * nch + nw]));
+    print_message("energy: max stored %.4g J, worst |E - W| %.3g J\n", emax, worst);
+    assert_true(emax > 0.1);
+    assert_true(worst < 1e-5 * emax);
+    sl_series_free(&ser);
+}
+
+/* The same balance with friction on must show dissipation (W > E by a margin): the energy
+ * test above can fail. */
+static void friction_dissipates(void **state)
+{
+    (void)state;
+    const char *s[] = {"variant=simplified", "assist_law=none", "input_kind=torque",
+                       "steer_torque_amplitude_nm=5", NULL};
+    double met[SL_MAX_METRICS];
+    sl_series ser;
+    run_eps(s, NULL, met, &ser);
+    size_t ne = channel("stored_energy_j"), nw = channel("input_work_j"), nch = ser.nch;
+    size_t k = ser.len - 1;
+    assert_true(ser.values[k * nch + nw] - ser.values[k * nch + ne] > 0.1);
+    sl_series_free(&ser);
+}
+
+/* Worm tooth stiffness "700·π/180 N·m/deg" = 700 N·m/rad. On the motor shaft (the default)
+ * the electric model is stable at 0 and 160 km/h: the current stays below its limit and the
+ * worm torque over the last period has no limit cycle — its total variation is within 1.5×
+ * that of a smooth signal with the same extremes (2·(max − min)). Referred to the worm wheel
+ * instead, the same 700 N·m/rad carries the reflected motor inertia G²·Im on a soft spring
+ * and at 0 km/h the loop limit-cycles against the current limit: the criterion fails. */
+static double worm_oscillation(const char *side, const char *speed, double *peak_current)
+{
+    char sd[64];
+    snprintf(sd, sizeof sd, "worm_stiffness_side=%s", side);
+    const char *s[] = {"variant=electric", sd, speed, NULL};
+    double met[SL_MAX_METRICS];
+    sl_series ser;
+    sl_run_options opt;
+    sl_run_options_init(&opt, eps());
+    opt.sample_rate_hz = 2000;
+    run_eps(s, &opt, met, &ser);
+    size_t nw = channel("worm_torque_nm"), nch = ser.nch;
+    double lo = INFINITY, hi = -INFINITY, tv = 0;
+    for (size_t k = 1; k < ser.len; k++) {
+        if (ser.t[k] < opt.duration_s - 2.0) /* the last period of the 0.5 Hz input */
+            continue;
+        double v = ser.values[k * nch + nw];
+        lo = fmin(lo, v);
+        hi = fmax(hi, v);
+        tv += fabs(v - ser.values[(k - 1) * nch + nw]);
+    }
+    *peak_current = metric(met, "peak_current_a");
+    sl_series_free(&ser);
+    return tv / (2 * (hi - lo));
+}
+
+static void worm_stiffness_reading_is_stable(void **state)
+{
+    (void)state;
+    double cur;
+    const char *sp[2] = {"speed_kph=0", "speed_kph=160"};
+    for (int k = 0; k < 2; k++) {
+        double r = worm_oscillation("motor", sp[k], &cur);
+        print_message("worm on motor shaft, %s: TV ratio %.3f, peak current %.1f A\n", sp[k], r,
+                      cur);
+        assert_true(r < 1.5);
+        assert_true(cur < 0.9 * 80);
+    }
+    double r = worm_oscillation("wheel", sp[0], &cur);
+    print_message("worm on wheel shaft, %s: TV ratio %.3f, peak current %.1f A\n", sp[0], r, cur);
+    assert_false(r < 1.5 && cur < 0.9 * 80);
+}
+
+/* Stick-slip of the dry tyre friction (LuGre, the default): at each steering reversal the road
+ * wheel dwells — its speed stays below 1 % of its peak — for at least 50 ms while the tyre
+ * friction swings through more than half of its 2000 N range and stays below breakaway
+ * (2000 N ·1.02 for the viscous part). A regularised tanh law with a wide band (0.05 m/s, a
+ * viscous look-alike) cannot do this: the same criterion fails. */
+static double dwell(const char *law, const char *reg, double *swing)
+{
+    const char *s[] = {"variant=electric", law, reg, NULL};
+    double met[SL_MAX_METRICS];
+    sl_series ser;
+    sl_run_options opt;
+    sl_run_options_init(&opt, eps());
+    opt.sample_rate_hz = 2000;
+    run_eps(s, &opt, met, &ser);
+    size_t nv = channel("wheel_velocity_left_m_per_s"), nf = channel("tyre_friction_left_n");
+    size_t nch = ser.nch;
+    double vpk = 0;
+    for (size_t k = 0; k < ser.len; k++)
+        vpk = fmax(vpk, fabs(ser.values[k * nch + nv]));
+    double best = 0, run = 0, fmin_ = 0, fmax_ = 0;
+    *swing = 0;
+    for (size_t k = 0; k < ser.len; k++) {
+        if (ser.t[k] < 1.0)
+            continue;
+        double v = ser.values[k * nch + nv], f = ser.values[k * nch + nf];
+        if (fabs(v) < 0.01 * vpk && fabs(f) < 2000 * 1.02) {
+            if (run == 0)
+                fmin_ = fmax_ = f;
+            run += 1.0 / opt.sample_rate_hz;
+            fmin_ = fmin(fmin_, f);
+            fmax_ = fmax(fmax_, f);
+            if (run > best) {
+                best = run;
+                *swing = fmax_ - fmin_;
+            }
+        } else {
+            run = 0;
+        }
+    }
+    sl_series_free(&ser);
+    return best;
+}
+
+static void dry_friction_sticks(void **state)
+{
+    (void)state;
+    double swing;
+    double d = dwell("friction_law=lugre", "regularisation_m_per_s=1e-4", &swing);
+    print_message("LuGre: wheel dwell %.3f s with the tyre friction swinging %.0f N\n", d, swing);
+    assert_true(d > 0.05);
+    assert_true(swing > 1000);
+    d = dwell("friction_law=tanh", "regularisation_m_per_s=0.05", &swing);
+    print_message("tanh 0.05 m/s: wheel dwell %.3f s, swing %.0f N\n", d, swing);
+    assert_false(d > 0.05 && swing > 1000);
+}
+
+/* The contract: N + 1 frames at t = n/rate, metrics NaN where they do not exist (no loop for a
+ * step input), and the consistency check names the parameter. */
+static void contract(void **state)
+{
+    (void)state;
+    const sl_model *m = eps();
+    double met[SL_MAX_METRICS];
+    sl_series ser;
+    const char *s[] = {"input_shape=step", NULL};
+    sl_run_options opt;
+    sl_run_options_init(&opt, m);
+    opt.duration_s = 1;
+    opt.sample_rate_hz = 100;
+    run_eps(s, &opt, met, &ser);
+    assert_int_equal(ser.len, 101);
+    for (size_t k = 0; k < ser.len; k++)
+        assert_true(ser.t[k] == (double)k / 100.0);
+    assert_true(isnan(metric(met, "hysteresis_area_deg_nm")));
+    assert_true(isfinite(metric(met, "steering_ratio")));
+    sl_series_free(&ser);
+
+    double p[SL_MAX_PARAMS];
+    sl_error err;
+    sl_params_defaults(m, p);
+    assert_int_equal(sl_params_set_text(m, p, "torsion_bar_model", "geometry", &err), 0);
+    assert_int_equal(sl_params_set_value(m, p, "torsion_bar_inner_radius_mm", 5, &err), 0);
+    assert_int_equal(sl_params_validate(m, p, &err), SL_EPARAM);
+    assert_string_equal(err.param, "torsion_bar_inner_radius_mm");
+}
+
+/* §3.1.1: the geometric torsion-bar stiffness πG(Ro⁴ − Ri⁴)/(2L) with the default geometry
+ * (G = 79.3 GPa, L = 100 mm, Ro = 3.43 mm) is within 2 % of Table 2's 3 N·m/deg, so the two
+ * forms give the same Table 2 quantity within 1 %. */
+static void torsion_bar_geometry(void **state)
+{
+    (void)state;
+    double k = M_PI * 79.3e9 * pow(3.43e-3, 4) / (2 * 0.1) * M_PI / 180;
+    assert_true(fabs(k / 3 - 1) < 0.02);
+    double a[SL_MAX_METRICS], b[SL_MAX_METRICS];
+    const char *s1[] = {NULL};
+    const char *s2[] = {"torsion_bar_model=geometry", NULL};
+    run_eps(s1, NULL, a, NULL);
+    run_eps(s2, NULL, b, NULL);
+    assert_true(fabs(metric(b, "table2_torque_nm") / metric(a, "table2_torque_nm") - 1) < 0.01);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(table2_speed_sweep),
+        cmocka_unit_test(pinion_torque_is_not_table2),
+        cmocka_unit_test(steering_ratio_chart4),
+        cmocka_unit_test(hysteresis_chart7),
+        cmocka_unit_test(frictions_raise_the_torque),
+        cmocka_unit_test(energy_is_conserved),
+        cmocka_unit_test(friction_dissipates),
+        cmocka_unit_test(worm_stiffness_reading_is_stable),
+        cmocka_unit_test(dry_friction_sticks),
+        cmocka_unit_test(contract),
+        cmocka_unit_test(torsion_bar_geometry),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

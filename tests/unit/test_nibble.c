@@ -1,0 +1,432 @@
+/* test_nibble.c — the nibble model (lib/models/nibble.c) and its parts (rigid_ring,
+ * elastoplastic_friction) against the paper (seed 003: Ayglon, Jalili & Haque) and against
+ * closed forms. Each paper comparison names its figure and tolerance; numbers the reduced model
+ * cannot reproduce are stated where they are tested (see lib/models/nibble.md).
+ *
+ * The model calls here are the full nonlinear time integration (10 s, 2 s warm-up by default),
+ * so every metric is an outcome of the simulation, not of a formula in the test. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "../../lib/parts/elastoplastic_friction.h"
+#include "../../lib/parts/rigid_ring.h"
+#include "steerlab/ode.h"
+#include "steerlab/params.h"
+#include "steerlab/registry.h"
+#include "steerlab/result.h"
+#include "steerlab/run.h"
+#include "steerlab/spectrum.h"
+
+#define TWO_PI 6.283185307179586476925
+
+static const sl_model *model(void)
+{
+    const sl_model *m = sl_model_find("nibble");
+    assert_non_null(m);
+    return m;
+}
+
+static double metric(const double *mx, const char *name)
+{
+    int i = sl_metric_index(model(), name);
+    assert_true(i >= 0);
+    return mx[i];
+}
+
+/* Runs the model with defaults plus "name=value" assignments (NULL-terminated list, then a
+ * printf-style speed/imbalance pair). Returns sl_run's code; metrics into mx. */
+static int run_with(double speed_mph, double imb_left_g, const char *const *extra, double *mx)
+{
+    const sl_model *m = model();
+    double p[SL_MAX_PARAMS];
+    sl_params_defaults(m, p);
+    sl_error err;
+    assert_int_equal(sl_params_set_value(m, p, "speed_mph", speed_mph, &err), 0);
+    assert_int_equal(sl_params_set_value(m, p, "imbalance_left_g", imb_left_g, &err), 0);
+    for (size_t i = 0; extra && extra[i]; i++)
+        assert_int_equal(sl_params_set_assignment(m, p, extra[i], &err), 0);
+    sl_run_options opt;
+    sl_run_options_init(&opt, m);
+    int rc = sl_run(m, p, &opt, NULL, mx, &err);
+    if (rc != 0)
+        print_message("nibble run failed: %s\n", err.message);
+    return rc;
+}
+
+/* The names users, tests and the bars rely on (issue 7). */
+static void names(void **state)
+{
+    (void)state;
+    const sl_model *m = model();
+    const char *params[] = {"speed_mph", "imbalance_left_g", "imbalance_right_g", "duration_s",
+                            "warmup_s"};
+    for (size_t i = 0; i < SL_COUNT(params); i++)
+        assert_true(sl_param_index(m, params[i]) >= 0);
+    const char *mets[] = {"sw_accel_rms_deg_s2", "psd_peak_hz", "above_threshold",
+                          "order1_sw_accel_deg_s2", "order2_sw_accel_deg_s2",
+                          "tie_rod_left_rms_n", "nibble_rating_1"};
+    for (size_t i = 0; i < SL_COUNT(mets); i++)
+        assert_true(sl_metric_index(m, mets[i]) >= 0);
+    assert_true(sl_channel_index(m, "sw_accel_deg_s2") >= 0);
+    /* Table 1 defaults. */
+    double p[SL_MAX_PARAMS];
+    sl_params_defaults(m, p);
+    assert_true(p[sl_param_index(m, "rolling_radius_mm")] == 381.9);
+    assert_true(p[sl_param_index(m, "contact_stiffness_n_per_m")] == 108593.2);
+    assert_true(p[sl_param_index(m, "cornering_stiffness_n_per_rad")] == 25486);
+}
+
+/* Frame contract: exactly sl_frame_count frames at t = n/rate, for an output duration shorter
+ * and longer than the statistics duration_s; the consistency check names warmup_s. */
+static void frames_and_check(void **state)
+{
+    (void)state;
+    const sl_model *m = model();
+    double p[SL_MAX_PARAMS], mx[SL_MAX_METRICS];
+    sl_params_defaults(m, p);
+    sl_error err;
+    for (int c = 0; c < 2; c++) {
+        sl_run_options opt;
+        sl_run_options_init(&opt, m);
+        opt.duration_s = c ? 12.5 : 3.0;
+        opt.sample_rate_hz = 97;
+        sl_series s;
+        sl_series_init(&s, m->nchannels);
+        sl_sink sink = sl_series_sink(&s);
+        assert_int_equal(sl_run(m, p, &opt, &sink, mx, &err), 0);
+        assert_int_equal((long)s.len, sl_frame_count(opt.duration_s, opt.sample_rate_hz));
+        for (size_t k = 0; k < s.len; k++)
+            assert_true(s.t[k] == (double)k / 97.0);
+        /* The statistics do not depend on the frame clock (own analysis clock). */
+        double ref[SL_MAX_METRICS];
+        sl_run_options o2;
+        sl_run_options_init(&o2, m);
+        assert_int_equal(sl_run(m, p, &o2, NULL, ref, &err), 0);
+        assert_true(fabs(metric(mx, "sw_accel_rms_deg_s2") / metric(ref, "sw_accel_rms_deg_s2") -
+                         1) < 1e-6);
+        sl_series_free(&s);
+    }
+    assert_int_equal(sl_params_set_text(m, p, "warmup_s", "9.5", &err), 0);
+    sl_run_options opt;
+    sl_run_options_init(&opt, m);
+    assert_int_equal(sl_run(m, p, &opt, NULL, mx, &err), SL_EPARAM);
+    assert_string_equal(err.param, "warmup_s");
+}
+
+/* Fig. 6 / Fig. 9: the wheel rotation frequency at 75 mph with Table 1's R = 381.9 mm is
+ * V/(2πR) = 33.528/(2π·0.3819) = 13.973 Hz ("≈ 14 Hz", the critical speed of the 13.8 Hz
+ * resonance). Exact to 1e-9; the PSD peak of the steering-wheel acceleration (Fig. 7) must sit
+ * within one Welch bin (512/1024 = 0.5 Hz) of both 13.97 Hz and the paper's 13.8 Hz. */
+static void wheel_frequency_and_psd_peak(void **state)
+{
+    (void)state;
+    double mx[SL_MAX_METRICS];
+    assert_int_equal(run_with(75, 30, NULL, mx), 0);
+    double f = 75 * 0.44704 / (TWO_PI * 0.3819);
+    assert_true(fabs(metric(mx, "wheel_freq_hz") - f) < 1e-9);
+    assert_true(fabs(f - 14.0) < 0.1);
+    double pk = metric(mx, "psd_peak_hz");
+    print_message("75 mph, 30 g: psd_peak_hz = %.3f (paper Fig. 6/9: 13.8)\n", pk);
+    assert_true(fabs(pk - f) < 0.5);
+    assert_true(fabs(pk - 13.8) < 0.5);
+}
+
+/* Fig. 6 / Fig. 9 — resonance location. The forced response always peaks at the wheel
+ * frequency, so the resonance is read from the steering transmissibility: order-1 steering-
+ * wheel acceleration per newton of order-1 fore-aft spindle force, over speed at 30 g. Its
+ * maximum must fall at 72–78 mph (13.4–14.5 Hz), i.e. within one 3 mph grid step of 75 mph:
+ * the peak is broad (friction-damped) and the grid is 3 mph. */
+static double transmissibility(double speed, double imb)
+{
+    double mx[SL_MAX_METRICS];
+    const char *const extra[] = {"runout2_left_mm=0", "runout2_right_mm=0", NULL};
+    assert_int_equal(run_with(speed, imb, extra, mx), 0);
+    return metric(mx, "order1_sw_accel_deg_s2") / metric(mx, "order1_hub_fx_left_n");
+}
+
+static double peak_speed(double imb, double lo, double hi, double step)
+{
+    double best = -1, at = NAN;
+    for (double s = lo; s <= hi + 1e-9; s += step) {
+        double h = transmissibility(s, imb);
+        print_message("  %.0f g %.0f mph: %.3f deg/s² per N\n", imb, s, h);
+        if (h > best) {
+            best = h;
+            at = s;
+        }
+    }
+    return at;
+}
+
+static void resonance_near_13_8_hz(void **state)
+{
+    (void)state;
+    double at = peak_speed(30, 63, 87, 3);
+    print_message("30 g: transmissibility peak at %.0f mph = %.2f Hz (paper: 75 mph, 13.8 Hz)\n",
+                  at, at * 0.44704 / (TWO_PI * 0.3819));
+    assert_true(at >= 72 && at <= 78);
+}
+
+/* §Experimental Results / Fig. 9: the compliant friction makes the resonance drop as the
+ * excitation grows. With 5 g the column friction stays mostly elastic and the transmissibility
+ * peak lies at a higher speed than with 30 g (the model's peak: >= 84 mph at 5 g against 75 at
+ * 30 g); with 60 g it lies no higher than at 30 g. */
+static void resonance_shifts_with_amplitude(void **state)
+{
+    (void)state;
+    double at5 = peak_speed(5, 66, 96, 3), at30 = peak_speed(30, 66, 96, 3);
+    double at60 = peak_speed(60, 66, 96, 3);
+    print_message("transmissibility peak: 5 g %.0f mph, 30 g %.0f mph, 60 g %.0f mph\n", at5,
+                  at30, at60);
+    assert_true(at5 > at30);
+    assert_true(at60 <= at30);
+}
+
+/* Fig. 11–12 / §Experimental Results: above 400 deg/s² for >= 75 mph with >= 28 g, below at
+ * 65 mph with 10 g. Tested at the corners (75, 28), (80, 28), (75, 30), (80, 40) and
+ * (65, 10). The model's own threshold boundary lies at 26.9 g for 75 mph (nibble.md). */
+static void threshold_map_corners(void **state)
+{
+    (void)state;
+    const double above[][2] = {{75, 28}, {80, 28}, {75, 30}, {80, 40}};
+    double mx[SL_MAX_METRICS];
+    for (size_t i = 0; i < SL_COUNT(above); i++) {
+        assert_int_equal(run_with(above[i][0], above[i][1], NULL, mx), 0);
+        print_message("%.0f mph %.0f g: RMS %.1f deg/s²\n", above[i][0], above[i][1],
+                      metric(mx, "sw_accel_rms_deg_s2"));
+        assert_true(metric(mx, "sw_accel_rms_deg_s2") > 400);
+        assert_true(metric(mx, "above_threshold") == 1);
+    }
+    assert_int_equal(run_with(65, 10, NULL, mx), 0);
+    print_message("65 mph 10 g: RMS %.1f deg/s²\n", metric(mx, "sw_accel_rms_deg_s2"));
+    assert_true(metric(mx, "sw_accel_rms_deg_s2") < 400);
+    assert_true(metric(mx, "above_threshold") == 0);
+}
+
+/* Fig. 11–12: the RMS grows with imbalance at 75 mph (strictly, 10 … 60 g) — and not
+ * proportionally, because the friction yields: RMS(60 g)/RMS(30 g) < 1.9 (a linear system
+ * gives 2). Around resonance the growth with speed exceeds the Ω² of the forcing: at 30 g,
+ * RMS(75)/RMS(65) > 1.5·(75/65)² = 2.0. */
+static void growth_with_imbalance_and_speed(void **state)
+{
+    (void)state;
+    const double g[] = {10, 20, 30, 40, 60};
+    double prev = 0, r30 = 0, r60 = 0, mx[SL_MAX_METRICS];
+    for (size_t i = 0; i < SL_COUNT(g); i++) {
+        assert_int_equal(run_with(75, g[i], NULL, mx), 0);
+        double r = metric(mx, "sw_accel_rms_deg_s2");
+        assert_true(r > prev);
+        prev = r;
+        if (g[i] == 30)
+            r30 = r;
+        if (g[i] == 60)
+            r60 = r;
+    }
+    assert_true(r60 / r30 < 1.9);
+    assert_int_equal(run_with(65, 30, NULL, mx), 0);
+    double r65 = metric(mx, "sw_accel_rms_deg_s2");
+    print_message("RMS(60 g)/RMS(30 g) = %.3f; RMS(75)/RMS(65) = %.3f\n", r60 / r30, r30 / r65);
+    assert_true(r30 / r65 > 1.5 * (75.0 / 65) * (75.0 / 65));
+}
+
+/* §Conclusions: second harmonics "almost an order of magnitude lower than the first". The
+ * spindle TFV ratio is set by the run-out default (a calibration, checked to 0.07–0.15); the
+ * steering-wheel acceleration ratio is the model's outcome, required in 0.03–0.3. */
+static void second_order_below_first(void **state)
+{
+    (void)state;
+    double mx[SL_MAX_METRICS];
+    assert_int_equal(run_with(75, 30, NULL, mx), 0);
+    double hub = metric(mx, "order2_hub_fx_left_n") / metric(mx, "order1_hub_fx_left_n");
+    double sw = metric(mx, "order2_sw_accel_deg_s2") / metric(mx, "order1_sw_accel_deg_s2");
+    print_message("order 2 / order 1: spindle TFV %.3f, steering-wheel acceleration %.3f\n", hub,
+                  sw);
+    assert_true(hub > 0.07 && hub < 0.15);
+    assert_true(sw > 0.03 && sw < 0.3);
+    /* A pure imbalance excites order 1 only: without run-out the order-2 spindle force is 0. */
+    const char *const extra[] = {"runout2_left_mm=0", "runout2_right_mm=0", NULL};
+    assert_int_equal(run_with(75, 30, extra, mx), 0);
+    assert_true(metric(mx, "order2_hub_fx_left_n") == 0);
+}
+
+/* Compliant friction, below breakaway (Appendix A): with 2 g at 65 mph neither friction
+ * element yields (slip fractions 0, no stick-slip), and the system is then linear: doubling
+ * the imbalance doubles the RMS to 0.5 % (integrator tolerance). */
+static void elastic_below_breakaway(void **state)
+{
+    (void)state;
+    const char *const extra[] = {"runout2_left_mm=0", "runout2_right_mm=0", NULL};
+    double a[SL_MAX_METRICS], b[SL_MAX_METRICS];
+    assert_int_equal(run_with(65, 2, extra, a), 0);
+    assert_int_equal(run_with(65, 4, extra, b), 0);
+    assert_true(metric(a, "rack_slip_fraction_1") == 0);
+    assert_true(metric(a, "column_slip_fraction_1") == 0);
+    assert_true(metric(b, "column_slip_fraction_1") == 0);
+    double ratio = metric(b, "sw_accel_rms_deg_s2") / metric(a, "sw_accel_rms_deg_s2");
+    assert_true(fabs(ratio - 2) < 0.01);
+    /* and above it the column friction does yield (30 g, 75 mph) */
+    assert_int_equal(run_with(75, 30, NULL, a), 0);
+    assert_true(metric(a, "column_slip_fraction_1") > 0.1);
+}
+
+/* Eq. 7: rating = a + b m_L² + c m_R² with the coefficients as parameters. */
+static void rating_eq7(void **state)
+{
+    (void)state;
+    const char *const extra[] = {"imbalance_right_g=20", "rating_a_1=9", "rating_b_per_g2=-0.001",
+                                 "rating_c_per_g2=-0.002", NULL};
+    double mx[SL_MAX_METRICS];
+    assert_int_equal(run_with(70, 30, extra, mx), 0);
+    assert_true(fabs(metric(mx, "nibble_rating_1") - (9 - 0.001 * 900 - 0.002 * 400)) < 1e-12);
+}
+
+/* Boost sign (eq. 1): the derived assist sign is the default and runs; the printed sign is
+ * kept as an option and must run (or fail) without crashing — its result is reported in the
+ * model doc. Here: it must give a different response from the assist. */
+static void boost_sign_option(void **state)
+{
+    (void)state;
+    double a[SL_MAX_METRICS], b[SL_MAX_METRICS];
+    assert_int_equal(run_with(75, 30, NULL, a), 0);
+    const char *const extra[] = {"boost_sign=as_printed", NULL};
+    int rc = run_with(75, 30, extra, b);
+    assert_true(rc == 0 || rc == SL_ESOLVER || rc == SL_ELIMIT);
+    if (rc == 0)
+        assert_true(metric(a, "sw_accel_rms_deg_s2") != metric(b, "sw_accel_rms_deg_s2"));
+}
+
+/* Rigid ring (eq. 5–6): the phasor solution against a time integration of the same equations
+ * through sl_ode (CVODE BDF, rtol 1e-9): amplitudes of orders 1 and 2 of both spindle forces
+ * fitted over the last 14 of 40 wheel periods (2.9 s; ring modes decay in < 0.1 s) agree to
+ * 1e-4 relative and 1e-3 rad in phase. In the
+ * quasi-static limit (5 mph, 2.0 Hz) the order-1 TFV is the centrifugal force m R Ω² to 1 %. */
+typedef struct ring_case {
+    sl_rigid_ring r;
+    sl_ring_excitation e;
+    double omega;
+} ring_case;
+
+static int ring_rhs(double t, const double y[], double dydt[], void *u)
+{
+    const ring_case *c = u;
+    return sl_rigid_ring_rhs(&c->r, &c->e, c->omega, t, y, dydt);
+}
+
+static void rigid_ring_phasor_vs_time(void **state)
+{
+    (void)state;
+    ring_case c = {
+        .r = {.radius = 0.3819, .hub_inertia = 0.4741, .ring_mass = 6.96,
+              .ring_inertia = 6.96 * 0.3819 * 0.3819, .sidewall_stiffness = 1.5e6,
+              .sidewall_damping = 320, .rot_stiffness = 3e4, .rot_damping = 12,
+              .contact_stiffness = 108593.2, .contact_damping = 624.85},
+        .e = {.imbalance_mass = 0.030, .imbalance_angle = 0.4, .balance_mass = 0.010,
+              .balance_radius = 0.2286, .balance_angle = 2.0, .runout2 = 3e-5,
+              .runout2_angle = 1.0},
+        .omega = 75 * 0.44704 / 0.3819,
+    };
+    sl_ring_orders o;
+    sl_error err;
+    assert_int_equal(sl_rigid_ring_orders(&c.r, &c.e, c.omega, &o, &err), 0);
+    sl_ode *ode = NULL;
+    assert_int_equal(sl_ode_create(&ode, 6, ring_rhs, &c, SL_ODE_BDF, 1e-9, 1e-13, &err), 0);
+    double y[6] = {0};
+    assert_int_equal(sl_ode_reset(ode, 0, y, NULL, NULL, &err), 0);
+    sl_harmonic hx1, hx2, hz1, hz2;
+    sl_harmonic_init(&hx1, c.omega);
+    sl_harmonic_init(&hx2, 2 * c.omega);
+    sl_harmonic_init(&hz1, c.omega);
+    sl_harmonic_init(&hz2, 2 * c.omega);
+    /* 100 samples per wheel period, 40 periods, the fit over the last 14: on whole periods of
+     * a uniform grid the two orders are exactly orthogonal, so neither leaks into the other. */
+    double period = TWO_PI / c.omega;
+    for (long k = 1; k <= 4000; k++) {
+        double t = (double)k * period / 100.0;
+        assert_int_equal(sl_ode_advance(ode, t, y, &err), 0);
+        if (k > 2600) {
+            double fx, fz;
+            sl_rigid_ring_hub_force(&c.r, &c.e, c.omega, t, y, &fx, &fz);
+            sl_harmonic_push(&hx1, t, fx);
+            sl_harmonic_push(&hx2, t, fx);
+            sl_harmonic_push(&hz1, t, fz);
+            sl_harmonic_push(&hz2, t, fz);
+        }
+    }
+    sl_ode_destroy(ode);
+    double a, ph;
+    sl_harmonic *h[4] = {&hx1, &hx2, &hz1, &hz2};
+    sl_phasor ref[4] = {o.fx[0], o.fx[1], o.fz[0], o.fz[1]};
+    for (int i = 0; i < 4; i++) {
+        assert_int_equal(sl_harmonic_amplitude(h[i], &a, &ph, &err), 0);
+        double want = sl_phasor_abs(ref[i]);
+        print_message("ring order %d %s: time %.5f N, phasor %.5f N\n", i % 2 + 1,
+                      i < 2 ? "fx" : "fz", a, want);
+        assert_true(fabs(a / want - 1) < 1e-4);
+        /* phase: x ≈ A cos(ωt − φ) and Re(P e^{iωt}) = |P| cos(ωt + arg P) */
+        double d = remainder(ph + atan2(ref[i].im, ref[i].re), TWO_PI);
+        assert_true(fabs(d) < 1e-3);
+    }
+    /* quasi-static limit */
+    double w = 5 * 0.44704 / 0.3819;
+    sl_ring_excitation e = {.imbalance_mass = 0.030};
+    assert_int_equal(sl_rigid_ring_orders(&c.r, &e, w, &o, &err), 0);
+    double cf = 0.030 * 0.3819 * w * w;
+    assert_true(fabs(sl_phasor_abs(o.fx[0]) / cf - 1) < 0.01);
+}
+
+/* Elasto-plastic element (Appendix A's spring in series with a stick/slip element):
+ * (1) below the breakaway deflection motion is purely elastic (ż = v exactly, α = 0);
+ * (2) under steady sliding in either direction the force converges to ±f_slip (1e-6);
+ * (3) unloading from the slip force is elastic again. Explicit Euler, h = 1e-5 s over 3 s,
+ * i.e. 30 time constants z_ss / v of the approach to the slip force. */
+static void elastoplastic_element(void **state)
+{
+    (void)state;
+    sl_ep_friction p = {.stiffness = 1e5, .slip_force = 100, .breakaway_ratio = 0.5,
+                        .damping = 0};
+    assert_true(sl_ep_friction_breakaway(&p) == 50);
+    double zba = 0.5 * 100 / 1e5;
+    assert_true(sl_ep_friction_alpha(&p, 0.99 * zba, 0.1) == 0);
+    assert_true(sl_ep_friction_rate(&p, 0.99 * zba, 0.1) == 0.1);
+    assert_true(sl_ep_friction_alpha(&p, 2e-3, -0.1) == 0); /* unloading */
+    assert_true(sl_ep_friction_alpha(&p, 2e-3, 0.1) == 1);
+    for (int dir = -1; dir <= 1; dir += 2) {
+        double z = 0, v = dir * 0.01;
+        for (int i = 0; i < 300000; i++)
+            z += 1e-5 * sl_ep_friction_rate(&p, z, v);
+        double f = sl_ep_friction_force(&p, z, 0);
+        assert_true(fabs(f - dir * 100) < 1e-6 * 100 + 1e-3);
+        /* reverse a little: elastic unloading */
+        double z0 = z;
+        for (int i = 0; i < 100; i++)
+            z += 1e-6 * sl_ep_friction_rate(&p, z, -v);
+        assert_true(fabs((z0 - z) - 100 * 1e-6 * fabs(v) * dir) < 1e-12);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(names),
+        cmocka_unit_test(frames_and_check),
+        cmocka_unit_test(wheel_frequency_and_psd_peak),
+        cmocka_unit_test(resonance_near_13_8_hz),
+        cmocka_unit_test(resonance_shifts_with_amplitude),
+        cmocka_unit_test(threshold_map_corners),
+        cmocka_unit_test(growth_with_imbalance_and_speed),
+        cmocka_unit_test(second_order_below_first),
+        cmocka_unit_test(elastic_below_breakaway),
+        cmocka_unit_test(rating_eq7),
+        cmocka_unit_test(boost_sign_option),
+        cmocka_unit_test(rigid_ring_phasor_vs_time),
+        cmocka_unit_test(elastoplastic_element),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

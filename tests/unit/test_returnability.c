@@ -1,0 +1,691 @@
+/* test_returnability.c — the low-speed return test (lib/models/returnability.c) against
+ * seed 001 (Kim et al., "Sensitivity Analysis of Steering Wheel Return-ability at Low Speed").
+ *
+ * What is checked, and against what:
+ *   - the contract: frame count and times, metric table, validation messages;
+ *   - eq. 13 and the sign convention: the exact projection of eq. 1 on the turned knuckle
+ *     (lib/parts/return_moments.c) against eq. 13 per side and against its extension by the
+ *     caster-trail × kingpin-inclination term; eq. 7–8 against virtual work;
+ *   - §3 / Fig. 8: with no friction the wheel returns to its equilibrium (≈ 0°);
+ *   - §5.1–5.2 one-factor results: every Table 2 direction (both sides of each factor), and
+ *     the magnitudes as bands. Where the model does not reach the paper's band the test says
+ *     so, gives the paper's number, and guards the model's own documented value instead
+ *     (a regression band, labelled as such — not a validation);
+ *   - §4–5 DOE: the 48-run Plackett–Burman screening of the 24 Table 1 factors (lib/doe's
+ *     sl_caseset_pb and sl_doe_analyse), contributions printed beside Fig. 10's, and their
+ *     movement with the chosen tolerance limits; Fig. 9's printed rows are shown not to be a
+ *     Plackett–Burman design.
+ * The paper's car is an ADAMS/Car model we do not have; all vehicle values are our choices
+ * (lib/models/returnability.md), so magnitude agreement is evidence, not identity. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "../../lib/parts/kingpin.h"
+#include "../../lib/parts/return_moments.h"
+#include "steerlab/doe.h"
+#include "steerlab/params.h"
+#include "steerlab/registry.h"
+#include "steerlab/run.h"
+#include "steerlab/sweep.h"
+
+#define PI 3.14159265358979323846
+#define DEG (PI / 180.0)
+
+static const sl_model *model(void)
+{
+    const sl_model *m = sl_model_find("returnability");
+    assert_non_null(m);
+    return m;
+}
+
+static double metric(const sl_model *m, const double *met, const char *name)
+{
+    int i = sl_metric_index(m, name);
+    assert_true(i >= 0);
+    return met[i];
+}
+
+static void set(const sl_model *m, double *p, const char *name, double v)
+{
+    sl_error err;
+    if (sl_params_set_value(m, p, name, v, &err) != 0)
+        fail_msg("%s", err.message);
+}
+
+/* Runs with defaults, then "name=value" pairs (NULL-terminated names); metrics only. */
+static void run_set(const double *base, const char *const *names, const double *vals,
+                    double *met)
+{
+    const sl_model *m = model();
+    double p[SL_MAX_PARAMS];
+    memcpy(p, base, sizeof p);
+    for (size_t i = 0; names && names[i]; i++)
+        set(m, p, names[i], vals[i]);
+    sl_run_options opt;
+    sl_run_options_init(&opt, m);
+    sl_error err;
+    int rc = sl_run(m, p, &opt, NULL, met, &err);
+    if (rc != 0)
+        fail_msg("run failed: %s", err.message);
+}
+
+static void defaults(double *p) { sl_params_defaults(model(), p); }
+
+/* ---- contract ---- */
+
+typedef struct counter {
+    long n;
+    double rate;
+    int bad_time;
+    size_t nvalues;
+} counter;
+
+static int count_frame(void *ctx, double t, const double *values, size_t n)
+{
+    counter *c = ctx;
+    if (fabs(t - (double)c->n / c->rate) > 1e-12)
+        c->bad_time = 1;
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(values[i]))
+            c->bad_time = 1;
+    c->nvalues = n;
+    c->n++;
+    return 0;
+}
+
+static void frames_follow_the_clock(void **state)
+{
+    (void)state;
+    const sl_model *m = model();
+    double p[SL_MAX_PARAMS], met[SL_MAX_METRICS];
+    sl_params_defaults(m, p);
+    const double rates[] = {50, 37, 1000};
+    const double durs[] = {12, 9.3, 8};
+    for (size_t k = 0; k < 3; k++) {
+        sl_run_options opt;
+        sl_run_options_init(&opt, m);
+        opt.sample_rate_hz = rates[k];
+        opt.duration_s = durs[k];
+        counter c = {.rate = rates[k]};
+        sl_sink sink = {.frame = count_frame, .ctx = &c};
+        sl_error err;
+        assert_int_equal(sl_run(m, p, &opt, &sink, met, &err), 0);
+        assert_int_equal(c.n, sl_frame_count(durs[k], rates[k]));
+        assert_false(c.bad_time);
+        assert_int_equal(c.nvalues, m->nchannels);
+        for (size_t i = 0; i < m->nmetrics; i++)
+            assert_true(isfinite(met[i]));
+    }
+}
+
+static void validation_names_the_parameter(void **state)
+{
+    (void)state;
+    const sl_model *m = model();
+    double p[SL_MAX_PARAMS], met[SL_MAX_METRICS];
+    sl_params_defaults(m, p);
+    sl_run_options opt;
+    sl_run_options_init(&opt, m);
+    opt.duration_s = 3.0; /* 1.5 s per test < hold 1.5 s + 0.5 s */
+    sl_error err;
+    assert_int_equal(sl_run(m, p, &opt, NULL, met, &err), SL_EPARAM);
+    assert_string_equal(err.param, "duration_s");
+    sl_run_options_init(&opt, m);
+    set(m, p, "cg_to_front_axle_m", 3.0);
+    assert_int_equal(sl_run(m, p, &opt, NULL, met, &err), SL_EPARAM);
+    assert_string_equal(err.param, "cg_to_front_axle_m");
+    sl_params_defaults(m, p);
+    set(m, p, "max_steer_deg", 450);
+    set(m, p, "gear_ratio_mm_per_rev", 100); /* 125 mm of rack: beyond the tie rods */
+    assert_int_equal(sl_run(m, p, &opt, NULL, met, &err), SL_EPARAM);
+    assert_string_equal(err.param, "max_steer_deg");
+}
+
+/* ---- eq. 13 and the kingpin-axis derivation ---- */
+
+/* The default LH corner, as in the parameter table (mm → m). */
+typedef struct geom {
+    sl_kingpin_axis ax;
+    sl_vec3 wc, spin;
+    double radius;
+} geom;
+
+static geom lh_geometry(double lca_dx_mm, double strut_dx_mm)
+{
+    geom g;
+    sl_error err;
+    sl_vec3 b = sl_v3((13.8 + lca_dx_mm) * 1e-3, 0.748, 0.130);
+    sl_vec3 c = sl_v3((-34.2 + strut_dx_mm) * 1e-3, 0.6071, 0.740);
+    assert_int_equal(sl_kingpin_axis_from_points(b, c, &g.ax, &err), 0);
+    double gam = -0.5 * DEG;
+    g.wc = sl_v3(0, 0.790, 0.310);
+    g.spin = sl_v3(0, cos(gam), -sin(gam));
+    g.radius = 0.31;
+    return g;
+}
+
+/* Vertical-force moment about the kingpin (eq. 1) with the contact point as a point of the
+ * knuckle turned by phi (ISO: left positive). */
+static double exact_vertical_moment(const geom *g, double fz, double phi)
+{
+    sl_vec3 p0 = sl_rm_disc_contact(g->wc, g->spin, g->radius);
+    sl_vec3 p = sl_rm_rotate_point(&g->ax, p0, phi);
+    return sl_kingpin_moment(&g->ax, p, sl_v3(0, 0, fz));
+}
+
+static void offsets(const geom *g, double *d, double *xi, double *nu, double *lambda)
+{
+    sl_vec3 p0 = sl_rm_disc_contact(g->wc, g->spin, g->radius);
+    sl_vec3 gp = sl_kingpin_axis_at_height(&g->ax, p0.z);
+    *d = p0.y - gp.y;  /* outboard (LH: +y) */
+    *xi = gp.x - p0.x; /* ground point ahead of the contact point */
+    sl_kingpin_angles(&g->ax, 1, nu, lambda);
+}
+
+/* Eq. 13 (SAE, positive right) per side and its caster-trail extension vs. the exact
+ * projection: at δ = 0 the LH vertical force turns the wheel right by F_z(d sinν + ξ sinλ);
+ * eq. 13 keeps only F_z d sinν, which is a fifth of it for this axle. Tolerance 3 %: the
+ * projected (side/front-view) angles differ from the true ones at second order. */
+static void eq13_extension_matches_projection(void **state)
+{
+    (void)state;
+    geom g = lh_geometry(0, 0);
+    double d, xi, nu, lambda, fz = 4700;
+    offsets(&g, &d, &xi, &nu, &lambda);
+    assert_true(fabs(d - 0.0147) < 5e-4 && fabs(xi - 0.0239) < 5e-4);
+    double exact_sae = -exact_vertical_moment(&g, fz, 0.0);
+    double ext = sl_rm_vertical_moment_side(1, fz, d, xi, lambda, nu, 0.0);
+    double eq13_lh_only = sl_rm_vertical_moment_side(1, fz, d, 0.0, lambda, nu, 0.0);
+    print_message("vertical-force moment LH at centre: exact %.3f N·m, eq.13+trail %.3f, "
+                  "eq.13 term alone %.3f\n",
+                  exact_sae, ext, eq13_lh_only);
+    assert_true(exact_sae > 0); /* SAE: LH vertical force turns the LH wheel right (toe-in) */
+    assert_true(fabs(ext - exact_sae) < 0.03 * fabs(exact_sae));
+    assert_true(fabs(eq13_lh_only) < 0.3 * fabs(exact_sae));
+    /* eq. 13 is the sum of the per-side forms with ξ = 0, for any loads and δ */
+    for (double del = -0.2; del <= 0.2; del += 0.05) {
+        double sum = sl_rm_vertical_moment_side(1, 4800, d, 0, lambda, nu, del) +
+                     sl_rm_vertical_moment_side(-1, 4500, d, 0, lambda, nu, del);
+        assert_true(fabs(sum - sl_rm_eq13(4800, 4500, d, lambda, nu, del)) < 1e-9);
+    }
+    /* The caster hard-point change of §5.1.2 (B 1 mm forward, C 1 mm back): the moment change
+     * by projection, by the extended form, and by eq. 13's term alone. */
+    geom g2 = lh_geometry(1.0, -1.0);
+    double d2, xi2, nu2, l2;
+    offsets(&g2, &d2, &xi2, &nu2, &l2);
+    double dm_exact = -exact_vertical_moment(&g2, fz, 0) - exact_sae;
+    double dm_ext = sl_rm_vertical_moment_side(1, fz, d2, xi2, l2, nu2, 0) - ext;
+    double dm_eq13 = sl_rm_vertical_moment_side(1, fz, d2, 0, l2, nu2, 0) - eq13_lh_only;
+    print_message("1 mm caster hard points: trail %+.2f mm, caster %+.3f°; moment change "
+                  "exact %.3f, extended %.3f, eq.13 alone %.3f N·m\n",
+                  (xi2 - xi) * 1e3, (nu2 - nu) / DEG, dm_exact, dm_ext, dm_eq13);
+    assert_true(fabs(dm_ext - dm_exact) < 0.05 * fabs(dm_exact));
+    assert_true(fabs(dm_eq13) < 0.25 * fabs(dm_exact));
+    /* the slope: d M/dδ of a knuckle-fixed contact point vs −F_z (d sinλ − ξ sinν) */
+    double h = 1e-4;
+    double slope = (-exact_vertical_moment(&g, fz, -h) + exact_vertical_moment(&g, fz, h)) /
+                   (2 * h); /* SAE δ = −φ */
+    double slope_ext = -fz * (d * sin(lambda) - xi * sin(nu));
+    print_message("lifting slope: exact %.2f, extended %.2f N·m/rad\n", slope, slope_ext);
+    assert_true(fabs(slope - slope_ext) < 0.1 * fabs(slope_ext) + 0.5);
+}
+
+/* Eq. 7–8 against virtual work: the rack force per N·m of kingpin moment, (n_tr·e)/lever,
+ * equals dφ/dx of the closed linkage; and dφ/dx matches a central difference. 1e-6. */
+static void eq7_is_virtual_work(void **state)
+{
+    (void)state;
+    geom g = lh_geometry(0, 0);
+    sl_rm_closure cl;
+    sl_error err;
+    assert_int_equal(sl_rm_closure_init(&cl, &g.ax, sl_v3(-0.135, 0.700, 0.200),
+                                         sl_v3(-0.140, 0.370, 0.205), sl_v3(0, 1, 0),
+                                         -0.1 * DEG, &err),
+                     0);
+    for (double x = -0.03; x <= 0.03; x += 0.01) {
+        double phi, dphi, pm, pp, dd;
+        assert_int_equal(sl_rm_closure_solve(&cl, x, &phi, &dphi), 0);
+        assert_int_equal(sl_rm_closure_solve(&cl, x - 1e-6, &pm, &dd), 0);
+        assert_int_equal(sl_rm_closure_solve(&cl, x + 1e-6, &pp, &dd), 0);
+        assert_true(fabs((pp - pm) / 2e-6 - dphi) < 1e-6 * fabs(dphi) + 1e-9);
+        sl_vec3 t = sl_rm_closure_outer(&cl, phi);
+        sl_vec3 i = sl_v3_add(cl.i0, sl_v3_scale(cl.e, x));
+        assert_true(fabs(sl_v3_norm(sl_v3_sub(t, i)) - cl.length) < 1e-12);
+        sl_vec3 n = sl_v3_unit(sl_v3_sub(i, t));
+        double ftr;
+        assert_int_equal(sl_tierod_force(&g.ax, t, n, 1.0, &ftr, &err), 0); /* eq. 7 */
+        double rack_per_nm = ftr * sl_v3_dot(n, cl.e);                       /* eq. 8 */
+        assert_true(fabs(rack_per_nm - dphi) < 1e-6 * fabs(dphi));
+        if (fabs(x) < 1e-12)
+            assert_true(fabs(phi + 0.1 * DEG) < 1e-12); /* the toe setting at rack centre */
+    }
+}
+
+/* ---- §3, Fig. 8: friction-free return ---- */
+
+static const char *const no_friction[] = {"rack_friction_n", "column_friction_nm",
+                                          "strut_friction_lh_nm", "strut_friction_rh_nm", NULL};
+
+static void friction_free_returns_to_centre(void **state)
+{
+    (void)state;
+    const sl_model *m = model();
+    double p[SL_MAX_PARAMS], met[SL_MAX_METRICS], met_f[SL_MAX_METRICS];
+    defaults(p);
+    set(m, p, "passengers", 0); /* symmetric car */
+    const double zero[] = {0, 0, 0, 0};
+    run_set(p, no_friction, zero, met);
+    run_set(p, NULL, NULL, met_f);
+    double a = metric(m, met, "remaining_angle_ccw_deg"), b = metric(m, met, "remaining_angle_cw_deg");
+    print_message("friction-free symmetric car: remaining %.4f° / %.4f°; with friction "
+                  "%.2f° / %.2f°\n",
+                  a, b, metric(m, met_f, "remaining_angle_ccw_deg"),
+                  metric(m, met_f, "remaining_angle_cw_deg"));
+    assert_true(fabs(a) < 0.05 && fabs(b) < 0.05);
+    /* Fig. 8: friction leaves a remaining angle and slows the return */
+    assert_true(metric(m, met_f, "remaining_angle_ccw_deg") > 10);
+    assert_true(metric(m, met_f, "peak_rate_ccw_deg_s") < metric(m, met, "peak_rate_ccw_deg_s"));
+    /* with the driver aboard, both tests end at the same (off-centre) equilibrium */
+    defaults(p);
+    run_set(p, no_friction, zero, met);
+    a = metric(m, met, "remaining_angle_ccw_deg");
+    b = metric(m, met, "remaining_angle_cw_deg");
+    assert_true(fabs(a + b) < 0.05);
+}
+
+/* ---- §5.1–5.2 and Table 2 ---- */
+
+static double laterality_of(const char *const *names, const double *vals)
+{
+    double p[SL_MAX_PARAMS], met[SL_MAX_METRICS];
+    defaults(p);
+    set(model(), p, "passengers", 0); /* the one-factor studies start from a symmetric car */
+    run_set(p, names, vals, met);
+    return metric(model(), met, "laterality_deg");
+}
+
+/* Table 2(b): negative camber LH bigger → left turn well restored (laterality > 0 by Fig. 4's
+ * (b) − (a)), and the mirror. §5.1.1: cross-camber 0.5° → 6–7°. NOT REPRODUCED: the model gives
+ * 4.3° (see returnability.md: its near-centre stiffness, set by the low-speed tyre forces, is
+ * higher relative to the camber bias than the paper's car). Regression band 3.5–5.5°. */
+static void camber_direction_and_size(void **state)
+{
+    (void)state;
+    const char *const n[] = {"camber_lh_deg", "camber_rh_deg", NULL};
+    const double lh[] = {-0.75, -0.25}, rh[] = {-0.25, -0.75};
+    double l1 = laterality_of(n, lh), l2 = laterality_of(n, rh);
+    print_message("cross camber 0.5°: laterality %+.2f° (LH more negative), %+.2f° (RH); "
+                  "paper §5.1.1 about 6–7°\n",
+                  l1, l2);
+    assert_true(l1 > 0 && l2 < 0);
+    assert_true(fabs(l1 + l2) < 0.05);
+    assert_true(l1 > 3.5 && l1 < 5.5); /* regression band, paper's 6–7° not reached */
+}
+
+/* Table 2(b): toe LH bigger → right turn well restored (laterality < 0). §5.1.1: a toe
+ * difference of 0.2° → about 2–3°. The model's value follows from the kinematics alone: the
+ * tyres' zero-force centre moves by the mean toe offset, Δtoe/2, so the laterality is
+ * 2 × (Δtoe/2) × overall ratio — checked to 5 %. With the chosen ratio of 17.4 that is 3.5°,
+ * just above the paper's band (which a ratio of 10–15 would give). */
+static void toe_direction_and_size(void **state)
+{
+    (void)state;
+    const sl_model *m = model();
+    double p[SL_MAX_PARAMS], met[SL_MAX_METRICS];
+    defaults(p);
+    run_set(p, NULL, NULL, met);
+    double ratio = metric(m, met, "overall_ratio_1");
+    const char *const n[] = {"toe_lh_deg", "toe_rh_deg", NULL};
+    const double lh[] = {0.2, 0.0}, rh[] = {0.0, 0.2};
+    double l1 = laterality_of(n, lh), l2 = laterality_of(n, rh);
+    double predicted = 2 * 0.1 * ratio;
+    print_message("toe difference 0.2°: laterality %+.2f° / %+.2f°; kinematic prediction "
+                  "%.2f°; paper §5.1.1 about 2–3°\n",
+                  l1, l2, predicted);
+    assert_true(l1 < 0 && l2 > 0);
+    assert_true(fabs(fabs(l1) - predicted) < 0.05 * predicted);
+    /* §5.1.1: "a smaller toe angle tends to reduce the remaining angle" */
+    const double small[] = {0.0, 0.0}, big[] = {0.2, 0.2};
+    double ps[SL_MAX_PARAMS];
+    defaults(ps);
+    double ms[SL_MAX_METRICS], mb[SL_MAX_METRICS];
+    run_set(ps, n, small, ms);
+    run_set(ps, n, big, mb);
+    print_message("toe 0.0° both: remaining %.2f°; toe 0.2° both: %.2f° (CCW)\n",
+                  metric(m, ms, "remaining_angle_ccw_deg"),
+                  metric(m, mb, "remaining_angle_ccw_deg"));
+}
+
+/* Table 2(b): caster trail LH bigger → left turn well restored; §5.1.2: B 1 mm forward and the
+ * strut top 1 mm back at one side → 5–6°, the side with more caster returning better. The
+ * direction is reproduced, and it comes from the caster-trail × inclination moment (eq. 13's own
+ * caster term gives a fifth of it, test above). The size is NOT REPRODUCED: 3.0° (regression
+ * band 2.4–3.6°) — see returnability.md. */
+static void caster_direction_and_size(void **state)
+{
+    (void)state;
+    const char *const nl[] = {"lca_dx_lh_mm", "strut_dx_lh_mm", NULL};
+    const char *const nr[] = {"lca_dx_rh_mm", "strut_dx_rh_mm", NULL};
+    const double v[] = {1.0, -1.0};
+    double l1 = laterality_of(nl, v), l2 = laterality_of(nr, v);
+    print_message("caster hard points 1 mm: laterality %+.2f° (LH), %+.2f° (RH); paper §5.1.2 "
+                  "5–6°\n",
+                  l1, l2);
+    assert_true(l1 > 0 && l2 < 0);
+    assert_true(fabs(l1 + l2) < 0.05);
+    assert_true(l1 > 2.4 && l1 < 3.6); /* regression band, paper's 5–6° not reached */
+    /* wheel centre 1 mm back on the LH side: also more LH trail, same direction */
+    const char *const nw[] = {"wheel_dx_lh_mm", NULL};
+    const double back[] = {-1.0};
+    assert_true(laterality_of(nw, back) > 0);
+}
+
+/* Table 2(b): front spring LH bigger → left turn well restored; §5.1.3: springs at opposite
+ * tolerance limits → about 3°, the stiffer side returning better. Reproduced with the chosen
+ * ±5 % tolerance: band 2–4°. */
+static void spring_direction_and_size(void **state)
+{
+    (void)state;
+    const char *const n[] = {"spring_lh_kgf_per_mm", "spring_rh_kgf_per_mm", NULL};
+    const double lh[] = {2.73, 2.47}, rh[] = {2.47, 2.73};
+    double l1 = laterality_of(n, lh), l2 = laterality_of(n, rh);
+    print_message("springs ±5 %%: laterality %+.2f° (LH stiffer), %+.2f° (RH); paper §5.1.3 "
+                  "about 3°\n",
+                  l1, l2);
+    assert_true(l1 > 0 && l2 < 0);
+    assert_true(l1 > 2.0 && l1 < 4.0);
+}
+
+/* Table 2(a) and §5.2: more rack friction → worse; with the chosen deviation ±15 N around the
+ * paper's 150 N the remaining angle changes by about 5° (band 4–6°); friction hardly changes the
+ * laterality (§5.2: "negligible"). Larger gear ratio → better (§5.2.2). */
+static void remaining_angle_factors(void **state)
+{
+    (void)state;
+    const sl_model *m = model();
+    double p[SL_MAX_PARAMS], lo[SL_MAX_METRICS], hi[SL_MAX_METRICS];
+    defaults(p);
+    const char *const nf[] = {"rack_friction_n", NULL};
+    const double f_lo[] = {135}, f_hi[] = {165};
+    run_set(p, nf, f_lo, lo);
+    run_set(p, nf, f_hi, hi);
+    double d_ccw = metric(m, hi, "remaining_angle_ccw_deg") - metric(m, lo, "remaining_angle_ccw_deg");
+    double d_cw = metric(m, hi, "remaining_angle_cw_deg") - metric(m, lo, "remaining_angle_cw_deg");
+    print_message("rack friction 135 → 165 N: remaining +%.2f° (CCW), +%.2f° (CW); "
+                  "laterality %.3f → %.3f°; paper §5.2.1 about 5°\n",
+                  d_ccw, d_cw, metric(m, lo, "laterality_deg"), metric(m, hi, "laterality_deg"));
+    assert_true(d_ccw > 4 && d_ccw < 6 && d_cw > 4 && d_cw < 6);
+    assert_true(fabs(metric(m, hi, "laterality_deg") - metric(m, lo, "laterality_deg")) < 0.3);
+    const char *const ng[] = {"gear_ratio_mm_per_rev", NULL};
+    const double g_lo[] = {48}, g_hi[] = {52};
+    run_set(p, ng, g_lo, lo);
+    run_set(p, ng, g_hi, hi);
+    print_message("gear ratio 48 → 52 mm/rev: remaining %.2f → %.2f° (CCW)\n",
+                  metric(m, lo, "remaining_angle_ccw_deg"), metric(m, hi, "remaining_angle_ccw_deg"));
+    assert_true(metric(m, hi, "remaining_angle_ccw_deg") < metric(m, lo, "remaining_angle_ccw_deg"));
+    assert_true(metric(m, hi, "remaining_angle_cw_deg") < metric(m, lo, "remaining_angle_cw_deg"));
+    /* the direction-dependent rack friction of §3 makes a laterality of its own */
+    const char *const nd[] = {"rack_friction_dir_n", NULL};
+    const double dir[] = {10};
+    run_set(p, nd, dir, hi);
+    run_set(p, NULL, NULL, lo);
+    assert_true(metric(m, hi, "remaining_angle_ccw_deg") > metric(m, lo, "remaining_angle_ccw_deg"));
+}
+
+/* ---- §4–5: the Plackett–Burman screening ---- */
+
+/* The 24 Table 1 factors and the chosen tolerance limits (returnability.md, "DOE levels"). The
+ * paper prints 25 columns but lists 24 factors; the 25th is not known and is left out. */
+typedef struct factor {
+    const char *name;
+    double low, high;
+    int group; /* 0 camber, 1 caster trail (strut x, LCA x, wheel x), 2 spring, 3 toe,
+                  4 rack friction, 5 column friction, 6 gear ratio, 7 passengers,
+                  8 tie-rod x, 9 wheel y, 10 wheel z, 11 strut friction */
+} factor;
+
+static const char *const group_names[] = {
+    "initial camber", "caster trail (strut/LCA/wheel x)", "front spring", "initial toe",
+    "rack friction", "column friction", "gear ratio", "passengers", "tie-rod end x",
+    "wheel centre y", "wheel centre z", "strut bearing friction"};
+
+static void fill_factors(factor *f, double hp_tol_mm, double camber_tol)
+{
+    const factor base[24] = {
+        {"toe_lh_deg", 0.0, 0.2, 3},          {"toe_rh_deg", 0.0, 0.2, 3},
+        {"camber_lh_deg", -0.5 - camber_tol, -0.5 + camber_tol, 0},
+        {"camber_rh_deg", -0.5 - camber_tol, -0.5 + camber_tol, 0},
+        {"rack_friction_n", 135, 165, 4},     {"column_friction_nm", 0.25, 0.35, 5},
+        {"gear_ratio_mm_per_rev", 49, 51, 6}, {"passengers", 1, 2, 7},
+        {"spring_lh_kgf_per_mm", 2.47, 2.73, 2}, {"spring_rh_kgf_per_mm", 2.47, 2.73, 2},
+        {"strut_dx_lh_mm", -hp_tol_mm, hp_tol_mm, 1}, {"strut_dx_rh_mm", -hp_tol_mm, hp_tol_mm, 1},
+        {"lca_dx_lh_mm", -hp_tol_mm, hp_tol_mm, 1},   {"lca_dx_rh_mm", -hp_tol_mm, hp_tol_mm, 1},
+        {"tierod_dx_lh_mm", -hp_tol_mm, hp_tol_mm, 8}, {"tierod_dx_rh_mm", -hp_tol_mm, hp_tol_mm, 8},
+        {"wheel_dx_lh_mm", -hp_tol_mm, hp_tol_mm, 1}, {"wheel_dx_rh_mm", -hp_tol_mm, hp_tol_mm, 1},
+        {"wheel_dy_lh_mm", -hp_tol_mm, hp_tol_mm, 9}, {"wheel_dy_rh_mm", -hp_tol_mm, hp_tol_mm, 9},
+        {"wheel_dz_rh_mm", -hp_tol_mm, hp_tol_mm, 10}, {"wheel_dz_lh_mm", -hp_tol_mm, hp_tol_mm, 10},
+        {"strut_friction_lh_nm", 0.7, 1.3, 11}, {"strut_friction_rh_nm", 0.7, 1.3, 11},
+    };
+    memcpy(f, base, sizeof base);
+}
+
+/* Runs the 48-run design and returns group contributions (%) for laterality and for the
+ * remaining angles (CCW, CW), plus the residual of laterality. */
+static void run_doe(double hp_tol_mm, double camber_tol, double grp_lat[12], double grp_ccw[12],
+                    double grp_cw[12], double *resid, int print)
+{
+    const sl_model *m = model();
+    factor f[24];
+    fill_factors(f, hp_tol_mm, camber_tol);
+    size_t idx[24];
+    double lo[24], hi[24], base[SL_MAX_PARAMS];
+    sl_params_defaults(m, base);
+    for (size_t j = 0; j < 24; j++) {
+        int k = sl_param_index(m, f[j].name);
+        assert_true(k >= 0);
+        idx[j] = (size_t)k;
+        lo[j] = f[j].low;
+        hi[j] = f[j].high;
+    }
+    sl_caseset cs;
+    memset(&cs, 0, sizeof cs);
+    sl_error err;
+    if (sl_caseset_pb(&cs, m, base, 24, idx, lo, hi, 48, 0, &err) != 0)
+        fail_msg("%s", err.message);
+    assert_int_equal(cs.ncases, 48);
+    double *y = calloc(3 * 48, sizeof *y);
+    assert_non_null(y);
+    int i_lat = sl_metric_index(m, "laterality_deg");
+    int i_ccw = sl_metric_index(m, "remaining_angle_ccw_deg");
+    int i_cw = sl_metric_index(m, "remaining_angle_cw_deg");
+    sl_run_options opt;
+    sl_run_options_init(&opt, m);
+    for (size_t i = 0; i < 48; i++) {
+        double p[SL_MAX_PARAMS], met[SL_MAX_METRICS];
+        sl_caseset_apply(&cs, i, base, m->nparams, p);
+        if (sl_run(m, p, &opt, NULL, met, &err) != 0)
+            fail_msg("case %zu: %s", i, err.message);
+        y[i] = met[i_lat];
+        y[48 + i] = met[i_ccw];
+        y[96 + i] = met[i_cw];
+    }
+    static sl_doe_analysis an[3];
+    for (int r = 0; r < 3; r++)
+        assert_int_equal(sl_doe_analyse(&cs, y + 48 * r, &an[r], &err), 0);
+    double *grp[3] = {grp_lat, grp_ccw, grp_cw};
+    for (int r = 0; r < 3; r++) {
+        for (int g = 0; g < 12; g++)
+            grp[r][g] = 0;
+        for (size_t j = 0; j < 24; j++)
+            grp[r][f[j].group] += an[r].factor[j].contribution_pct;
+    }
+    *resid = an[0].residual_pct;
+    if (print) {
+        print_message("48-run Plackett–Burman, 24 factors, hard points ±%.1f mm, camber ±%.2f°:\n",
+                      hp_tol_mm, camber_tol);
+        print_message("  %-36s %8s %8s %8s\n", "factor", "lat %", "ccw %", "cw %");
+        for (size_t j = 0; j < 24; j++)
+            print_message("  %-36s %8.2f %8.2f %8.2f\n", f[j].name,
+                          an[0].factor[j].contribution_pct, an[1].factor[j].contribution_pct,
+                          an[2].factor[j].contribution_pct);
+        print_message("  %-36s %8.2f %8.2f %8.2f\n", "(residual)", an[0].residual_pct,
+                      an[1].residual_pct, an[2].residual_pct);
+        print_message("  grouped (paper Fig. 10 laterality: camber 38, caster trail 28.6, "
+                      "spring 10.3, toe 8):\n");
+        for (int g = 0; g < 12; g++)
+            print_message("  %-36s %8.2f %8.2f %8.2f\n", group_names[g], grp_lat[g], grp_ccw[g],
+                          grp_cw[g]);
+        print_message("  laterality mean %.2f°, remaining CCW mean %.2f°\n", an[0].mean,
+                      an[1].mean);
+    }
+    free(y);
+    sl_caseset_free(&cs);
+}
+
+/* §5.1: laterality contributions — the paper ranks initial camber (38 %) and caster trail
+ * (28.6 %) highest, then spring (10.3 %) and toe (8 %), together ≈ 85 %. Checked: camber is
+ * the largest group, caster trail among the top three, and the four paper groups together
+ * explain most of the variance (> 70 %). §5.2: rack friction is among the top three for each
+ * remaining angle, and friction's share of laterality is small. The exact shares depend on the
+ * tolerance limits, which the paper does not give: the test shows how they move. */
+static void doe_contributions(void **state)
+{
+    (void)state;
+    double lat[12], ccw[12], cw[12], resid;
+    run_doe(1.0, 0.5, lat, ccw, cw, &resid, 1);
+    for (int g = 0; g < 12; g++)
+        assert_true(lat[0] >= lat[g]);
+    int above = 0;
+    for (int g = 0; g < 12; g++)
+        above += lat[g] > lat[1];
+    assert_true(above <= 2);
+    assert_true(lat[0] + lat[1] + lat[2] + lat[3] > 70);
+    int rank_ccw = 0, rank_cw = 0;
+    for (int g = 0; g < 12; g++) {
+        rank_ccw += ccw[g] > ccw[4];
+        rank_cw += cw[g] > cw[4];
+    }
+    assert_true(rank_ccw <= 2 && rank_cw <= 2);
+    assert_true(lat[4] + lat[5] + lat[11] < 5);
+    assert_true(resid < 10);
+
+    /* tolerance limits move the shares: wider hard-point tolerances raise caster trail's
+     * share, a narrower camber tolerance lowers camber's — monotone, as a linear response must */
+    double lat_a[12], lat_b[12], lat_c[12], x1[12], x2[12];
+    run_doe(0.5, 0.5, lat_a, x1, x2, &resid, 0);
+    run_doe(2.0, 0.5, lat_b, x1, x2, &resid, 0);
+    run_doe(1.0, 0.25, lat_c, x1, x2, &resid, 0);
+    print_message("tolerance study, laterality shares %%: camber / caster trail / spring / toe\n"
+                  "  hard points ±0.5 mm: %.1f / %.1f / %.1f / %.1f\n"
+                  "  hard points ±1.0 mm: %.1f / %.1f / %.1f / %.1f\n"
+                  "  hard points ±2.0 mm: %.1f / %.1f / %.1f / %.1f\n"
+                  "  camber ±0.25°, hp ±1 mm: %.1f / %.1f / %.1f / %.1f\n",
+                  lat_a[0], lat_a[1], lat_a[2], lat_a[3], lat[0], lat[1], lat[2], lat[3],
+                  lat_b[0], lat_b[1], lat_b[2], lat_b[3], lat_c[0], lat_c[1], lat_c[2],
+                  lat_c[3]);
+    assert_true(lat_a[1] < lat[1] && lat[1] < lat_b[1]);
+    assert_true(lat_c[0] < lat[0]);
+}
+
+/* Fig. 9's printed rows 1–12 (of 48), columns C1–C25, as typeset. A Plackett–Burman design
+ * has balanced, mutually orthogonal columns, so no two runs can agree in 24 of 25 factors the
+ * way rows 2 and 4 do; lib/doe's 48-run design (Plackett & Burman 1946 generator) is checked
+ * for orthogonality and balance here over all 47 columns. */
+static void fig9_is_not_plackett_burman(void **state)
+{
+    (void)state;
+    static const char *const rows[12] = {
+        "+++++++++++++++++++++++++", "-+-+-+-+-+-+-+-+-+-+-+-+-", "+--+++-+-+-+-+-+-+-+-+-+-",
+        "-+++-+-+-+-+-+-+-+-+-+-+-", "--+--++-+-+-+-+-+-+-+-+-+", "-+---++-+-+-+-+-+-+-+-+-+",
+        "+-++++---+-+-+-+-+-+-+-+-", "--++-+-+-+-+-+-+-+-+-+-+-", "---++-+-+-+-+-+-+-+-+-+-+",
+        "-+--++-+-+-+-+-+-+-+-+-+-", "++---+---+-+-+-+-+-+-+-+-", "--+----+-+-+-+-+-+-+-+-+-"};
+    int agree = 0;
+    for (int j = 0; j < 25; j++)
+        agree += rows[1][j] == rows[3][j];
+    assert_int_equal(agree, 24);
+    signed char *d = malloc(48 * 47);
+    assert_non_null(d);
+    sl_error err;
+    assert_int_equal(sl_doe_pb_matrix(48, 47, d, &err), 0);
+    int maxagree = 0;
+    for (int a = 0; a < 48; a++)
+        for (int b = a + 1; b < 48; b++) {
+            int s = 0;
+            for (int j = 0; j < 25; j++)
+                s += d[a * 47 + j] == d[b * 47 + j];
+            if (s > maxagree)
+                maxagree = s;
+        }
+    print_message("Fig. 9 rows 2 and 4 agree in %d of 25 columns; in the true 48-run design "
+                  "(first 25 columns) no two runs agree in more than %d\n",
+                  agree, maxagree);
+    assert_true(maxagree < 24);
+    for (int j = 0; j < 47; j++) {
+        int sum = 0;
+        for (int i = 0; i < 48; i++)
+            sum += d[i * 47 + j];
+        assert_int_equal(sum, 0);
+        for (int k = j + 1; k < 47; k++) {
+            int dot = 0;
+            for (int i = 0; i < 48; i++)
+                dot += d[i * 47 + j] * d[i * 47 + k];
+            assert_int_equal(dot, 0);
+        }
+    }
+    free(d);
+}
+
+/* The shipped study (returnability.md "DOE by one command") parses as a sweep spec. */
+static const char *const doe_spec =
+    "{\"model\":\"returnability\",\"design\":{\"type\":\"plackett_burman\",\"runs\":48,"
+    "\"factors\":{\"toe_lh_deg\":[0,0.2],\"toe_rh_deg\":[0,0.2],"
+    "\"camber_lh_deg\":[-1,0],\"camber_rh_deg\":[-1,0],\"rack_friction_n\":[135,165],"
+    "\"column_friction_nm\":[0.25,0.35],\"gear_ratio_mm_per_rev\":[49,51],\"passengers\":[1,2],"
+    "\"spring_lh_kgf_per_mm\":[2.47,2.73],\"spring_rh_kgf_per_mm\":[2.47,2.73],"
+    "\"strut_dx_lh_mm\":[-1,1],\"strut_dx_rh_mm\":[-1,1],\"lca_dx_lh_mm\":[-1,1],"
+    "\"lca_dx_rh_mm\":[-1,1],\"tierod_dx_lh_mm\":[-1,1],\"tierod_dx_rh_mm\":[-1,1],"
+    "\"wheel_dx_lh_mm\":[-1,1],\"wheel_dx_rh_mm\":[-1,1],\"wheel_dy_lh_mm\":[-1,1],"
+    "\"wheel_dy_rh_mm\":[-1,1],\"wheel_dz_rh_mm\":[-1,1],\"wheel_dz_lh_mm\":[-1,1],"
+    "\"strut_friction_lh_nm\":[0.7,1.3],\"strut_friction_rh_nm\":[0.7,1.3]}},"
+    "\"metrics\":[\"laterality_deg\",\"remaining_angle_ccw_deg\",\"remaining_angle_cw_deg\"]}";
+
+static void doe_spec_parses(void **state)
+{
+    (void)state;
+    sl_sweep_spec *spec = NULL;
+    sl_error err;
+    int rc = sl_sweep_spec_parse(doe_spec, strlen(doe_spec), NULL, 0, &spec, &err);
+    if (rc != 0)
+        fail_msg("%s", err.message);
+    assert_int_equal(spec->cases.ncases, 48);
+    assert_int_equal(spec->cases.nfactors, 24);
+    sl_sweep_spec_free(spec);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(frames_follow_the_clock),
+        cmocka_unit_test(validation_names_the_parameter),
+        cmocka_unit_test(eq13_extension_matches_projection),
+        cmocka_unit_test(eq7_is_virtual_work),
+        cmocka_unit_test(friction_free_returns_to_centre),
+        cmocka_unit_test(camber_direction_and_size),
+        cmocka_unit_test(toe_direction_and_size),
+        cmocka_unit_test(caster_direction_and_size),
+        cmocka_unit_test(spring_direction_and_size),
+        cmocka_unit_test(remaining_angle_factors),
+        cmocka_unit_test(fig9_is_not_plackett_burman),
+        cmocka_unit_test(doe_spec_parses),
+        cmocka_unit_test(doe_contributions),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
