@@ -86,10 +86,10 @@ const char *srv_dds_describe(const srv_dds *dds, char *buf, size_t n)
 #define MAX_PACE 1000.0
 #define KEEP_SWEEPS 16        /* finished sweeps kept (their instances stay registered) */
 #define PATH_LEN 1024
-/* Paced mode: wall-clock seconds of frames per batch, 0.8 of the offered deadline — a run
- * whose throughput drops below 0.8 of its pace (or that stalls) misses the deadline, with
- * 20 ms left for scheduling jitter of a run on time. */
-#define PACED_SLOT (0.8 * (double)SL_DDS_PACED_DEADLINE * 1e-9)
+/* Paced mode: wall-clock seconds of frames per batch, 0.7 of the offered deadline — a run
+ * whose throughput drops below 0.7 of its pace (or that stalls) misses the deadline, and a
+ * run on time has 30 ms of margin for scheduling jitter. */
+#define PACED_SLOT (0.7 * (double)SL_DDS_PACED_DEADLINE * 1e-9)
 
 typedef struct drun drun;
 typedef struct dsweep dsweep;
@@ -337,7 +337,7 @@ static int pace_wait(drun *r, double t)
 /* Frames to the buffer; a batch goes out when full, and besides: free running, at least
  * every FLUSH_S of wall time; paced, at the end of each slot of PACED_SLOT × pace of frame
  * time, i.e. when the slot's last frame is due on the wall clock. A paced model that computes
- * at less than 0.8 of the pace completes its slots late, so its batches are more than a
+ * at less than 0.7 of the pace completes its slots late, so its batches are more than a
  * deadline apart and the reader's requested deadline lapses: that is how a bench sees it fall
  * behind (RunStatus.lag_s says by how much, also for smaller lags). */
 static int out_frame(void *ctx, double t, const double *values, size_t n)

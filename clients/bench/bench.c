@@ -4,6 +4,7 @@
  *                  [--channels a,b] [--batch N] [--pace R] [--count N] [--sequential]
  *                  [--csv FILE] [--id PREFIX] [--timeout S] [--paced-reader]
  *                  [--stall-after N --stall-for S] [--reader-depth N] [--cancel-after S]
+ *                  [--result-json FILE]
  *   steerlab-bench sweep SPEC.json [--csv FILE] [--concurrency N] [--id ID] [--timeout S]
  *   steerlab-bench status [--timeout S] [--want ID]   (a late-joining status reader)
  *
@@ -38,6 +39,7 @@ static void usage(void)
           "         [--channels a,b] [--batch N] [--pace R] [--count N] [--sequential]\n"
           "         [--csv FILE] [--id PREFIX] [--timeout S] [--paced-reader]\n"
           "         [--stall-after N --stall-for S] [--reader-depth N] [--cancel-after S]\n"
+          "         [--result-json FILE]\n"
           "       steerlab-bench sweep SPEC.json [--csv FILE] [--concurrency N] [--id ID]\n"
           "         [--timeout S]\n"
           "       steerlab-bench status [--timeout S] [--want ID]\n"
@@ -142,7 +144,7 @@ static int cmd_run(int argc, char **argv, int domain)
     double count = 1, timeout = 60, stall_after = 0, stall_for = 0, reader_depth = 0,
            cancel_after = 0, batch = 0;
     int sequential = 0, paced_reader = 0;
-    const char *csv_path = NULL, *prefix = NULL;
+    const char *csv_path = NULL, *prefix = NULL, *result_json = NULL;
     char chan_copy[1024] = "";
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -187,6 +189,8 @@ static int cmd_run(int argc, char **argv, int domain)
             csv_path = v;
         else if (strcmp(a, "--id") == 0 && v)
             prefix = v;
+        else if (strcmp(a, "--result-json") == 0 && v)
+            result_json = v;
         else if (strcmp(a, "--channels") == 0 && v) {
             snprintf(chan_copy, sizeof chan_copy, "%s", v);
             for (char *save = NULL, *t = strtok_r(chan_copy, ",", &save); t && nchan < 64;
@@ -272,7 +276,7 @@ static int cmd_run(int argc, char **argv, int domain)
         }
         if (sequential) {
             pumped = sl_ddsc_pump(c, &ptrs[i], 1, timeout, 0, csv.f ? csv_frame : NULL, &csv);
-            if (pumped == 1)
+            if (pumped == 1 || pumped == 4)
                 break;
         }
     }
@@ -315,10 +319,18 @@ static int cmd_run(int argc, char **argv, int domain)
         if (r->t_first > 0)
             lat[nlat++] = (r->t_first - r->t_submit) * 1e3;
     }
-    printf("summary runs=%zu ok=%zu rejected=%zu timeout=%d wall_s=%.3f frames=%lld "
+    if (result_json && n >= 1 && runs[0].document) {
+        FILE *f = fopen(result_json, "w");
+        if (f == NULL || fprintf(f, "%s\n", runs[0].document) < 0 || fclose(f) != 0) {
+            fprintf(stderr, "steerlab-bench: cannot write %s\n", result_json);
+            pumped = 1;
+        }
+    }
+    printf("summary runs=%zu ok=%zu rejected=%zu timeout=%d daemon_left=%d wall_s=%.3f "
+           "frames=%lld "
            "batches=%lld samples_per_s=%.1f frames_per_s=%.1f mb_per_s=%.3f "
            "latency_first_ms_median=%.3f latency_first_ms_p99=%.3f deadline_missed=%ld\n",
-           n, good, rejected, pumped == 1, wall, frames, batches, (double)batches / wall,
+           n, good, rejected, pumped == 1, pumped == 4, wall, frames, batches, (double)batches / wall,
            (double)frames / wall, (double)bytes / wall / 1e6, percentile(lat, nlat, 0.5),
            percentile(lat, nlat, 0.99), sl_ddsc_deadline_missed(c));
     status = good == n ? 0 : rejected > 0 && good + rejected == n ? 2 : 1;

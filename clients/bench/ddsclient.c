@@ -348,6 +348,7 @@ int sl_ddsc_pump(sl_ddsc *c, sl_ddsc_run **runs, size_t n, double timeout_s,
 {
     double until = sl_ddsc_now() + timeout_s;
     int stalled = 0;
+    int seen_alive = 0;
     for (;;) {
         /* Status and results first: a batch's run may only now become known as complete. */
         take_status(c, runs, n);
@@ -364,6 +365,13 @@ int sl_ddsc_pump(sl_ddsc *c, sl_ddsc_run **runs, size_t n, double timeout_s,
             done += runs[i]->complete != 0;
         if (done == n)
             return 0;
+        /* The daemon's status writer lost liveliness (it stopped or died): nothing more
+         * will come. */
+        int alive = sl_ddsc_daemon_alive(c);
+        if (alive > 0)
+            seen_alive = 1;
+        else if (seen_alive && alive == 0)
+            return 4;
         double left = until - sl_ddsc_now();
         if (left <= 0)
             return 1;

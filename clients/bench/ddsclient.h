@@ -79,7 +79,8 @@ int sl_ddsc_cancel(sl_ddsc *c, const char *request_id);
 
 /* Processes samples until every run in runs[] is complete or timeout_s has passed; with
  * stall_after > 0, stops reading (returns 2) once that many batches of runs[0] arrived.
- * Returns 0 when all are complete, 1 on timeout, 2 when stalled as asked. */
+ * Returns 0 when all are complete, 1 on timeout, 2 when stalled as asked, 3 when fn asked
+ * to stop, 4 when the daemon left (its writers lost liveliness) before the runs completed. */
 int sl_ddsc_pump(sl_ddsc *c, sl_ddsc_run **runs, size_t n, double timeout_s,
                  long long stall_after, sl_ddsc_frame_fn fn, void *ctx);
 

@@ -5,8 +5,10 @@
  * only the cases i with i mod N = K-1; its --json output is what `steerlab merge` joins.
  * Output: a readable summary and the analyses (default), the result document (--json), the
  * per-case table (--csv) or the analyses table (--analyses-csv). Failed cases are part of the
- * output and do not change the exit status; a bad spec exits 2. */
+ * output and do not change the exit status; a bad spec exits 2. SIGINT/SIGTERM cancel the
+ * sweep: the cases finished so far are printed (state "canceled") and the exit status is 1. */
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -104,6 +106,14 @@ int cli_sweep_format_option(const char *arg, int *format)
     return 1;
 }
 
+static volatile sig_atomic_t interrupted;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    interrupted = 1;
+}
+
 int cli_sweep(int argc, char **argv)
 {
     const char *path = NULL;
@@ -157,15 +167,28 @@ int cli_sweep(int argc, char **argv)
         rc = cli_fail(&err);
         goto done;
     }
-    while (!sl_sweep_wait_for(sw, progress ? 0.5 : 3600)) {
-        if (!progress)
+    struct sigaction sa = {0}, old_int, old_term;
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+    for (int ticks = 1; !sl_sweep_wait_for(sw, 0.1); ticks++) {
+        if (interrupted)
+            sl_sweep_cancel(sw);
+        if (!progress || ticks % 5 != 0)
             continue;
         sl_sweep_progress p;
         sl_sweep_get_progress(sw, &p);
         fprintf(stderr, "steerlab: %zu/%zu done, %zu failed, %.1f s, eta %.1f s\n",
                 p.done + p.failed, p.total, p.failed, p.elapsed_s, isnan(p.eta_s) ? 0 : p.eta_s);
     }
+    sigaction(SIGINT, &old_int, NULL);
+    sigaction(SIGTERM, &old_term, NULL);
     rc = cli_sweep_output(sw, format);
+    if (rc == 0 && interrupted) {
+        fprintf(stderr, "steerlab: sweep canceled\n");
+        rc = 1;
+    }
 done:
     sl_sweep_destroy(sw);
     sl_pool_destroy(pool);

@@ -86,7 +86,7 @@ static int apply_param(const sl_model *m, double *values, const cJSON *item, sl_
             return sl_error_set(err, SL_EPARSE, name, "%s must be a number, not a string", name);
         return sl_params_set_text(m, values, name, item->valuestring, err);
     }
-    double v;
+    double v = 0;
     int rc = sl__json_number(item, name, &v, err);
     if (rc != 0)
         return rc;

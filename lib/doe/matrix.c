@@ -127,7 +127,7 @@ static int hadamard(size_t n, signed char *h)
             if (d == NULL)
                 return SL_ENOMEM;
             size_t q = half - 1;
-            signed char g[SL_DOE_PB_MAX_RUNS];
+            signed char g[SL_DOE_PB_MAX_RUNS] = {0};
             for (size_t j = 0; j < q; j++)
                 g[j] = how(half) == C_PB36 ? (pb36_row[j] == '+' ? 1 : -1)
                                            : (j == 0 || chi(j, q) == 1 ? 1 : -1);
@@ -179,7 +179,7 @@ int sl_doe_pb_matrix(size_t runs, size_t k, signed char *out, sl_error *err)
     if (d == NULL)
         return sl_error_set(err, SL_ENOMEM, "", "out of memory for a %zu-run design", runs);
     if (c == C_PALEY1 || c == C_PB36) {
-        signed char g[SL_DOE_PB_MAX_RUNS];
+        signed char g[SL_DOE_PB_MAX_RUNS] = {0};
         for (size_t j = 0; j < cols; j++)
             g[j] = c == C_PB36 ? (pb36_row[j] == '+' ? 1 : -1)
                                : (j == 0 || chi(j, cols) == 1 ? 1 : -1);

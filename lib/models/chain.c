@@ -243,8 +243,10 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
         double t = sl_frame_time(i, opt->sample_rate_hz);
         double sw = p[P_SW] + p[P_SWEEP] * t;
         sl_upper_chain f, fnf;
-        sl_upper_chain_eval(&uj, &col, rpn, p[P_EFF], rack, sw * DEG, rate, &f);
-        sl_upper_chain_eval(&uj, &none, rpn, p[P_EFF], rack_nf, sw * DEG, rate, &fnf);
+        sl_ujoint_state ujs;
+        sl_ujoint_eval(&uj, sw * DEG, &ujs); /* 000 eq. 14 at this frame's angle */
+        sl_upper_chain_at(&ujs, &col, rpn, p[P_EFF], rack, rate, &f);
+        sl_upper_chain_at(&ujs, &none, rpn, p[P_EFF], rack_nf, rate, &fnf);
         double v[C_COUNT] = {[C_SW] = sw, [C_UJ] = f.uj_ratio, [C_THETA_U] = f.uj.theta_u / DEG,
                              [C_COLUMN] = fnf.column_nm, [C_SWT] = f.sw_nm,
                              [C_SWT_NF] = fnf.sw_nm};

@@ -133,8 +133,9 @@ enum {
 static const char *const boost_signs[] = {"assist", "as_printed", NULL};
 
 /* Defaults: Table 1 where the paper gives a value; otherwise the values of nibble.md's table
- * (chosen for a mid-size car with hydraulic rack-and-pinion, then the column stiffness and the
- * column friction tuned to the 13.8 Hz resonance of Fig. 6/9). */
+ * (chosen for a mid-size car with hydraulic rack-and-pinion; the steering-wheel bushing and the
+ * column friction set the 13.8 Hz resonance of Fig. 6/9, the kingpin levers and the column slip
+ * torque, scaled together, the 400 deg/s² boundary of Figs. 11–12). */
 static const sl_param params[] = {
     [P_SPEED] = {"speed_mph", "mph", SL_REAL, 75, 5, 120, NULL, "input",
                  "vehicle speed (Fig. 6: 65–80 mph; 75 mph is the critical speed)"},
@@ -201,7 +202,7 @@ static const sl_param params[] = {
 
     [P_KP_OFFSET] = {"kingpin_offset_mm", "mm", SL_REAL, 30.5, 0, 200, NULL, "suspension",
                      "lever of the fore-aft spindle force about the kingpin (Fig. 5 moment arm; "
-                     "not in the paper)"},
+                     "not in the paper; sets the response level, see nibble.md)"},
     [P_KP_VLEVER] = {"kingpin_vertical_lever_mm", "mm", SL_REAL, 5.6, -100, 100, NULL,
                      "suspension", "lever of the vertical spindle force about the kingpin "
                      "(from caster and offset; not in the paper)"},
@@ -235,12 +236,12 @@ static const sl_param params[] = {
     [P_I_SW] = {"sw_inertia_kg_m2", "kg·m²", SL_REAL, 0.035, 0.005, 0.5, NULL, "steering",
                 "steering-wheel inertia I_sw (eq. 4)"},
     [P_K_SC] = {"column_stiffness_n_m_per_rad", "N·m/rad", SL_REAL, 230, 1, 1e5, NULL,
-                "steering", "column + torsion bar stiffness K_sc (tuned to the 13.8 Hz "
-                "resonance)"},
+                "steering", "column + torsion bar stiffness K_sc (not in the paper)"},
     [P_C_SC] = {"column_damping_n_m_s_per_rad", "N·m·s/rad", SL_REAL, 0.25, 0, 100, NULL,
                 "steering", "column + torsion bar damping C_sc"},
     [P_K_B] = {"sw_bushing_stiffness_n_m_per_rad", "N·m/rad", SL_REAL, 147, 0, 1e4, NULL,
-               "steering", "torsional bushing of the steering wheel K_b (eq. 4)"},
+               "steering", "torsional bushing of the steering wheel K_b (eq. 4; with K_c2 "
+               "sets the 13.8 Hz resonance)"},
     [P_C_B] = {"sw_bushing_damping_n_m_s_per_rad", "N·m·s/rad", SL_REAL, 0.3, 0, 100, NULL,
                "steering", "torsional bushing damping C_b (eq. 4)"},
     [P_BOOST] = {"boost_rate_n_per_rad", "N/rad", SL_REAL, 3.0e4, 0, 1e7, NULL, "steering",
@@ -265,7 +266,8 @@ static const sl_param params[] = {
                 NULL, "steering", "frictional compliance stiffness shaft/chassis K_c2 "
                 "(Appendix A)"},
     [P_T_COL] = {"column_friction_n_m", "N·m", SL_REAL, 0.141, 0.0001, 100, NULL, "steering",
-                 "slip torque of the column friction f_sc"},
+                 "slip torque of the column friction f_sc (scaled with the kingpin levers, "
+                 "see nibble.md)"},
     [P_BA_COL] = {"column_breakaway_ratio_1", "1", SL_REAL, 0.3, 0, 0.99, NULL, "steering",
                   "fraction of column_friction_n_m below which f_sc is elastic"},
 
@@ -664,6 +666,8 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
         }
         if (sl_welch_psd(a.psd, psd, NULL) == 0)
             sl_psd_peak(psd, nb, sl_welch_freq(a.psd, 1), &mx[M_PSD_HZ], &mx[M_PSD_PEAK]);
+        if (!(mx[M_PSD_PEAK] > 0)) /* no excitation at all: there is no peak */
+            mx[M_PSD_HZ] = mx[M_PSD_PEAK] = NAN;
         free(psd);
     }
     double ph;

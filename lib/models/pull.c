@@ -44,7 +44,10 @@
  *     pneumatic trail 30 mm, kingpin offset 25 mm, camber coefficient 0.4 /rad, column Coulomb
  *     coefficient 0.025 N·m per N/mm, pinion radius 7.5 mm, UJ tilts 25°/18° phase 90°.
  *   - calibrated (lib/core/calibrate.c, tests/unit/test_pull.c re-runs it): plysteer_cw_n and
- *     cornering_stiffness_n_per_deg so that 0.7° → 0.58 m and 1.6° → 0.96 m (§5.1, Fig. 10). */
+ *     cornering_stiffness_n_per_deg so that 0.7° → 0.58 m and 1.6° → 0.96 m (§5.1, Fig. 10):
+ *     306.428 N (plysteer 203 N per tyre) and 3939.03 N/deg per tyre, residuals < 1e-15 m. The
+ *     cornering stiffness is 2–3× a real 215/55 R17's: the paper's two distances need the
+ *     bank's effect cut to 0.41 of what M V² alone gives (pull.md, "Calibration"). */
 #include <math.h>
 #include <string.h>
 

@@ -58,6 +58,8 @@
 #define G 9.80665
 #define KGF_PER_MM (G * 1e3) /* 1 kgf/mm in N/m */
 #define METRIC_RATE_HZ 200.0 /* grid on which peak rate and settling are sampled */
+#define QUIET_S 0.2          /* below the settle rate this long: coarse grid */
+#define COARSE 10            /* grid points per stride on the coarse grid */
 
 enum {
     P_SPEED, P_MAX_STEER, P_HOLD, P_SETTLE,
@@ -374,11 +376,11 @@ static int eval(const rt *w, const double y[], eval_out *o)
     for (int k = 0; k < 2; k++) {
         const corner *c = &w->c[k];
         const sl_kingpin_axis *ax = &c->link.axis;
-        double phi, dphi_dx;
-        if (sl_rm_closure_solve(&c->link, x, &phi, &dphi_dx) != 0)
+        double phi, dphi_dx, cs[2];
+        if (sl_rm_closure_solve(&c->link, x, &phi, &dphi_dx, cs) != 0)
             return 1;
-        sl_vec3 wc = sl_rm_rotate_point(ax, c->wc0, phi);
-        sl_vec3 s = sl_rm_rotate_dir(ax, c->spin0, phi);
+        sl_vec3 wc = sl_rm_rotate_point_cs(ax, c->wc0, cs[0], cs[1]);
+        sl_vec3 s = sl_rm_rotate_dir_cs(ax, c->spin0, cs[0], cs[1]);
         sl_vec3 head = sl_v3_unit(sl_v3_cross(s, sl_v3(0, 0, 1)));  /* forward, horizontal */
         sl_vec3 lat = sl_v3_cross(sl_v3(0, 0, 1), head);            /* left, horizontal */
         sl_vec3 upw = sl_v3_cross(head, s);                         /* wheel-plane up */
@@ -402,7 +404,7 @@ static int eval(const rt *w, const double y[], eval_out *o)
         double phidot = dphi_dx * xdot;
         double tstrut = sl_friction_force(&c->strut, phidot, 0.0);
         /* eq. 7: tie-rod force balancing the net kingpin moment; eq. 8: its rack component */
-        sl_vec3 tp = sl_rm_closure_outer(&c->link, phi);
+        sl_vec3 tp = sl_rm_closure_outer_cs(&c->link, cs[0], cs[1]);
         sl_vec3 ip = sl_v3_add(c->link.i0, sl_v3_scale(c->link.e, x));
         sl_vec3 ntr = sl_v3_unit(sl_v3_sub(ip, tp));        /* outer → inner */
         double lever = sl_v3_dot(sl_v3_cross(sl_v3_sub(tp, ax->point), ntr), ax->unit);
@@ -594,7 +596,7 @@ static int setup(const double *p, rt *w, sl_error *err)
     /* strut friction C2 from the knuckle rate at the regularising wheel rate */
     for (int k = 0; k < 2; k++) {
         double phi, dphi_dx;
-        if (sl_rm_closure_solve(&w->c[k].link, 0.0, &phi, &dphi_dx) != 0)
+        if (sl_rm_closure_solve(&w->c[k].link, 0.0, &phi, &dphi_dx, NULL) != 0)
             return sl_error_set(err, SL_EPARAM, "rack_joint_y_mm",
                                 "the tie rod does not close at rack centre");
         w->c[k].strut.c2 = 1.0 / (wreg * fabs(dphi_dx) * w->lead);
@@ -604,7 +606,7 @@ static int setup(const double *p, rt *w, sl_error *err)
     for (int k = 0; k < 2; k++)
         for (int sg = -1; sg <= 1; sg += 2) {
             double phi, d;
-            if (sl_rm_closure_solve(&w->c[k].link, sg * xmax, &phi, &d) != 0 ||
+            if (sl_rm_closure_solve(&w->c[k].link, sg * xmax, &phi, &d, NULL) != 0 ||
                 !(fabs(phi) < 60 * DEG))
                 return sl_error_set(err, SL_EPARAM, "max_steer_deg",
                                     "max_steer_deg = %g needs %g mm of rack travel, beyond "
@@ -662,6 +664,16 @@ static int one_test(sl_ode *ode, rt *w, const sl_run_options *opt, sl_frame_out 
     double dir = theta0 > 0 ? 1.0 : -1.0;
     double rate = opt->sample_rate_hz;
     w->held = 1;
+    /* start the hold from the kinematic turn (yaw rate u δ/L, no rear slip) so the car
+     * settles in fewer steps; the hold itself then finds the dynamic steady state */
+    {
+        double mean = 0, phi, d;
+        for (int k = 0; k < 2; k++)
+            if (sl_rm_closure_solve(&w->c[k].link, theta0 * w->lead, &phi, &d, NULL) == 0)
+                mean += 0.5 * phi;
+        y[3] = w->u * mean / (w->a + w->b);
+        y[2] = w->b * y[3];
+    }
     int rc = sl_ode_reset(ode, t_a, y, opt, out, err);
     if (rc != 0)
         return rc;
@@ -692,9 +704,13 @@ static int one_test(sl_ode *ode, rt *w, const sl_run_options *opt, sl_frame_out 
     double hm = 1.0 / METRIC_RATE_HZ, t_end = t_b;
     if (last && nframes > 0)
         t_end = fmax(t_b, sl_frame_time(nframes - 1, rate));
+    /* The grid is fine (METRIC_RATE_HZ) while the wheel moves; once it has stayed below the
+     * settle rate for QUIET_S it strides COARSE grid points at a time (still on the grid, so
+     * times are t_r + j·hm), and drops back to the fine grid if the wheel moves again. */
     double peak = 0, t_moving = t_r;
     int moving_at_end = 0;
-    for (long j = 1;; j++) {
+    long stride = 1;
+    for (long j = 1;; j += stride) {
         double tm = t_r + (double)j * hm;
         if (tm > t_end)
             tm = t_end;
@@ -708,7 +724,7 @@ static int one_test(sl_ode *ode, rt *w, const sl_run_options *opt, sl_frame_out 
             ++*n;
             tf = FRAME_T();
             if (tout < tm) {
-                j--; /* the grid point is still ahead */
+                j -= stride; /* the grid point is still ahead */
                 continue;
             }
         }
@@ -718,6 +734,7 @@ static int one_test(sl_ode *ode, rt *w, const sl_run_options *opt, sl_frame_out 
         moving_at_end = fabs(y[1]) / DEG > settle_rate;
         if (moving_at_end)
             t_moving = tm;
+        stride = (!moving_at_end && tm - t_moving > QUIET_S) ? COARSE : 1;
         if (tm >= t_end)
             break;
     }
@@ -774,7 +791,7 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
         metrics[M_RW_MAX] = eval(&w, y, &o) == 0 ? 0.5 * (o.rw[0] + o.rw[1]) / DEG : NAN;
         for (int k = 0; k < 2; k++) {
             double phi;
-            sl_rm_closure_solve(&w.c[k].link, 0.0, &phi, &dphi[k]);
+            sl_rm_closure_solve(&w.c[k].link, 0.0, &phi, &dphi[k], NULL);
         }
         metrics[M_RATIO] = 1.0 / (0.5 * (fabs(dphi[0]) + fabs(dphi[1])) * w.lead);
         geometry_metrics(&w, 0, &metrics[M_TRAIL_LH], &metrics[M_SCRUB_LH],

@@ -9,9 +9,18 @@
 
 sl_vec3 sl_rm_rotate_dir(const sl_kingpin_axis *axis, sl_vec3 v, double phi)
 {
+    return sl_rm_rotate_dir_cs(axis, v, cos(phi), sin(phi));
+}
+
+sl_vec3 sl_rm_rotate_point_cs(const sl_kingpin_axis *axis, sl_vec3 p, double c, double s)
+{
+    return sl_v3_add(axis->point, sl_rm_rotate_dir_cs(axis, sl_v3_sub(p, axis->point), c, s));
+}
+
+sl_vec3 sl_rm_rotate_dir_cs(const sl_kingpin_axis *axis, sl_vec3 v, double c, double s)
+{
     /* Rodrigues: v cos φ + (n × v) sin φ + n (n·v)(1 − cos φ). */
     sl_vec3 n = axis->unit;
-    double c = cos(phi), s = sin(phi);
     sl_vec3 out = sl_v3_scale(v, c);
     out = sl_v3_add(out, sl_v3_scale(sl_v3_cross(n, v), s));
     return sl_v3_add(out, sl_v3_scale(n, sl_v3_dot(n, v) * (1.0 - c)));
@@ -24,9 +33,14 @@ sl_vec3 sl_rm_rotate_point(const sl_kingpin_axis *axis, sl_vec3 p, double phi)
 
 sl_vec3 sl_rm_closure_outer(const sl_rm_closure *cl, double phi)
 {
+    return sl_rm_closure_outer_cs(cl, cos(phi), sin(phi));
+}
+
+sl_vec3 sl_rm_closure_outer_cs(const sl_rm_closure *cl, double c, double s)
+{
     sl_vec3 p = sl_v3_add(cl->axis.point, cl->c);
-    p = sl_v3_add(p, sl_v3_scale(cl->a, cos(phi)));
-    return sl_v3_add(p, sl_v3_scale(cl->b, sin(phi)));
+    p = sl_v3_add(p, sl_v3_scale(cl->a, c));
+    return sl_v3_add(p, sl_v3_scale(cl->b, s));
 }
 
 int sl_rm_closure_init(sl_rm_closure *cl, const sl_kingpin_axis *axis, sl_vec3 t0, sl_vec3 i0,
@@ -52,7 +66,8 @@ int sl_rm_closure_init(sl_rm_closure *cl, const sl_kingpin_axis *axis, sl_vec3 t
     return 0;
 }
 
-int sl_rm_closure_solve(const sl_rm_closure *cl, double x, double *phi, double *dphi_dx)
+int sl_rm_closure_solve(const sl_rm_closure *cl, double x, double *phi, double *dphi_dx,
+                        double cs[2])
 {
     /* |B + c + a cos φ + b sin φ − I(x)| = L with a ⊥ b, |a| = |b| = ρ:
      * |D|² + ρ² + 2 D·a cos φ + 2 D·b sin φ = L²,  D = B + c − I(x). */
@@ -76,8 +91,12 @@ int sl_rm_closure_solve(const sl_rm_closure *cl, double x, double *phi, double *
         }
     }
     *phi = best;
+    double c = cos(best), sn = sin(best);
+    if (cs) {
+        cs[0] = c;
+        cs[1] = sn;
+    }
     if (dphi_dx) {
-        double c = cos(best), sn = sin(best);
         double dfdphi = -p * sn + q * c;
         double dfdx = -2.0 * sl_v3_dot(cl->e, cl->a) * c - 2.0 * sl_v3_dot(cl->e, cl->b) * sn -
                       2.0 * sl_v3_dot(d, cl->e);

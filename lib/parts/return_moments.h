@@ -26,6 +26,10 @@ sl_vec3 sl_rm_rotate_dir(const sl_kingpin_axis *axis, sl_vec3 v, double phi);
 /* Rotation of a point p about the axis line (through axis->point) by phi. */
 sl_vec3 sl_rm_rotate_point(const sl_kingpin_axis *axis, sl_vec3 p, double phi);
 
+/* The same two with cos φ and sin φ given (a right-hand side evaluates them once per side). */
+sl_vec3 sl_rm_rotate_dir_cs(const sl_kingpin_axis *axis, sl_vec3 v, double c, double s);
+sl_vec3 sl_rm_rotate_point_cs(const sl_kingpin_axis *axis, sl_vec3 p, double c, double s);
+
 /* Tie-rod closure of one side: the knuckle-fixed outer joint T (position t0 at knuckle angle
  * 0) on a rod of fixed length from the inner joint I(x) = i0 + x·rack_unit. Fields (constant
  * once built):
@@ -49,13 +53,16 @@ int sl_rm_closure_init(sl_rm_closure *cl, const sl_kingpin_axis *axis, sl_vec3 t
                        sl_vec3 rack_unit, double phi0, sl_error *err);
 
 /* Knuckle angle phi at rack travel x (m along rack_unit), on the assembly branch that holds
- * phi0 at x = 0, and dphi/dx (rad/m). P cos φ + Q sin φ = S is solved in closed form.
+ * phi0 at x = 0, and dphi/dx (rad/m); cs (may be NULL) receives cos φ and sin φ.
+ * P cos φ + Q sin φ = S is solved in closed form.
  * Returns 0, or SL_ESOLVER when the rod cannot reach (travel beyond the linkage's dead
  * point). */
-int sl_rm_closure_solve(const sl_rm_closure *cl, double x, double *phi, double *dphi_dx);
+int sl_rm_closure_solve(const sl_rm_closure *cl, double x, double *phi, double *dphi_dx,
+                        double cs[2]);
 
-/* Outer joint position at knuckle angle phi. */
+/* Outer joint position at knuckle angle phi (or from its cos and sin). */
 sl_vec3 sl_rm_closure_outer(const sl_rm_closure *cl, double phi);
+sl_vec3 sl_rm_closure_outer_cs(const sl_rm_closure *cl, double c, double s);
 
 /* Lowest point of a disc wheel (centre, spin axis `spin`, any sign, radius r): the contact
  * point R of 001 Fig. 2 for a rigid wheel. */

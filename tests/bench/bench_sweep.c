@@ -4,8 +4,11 @@
  * The sweep is a 400-case Latin hypercube of the `stability` model (caster, speed, mass,
  * pneumatic trail; 5 s step response at the model's default output rate, metrics only) — the
  * same path `POST /v1/sweeps` and `steerlab sweep` take: spec parse, one pool job per case,
- * sl_run with a NULL sink. Each configuration runs 3 times after a warm-up; the best time is
- * reported (the least disturbed by other processes). Usage: bench_sweep [CASES] [DURATION_S]. */
+ * sl_run with a NULL sink. Each configuration runs REPS times (alternating) after a warm-up;
+ * the best time is reported (the least disturbed by other processes), with the CPU time per
+ * case and the load average so a figure from a busy machine says so.
+ * Usage: bench_sweep [CASES=400] [DURATION_S=5] [REPS=5]. */
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -65,6 +68,36 @@ done:
     return t;
 }
 
+/* Control: the same number of pure-CPU jobs (a fixed arithmetic loop of about the length of
+ * one case) on the bare pool. Its speed-up is the ceiling the machine offers right now: when
+ * other processes hold the cores it falls toward 1 as well, and the sweep's figure should be
+ * read against it. */
+static atomic_ulong sink_bits;
+
+static void spin_job(void *arg, size_t worker)
+{
+    (void)worker;
+    long iters = *(const long *)arg;
+    double x = 1.0;
+    for (long i = 0; i < iters; i++)
+        x = x * 1.0000001 + 1e-9;
+    atomic_fetch_add(&sink_bits, (unsigned long)(x > 0));
+}
+
+static double spin_once(size_t workers, size_t jobs, long iters)
+{
+    sl_pool *pool = NULL;
+    if (sl_pool_create(&pool, workers, jobs, NULL) != 0)
+        return -1;
+    double t0 = now_s();
+    for (size_t j = 0; j < jobs; j++)
+        sl_pool_submit_wait(pool, spin_job, &iters);
+    sl_pool_wait_idle(pool);
+    double t = now_s() - t0;
+    sl_pool_destroy(pool);
+    return t;
+}
+
 /* The 1-minute load average, so a figure taken on a busy machine says so. */
 static const char *load_average(void)
 {
@@ -82,6 +115,9 @@ int main(int argc, char **argv)
 {
     long cases = argc > 1 ? strtol(argv[1], NULL, 10) : 400;
     double duration = argc > 2 ? strtod(argv[2], NULL) : 5.0;
+    long reps = argc > 3 ? strtol(argv[3], NULL, 10) : 5;
+    if (reps < 1)
+        reps = 1;
     if (cases < 2)
         cases = 2;
     char spec[1024];
@@ -96,13 +132,29 @@ int main(int argc, char **argv)
     if (run_once(spec, 1, &n, &cpu) < 0) /* warm-up (and a check that the spec runs) */
         return 1;
     double best[3] = {0, 1e300, 1e300};
-    for (int rep = 0; rep < 3; rep++)
+    for (long rep = 0; rep < reps; rep++)
         for (size_t w = 1; w <= 2; w++) {
             double t = run_once(spec, w, &n, &cpu);
             if (t < 0)
                 return 1;
             if (t < best[w])
                 best[w] = t, best_cpu[w] = cpu;
+        }
+    /* Control loop sized to one case's CPU time. */
+    long iters = 1000;
+    while (1) {
+        double t0 = now_s();
+        spin_job(&iters, 0);
+        if (now_s() - t0 > best_cpu[1] / (double)n || iters > (1L << 40))
+            break;
+        iters *= 2;
+    }
+    double spin[3] = {0, 1e300, 1e300};
+    for (long rep = 0; rep < reps; rep++)
+        for (size_t w = 1; w <= 2; w++) {
+            double t = spin_once(w, n, iters);
+            if (t >= 0 && t < spin[w])
+                spin[w] = t;
         }
     double r1 = (double)n / best[1], r2 = (double)n / best[2];
     printf("bench_sweep: stability LHS, %zu cases, %.3g s step response each, metrics only\n",
@@ -113,5 +165,8 @@ int main(int argc, char **argv)
            1e3 * best_cpu[2] / (double)n);
     printf("  speed-up : %.2fx  (target >= 1.8x on 2 cores; load average now %s)\n", r2 / r1,
            load_average());
+    printf("  control  : %.2fx  (same number of pure-CPU pool jobs of the same length: the "
+           "speed-up the machine offers now)\n",
+           spin[1] / spin[2]);
     return 0;
 }

@@ -5,7 +5,8 @@
 # Checks: every design type runs; --json/--csv/--analyses-csv outputs; 1 and 2 workers give
 # the same cases and analyses; shards 1/3, 2/3, 3/3 merge (in any order) into exactly the
 # cases and analyses of the unsharded run (byte for byte); failed cases are recorded and the
-# sweep goes on; bad specs, bad shards and incomplete merges exit 2 naming the problem.
+# sweep goes on; bad specs, bad shards and incomplete merges exit 2 naming the problem; SIGINT
+# cancels and prints the finished cases.
 # Bounded: every command runs under `timeout`.
 set -u
 STEERLAB=${STEERLAB:?set STEERLAB to the steerlab binary}
@@ -112,6 +113,20 @@ run sweep "$T/missing.json" >/dev/null 2>&1
 [ $? = 2 ] || fail "a missing spec file should exit 2"
 run sweep >/dev/null 2>&1
 [ $? = 2 ] || fail "no spec should exit 2"
+
+# 7. SIGINT cancels: the finished cases are printed, state "canceled", exit 1
+cat >"$T/slow.json" <<'EOF'
+{"model":"stability","design":{"type":"lhs","samples":20000,"factors":{"caster_deg":[2,8]}},"output":{"duration_s":20}}
+EOF
+timeout 60 "$STEERLAB" sweep "$T/slow.json" --json >"$T/slow.out" 2>"$T/slow.err" &
+pid=$!
+sleep 1
+kill -INT "$pid"
+wait "$pid"
+st=$?
+[ "$st" = 1 ] || fail "SIGINT: exit $st, want 1"
+grep -q '"state":"canceled"' "$T/slow.out" || fail "SIGINT: state not canceled"
+grep -q '"status":"ok"' "$T/slow.out" || fail "SIGINT: no finished case kept"
 
 if [ "$fails" -ne 0 ]; then
     echo "sweep.sh: $fails failure(s)" >&2

@@ -252,9 +252,9 @@ static void eq7_is_virtual_work(void **state)
                      0);
     for (double x = -0.03; x <= 0.03; x += 0.01) {
         double phi, dphi, pm, pp, dd;
-        assert_int_equal(sl_rm_closure_solve(&cl, x, &phi, &dphi), 0);
-        assert_int_equal(sl_rm_closure_solve(&cl, x - 1e-6, &pm, &dd), 0);
-        assert_int_equal(sl_rm_closure_solve(&cl, x + 1e-6, &pp, &dd), 0);
+        assert_int_equal(sl_rm_closure_solve(&cl, x, &phi, &dphi, NULL), 0);
+        assert_int_equal(sl_rm_closure_solve(&cl, x - 1e-6, &pm, &dd, NULL), 0);
+        assert_int_equal(sl_rm_closure_solve(&cl, x + 1e-6, &pp, &dd, NULL), 0);
         assert_true(fabs((pp - pm) / 2e-6 - dphi) < 1e-6 * fabs(dphi) + 1e-9);
         sl_vec3 t = sl_rm_closure_outer(&cl, phi);
         sl_vec3 i = sl_v3_add(cl.i0, sl_v3_scale(cl.e, x));

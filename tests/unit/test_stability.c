@@ -40,7 +40,10 @@ static const sl_model *model(void)
     return m;
 }
 
-static double xi0(void) { return T1_ID * (T1_A * T1_C1 + T1_B * T1_C2) / (T1_C1 * T1_M * T1_A * T1_B); }
+static double xi0(void)
+{
+    return T1_ID * (T1_A * T1_C1 + T1_B * T1_C2) / (T1_C1 * T1_M * T1_A * T1_B);
+}
 
 static double speed_term(double kph)
 {
