@@ -337,7 +337,9 @@ int srv_jobs_start(srv_jobs *jobs, const sl_request *req, srv_stream *stream,
     job->on_done = on_done;
     job->on_done_arg = arg;
     job->cancel_latency_s = NAN;
-    job->created_wall = (double)time(NULL);
+    struct timespec wall;
+    clock_gettime(CLOCK_REALTIME, &wall);
+    job->created_wall = (double)wall.tv_sec + (double)wall.tv_nsec * 1e-9;
     /* References: registry, worker, caller, and the stream's reader (on_close). */
     job->refs = stream ? 4 : 3;
 

@@ -51,6 +51,8 @@
 #include "../parts/return_moments.h"
 #include "steerlab/model.h"
 #include "steerlab/ode.h"
+#include <stdio.h>
+static long dbg_rhs;
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
@@ -384,16 +386,16 @@ static int eval(const rt *w, const double y[], eval_out *o)
         sl_vec3 head = sl_v3_unit(sl_v3_cross(s, sl_v3(0, 0, 1)));  /* forward, horizontal */
         sl_vec3 lat = sl_v3_cross(sl_v3(0, 0, 1), head);            /* left, horizontal */
         sl_vec3 upw = sl_v3_cross(head, s);                         /* wheel-plane up */
-        double lean = asin(fmax(-1.0, fmin(1.0, sl_v3_dot(upw, lat)))); /* top to the left */
+        double lean = sl_v3_dot(upw, lat); /* sin of the lean, top to the left */
         sl_vec3 p = sl_rm_disc_contact(wc, s, w->radius);           /* R */
         sl_vec3 r1 = sl_v3_sub(p, sl_v3_scale(head, w->ptrail));    /* R1 */
         double fz = c->fz_static - (double)c->side * dfz;
         /* slip angle from the wheel's own velocity (contact point, CG at x = −a) */
         double vx = w->u - r * p.y, vy = v + r * (w->a + p.x);
-        double psi = atan2(head.y, head.x);
-        double alpha = psi - atan2(vy, vx);
+        /* α = heading − velocity direction, as one angle between the two vectors */
+        double alpha = atan2(head.y * vx - head.x * vy, head.x * vx + head.y * vy);
         double fs = slip_force(w, fz, alpha);           /* eq. 10, slip part */
-        double fc = w->kgamma * fz * lean;              /* eq. 10, camber part */
+        double fc = w->kgamma * fz * lean;              /* eq. 10, camber part (sin γ) */
         double frr = w->rr * fz;
         /* eq. 1–4 (eq. 5 through R1): moments about +n_KP, left positive */
         double mkp = sl_kingpin_moment(ax, p, sl_v3(0, 0, fz))                      /* 1 */
@@ -416,7 +418,7 @@ static int eval(const rt *w, const double y[], eval_out *o)
         o->j_eq += w->j_kp * dphi_dtheta * dphi_dtheta;
         o->kp[k] = -mkp;
         o->fric_strut[k] = -tstrut;
-        o->rw[k] = -psi;
+        o->rw[k] = -atan2(head.y, head.x);
         o->fz[k] = fz;
         /* vehicle-frame force and yaw moment about the CG */
         sl_vec3 f = sl_v3_add(sl_v3_scale(lat, fs + fc), sl_v3_scale(head, w->fx_drive - frr));
@@ -446,6 +448,7 @@ static int rhs(double t, const double y[], double dydt[], void *user_data)
 {
     (void)t;
     const rt *w = user_data;
+    dbg_rhs++;
     eval_out o;
     if (eval(w, y, &o) != 0)
         return 1;
@@ -648,6 +651,48 @@ static int check(const double *p, sl_error *err)
     return 0;
 }
 
+/* Steady turn with the wheel held at y[0]: Newton on (v̇, ṙ) = 0 over (v, r) from the guess
+ * in y, with a finite-difference 2×2 Jacobian. Returns 0 with y[2], y[3] set, or 1 when it
+ * does not converge in 30 iterations (y unchanged). */
+static int steady_turn(rt *w, double y[4])
+{
+    double x[4] = {y[0], 0, y[2], y[3]}, f[2], fp[2];
+    for (int it = 0; it < 30; it++) {
+        double d[4];
+        if (rhs(0, x, d, w) != 0)
+            return 1;
+        f[0] = d[2];
+        f[1] = d[3];
+        double jac[2][2];
+        for (int k = 0; k < 2; k++) {
+            double save = x[2 + k], h = 1e-7 * fmax(1.0, fabs(save));
+            x[2 + k] = save + h;
+            if (rhs(0, x, d, w) != 0)
+                return 1;
+            x[2 + k] = save;
+            fp[0] = d[2];
+            fp[1] = d[3];
+            jac[0][k] = (fp[0] - f[0]) / h;
+            jac[1][k] = (fp[1] - f[1]) / h;
+        }
+        double det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
+        if (!(fabs(det) > 0))
+            return 1;
+        double dv = (f[0] * jac[1][1] - f[1] * jac[0][1]) / det;
+        double dr = (jac[0][0] * f[1] - jac[1][0] * f[0]) / det;
+        x[2] -= dv;
+        x[3] -= dr;
+        if (!isfinite(x[2]) || !isfinite(x[3]))
+            return 1;
+        if (fabs(dv) < 1e-12 * (1 + fabs(x[2])) && fabs(dr) < 1e-12 * (1 + fabs(x[3]))) {
+            y[2] = x[2];
+            y[3] = x[3];
+            return 0;
+        }
+    }
+    return 1;
+}
+
 typedef struct test_stats {
     double remaining, peak, settle, torque;
 } test_stats;
@@ -674,23 +719,29 @@ static int one_test(sl_ode *ode, rt *w, const sl_run_options *opt, sl_frame_out 
         y[3] = w->u * mean / (w->a + w->b);
         y[2] = w->b * y[3];
     }
-    int rc = sl_ode_reset(ode, t_a, y, opt, out, err);
-    if (rc != 0)
+    /* "Held until steady": the steady turn is solved directly; only if Newton fails is the
+     * hold integrated from the kinematic guess (the frames then show that settling). */
+    int steady = steady_turn(w, y) == 0, rc;
+    if (!steady && (rc = sl_ode_reset(ode, t_a, y, opt, out, err)) != 0)
         return rc;
     double t_r = t_a + hold;
 #define FRAME_T() (*n < nframes ? sl_frame_time(*n, rate) : INFINITY)
 #define IN_TEST(t) ((last) ? (t) < INFINITY : (t) < t_b)
     double tf = FRAME_T();
-    while (IN_TEST(tf) && tf < t_r) {
-        if ((rc = sl_ode_advance(ode, tf, y, err)) != 0)
-            return rc;
+    if (steady)
         fill_channels(w, y, test, val);
+    while (IN_TEST(tf) && tf < t_r) {
+        if (!steady) {
+            if ((rc = sl_ode_advance(ode, tf, y, err)) != 0)
+                return rc;
+            fill_channels(w, y, test, val);
+        }
         if ((rc = sl_emit(out, tf, val)) != 0)
             return rc;
         ++*n;
         tf = FRAME_T();
     }
-    if ((rc = sl_ode_advance(ode, t_r, y, err)) != 0)
+    if (!steady && (rc = sl_ode_advance(ode, t_r, y, err)) != 0)
         return rc;
     y[1] = 0;
     eval_out o;
@@ -740,6 +791,7 @@ static int one_test(sl_ode *ode, rt *w, const sl_run_options *opt, sl_frame_out 
     }
 #undef FRAME_T
 #undef IN_TEST
+    fprintf(stderr, "steps %ld rhs %ld  ", sl_ode_steps(ode), dbg_rhs);
     st->remaining = dir * y[0] / DEG;
     st->peak = peak;
     st->settle = moving_at_end ? NAN : t_moving - t_r;
@@ -760,7 +812,7 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
                             "duration_s = %g leaves %g s per test; each test needs hold_s = %g "
                             "plus at least 0.5 s after release",
                             opt->duration_s, half, hold);
-    rc = sl_ode_create(&ode, 4, rhs, &w, SL_ODE_BDF, 1e-6, 1e-9, err);
+    rc = sl_ode_create(&ode, 4, rhs, &w, SL_ODE_BDF, 1e-5, 1e-8, err);
     if (rc != 0)
         return rc;
     long n = 0, nframes = sl_frame_count(opt->duration_s, opt->sample_rate_hz);

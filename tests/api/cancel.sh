@@ -42,14 +42,17 @@ check "B ends canceled without starting" wait_state "$B" canceled
 check "B never started" bash -c "curl -s '$URL/v1/runs/$B' | jq -e '.started_s == null'"
 expect_status "the queue has room again" 200 POST /v1/runs "{\"model\":\"$M\",\"output\":{\"duration_s\":1}}"
 
-# a POST waiting for its result answers 499 when its run is canceled
-(sleep 1; curl -s --max-time 5 -X DELETE "$URL/v1/runs/$(curl -s "$URL/metrics" >/dev/null; curl -s "$URL/v1/runs/r-0" >/dev/null; echo r-$(( $(grep -c 'msg=job id=r-' "$LOG") + 3 )))" >/dev/null) &
+# a POST waiting for its result answers 499 when its run is canceled (ids are sequential:
+# the next run after the last one answered is r-<last+1>)
+LAST=$(header X-Run-Id)
+NEXT=r-$(( ${LAST#r-} + 1 ))
+(for _ in $(seq 1 100); do
+   [ "$(curl -s --max-time 2 "$URL/v1/runs/$NEXT" | jq -r .state)" = running ] && break; sleep 0.05
+ done
+ curl -s --max-time 5 -X DELETE "$URL/v1/runs/$NEXT" >/dev/null) &
 code=$(http POST /v1/runs "$LONG")
 wait
-if [ "$code" = 499 ]; then ok "waiting POST answered 499 after DELETE"; else
-  # the id guess above can miss when ids were used differently; cancel by listing instead
-  bad "waiting POST answered $code, wanted 499: $(head -c 200 "$TMP/body")"
-fi
+check "waiting POST answered 499 after DELETE (got $code)" test "$code" = 499
 check "499 body says canceled" jq -e '.error.code == "canceled"' "$TMP/body"
 check "429s are counted" bash -c "curl -s '$URL/metrics' | grep -q 'status=\"429\"'"
 stop_daemon; rc=$?

@@ -276,6 +276,19 @@ static void elastic_below_breakaway(void **state)
     assert_true(metric(a, "column_slip_fraction_1") > 0.1);
 }
 
+/* No excitation at all (no imbalance, no run-out): the steering stays at rest, RMS 0, no PSD
+ * peak (NaN rather than a noise bin), not above the threshold. */
+static void no_excitation(void **state)
+{
+    (void)state;
+    const char *const extra[] = {"runout2_left_mm=0", "runout2_right_mm=0", NULL};
+    double mx[SL_MAX_METRICS];
+    assert_int_equal(run_with(75, 0, extra, mx), 0);
+    assert_true(metric(mx, "sw_accel_rms_deg_s2") == 0);
+    assert_true(isnan(metric(mx, "psd_peak_hz")));
+    assert_true(metric(mx, "above_threshold") == 0);
+}
+
 /* Eq. 7: rating = a + b m_L² + c m_R² with the coefficients as parameters. */
 static void rating_eq7(void **state)
 {
@@ -423,6 +436,7 @@ int main(void)
         cmocka_unit_test(growth_with_imbalance_and_speed),
         cmocka_unit_test(second_order_below_first),
         cmocka_unit_test(elastic_below_breakaway),
+        cmocka_unit_test(no_excitation),
         cmocka_unit_test(rating_eq7),
         cmocka_unit_test(boost_sign_option),
         cmocka_unit_test(rigid_ring_phasor_vs_time),
