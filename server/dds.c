@@ -527,10 +527,14 @@ static int build_request(srv_dds *d, const steerlab_RunRequest *s, sl_request *r
                             "batch_frames = %u is above %d", (unsigned)s->batch_frames,
                             MAX_BATCH);
     *batch = s->batch_frames ? s->batch_frames : DEFAULT_BATCH;
+    /* In the order of the HTTP route: the request (sl_json_parse_request ends with these
+     * two), then the server's limits. */
     int rc = sl_params_validate(m, req->params, err);
-    if (rc != 0)
-        return rc;
-    return srv_jobs_limit(d->app->jobs, req, err); /* server limits + sl_run_options_check */
+    if (rc == 0)
+        rc = sl_run_options_check(m, &req->opt, err);
+    if (rc == 0)
+        rc = srv_jobs_limit(d->app->jobs, req, err);
+    return rc;
 }
 
 /* A rejected request: a RunStatus "rejected" with the message (lock held). The record is

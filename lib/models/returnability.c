@@ -22,8 +22,10 @@
  *   §3        friction C1·tanh(C2·v) in rack, column and strut bearings (Fig. 7), a viscous
  *             part, and a direction-dependent extra rack friction (the "additional friction
  *             force on the left or right direction of rack movement"); no power assist
- *   Fig. 1, 4 the test: hold at max_steer_deg until steady, release, measure where the wheel
- *             stops; after the counter-clockwise steer first, then after the clockwise steer
+ *   Fig. 1, 4 the test: hold at max_steer_deg until steady (the steady turn is solved by
+ *             Newton on the car's two equations), release, integrate (CVODE BDF) to the end of
+ *             the test and read where the wheel is; after the counter-clockwise steer first,
+ *             then after the clockwise steer
  *   Table 1   every factor is a parameter, LH and RH separately
  * Sign convention (the one under which eq. 13 agrees with Table 2): SAE, steering-wheel angle
  * and road-wheel angles positive to the right (clockwise). Geometry is computed in kingpin.h's
@@ -51,8 +53,6 @@
 #include "../parts/return_moments.h"
 #include "steerlab/model.h"
 #include "steerlab/ode.h"
-#include <stdio.h>
-static long dbg_rhs;
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
@@ -85,8 +85,8 @@ static const sl_param params[] = {
     [P_MAX_STEER] = {"max_steer_deg", "deg", SL_REAL, 180, 5, 450, NULL, "input",
                      "steering-wheel angle held before release, each direction (Fig. 8: 180°)"},
     [P_HOLD] = {"hold_s", "s", SL_REAL, 1.5, 0.1, 30, NULL, "input",
-                "time the wheel is held at max_steer_deg so the car settles into its steady "
-                "turn (the paper: 'until steady'; chosen 1.5 s, > 5 yaw time constants)"},
+                "time the wheel is held at max_steer_deg before release (the paper: 'until "
+                "steady'; the car is put in its steady turn, solved directly)"},
     [P_SETTLE] = {"settle_rate_deg_s", "deg/s", SL_REAL, 1.0, 0.01, 100, NULL, "input",
                   "steering-wheel rate below which the wheel counts as settled (time to "
                   "settle; not in the paper)"},
@@ -448,7 +448,6 @@ static int rhs(double t, const double y[], double dydt[], void *user_data)
 {
     (void)t;
     const rt *w = user_data;
-    dbg_rhs++;
     eval_out o;
     if (eval(w, y, &o) != 0)
         return 1;
@@ -791,7 +790,6 @@ static int one_test(sl_ode *ode, rt *w, const sl_run_options *opt, sl_frame_out 
     }
 #undef FRAME_T
 #undef IN_TEST
-    fprintf(stderr, "steps %ld rhs %ld  ", sl_ode_steps(ode), dbg_rhs);
     st->remaining = dir * y[0] / DEG;
     st->peak = peak;
     st->settle = moving_at_end ? NAN : t_moving - t_r;

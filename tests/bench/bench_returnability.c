@@ -19,6 +19,14 @@ static double now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* CPU time of this process: on a shared machine it is the fairer figure for "one core". */
+static double cpu(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static int count(void *ctx, double t, const double *v, size_t n)
 {
     (void)t;
@@ -54,6 +62,7 @@ int main(void)
     sl_run_options_init(&opt, m);
 
     const int n = 400;
+    double c0 = cpu();
     double t0 = now();
     for (int i = 0; i < n; i++) {
         p[ir] = 150 + 0.01 * (i & 15); /* defeat any caching */
@@ -63,7 +72,7 @@ int main(void)
         }
         sum += met[0];
     }
-    double t_metrics = now() - t0;
+    double t_metrics = now() - t0, c_metrics = cpu() - c0;
 
     sl_sink sink = {.frame = count, .ctx = &sum};
     t0 = now();
@@ -99,6 +108,8 @@ int main(void)
     printf("bench_returnability: return tests (CCW + CW, %.0f s simulated), metrics only: "
            "%.0f tests/s (%.2f ms each, one core)\n",
            opt.duration_s, n / t_metrics, 1e3 * t_metrics / n);
+    printf("bench_returnability: the same by CPU time: %.0f tests/s (%.2f ms CPU each)\n",
+           n / c_metrics, 1e3 * c_metrics / n);
     printf("bench_returnability: the same with %ld frames to a sink: %.0f tests/s\n", frames,
            n / t_frames);
     printf("bench_returnability: 48-run Plackett-Burman DOE on 2 workers: %.1f ms\n",

@@ -300,19 +300,27 @@ static void rating_eq7(void **state)
     assert_true(fabs(metric(mx, "nibble_rating_1") - (9 - 0.001 * 900 - 0.002 * 400)) < 1e-12);
 }
 
-/* Boost sign (eq. 1): the derived assist sign is the default and runs; the printed sign is
- * kept as an option and must run (or fail) without crashing — its result is reported in the
- * model doc. Here: it must give a different response from the assist. */
-static void boost_sign_option(void **state)
+/* Boost sign (eq. 1). Derived: the boost pushes the rack with the wind-up (+BΔ); eq. 1 as
+ * printed (−BΔ) makes the column-plus-boost spring on the rack (K_sc/r_p − B)/r_p, negative once
+ * B exceeds K_sc/r_p = 3.07e4 N/rad. With B = 1e5 N/rad the printed sign must therefore diverge
+ * (the run fails: SL_ESOLVER or a step limit) while the derived sign runs and stays bounded
+ * (below the default-boost response). At the default B ≈ K_sc/r_p the two springs nearly cancel
+ * and the printed sign still runs, with a larger response. */
+static void boost_sign(void **state)
 {
     (void)state;
-    double a[SL_MAX_METRICS], b[SL_MAX_METRICS];
+    double a[SL_MAX_METRICS], b[SL_MAX_METRICS], c[SL_MAX_METRICS];
     assert_int_equal(run_with(75, 30, NULL, a), 0);
-    const char *const extra[] = {"boost_sign=as_printed", NULL};
-    int rc = run_with(75, 30, extra, b);
-    assert_true(rc == 0 || rc == SL_ESOLVER || rc == SL_ELIMIT);
-    if (rc == 0)
-        assert_true(metric(a, "sw_accel_rms_deg_s2") != metric(b, "sw_accel_rms_deg_s2"));
+    const char *const printed[] = {"boost_sign=as_printed", NULL};
+    assert_int_equal(run_with(75, 30, printed, b), 0);
+    assert_true(metric(b, "sw_accel_rms_deg_s2") > metric(a, "sw_accel_rms_deg_s2"));
+    const char *const strong[] = {"boost_rate_n_per_rad=1e5", NULL};
+    assert_int_equal(run_with(75, 30, strong, c), 0);
+    assert_true(metric(c, "sw_accel_rms_deg_s2") < metric(a, "sw_accel_rms_deg_s2"));
+    const char *const strong_printed[] = {"boost_rate_n_per_rad=1e5", "boost_sign=as_printed",
+                                          NULL};
+    int rc = run_with(75, 30, strong_printed, c);
+    assert_true(rc == SL_ESOLVER || rc == SL_ELIMIT);
 }
 
 /* Rigid ring (eq. 5–6): the phasor solution against a time integration of the same equations
@@ -438,7 +446,7 @@ int main(void)
         cmocka_unit_test(elastic_below_breakaway),
         cmocka_unit_test(no_excitation),
         cmocka_unit_test(rating_eq7),
-        cmocka_unit_test(boost_sign_option),
+        cmocka_unit_test(boost_sign),
         cmocka_unit_test(rigid_ring_phasor_vs_time),
         cmocka_unit_test(elastoplastic_element),
     };

@@ -362,6 +362,8 @@ static void toe_direction_and_size(void **state)
     print_message("toe 0.0° both: remaining %.2f°; toe 0.2° both: %.2f° (CCW)\n",
                   metric(m, ms, "remaining_angle_ccw_deg"),
                   metric(m, mb, "remaining_angle_ccw_deg"));
+    assert_true(metric(m, ms, "remaining_angle_ccw_deg") < metric(m, mb, "remaining_angle_ccw_deg"));
+    assert_true(metric(m, ms, "remaining_angle_cw_deg") < metric(m, mb, "remaining_angle_cw_deg"));
 }
 
 /* Table 2(b): caster trail LH bigger → left turn well restored; §5.1.2: B 1 mm forward and the
