@@ -171,7 +171,7 @@ static int push(srv_stream *s, const char *data, size_t len, int wait)
         }
     }
     if (rc == 0 && (s->aborted || atomic_load(&s->reader_gone) ||
-                    (s->cancel && atomic_load(s->cancel))))
+                    (wait && s->cancel && atomic_load(s->cancel))))
         rc = SL_ECANCELED;
     if (rc == 0) {
         if (s->tail)
@@ -220,7 +220,7 @@ int srv_stream_begin(srv_stream *s, const sl_model *m, const double *params,
     return s->write_rc = push_line(s, "header", 1);
 }
 
-static int flush_batch(srv_stream *s)
+static int flush_batch(srv_stream *s, int wait)
 {
     if (s->blen == 0)
         return 0;
@@ -228,7 +228,7 @@ static int flush_batch(srv_stream *s)
     sl_json_frames_line(&s->line, s->seq, s->bt, s->bv, s->blen, s->nch);
     s->seq += (long)s->blen;
     s->blen = 0;
-    return push_line(s, "frames", 1);
+    return push_line(s, "frames", wait);
 }
 
 /* The sink: batches frames; a full batch, or one older than 100 ms, becomes a line. A gone
@@ -248,7 +248,7 @@ static int stream_frame(void *ctx, double t, const double *values, size_t n)
     s->blen = k + 1;
     atomic_fetch_add_explicit(&s->frames, 1, memory_order_relaxed);
     if (s->blen >= s->batch || srv_now() - s->batch_t0 >= 0.1)
-        s->write_rc = flush_batch(s);
+        s->write_rc = flush_batch(s, 1);
     return s->write_rc;
 }
 
@@ -257,9 +257,11 @@ sl_sink srv_stream_sink(srv_stream *s) { return (sl_sink){.frame = stream_frame,
 void srv_stream_end(srv_stream *s, const sl_model *m, const double *metrics,
                     const sl_error *err)
 {
+    /* Frames computed before the end (or an error) still go out, without waiting: the
+     * buffer may exceed its cap by this one batch and the last line. */
     int rc = s->write_rc;
-    if (rc == 0 && err == NULL)
-        rc = flush_batch(s);
+    if (rc == 0)
+        rc = flush_batch(s, 0);
     if (!atomic_load(&s->reader_gone)) {
         sl_buf_reset(&s->line);
         if (err == NULL && rc == 0) {

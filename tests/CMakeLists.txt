@@ -21,3 +21,7 @@ foreach(script ${SL_SCRIPT_TESTS})
   set_tests_properties(${kind}.${name} PROPERTIES TIMEOUT 300
     ENVIRONMENT "STEERLAB=$<TARGET_FILE:steerlab_cli>;BUILD_DIR=${PROJECT_BINARY_DIR};SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endforeach()
+
+if(SL_DDS)
+  add_subdirectory(dds)
+endif()

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cli_dds.h" /* DDS hook */
 #include "http_client.h"
 #include "steerlab/json.h"
 #include "steerlab/params.h"
@@ -171,6 +172,8 @@ int cli_run(int argc, char **argv)
         return 1;
     sl_error err = {0};
     int json = 0, want_series = 0, rc = 0;
+    int dds = 0;      /* DDS hook: --dds (cmd_run_dds.c) */
+    double pace = 0;  /* DDS hook: --pace R with --dds */
     const char *csv_path = NULL;
     const char *server = NULL;
     sl_params_defaults(m, req->params);
@@ -200,7 +203,7 @@ int cli_run(int argc, char **argv)
         int takes_value = strcmp(a, "--set") == 0 || strcmp(a, "--params") == 0 ||
                           strcmp(a, "--csv") == 0 || strcmp(a, "--duration") == 0 ||
                           strcmp(a, "--rate") == 0 || strcmp(a, "--channels") == 0 ||
-                          strcmp(a, "--server") == 0;
+                          strcmp(a, "--server") == 0 || strcmp(a, "--pace") == 0;
         if (takes_value && next == NULL) {
             rc = cli_usage("%s needs a value", a);
             goto done;
@@ -226,6 +229,11 @@ int cli_run(int argc, char **argv)
                 goto done;
             }
             req->opt.channels = req->channels;
+        } else if (strcmp(a, "--dds") == 0) { /* DDS hook */
+            dds = 1;
+        } else if (strcmp(a, "--pace") == 0) { /* DDS hook */
+            if ((rc = parse_number_option(a, next, &pace)))
+                goto done;
         } else if (strcmp(a, "--json") == 0) {
             json = 1;
         } else if (strcmp(a, "--series") == 0) {
@@ -238,6 +246,10 @@ int cli_run(int argc, char **argv)
             i++;
     }
 
+    if (dds) { /* DDS hook */
+        rc = cli_run_dds(req, csv_path, json, pace);
+        goto done;
+    }
     if (server) {
         if (csv_path) {
             rc = cli_usage("--csv is not available with --server (stream NDJSON from the "

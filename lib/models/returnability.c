@@ -46,6 +46,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "frame_out.h" /* lib/core private: to skip channel values nobody receives */
 #include "../parts/friction.h"
 #include "../parts/kingpin.h"
 #include "../parts/rack_pinion.h"
@@ -463,9 +464,16 @@ static int rhs(double t, const double y[], double dydt[], void *user_data)
     return 0;
 }
 
-/* Channel vector of a state; test = 0/1. */
-static void fill_channels(const rt *w, const double y[], int test, double *val)
+/* Channel vector of a state; test = 0/1. A metrics-only run (no sink: sweeps, the DOE) still
+ * emits every frame, but nobody reads the values, so they are not computed (zeros). */
+static void fill_channels(const rt *w, const sl_frame_out *out, const double y[], int test,
+                          double *val)
 {
+    if (out->sink == NULL || out->sink->frame == NULL) {
+        for (size_t i = 0; i < C_COUNT; i++)
+            val[i] = 0.0;
+        return;
+    }
     eval_out o;
     if (eval(w, y, &o) != 0) {
         for (size_t i = 0; i < C_COUNT; i++)
@@ -728,12 +736,12 @@ static int one_test(sl_ode *ode, rt *w, const sl_run_options *opt, sl_frame_out 
 #define IN_TEST(t) ((last) ? (t) < INFINITY : (t) < t_b)
     double tf = FRAME_T();
     if (steady)
-        fill_channels(w, y, test, val);
+        fill_channels(w, out, y, test, val);
     while (IN_TEST(tf) && tf < t_r) {
         if (!steady) {
             if ((rc = sl_ode_advance(ode, tf, y, err)) != 0)
                 return rc;
-            fill_channels(w, y, test, val);
+            fill_channels(w, out, y, test, val);
         }
         if ((rc = sl_emit(out, tf, val)) != 0)
             return rc;
@@ -768,7 +776,7 @@ static int one_test(sl_ode *ode, rt *w, const sl_run_options *opt, sl_frame_out 
         if ((rc = sl_ode_advance(ode, tout, y, err)) != 0)
             return rc;
         if (IN_TEST(tf) && tout == tf) {
-            fill_channels(w, y, test, val);
+            fill_channels(w, out, y, test, val);
             if ((rc = sl_emit(out, tf, val)) != 0)
                 return rc;
             ++*n;

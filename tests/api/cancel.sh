@@ -50,8 +50,9 @@ NEXT=r-$(( ${LAST#r-} + 1 ))
    [ "$(curl -s --max-time 2 "$URL/v1/runs/$NEXT" | jq -r .state)" = running ] && break; sleep 0.05
  done
  curl -s --max-time 5 -X DELETE "$URL/v1/runs/$NEXT" >/dev/null) &
+DEL=$!
 code=$(http POST /v1/runs "$LONG")
-wait
+wait "$DEL"
 check "waiting POST answered 499 after DELETE (got $code)" test "$code" = 499
 check "499 body says canceled" jq -e '.error.code == "canceled"' "$TMP/body"
 check "429s are counted" bash -c "curl -s '$URL/metrics' | grep -q 'status=\"429\"'"

@@ -1,13 +1,13 @@
 /* bench_sweep.c — sweep throughput over the worker pool with 1 and 2 workers, and the
  * speed-up (issue 8 target: >= 1.8x on the 2-core machine).
  *
- * The sweep is a 400-case Latin hypercube of the `stability` model (caster, speed, mass,
+ * The sweep is a 1000-case Latin hypercube of the `stability` model (caster, speed, mass,
  * pneumatic trail; 5 s step response at the model's default output rate, metrics only) — the
  * same path `POST /v1/sweeps` and `steerlab sweep` take: spec parse, one pool job per case,
  * sl_run with a NULL sink. Each configuration runs REPS times (alternating) after a warm-up;
  * the best time is reported (the least disturbed by other processes), with the CPU time per
  * case and the load average so a figure from a busy machine says so.
- * Usage: bench_sweep [CASES=400] [DURATION_S=5] [REPS=5]. */
+ * Usage: bench_sweep [CASES=1000] [DURATION_S=5] [REPS=5]. */
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -113,7 +113,7 @@ static const char *load_average(void)
 
 int main(int argc, char **argv)
 {
-    long cases = argc > 1 ? strtol(argv[1], NULL, 10) : 400;
+    long cases = argc > 1 ? strtol(argv[1], NULL, 10) : 1000;
     double duration = argc > 2 ? strtod(argv[2], NULL) : 5.0;
     long reps = argc > 3 ? strtol(argv[3], NULL, 10) : 5;
     if (reps < 1)

@@ -368,9 +368,9 @@ static void toe_direction_and_size(void **state)
 
 /* Table 2(b): caster trail LH bigger → left turn well restored; §5.1.2: B 1 mm forward and the
  * strut top 1 mm back at one side → 5–6°, the side with more caster returning better. The
- * direction is reproduced, and it comes from the caster-trail × inclination moment (eq. 13's own
- * caster term gives a fifth of it, test above). The size is NOT REPRODUCED: 3.0° (regression
- * band 2.4–3.6°) — see returnability.md. */
+ * direction is reproduced, and it comes from the caster-trail × inclination moment (eq. 13's
+ * own caster term gives an eighth of the change, test above). The size is NOT REPRODUCED:
+ * 3.0° (regression band 2.4–3.6°) — see returnability.md. */
 static void caster_direction_and_size(void **state)
 {
     (void)state;
