@@ -80,6 +80,11 @@ int sl_should_stop(const sl_frame_out *out)
     return 0;
 }
 
+int sl_frames_wanted(const sl_frame_out *out)
+{
+    return out->sink != NULL && out->sink->frame != NULL;
+}
+
 int sl_emit(sl_frame_out *out, double t, const double *values)
 {
     int stop = sl_should_stop(out);

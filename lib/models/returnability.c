@@ -46,7 +46,6 @@
 #include <math.h>
 #include <string.h>
 
-#include "frame_out.h" /* lib/core private: to skip channel values nobody receives */
 #include "../parts/friction.h"
 #include "../parts/kingpin.h"
 #include "../parts/rack_pinion.h"
@@ -469,7 +468,7 @@ static int rhs(double t, const double y[], double dydt[], void *user_data)
 static void fill_channels(const rt *w, const sl_frame_out *out, const double y[], int test,
                           double *val)
 {
-    if (out->sink == NULL || out->sink->frame == NULL) {
+    if (!sl_frames_wanted(out)) {
         for (size_t i = 0; i < C_COUNT; i++)
             val[i] = 0.0;
         return;

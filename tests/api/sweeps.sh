@@ -67,9 +67,7 @@ for type in grid oat factorial plackett_burman lhs cases; do
     fi
   done
   check "$type: all $total cases equal the one-by-one runs ($mism differ)" test "$mism" = 0
-  if [ "$type" != cases ] && [ "$type" != oat ] || true; then
-    check "$type: analyses present when done" jq -e '(.analyses | type) == "object" and (.analyses | length) > 0' "$TMP/sw.json"
-  fi
+  check "$type: analyses present when done" jq -e '(.analyses | type) == "object" and (.analyses | length) > 0' "$TMP/sw.json"
   curl -s --max-time 10 "$URL/v1/sweeps/$S?format=csv" >"$TMP/sw.csv"
   check "$type: CSV has a header and $total rows" bash -c "head -1 '$TMP/sw.csv' | grep -q '^case,status' && [ \$(( \$(wc -l <'$TMP/sw.csv') - 1 )) = $total ]"
 done
@@ -84,7 +82,7 @@ expect_status "long sweep accepted" 202 POST /v1/sweeps "$spec"
 S=$(jq -r .id "$TMP/body")
 sleep 0.5
 curl -s --max-time 10 "$URL/v1/sweeps/$S" >"$TMP/p.json"
-check "progress while running: state running, 0 < done < total, ETA" jq -e '.sweep.state == "running" and .progress.total == 400 and .progress.done + .progress.failed < 400 and (.analyses == null)' "$TMP/p.json"
+check "progress while running: state running, done < total, no analyses yet" jq -e '.sweep.state == "running" and .progress.total == 400 and .progress.done + .progress.failed < 400 and (.analyses == null)' "$TMP/p.json"
 expect_status "DELETE the sweep" 202 DELETE "/v1/sweeps/$S"
 st=$(wait_sweep "$S")
 check "the sweep ends canceled (got $st)" test "$st" = canceled

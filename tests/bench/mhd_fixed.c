@@ -1,7 +1,8 @@
 /* mhd_fixed.c — the yardstick of the HTTP bench: a minimal libmicrohttpd server with the
  * same threading as steerlabd (internal polling thread pool, epoll) that answers every
  * request with one fixed JSON body, after reading the request body like steerlabd does.
- *   mhd_fixed PORT [THREADS]   (binds 127.0.0.1; runs until killed) */
+ *   mhd_fixed PORT [THREADS]   (binds 127.0.0.1, port 0 = a free one, printed on stdout;
+ *                               runs until SIGTERM/SIGINT) */
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <signal.h>
@@ -41,6 +42,11 @@ int main(int argc, char **argv)
     if (argc < 2)
         return 2;
     unsigned threads = argc > 2 ? (unsigned)atoi(argv[2]) : 2;
+    sigset_t s;
+    sigemptyset(&s);
+    sigaddset(&s, SIGTERM);
+    sigaddset(&s, SIGINT);
+    sigprocmask(SIG_BLOCK, &s, NULL);
     struct sockaddr_in sa = {.sin_family = AF_INET, .sin_port = htons((uint16_t)atoi(argv[1]))};
     inet_pton(AF_INET, "127.0.0.1", &sa.sin_addr);
     struct MHD_Daemon *d = MHD_start_daemon(
@@ -51,11 +57,9 @@ int main(int argc, char **argv)
         fprintf(stderr, "mhd_fixed: cannot listen on 127.0.0.1:%s\n", argv[1]);
         return 1;
     }
-    sigset_t s;
-    sigemptyset(&s);
-    sigaddset(&s, SIGTERM);
-    sigaddset(&s, SIGINT);
-    sigprocmask(SIG_BLOCK, &s, NULL);
+    const union MHD_DaemonInfo *info = MHD_get_daemon_info(d, MHD_DAEMON_INFO_BIND_PORT);
+    printf("%u\n", info ? (unsigned)info->port : (unsigned)atoi(argv[1]));
+    fflush(stdout);
     int sig;
     sigwait(&s, &sig);
     MHD_stop_daemon(d);

@@ -97,6 +97,11 @@ typedef struct sl_frame_out sl_frame_out;
  * or a negative code (SL_ECANCELED, SL_ELIMIT, SL_EIO) that the model returns as it is. */
 int sl_emit(sl_frame_out *out, double t, const double *values);
 
+/* Non-zero when somebody receives the frames (a sink was given). A model whose channel values
+ * cost real work may skip computing them when this is 0; it must still call sl_emit for the
+ * frame count and cancellation. */
+int sl_frames_wanted(const sl_frame_out *out);
+
 /* Non-zero when the run's cancel flag is raised or its wall-time limit has passed; models
  * with long loops that do not go through the integrator poll it. */
 int sl_should_stop(const sl_frame_out *out);

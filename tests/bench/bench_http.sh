@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# bench_http.sh — steerlabd's HTTP figures (printed, never asserted):
+#   1. requests/s of POST /v1/runs for the cheapest registered model (fewest default frames)
+#      with wrk, beside mhd_fixed (a minimal libmicrohttpd server with the same threading
+#      answering a fixed JSON body) measured in the same run, and their ratio;
+#   2. streaming: frames/s (and values/s) delivered over NDJSON for a long run, and the
+#      daemon's peak RSS (VmHWM) for a run of duration D and of 10 D;
+#   3. disconnect-to-cancel latency (client closes → run ended), 10 samples;
+#   4. sweep throughput with 1 and with 2 workers and the speed-up.
+# Run with `cmake --build BUILD --target bench_http` (or `bench`); use a Release build for
+# figures that mean something. Env: STEERLABD, MHD_FIXED, CLIENT; WRK_SECONDS (default 5).
+set -u
+STEERLABD=${STEERLABD:?set STEERLABD}
+MHD_FIXED=${MHD_FIXED:?set MHD_FIXED}
+CLIENT=${CLIENT:?set CLIENT}
+SECS=${WRK_SECONDS:-5}
+TMP=$(mktemp -d)
+PIDS=()
+trap 'for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null; done; rm -rf "$TMP"' EXIT
+
+start_daemon() { # start_daemon FLAGS… → PORT, PID
+  rm -f "$TMP/port"
+  "$STEERLABD" --listen 127.0.0.1:0 --port-file "$TMP/port" --log-level warn "$@" 2>>"$TMP/d.log" &
+  PID=$!
+  PIDS+=("$PID")
+  for _ in $(seq 1 200); do [ -s "$TMP/port" ] && break; sleep 0.05; done
+  PORT=$(cat "$TMP/port")
+}
+stop_daemon() { kill -TERM "$PID"; wait "$PID"; }
+hwm_kb() { awk '/^VmHWM/ {print $2}' "/proc/$1/status"; }
+
+echo "== steerlabd HTTP bench ($(nproc) cores) =="
+start_daemon
+curl -s "http://127.0.0.1:$PORT/v1/models" >"$TMP/models"
+M=$(jq -r '.models | min_by(.default_duration_s * .default_sample_rate_hz) | .name' "$TMP/models")
+BODY="{\"model\":\"$M\"}"
+cat >"$TMP/post.lua" <<LUA
+wrk.method = "POST"
+wrk.body = '$BODY'
+wrk.headers["Content-Type"] = "application/json"
+LUA
+code=$(curl -s -o /dev/null -w '%{http_code}' -d "$BODY" "http://127.0.0.1:$PORT/v1/runs")
+echo "POST /v1/runs $BODY answers $code"
+wrk -t2 -c32 -d"${SECS}s" -s "$TMP/post.lua" "http://127.0.0.1:$PORT/v1/runs" >"$TMP/wrk.sl"
+stop_daemon
+"$MHD_FIXED" 0 2 >"$TMP/fixed.port" &
+FP=$!
+PIDS+=("$FP")
+for _ in $(seq 1 100); do [ -s "$TMP/fixed.port" ] && break; sleep 0.05; done
+wrk -t2 -c32 -d"${SECS}s" -s "$TMP/post.lua" "http://127.0.0.1:$(cat "$TMP/fixed.port")/" >"$TMP/wrk.fixed"
+kill -TERM "$FP"; wait "$FP"
+rs=$(awk '/^Requests\/sec/ {print $2}' "$TMP/wrk.sl")
+rf=$(awk '/^Requests\/sec/ {print $2}' "$TMP/wrk.fixed")
+lat=$(awk '/^ +Latency/ {print $2}' "$TMP/wrk.sl")
+non2xx=$(awk '/Non-2xx/ {print $NF}' "$TMP/wrk.sl")
+printf 'requests/s  steerlabd POST /v1/runs (%s): %s (avg latency %s, non-2xx %s)\n' "$M" "$rs" "$lat" "${non2xx:-0}"
+printf 'requests/s  mhd_fixed fixed JSON:            %s\n' "$rf"
+printf 'ratio steerlabd / fixed: %s   (wrk -t2 -c32 -d%ss, both on this machine)\n' \
+  "$(echo "scale=3; $rs / $rf" | bc)" "$SECS"
+
+# streaming: the first model at its default rate, D and 10 D
+M0=$(jq -r '.models[0].name' "$TMP/models")
+NCH=$(jq -r '.models[0].channels | length' "$TMP/models")
+RATE=$(jq -r '.models[0].default_sample_rate_hz' "$TMP/models")
+D=$(jq -n --argjson r "$RATE" '200000 / $r')
+for mult in 1 10; do
+  start_daemon
+  dur=$(echo "$D * $mult" | bc)
+  "$CLIENT" -p "$PORT" -m "$M0" -d "$dur" -t 600 >"$TMP/s.out" 2>"$TMP/s.err"
+  fr=$(jq -r .frames "$TMP/s.out"); secs=$(jq -r .seconds "$TMP/s.out"); okk=$(jq -r .ok "$TMP/s.out")
+  printf 'stream %s x%-2s: %s frames of %s channels in %.2f s = %.0f frames/s (%.0f values/s), ok=%s, peak RSS %s kB\n' \
+    "$M0" "$mult" "$fr" "$NCH" "$secs" "$(echo "$fr / $secs" | bc -l)" "$(echo "$fr * $NCH / $secs" | bc -l)" "$okk" "$(hwm_kb "$PID")"
+  stop_daemon
+done
+
+# disconnect → cancel
+start_daemon
+lats=()
+for _ in $(seq 1 10); do
+  "$CLIENT" -p "$PORT" -m "$M0" -d "$(echo "$D * 10" | bc)" -k 5000 -t 60 >"$TMP/k.out" 2>/dev/null
+  lats+=("$(jq -r .disconnect_to_end_ms "$TMP/k.out")")
+done
+printf 'disconnect -> run canceled (ms, 10 runs, client close to the run'"'"'s finished_s): %s\n' "${lats[*]}"
+printf '  median %s ms, max %s ms\n' "$(printf '%s\n' "${lats[@]}" | sort -g | awk '{a[NR]=$1} END {print (a[5]+a[6])/2}')" \
+  "$(printf '%s\n' "${lats[@]}" | sort -g | tail -1)"
+stop_daemon
+
+# sweeps: 1 versus 2 workers, same LHS of the first model
+SPEC=$(jq -c '.models[0] | [.params[] | select(.kind == "real" and .max > .min)][0:3] as $p |
+  {model: .name, design: {type: "lhs", samples: 200, seed: 3,
+                          factors: ($p | map({(.name): [.min + 0.4 * (.max - .min), .min + 0.6 * (.max - .min)]}) | add)}}' "$TMP/models")
+for w in 1 2; do
+  start_daemon --workers "$w"
+  id=$(curl -s -d "$SPEC" "http://127.0.0.1:$PORT/v1/sweeps" | jq -r .id)
+  for _ in $(seq 1 6000); do
+    st=$(curl -s "http://127.0.0.1:$PORT/v1/sweeps/$id" | jq -r .sweep.state)
+    [ "$st" = done ] || [ "$st" = canceled ] && break
+    sleep 0.1
+  done
+  el=$(curl -s "http://127.0.0.1:$PORT/v1/sweeps/$id" | jq -r .progress.elapsed_s)
+  eval "el$w=$el"
+  printf 'sweep %s lhs 200 cases, %s worker(s): %.3f s = %.1f cases/s\n' "$M0" "$w" "$el" "$(echo "200 / $el" | bc -l)"
+  stop_daemon
+done
+printf 'sweep speed-up 2 workers vs 1: %.2fx\n' "$(echo "$el1 / $el2" | bc -l)"
