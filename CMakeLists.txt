@@ -50,17 +50,19 @@ add_subdirectory(clients/cli)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/server/CMakeLists.txt)
   add_subdirectory(server)
 endif()
-# DDS (idl/, clients/bench/, server/dds.c, clients/cli/cmd_run_dds.c): those files compile to
-# stubs without SL_HAVE_DDS, so a build with -DSL_DDS=OFF needs no Cyclone DDS.
+# DDS (idl/, clients/bench/, server/dds.c, clients/cli/cmd_run_dds.c): server/dds.c and
+# cmd_run_dds.c compile to stubs without SL_HAVE_DDS, so -DSL_DDS=OFF needs no Cyclone DDS.
+if(TARGET steerlabd)
+  get_target_property(SL_SERVER_SOURCES steerlabd SOURCES)
+  if(NOT SL_SERVER_SOURCES MATCHES "dds\\.c")
+    target_sources(steerlabd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/server/dds.c)
+  endif()
+endif()
 if(SL_DDS)
   add_subdirectory(clients/bench)
   target_link_libraries(steerlab_cli PRIVATE steerlab_ddsclient)
   target_compile_definitions(steerlab_cli PRIVATE SL_HAVE_DDS)
   if(TARGET steerlabd)
-    get_target_property(SL_SERVER_SOURCES steerlabd SOURCES)
-    if(NOT SL_SERVER_SOURCES MATCHES "dds\\.c")
-      target_sources(steerlabd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/server/dds.c)
-    endif()
     target_include_directories(steerlabd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/idl)
     target_link_libraries(steerlabd PRIVATE steerlab_idl)
     target_compile_definitions(steerlabd PRIVATE SL_HAVE_DDS

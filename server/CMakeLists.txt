@@ -1,6 +1,12 @@
 # steerlabd — the daemon (HTTP/JSON on libmicrohttpd). Sweeps are compiled in once lib/run has
 # the sweep executor (lib/run/sweep.c); until then the sweep routes answer 501.
 add_executable(steerlabd main.c http.c routes.c jobs.c stream.c metrics.c)
+# server/dds.c (the DDS glue, its own issue) compiles to a stub without Cyclone DDS; the
+# top-level CMakeLists.txt links Cyclone and defines SL_HAVE_DDS when SL_DDS is on.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds.c)
+  target_sources(steerlabd PRIVATE dds.c)
+  target_compile_definitions(steerlabd PRIVATE SRV_HAVE_DDS_GLUE=1)
+endif()
 target_link_libraries(steerlabd PRIVATE steerlab PkgConfig::MHD PkgConfig::CJSON Threads::Threads)
 if(EXISTS ${PROJECT_SOURCE_DIR}/lib/run/sweep.c AND
    EXISTS ${PROJECT_SOURCE_DIR}/lib/include/steerlab/sweep.h)

@@ -852,16 +852,25 @@ static void on_sweep_request(srv_dds *d, const steerlab_SweepRequest *s)
         goto err_alloc;
     x->sw = sw;
     sl_sweep_set_observer(sw, sweep_observer, x);
+    /* Listed and announced before it starts (the observer may report its end before
+     * sl_sweep_start returns); started without our lock, which the observer takes. */
     pthread_mutex_lock(&d->lock);
     x->next = d->sweeps;
     d->sweeps = x;
+    write_progress_locked(d, x->id, sw, NULL);
+    pthread_mutex_unlock(&d->lock);
     rc = sl_sweep_start(sw, d->app->pool, s->concurrency, &err);
     if (rc != 0) {
-        d->sweeps = x->next;
+        pthread_mutex_lock(&d->lock);
+        for (dsweep **p = &d->sweeps; *p; p = &(*p)->next)
+            if (*p == x) {
+                *p = x->next;
+                break;
+            }
         pthread_mutex_unlock(&d->lock);
         goto err_sweep;
     }
-    write_progress_locked(d, x->id, sw, NULL);
+    pthread_mutex_lock(&d->lock);
     dsweep *dead = evict_sweeps_locked(d);
     pthread_mutex_unlock(&d->lock);
     destroy_sweeps(d, dead);
@@ -929,27 +938,23 @@ static int config_uri(const srv_config *c, char *uri, size_t n)
         uri[0] = '\0';
         return 0;
     }
-    char path[PATH_LEN];
-    if (c->dds_config[0] == '/' || access(c->dds_config, R_OK) == 0)
-        snprintf(path, sizeof path, "%s", c->dds_config);
+    char *abs = realpath(c->dds_config, NULL); /* as given (absolute, or from the cwd) */
 #ifdef SL_SOURCE_DIR
-    else
-        snprintf(path, sizeof path, "%s/%s", SL_SOURCE_DIR, c->dds_config);
+    if (abs == NULL && c->dds_config[0] != '/') {
+        char path[PATH_LEN];
+        int k = snprintf(path, sizeof path, "%s/%s", SL_SOURCE_DIR, c->dds_config);
+        if (k > 0 && (size_t)k < sizeof path)
+            abs = realpath(path, NULL);
+    }
 #endif
-    if (access(path, R_OK) != 0) {
+    int k = abs && access(abs, R_OK) == 0 ? snprintf(uri, n, "file://%s", abs) : -1;
+    free(abs);
+    if (k < 0 || (size_t)k >= n) {
         srv_log(SRV_LOG_ERROR, "startup_failed", "what=dds config=%s error=\"cannot read the "
                 "Cyclone DDS configuration (set --dds-config or CYCLONEDDS_URI, or --no-dds)\"",
                 c->dds_config);
         return -1;
     }
-    char abs[PATH_LEN];
-    if (path[0] != '/' && getcwd(abs, sizeof abs - 1)) {
-        size_t len = strlen(abs);
-        snprintf(abs + len, sizeof abs - len, "/%s", path);
-    } else {
-        snprintf(abs, sizeof abs, "%s", path);
-    }
-    snprintf(uri, n, "file://%s", abs);
     return 0;
 }
 

@@ -32,6 +32,8 @@ struct srv_job {
     atomic_int cancel;          /* raised by DELETE, a closed stream reader, shutdown */
     srv_stream *stream;         /* worker only: writer reference, NULL without streaming */
     int streaming;              /* constant */
+    int has_output;             /* constant: frames and outcome go to `output` */
+    srv_job_output output;      /* constant */
     void (*on_done)(void *);    /* constant */
     void *on_done_arg;          /* constant */
     double created_wall;        /* constant: Unix time of creation */
@@ -254,6 +256,11 @@ static void job_main(void *arg, size_t worker)
         rc = sl_error_set(&err, SL_ECANCELED, "", "run %s canceled before it started", job->id);
         if (job->stream)
             srv_stream_end(job->stream, m, NULL, &err);
+    } else if (job->has_output) {
+        if (job->output.begin)
+            rc = job->output.begin(job->output.ctx, job, &job->req.opt, &err);
+        if (rc == 0)
+            rc = sl_run(m, job->req.params, &job->req.opt, &job->output.sink, metrics, &err);
     } else if (job->stream) {
         rc = srv_stream_begin(job->stream, m, job->req.params, &job->req.opt);
         if (rc == 0) {
@@ -298,8 +305,9 @@ static void job_main(void *arg, size_t worker)
         rc = SL_ENOMEM;
     }
     job->reply = sl_buf_take(&doc);
-    set_state_locked(jobs, job, rc == 0 ? SRV_JOB_DONE
-                                        : rc == SL_ECANCELED ? SRV_JOB_CANCELED : SRV_JOB_FAILED);
+    srv_job_state final = rc == 0 ? SRV_JOB_DONE
+                                  : rc == SL_ECANCELED ? SRV_JOB_CANCELED : SRV_JOB_FAILED;
+    set_state_locked(jobs, job, final);
     srv_job *dead = evict_locked(jobs);
     pthread_cond_broadcast(&jobs->idle);
     pthread_mutex_unlock(&jobs->lock);
@@ -314,13 +322,17 @@ static void job_main(void *arg, size_t worker)
         srv_metrics_frames(jobs->app->metrics, frames);
     if (srv_log_enabled(SRV_LOG_INFO))
         log_job(job, wall, frames);
+    if (job->has_output && job->output.end)
+        job->output.end(job->output.ctx, job, final, metrics, rc ? &err : NULL);
     if (job->on_done)
         job->on_done(job->on_done_arg);
     srv_job_unref(job);
 }
 
-int srv_jobs_start(srv_jobs *jobs, const sl_request *req, srv_stream *stream,
-                   void (*on_done)(void *), void *arg, srv_job **out, sl_error *err)
+/* Queues a job with either a stream, another output (o) or neither. */
+static int start_job(srv_jobs *jobs, const sl_request *req, srv_stream *stream,
+                     const srv_job_output *o, void (*on_done)(void *), void *arg,
+                     srv_job **out, sl_error *err)
 {
     *out = NULL;
     srv_job *job = calloc(1, sizeof *job);
@@ -334,6 +346,10 @@ int srv_jobs_start(srv_jobs *jobs, const sl_request *req, srv_stream *stream,
     job->req.opt.cancel = &job->cancel;
     job->stream = stream;
     job->streaming = stream != NULL;
+    if (o) {
+        job->output = *o;
+        job->has_output = 1;
+    }
     job->on_done = on_done;
     job->on_done_arg = arg;
     job->cancel_latency_s = NAN;
@@ -381,6 +397,18 @@ int srv_jobs_start(srv_jobs *jobs, const sl_request *req, srv_stream *stream,
     }
     *out = job;
     return 0;
+}
+
+int srv_jobs_start(srv_jobs *jobs, const sl_request *req, srv_stream *stream,
+                   void (*on_done)(void *), void *arg, srv_job **out, sl_error *err)
+{
+    return start_job(jobs, req, stream, NULL, on_done, arg, out, err);
+}
+
+int srv_jobs_start_output(srv_jobs *jobs, const sl_request *req, const srv_job_output *o,
+                          srv_job **out, sl_error *err)
+{
+    return start_job(jobs, req, NULL, o, NULL, NULL, out, err);
 }
 
 srv_job *srv_jobs_find(srv_jobs *jobs, const char *id)

@@ -38,6 +38,25 @@ int srv_jobs_limit(const srv_jobs *jobs, sl_request *req, sl_error *err);
 int srv_jobs_start(srv_jobs *jobs, const sl_request *req, srv_stream *stream,
                    void (*on_done)(void *), void *arg, srv_job **out, sl_error *err);
 
+/* Another interface's output for a run (server/dds.c): begin(ctx, job, opt, err) runs on the
+ * worker before the model (opt->cancel is the run's cancel flag; non-zero fails the run with
+ * err), frames go to sink, and end(ctx, job, state, metrics, err) runs once on the worker
+ * after the job's state is final — also for a job canceled before it started (then begin
+ * was not called); err is NULL when the run succeeded. The struct is copied. */
+#define SRV_HAVE_JOB_OUTPUT 1
+typedef struct srv_job_output {
+    int (*begin)(void *ctx, srv_job *job, const sl_run_options *opt, sl_error *err);
+    sl_sink sink;
+    void (*end)(void *ctx, srv_job *job, srv_job_state state, const double *metrics,
+                const sl_error *err);
+    void *ctx;
+} srv_job_output;
+
+/* Queues a run of req whose frames and outcome go to *o instead of HTTP. Same registry,
+ * limits (call srv_jobs_limit first), pool and errors as srv_jobs_start. */
+int srv_jobs_start_output(srv_jobs *jobs, const sl_request *req, const srv_job_output *o,
+                          srv_job **out, sl_error *err);
+
 /* A reference to the job with this id, or NULL. */
 srv_job *srv_jobs_find(srv_jobs *jobs, const char *id);
 void srv_job_unref(srv_job *job);

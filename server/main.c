@@ -24,6 +24,24 @@
 #include "metrics.h"
 #include "srv.h"
 #include "sweeps.h"
+#ifdef SRV_HAVE_DDS_GLUE
+#include "dds.h"
+#else
+typedef struct srv_dds srv_dds; /* server/dds.c not in this build: DDS is off */
+static int srv_dds_start(srv_app *app, srv_dds **out)
+{
+    (void)app;
+    *out = NULL;
+    return 0;
+}
+static void srv_dds_stop(srv_dds *dds, double grace_s) { (void)dds, (void)grace_s; }
+static const char *srv_dds_describe(const srv_dds *dds, char *buf, size_t n)
+{
+    (void)dds;
+    snprintf(buf, n, "not_built");
+    return buf;
+}
+#endif
 
 /* ---- logging ---- */
 
@@ -393,6 +411,11 @@ int main(int argc, char **argv)
         srv_log(SRV_LOG_ERROR, "startup_failed", "what=sweeps");
         goto err_sweeps;
     }
+    srv_dds *dds = NULL;
+    char dds_word[64];
+    if (srv_dds_start(&app, &dds) != 0)
+        goto err_dds;
+    app.dds = srv_dds_describe(dds, dds_word, sizeof dds_word);
     if (srv_http_start(&app) != 0)
         goto err_http;
     unsigned port = srv_http_port(&app);
@@ -402,7 +425,7 @@ int main(int argc, char **argv)
     }
     srv_log(SRV_LOG_INFO, "listening",
             "addr=%s:%u workers=%zu queue=%zu http_threads=%zu dds=%s", cfg.listen_host, port,
-            cfg.workers, cfg.queue, cfg.http_threads, "not_built");
+            cfg.workers, cfg.queue, cfg.http_threads, app.dds);
 
     int sig = 0;
     while (sigwait(&sigs, &sig) != 0)
@@ -412,7 +435,10 @@ int main(int argc, char **argv)
             cfg.grace_s);
     atomic_store(&app.stopping, 1);
     srv_http_quiesce(&app);
-    if (srv_jobs_wait_idle(app.jobs, cfg.grace_s) != 0 ||
+    srv_dds_stop(dds, cfg.grace_s); /* its own runs: grace, then canceled */
+    dds = NULL;
+    double left = cfg.grace_s - (srv_now() - t_stop);
+    if (srv_jobs_wait_idle(app.jobs, left > 0 ? left : 0) != 0 ||
         (app.sweeps && srv_sweeps_wait_idle(app.sweeps, 0.01) != 0)) {
         srv_log(SRV_LOG_WARN, "grace_expired", "action=cancel");
         if (app.sweeps)
@@ -429,6 +455,8 @@ int main(int argc, char **argv)
 err_port:
     srv_http_stop(&app);
 err_http:
+    srv_dds_stop(dds, 0);
+err_dds:
     sl_pool_destroy(app.pool); /* joins the workers: no job runs after this */
     app.pool = NULL;
     srv_sweeps_destroy(app.sweeps);

@@ -194,9 +194,10 @@ static void get_healthz(srv_app *app, srv_ex *ex)
     sl_buf b = {0};
     sl_buf_printf(&b, "{\"status\":\"%s\",\"models\":%zu,\"workers\":%zu,\"busy\":%zu,"
                       "\"queued\":%zu,\"queue_capacity\":%zu,\"streams\":%zu,"
-                      "\"sweeps\":%s,\"dds\":\"not_built\"}",
+                      "\"sweeps\":%s,\"dds\":\"%s\"}",
                   stopping ? "stopping" : "ok", sl_model_count(), workers, busy, queued,
-                  app->cfg->queue, srv_http_streams(app), app->sweeps ? "true" : "false");
+                  app->cfg->queue, srv_http_streams(app), app->sweeps ? "true" : "false",
+                  app->dds ? app->dds : "not_built");
     reply_json(ex, stopping ? 503 : 200, &b);
 }
 

@@ -54,6 +54,7 @@ typedef struct srv_app {
     srv_sweeps *sweeps;   /* NULL when the sweep executor is not built */
     srv_metrics *metrics;
     srv_http *http;
+    const char *dds;      /* constant: DDS state for /healthz ("not_built", "off", "domain=0") */
     atomic_int stopping;  /* raised on SIGTERM/SIGINT: new work is refused with 503 */
 } srv_app;
 

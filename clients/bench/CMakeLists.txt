@@ -10,3 +10,13 @@ target_link_libraries(steerlab_ddsclient PUBLIC steerlab_idl m)
 add_executable(steerlab_bench bench.c)
 set_target_properties(steerlab_bench PROPERTIES OUTPUT_NAME steerlab-bench)
 target_link_libraries(steerlab_bench PRIVATE steerlab_ddsclient)
+
+# `cmake --build … --target bench_dds` (and the top-level `bench`): DDS throughput and latency
+# beside ddsperf in the same run (bench_dds.sh prints the figures).
+if(TARGET steerlabd)
+  add_custom_target(bench_dds
+    COMMAND env STEERLABD=$<TARGET_FILE:steerlabd> BENCH=$<TARGET_FILE:steerlab_bench>
+            SOURCE_DIR=${PROJECT_SOURCE_DIR} bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_dds.sh
+    DEPENDS steerlabd steerlab_bench USES_TERMINAL VERBATIM)
+  cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL add_dependencies bench bench_dds)
+endif()

@@ -140,6 +140,19 @@ static int run_remote(const char *server, const sl_request *req, int want_series
     sl_buf_puts(&body, ",\"sample_rate_hz\":");
     sl_buf_number(&body, req->opt.sample_rate_hz);
     sl_buf_printf(&body, ",\"series\":%s", want_series ? "true" : "false");
+    /* Tolerances and limits only when set, so the daemon's own defaults and caps apply. */
+    const struct {
+        const char *key;
+        double value;
+    } extras[] = {{"rtol", req->opt.rtol},
+                  {"atol", req->opt.atol},
+                  {"max_steps", (double)req->opt.max_steps},
+                  {"max_wall_s", req->opt.max_wall_s}};
+    for (size_t i = 0; i < sizeof extras / sizeof extras[0]; i++)
+        if (extras[i].value > 0) {
+            sl_buf_printf(&body, ",\"%s\":", extras[i].key);
+            sl_buf_number(&body, extras[i].value);
+        }
     if (req->opt.nchannels) {
         sl_buf_puts(&body, ",\"channels\":[");
         for (size_t i = 0; i < req->opt.nchannels; i++) {

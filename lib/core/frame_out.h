@@ -14,6 +14,7 @@ struct sl_frame_out {
     long max_frames;             /* frames this run may deliver (from duration and rate) */
     struct timespec deadline;    /* wall-time limit, when has_deadline */
     int has_deadline;
+    sl_error *err;               /* the run's error record (may be NULL) */
     double selected[SL_MAX_CHANNELS];
 };
 

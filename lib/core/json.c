@@ -529,10 +529,14 @@ void sl_csv_header(sl_buf *b, const sl_model *m, const sl_run_options *opt)
     sl_buf_puts(b, "\n");
 }
 
+/* Exact digits, as in JSON; a non-finite value is an empty field. */
 void sl_csv_frame(sl_buf *b, double t, const double *values, size_t nch)
 {
-    sl_buf_printf(b, "%.10g", t);
-    for (size_t j = 0; j < nch; j++)
-        sl_buf_printf(b, ",%.10g", values[j]);
+    sl_buf_number(b, t);
+    for (size_t j = 0; j < nch; j++) {
+        sl_buf_puts(b, ",");
+        if (isfinite(values[j]))
+            sl_buf_number(b, values[j]);
+    }
     sl_buf_puts(b, "\n");
 }

@@ -41,8 +41,13 @@ int sl_run_options_check(const sl_model *m, const sl_run_options *opt, sl_error 
         return sl_error_set(err, SL_EPARAM, "rtol",
                             "tolerances rtol = %g, atol = %g must be >= 0 (rtol < 1)",
                             opt->rtol, opt->atol);
-    if (opt->max_steps < 0 || opt->max_samples < 0 || !(opt->max_wall_s >= 0))
+    if (opt->max_steps < 0 || opt->max_samples < 0)
         return sl_error_set(err, SL_EPARAM, "max_steps", "limits must not be negative");
+    /* Bounded so the deadline arithmetic cannot overflow time_t. */
+    if (!(opt->max_wall_s >= 0 && opt->max_wall_s <= SL_MAX_WALL_S))
+        return sl_error_set(err, SL_EPARAM, "max_wall_s",
+                            "max_wall_s = %g must be in 0 to %g s (0: no limit)", opt->max_wall_s,
+                            SL_MAX_WALL_S);
     if (opt->nchannels > SL_MAX_CHANNELS)
         return sl_error_set(err, SL_EPARAM, "channels", "at most %d channels may be selected",
                             SL_MAX_CHANNELS);
@@ -91,7 +96,10 @@ int sl_emit(sl_frame_out *out, double t, const double *values)
     if (stop)
         return stop;
     if (out->frames >= out->max_frames)
-        return 0; /* a model that overshoots the clock is trimmed to the promised count */
+        return sl_error_set(out->err, SL_ESOLVER, "",
+                            "model %s emitted more than the %ld frames its options imply (a bug "
+                            "in the model)",
+                            out->model->name, out->max_frames);
     out->frames++;
     if (out->sink == NULL || out->sink->frame == NULL)
         return 0;
@@ -126,7 +134,7 @@ int sl_run(const sl_model *m, const double *params, const sl_run_options *opt_in
     if (opt.max_samples == 0)
         opt.max_samples = DEFAULT_MAX_SAMPLES;
 
-    sl_frame_out out = {.model = m, .opt = &opt, .sink = sink};
+    sl_frame_out out = {.model = m, .opt = &opt, .sink = sink, .err = err};
     out.max_frames = sl_frame_count(opt.duration_s, opt.sample_rate_hz);
     if (opt.max_wall_s > 0) {
         clock_gettime(CLOCK_MONOTONIC, &out.deadline);
@@ -142,6 +150,16 @@ int sl_run(const sl_model *m, const double *params, const sl_run_options *opt_in
     for (size_t i = 0; i < m->nmetrics; i++)
         metrics[i] = NAN;
     rc = m->run(params, &opt, &out, metrics, err);
+    /* The frame count is part of the contract (header frames = delivered frames). */
+    if (rc == 0 && out.frames != out.max_frames)
+        rc = sl_error_set(err, SL_ESOLVER, "",
+                          "model %s emitted %ld of the %ld frames its options imply (a bug in "
+                          "the model)",
+                          m->name, out.frames, out.max_frames);
+    /* A failed run has no metrics, whatever the model wrote before it failed. */
+    if (rc != 0)
+        for (size_t i = 0; i < m->nmetrics; i++)
+            metrics[i] = NAN;
     if (rc == SL_ECANCELED && (err == NULL || err->code != SL_ECANCELED))
         sl_error_set(err, SL_ECANCELED, "", "run of %s canceled after %ld frames", m->name,
                      out.frames);

@@ -203,20 +203,24 @@ void sl_stats_push(sl_stats *s, double x)
     s->n++;
     s->sum += x;
     s->sumsq += x * x;
+    /* Welford's update: the deviation from the running mean, not x² − mean², so std keeps
+     * its digits when |mean| >> std (mean 1e8, std 1: sumsq/n − mean² loses all of them). */
+    double d = x - s->mean;
+    s->mean += d / (double)s->n;
+    s->m2 += d * (x - s->mean);
     if (fabs(x) > s->peak)
         s->peak = fabs(x);
 }
 
 double sl_stats_rms(const sl_stats *s) { return s->n ? sqrt(s->sumsq / (double)s->n) : NAN; }
 
-double sl_stats_mean(const sl_stats *s) { return s->n ? s->sum / (double)s->n : NAN; }
+double sl_stats_mean(const sl_stats *s) { return s->n ? s->mean : NAN; }
 
 double sl_stats_std(const sl_stats *s)
 {
     if (s->n == 0)
         return NAN;
-    double m = s->sum / (double)s->n;
-    double v = s->sumsq / (double)s->n - m * m;
+    double v = s->m2 / (double)s->n;
     return sqrt(v > 0 ? v : 0);
 }
 

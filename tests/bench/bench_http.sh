@@ -62,14 +62,20 @@ printf 'ratio steerlabd / fixed: %s   (wrk -t2 -c32 -d%ss, both on this machine)
 M0=$(jq -r '.models[0].name' "$TMP/models")
 NCH=$(jq -r '.models[0].channels | length' "$TMP/models")
 RATE=$(jq -r '.models[0].default_sample_rate_hz' "$TMP/models")
-D=$(jq -n --argjson r "$RATE" '200000 / $r')
+# D gives 25,000 frames; 10 D stays inside the default per-run step limit for the models so far
+D=$(jq -n --argjson r "$RATE" '25000 / $r')
 for mult in 1 10; do
   start_daemon
   dur=$(echo "$D * $mult" | bc)
   "$CLIENT" -p "$PORT" -m "$M0" -d "$dur" -t 600 >"$TMP/s.out" 2>"$TMP/s.err"
   fr=$(jq -r .frames "$TMP/s.out"); secs=$(jq -r .seconds "$TMP/s.out"); okk=$(jq -r .ok "$TMP/s.out")
-  printf 'stream %s x%-2s: %s frames of %s channels in %.2f s = %.0f frames/s (%.0f values/s), ok=%s, peak RSS %s kB\n' \
-    "$M0" "$mult" "$fr" "$NCH" "$secs" "$(echo "$fr / $secs" | bc -l)" "$(echo "$fr * $NCH / $secs" | bc -l)" "$okk" "$(hwm_kb "$PID")"
+  printf 'stream %s x%-2s (%s s): %s frames of %s channels in %.2f s = %.0f frames/s (%.0f values/s) through the checking client, ok=%s, daemon peak RSS %s kB\n' \
+    "$M0" "$mult" "$dur" "$fr" "$NCH" "$secs" "$(echo "$fr / $secs" | bc -l)" "$(echo "$fr * $NCH / $secs" | bc -l)" "$okk" "$(hwm_kb "$PID")"
+  t=$(curl -s -N -o /dev/null -w '%{time_total}' -H 'Accept: application/x-ndjson' \
+        -d "{\"model\":\"$M0\",\"output\":{\"duration_s\":$dur}}" "http://127.0.0.1:$PORT/v1/runs")
+  n=$(jq -n --argjson d "$dur" --argjson r "$RATE" '(($d * $r + 1e-9) | floor) + 1')
+  printf 'stream %s x%-2s into curl >/dev/null: %s frames in %.2f s = %.0f frames/s, daemon peak RSS %s kB\n' \
+    "$M0" "$mult" "$n" "$t" "$(echo "$n / $t" | bc -l)" "$(hwm_kb "$PID")"
   stop_daemon
 done
 
@@ -77,7 +83,7 @@ done
 start_daemon
 lats=()
 for _ in $(seq 1 10); do
-  "$CLIENT" -p "$PORT" -m "$M0" -d "$(echo "$D * 10" | bc)" -k 5000 -t 60 >"$TMP/k.out" 2>/dev/null
+  "$CLIENT" -p "$PORT" -m "$M0" -d "$(echo "$D * 10" | bc)" -k 2000 -t 60 >"$TMP/k.out" 2>/dev/null
   lats+=("$(jq -r .disconnect_to_end_ms "$TMP/k.out")")
 done
 printf 'disconnect -> run canceled (ms, 10 runs, client close to the run'"'"'s finished_s): %s\n' "${lats[*]}"

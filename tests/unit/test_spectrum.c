@@ -148,6 +148,31 @@ static void rms_and_stats(void **state)
     assert_true(isnan(sl_rms(x, 0)));
 }
 
+/* Standard deviation with a large mean (Welford's update): x = 1e8 + √2·sin(2π·7 i/1000) over
+ * whole periods has mean 1e8 and population std exactly 1. The textbook sumsq/n − mean² cancels
+ * 1e16 against 1e16 + 1 with an ulp of 2 and returns 0 or ~1.4 (all digits lost); Welford's
+ * running mean carries an error of order 1e8·ε ≈ 1e-8 into each deviation, so 1e-6 is the
+ * bound. Also ±1 alternating about 1e8 (std exactly 1), and a constant 1e8 (std exactly 0). */
+static void stats_large_mean(void **state)
+{
+    (void)state;
+    sl_stats s, a, c;
+    sl_stats_reset(&s);
+    sl_stats_reset(&a);
+    sl_stats_reset(&c);
+    for (int i = 0; i < 1000; i++) {
+        sl_stats_push(&s, 1e8 + sqrt(2.0) * sin(TWO_PI * 7 * i / 1000.0));
+        sl_stats_push(&a, 1e8 + (i % 2 ? 1.0 : -1.0));
+        sl_stats_push(&c, 1e8);
+    }
+    print_message("std with mean 1e8: %.12f (sine), %.12f (±1)\n", sl_stats_std(&s),
+                  sl_stats_std(&a));
+    assert_true(fabs(sl_stats_std(&s) - 1.0) < 1e-6);
+    assert_true(fabs(sl_stats_std(&a) - 1.0) < 1e-6);
+    assert_true(fabs(sl_stats_mean(&s) - 1e8) < 1e-6);
+    assert_true(sl_stats_std(&c) == 0);
+}
+
 /* x = 0.3 + 1.5 cos(ωt − 0.7) + 0.2 cos(2ωt + 1) sampled at 500 Hz over 10.3 periods of
  * ω = 2π·13.97: the fit at ω must return 1.5 and 0.7. The second harmonic and the partial
  * period are not orthogonal to the model, so the error is of order 0.2/(2π·10.3·…) — 5e-3
@@ -245,6 +270,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(sine_on_bin),        cmocka_unit_test(white_noise_level),
         cmocka_unit_test(parseval_one_segment), cmocka_unit_test(rms_and_stats),
+        cmocka_unit_test(stats_large_mean),
         cmocka_unit_test(harmonic_fit),       cmocka_unit_test(errors),
         cmocka_unit_test(concurrent_plans),
     };

@@ -26,6 +26,7 @@
 #define SL_MAX_PARAMS 160
 #define SL_MAX_CHANNELS 64
 #define SL_MAX_METRICS 96
+#define SL_MAX_WALL_S 1e7 /* upper bound of sl_run_options.max_wall_s */
 #define SL_COUNT(a) (sizeof(a) / sizeof((a)[0]))
 
 typedef enum sl_param_kind {
@@ -75,7 +76,7 @@ typedef struct sl_sink {
  *   rtol, atol                  integrator tolerances (0: the model's own defaults)
  *   max_steps                   integrator step limit over the whole run (0: 10,000,000)
  *   max_samples                 limit on frames (0: 10,000,000) — checked before the run
- *   max_wall_s                  wall-clock limit in seconds (0: none)
+ *   max_wall_s                  wall-clock limit in seconds (0: none; at most SL_MAX_WALL_S)
  *   cancel                      raised (non-zero) by another thread to stop the run; may be NULL */
 typedef struct sl_run_options {
     double duration_s;
@@ -94,7 +95,9 @@ typedef struct sl_run_options {
 typedef struct sl_frame_out sl_frame_out;
 
 /* Hands one frame (all nchannels values, table order) to the run's output. Returns 0 to go on,
- * or a negative code (SL_ECANCELED, SL_ELIMIT, SL_EIO) that the model returns as it is. */
+ * or a negative code (SL_ECANCELED, SL_ELIMIT, SL_EIO, or SL_ESOLVER for a frame beyond the
+ * count the options imply) that the model returns as it is. sl_run checks after the model
+ * returns that exactly sl_frame_count() frames were emitted. */
 int sl_emit(sl_frame_out *out, double t, const double *values);
 
 /* Non-zero when somebody receives the frames (a sink was given). A model whose channel values

@@ -69,10 +69,13 @@ int sl_psd_welch(const double *x, size_t n, double fs, size_t nfft, double *psd,
 
 /* ---- running statistics ----------------------------------------------------------------- */
 
-/* Zero-initialise (or sl_stats_reset), then sl_stats_push. */
+/* Zero-initialise (or sl_stats_reset), then sl_stats_push. mean and m2 are Welford's running
+ * mean and sum of squared deviations (the standard deviation from them keeps its precision
+ * when the mean is large against the spread; sumsq/n − mean² would not). */
 typedef struct sl_stats {
     long n;
     double sum, sumsq, peak;
+    double mean, m2;
 } sl_stats;
 
 void sl_stats_reset(sl_stats *s);

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# bench_dds.sh — DDS figures of steerlabd beside Cyclone's own ddsperf, measured in the same
+# run on the same loopback configuration (deploy/cyclonedds/loopback.xml):
+#   1. FrameBatch throughput of one long run (stability, 1,000,001 frames in 256-frame
+#      batches) — samples/s and MB/s — beside `ddsperf pub`/`sub` at the same payload size;
+#   2. latency from RunRequest written to first FrameBatch received (200 sequential `pull`
+#      runs, median and p99) beside the `ddsperf ping`/`pong` round-trip time.
+# Prints `key=value` figures; never fails on a figure (benches measure, tests assert).
+# Environment: STEERLABD, BENCH (built binaries), SOURCE_DIR; DDS domain 200.
+set -u
+SOURCE_DIR=${SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
+export CYCLONEDDS_URI=file://$SOURCE_DIR/deploy/cyclonedds/loopback.xml
+D=200
+TMP=$(mktemp -d)
+PIDS=()
+trap 'for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null; done; rm -rf "$TMP"' EXIT
+command -v ddsperf >/dev/null || { echo "bench_dds: ddsperf not found (cyclonedds-tools)"; exit 0; }
+
+"$STEERLABD" --listen 127.0.0.1:0 --dds-domain $D --workers 2 2>"$TMP/d.log" &
+PIDS+=($!)
+for _ in $(seq 1 100); do grep -q msg=listening "$TMP/d.log" && break; sleep 0.05; done
+
+# 1. throughput
+"$BENCH" --domain $D run stability --duration 1000 --rate 1000 --batch 256 --timeout 120 >"$TMP/t" 2>&1
+sum=$(grep '^summary' "$TMP/t")
+f() { echo "$sum" | grep -o "\b$1=[^ ]*" | cut -d= -f2; }
+sps=$(f samples_per_s); mbs=$(f mb_per_s); frames=$(f frames); batches=$(f batches)
+bytes=$(awk -v m="$mbs" -v s="$sps" 'BEGIN { printf "%d", m * 1e6 / s }')
+echo "dds_framebatch frames=$frames batches=$batches payload_bytes=$bytes samples_per_s=$sps mb_per_s=$mbs ok=$(f ok)"
+timeout 20 ddsperf -D 6 -i $((D + 1)) sub >"$TMP/sub" 2>&1 &
+PIDS+=($!)
+sleep 0.5
+timeout 20 ddsperf -D 5 -i $((D + 1)) pub size "$bytes" >/dev/null 2>&1
+sleep 1.5
+# ddsperf sub prints "rate X kS/s Y Mb/s" per second; take the best full second.
+best=$(grep -o 'rate [0-9.]* kS/s [0-9.]* Mb/s' "$TMP/sub" | awk '{ if ($2 > k) { k = $2; m = $4 } } END { printf "%.1f %.3f", k * 1000, m / 8 }')
+psps=${best% *}; pmbs=${best#* }
+echo "ddsperf_pubsub payload_bytes=$bytes samples_per_s=$psps mb_per_s=$pmbs"
+awk -v a="$sps" -v b="$psps" 'BEGIN { printf "throughput_ratio samples=%.3f (target >= 0.5)\n", (b > 0 ? a / b : 0) }'
+
+# 2. latency
+"$BENCH" --domain $D run pull --count 200 --sequential --timeout 120 >"$TMP/l" 2>&1
+sum=$(grep '^summary' "$TMP/l")
+echo "dds_request_to_first_batch runs=$(f runs) ok=$(f ok) median_ms=$(f latency_first_ms_median) p99_ms=$(f latency_first_ms_p99)"
+timeout 20 ddsperf -D 7 -i $((D + 2)) pong >/dev/null 2>&1 &
+PIDS+=($!)
+sleep 0.5
+timeout 20 ddsperf -D 5 -i $((D + 2)) ping 100Hz size 64 >"$TMP/ping" 2>&1
+# ddsperf ping prints per second "… 50% Xus 90% Yus 99% Zus …"; the last full second.
+line=$(grep ' 50% ' "$TMP/ping" | tail -1)
+pct() { echo "$line" | sed -n "s/.* $1% \([0-9.]*\)us.*/\1/p"; }
+echo "ddsperf_pingpong size=64 rtt_median_us=$(pct 50) rtt_p99_us=$(pct 99)"
+for p in "${PIDS[@]}"; do kill -TERM "$p" 2>/dev/null; wait "$p" 2>/dev/null; done
+PIDS=()
