@@ -684,7 +684,7 @@ static void write_progress_locked(srv_dds *d, const char *id, sl_sweep *sw,
         sl_sweep_get_progress(sw, &g);
         p.state = g.state == SL_SWEEP_DONE ? SL_DDS_DONE
                   : g.state == SL_SWEEP_CANCELED ? SL_DDS_CANCELED : SL_DDS_RUNNING;
-        p.state_name = (char *)sl_sweep_state_name(g.state);
+        p.state_name = (char *)state_word(p.state); /* "created" is announced as running */
         p.total = (uint32_t)g.total;
         p.done = (uint32_t)g.done;
         p.failed = (uint32_t)g.failed;

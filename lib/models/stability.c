@@ -86,6 +86,7 @@ enum {
     P_TORQUE_STEP,
     P_WHEEL_STEP,
     P_STEERING_RATIO,
+    P_WINDOW,
     P_COUNT
 };
 
@@ -156,6 +157,10 @@ static const sl_param params[] = {
     [P_STEERING_RATIO] = {"steering_ratio", "1", SL_REAL, 15, 1, 100, NULL, "input",
                           "wheel_angle: steering-wheel angle / road-wheel angle δ (not in the "
                           "paper; 15 chosen)"},
+    [P_WINDOW] = {"response_window_s", "s", SL_REAL, 10, 0.01, 1000, NULL, "input",
+                  "time after the step over which overshoot, peak and reaction time are "
+                  "sought, on the model's own statistics clock (independent of the output "
+                  "duration and rate; the model integrates to the longer of the two)"},
 };
 
 enum {
@@ -219,10 +224,12 @@ static const sl_quantity metrics[] = {
                             "damped frequency |Im λ|/2π of the least damped eigenvalue"},
     [M_CRITICAL_SPEED] = {"critical_speed_kph", "km/h",
                           "lowest speed in 1…300 km/h where max_real_eig_per_s crosses 0 (at "
-                          "this caster), to 0.01 km/h; NaN: none in 0…300 km/h"},
+                          "this caster), to 0.01 km/h; NaN: none in 1…300 km/h (the model is "
+                          "singular at 0)"},
     [M_MIN_CASTER] = {"min_caster_deg", "deg",
                       "exact minimum caster for stability at this speed (eigenvalues), to "
-                      "0.001°; NaN: no caster in −90…90° is stable"},
+                      "0.001°; NaN: no caster in −90…90° is stable; −90 (the lower end of "
+                      "the search): every caster in −90…90° is stable"},
     [M_MIN_CASTER_EQ8] = {"min_caster_eq8_deg", "deg",
                           "minimum caster by eq. 8 as printed (exact only for trail_factor 1, "
                           "I_z = m·a·b, no damping, linear_2dof, above the speed where it turns "
@@ -237,15 +244,17 @@ static const sl_quantity metrics[] = {
                     "wheel angle (wheel_angle) or per N·m of kingpin torque (kingpin_torque); "
                     "NaN when the integrated system is unstable"},
     [M_OVERSHOOT] = {"overshoot_pct", "%",
-                     "yaw-rate overshoot (peak/steady − 1)·100 within the run (the paper's "
-                     "Fig. 8 quotes peak/steady·100, i.e. 100 + this); 0 below 0.001 % "
+                     "yaw-rate overshoot (peak/steady − 1)·100 within response_window_s (the "
+                     "paper's Fig. 8 quotes peak/steady·100, i.e. 100 + this); 0 below 0.001 % "
                      "(integrator noise); NaN when unstable"},
     [M_PEAK_TIME] = {"peak_time_s", "s",
-                     "time of the yaw-rate peak (parabola through the frames); NaN when there "
-                     "is no overshoot or the system is unstable"},
+                     "time of the yaw-rate peak (zero of the yaw acceleration, cubic Hermite "
+                     "interpolation on the statistics clock); NaN when there is no overshoot or "
+                     "the system is unstable"},
     [M_REACTION_TIME] = {"reaction_time_s", "s",
-                         "first time the yaw rate reaches 90 % of its steady state (linear "
-                         "interpolation between frames); NaN if never or unstable"},
+                         "first time the yaw rate reaches 90 % of its steady state (cubic Hermite "
+                         "interpolation on the statistics clock); NaN if never within "
+                         "response_window_s or unstable"},
 };
 
 /* The vehicle in SI, resolved from the parameter vector. */
@@ -258,6 +267,7 @@ typedef struct veh {
     double xi;         /* total trail (eq. 5) */
     double f;          /* trail factor of eq. 4 */
     double idelta, c;  /* steering inertia and damping */
+    double max_mod;    /* largest |λ| of the last analysed system (sets the statistics step) */
     double gf, gr;     /* camber thrust "masses": axle camber force = g·a_y (eq. 1–2), kg */
 } veh;
 
@@ -327,7 +337,7 @@ static size_t state_matrix(const veh *w, int fixed, double *a)
 }
 
 typedef struct eig_summary {
-    double max_real, min_zeta, min_zeta_hz;
+    double max_real, min_zeta, min_zeta_hz, max_mod;
     int stable; /* max_real < −1e-9·max|λ|: a root on the axis (e.g. ξ = 0) counts unstable */
 } eig_summary;
 
@@ -355,6 +365,7 @@ static int analyse(const veh *w, int fixed, eig_summary *s, sl_error *err)
         }
     }
     s->stable = s->max_real < -1e-9 * max_mod;
+    s->max_mod = max_mod;
     return 0;
 }
 
@@ -563,13 +574,12 @@ typedef struct step_ctx {
     int input;
     double tq;        /* kingpin torque, N·m (kingpin_torque) */
     double delta_cmd; /* road-wheel angle, rad (wheel_angle) */
-    /* running statistics of the yaw rate (normalised by the steady state) */
+    /* running statistics of q = r / r_ss on the statistics clock */
     double r_ss;
     long n;
-    double prev_t, prev_q; /* the previous frame's time and normalised yaw rate */
-    double peak_q, peak_t, peak_prev_q, peak_next_q, peak_dt;
-    int peak_open; /* the next sample is the right neighbour of the current peak */
-    double reaction_t;
+    double prev_t, prev_q, prev_dq; /* the previous sample: time, q and dq/dt */
+    double peak_q, peak_t;          /* largest q so far (interpolated) and its time */
+    double reaction_t;              /* first time q = 0.9, NaN until then */
 } step_ctx;
 
 /* Right-hand side: the state is [β, r, δ, δ'] for kingpin_torque, [β, r] for wheel_angle. */
@@ -615,44 +625,86 @@ static int output(double t, const double y[], double *values, void *user_data)
     values[C_FRONT_FORCE] = f1;
     values[C_REAR_FORCE] = f2;
     values[C_ALIGNING] = -w->f * w->xi * w->c1 * alpha1;
-
-    /* statistics on q = r / r_ss */
-    double q = isfinite(s->r_ss) && s->r_ss != 0 ? x[1] / s->r_ss : 0;
-    if (s->peak_open) {
-        s->peak_next_q = q;
-        s->peak_open = 0;
-    }
-    if (s->n > 0 && isnan(s->reaction_t) && q >= 0.9 && s->prev_q < 0.9)
-        s->reaction_t = s->prev_t + (0.9 - s->prev_q) / (q - s->prev_q) * (t - s->prev_t);
-    if (s->n > 0 && q > s->peak_q) {
-        s->peak_q = q;
-        s->peak_t = t;
-        s->peak_prev_q = s->prev_q;
-        s->peak_dt = t - s->prev_t;
-        s->peak_next_q = NAN;
-        s->peak_open = 1;
-    }
-    s->prev_t = t;
-    s->prev_q = q;
-    s->n++;
+    (void)t;
     return 0;
 }
 
-/* Peak of the normalised yaw rate, refined by the parabola through the peak frame and its two
- * neighbours (when both exist); writes the peak value and its time. */
-static void refine_peak(const step_ctx *s, double *q, double *t)
+/* Cubic Hermite interpolant on one statistics interval of length h, s in [0, 1], from the end
+ * values q0, q1 and slopes d0, d1 (per second); writes the value and (if non-NULL) d/dt. */
+static double hermite(double q0, double d0, double q1, double d1, double h, double u,
+                      double *dq)
 {
-    *q = s->peak_q;
-    *t = s->peak_t;
-    if (isnan(s->peak_next_q) || !(s->peak_dt > 0))
+    double u2 = u * u, u3 = u2 * u;
+    if (dq)
+        *dq = ((6 * u2 - 6 * u) * q0 + (3 * u2 - 4 * u + 1) * h * d0 + (6 * u - 6 * u2) * q1 +
+               (3 * u2 - 2 * u) * h * d1) / h;
+    return (2 * u3 - 3 * u2 + 1) * q0 + (u3 - 2 * u2 + u) * h * d0 + (3 * u2 - 2 * u3) * q1 +
+           (u3 - u2) * h * d1;
+}
+
+#define BISECT_ITER 50
+
+/* One sample of the yaw-rate statistics at time t, state y (statistics clock). q = r/r_ss and
+ * dq/dt (from the right-hand side) at the sample and at the previous one define a cubic
+ * Hermite interpolant on the interval; the peak is where its slope turns from + to − (found by
+ * bisection on the slope), the reaction time where it first reaches 0.9 (bisection on the
+ * value). Interpolation error O(h⁴), h ≤ 1/(20 max|λ|), so far below the integrator's. */
+static void stats_push(step_ctx *s, double t, const double y[])
+{
+    if (!(isfinite(s->r_ss) && s->r_ss != 0))
         return;
-    double y0 = s->peak_prev_q, y1 = s->peak_q, y2 = s->peak_next_q;
-    double den = y0 - 2 * y1 + y2;
-    if (!(den < 0))
-        return;
-    double u = 0.5 * (y0 - y2) / den; /* vertex offset in steps, within [−1/2, 1/2] */
-    *q = y1 - 0.25 * (y0 - y2) * u;
-    *t = s->peak_t + u * s->peak_dt;
+    double x[4], dx[4];
+    if (s->input == IN_WHEEL_ANGLE) {
+        x[0] = y[0];
+        x[1] = y[1];
+        x[2] = s->delta_cmd;
+        x[3] = 0;
+    } else {
+        memcpy(x, y, sizeof x);
+    }
+    dynamics(&s->w, x, s->input == IN_TORQUE ? s->tq : 0, dx, NULL, NULL, NULL);
+    double q = x[1] / s->r_ss, dq = dx[1] / s->r_ss;
+    if (s->n > 0) {
+        double h = t - s->prev_t, q0 = s->prev_q, d0 = s->prev_dq;
+        if (q > s->peak_q) {
+            s->peak_q = q;
+            s->peak_t = t;
+        }
+        if (d0 > 0 && dq <= 0) { /* a local maximum inside (prev_t, t] */
+            double lo = 0, hi = 1, slope;
+            for (int i = 0; i < BISECT_ITER; i++) {
+                double mid = 0.5 * (lo + hi);
+                hermite(q0, d0, q, dq, h, mid, &slope);
+                if (slope > 0)
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            double u = 0.5 * (lo + hi), qp = hermite(q0, d0, q, dq, h, u, NULL);
+            if (qp > s->peak_q) {
+                s->peak_q = qp;
+                s->peak_t = s->prev_t + u * h;
+            }
+        }
+        if (isnan(s->reaction_t) && q0 < 0.9 && q >= 0.9) {
+            double lo = 0, hi = 1;
+            for (int i = 0; i < BISECT_ITER; i++) {
+                double mid = 0.5 * (lo + hi);
+                if (hermite(q0, d0, q, dq, h, mid, NULL) < 0.9)
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            s->reaction_t = s->prev_t + 0.5 * (lo + hi) * h;
+        }
+    } else {
+        s->peak_q = q;
+        s->peak_t = t;
+    }
+    s->prev_t = t;
+    s->prev_q = q;
+    s->prev_dq = dq;
+    s->n++;
 }
 
 /* Rejects combinations the ranges cannot: with camber_roll, the camber thrust of the load
@@ -673,6 +725,8 @@ static int check(const double *p, sl_error *err)
 }
 
 #define OVERSHOOT_NOISE 1e-5
+#define STATS_DT_MAX 0.01 /* s: coarsest statistics step */
+#define STATS_DT_MIN 1e-6 /* s: finest (bounds the sample count for very fast systems) */
 
 static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, double *m,
                sl_error *err)
@@ -714,7 +768,6 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
     s.r_ss = gain * u;
     s.reaction_t = NAN;
     s.peak_q = -INFINITY;
-    s.peak_next_q = NAN;
 
     size_t n = fixed ? 2 : 4;
     sl_ode *ode = NULL;
@@ -728,14 +781,40 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
         return rc;
     if ((rc = sl_ode_reset(ode, 0.0, y, opt, out, err)) != 0)
         goto cleanup;
-    if ((rc = sl_ode_stream(ode, opt, output, &s, y, values, out, err)) != 0)
-        goto cleanup;
+
+    /* Two clocks, merged (as nibble.c): frames at n / rate up to the output duration, and the
+     * statistics clock k·h up to response_window_s, h = min(STATS_DT_MAX, 1/(20 max|λ|)) of the
+     * integrated system, so the metrics depend on the parameters only. Each time is computed
+     * from its index, never accumulated; a time on both clocks is visited once. */
+    double hs = STATS_DT_MAX;
+    if (resp_sys.max_mod > 0)
+        hs = fmin(hs, 1.0 / (20 * resp_sys.max_mod));
+    hs = fmax(hs, STATS_DT_MIN);
+    long nframes = sl_frame_count(opt->duration_s, opt->sample_rate_hz);
+    long k1 = (long)floor(p[P_WINDOW] / hs + 1e-9);
+    long nf = 0, k = 0;
+    while (nf < nframes || k <= k1) {
+        double tf = nf < nframes ? sl_frame_time(nf, opt->sample_rate_hz) : INFINITY;
+        double ta = k <= k1 ? (double)k * hs : INFINITY;
+        double t = tf < ta ? tf : ta;
+        if ((rc = sl_ode_advance(ode, t, y, err)) != 0)
+            goto cleanup;
+        if (fabs(ta - t) <= 1e-12 * (1 + t)) {
+            stats_push(&s, ta, y);
+            k++;
+        }
+        if (fabs(tf - t) <= 1e-12 * (1 + t)) {
+            output(tf, y, values, &s);
+            if ((rc = sl_emit(out, tf, values)) != 0)
+                goto cleanup;
+            nf++;
+        }
+    }
 
     if (resp_stable && isfinite(gain))
         m[M_YAW_GAIN] = gain;
     if (resp_stable && isfinite(s.r_ss) && s.r_ss != 0) {
-        double pq, pt;
-        refine_peak(&s, &pq, &pt);
+        double pq = s.peak_q, pt = s.peak_t;
         /* below 0.001 % an "overshoot" is integrator noise on a monotone approach */
         int overshoots = pq > 1 + OVERSHOOT_NOISE;
         m[M_OVERSHOOT] = overshoots ? (pq - 1) * 100 : 0;

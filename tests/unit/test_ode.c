@@ -198,13 +198,70 @@ static void solver_failure(void **state)
     sl_ode_destroy(ode);
 }
 
+/* A model that breaks the frame contract by one frame either way. */
+static long short_by;
+static int miscount_run(const double *p, const sl_run_options *opt, sl_frame_out *out,
+                        double *metrics, sl_error *err)
+{
+    (void)p;
+    (void)err;
+    double v[TOY_NCH] = {0, 0};
+    long n = sl_frame_count(opt->duration_s, opt->sample_rate_hz) - short_by;
+    for (long k = 0; k < n; k++) {
+        int rc = sl_emit(out, sl_frame_time(k, opt->sample_rate_hz), v);
+        if (rc != 0)
+            return rc;
+    }
+    metrics[0] = 1;
+    return 0;
+}
+
+static void frame_contract(void **state)
+{
+    (void)state;
+    sl_model m = toy_model;
+    m.run = miscount_run;
+    double p[TOY_NPARAMS], metrics[TOY_NMETRICS];
+    sl_params_defaults(&m, p);
+    sl_run_options opt;
+    sl_run_options_init(&opt, &m);
+    sl_error err;
+    short_by = 0;
+    assert_int_equal(sl_run(&m, p, &opt, NULL, metrics, &err), 0);
+    short_by = 1; /* one frame too few */
+    assert_int_equal(sl_run(&m, p, &opt, NULL, metrics, &err), SL_ESOLVER);
+    assert_non_null(strstr(err.message, "emitted 100 of the 101 frames"));
+    assert_true(isnan(metrics[0]));
+    short_by = -1; /* one frame too many */
+    assert_int_equal(sl_run(&m, p, &opt, NULL, metrics, &err), SL_ESOLVER);
+    assert_non_null(strstr(err.message, "more than the 101 frames"));
+}
+
+static void wall_limit_bounds(void **state)
+{
+    (void)state;
+    double p[TOY_NPARAMS], metrics[TOY_NMETRICS];
+    sl_params_defaults(&toy_model, p);
+    sl_run_options opt;
+    sl_run_options_init(&opt, &toy_model);
+    sl_error err;
+    opt.max_wall_s = 1e300; /* would overflow time_t in the deadline */
+    assert_int_equal(sl_run(&toy_model, p, &opt, NULL, metrics, &err), SL_EPARAM);
+    assert_string_equal(err.param, "max_wall_s");
+    opt.max_wall_s = INFINITY;
+    assert_int_equal(sl_run(&toy_model, p, &opt, NULL, metrics, &err), SL_EPARAM);
+    opt.max_wall_s = 3600; /* a generous limit lets the run finish */
+    assert_int_equal(sl_run(&toy_model, p, &opt, NULL, metrics, &err), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(oscillator_closed_form), cmocka_unit_test(robertson_reference),
         cmocka_unit_test(frame_counts),           cmocka_unit_test(channel_subset),
         cmocka_unit_test(limits),                 cmocka_unit_test(cancellation),
-        cmocka_unit_test(solver_failure),
+        cmocka_unit_test(solver_failure),         cmocka_unit_test(frame_contract),
+        cmocka_unit_test(wall_limit_bounds),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
