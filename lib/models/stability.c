@@ -726,7 +726,7 @@ static int check(const double *p, sl_error *err)
 
 #define OVERSHOOT_NOISE 1e-5
 #define STATS_DT_MAX 0.01 /* s: coarsest statistics step */
-#define STATS_DT_MIN 1e-6 /* s: finest (bounds the sample count for very fast systems) */
+#define STATS_MAX_SAMPLES 200000.0 /* bounds the statistics step below by window / this */
 
 static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, double *m,
                sl_error *err)
@@ -783,13 +783,13 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
         goto cleanup;
 
     /* Two clocks, merged (as nibble.c): frames at n / rate up to the output duration, and the
-     * statistics clock k·h up to response_window_s, h = min(STATS_DT_MAX, 1/(20 max|λ|)) of the
-     * integrated system, so the metrics depend on the parameters only. Each time is computed
+     * statistics clock k·h up to response_window_s, h = 1/(20 max|λ|) of the integrated system,
+     * clamped to [window / STATS_MAX_SAMPLES, STATS_DT_MAX], so the metrics depend on the parameters only. Each time is computed
      * from its index, never accumulated; a time on both clocks is visited once. */
     double hs = STATS_DT_MAX;
     if (resp_sys.max_mod > 0)
         hs = fmin(hs, 1.0 / (20 * resp_sys.max_mod));
-    hs = fmax(hs, STATS_DT_MIN);
+    hs = fmax(hs, p[P_WINDOW] / STATS_MAX_SAMPLES);
     long nframes = sl_frame_count(opt->duration_s, opt->sample_rate_hz);
     long k1 = (long)floor(p[P_WINDOW] / hs + 1e-9);
     long nf = 0, k = 0;
