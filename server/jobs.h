@@ -33,8 +33,8 @@ int srv_jobs_limit(const srv_jobs *jobs, sl_request *req, sl_error *err);
 /* Queues a run of req (copied). With a stream, frames go there (the job takes a writer
  * reference). on_done(arg), when given, is called on the worker once the job has finished
  * (its state final). On success *out is a reference for the caller (srv_job_unref).
- * Errors: SL_EBUSY (queue full), SL_ENOMEM, and 503 while the daemon stops (SL_ENOMEM code
- * with a message). */
+ * Errors: SL_EBUSY (queue full or the pool stopping), SL_ENOMEM. (Refusing work while the
+ * daemon stops is the interfaces' business: routes.c answers 503.) */
 int srv_jobs_start(srv_jobs *jobs, const sl_request *req, srv_stream *stream,
                    void (*on_done)(void *), void *arg, srv_job **out, sl_error *err);
 

@@ -176,12 +176,12 @@ static const struct option_row {
     {"--log-level", "STEERLABD_LOG_LEVEL", OPT_LEVEL, F(log_level), 0, "info",
      "debug, info, warn or error"},
     {"--dds-domain", "STEERLABD_DDS_DOMAIN", OPT_INT, F(dds_domain), 0, "0",
-     "DDS domain id (DDS is not built yet: accepted and ignored)"},
+     "DDS domain id (accepted and ignored in a build without DDS)"},
     {"--dds-config", "STEERLABD_DDS_CONFIG", OPT_STR, F(dds_config),
      sizeof(((srv_config *)0)->dds_config), "deploy/cyclonedds/loopback.xml",
-     "Cyclone DDS configuration file (DDS is not built yet)"},
+     "Cyclone DDS configuration file (CYCLONEDDS_URI wins; see server/dds.h)"},
     {"--no-dds", "STEERLABD_NO_DDS", OPT_FLAG, F(no_dds), 0, "off",
-     "do not join DDS (DDS is not built yet: always the case)"},
+     "do not join DDS (always the case in a build without DDS)"},
 #undef F
 };
 
@@ -309,8 +309,12 @@ static int set_option(srv_config *c, const struct option_row *o, const char *v, 
     }
     }
 bad:
-    fprintf(stderr, "steerlabd: %s %s = '%s' is not valid: %s (default %s)\n", who,
-            who[0] == '-' ? "" : o->flag, v, o->help, o->def[0] ? o->def : "none");
+    if (who[0] == '-')
+        fprintf(stderr, "steerlabd: %s = '%s' is not valid: %s (default %s)\n", who, v, o->help,
+                o->def[0] ? o->def : "none");
+    else
+        fprintf(stderr, "steerlabd: %s (%s) = '%s' is not valid: %s (default %s)\n", who,
+                o->flag, v, o->help, o->def[0] ? o->def : "none");
     return -1;
 }
 
@@ -437,9 +441,12 @@ int main(int argc, char **argv)
     srv_http_quiesce(&app);
     srv_dds_stop(dds, cfg.grace_s); /* its own runs: grace, then canceled */
     dds = NULL;
+    /* Runs and sweeps share the grace period. */
     double left = cfg.grace_s - (srv_now() - t_stop);
-    if (srv_jobs_wait_idle(app.jobs, left > 0 ? left : 0) != 0 ||
-        (app.sweeps && srv_sweeps_wait_idle(app.sweeps, 0.01) != 0)) {
+    int busy = srv_jobs_wait_idle(app.jobs, left > 0 ? left : 0);
+    left = cfg.grace_s - (srv_now() - t_stop);
+    busy |= srv_sweeps_wait_idle(app.sweeps, left > 0 ? left : 0);
+    if (busy) {
         srv_log(SRV_LOG_WARN, "grace_expired", "action=cancel");
         if (app.sweeps)
             srv_sweeps_cancel_all(app.sweeps);

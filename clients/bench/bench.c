@@ -21,6 +21,7 @@
  *
  * Every participant reads CYCLONEDDS_URI; unset, the loopback configuration of the source
  * tree is used. */
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -32,6 +33,16 @@
 
 #define MAX_RUNS 256
 #define MAX_PARAMS 160
+
+/* SIGTERM/SIGINT during a stall: leave at once, but through sl_ddsc_destroy, so the daemon
+ * sees this participant's reader go away now rather than when its lease expires. */
+static volatile sig_atomic_t stop_requested;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    stop_requested = 1;
+}
 
 static void usage(void)
 {
@@ -295,8 +306,12 @@ static int cmd_run(int argc, char **argv, int domain)
                 fflush(stdout);
                 struct timespec ts = {.tv_sec = (time_t)stall_for,
                                       .tv_nsec = (long)((stall_for - (double)(time_t)stall_for) * 1e9)};
-                nanosleep(&ts, NULL);
+                nanosleep(&ts, NULL); /* a signal ends it early */
             }
+        }
+        if (stop_requested) {
+            printf("stopped by signal\n");
+            goto done;
         }
         pumped = sl_ddsc_pump(c, ptrs, n, timeout, 0, csv.f ? csv_frame : NULL, &csv);
     }
@@ -548,6 +563,12 @@ int main(int argc, char **argv)
         return 2;
     }
     setvbuf(stdout, NULL, _IOLBF, 0);
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal; /* no SA_RESTART: a sleep returns early */
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGINT, &sa, NULL);
     if (strcmp(argv[1], "run") == 0)
         return cmd_run(argc - 1, argv + 1, domain);
     if (strcmp(argv[1], "sweep") == 0)

@@ -6,11 +6,11 @@
 #   2. latency from RunRequest written to first FrameBatch received (200 sequential `pull`
 #      runs, median and p99) beside the `ddsperf ping`/`pong` round-trip time.
 # Prints `key=value` figures; never fails on a figure (benches measure, tests assert).
-# Environment: STEERLABD, BENCH (built binaries), SOURCE_DIR; DDS domain 200.
+# Environment: STEERLABD, BENCH (built binaries), SOURCE_DIR; DDS domains 40 to 42.
 set -u
 SOURCE_DIR=${SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
 export CYCLONEDDS_URI=file://$SOURCE_DIR/deploy/cyclonedds/loopback.xml
-D=200
+D=40
 TMP=$(mktemp -d)
 PIDS=()
 trap 'for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null; done; rm -rf "$TMP"' EXIT

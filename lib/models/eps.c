@@ -48,8 +48,11 @@
  * inertias, the current limit, the supply voltage, the presliding stiffness of the dry
  * frictions, and where the assist acts (on the column below the torsion bar, Table 1 order).
  *
- * Frames: t is time. Metrics are taken over the last full input period for a sine input
- * (the first period is the start-up transient), over the whole run otherwise. */
+ * Frames: t is time. Metrics are taken on the model's own statistics clock (analysis_rate_hz),
+ * over input period stats_settle_periods + 1 for a sine input (default: the second period; the
+ * first is the start-up transient), over [0, stats_duration_s] otherwise — fixed by the
+ * parameters, never by the output duration or rate; the model integrates to the longer of the
+ * window and the output duration. */
 #include <math.h>
 #include <string.h>
 
@@ -91,6 +94,7 @@ enum {
     P_RFDRY, P_MR, P_RFVISC, P_RP,
     P_LARM, P_KTIRE, P_CTR, P_TFDRY, P_TFVISC, P_KTR, P_MW,
     P_LAW, P_STATIC_RATIO, P_PRE_M, P_PRE_RAD, P_VS_M, P_VS_RAD, P_VREG_M, P_VREG_RAD, P_ZETA,
+    P_SETTLE, P_STATS_DUR, P_STATS_RATE,
     P_COUNT
 };
 
@@ -175,17 +179,23 @@ static const sl_param params[] = {
              "R, armature resistance (Table 2)"},
     [P_GI] = {"current_ki_v_per_as", "V/(A·s)", SL_REAL, 1, 0, 1e6, NULL, "motor",
               "mGi, integral gain of the current controller (Table 2)"},
-    [P_GP] = {"current_kp_v_per_a", "V/A", SL_REAL, 10, 0, 1e4, NULL, "motor",
-              "mGp, proportional gain of the current controller (Table 2)"},
-    [P_L] = {"armature_inductance_h", "H", SL_REAL, 7.5e-5, 1e-7, 1, NULL, "motor",
-             "L, armature inductance (Table 2)"},
+    [P_GP] = {"current_kp_v_per_a", "V/A", SL_REAL, 10, 0, 100, NULL, "motor",
+              "mGp, proportional gain of the current controller (Table 2); at most 100 "
+              "(10× Table 2): above a few hundred V/A the PI output rides the supply limit and "
+              "the conditional-integration switch makes the right-hand side a high-gain "
+              "discontinuity that CVODE fails on (1000 V/A fails, eps.md)"},
+    [P_L] = {"armature_inductance_h", "H", SL_REAL, 7.5e-5, 1e-6, 1, NULL, "motor",
+             "L, armature inductance (Table 2); at least 1 µH: at 0.1 µH the current loop "
+             "(Kp/L = 1e8 1/s) makes CVODE fail (eps.md)"},
     [P_VSUP] = {"supply_voltage_v", "V", SL_REAL, 12, 0.1, 1000, NULL, "motor",
                 "limit of the controller's output voltage (not given; 12 V vehicle supply)"},
     [P_G] = {"worm_ratio", "1", SL_REAL, 26, 1, 200, NULL, "motor",
              "G, worm gear ratio (§4 and Table 2)"},
-    [P_KWG] = {"worm_stiffness_nm_per_rad", "N·m/rad", SL_REAL, 700, 1e-3, 1e9, NULL, "motor",
+    [P_KWG] = {"worm_stiffness_nm_per_rad", "N·m/rad", SL_REAL, 700, 1e-3, 1e5, NULL, "motor",
                "Kwg, worm tooth stiffness; Table 2 prints 700·π/180 N·m/deg, which is "
-               "700 N·m/rad"},
+               "700 N·m/rad. At most 1e5: the motor-on-teeth mode √(Kwg/Im) is lightly damped "
+               "and BDF must resolve it, ~180,000 steps per simulated second at 1e5 (1e9 took "
+               "1.17 M steps for 0.05 s; eps.md)"},
     [P_KWG_SIDE] = {"worm_stiffness_side", "", SL_CHOICE, SIDE_MOTOR, 0, 1, side_choices,
                     "motor",
                     "shaft the tooth stiffness is referred to: motor (worm) shaft — stable, the "
@@ -259,12 +269,28 @@ static const sl_param params[] = {
                 "LuGre Stribeck velocity (rack, tyres)"},
     [P_VS_RAD] = {"stribeck_rad_per_s", "rad/s", SL_REAL, 1e-2, 1e-7, 100, NULL, "friction",
                   "LuGre Stribeck velocity (handwheel, motor)"},
-    [P_VREG_M] = {"regularisation_m_per_s", "m/s", SL_REAL, 1e-4, 1e-8, 10, NULL, "friction",
-                  "coulomb/tanh: velocity at which the dry level is reached (rack, tyres)"},
-    [P_VREG_RAD] = {"regularisation_rad_per_s", "rad/s", SL_REAL, 1e-3, 1e-8, 100, NULL,
-                    "friction", "coulomb/tanh: the same for the handwheel and the motor"},
+    [P_VREG_M] = {"regularisation_m_per_s", "m/s", SL_REAL, 1e-4, 1e-6, 10, NULL, "friction",
+                  "coulomb/tanh: velocity at which the dry level is reached (rack, tyres); at "
+                  "least 1e-6: narrower bands make the friction a near-discontinuity that CVODE "
+                  "fails on (1e-7 and 1e-8 do, eps.md)"},
+    [P_VREG_RAD] = {"regularisation_rad_per_s", "rad/s", SL_REAL, 1e-3, 1e-6, 100, NULL,
+                    "friction", "coulomb/tanh: the same for the handwheel and the motor (at "
+                    "least 1e-6, for the same reason)"},
     [P_ZETA] = {"bristle_damping_ratio", "1", SL_REAL, 0.5, 0, 10, NULL, "friction",
                 "LuGre σ1 = 2ζ·sqrt(σ0·m) with m the element's own mass or inertia"},
+    [P_SETTLE] = {"stats_settle_periods", "1", SL_INTEGER, 1, 0, 20, NULL, "analysis",
+                  "sine input: the metrics are taken over input period n + 1, i.e. from n/f to "
+                  "(n + 1)/f, after n start-up periods (default 1: the first period is the "
+                  "start-up transient); the model integrates to the window's end whatever the "
+                  "output duration"},
+    [P_STATS_DUR] = {"stats_duration_s", "s", SL_REAL, 4, 1e-3, 1e4, NULL, "analysis",
+                     "step, ramp and table inputs: the metrics are taken from 0 to this time "
+                     "(the model integrates to it whatever the output duration); unused for a "
+                     "sine"},
+    [P_STATS_RATE] = {"analysis_rate_hz", "Hz", SL_REAL, 1000, 10, 1e5, NULL, "analysis",
+                      "rate of the model's own statistics clock (peaks, loop area, zero "
+                      "crossings, on-centre regression), independent of the output rate; "
+                      "1000 Hz gives 64 samples per on-centre branch at 0.5 Hz"},
 };
 
 enum {
@@ -331,7 +357,8 @@ static const sl_quantity metrics[] = {
                  "peak |handwheel angle| / peak |mean road-wheel angle| (Chart 4: ≈ 20)"},
     [M_HYST] = {"hysteresis_area_deg_nm", "deg·N·m",
                 "area of the loop of handwheel angle vs torsion-bar torque over one period "
-                "(Chart 7); NaN unless the input is a sine run for at least one period"},
+                "(Chart 7; the period after stats_settle_periods); NaN unless the input is a "
+                "handwheel-angle sine"},
     [M_HYST_DRIVER] = {"hysteresis_area_driver_deg_nm", "deg·N·m",
                        "the same loop with the handwheel (driver) torque"},
     [M_WIDTH] = {"hysteresis_width_nm", "N·m",
@@ -359,8 +386,8 @@ typedef struct eps_ctx {
     double jh, kts, cts, klc, clc, jc;
     double mr, rp, larm, ktire, ctr, ktr, mw;
     sl_friction f_hw, f_m, f_r, f_t;
-    /* running statistics over the analysis window */
-    double t_win;
+    /* running statistics over the analysis window [t_win, t_end] */
+    double t_win, t_end;
     int have_prev;
     double prev_th, prev_tb, prev_hw;
     double pk_pin, pk_motor, pk_drv, pk_tb, pk_cur, pk_worm, pk_th, pk_delta, pk_rf, pk_tr;
@@ -582,13 +609,10 @@ static void peak(double *p, double v)
         *p = fabs(v);
 }
 
-/* Updates the window statistics with one frame (peaks, loop areas, zero crossings, the
- * on-centre regression). */
-static void accumulate(eps_ctx *c, double t, const eps_aux *a, double motor, double cur,
-                       double delta)
+/* Updates the window statistics with one sample of the statistics clock (peaks, loop areas,
+ * zero crossings, the on-centre regression). */
+static void accumulate(eps_ctx *c, const eps_aux *a, double motor, double cur, double delta)
 {
-    if (t < c->t_win - 1e-9)
-        return;
     double th = a->th / DEG;
     peak(&c->pk_pin, a->tpin);
     peak(&c->pk_motor, motor);
@@ -658,8 +682,17 @@ static int output(double t, const double y[], double *v, void *user_data)
     v[C_SPEED] = a.speed;
     v[C_ENERGY] = stored_energy(c, &a, y);
     v[C_WORK] = y[Y_WIN];
-    accumulate(c, t, &a, motor, cur, 0.5 * (v[C_WHEEL_L] + v[C_WHEEL_R]));
     return 0;
+}
+
+/* One sample of the statistics clock at t (inside the window). */
+static void stats_push(eps_ctx *c, double t, const double y[])
+{
+    eps_aux a;
+    evaluate(c, t, y, &a);
+    double cur = c->variant == V_ELECTRIC ? y[Y_I] : a.icmd;
+    double delta = 0.5 * (y[Y_XWL] + y[Y_XWR]) / c->larm / DEG;
+    accumulate(c, &a, c->kt * cur, cur, delta);
 }
 
 /* One friction element from the shared law settings; `mass` sets LuGre's bristle damping. */
@@ -781,9 +814,12 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
     if (rc != 0)
         return rc;
     double period = 1.0 / c.freq;
-    c.t_win = (c.shape == SH_SINE && opt->duration_s >= period - 1e-9)
-                  ? opt->duration_s - period
-                  : 0.0;
+    /* The statistics window is fixed by the parameters, never by the output duration: input
+     * period n + 1 of a sine (n = stats_settle_periods), or [0, stats_duration_s]. */
+    int sine = c.shape == SH_SINE;
+    double fa = p[P_STATS_RATE];
+    c.t_win = sine ? p[P_SETTLE] * period : 0.0;
+    c.t_end = sine ? (p[P_SETTLE] + 1) * period : p[P_STATS_DUR];
 
     double y[Y_COUNT] = {0}, values[C_COUNT];
     sl_ode *ode = NULL;
@@ -801,9 +837,31 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
     rc = sl_ode_set_max_step(ode, hmax, err);
     if (rc != 0)
         goto cleanup;
-    rc = sl_ode_stream(ode, opt, output, &c, y, values, out, err);
-    if (rc != 0)
-        goto cleanup;
+    /* Two clocks, merged (as nibble.c): frames at n / rate up to the output duration,
+     * statistics samples at k / analysis_rate_hz from t_win to t_end. Each time is computed
+     * from its index, never accumulated; a time on both clocks is visited once. */
+    long nframes = sl_frame_count(opt->duration_s, opt->sample_rate_hz);
+    long k0 = (long)ceil(c.t_win * fa - 1e-9), k1 = (long)floor(c.t_end * fa + 1e-9);
+    long n = 0, k = k0;
+    while (n < nframes || k <= k1) {
+        double tf = n < nframes ? sl_frame_time(n, opt->sample_rate_hz) : INFINITY;
+        double ta = k <= k1 ? (double)k / fa : INFINITY;
+        double t = tf < ta ? tf : ta;
+        rc = sl_ode_advance(ode, t, y, err);
+        if (rc != 0)
+            goto cleanup;
+        if (fabs(ta - t) <= 1e-12 * (1 + t)) {
+            stats_push(&c, ta, y);
+            k++;
+        }
+        if (fabs(tf - t) <= 1e-12 * (1 + t)) {
+            output(tf, y, values, &c);
+            rc = sl_emit(out, tf, values);
+            if (rc != 0)
+                goto cleanup;
+            n++;
+        }
+    }
 
     m[M_PINION] = c.pk_pin;
     m[M_TABLE2] = c.pk_motor;
@@ -813,7 +871,7 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
     m[M_CURRENT] = c.pk_cur;
     m[M_SHARE] = c.pk_pin > 0 ? c.pk_worm / c.pk_pin : NAN;
     m[M_RATIO] = c.pk_delta > 0 ? c.pk_th / c.pk_delta : NAN;
-    int loop = c.shape == SH_SINE && c.kind == IN_ANGLE && opt->duration_s >= period - 1e-9;
+    int loop = sine && c.kind == IN_ANGLE;
     m[M_HYST] = loop ? fabs(c.area) : NAN;
     m[M_HYST_DRIVER] = loop ? fabs(c.area_drv) : NAN;
     m[M_WIDTH] = loop && c.n_up > 0 && c.n_down > 0 ? fabs(c.t_up - c.t_down) : NAN;
@@ -845,7 +903,7 @@ const sl_model sl_model_eps = {
            "stiffness and dry/viscous friction, left and right. Input: handwheel angle or "
            "torque (sine, step, ramp, table); vehicle speed constant or ramped. Dry frictions "
            "use a selectable law (LuGre by default, so they stick). t is time; metrics are "
-           "taken over the last input period of a sine. Table 2's 'total torque at pinion' is "
+           "taken over a fixed input period of a sine (stats_settle_periods), on the model's own statistics clock. Table 2's 'total torque at pinion' is "
            "reproduced as table2_torque_nm (the peak motor torque, ≈ pinion torque / G); see "
            "lib/models/eps.md.",
     .source = "Mohsina, Dubal, Salunkhe, Lanka: Effect of rack friction, column friction and "

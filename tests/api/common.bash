@@ -23,7 +23,8 @@ trap cleanup EXIT
 start_daemon() {
   local pf=$TMP/port.$RANDOM
   LOG=$TMP/steerlabd.$RANDOM.log
-  "$STEERLABD" --listen 127.0.0.1:0 --port-file "$pf" "$@" 2>"$LOG" &
+  # --no-dds: HTTP tests must not answer the DDS tests' requests on the same domain
+  "$STEERLABD" --listen 127.0.0.1:0 --port-file "$pf" --no-dds "$@" 2>"$LOG" &
   PID=$!
   PIDS+=("$PID")
   for _ in $(seq 1 200); do

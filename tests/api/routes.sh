@@ -5,6 +5,22 @@
 # Content-Length and by counting a chunked body), 422 (range, consistency, limits), 499,
 # 501/503 where they apply, CORS, HEAD, /metrics and /healthz contents.
 . "$(dirname "$0")/common.bash"
+# operations: --help, bad flags and variables, the DDS flags (accepted)
+check "--help exits 0 and documents the DDS flags" bash -c "'$STEERLABD' --help | grep -q -- '--dds-domain'"
+"$STEERLABD" --workers 0 2>"$TMP/e"; rc=$?
+check "--workers 0 is refused with exit 2 naming the flag" bash -c "[ $rc = 2 ] && grep -q -- '--workers' '$TMP/e'"
+STEERLABD_QUEUE=abc "$STEERLABD" 2>"$TMP/e"; rc=$?
+check "a bad STEERLABD_QUEUE is refused with exit 2 naming it" bash -c "[ $rc = 2 ] && grep -q STEERLABD_QUEUE '$TMP/e'"
+"$STEERLABD" --bogus 2>"$TMP/e"; rc=$?
+check "an unknown flag is refused with exit 2" test "$rc" = 2
+start_daemon --dds-domain 3 --dds-config /nonexistent.xml --no-dds
+expect_status "DDS flags are accepted" 200 GET /healthz
+stop_daemon
+STEERLABD_MAX_BODY=4096 start_daemon --cors-origins "http://dash.example" --max-samples 100000 \
+             --max-wall 30 --max-steps 50000000
+pad=$(head -c 8000 /dev/zero | tr '\0' ' ')
+expect_status "STEERLABD_MAX_BODY from the environment applies (413)" 413 POST /v1/runs "{}$pad"
+stop_daemon
 start_daemon --cors-origins "http://dash.example" --max-body 4096 --max-samples 100000 \
              --max-wall 30 --max-steps 50000000
 

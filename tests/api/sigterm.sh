@@ -51,7 +51,8 @@ check "log: grace expired" grep -q 'msg=grace_expired' "$LOG"
 start_daemon --grace 1
 SPEC=$(curl -s --max-time 10 "$URL/v1/models/$M" | jq -c '
   [.params[] | select(.kind == "real" and .max > .min)][0] as $p |
-  {model: .name, design: {type: "lhs", samples: 400, seed: 7, factors: {($p.name): [$p.min, $p.max]}}}')
+  {model: .name, output: {duration_s: (100000 / .default_sample_rate_hz)},
+   design: {type: "lhs", samples: 400, seed: 7, factors: {($p.name): [$p.min, $p.max]}}}')
 code=$(http POST /v1/sweeps "$SPEC")
 if [ "$code" = 501 ]; then ok "sweeps not built (501): skipped"; else
   check "sweep accepted (202)" test "$code" = 202
@@ -62,6 +63,19 @@ if [ "$code" = 501 ]; then ok "sweeps not built (501): skipped"; else
   took=$(echo "$(date +%s.%N) - $t0" | bc)
   check "SIGTERM during a sweep exits 0 (after ${took}s)" test "$rc" = 0
   check "the sweep ended (done or canceled) before exit" grep -Eq "msg=sweep id=$S .*state=(done|canceled)" "$LOG"
+fi
+
+# 4. a sweep that fits in the grace period finishes before the daemon exits
+start_daemon --grace 30
+SPEC=$(curl -s --max-time 10 "$URL/v1/models/$M" | jq -c '
+  [.params[] | select(.kind == "real" and .max > .min)][0] as $p |
+  {model: .name, design: {type: "lhs", samples: 40, seed: 7, factors: {($p.name): [$p.min, $p.max]}}}')
+code=$(http POST /v1/sweeps "$SPEC")
+if [ "$code" = 202 ]; then
+  S=$(jq -r .id "$TMP/body")
+  stop_daemon; rc=$?
+  check "SIGTERM with a short sweep exits 0" test "$rc" = 0
+  check "the short sweep finished done within the grace" grep -Eq "msg=sweep id=$S .*state=done" "$LOG"
 fi
 check "no sanitizer report" bash -c "! grep -q 'Sanitizer' $TMP/*.log"
 finish

@@ -77,7 +77,8 @@ check "analyses CSV" grep -q '^metric,factor,effect' "$TMP/body"
 # progress while running, then DELETE (a long sweep of the first model)
 M0=$(jq -r '.models[0].name' "$TMP/models")
 spec=$(jq -c '.models[0] | [.params[] | select(.kind == "real" and .max > .min)][0] as $p |
-  {model: .name, design: {type: "lhs", samples: 400, seed: 1, factors: {($p.name): [$p.min, $p.max]}}}' "$TMP/models")
+  {model: .name, output: {duration_s: (100000 / .default_sample_rate_hz)},
+   design: {type: "lhs", samples: 400, seed: 1, factors: {($p.name): [$p.min, $p.max]}}}' "$TMP/models")
 expect_status "long sweep accepted" 202 POST /v1/sweeps "$spec"
 S=$(jq -r .id "$TMP/body")
 sleep 0.5

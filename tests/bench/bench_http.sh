@@ -20,7 +20,7 @@ trap 'for p in "${PIDS[@]}"; do kill -KILL "$p" 2>/dev/null; done; rm -rf "$TMP"
 
 start_daemon() { # start_daemon FLAGS… → PORT, PID
   rm -f "$TMP/port"
-  "$STEERLABD" --listen 127.0.0.1:0 --port-file "$TMP/port" --log-level warn "$@" 2>>"$TMP/d.log" &
+  "$STEERLABD" --listen 127.0.0.1:0 --port-file "$TMP/port" --log-level warn --no-dds "$@" 2>>"$TMP/d.log" &
   PID=$!
   PIDS+=("$PID")
   for _ in $(seq 1 200); do [ -s "$TMP/port" ] && break; sleep 0.05; done
@@ -29,7 +29,7 @@ start_daemon() { # start_daemon FLAGS… → PORT, PID
 stop_daemon() { kill -TERM "$PID"; wait "$PID"; }
 hwm_kb() { awk '/^VmHWM/ {print $2}' "/proc/$1/status"; }
 
-echo "== steerlabd HTTP bench ($(nproc) cores) =="
+echo "== steerlabd HTTP bench ($(nproc) cores; load average before: $(cut -d' ' -f1-3 /proc/loadavg)) =="
 start_daemon
 curl -s "http://127.0.0.1:$PORT/v1/models" >"$TMP/models"
 M=$(jq -r '.models | min_by(.default_duration_s * .default_sample_rate_hz) | .name' "$TMP/models")
@@ -91,21 +91,23 @@ printf '  median %s ms, max %s ms\n' "$(printf '%s\n' "${lats[@]}" | sort -g | a
   "$(printf '%s\n' "${lats[@]}" | sort -g | tail -1)"
 stop_daemon
 
-# sweeps: 1 versus 2 workers, same LHS of the first model
-SPEC=$(jq -c '.models[0] | [.params[] | select(.kind == "real" and .max > .min)][0:3] as $p |
-  {model: .name, design: {type: "lhs", samples: 200, seed: 3,
-                          factors: ($p | map({(.name): [.min + 0.4 * (.max - .min), .min + 0.6 * (.max - .min)]}) | add)}}' "$TMP/models")
+# sweeps: 1 versus 2 workers on 400 identical cases of the first model (uniform case cost, so
+# the figure is the executor's scaling, not one slow case's critical path)
+SPEC=$(jq -c '.models[0] | [.params[] | select(.kind == "real")][0] as $p |
+  {model: .name, output: {duration_s: (3 * .default_duration_s)},
+   design: {type: "cases", cases: [range(400) | {($p.name): $p.default}]}}' "$TMP/models")
 for w in 1 2; do
   start_daemon --workers "$w"
   id=$(curl -s -d "$SPEC" "http://127.0.0.1:$PORT/v1/sweeps" | jq -r .id)
   for _ in $(seq 1 6000); do
     st=$(curl -s "http://127.0.0.1:$PORT/v1/sweeps/$id" | jq -r .sweep.state)
     [ "$st" = done ] || [ "$st" = canceled ] && break
-    sleep 0.1
+    sleep 0.2
   done
   el=$(curl -s "http://127.0.0.1:$PORT/v1/sweeps/$id" | jq -r .progress.elapsed_s)
   eval "el$w=$el"
-  printf 'sweep %s lhs 200 cases, %s worker(s): %.3f s = %.1f cases/s\n' "$M0" "$w" "$el" "$(echo "200 / $el" | bc -l)"
+  printf 'sweep %s, 400 identical cases (3x default duration), %s worker(s): %.3f s = %.1f cases/s\n' "$M0" "$w" "$el" "$(echo "400 / $el" | bc -l)"
   stop_daemon
 done
 printf 'sweep speed-up 2 workers vs 1: %.2fx\n' "$(echo "$el1 / $el2" | bc -l)"
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg) (other processes on these cores skew every figure)"

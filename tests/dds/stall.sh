@@ -26,7 +26,11 @@ grep -q '^stalled after_batches' "$TMP/s" && ok "reader stalled after $(field af
 grep -q 'job id=r-1 model=stability state=failed .*code=io_error' "$LOG" &&
   ok "stalled reader's run failed with io_error while the reader still stalled ($(echo "$t2 - $t0 + 1" | bc) s after it stalled); worker released" ||
   bad "stalled run did not fail: $(grep 'r-1' "$LOG" | tail -2)"
+# SIGTERM: the bench leaves cleanly (deletes its participant), so the daemon drops the
+# stalled reader at once instead of after its lease (10 s).
 kill -TERM "$s" 2>/dev/null; wait "$s" 2>/dev/null
+grep -q '^stopped by signal' "$TMP/s" && ok "stalled bench left on SIGTERM" || bad "stalled bench did not stop cleanly: $(tail -c 300 "$TMP/s")"
+sleep 0.5
 bench status --timeout 2
 grep -q 'request=stalled-0 .*state=failed .*error=io_error message="FrameBatch writes of stalled-0 were blocked for 2 s' "$TMP/out" &&
   ok "its RunStatus says so: failed, io_error, 'FrameBatch writes … blocked for 2 s'" || bad "RunStatus of stalled-0: $(grep stalled-0 "$TMP/out")"

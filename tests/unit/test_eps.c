@@ -343,6 +343,135 @@ static void dry_friction_sticks(void **state)
     assert_false(d > 0.05 && swing > 1000);
 }
 
+/* Metrics depend on the parameters only (statistics on the model's own clock, window fixed by
+ * stats_settle_periods): the defaults at output rates 10, 50 and 200 Hz and output durations
+ * 1 s and 4 s give every metric equal to 1e-6 relative (+1e-9 absolute; CVODE's first-step
+ * estimate depends on the first output time, so the integrator paths differ at rtol 1e-9).
+ * Before the fix the hysteresis area read 928.8 deg·N·m at 10 Hz against 935.3 at 200 Hz and
+ * the on-centre gradient was NaN at 10 Hz. Angle sine (electric) and a torque step. */
+static void metrics_independent_of_frames(void **state)
+{
+    (void)state;
+    const sl_model *m = eps();
+    const double rates[] = {10, 50, 200}, durations[] = {1, 4};
+    const char *cases[2][3] = {{"variant=electric", NULL, NULL},
+                               {"input_kind=torque", "input_shape=step", NULL}};
+    for (int c = 0; c < 2; c++) {
+        double ref[SL_MAX_METRICS], met[SL_MAX_METRICS];
+        for (size_t r = 0; r < SL_COUNT(rates); r++)
+            for (size_t d = 0; d < SL_COUNT(durations); d++) {
+                sl_run_options opt;
+                sl_run_options_init(&opt, m);
+                opt.sample_rate_hz = rates[r];
+                opt.duration_s = durations[d];
+                opt.rtol = 1e-9;
+                opt.atol = 1e-12;
+                sl_series ser;
+                double *out = r + d == 0 ? ref : met;
+                run_eps(cases[c], &opt, out, &ser);
+                assert_int_equal((long)ser.len,
+                                 sl_frame_count(opt.duration_s, opt.sample_rate_hz));
+                for (size_t k = 0; k < ser.len; k++)
+                    assert_true(ser.t[k] == sl_frame_time((long)k, opt.sample_rate_hz));
+                sl_series_free(&ser);
+                if (r + d == 0) {
+                    if (c == 0) {
+                        print_message("electric, 100 km/h: hysteresis %.2f deg·N·m, on-centre "
+                                      "gradient %.5f N·m/deg\n",
+                                      metric(ref, "hysteresis_area_deg_nm"),
+                                      metric(ref, "on_centre_gradient_nm_per_deg"));
+                        assert_true(isfinite(metric(ref, "on_centre_gradient_nm_per_deg")));
+                        assert_true(isfinite(metric(ref, "hysteresis_area_deg_nm")));
+                    }
+                    continue;
+                }
+                for (size_t j = 0; j < m->nmetrics; j++) {
+                    if (strcmp(m->metrics[j].name, "steps_count") == 0)
+                        continue;
+                    if (isnan(ref[j])) {
+                        assert_true(isnan(met[j]));
+                        continue;
+                    }
+                    if (!(fabs(met[j] - ref[j]) <= 1e-6 * fabs(ref[j]) + 1e-9))
+                        fail_msg("case %d at %g Hz, %g s: %s = %.9g, at 10 Hz, 1 s %.9g", c,
+                                 rates[r], durations[d], m->metrics[j].name, met[j], ref[j]);
+                }
+            }
+    }
+}
+
+/* Every numeric parameter at its minimum and at its maximum, one at a time (the others at
+ * their defaults), finishes without error within the default step limit (max_steps 0 =
+ * 10,000,000) on a 0.2 s output. Parameters that act only under a choice are swept under it as
+ * well: each friction law for the friction group, the simplified variant, the torque input and
+ * the step, ramp and table shapes for the input group, the linear and broken-line assist laws,
+ * the geometric torsion bar, the speed ramp and the pinion location. A wall-time limit of 120 s
+ * turns a crawl into a failure rather than a hang. Before the ranges were narrowed,
+ * worm_stiffness_nm_per_rad = 1e9 took 1.17 M steps for 0.05 s and friction_law = tanh with
+ * regularisation_m_per_s = 1e-8 ran 18.6 s into a CVODE error. */
+static void parameter_range_extremes(void **state)
+{
+    (void)state;
+    const sl_model *m = eps();
+    struct {
+        const char *set[3];
+        const char *group; /* NULL: every group */
+    } bases[] = {
+        {{NULL}, NULL},
+        {{"friction_law=tanh", NULL}, "friction"},
+        {{"friction_law=coulomb", NULL}, "friction"},
+        {{"friction_law=dahl", NULL}, "friction"},
+        {{"variant=simplified", NULL}, NULL},
+        {{"input_kind=torque", NULL}, "input"},
+        {{"input_shape=step", NULL}, "input"},
+        {{"input_shape=ramp", NULL}, "input"},
+        {{"input_shape=table", NULL}, "input"},
+        {{"assist_law=linear", NULL}, "assist"},
+        {{"assist_law=broken_line", NULL}, "assist"},
+        {{"torsion_bar_model=geometry", NULL}, "column"},
+        {{"speed_profile=ramp", NULL}, "vehicle"},
+        {{"assist_location=pinion", NULL}, "motor"},
+        {{"worm_stiffness_side=wheel", NULL}, "motor"},
+    };
+    long runs = 0, rejected = 0, failed = 0;
+    for (size_t b = 0; b < SL_COUNT(bases); b++)
+        for (size_t i = 0; i < m->nparams; i++) {
+            const sl_param *row = &m->params[i];
+            if (row->kind == SL_CHOICE ||
+                (bases[b].group && strcmp(row->group, bases[b].group) != 0))
+                continue;
+            for (int end = 0; end < 2; end++) {
+                double p[SL_MAX_PARAMS], met[SL_MAX_METRICS];
+                sl_error err;
+                sl_params_defaults(m, p);
+                for (size_t k = 0; bases[b].set[k]; k++)
+                    assert_int_equal(sl_params_set_assignment(m, p, bases[b].set[k], &err), 0);
+                p[i] = end ? row->max : row->min;
+                if (sl_params_validate(m, p, &err) != 0) {
+                    rejected++; /* an inconsistent combination, named by check() */
+                    assert_string_equal(err.param, err.param[0] ? err.param : "?");
+                    continue;
+                }
+                sl_run_options opt;
+                sl_run_options_init(&opt, m);
+                opt.duration_s = 0.2;
+                opt.max_wall_s = 120;
+                int rc = sl_run(m, p, &opt, NULL, met, &err);
+                runs++;
+                if (rc != 0) {
+                    print_message("FAILED %s, %s = %g: %s\n",
+                                  bases[b].set[0] ? bases[b].set[0] : "defaults", row->name,
+                                  p[i], err.message);
+                    failed++;
+                }
+            }
+        }
+    print_message("range extremes: %ld runs, %ld inconsistent combinations rejected, %ld "
+                  "failed\n",
+                  runs, rejected, failed);
+    assert_int_equal(failed, 0);
+}
+
 /* The contract: N + 1 frames at t = n/rate, metrics NaN where they do not exist (no loop for a
  * step input), and the consistency check names the parameter. */
 static void contract(void **state)
@@ -402,6 +531,8 @@ int main(void)
         cmocka_unit_test(worm_stiffness_reading_is_stable),
         cmocka_unit_test(dry_friction_sticks),
         cmocka_unit_test(contract),
+        cmocka_unit_test(metrics_independent_of_frames),
+        cmocka_unit_test(parameter_range_extremes),
         cmocka_unit_test(torsion_bar_geometry),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -121,6 +121,15 @@ static double metric(const double *metrics, const char *name)
 
 #define SETS(...) ((const char *const[]){__VA_ARGS__, NULL})
 
+static int count_frames(void *ctx, double t, const double *values, size_t n)
+{
+    (void)t;
+    (void)values;
+    (void)n;
+    ++*(long *)ctx;
+    return 0;
+}
+
 /* The names the issue, the tests and the bars rely on exist, with units. */
 static void test_names(void **state)
 {
@@ -506,6 +515,108 @@ static void test_variants_and_validation(void **state)
     assert_int_equal(sl_params_set_text(m, p, "input", "wheel_angle", &err), 0);
 }
 
+/* Metrics depend on the parameters only (statistics on the model's own clock): the same car at
+ * output rates 5, 10 and 100 Hz and output durations 3 s and 10 s (the response window stays
+ * 10 s) gives every metric equal to 1e-6 relative (+1e-9 absolute) — the only coupling left
+ * is CVODE's first-step estimate, which depends on the first output time, so the integrator
+ * paths differ at the rtol 1e-10 used here. Before the fix overshoot_pct read 218.8 % at 5 Hz
+ * and 236.6 % at 100 Hz (frame-time statistics). Both inputs, caster 5° (stable, overshoot). */
+static void test_metrics_independent_of_frames(void **state)
+{
+    (void)state;
+    const sl_model *m = model();
+    const char *inputs[] = {"input=kingpin_torque", "input=wheel_angle"};
+    const double rates[] = {5, 10, 100}, durations[] = {3, 10};
+    for (size_t i = 0; i < SL_COUNT(inputs); i++) {
+        double p[SL_MAX_PARAMS], ref[SL_MAX_METRICS], mt[SL_MAX_METRICS];
+        sl_error err;
+        sl_params_defaults(m, p);
+        assert_int_equal(sl_params_set_assignment(m, p, "caster_deg=5", &err), 0);
+        assert_int_equal(sl_params_set_assignment(m, p, inputs[i], &err), 0);
+        for (size_t r = 0; r < SL_COUNT(rates); r++)
+            for (size_t d = 0; d < SL_COUNT(durations); d++) {
+                sl_run_options opt;
+                sl_run_options_init(&opt, m);
+                opt.sample_rate_hz = rates[r];
+                opt.duration_s = durations[d];
+                opt.rtol = 1e-10;
+                opt.atol = 1e-13;
+                long frames = 0;
+                sl_sink sink = {.frame = count_frames, .ctx = &frames};
+                assert_int_equal(sl_run(m, p, &opt, &sink, r + d == 0 ? ref : mt, &err), 0);
+                assert_int_equal(frames, sl_frame_count(opt.duration_s, opt.sample_rate_hz));
+                if (r + d == 0) {
+                    print_message("%s: overshoot %.4f %%, peak %.5f s, reaction %.5f s\n",
+                                  inputs[i], metric(ref, "overshoot_pct"),
+                                  metric(ref, "peak_time_s"), metric(ref, "reaction_time_s"));
+                    assert_true(metric(ref, "overshoot_pct") > 0);
+                    continue;
+                }
+                for (size_t j = 0; j < m->nmetrics; j++) {
+                    if (isnan(ref[j])) {
+                        assert_true(isnan(mt[j]));
+                        continue;
+                    }
+                    if (!(fabs(mt[j] - ref[j]) <= 1e-6 * fabs(ref[j]) + 1e-9))
+                        fail_msg("%s at %g Hz, %g s: %s = %.9g, at 5 Hz, 3 s %.9g", inputs[i],
+                                 rates[r], durations[d], m->metrics[j].name, mt[j], ref[j]);
+                }
+            }
+    }
+}
+
+/* Every numeric parameter at its minimum and at its maximum (one at a time, the others at
+ * their defaults, both inputs) runs to the end without error within the default step limit
+ * (max_steps 0 = 10,000,000), on a 0.5 s output. A wall-time limit of 120 s turns a crawl into
+ * a failure instead of a hang. */
+static void test_parameter_range_extremes(void **state)
+{
+    (void)state;
+    const sl_model *m = model();
+    for (int in = 0; in < 2; in++)
+        for (size_t i = 0; i < m->nparams; i++) {
+            if (m->params[i].kind == SL_CHOICE)
+                continue;
+            for (int end = 0; end < 2; end++) {
+                double p[SL_MAX_PARAMS], mt[SL_MAX_METRICS];
+                sl_error err;
+                sl_params_defaults(m, p);
+                p[sl_param_index(m, "input")] = in;
+                p[i] = end ? m->params[i].max : m->params[i].min;
+                sl_run_options opt;
+                sl_run_options_init(&opt, m);
+                opt.duration_s = 0.5;
+                opt.max_wall_s = 120;
+                int rc = sl_run(m, p, &opt, NULL, mt, &err);
+                if (rc != 0)
+                    fail_msg("input %d, %s = %g: %s", in, m->params[i].name, p[i],
+                             err.message);
+            }
+        }
+}
+
+/* Doc and code agree on the searches' ranges: the critical-speed scan covers 1…300 km/h (the
+ * model is singular at 0), and min_caster_deg is −90, the lower end of its search, when every
+ * caster is stable — a 100 mm pneumatic trail on a 0.05 m wheel keeps the total trail
+ * ξ1 + R sin α > 0 for every caster, and the car is then stable even at −30° (the caster
+ * parameter's minimum) — while NaN keeps its one meaning, no caster stable. */
+static void test_search_ranges(void **state)
+{
+    (void)state;
+    const sl_model *m = model();
+    const char *doc = m->metrics[sl_metric_index(m, "critical_speed_kph")].doc;
+    assert_non_null(strstr(doc, "1…300 km/h"));
+    assert_null(strstr(doc, "0…300"));
+    assert_non_null(strstr(m->metrics[sl_metric_index(m, "min_caster_deg")].doc, "−90"));
+    double mt[SL_MAX_METRICS];
+    run_with(mt, NULL, 0.5, 0,
+             SETS("pneumatic_trail_mm=100", "wheel_radius_m=0.05", "caster_deg=-30"));
+    print_message("xi1 100 mm, R 0.05 m: stable %g, min caster %g\n", metric(mt, "stable"),
+                  metric(mt, "min_caster_deg"));
+    assert_true(metric(mt, "stable") == 1);
+    assert_true(metric(mt, "min_caster_deg") == -90);
+}
+
 /* Contract: a sink that asks to stop ends the run with SL_ECANCELED after exactly the frames
  * it accepted; a channel subset delivers only those channels. */
 static int stop_after_5(void *ctx, double t, const double *values, size_t n)
@@ -549,6 +660,9 @@ int main(void)
         cmocka_unit_test(test_overshoot_claim),
         cmocka_unit_test(test_response_metrics),
         cmocka_unit_test(test_variants_and_validation),
+        cmocka_unit_test(test_metrics_independent_of_frames),
+        cmocka_unit_test(test_parameter_range_extremes),
+        cmocka_unit_test(test_search_ranges),
         cmocka_unit_test(test_sink_stop),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
