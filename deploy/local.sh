@@ -18,7 +18,7 @@ packages=(
   build-essential cmake pkg-config
   libcjson-dev libmicrohttpd-dev libsundials-dev liblapacke-dev libfftw3-dev
   libcminpack-dev libcmocka-dev cyclonedds-dev cyclonedds-tools
-  libcurl4-openssl-dev curl wrk procps
+  libcurl4-openssl-dev curl jq bc wrk procps
 )
 
 install_missing() {

@@ -222,12 +222,15 @@ static const sl_param params[] = {
                  "geometry: modulus of rigidity G (steel)"},
     [P_TB_LEN] = {"torsion_bar_length_mm", "mm", SL_REAL, 100, 1, 2000, NULL, "column",
                   "geometry: active length L"},
-    [P_TB_RO] = {"torsion_bar_outer_radius_mm", "mm", SL_REAL, 3.43, 0.1, 100, NULL, "column",
-                 "geometry: outer radius Ro (3.43 mm with L = 100 mm gives ≈ 3 N·m/deg)"},
-    [P_TB_RI] = {"torsion_bar_inner_radius_mm", "mm", SL_REAL, 0, 0, 100, NULL, "column",
+    [P_TB_RO] = {"torsion_bar_outer_radius_mm", "mm", SL_REAL, 3.43, 0.1, 20, NULL, "column",
+                 "geometry: outer radius Ro (3.43 mm with L = 100 mm gives ≈ 3 N·m/deg; at most "
+                 "20 mm ≈ 3500 N·m/deg, inside the table stiffness's range — 100 mm gave "
+                 "2·10⁶ N·m/deg and 1.15 M steps for 4 s)"},
+    [P_TB_RI] = {"torsion_bar_inner_radius_mm", "mm", SL_REAL, 0, 0, 20, NULL, "column",
                  "geometry: inner radius Ri (0 for a solid bar)"},
-    [P_KLC] = {"lower_column_stiffness_nm_per_deg", "N·m/deg", SL_REAL, 20, 1e-3, 1e5, NULL,
-               "column", "Klc, lower column stiffness (Table 2)"},
+    [P_KLC] = {"lower_column_stiffness_nm_per_deg", "N·m/deg", SL_REAL, 20, 1e-3, 1e4, NULL,
+               "column", "Klc, lower column stiffness (Table 2); at most 1e4 (500× Table 2): "
+                         "1e5 took 1.54 M steps for 4 s, 1e4 takes 40,000"},
     [P_CLC] = {"lower_column_damping_nm_per_rpm", "N·m/(rev/min)", SL_REAL, 0.04, 0, 100, NULL,
                "column", "Clc, lower column damping (Table 2)"},
     [P_JC] = {"column_inertia_kgm2", "kg·m²", SL_REAL, 0.005, 1e-6, 10, NULL, "column",

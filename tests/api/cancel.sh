@@ -72,9 +72,9 @@ exec 6<>"/dev/tcp/127.0.0.1/$PORT"
 printf 'POST /v1/runs HTTP/1.1\r\nHost: x\r\n' >&6  # an unfinished request
 start=$(date +%s.%N)
 timeout 10 cat <&6 >/dev/null
-took=$(echo "$(date +%s.%N) - $start" | bc)
+took=$(since "$start")
 exec 6>&-
-check "an idle half-sent request is closed by --timeout 1 (after ${took}s)" bash -c "echo '$took < 5' | bc | grep -qx 1"
+check "an idle half-sent request is closed by --timeout 1 (after ${took}s)" less_than "$took" 5
 stop_daemon; rc=$?
 check "SIGTERM exits 0" test "$rc" = 0
 check "no sanitizer report" bash -c "! grep -q 'Sanitizer' $TMP/*.log"

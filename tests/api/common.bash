@@ -99,6 +99,10 @@ long_body() {
                             max_wall_s: $wall}}'
 }
 
+# since T0: seconds elapsed since T0 (a `date +%s.%N` value); less_than A B: A < B.
+since() { awk -v a="$(date +%s.%N)" -v b="$1" 'BEGIN { printf "%.3f", a - b }'; }
+less_than() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a < b) }'; }
+
 finish() {
   if [ "$FAILS" -gt 0 ]; then echo "$FAILS check(s) failed"; exit 1; fi
   echo "all checks passed"; exit 0

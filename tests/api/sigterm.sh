@@ -15,7 +15,7 @@ W=$!
 sleep 0.3
 t0=$(date +%s.%N)
 stop_daemon; rc=$?
-took=$(echo "$(date +%s.%N) - $t0" | bc)
+took=$(since "$t0")
 wait "$CL"; crc=$?
 wait "$W"
 check "SIGTERM with runs in flight exits 0 (after ${took}s)" test "$rc" = 0
@@ -38,10 +38,10 @@ sleep 0.2
 code=$(curl -s --max-time 5 -o "$TMP/body" -w '%{http_code}' -d "{\"model\":\"$M\"}" "$URL/v1/runs")
 check "while stopping, new work is refused (got $code: 503 or connection refused)" bash -c "[ '$code' = 503 ] || [ '$code' = 000 ]"
 stop_daemon; rc=$?
-took=$(echo "$(date +%s.%N) - $t0" | bc)
+took=$(since "$t0")
 wait "$CL"
 check "SIGTERM past the grace exits 0 (after ${took}s)" test "$rc" = 0
-check "stopped within grace + 5 s" bash -c "echo '$took < 6' | bc | grep -qx 1"
+check "stopped within grace + 5 s" less_than "$took" 6
 check "the long run was canceled" grep -q "msg=job id=$A .*state=canceled" "$LOG"
 check "the open stream ended with an error line" grep -q "error line" "$TMP/l.out"
 grep -q "error line" "$TMP/l.out" || { cat "$TMP/l.out"; grep -v msg=request "$LOG" | tail -8; }
@@ -60,7 +60,7 @@ if [ "$code" = 501 ]; then ok "sweeps not built (501): skipped"; else
   sleep 0.5
   t0=$(date +%s.%N)
   stop_daemon; rc=$?
-  took=$(echo "$(date +%s.%N) - $t0" | bc)
+  took=$(since "$t0")
   check "SIGTERM during a sweep exits 0 (after ${took}s)" test "$rc" = 0
   check "the sweep ended (done or canceled) before exit" grep -Eq "msg=sweep id=$S .*state=(done|canceled)" "$LOG"
 fi

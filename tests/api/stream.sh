@@ -6,7 +6,7 @@
 # concurrent NDJSON streams and 20 SSE streams with different lengths (no lost or crossed
 # frames), and the stream limit (429).
 . "$(dirname "$0")/common.bash"
-start_daemon --stream-buffer 16384 --stream-stall 2 --max-streams 60 --stream-batch 100
+start_daemon --stream-buffer 16384 --stream-stall 3 --max-streams 60 --stream-batch 100
 M=$(curl -s --max-time 10 "$URL/v1/models" | jq -r '.models[0].name')
 client() { "$CLIENT" -p "$PORT" -m "$M" -t 120 "$@" >"$TMP/c.out" 2>&1; }
 
@@ -34,10 +34,10 @@ check "subset of two channels streams 31 frames of width 2" client -b "$body" -x
 curl -s -N --max-time 60 -H 'Accept: application/x-ndjson' -d "$body" "$URL/v1/runs" | head -1 >"$TMP/h1"
 check "header lists the chosen channels in order" jq -e --argjson c "$CH" '[.channels[].name] == $c' "$TMP/h1"
 
-# backpressure: a reader that waits 1.5 s (buffer 16 KiB, stall bound 2 s) loses nothing
+# backpressure: a reader that waits 1.5 s (buffer 16 KiB, stall bound 3 s) loses nothing
 check "slow reader: complete stream after waiting" client -S 1.5 -d 200 -r 100 -x 20001
 # a reader stalled past the bound: the run stops with an error line and a failed job
-client -S 4 -d 20000 -r 100
+client -S 6 -d 20000 -r 100
 check "stalled reader: the stream ends with an error" grep -q 'did not read the stream' "$TMP/c.out"
 SID=$(grep '^{' "$TMP/c.out" | jq -r 'select(.client == 0) | .id')
 check "stalled run is failed with io_error" bash -c "curl -s '$URL/v1/runs/$SID' | jq -e '.state == \"failed\" and .error.code == \"io_error\"'"

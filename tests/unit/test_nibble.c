@@ -65,7 +65,7 @@ static void names(void **state)
 {
     (void)state;
     const sl_model *m = model();
-    const char *params[] = {"speed_mph", "imbalance_left_g", "imbalance_right_g", "duration_s",
+    const char *params[] = {"speed_mph", "imbalance_left_g", "imbalance_right_g", "stats_duration_s",
                             "warmup_s"};
     for (size_t i = 0; i < SL_COUNT(params); i++)
         assert_true(sl_param_index(m, params[i]) >= 0);
@@ -84,7 +84,7 @@ static void names(void **state)
 }
 
 /* Frame contract: exactly sl_frame_count frames at t = n/rate, for an output duration shorter
- * and longer than the statistics duration_s; the consistency check names warmup_s. */
+ * and longer than the statistics window stats_duration_s; the consistency check names warmup_s. */
 static void frames_and_check(void **state)
 {
     (void)state;
