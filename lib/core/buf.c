@@ -60,11 +60,46 @@ void sl_buf_printf(sl_buf *b, const char *fmt, ...)
 
 /* Shortest of %.15g/%.17g that reads back to the same double, so documents stay short for
  * round numbers and exact for all others. */
+/* Writes the whole number |n| < 2^53 with a decimal point `decimals` digits from the right
+ * ("125", 2 → "1.25"; "5", 3 → "0.005"). */
+static void append_scaled(sl_buf *b, double n, int decimals)
+{
+    char digits[40];
+    size_t len = 0;
+    unsigned long long u = (unsigned long long)fabs(n);
+    int written = 0;
+    do {
+        if (decimals > 0 && written == decimals)
+            digits[sizeof digits - 1 - len++] = '.';
+        digits[sizeof digits - 1 - len++] = (char)('0' + u % 10);
+        u /= 10;
+        written++;
+    } while (u || written <= decimals);
+    if (n < 0)
+        digits[sizeof digits - 1 - len++] = '-';
+    sl_buf_append(b, digits + sizeof digits - len, len);
+}
+
+/* Shortest exact decimal: most values in documents are whole or have a few decimals
+ * (parameters, the frame clock), so those skip printf and strtod, which otherwise dominate
+ * the cost of small documents. n / 10^k is correctly rounded, like strtod of the printed
+ * digits, so equality proves the digits read back to v. Others: the shorter of %.15g and
+ * %.17g that reads back exactly. */
 void sl_buf_number(sl_buf *b, double v)
 {
     if (!isfinite(v)) {
         sl_buf_append(b, "null", 4);
         return;
+    }
+    static const double pow10[] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8};
+    if (!(v == 0 && signbit(v)) && fabs(v) < 1e15 && (fabs(v) >= 1e-3 || v == 0)) {
+        for (int k = 0; k < (int)(sizeof pow10 / sizeof pow10[0]); k++) {
+            double n = nearbyint(v * pow10[k]);
+            if (fabs(n) < 9007199254740992.0 && n / pow10[k] == v) {
+                append_scaled(b, n, k);
+                return;
+            }
+        }
     }
     char s[32];
     int n = snprintf(s, sizeof s, "%.15g", v);

@@ -166,11 +166,13 @@ static const sl_param params[] = {
                          "phase ψ₂ of the left run-out at the contact at t = 0"},
     [P_RUNOUT2_R_DEG] = {"runout2_right_deg", "deg", SL_REAL, 90, -360, 360, NULL, "input",
                          "phase ψ₂ of the right run-out"},
-    [P_DURATION] = {"stats_duration_s", "s", SL_REAL, 10, 1, 3600, NULL, "input",
+    [P_DURATION] = {"stats_duration_s", "s", SL_REAL, 10, 1, 600, NULL, "input",
                     "simulated time the statistics run to (from warmup_s); the model "
                     "integrates to the longer of this and the output duration (named apart "
-                    "from the run option output.duration_s, which only sets the frames)"},
-    [P_WARMUP] = {"warmup_s", "s", SL_REAL, 2, 0, 3000, NULL, "input",
+                    "from the run option output.duration_s, which only sets the frames). At "
+                    "most 600 s: ~2,800 steps per simulated second, so 3600 s reached the "
+                    "default 10 M step limit"},
+    [P_WARMUP] = {"warmup_s", "s", SL_REAL, 2, 0, 590, NULL, "input",
                   "start-up transient discarded before the statistics"},
 
     [P_R_ROLL] = {"rolling_radius_mm", "mm", SL_REAL, 381.9, 200, 600, NULL, "tyre",

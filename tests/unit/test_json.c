@@ -6,6 +6,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -159,12 +160,55 @@ static void documents(void **state)
     sl_buf_free(&b);
 }
 
+/* sl_buf_number's fast paths (whole numbers, few decimals) and its printf path must all read
+ * back bit-exact: 400,000 values from a fixed xorshift stream over four mixes (raw bit
+ * patterns, scaled integers, values with three decimals, five-decimal fractions). */
+static void numbers_round_trip(void **state)
+{
+    (void)state;
+    const double fixed[] = {0, 1, -1, 0.1, 0.7, -0.5, 1e-3, 0.0015, 123.456, 1e14, 1e15,
+                            1.5e-4, 0.1 + 0.2, 1.0 / 3, -2.5e-7, 1e300, -0.0, 5e-324};
+    sl_buf b = {0};
+    for (size_t i = 0; i < sizeof fixed / sizeof fixed[0]; i++) {
+        sl_buf_reset(&b);
+        sl_buf_number(&b, fixed[i]);
+        double r = strtod(b.data, NULL);
+        assert_memory_equal(&r, &fixed[i], sizeof r);
+    }
+    unsigned long long x = 88172645463325252ULL;
+    for (long k = 0; k < 400000; k++) {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        double v;
+        switch (k % 4) {
+        case 0:
+            memcpy(&v, &x, sizeof v);
+            if (!isfinite(v))
+                continue;
+            break;
+        case 1: v = (double)(long long)(x % 2000001) / (double)(1ULL << (x >> 60)); break;
+        case 2: v = ((double)(long long)(x % 200000001) - 1e8) / 1000.0; break;
+        default: v = (double)(x % 100000) * 1e-5; break;
+        }
+        sl_buf_reset(&b);
+        sl_buf_number(&b, v);
+        double r = strtod(b.data, NULL);
+        if (memcmp(&r, &v, sizeof r) != 0)
+            fail_msg("%.17g printed as %s", v, b.data);
+    }
+    sl_buf_reset(&b);
+    sl_buf_number(&b, 4.68);
+    assert_string_equal(b.data, "4.68"); /* the short form, not 4.6799999999999997 */
+    sl_buf_free(&b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(round_trip_all_models), cmocka_unit_test(round_trip_odd_values),
         cmocka_unit_test(reject_paths),          cmocka_unit_test(output_options),
-        cmocka_unit_test(documents),
+        cmocka_unit_test(documents),             cmocka_unit_test(numbers_round_trip),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -120,29 +120,34 @@ static void frames_and_check(void **state)
     assert_string_equal(err.param, "warmup_s");
 }
 
-/* Fig. 6 / Fig. 9: the wheel rotation frequency at 75 mph with Table 1's R = 381.9 mm is
- * V/(2πR) = 33.528/(2π·0.3819) = 13.973 Hz ("≈ 14 Hz", the critical speed of the 13.8 Hz
- * resonance). Exact to 1e-9; the PSD peak of the steering-wheel acceleration (Fig. 7) must sit
- * within one Welch bin (512/1024 = 0.5 Hz) of both 13.97 Hz and the paper's 13.8 Hz. */
+/* The wheel_freq_hz metric is V/(2πR) (13.973 Hz at 75 mph with Table 1's R = 381.9 mm; exact
+ * to 1e-9), and the Welch PSD of the steering-wheel acceleration (Fig. 7) peaks within one bin
+ * (512/1024 = 0.5 Hz) of the driving frequency at 65, 75 and 80 mph — a check of the PSD
+ * pipeline, not of the resonance: a forced response always peaks at the wheel frequency, so
+ * this says nothing about the paper's 13.8 Hz (see resonance_near_75_mph for that). */
 static void wheel_frequency_and_psd_peak(void **state)
 {
     (void)state;
-    double mx[SL_MAX_METRICS];
-    assert_int_equal(run_with(75, 30, NULL, mx), 0);
-    double f = 75 * 0.44704 / (TWO_PI * 0.3819);
-    assert_true(fabs(metric(mx, "wheel_freq_hz") - f) < 1e-9);
-    assert_true(fabs(f - 14.0) < 0.1);
-    double pk = metric(mx, "psd_peak_hz");
-    print_message("75 mph, 30 g: psd_peak_hz = %.3f (paper Fig. 6/9: 13.8)\n", pk);
-    assert_true(fabs(pk - f) < 0.5);
-    assert_true(fabs(pk - 13.8) < 0.5);
+    const double speeds[] = {65, 75, 80};
+    for (size_t i = 0; i < SL_COUNT(speeds); i++) {
+        double mx[SL_MAX_METRICS];
+        assert_int_equal(run_with(speeds[i], 30, NULL, mx), 0);
+        double f = speeds[i] * 0.44704 / (TWO_PI * 0.3819);
+        assert_true(fabs(metric(mx, "wheel_freq_hz") - f) < 1e-9);
+        double pk = metric(mx, "psd_peak_hz");
+        print_message("%.0f mph, 30 g: psd_peak_hz = %.3f, wheel %.3f Hz\n", speeds[i], pk, f);
+        assert_true(fabs(pk - f) < 0.5);
+    }
 }
 
-/* Fig. 6 / Fig. 9 — resonance location. The forced response always peaks at the wheel
- * frequency, so the resonance is read from the steering transmissibility: order-1 steering-
- * wheel acceleration per newton of order-1 fore-aft spindle force, over speed at 30 g. Its
- * maximum must fall at 72–78 mph (13.4–14.5 Hz), i.e. within one 3 mph grid step of 75 mph:
- * the peak is broad (friction-damped) and the grid is 3 mph. */
+/* Fig. 6 / Fig. 9 — resonance location, a check that can fail. The forced response always
+ * peaks at the wheel frequency, so the resonance is read from the steering transmissibility:
+ * order-1 steering-wheel acceleration per newton of order-1 fore-aft spindle force, swept over
+ * speed at 30 g (63…87 mph, 3 mph grid) and its maximum located by a parabola through the
+ * largest grid value and its two neighbours. The paper puts the resonance at 75 mph (13.8 Hz
+ * at its critical speed). Tolerance ±3 mph (one grid step, ±0.56 Hz): the peak is broad
+ * (friction-damped, 6.00/6.15/5.99 deg/s²/N at 72/75/78 mph) and amplitude-dependent (Fig. 9),
+ * and the steering and suspension values that place it are chosen, not printed (nibble.md). */
 static double transmissibility(double speed, double imb)
 {
     double mx[SL_MAX_METRICS];
@@ -165,19 +170,31 @@ static double peak_speed(double imb, double lo, double hi, double step)
     return at;
 }
 
-static void resonance_near_13_8_hz(void **state)
+static void resonance_near_75_mph(void **state)
 {
     (void)state;
-    double at = peak_speed(30, 63, 87, 3);
-    print_message("30 g: transmissibility peak at %.0f mph = %.2f Hz (paper: 75 mph, 13.8 Hz)\n",
+    const double lo = 63, step = 3;
+    double h[9];
+    size_t best = 0;
+    for (size_t i = 0; i < SL_COUNT(h); i++) {
+        h[i] = transmissibility(lo + step * (double)i, 30);
+        print_message("  30 g %.0f mph: %.3f deg/s² per N\n", lo + step * (double)i, h[i]);
+        if (h[i] > h[best])
+            best = i;
+    }
+    /* an interior maximum: a transmissibility rising to the edge of the sweep fails here */
+    assert_true(best > 0 && best < SL_COUNT(h) - 1);
+    double y0 = h[best - 1], y1 = h[best], y2 = h[best + 1];
+    double at = lo + step * ((double)best + 0.5 * (y0 - y2) / (y0 - 2 * y1 + y2));
+    print_message("30 g: transmissibility peak at %.2f mph = %.2f Hz (paper: 75 mph, 13.8 Hz)\n",
                   at, at * 0.44704 / (TWO_PI * 0.3819));
-    assert_true(at >= 72 && at <= 78);
+    assert_true(fabs(at - 75) < 3);
 }
 
 /* §Experimental Results / Fig. 9: the compliant friction makes the resonance drop as the
  * excitation grows. With 5 g the column friction stays mostly elastic and the transmissibility
- * peak lies at a higher speed than with 30 g (the model's peak: >= 84 mph at 5 g against 75 at
- * 30 g); with 60 g it lies no higher than at 30 g. */
+ * peak lies at a higher speed than with 30 g (the model's grid peaks: 78 mph at 5 g, 75 at
+ * 30 g, 69 at 60 g); with 60 g it lies no higher than at 30 g. */
 static void resonance_shifts_with_amplitude(void **state)
 {
     (void)state;
@@ -323,6 +340,50 @@ static void boost_sign(void **state)
     assert_true(rc == SL_ESOLVER || rc == SL_ELIMIT);
 }
 
+/* Every numeric parameter at its minimum and at its maximum (one at a time, the others at
+ * their defaults) runs without error within the default step limit (max_steps 0 =
+ * 10,000,000), 0.2 s of output. A value the consistency check rejects with the default
+ * 10 s statistics window (warmup_s, psd_nfft at their maxima) is run again with
+ * stats_duration_s at its maximum, which the check then accepts. A wall-time limit of 300 s
+ * turns a crawl into a failure instead of a hang. Before the range was narrowed,
+ * stats_duration_s = 3600 needed ~10 M steps, the default limit. */
+static void parameter_range_extremes(void **state)
+{
+    (void)state;
+    const sl_model *m = model();
+    int idur = sl_param_index(m, "stats_duration_s");
+    assert_true(idur >= 0);
+    long runs = 0, failed = 0;
+    for (size_t i = 0; i < m->nparams; i++) {
+        const sl_param *row = &m->params[i];
+        if (row->kind == SL_CHOICE)
+            continue;
+        for (int end = 0; end < 2; end++) {
+            double p[SL_MAX_PARAMS], mx[SL_MAX_METRICS];
+            sl_error err;
+            sl_params_defaults(m, p);
+            p[i] = end ? row->max : row->min;
+            if (sl_params_validate(m, p, &err) != 0) {
+                p[idur] = m->params[idur].max;
+                if (sl_params_validate(m, p, &err) != 0)
+                    fail_msg("%s = %g rejected: %s", row->name, p[i], err.message);
+            }
+            sl_run_options opt;
+            sl_run_options_init(&opt, m);
+            opt.duration_s = 0.2;
+            opt.max_wall_s = 300;
+            int rc = sl_run(m, p, &opt, NULL, mx, &err);
+            runs++;
+            if (rc != 0) {
+                print_message("FAILED %s = %g: %s\n", row->name, p[i], err.message);
+                failed++;
+            }
+        }
+    }
+    print_message("range extremes: %ld runs, %ld failed\n", runs, failed);
+    assert_int_equal(failed, 0);
+}
+
 /* Rigid ring (eq. 5–6): the phasor solution against a time integration of the same equations
  * through sl_ode (CVODE BDF, rtol 1e-9): amplitudes of orders 1 and 2 of both spindle forces
  * fitted over the last 14 of 40 wheel periods (2.9 s; ring modes decay in < 0.1 s) agree to
@@ -438,7 +499,7 @@ int main(void)
         cmocka_unit_test(names),
         cmocka_unit_test(frames_and_check),
         cmocka_unit_test(wheel_frequency_and_psd_peak),
-        cmocka_unit_test(resonance_near_13_8_hz),
+        cmocka_unit_test(resonance_near_75_mph),
         cmocka_unit_test(resonance_shifts_with_amplitude),
         cmocka_unit_test(threshold_map_corners),
         cmocka_unit_test(growth_with_imbalance_and_speed),
@@ -447,6 +508,7 @@ int main(void)
         cmocka_unit_test(no_excitation),
         cmocka_unit_test(rating_eq7),
         cmocka_unit_test(boost_sign),
+        cmocka_unit_test(parameter_range_extremes),
         cmocka_unit_test(rigid_ring_phasor_vs_time),
         cmocka_unit_test(elastoplastic_element),
     };
