@@ -19,6 +19,7 @@ packages=(
   libcjson-dev libmicrohttpd-dev libsundials-dev liblapacke-dev libfftw3-dev
   libcminpack-dev libcmocka-dev cyclonedds-dev cyclonedds-tools
   libcurl4-openssl-dev curl jq bc wrk procps
+  libfastrtps-dev fastddsgen
 )
 
 install_missing() {

@@ -310,6 +310,9 @@ static int cmd_run(int argc, char **argv, int domain)
             }
         }
         if (stop_requested) {
+            /* Cyclone's receive thread waits while this reader's history is full, and
+             * deleting the participant waits for that thread: read what is there first. */
+            sl_ddsc_pump(c, ptrs, n, 0.3, 0, NULL, NULL);
             printf("stopped by signal\n");
             goto done;
         }

@@ -906,9 +906,10 @@ const sl_model sl_model_eps = {
            "stiffness and dry/viscous friction, left and right. Input: handwheel angle or "
            "torque (sine, step, ramp, table); vehicle speed constant or ramped. Dry frictions "
            "use a selectable law (LuGre by default, so they stick). t is time; metrics are "
-           "taken over a fixed input period of a sine (stats_settle_periods), on the model's own statistics clock. Table 2's 'total torque at pinion' is "
-           "reproduced as table2_torque_nm (the peak motor torque, ≈ pinion torque / G); see "
-           "lib/models/eps.md.",
+           "taken on the model's own statistics clock over a fixed input period of a sine "
+           "(stats_settle_periods) or stats_duration_s otherwise. Table 2's 'total torque at "
+           "pinion' is reproduced as table2_torque_nm (the peak motor torque, ≈ pinion "
+           "torque / G); see lib/models/eps.md.",
     .source = "Mohsina, Dubal, Salunkhe, Lanka: Effect of rack friction, column friction and "
               "vehicle speed on electric power steering of vehicle — a methodology; §3.1.1 "
               "torsion bar (eqs. 1–2), §3.1.3 assist law (eq. 3), §4 and Table 2 parameters, "

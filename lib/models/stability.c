@@ -648,7 +648,8 @@ static double hermite(double q0, double d0, double q1, double d1, double h, doub
  * dq/dt (from the right-hand side) at the sample and at the previous one define a cubic
  * Hermite interpolant on the interval; the peak is where its slope turns from + to − (found by
  * bisection on the slope), the reaction time where it first reaches 0.9 (bisection on the
- * value). Interpolation error O(h⁴), h ≤ 1/(20 max|λ|), so far below the integrator's. */
+ * value). Interpolation error ~(h|λ|)⁴/384 ≤ 4e-6 relative with h ≤ 1/(5 max|λ|): 7e-4
+ * percentage points on a 237 % overshoot, 2e-5 s on a peak time (against h/10). */
 static void stats_push(step_ctx *s, double t, const double y[])
 {
     if (!(isfinite(s->r_ss) && s->r_ss != 0))
@@ -725,7 +726,7 @@ static int check(const double *p, sl_error *err)
 }
 
 #define OVERSHOOT_NOISE 1e-5
-#define STATS_DT_MAX 0.01 /* s: coarsest statistics step */
+#define STATS_DT_MAX 0.05 /* s: coarsest statistics step */
 #define STATS_MAX_SAMPLES 200000.0 /* bounds the statistics step below by window / this */
 
 static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, double *m,
@@ -771,7 +772,7 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
 
     size_t n = fixed ? 2 : 4;
     sl_ode *ode = NULL;
-    double y[4] = {0, 0, 0, 0}, values[C_COUNT];
+    double y[4] = {0, 0, 0, 0}, values[C_COUNT] = {0};
     /* Default tolerances: rtol 1e-6 and an absolute tolerance scaled to the size of the
      * response (the states start at 0, so atol decides the early steps): 1e-5 of the steady
      * yaw rate, or of 1e-3 rad/s when there is no finite steady state. The run's rtol/atol
@@ -783,12 +784,13 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
         goto cleanup;
 
     /* Two clocks, merged (as nibble.c): frames at n / rate up to the output duration, and the
-     * statistics clock k·h up to response_window_s, h = 1/(20 max|λ|) of the integrated system,
-     * clamped to [window / STATS_MAX_SAMPLES, STATS_DT_MAX], so the metrics depend on the parameters only. Each time is computed
-     * from its index, never accumulated; a time on both clocks is visited once. */
+     * statistics clock k·h up to response_window_s, h = 1/(5 max|λ|) of the integrated system,
+     * clamped to [window / STATS_MAX_SAMPLES, STATS_DT_MAX], so the metrics depend on the
+     * parameters only. Each time is computed from its index, never accumulated; a time on both
+     * clocks is visited once. */
     double hs = STATS_DT_MAX;
     if (resp_sys.max_mod > 0)
-        hs = fmin(hs, 1.0 / (20 * resp_sys.max_mod));
+        hs = fmin(hs, 1.0 / (5 * resp_sys.max_mod));
     hs = fmax(hs, p[P_WINDOW] / STATS_MAX_SAMPLES);
     long nframes = sl_frame_count(opt->duration_s, opt->sample_rate_hz);
     long k1 = (long)floor(p[P_WINDOW] / hs + 1e-9);
@@ -804,7 +806,8 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
             k++;
         }
         if (fabs(tf - t) <= 1e-12 * (1 + t)) {
-            output(tf, y, values, &s);
+            if (sl_frames_wanted(out))
+                output(tf, y, values, &s);
             if ((rc = sl_emit(out, tf, values)) != 0)
                 goto cleanup;
             nf++;

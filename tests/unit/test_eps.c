@@ -12,7 +12,6 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
-#include <time.h>
 
 #include <cmocka.h>
 
@@ -457,13 +456,11 @@ static void parameter_range_extremes(void **state)
                 sl_run_options_init(&opt, m);
                 opt.duration_s = 0.2;
                 opt.max_wall_s = 120;
-                clock_t c0 = clock();
                 int rc = sl_run(m, p, &opt, NULL, met, &err);
-                double cpu = (double)(clock() - c0) / CLOCKS_PER_SEC;
-                if (cpu > 2)
-                    print_message("slow: %s, %s = %g: %.1f s CPU, %.0f steps\n",
+                if (rc == 0 && metric(met, "steps_count") > 2e5) /* reported, not asserted */
+                    print_message("slow: %s, %s = %g: %.0f steps\n",
                                   bases[b].set[0] ? bases[b].set[0] : "defaults", row->name,
-                                  p[i], cpu, metric(met, "steps_count"));
+                                  p[i], metric(met, "steps_count"));
                 runs++;
                 if (rc != 0) {
                     print_message("FAILED %s, %s = %g: %s\n",

@@ -65,8 +65,8 @@ static void names(void **state)
 {
     (void)state;
     const sl_model *m = model();
-    const char *params[] = {"speed_mph", "imbalance_left_g", "imbalance_right_g", "stats_duration_s",
-                            "warmup_s"};
+    const char *params[] = {"speed_mph", "imbalance_left_g", "imbalance_right_g",
+                            "stats_duration_s", "warmup_s"};
     for (size_t i = 0; i < SL_COUNT(params); i++)
         assert_true(sl_param_index(m, params[i]) >= 0);
     const char *mets[] = {"sw_accel_rms_deg_s2", "psd_peak_hz", "above_threshold",
