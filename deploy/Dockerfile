@@ -4,6 +4,7 @@ FROM debian:12 AS build
 RUN apt-get update && apt-get install -y --no-install-recommends \
       build-essential cmake pkg-config libcjson-dev libmicrohttpd-dev libsundials-dev \
       liblapacke-dev libfftw3-dev libcminpack-dev libcmocka-dev cyclonedds-dev cyclonedds-tools \
+      libcurl4-openssl-dev \
     && rm -rf /var/lib/apt/lists/*
 COPY . /src
 RUN cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release && cmake --build /build -j"$(nproc)"
@@ -12,7 +13,7 @@ FROM debian:12
 RUN apt-get update && apt-get install -y --no-install-recommends \
       libcjson1 libmicrohttpd12 libsundials-cvode6 libsundials-nvecserial6 \
       libsundials-sunlinsoldense4 libsundials-sunmatrixdense4 liblapacke libfftw3-double3 \
-      libcminpack1 libddsc0debian curl \
+      libcminpack1 libddsc0debian libcurl4 curl \
     && rm -rf /var/lib/apt/lists/*
 COPY --from=build /build/server/steerlabd /build/clients/cli/steerlab /usr/local/bin/
 COPY deploy/cyclonedds /etc/steerlab/cyclonedds
