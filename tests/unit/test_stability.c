@@ -445,12 +445,12 @@ static void test_overshoot_claim(void **state)
     }
 }
 
-/* Overshoot, peak time and reaction time at the default 100 Hz (parabolic peak, linear 90 %
- * crossing between frames) against the same response sampled at 20 kHz and read directly by
- * this test (largest sample, first sample at or above 90 %), both integrated with rtol 1e-10 so
- * that only the reading of the frames is compared: peak and reaction times within 1e-4 s (the
- * 20 kHz step is 5e-5 s, plus the 100 Hz interpolation error), overshoot within 0.05
- * percentage points. (At the default tolerances the integrator adds up to ~1e-4 s to the
+/* Overshoot, peak time and reaction time at the default 100 Hz (taken on the model's own
+ * statistics clock, cubic Hermite between its samples) against the same response sampled at
+ * 20 kHz and read directly by this test (largest frame, first frame at or above 90 %), both
+ * integrated with rtol 1e-10 so that only the reading is compared: peak and reaction times
+ * within 1e-4 s (the 20 kHz step is 5e-5 s, plus the interpolation error), overshoot within
+ * 0.05 percentage points. (At the default tolerances the integrator adds up to ~1e-4 s to the
  * peak time, whose maximum is flat, and ~1e-3 percentage points to the overshoot.) */
 static void test_response_metrics(void **state)
 {
