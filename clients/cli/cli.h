@@ -12,12 +12,15 @@ int cli_sweep(int argc, char **argv);
 int cli_merge(int argc, char **argv);
 
 /* Sweep output shared by sweep and merge (cmd_sweep.c): formats, the option that picks one
- * (returns 1 when arg was a format option), printing, and reading a whole file. */
+ * (returns 1 when arg was a format option) and printing. */
 enum { CLI_SWEEP_TABLE, CLI_SWEEP_JSON, CLI_SWEEP_CSV, CLI_SWEEP_ANALYSES_CSV };
 struct sl_sweep;
 int cli_sweep_format_option(const char *arg, int *format);
 int cli_sweep_output(struct sl_sweep *sw, int format);
-char *cli_sweep_read(const char *path, size_t *len, sl_error *err);
+
+/* Reads a whole file into a NUL-terminated malloc'd buffer (free() it); NULL with err set
+ * (SL_EPARSE: cannot open, empty or unreadable). */
+char *cli_read_file(const char *path, size_t *len, sl_error *err);
 
 /* Prints "steerlab: <message>" on stderr and returns the exit status for err->code. */
 int cli_fail(const sl_error *err);

@@ -32,7 +32,7 @@ int cli_merge(int argc, char **argv)
             rc = cli_usage("merge: unknown option '%s'", argv[i]);
             goto done;
         }
-        texts[n] = cli_sweep_read(argv[i], &lens[n], &err);
+        texts[n] = cli_read_file(argv[i], &lens[n], &err);
         if (texts[n] == NULL) {
             rc = cli_fail(&err);
             goto done;

@@ -17,29 +17,6 @@
 #include "steerlab/result.h"
 #include "steerlab/run.h"
 
-/* Reads a whole file into a NUL-terminated malloc'd buffer. */
-static char *read_file(const char *path, size_t *len, sl_error *err)
-{
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        sl_error_set(err, SL_EPARSE, "", "cannot open %s", path);
-        return NULL;
-    }
-    sl_buf b = {0};
-    char chunk[4096];
-    size_t n;
-    while ((n = fread(chunk, 1, sizeof chunk, f)) > 0)
-        sl_buf_append(&b, chunk, n);
-    fclose(f);
-    if (b.failed || b.data == NULL) {
-        sl_buf_free(&b);
-        sl_error_set(err, SL_EPARSE, "", "%s is empty or unreadable", path);
-        return NULL;
-    }
-    *len = b.len;
-    return sl_buf_take(&b);
-}
-
 /* Resolves "a,b,c" into channel indices. */
 static int parse_channels(const sl_model *m, const char *list, size_t *idx, size_t *n,
                           sl_error *err)
@@ -201,7 +178,7 @@ int cli_run(int argc, char **argv)
                 goto done;
             }
             size_t len = 0;
-            char *text = read_file(argv[i + 1], &len, &err);
+            char *text = cli_read_file(argv[i + 1], &len, &err);
             if (text == NULL || sl_json_parse_request(text, len, m, req, &err) != 0) {
                 free(text);
                 rc = cli_fail(&err);

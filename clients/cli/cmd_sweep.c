@@ -17,28 +17,6 @@
 #include "cli.h"
 #include "steerlab/sweep.h"
 
-char *cli_sweep_read(const char *path, size_t *len, sl_error *err)
-{
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        sl_error_set(err, SL_EPARSE, "", "cannot open %s", path);
-        return NULL;
-    }
-    sl_buf b = {0};
-    char chunk[65536];
-    size_t n;
-    while ((n = fread(chunk, 1, sizeof chunk, f)) > 0)
-        sl_buf_append(&b, chunk, n);
-    fclose(f);
-    if (b.failed || b.data == NULL) {
-        sl_buf_free(&b);
-        sl_error_set(err, SL_EPARSE, "", "%s is empty or unreadable", path);
-        return NULL;
-    }
-    *len = b.len;
-    return sl_buf_take(&b);
-}
-
 /* The readable form: one summary line, the failed cases, the analyses per metric. */
 static void print_summary(sl_sweep *sw)
 {
@@ -152,7 +130,7 @@ int cli_sweep(int argc, char **argv)
 
     int rc = 0;
     size_t len = 0;
-    char *text = cli_sweep_read(path, &len, &err);
+    char *text = cli_read_file(path, &len, &err);
     sl_sweep_spec *spec = NULL;
     sl_sweep *sw = NULL;
     sl_pool *pool = NULL;
