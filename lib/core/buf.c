@@ -83,8 +83,7 @@ static void append_scaled(sl_buf *b, double n, int decimals)
 /* Shortest exact decimal: most values in documents are whole or have a few decimals
  * (parameters, the frame clock), so those skip printf and strtod, which otherwise dominate
  * the cost of small documents. n / 10^k is correctly rounded, like strtod of the printed
- * digits, so equality proves the digits read back to v. Others: the shorter of %.15g and
- * %.17g that reads back exactly. */
+ * digits, so equality proves the digits read back to v. Others: %.17g. */
 void sl_buf_number(sl_buf *b, double v)
 {
     if (!isfinite(v)) {
@@ -101,10 +100,11 @@ void sl_buf_number(sl_buf *b, double v)
             }
         }
     }
+    /* 17 significant digits always read back exactly; values that reach this point are
+     * computed ones, for which a shorter form rarely exists, so one printf instead of a
+     * %.15g attempt, a strtod and a second printf. */
     char s[32];
-    int n = snprintf(s, sizeof s, "%.15g", v);
-    if (strtod(s, NULL) != v)
-        n = snprintf(s, sizeof s, "%.17g", v);
+    int n = snprintf(s, sizeof s, "%.17g", v);
     sl_buf_append(b, s, (size_t)n);
 }
 
@@ -112,6 +112,14 @@ void sl_buf_json_string(sl_buf *b, const char *s)
 {
     sl_buf_append(b, "\"", 1);
     for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+        /* Copy the run of characters that need no escape in one append. */
+        const unsigned char *run = p;
+        while (*p >= 0x20 && *p != '"' && *p != '\\')
+            p++;
+        if (p > run)
+            sl_buf_append(b, (const char *)run, (size_t)(p - run));
+        if (*p == '\0')
+            break;
         switch (*p) {
         case '"': sl_buf_append(b, "\\\"", 2); break;
         case '\\': sl_buf_append(b, "\\\\", 2); break;
