@@ -166,10 +166,10 @@ static const sl_param params[] = {
                          "phase ψ₂ of the left run-out at the contact at t = 0"},
     [P_RUNOUT2_R_DEG] = {"runout2_right_deg", "deg", SL_REAL, 90, -360, 360, NULL, "input",
                          "phase ψ₂ of the right run-out"},
-    [P_DURATION] = {"stats_duration_s", "s", SL_REAL, 10, 1, 600, NULL, "input",
+    [P_DURATION] = {"duration_s", "s", SL_REAL, 10, 1, 600, NULL, "input",
                     "simulated time the statistics run to (from warmup_s); the model "
-                    "integrates to the longer of this and the output duration (named apart "
-                    "from the run option output.duration_s, which only sets the frames). At "
+                    "integrates to the longer of this and the output duration (not the run "
+                    "option output.duration_s / --duration, which only sets the frames). At "
                     "most 600 s: ~2,800 steps per simulated second, so 3600 s reached the "
                     "default 10 M step limit"},
     [P_WARMUP] = {"warmup_s", "s", SL_REAL, 2, 0, 590, NULL, "input",
@@ -504,7 +504,7 @@ static int check(const double *p, sl_error *err)
     double seg = p[P_NFFT] / p[P_RATE_A];
     if (p[P_WARMUP] + seg > p[P_DURATION])
         return sl_error_set(err, SL_EPARAM, "warmup_s",
-                            "warmup_s = %g leaves %g s of stats_duration_s = %g, less than one PSD "
+                            "warmup_s = %g leaves %g s of duration_s = %g, less than one PSD "
                             "segment of psd_nfft / analysis_rate_hz = %g s",
                             p[P_WARMUP], p[P_DURATION] - p[P_WARMUP], p[P_DURATION], seg);
     if ((long)p[P_NFFT] % 2 != 0)
@@ -629,7 +629,7 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
         goto cleanup;
 
     /* Two clocks, merged: frames at n / rate up to the output duration, analysis samples at
-     * k / fa from warmup_s to stats_duration_s. Each time is computed from its index, never
+     * k / fa from warmup_s to duration_s. Each time is computed from its index, never
      * accumulated. */
     long nframes = sl_frame_count(opt->duration_s, opt->sample_rate_hz);
     long k0 = (long)ceil(warm * fa - 1e-9), k1 = (long)floor(t_stats * fa + 1e-9);
@@ -706,7 +706,7 @@ const sl_model sl_model_nibble = {
            "a toe mode per wheel about the kingpin; the tie rods drive the hydraulic "
            "rack-and-pinion steering of eq. 1–4 with compliant (elasto-plastic) rack and column "
            "friction. t is time from the start at constant speed; statistics (RMS, Welch PSD, "
-           "wheel orders) are taken from warmup_s to stats_duration_s on their own clock "
+           "wheel orders) are taken from warmup_s to duration_s on their own clock "
            "(analysis_rate_hz). See lib/models/nibble.md.",
     .source = "Ayglon, Jalili, Haque: Nonlinear modeling and experimental validation of tire "
               "nonuniformity induced tangential steering wheel vibrations (seed 003), eq. 1–7, "

@@ -66,7 +66,7 @@ static void names(void **state)
     (void)state;
     const sl_model *m = model();
     const char *params[] = {"speed_mph", "imbalance_left_g", "imbalance_right_g",
-                            "stats_duration_s", "warmup_s"};
+                            "duration_s", "warmup_s"};
     for (size_t i = 0; i < SL_COUNT(params); i++)
         assert_true(sl_param_index(m, params[i]) >= 0);
     const char *mets[] = {"sw_accel_rms_deg_s2", "psd_peak_hz", "above_threshold",
@@ -84,7 +84,7 @@ static void names(void **state)
 }
 
 /* Frame contract: exactly sl_frame_count frames at t = n/rate, for an output duration shorter
- * and longer than the statistics window stats_duration_s; the consistency check names warmup_s. */
+ * and longer than the statistics window duration_s; the consistency check names warmup_s. */
 static void frames_and_check(void **state)
 {
     (void)state;
@@ -344,14 +344,14 @@ static void boost_sign(void **state)
  * their defaults) runs without error within the default step limit (max_steps 0 =
  * 10,000,000), 0.2 s of output. A value the consistency check rejects with the default
  * 10 s statistics window (warmup_s, psd_nfft at their maxima) is run again with
- * stats_duration_s at its maximum, which the check then accepts. A wall-time limit of 300 s
+ * duration_s at its maximum, which the check then accepts. A wall-time limit of 300 s
  * turns a crawl into a failure instead of a hang. Before the range was narrowed,
- * stats_duration_s = 3600 needed ~10 M steps, the default limit. */
+ * duration_s = 3600 needed ~10 M steps, the default limit. */
 static void parameter_range_extremes(void **state)
 {
     (void)state;
     const sl_model *m = model();
-    int idur = sl_param_index(m, "stats_duration_s");
+    int idur = sl_param_index(m, "duration_s");
     assert_true(idur >= 0);
     long runs = 0, failed = 0;
     for (size_t i = 0; i < m->nparams; i++) {
