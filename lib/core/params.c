@@ -106,6 +106,10 @@ static size_t name_distance(const char *typed, const char *name)
     size_t d = edit_distance(typed, name);
     if (typed[0] && strstr(name, typed))
         d = d < 2 ? d : 2;
+    /* Same first word ("bank_deg" for "bank_angle_deg"): close too. */
+    size_t w = strcspn(typed, "_");
+    if (w >= 3 && strncmp(typed, name, w) == 0 && (name[w] == '_' || name[w] == '\0'))
+        d = d < 3 ? d : 3;
     return d;
 }
 
@@ -117,8 +121,13 @@ size_t sl_params_closest(const sl_model *m, const char *name, char *out, size_t 
     size_t nbest = 0;
     if (max > 8)
         max = 8;
+    /* Only names within about half the typed length are suggestions; beyond that they are
+     * noise ("no_such" is not a typo of "mass_kg"). */
+    size_t limit = strlen(name) / 2 + 1;
     for (size_t i = 0; i < m->nparams; i++) {
         size_t d = name_distance(name, m->params[i].name);
+        if (d > limit)
+            continue;
         size_t k = nbest;
         while (k > 0 && dist[k - 1] > d)
             k--;
@@ -149,7 +158,11 @@ size_t sl_params_closest(const sl_model *m, const char *name, char *out, size_t 
 static int unknown_param(const sl_model *m, const char *name, sl_error *err)
 {
     char near[200];
-    sl_params_closest(m, name, near, sizeof near, 3);
+    if (sl_params_closest(m, name, near, sizeof near, 3) == 0)
+        return sl_error_set(err, SL_EPARSE, name,
+                            "unknown parameter '%s' for model %s (steerlab describe %s lists "
+                            "them)",
+                            name, m->name, m->name);
     return sl_error_set(err, SL_EPARSE, name,
                         "unknown parameter '%s' for model %s; closest: %s", name, m->name, near);
 }

@@ -124,8 +124,12 @@ static void unknown_names(void **state)
     assert_memory_equal(closest + 9, "omega_rad_per_s", 15);
     assert_int_equal(sl_params_set_value(&toy_model, v, "zeta", 0.2, &err), SL_EPARSE);
     assert_non_null(strstr(err.message, "closest: zeta_1"));
+    /* nothing close: no noise suggestions, a pointer to the list instead */
+    assert_int_equal(sl_params_set_value(&toy_model, v, "no_such", 1, &err), SL_EPARSE);
+    assert_null(strstr(err.message, "closest"));
+    assert_non_null(strstr(err.message, "steerlab describe toy"));
     char near[128];
-    assert_int_equal(sl_params_closest(&toy_model, "x0", near, sizeof near, 2), 2);
+    assert_int_equal(sl_params_closest(&toy_model, "x0", near, sizeof near, 2), 1); /* only x0_m is close */
     assert_memory_equal(near, "x0_m", 4);
 }
 

@@ -36,8 +36,10 @@ int sl_params_set_assignment(const sl_model *m, double *values, const char *assi
  * Returns 0 or the first failure. */
 int sl_params_validate(const sl_model *m, const double *values, sl_error *err);
 
-/* Writes up to `max` names of m's parameters closest to `name` (edit distance) into out, as
- * "a, b, c"; returns how many were written. Used for "unknown parameter" messages. */
+/* Writes up to `max` names of m's parameters closest to `name` (edit distance, at most about
+ * half the length of `name`; a name containing `name` counts as close) into out, as
+ * "a, b, c"; returns how many were written (0: nothing close). Used for "unknown parameter"
+ * messages. */
 size_t sl_params_closest(const sl_model *m, const char *name, char *out, size_t outlen,
                          size_t max);
 
