@@ -14,6 +14,8 @@
  *                  SL_DDS_FRAME_BLOCK                                       on the writer, 4096
  *                  per write                                                on the reader
  * FrameBatch paced same + deadline (SL_DDS_PACED_DEADLINE, offered by the paced writer)
+ *                  FrameBatch readers and writers are in the client's partition
+ *                  (RunRequest.partition; the daemon has a writer pair per partition)
  * RunResult        reliable             transient-local  keep-last 1/key    —
  * SweepRequest     as RunRequest
  * SweepProgress    as RunStatus

@@ -16,9 +16,23 @@
  * waiting for the next frame), and go out on a second writer that offers the deadline
  * SL_DDS_PACED_DEADLINE, so a reader requesting it is told when the model falls behind.
  *
+ * Per-client isolation: reliability is per writer–reader pair, so a reader that stops reading
+ * holds back every run on the writer it is matched with. A RunRequest names the partition of
+ * its client's frame reader (RunRequest.partition); the daemon keeps one publisher per
+ * partition with its own free and paced frame writers (created by the first run's worker,
+ * kept while idle, at most MAX_PARTS partitions, deleted after PART_IDLE_S without runs or
+ * when a new partition needs the slot), so a stalled reader only holds back its own client's
+ * runs. A new writer matches the client's reader through discovery: before a run's first
+ * batch the worker waits (at most MATCH_WAIT_S) until its writer has a matched reader, as
+ * volatile samples written before that would go to nobody. The empty partition is the
+ * default one, served by the two shared writers (a client that does not say).
+ *
  * Locks: srv_dds.lock guards the run and sweep tables and every field marked `lock`, and is
  * held around each RunStatus/SweepProgress write so a later state never gets overwritten by
- * an earlier one. Fields marked `worker` are touched only by the job's worker thread. */
+ * an earlier one. Fields marked `worker` are touched only by the job's worker thread.
+ * srv_dds.mk is held by workers only (never by listeners, and lock is never taken inside
+ * it) while partition publishers and writers are created or deleted; fields marked `mk` are
+ * guarded by it. */
 #include "dds.h"
 
 #include <stdio.h>
@@ -86,6 +100,10 @@ const char *srv_dds_describe(const srv_dds *dds, char *buf, size_t n)
 #define MAX_PACE 1000.0
 #define KEEP_SWEEPS 16        /* finished sweeps kept (their instances stay registered) */
 #define PATH_LEN 1024
+#define MAX_PART 128          /* partition names longer than this are rejected */
+#define MAX_PARTS 64          /* client partitions with their own frame writers at most */
+#define PART_IDLE_S 60.0      /* a partition's writers go after this long without runs */
+#define MATCH_WAIT_S 2.0      /* longest a run waits for its new writer to match a reader */
 /* Paced mode: wall-clock seconds of frames per batch, 0.7 of the offered deadline — a run
  * whose throughput drops below 0.7 of its pace (or that stalls) misses the deadline, and a
  * run on time has 30 ms of margin for scheduling jitter. */
@@ -93,6 +111,17 @@ const char *srv_dds_describe(const srv_dds *dds, char *buf, size_t n)
 
 typedef struct drun drun;
 typedef struct dsweep dsweep;
+typedef struct dpart dpart;
+
+/* The frame writers of one client partition. */
+struct dpart {
+    char name[MAX_PART + 1];      /* constant */
+    int refs;                     /* lock: runs holding it, from request to end() */
+    double idle_since;            /* lock: srv_now() when refs dropped to 0 */
+    dds_entity_t pub;             /* mk: the publisher in this partition, 0 until first use */
+    dds_entity_t wr[2];           /* mk: free and paced FrameBatch writer, 0 until first use */
+    dpart *next;                  /* lock */
+};
 
 /* One DDS run: the request's key, its job, its batching state. */
 struct drun {
@@ -113,7 +142,9 @@ struct drun {
     size_t fill;                  /* worker: frames in the buffer */
     long long first;              /* worker: index of the buffer's first frame */
     double *tbuf, *vbuf;          /* worker */
-    dds_entity_t writer;          /* constant: the free or the paced frame writer */
+    dpart *part;                  /* constant: the client's partition, NULL: the default */
+    dds_entity_t writer;          /* worker (set by begin for a partition): the free or the
+                                     paced frame writer */
     drun *next;                   /* lock: active list or finished list */
 };
 
@@ -133,7 +164,12 @@ struct srv_dds {
     dds_entity_t participant;     /* constant */
     dds_entity_t rd_run, rd_sweep; /* constant */
     dds_entity_t wr_status, wr_frames, wr_paced, wr_result, wr_sprog, wr_scase; /* constant */
+    dds_entity_t t_frames;        /* constant: the FrameBatch topic */
     pthread_mutex_t lock;
+    pthread_mutex_t mk;           /* creating or deleting partition entities */
+    dpart *parts;                 /* lock: partitions with their own writers, <= MAX_PARTS */
+    size_t nparts;                /* lock */
+    dpart *dead_parts;            /* lock: evicted partitions whose entities a worker deletes */
     pthread_cond_t cond;          /* signalled when a run ends */
     drun *active;                 /* lock: runs whose end() has not run */
     drun *finished, *finished_tail; /* lock: ended runs whose instances stay, oldest first */
@@ -234,6 +270,150 @@ static void evict_locked(srv_dds *d)
     }
 }
 
+/* ---- client partitions ---- */
+
+/* The partition entry of name with one more reference (lock held), created when new. A
+ * full table gives up its longest-idle entry (its entities are deleted later by a worker,
+ * never here: listeners must not wait for a writer to linger). Returns NULL with err when
+ * every partition has runs. */
+static dpart *part_acquire_locked(srv_dds *d, const char *name, sl_error *err)
+{
+    for (dpart *p = d->parts; p; p = p->next)
+        if (strcmp(p->name, name) == 0) {
+            p->refs++;
+            return p;
+        }
+    if (d->nparts >= MAX_PARTS) {
+        dpart **oldp = NULL;
+        for (dpart **pp = &d->parts; *pp; pp = &(*pp)->next)
+            if ((*pp)->refs == 0 && (oldp == NULL || (*pp)->idle_since < (*oldp)->idle_since))
+                oldp = pp;
+        if (oldp == NULL) {
+            sl_error_set(err, SL_EBUSY, "partition",
+                         "%d client partitions have runs queued or running; no FrameBatch "
+                         "writer for partition '%s'", MAX_PARTS, name);
+            return NULL;
+        }
+        dpart *old = *oldp;
+        *oldp = old->next;
+        old->next = d->dead_parts;
+        d->dead_parts = old;
+        d->nparts--;
+    }
+    dpart *p = calloc(1, sizeof *p);
+    if (p == NULL) {
+        sl_error_set(err, SL_ENOMEM, "", "out of memory for partition '%s'", name);
+        return NULL;
+    }
+    snprintf(p->name, sizeof p->name, "%s", name);
+    p->refs = 1;
+    p->next = d->parts;
+    d->parts = p;
+    d->nparts++;
+    return p;
+}
+
+static void part_release_locked(dpart *p)
+{
+    if (p && --p->refs == 0)
+        p->idle_since = srv_now();
+}
+
+/* Deletes the entities of evicted partitions and of those idle for PART_IDLE_S (worker
+ * thread, lock not held). A writer with unacknowledged batches lingers in dds_delete (Cyclone:
+ * at most its writer linger duration, 1 s by default). */
+static void part_collect(srv_dds *d)
+{
+    double now = srv_now();
+    pthread_mutex_lock(&d->lock);
+    dpart *dead = d->dead_parts;
+    d->dead_parts = NULL;
+    for (dpart **pp = &d->parts; *pp;) {
+        dpart *p = *pp;
+        if (p->refs == 0 && now - p->idle_since > PART_IDLE_S) {
+            *pp = p->next;
+            d->nparts--;
+            p->next = dead;
+            dead = p;
+            continue;
+        }
+        pp = &p->next;
+    }
+    pthread_mutex_unlock(&d->lock);
+    for (dpart *p = dead, *next; p; p = next) {
+        next = p->next;
+        pthread_mutex_lock(&d->mk);
+        if (p->pub > 0)
+            dds_delete(p->pub); /* and its writers */
+        pthread_mutex_unlock(&d->mk);
+        srv_log(SRV_LOG_INFO, "dds_partition_closed", "partition=%s idle_s=%.1f", p->name,
+                now - p->idle_since);
+        free(p);
+    }
+}
+
+static void paced_deadline_missed(dds_entity_t writer, const dds_offered_deadline_missed_status_t st,
+                                  void *arg);
+
+/* The free (paced = 0) or paced frame writer of partition p, created on first use. Returns
+ * the writer or a negative DDS return code. */
+static dds_entity_t part_writer(srv_dds *d, dpart *p, int paced)
+{
+    pthread_mutex_lock(&d->mk);
+    dds_entity_t w = p->wr[paced];
+    if (w <= 0 && p->pub <= 0) {
+        dds_qos_t *q = dds_create_qos();
+        dds_qset_partition1(q, p->name);
+        p->pub = dds_create_publisher(d->participant, q, NULL);
+        dds_delete_qos(q);
+        if (p->pub < 0) {
+            w = p->pub;
+            p->pub = 0;
+        }
+    }
+    if (w <= 0 && p->pub > 0) {
+        dds_listener_t *l = NULL;
+        if (paced) {
+            l = dds_create_listener(d);
+            dds_lset_offered_deadline_missed(l, paced_deadline_missed);
+        }
+        dds_qos_t *q = sl_dds_qos_frames(1, paced);
+        w = dds_create_writer(p->pub, d->t_frames, q, l);
+        dds_delete_qos(q);
+        if (l)
+            dds_delete_listener(l);
+        if (w > 0) {
+            p->wr[paced] = w;
+            srv_log(SRV_LOG_INFO, "dds_partition_writer", "partition=%s paced=%d", p->name,
+                    paced);
+        }
+    }
+    pthread_mutex_unlock(&d->mk);
+    return w;
+}
+
+/* Waits until r's frame writer has a matched reader, at most MATCH_WAIT_S (or until the run
+ * is canceled): a volatile sample written before the match reaches no one. */
+static void wait_matched(drun *r)
+{
+    double t0 = srv_now();
+    for (;;) {
+        dds_publication_matched_status_t st;
+        if (dds_get_publication_matched_status(r->writer, &st) != DDS_RETCODE_OK ||
+            st.current_count > 0)
+            return;
+        if (r->cancel && atomic_load(r->cancel))
+            return;
+        if (srv_now() - t0 >= MATCH_WAIT_S) {
+            srv_log(SRV_LOG_WARN, "dds_frames_unmatched",
+                    "request=%s partition=%s waited_s=%g", r->id, r->part->name,
+                    MATCH_WAIT_S);
+            return;
+        }
+        sleep_s(0.002);
+    }
+}
+
 /* ---- the job's output (worker thread) ---- */
 
 /* Publishes the buffered frames as one FrameBatch (possibly empty: a paced heartbeat or the
@@ -288,6 +468,17 @@ static int out_begin(void *ctx, srv_job *job, const sl_run_options *opt, sl_erro
     (void)job;
     drun *r = ctx;
     r->cancel = opt->cancel;
+    if (r->part) {
+        r->writer = part_writer(r->dds, r->part, r->pace > 0);
+        if (r->writer < 0) {
+            int rc = (int)r->writer;
+            r->writer = 0;
+            return sl_error_set(err, SL_EIO, "partition",
+                                "cannot create the FrameBatch writer of partition '%s' (%d)",
+                                r->part->name, rc);
+        }
+        wait_matched(r);
+    }
     const sl_model *m = r->req.model;
     r->nch = r->req.opt.nchannels ? r->req.opt.nchannels : m->nchannels;
     r->tbuf = malloc(r->batch * sizeof *r->tbuf);
@@ -389,7 +580,7 @@ static void out_end(void *ctx, srv_job *job, srv_job_state state, const double *
     else
         sl_error_clear(&err);
     int rc = 0;
-    if (r->tbuf) { /* begin ran: close the frame stream with a last batch */
+    if (r->tbuf && r->writer > 0) { /* begin ran: close the frame stream with a last batch */
         rc = flush_batch(r, 1);
         /* The writer forgets the instance (its samples still go out): no deadline is
          * watched for a finished run, and the daemon holds no state per past run. */
@@ -429,6 +620,9 @@ static void out_end(void *ctx, srv_job *job, srv_job_state state, const double *
     free(r->tbuf);
     free(r->vbuf);
     r->tbuf = r->vbuf = NULL;
+    /* Before the run leaves the active list: srv_dds_stop frees the partitions once it is
+     * empty. */
+    part_collect(d);
 
     pthread_mutex_lock(&d->lock);
     r->state = state == SRV_JOB_DONE     ? SL_DDS_DONE
@@ -452,6 +646,8 @@ static void out_end(void *ctx, srv_job *job, srv_job_state state, const double *
     d->finished_tail = r;
     d->nfinished++;
     evict_locked(d);
+    part_release_locked(r->part);
+    r->part = NULL; /* the entry may go once idle; the finished record keeps no pointer */
     pthread_cond_broadcast(&d->cond);
     pthread_mutex_unlock(&d->lock);
     srv_job_unref(ref);
@@ -585,6 +781,11 @@ static void on_run_request(srv_dds *d, const steerlab_RunRequest *s)
         rc = sl_error_set(&err, SL_ENOMEM, "", "steerlabd is stopping; no new runs");
     else
         rc = build_request(d, s, &req, &pace, &batch, &err);
+    const char *part = s->partition ? s->partition : "";
+    if (rc == 0 && (strlen(part) > MAX_PART || strpbrk(part, "*?")))
+        rc = sl_error_set(&err, SL_EPARAM, "partition",
+                          "partition must be at most %d characters without '*' or '?' (got "
+                          "%zu characters)", MAX_PART, strlen(part));
     pthread_mutex_lock(&d->lock);
     if (rc == 0 && find_active_locked(d, idbuf))
         rc = sl_error_set(&err, SL_EPARAM, "request_id",
@@ -613,7 +814,13 @@ static void on_run_request(srv_dds *d, const steerlab_RunRequest *s)
         if (per_slot > (double)r->batch)
             r->batch = per_slot < MAX_BATCH ? (size_t)per_slot : MAX_BATCH;
     }
-    r->writer = pace > 0 ? d->wr_paced : d->wr_frames;
+    if (part[0] && (r->part = part_acquire_locked(d, part, &err)) == NULL) {
+        free(r);
+        reject_locked(d, idbuf, &req, &err);
+        pthread_mutex_unlock(&d->lock);
+        return;
+    }
+    r->writer = r->part ? 0 : pace > 0 ? d->wr_paced : d->wr_frames;
     r->state = SL_DDS_QUEUED;
     srv_job_output o = {.begin = out_begin,
                         .sink = {.frame = out_frame, .ctx = r},
@@ -625,6 +832,7 @@ static void on_run_request(srv_dds *d, const steerlab_RunRequest *s)
     rc = srv_jobs_start_output(d->app->jobs, &req, &o, &r->job, &err);
     if (rc != 0) {
         d->active = r->next;
+        part_release_locked(r->part);
         free(r);
         reject_locked(d, idbuf, &req, &err);
         pthread_mutex_unlock(&d->lock);
@@ -632,9 +840,9 @@ static void on_run_request(srv_dds *d, const steerlab_RunRequest *s)
     }
     if (r->state == SL_DDS_QUEUED) /* the worker has not written "running" yet */
         write_status_locked(d, r, NULL);
-    srv_log(SRV_LOG_INFO, "dds_run", "request=%s job=%s model=%s client=%s pace=%g", r->id,
-            srv_job_id(r->job), req.model->name, s->client && s->client[0] ? s->client : "-",
-            pace);
+    srv_log(SRV_LOG_INFO, "dds_run", "request=%s job=%s model=%s client=%s partition=%s pace=%g",
+            r->id, srv_job_id(r->job), req.model->name,
+            s->client && s->client[0] ? s->client : "-", part[0] ? part : "-", pace);
     pthread_mutex_unlock(&d->lock);
 }
 
@@ -986,6 +1194,7 @@ int srv_dds_start(srv_app *app, srv_dds **out)
     d->app = app;
     d->domain_id = c->dds_domain;
     pthread_mutex_init(&d->lock, NULL);
+    pthread_mutex_init(&d->mk, NULL);
     pthread_cond_init(&d->cond, NULL);
     atomic_init(&d->closing, 0);
     atomic_init(&d->deadline_missed, 0);
@@ -1010,6 +1219,7 @@ int srv_dds_start(srv_app *app, srv_dds **out)
     dds_entity_t t_sc = make_topic(d, &steerlab_SweepCaseResult_desc, SL_DDS_TOPIC_SWEEP_CASE);
     if (t_req < 0 || t_st < 0 || t_fr < 0 || t_res < 0 || t_sreq < 0 || t_sp < 0 || t_sc < 0)
         goto err;
+    d->t_frames = t_fr;
     what = "writers";
     d->wr_status = make_writer(d, t_st, sl_dds_qos_state(1), NULL);
     d->wr_frames = make_writer(d, t_fr, sl_dds_qos_frames(1, 0), NULL);
@@ -1047,6 +1257,7 @@ err:
     else if (d->participant > 0)
         dds_delete(d->participant);
     pthread_cond_destroy(&d->cond);
+    pthread_mutex_destroy(&d->mk);
     pthread_mutex_destroy(&d->lock);
     free(d);
     return -1;
@@ -1100,8 +1311,14 @@ void srv_dds_stop(srv_dds *d, double grace_s)
         next = r->next;
         free(r);
     }
-    if (!leftover) {
+    if (!leftover) { /* the partitions' entities went with the participant */
+        for (int k = 0; k < 2; k++)
+            for (dpart *p = k ? d->dead_parts : d->parts, *next; p; p = next) {
+                next = p->next;
+                free(p);
+            }
         pthread_cond_destroy(&d->cond);
+        pthread_mutex_destroy(&d->mk);
         pthread_mutex_destroy(&d->lock);
         free(d);
     }

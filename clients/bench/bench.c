@@ -4,7 +4,7 @@
  *                  [--channels a,b] [--batch N] [--pace R] [--count N] [--sequential]
  *                  [--csv FILE] [--id PREFIX] [--timeout S] [--paced-reader]
  *                  [--stall-after N --stall-for S] [--reader-depth N] [--cancel-after S]
- *                  [--result-json FILE]
+ *                  [--result-json FILE] [--partition NAME]
  *   steerlab-bench sweep SPEC.json [--csv FILE] [--concurrency N] [--id ID] [--timeout S]
  *   steerlab-bench status [--timeout S] [--want ID]   (a late-joining status reader)
  *
@@ -15,6 +15,10 @@
  * `key=value` line per run plus a summary (latency from request to first batch, throughput).
  * Exit status: 0 every run done and continuous; 2 a run was rejected (its validation message
  * on stderr); 1 otherwise (failed, canceled, a continuity fault, a timeout).
+ *
+ * The frame reader is in a DDS partition of this bench's own (--partition NAME to choose it,
+ * --partition '' for the default partition, whose frame writers the daemon shares between
+ * every client there), so a client that stops reading never holds back this one's runs.
  *
  * `sweep` sends the spec document (the same as POST /v1/sweeps) and collects the
  * SweepCaseResult samples into CSV (case,status,<param>…,<metric>…).
@@ -50,7 +54,7 @@ static void usage(void)
           "         [--channels a,b] [--batch N] [--pace R] [--count N] [--sequential]\n"
           "         [--csv FILE] [--id PREFIX] [--timeout S] [--paced-reader]\n"
           "         [--stall-after N --stall-for S] [--reader-depth N] [--cancel-after S]\n"
-          "         [--result-json FILE]\n"
+          "         [--result-json FILE] [--partition NAME]\n"
           "       steerlab-bench sweep SPEC.json [--csv FILE] [--concurrency N] [--id ID]\n"
           "         [--timeout S]\n"
           "       steerlab-bench status [--timeout S] [--want ID]\n"
@@ -155,7 +159,7 @@ static int cmd_run(int argc, char **argv, int domain)
     double count = 1, timeout = 60, stall_after = 0, stall_for = 0, reader_depth = 0,
            cancel_after = 0, batch = 0;
     int sequential = 0, paced_reader = 0;
-    const char *csv_path = NULL, *prefix = NULL, *result_json = NULL;
+    const char *csv_path = NULL, *prefix = NULL, *result_json = NULL, *partition = NULL;
     char chan_copy[1024] = "";
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -202,6 +206,8 @@ static int cmd_run(int argc, char **argv, int domain)
             prefix = v;
         else if (strcmp(a, "--result-json") == 0 && v)
             result_json = v;
+        else if (strcmp(a, "--partition") == 0 && v)
+            partition = v;
         else if (strcmp(a, "--channels") == 0 && v) {
             snprintf(chan_copy, sizeof chan_copy, "%s", v);
             for (char *save = NULL, *t = strtok_r(chan_copy, ",", &save); t && nchan < 64;
@@ -239,7 +245,7 @@ static int cmd_run(int argc, char **argv, int domain)
     req.batch_frames = (uint32_t)batch;
 
     sl_ddsc_options o = {.domain = domain, .paced_reader = paced_reader,
-                         .reader_depth = (int)reader_depth};
+                         .reader_depth = (int)reader_depth, .partition = partition};
     sl_ddsc *c = NULL;
     char msg[256];
     if (sl_ddsc_create(&c, &o, msg, sizeof msg) != 0) {
@@ -302,7 +308,8 @@ static int cmd_run(int argc, char **argv, int domain)
             pumped = sl_ddsc_pump(c, ptrs, n, timeout, (long long)stall_after,
                                   csv.f ? csv_frame : NULL, &csv);
             if (pumped == 2) {
-                printf("stalled after_batches=%lld for_s=%g\n", runs[0].batches, stall_for);
+                printf("stalled after_batches=%lld for_s=%g partition=%s\n", runs[0].batches,
+                       stall_for, sl_ddsc_partition(c)[0] ? sl_ddsc_partition(c) : "-");
                 fflush(stdout);
                 struct timespec ts = {.tv_sec = (time_t)stall_for,
                                       .tv_nsec = (long)((stall_for - (double)(time_t)stall_for) * 1e9)};
@@ -347,10 +354,12 @@ static int cmd_run(int argc, char **argv, int domain)
     printf("summary runs=%zu ok=%zu rejected=%zu timeout=%d daemon_left=%d wall_s=%.3f "
            "frames=%lld "
            "batches=%lld samples_per_s=%.1f frames_per_s=%.1f mb_per_s=%.3f "
-           "latency_first_ms_median=%.3f latency_first_ms_p99=%.3f deadline_missed=%ld\n",
+           "latency_first_ms_median=%.3f latency_first_ms_p99=%.3f deadline_missed=%ld "
+           "partition=%s\n",
            n, good, rejected, pumped == 1, pumped == 4, wall, frames, batches, (double)batches / wall,
            (double)frames / wall, (double)bytes / wall / 1e6, percentile(lat, nlat, 0.5),
-           percentile(lat, nlat, 0.99), sl_ddsc_deadline_missed(c));
+           percentile(lat, nlat, 0.99), sl_ddsc_deadline_missed(c),
+           sl_ddsc_partition(c)[0] ? sl_ddsc_partition(c) : "-");
     status = good == n ? 0 : rejected > 0 && good + rejected == n ? 2 : 1;
 done:
     if (csv.f && fclose(csv.f) != 0)

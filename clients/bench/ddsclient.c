@@ -18,6 +18,7 @@ struct sl_ddsc {
     dds_entity_t wr_req, wr_sweep;
     dds_entity_t rd_status, rd_frames, rd_result, rd_sprog, rd_scase;
     dds_entity_t ws;
+    char partition[129];  /* the frame reader's partition, "" the default one */
     int paced;
     long deadline_missed;
 };
@@ -84,10 +85,35 @@ int sl_ddsc_create(sl_ddsc **out, const sl_ddsc_options *opt, char *msg, size_t 
     q = sl_dds_qos_state(0);
     c->rd_scase = dds_create_reader(c->participant, t_sc, q, NULL);
     dds_delete_qos(q);
+    /* The frame reader in this client's own partition (the daemon writes our runs' frames
+     * on a writer of that partition only, so no other client's reader can hold them back). */
+    what = "partition";
+    if (opt->partition == NULL) {
+        dds_guid_t g;
+        if (dds_get_guid(c->participant, &g) != DDS_RETCODE_OK)
+            goto err;
+        int k = snprintf(c->partition, sizeof c->partition, "steerlab.client.");
+        for (size_t i = 0; i < sizeof g.v; i++)
+            k += snprintf(c->partition + k, sizeof c->partition - (size_t)k, "%02x", g.v[i]);
+    } else {
+        if (strlen(opt->partition) >= sizeof c->partition || strpbrk(opt->partition, "*?"))
+            goto err;
+        copy_str(c->partition, sizeof c->partition, opt->partition);
+    }
+    what = "endpoints";
+    dds_entity_t frames_parent = c->participant;
+    if (c->partition[0]) {
+        q = dds_create_qos();
+        dds_qset_partition1(q, c->partition);
+        frames_parent = dds_create_subscriber(c->participant, q, NULL);
+        dds_delete_qos(q);
+        if (frames_parent < 0)
+            goto err;
+    }
     q = sl_dds_qos_frames(0, opt->paced_reader);
     if (opt->reader_depth > 0)
         dds_qset_resource_limits(q, opt->reader_depth, DDS_LENGTH_UNLIMITED, opt->reader_depth);
-    c->rd_frames = dds_create_reader(c->participant, t_fr, q, NULL);
+    c->rd_frames = dds_create_reader(frames_parent, t_fr, q, NULL);
     dds_delete_qos(q);
     c->paced = opt->paced_reader;
     if (c->wr_req < 0 || c->wr_sweep < 0 || c->rd_status < 0 || c->rd_result < 0 ||
@@ -126,8 +152,10 @@ void sl_ddsc_destroy(sl_ddsc *c)
 int sl_ddsc_wait_daemon(sl_ddsc *c, double timeout_s, int sweeps)
 {
     double until = sl_ddsc_now() + timeout_s;
-    /* A free-running frame reader matches both frame writers, a paced one only the paced. */
-    uint32_t want_frames = c->paced ? 1 : 2;
+    /* In the default partition a free-running frame reader matches both shared frame
+     * writers, a paced one only the paced. In a partition of its own the daemon creates the
+     * writers with our first run (and waits for the match itself). */
+    uint32_t want_frames = c->partition[0] ? 0 : c->paced ? 1 : 2;
     while (sl_ddsc_now() < until) {
         dds_publication_matched_status_t pm;
         dds_subscription_matched_status_t st, fr, rs;
@@ -154,7 +182,9 @@ int sl_ddsc_submit(sl_ddsc *c, const steerlab_RunRequest *req, sl_ddsc_run *run)
     run->rate_hz = req->sample_rate_hz;
     run->state = -1;
     run->t_submit = sl_ddsc_now();
-    dds_return_t rc = dds_write(c->wr_req, req);
+    steerlab_RunRequest q = *req;
+    q.partition = c->partition; /* where our frame reader is */
+    dds_return_t rc = dds_write(c->wr_req, &q);
     return rc == DDS_RETCODE_OK ? 0 : (int)rc;
 }
 
@@ -163,8 +193,13 @@ int sl_ddsc_cancel(sl_ddsc *c, const char *request_id)
     steerlab_RunRequest key;
     memset(&key, 0, sizeof key);
     key.request_id = (char *)request_id;
-    key.model = key.client = "";
+    key.model = key.client = key.partition = "";
     return (int)dds_dispose(c->wr_req, &key);
+}
+
+const char *sl_ddsc_partition(const sl_ddsc *c)
+{
+    return c->partition;
 }
 
 long sl_ddsc_deadline_missed(sl_ddsc *c)

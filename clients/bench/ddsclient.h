@@ -24,6 +24,10 @@ typedef struct sl_ddsc_options {
     int paced_reader;      /* 1: the frame reader requests the paced deadline (it then only
                               matches the paced writer and counts deadline misses) */
     int reader_depth;      /* frame reader history (keep-all resource limit), 0: default */
+    const char *partition; /* DDS partition of the frame reader, sent in every RunRequest:
+                              NULL a name of this client's own ("steerlab.client.<GUID>",
+                              so a stalled reader elsewhere never holds back our frames); ""
+                              the default partition (the daemon's shared frame writers) */
 } sl_ddsc_options;
 
 /* Called for every frame of a tracked run, in order (t, values[nch]). Non-zero stops. */
@@ -71,7 +75,8 @@ void sl_ddsc_destroy(sl_ddsc *c);
 int sl_ddsc_wait_daemon(sl_ddsc *c, double timeout_s, int sweeps);
 
 /* Writes a RunRequest and starts tracking it in *run (zeroed here; req->request_id names
- * it). Returns 0 or the DDS return code. */
+ * it). RunRequest.partition is set to the client's frame partition (req->partition is
+ * ignored). Returns 0 or the DDS return code. */
 int sl_ddsc_submit(sl_ddsc *c, const steerlab_RunRequest *req, sl_ddsc_run *run);
 
 /* Disposes the request instance (the daemon cancels the run). */
@@ -83,6 +88,9 @@ int sl_ddsc_cancel(sl_ddsc *c, const char *request_id);
  * to stop, 4 when the daemon left (its writers lost liveliness) before the runs completed. */
 int sl_ddsc_pump(sl_ddsc *c, sl_ddsc_run **runs, size_t n, double timeout_s,
                  long long stall_after, sl_ddsc_frame_fn fn, void *ctx);
+
+/* The frame reader's partition ("" the default one). */
+const char *sl_ddsc_partition(const sl_ddsc *c);
 
 /* Requested-deadline misses seen by the frame reader (paced reader only). */
 long sl_ddsc_deadline_missed(sl_ddsc *c);

@@ -150,6 +150,7 @@ int main(int argc, char **argv)
     rq.request_id(id);
     rq.model(model);
     rq.client("fastdds-interop");
+    rq.partition(""); // the default partition, where r_fr is: the daemon's shared writers
     if (!w_req->write(&rq)) {
         std::fprintf(stderr, "fastdds: write RunRequest failed\n");
         return 1;
