@@ -8,6 +8,19 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds.c)
   target_compile_definitions(steerlabd PRIVATE SRV_HAVE_DDS_GLUE=1)
 endif()
 target_link_libraries(steerlabd PRIVATE steerlab PkgConfig::MHD PkgConfig::CJSON Threads::Threads)
+
+# The dashboard (clients/dashboard/index.html), served at GET /: embedded as a byte array in a
+# C source generated in the build directory, regenerated whenever the page changes.
+set(SL_DASHBOARD ${PROJECT_SOURCE_DIR}/clients/dashboard)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/dashboard_html.c
+  COMMAND ${CMAKE_COMMAND} -DIN=${SL_DASHBOARD}/index.html
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dashboard_html.c -P ${SL_DASHBOARD}/embed.cmake
+  DEPENDS ${SL_DASHBOARD}/index.html ${SL_DASHBOARD}/embed.cmake
+  COMMENT "Embedding clients/dashboard/index.html"
+  VERBATIM)
+target_sources(steerlabd PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/dashboard_html.c)
+target_include_directories(steerlabd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 if(EXISTS ${PROJECT_SOURCE_DIR}/lib/run/sweep.c AND
    EXISTS ${PROJECT_SOURCE_DIR}/lib/include/steerlab/sweep.h)
   target_compile_definitions(steerlabd PRIVATE SRV_HAVE_SWEEP=1)

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dashboard.h"
 #include "http.h"
 #include "jobs.h"
 #include "metrics.h"
@@ -17,6 +18,7 @@
 
 typedef void (*srv_handler)(srv_app *app, srv_ex *ex);
 
+static void get_dashboard(srv_app *app, srv_ex *ex);
 static void get_index(srv_app *app, srv_ex *ex);
 static void get_healthz(srv_app *app, srv_ex *ex);
 static void get_metrics(srv_app *app, srv_ex *ex);
@@ -33,7 +35,7 @@ static void delete_sweep(srv_app *app, srv_ex *ex);
  *   method   HTTP method (GET also answers HEAD)
  *   path     pattern; a `{name}` segment matches any one segment, passed as argument 0, 1, …
  *   handler  answers the exchange, at once or deferred (http.h)
- *   doc      one line for GET / and the README
+ *   doc      one line for GET /v1 and the README
  * Ends with { .path = NULL }. */
 static const struct route {
     const char *method;
@@ -41,7 +43,9 @@ static const struct route {
     srv_handler handler;
     const char *doc;
 } routes[] = {
-    {.method = "GET", .path = "/", .handler = get_index, .doc = "this index of routes"},
+    {.method = "GET", .path = "/", .handler = get_dashboard,
+     .doc = "the dashboard: a web page to pick a model, set its parameters, run and plot it"},
+    {.method = "GET", .path = "/v1", .handler = get_index, .doc = "this index of routes"},
     {.method = "GET", .path = "/healthz", .handler = get_healthz,
      .doc = "liveness and load: workers, queue, streams (503 while stopping)"},
     {.method = "GET", .path = "/metrics", .handler = get_metrics,
@@ -135,7 +139,7 @@ void srv_route(srv_app *app, srv_ex *ex)
             }
         }
     if (found == NULL) {
-        srv_ex_reply_status(ex, 404, "not_found", NULL, "no route for %s %s (GET / lists them)",
+        srv_ex_reply_status(ex, 404, "not_found", NULL, "no route for %s %s (GET /v1 lists them)",
                             method, path);
         return;
     }
@@ -167,6 +171,21 @@ static int refuse_when_stopping(srv_app *app, srv_ex *ex)
 }
 
 /* ---- handlers ---- */
+
+/* The dashboard page, embedded at build time (dashboard.h); the same bytes for every request.
+ * Its policy lets the browser load and connect to nothing but this daemon and the page's own
+ * inline style and script. */
+static void get_dashboard(srv_app *app, srv_ex *ex)
+{
+    (void)app;
+    sl_buf b = {0};
+    sl_buf_append(&b, (const char *)srv_dashboard_html, srv_dashboard_html_len);
+    srv_ex_add_header(ex, "Cache-Control", "no-cache");
+    srv_ex_add_header(ex, "Content-Security-Policy",
+                      "default-src 'none'; script-src 'unsafe-inline'; style-src 'unsafe-inline'; "
+                      "connect-src 'self'; img-src data:; base-uri 'none'; form-action 'none'");
+    srv_ex_reply(ex, 200, "text/html; charset=utf-8", &b);
+}
 
 static void get_index(srv_app *app, srv_ex *ex)
 {

@@ -28,8 +28,10 @@ M=$(curl -s --max-time 10 "$URL/v1/models" | jq -r '.models[0].name')
 P=$(curl -s --max-time 10 "$URL/v1/models/$M" | jq -r '[.params[] | select(.kind == "real")][0].name')
 PMAX=$(curl -s --max-time 10 "$URL/v1/models/$M" | jq -r --arg p "$P" '.params[] | select(.name == $p) | .max')
 
-expect_status "GET / lists the routes" 200 GET /
+expect_status "GET /v1 lists the routes" 200 GET /v1
 check "index names POST /v1/runs" jq -e '.routes | any(.path == "/v1/runs" and .method == "POST")' "$TMP/body"
+expect_status "GET / is the dashboard" 200 GET /
+check "GET / is HTML" grep -qi '^Content-Type: text/html; charset=utf-8' "$TMP/headers"
 expect_status "HEAD /healthz" 200 HEAD /healthz -I
 expect_status "GET /healthz" 200 GET /healthz
 check "healthz says ok with workers" jq -e '.status == "ok" and .workers >= 1' "$TMP/body"
