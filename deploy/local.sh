@@ -20,7 +20,7 @@ packages=(
   libcminpack-dev libcmocka-dev cyclonedds-dev cyclonedds-tools
   libcurl4-openssl-dev curl jq bc wrk procps
   libfastrtps-dev fastddsgen
-  chromium
+  chromium fonts-dejavu-core
 )
 
 install_missing() {
