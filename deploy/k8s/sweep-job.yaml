@@ -1,5 +1,6 @@
 # A large sweep sharded over an Indexed Job: pod K of N runs `steerlab sweep SPEC --shard K/N`
-# and writes its shard; `steerlab merge` over the shards gives exactly the unsharded analysis.
+# (K counts from 1; JOB_COMPLETION_INDEX from 0) and writes its shard; `steerlab merge` over
+# the shards gives exactly the unsharded analysis.
 apiVersion: batch/v1
 kind: Job
 metadata:
@@ -16,7 +17,7 @@ spec:
           image: steerlab:latest
           command: ["/bin/sh", "-c"]
           args:
-            - steerlab sweep /spec/sweep.json --shard "${JOB_COMPLETION_INDEX}/8" --json
+            - steerlab sweep /spec/sweep.json --shard "$((JOB_COMPLETION_INDEX + 1))/8" --json
               > /out/shard-${JOB_COMPLETION_INDEX}.json
           volumeMounts:
             - {name: spec, mountPath: /spec}
