@@ -125,26 +125,28 @@ int sl_json_apply_params(const sl_model *m, const char *buf, size_t len, double 
 static const char *const output_keys[] = {"duration_s", "sample_rate_hz", "channels", "series",
                                           "rtol", "atol", "max_steps", "max_wall_s", NULL};
 
-static int unknown_key(const char *where, const char *key, const char *const *allowed,
-                       sl_error *err)
+/* Refuses any key of obj not in the NULL-terminated allowed list, naming the key and listing
+ * the allowed ones. */
+int sl__json_check_keys(const cJSON *obj, const char *where, const char *const *allowed,
+                        sl_error *err)
 {
-    char list[256] = "";
-    size_t used = 0;
-    for (size_t i = 0; allowed[i] && used < sizeof list; i++) {
-        int n = snprintf(list + used, sizeof list - used, "%s%s", i ? ", " : "", allowed[i]);
-        if (n < 0)
-            break;
-        used += (size_t)n;
+    for (const cJSON *c = obj->child; c; c = c->next) {
+        size_t k = 0;
+        while (allowed[k] && strcmp(allowed[k], c->string) != 0)
+            k++;
+        if (allowed[k])
+            continue;
+        char list[256] = "";
+        size_t used = 0;
+        for (size_t i = 0; allowed[i] && used < sizeof list; i++) {
+            int n = snprintf(list + used, sizeof list - used, "%s%s", i ? ", " : "", allowed[i]);
+            if (n < 0)
+                break;
+            used += (size_t)n;
+        }
+        return sl_error_set(err, SL_EPARSE, c->string, "unknown key '%s' in %s; allowed: %s",
+                            c->string, where, list);
     }
-    return sl_error_set(err, SL_EPARSE, key, "unknown key '%s' in %s; allowed: %s", key, where,
-                        list);
-}
-
-static int key_allowed(const char *key, const char *const *allowed)
-{
-    for (size_t i = 0; allowed[i]; i++)
-        if (strcmp(allowed[i], key) == 0)
-            return 1;
     return 0;
 }
 
@@ -154,12 +156,13 @@ static int parse_output(const cJSON *out, sl_request *req, sl_error *err)
     if (!cJSON_IsObject(out))
         return sl_error_set(err, SL_EPARSE, "output", "output must be an object");
     const sl_model *m = req->model;
+    int krc = sl__json_check_keys(out, "output", output_keys, err);
+    if (krc != 0)
+        return krc;
     for (const cJSON *c = out->child; c; c = c->next) {
         const char *k = c->string;
         double v = 0;
         int rc = 0;
-        if (!key_allowed(k, output_keys))
-            return unknown_key("output", k, output_keys, err);
         if (strcmp(k, "channels") == 0) {
             if (!cJSON_IsArray(c))
                 return sl_error_set(err, SL_EPARSE, k, "output.channels must be an array of "
@@ -224,11 +227,8 @@ int sl_json_parse_request(const char *buf, size_t len, const sl_model *default_m
         rc = sl_error_set(err, SL_EPARSE, "", "a run request must be a JSON object");
         goto done;
     }
-    for (const cJSON *c = root->child; c; c = c->next)
-        if (!key_allowed(c->string, request_keys)) {
-            rc = unknown_key("the request", c->string, request_keys, err);
-            goto done;
-        }
+    if ((rc = sl__json_check_keys(root, "the request", request_keys, err)))
+        goto done;
     const cJSON *model = cJSON_GetObjectItemCaseSensitive(root, "model");
     if (model) {
         if (!cJSON_IsString(model)) {

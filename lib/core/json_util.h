@@ -16,6 +16,11 @@ int sl__json_parse(const char *buf, size_t len, cJSON **out, sl_error *err);
 /* Depth and duplicate-key check of a parsed tree. */
 int sl__json_check_tree(const cJSON *node, int depth, sl_error *err);
 
+/* Refuses any key of obj not in the NULL-terminated `allowed`: SL_EPARSE naming the key,
+ * where it was ("output", "design") and the allowed keys. */
+int sl__json_check_keys(const cJSON *obj, const char *where, const char *const *allowed,
+                        sl_error *err);
+
 /* A finite number, or SL_EPARSE/SL_EPARAM naming `name`. */
 int sl__json_number(const cJSON *item, const char *name, double *out, sl_error *err);
 

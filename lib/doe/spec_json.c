@@ -17,35 +17,6 @@
 #include "steerlab/registry.h"
 #include "steerlab/run.h"
 
-static int key_in(const char *key, const char *const *allowed)
-{
-    for (size_t i = 0; allowed[i]; i++)
-        if (strcmp(allowed[i], key) == 0)
-            return 1;
-    return 0;
-}
-
-/* Refuses any key of obj not in allowed, listing the allowed ones. */
-static int check_keys(const cJSON *obj, const char *where, const char *const *allowed,
-                      sl_error *err)
-{
-    for (const cJSON *c = obj->child; c; c = c->next) {
-        if (key_in(c->string, allowed))
-            continue;
-        char list[256] = "";
-        size_t used = 0;
-        for (size_t i = 0; allowed[i] && used < sizeof list; i++) {
-            int n = snprintf(list + used, sizeof list - used, "%s%s", i ? ", " : "", allowed[i]);
-            if (n < 0)
-                break;
-            used += (size_t)n;
-        }
-        return sl_error_set(err, SL_EPARSE, c->string, "unknown key '%s' in %s; allowed: %s",
-                            c->string, where, list);
-    }
-    return 0;
-}
-
 static const cJSON *get(const cJSON *obj, const char *key)
 {
     return cJSON_GetObjectItemCaseSensitive(obj, key);
@@ -171,7 +142,7 @@ static int oat_factor(const sl_model *m, size_t p, const double *base, const cJS
                             "{\"delta\",\"steps\"} or {\"rel\",\"steps\"}",
                             name);
     static const char *const keys[] = {"min", "max", "steps", "delta", "rel", NULL};
-    int rc = check_keys(item, name, keys, err);
+    int rc = sl__json_check_keys(item, name, keys, err);
     if (rc != 0)
         return rc;
     const cJSON *mn = get(item, "min"), *mx = get(item, "max"), *st = get(item, "steps");
@@ -234,7 +205,7 @@ static int range_factor(const sl_model *m, size_t p, const double *base, const c
                             name);
     static const char *const two[] = {"low", "high", "delta", "rel", NULL};
     static const char *const mm[] = {"min", "max", NULL};
-    if ((rc = check_keys(item, name, lhs ? mm : two, err)))
+    if ((rc = sl__json_check_keys(item, name, lhs ? mm : two, err)))
         return rc;
     const cJSON *a = get(item, lhs ? "min" : "low"), *b = get(item, lhs ? "max" : "high");
     const cJSON *dl = lhs ? NULL : get(item, "delta"), *rl = lhs ? NULL : get(item, "rel");
@@ -390,7 +361,7 @@ static int read_design(const sl_model *m, const double *base, const cJSON *desig
                                  : kind == SL_DESIGN_LHS ? k_lhs
                                  : kind == SL_DESIGN_CASES ? k_cases
                                                            : k_plain;
-    int rc = check_keys(design, "design", allowed, err);
+    int rc = sl__json_check_keys(design, "design", allowed, err);
     if (rc != 0)
         return rc;
     if (kind == SL_DESIGN_CASES)
@@ -457,7 +428,7 @@ static int read_output(const sl_model *m, const cJSON *out, sl_run_options *opt,
         return sl_error_set(err, SL_EPARSE, "output", "output must be an object");
     static const char *const keys[] = {"duration_s", "sample_rate_hz", "rtol", "atol",
                                        "max_steps", "max_wall_s", NULL};
-    int rc = check_keys(out, "output", keys, err);
+    int rc = sl__json_check_keys(out, "output", keys, err);
     if (rc != 0)
         return rc;
     for (const cJSON *c = out->child; c; c = c->next) {
@@ -519,7 +490,7 @@ static int read_spec(const cJSON *root, sl_model_lookup find, size_t max_cases,
     if (!cJSON_IsObject(root))
         return sl_error_set(err, SL_EPARSE, "", "a sweep spec must be a JSON object");
     static const char *const keys[] = {"model", "base", "design", "metrics", "output", NULL};
-    int rc = check_keys(root, "the sweep spec", keys, err);
+    int rc = sl__json_check_keys(root, "the sweep spec", keys, err);
     if (rc != 0)
         return rc;
     const cJSON *model = get(root, "model");
@@ -641,7 +612,7 @@ static int read_case(const cJSON *c, const sl_sweep_spec *spec, sl__doc_case *dc
     double idx = 0;
     if (!cJSON_IsObject(c))
         return sl_error_set(err, SL_EPARSE, "cases", "each case record must be an object");
-    if ((rc = check_keys(c, "a case record", keys, err)))
+    if ((rc = sl__json_check_keys(c, "a case record", keys, err)))
         return rc;
     const cJSON *ci = get(c, "case"), *st = get(c, "status"), *mt = get(c, "metrics");
     if (ci == NULL || (rc = whole(ci, "case", 0, (double)spec->cases.ncases - 1, &idx, err)))
@@ -690,7 +661,7 @@ int sl__doc_parse(const char *buf, size_t len, sl_model_lookup find, sl__doc *ou
         rc = sl_error_set(err, SL_EPARSE, "", "a sweep result must be a JSON object");
         goto done;
     }
-    if ((rc = check_keys(root, "a sweep result", keys, err)))
+    if ((rc = sl__json_check_keys(root, "a sweep result", keys, err)))
         goto done;
     if (get(root, "spec") == NULL) {
         rc = sl_error_set(err, SL_EPARSE, "spec", "the result has no \"spec\"");
