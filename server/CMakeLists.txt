@@ -1,11 +1,12 @@
-# steerlabd — the daemon (HTTP/JSON on libmicrohttpd). Sweeps are compiled in once lib/run has
-# the sweep executor (lib/run/sweep.c); until then the sweep routes answer 501.
-add_executable(steerlabd main.c http.c routes.c jobs.c stream.c metrics.c)
-# server/dds.c (the DDS glue, its own issue) compiles to a stub without Cyclone DDS; the
-# top-level CMakeLists.txt links Cyclone and defines SL_HAVE_DDS when SL_DDS is on.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds.c)
+# steerlabd — the daemon: HTTP/JSON on libmicrohttpd and, with SL_DDS, DDS on Cyclone DDS,
+# both on one job and one sweep registry.
+add_executable(steerlabd main.c http.c routes.c jobs.c sweeps.c reply.c stream.c
+                         stream_output.c metrics.c)
+if(SL_DDS)
   target_sources(steerlabd PRIVATE dds.c)
-  target_compile_definitions(steerlabd PRIVATE SRV_HAVE_DDS_GLUE=1)
+  target_include_directories(steerlabd PRIVATE ${PROJECT_SOURCE_DIR}/idl)
+  target_link_libraries(steerlabd PRIVATE steerlab_idl)
+  target_compile_definitions(steerlabd PRIVATE SL_HAVE_DDS SL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 target_link_libraries(steerlabd PRIVATE steerlab PkgConfig::MHD PkgConfig::CJSON Threads::Threads)
 
@@ -21,10 +22,6 @@ add_custom_command(
   VERBATIM)
 target_sources(steerlabd PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/dashboard_html.c)
 target_include_directories(steerlabd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-if(EXISTS ${PROJECT_SOURCE_DIR}/lib/run/sweep.c AND
-   EXISTS ${PROJECT_SOURCE_DIR}/lib/include/steerlab/sweep.h)
-  target_compile_definitions(steerlabd PRIVATE SRV_HAVE_SWEEP=1)
-endif()
 
 # tests/api/client.c: a small streaming client for the black-box tests (many concurrent
 # streams, frame order checks, disconnects, slow readers).

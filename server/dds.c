@@ -42,7 +42,7 @@
 
 /* Without Cyclone DDS (SL_DDS=OFF), or while jobs.h lacks the job-output hook, steerlabd
  * runs without DDS and says so in its start-up line. */
-#if !defined(SL_HAVE_DDS) || !defined(SRV_HAVE_JOB_OUTPUT)
+#if !defined(SL_HAVE_DDS)
 
 struct srv_dds {
     int unused;
@@ -87,6 +87,7 @@ const char *srv_dds_describe(const srv_dds *dds, char *buf, size_t n)
 #include "steerlab.h"
 #include "steerlab_qos.h"
 #include "steerlab/json.h"
+#include "steerlab/request.h"
 #include "steerlab/params.h"
 #include "steerlab/registry.h"
 #include "steerlab/run.h"
@@ -729,7 +730,7 @@ static int build_request(srv_dds *d, const steerlab_RunRequest *s, sl_request *r
     if (rc == 0)
         rc = sl_run_options_check(m, &req->opt, err);
     if (rc == 0)
-        rc = srv_jobs_limit(d->app->jobs, req, err);
+        rc = sl_request_apply_limits(m, &req->opt, 0, srv_jobs_limits(d->app->jobs), err);
     return rc;
 }
 
@@ -829,7 +830,7 @@ static void on_run_request(srv_dds *d, const steerlab_RunRequest *s)
     /* Listed before the job starts: its worker may end it before we get here again. */
     r->next = d->active;
     d->active = r;
-    rc = srv_jobs_start_output(d->app->jobs, &req, &o, &r->job, &err);
+    rc = srv_jobs_start(d->app->jobs, &req, &o, &r->job, &err);
     if (rc != 0) {
         d->active = r->next;
         part_release_locked(r->part);
@@ -1032,13 +1033,9 @@ static void on_sweep_request(srv_dds *d, const steerlab_SweepRequest *s)
     if (rc != 0)
         goto err_reject;
     /* The server's per-run limits, applied by the same function as for runs. */
-    sl_request lim;
-    memset(&lim, 0, sizeof lim);
-    lim.model = spec->model;
-    lim.opt = spec->opt;
-    if ((rc = srv_jobs_limit(d->app->jobs, &lim, &err)) != 0)
+    if ((rc = sl_request_apply_limits(spec->model, &spec->opt, 0,
+                                      srv_jobs_limits(d->app->jobs), &err)) != 0)
         goto err_spec;
-    spec->opt = lim.opt;
     pthread_mutex_lock(&d->lock);
     for (dsweep *y = d->sweeps; y; y = y->next)
         if (strcmp(y->id, idbuf) == 0 && !y->ended)

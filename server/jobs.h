@@ -1,13 +1,14 @@
-/* jobs.h — private: the job registry. A job is one run of one model on the worker pool; the
- * registry gives it an id, tracks its state, applies the server's per-run limits, carries
- * cancellation to the model's cancel flag, and keeps finished jobs (up to keep_jobs) for
- * GET /v1/runs/{id}. */
+/* jobs.h — private: the one job registry. A job is one run of one model on the worker pool,
+ * whichever interface asked for it (HTTP, DDS): the registry gives it an id, tracks its state,
+ * carries cancellation to the model's cancel flag, hands its frames and outcome to the output
+ * the interface chose (one small interface, srv_job_output), tells listeners about every state
+ * change, and keeps finished jobs (up to keep_jobs) for GET /v1/runs/{id}. */
 #ifndef SRV_JOBS_H
 #define SRV_JOBS_H
 
 #include "srv.h"
 #include "steerlab/buf.h"
-#include "steerlab/json.h"
+#include "steerlab/request.h"
 
 typedef enum srv_job_state {
     SRV_JOB_QUEUED = 0,
@@ -19,57 +20,75 @@ typedef enum srv_job_state {
 } srv_job_state;
 
 typedef struct srv_job srv_job;
-typedef struct srv_stream srv_stream;
 
 const char *srv_job_state_name(srv_job_state s);
 
 int srv_jobs_create(srv_jobs **out, srv_app *app);
 void srv_jobs_destroy(srv_jobs *jobs);
 
-/* Applies the server's limits to a parsed request (max_samples, max_steps, max_wall_s; the
- * series cap when req->series). Returns 0 or SL_ELIMIT naming the key and the limit. */
-int srv_jobs_limit(const srv_jobs *jobs, sl_request *req, sl_error *err);
+/* The server's per-run limits from the configuration, for sl_request_finish (constant). */
+const sl_request_limits *srv_jobs_limits(const srv_jobs *jobs);
 
-/* Queues a run of req (copied). With a stream, frames go there (the job takes a writer
- * reference). on_done(arg), when given, is called on the worker once the job has finished
- * (its state final). On success *out is a reference for the caller (srv_job_unref).
- * Errors: SL_EBUSY (queue full or the pool stopping), SL_ENOMEM. (Refusing work while the
- * daemon stops is the interfaces' business: routes.c answers 503.) */
-int srv_jobs_start(srv_jobs *jobs, const sl_request *req, srv_stream *stream,
-                   void (*on_done)(void *), void *arg, srv_job **out, sl_error *err);
-
-/* Another interface's output for a run (server/dds.c): begin(ctx, job, opt, err) runs on the
- * worker before the model (opt->cancel is the run's cancel flag; non-zero fails the run with
- * err), frames go to sink, and end(ctx, job, state, metrics, err) runs once on the worker
- * after the job's state is final — also for a job canceled before it started (then begin
- * was not called); err is NULL when the run succeeded. The struct is copied. */
-#define SRV_HAVE_JOB_OUTPUT 1
+/* Where a job's frames and outcome go: an HTTP stream (stream.c), a waiting HTTP reply
+ * (reply.c), DDS topics (dds*.c), or nowhere (NULL: metrics only, e.g. ?wait=false). The
+ * struct is copied; every function is optional.
+ *   attach(ctx, job)   on the starting thread, after the job is registered and before it can
+ *                      run (a stream ties its reader's close to the job's cancel flag here)
+ *   detach(ctx, job)   instead of everything else when the job could not be queued (429):
+ *                      undo attach; ctx is the caller's again
+ *   begin(ctx, job, opt, err)  on the worker before the model; non-zero fails the run with err
+ *   sink               receives the frames (sink.frame NULL: metrics only)
+ *   explain(ctx, job, rc, err)  on the worker when the run failed with rc: lets the output word
+ *                      a failure it caused itself (a stalled reader: SL_EIO) before it is recorded
+ *   end(ctx, job, state, metrics, err)  on the worker, once, after the state is final — also for
+ *                      a job canceled before it started (begin was then not called); err is
+ *                      NULL when the run succeeded; ctx may be freed here */
 typedef struct srv_job_output {
+    void (*attach)(void *ctx, srv_job *job);
+    void (*detach)(void *ctx, srv_job *job);
     int (*begin)(void *ctx, srv_job *job, const sl_run_options *opt, sl_error *err);
     sl_sink sink;
+    void (*explain)(void *ctx, srv_job *job, int rc, sl_error *err);
     void (*end)(void *ctx, srv_job *job, srv_job_state state, const double *metrics,
                 const sl_error *err);
     void *ctx;
 } srv_job_output;
 
-/* Queues a run of req whose frames and outcome go to *o instead of HTTP. Same registry,
- * limits (call srv_jobs_limit first), pool and errors as srv_jobs_start. */
-int srv_jobs_start_output(srv_jobs *jobs, const sl_request *req, const srv_job_output *o,
-                          srv_job **out, sl_error *err);
+/* Queues a run of req (copied; validated with srv_jobs_limits already). On success *out is a
+ * reference for the caller (srv_job_unref). Errors: SL_EBUSY (queue full or the pool
+ * stopping), SL_ENOMEM. Refusing work while the daemon stops is the interfaces' business
+ * (they answer unavailable). */
+int srv_jobs_start(srv_jobs *jobs, const sl_request *req, const srv_job_output *o,
+                   srv_job **out, sl_error *err);
+
+/* Called (outside the registry's lock, on the thread that changed it) whenever a job is
+ * queued, starts running or reaches its final state — for every job, whichever interface
+ * started it. At most 4 listeners; registered before the daemon takes requests. */
+typedef void (*srv_job_listener)(void *ctx, srv_job *job, srv_job_state state);
+int srv_jobs_listen(srv_jobs *jobs, srv_job_listener fn, void *ctx);
 
 /* A reference to the job with this id, or NULL. */
 srv_job *srv_jobs_find(srv_jobs *jobs, const char *id);
+void srv_job_ref(srv_job *job);
 void srv_job_unref(srv_job *job);
 const char *srv_job_id(const srv_job *job);
+/* The request (constant once queued). */
+const sl_request *srv_job_request(const srv_job *job);
 srv_job_state srv_job_state_of(srv_job *job);
 /* Raises the cancel flag (queued jobs end without running). Returns the state seen. */
 srv_job_state srv_job_cancel(srv_job *job);
+/* Frames delivered so far, reported by a streaming output for GET /v1/runs/{id}. */
+void srv_job_set_frames(srv_job *job, long frames);
+/* The output's reader went away (a client disconnected): raises the cancel flag and records
+ * the time, so the run's cancel latency can be reported. */
+void srv_job_reader_gone(srv_job *job);
 
 /* {"id","model","state","created_s","started_s","finished_s","frames", "error"?,
- *  "result"?} — the result document once a non-streaming run is done. */
+ *  "result"?} — the result document (without series) once done. */
 void srv_job_json(srv_job *job, sl_buf *b);
-/* The answer to a finished non-streaming run: the result document (200) or the error;
- * returns the HTTP status and appends the body. */
+/* The answer a waiting POST gives: set by its output (takes doc), taken once by srv_job_reply,
+ * which returns the HTTP status and appends the body. */
+void srv_job_set_reply(srv_job *job, char *doc);
 int srv_job_reply(srv_job *job, sl_buf *b);
 
 /* Counts by state (jobs still kept). */

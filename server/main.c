@@ -24,7 +24,7 @@
 #include "metrics.h"
 #include "srv.h"
 #include "sweeps.h"
-#ifdef SRV_HAVE_DDS_GLUE
+#ifdef SL_HAVE_DDS
 #include "dds.h"
 #else
 typedef struct srv_dds srv_dds; /* server/dds.c not in this build: DDS is off */

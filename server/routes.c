@@ -1,7 +1,7 @@
 /* routes.c — the route table and its handlers. Every model goes through the same generic
- * path: sl_json_parse_request → the server's limits → a pool job running sl_run → the result
- * document, or the NDJSON / SSE stream when the client asks for one with Accept. No model is
- * named here. */
+ * path: sl_request_parse_json (with the server's limits) → a job of the one registry
+ * (jobs.h) whose output is the waiting reply, the NDJSON / SSE stream the client asked for
+ * with Accept, or nothing (?wait=false) → sl_run on a worker. No model is named here. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,10 +11,13 @@
 #include "jobs.h"
 #include "metrics.h"
 #include "routes.h"
+#include "reply.h"
 #include "stream.h"
+#include "stream_output.h"
 #include "sweeps.h"
 #include "steerlab/json.h"
 #include "steerlab/registry.h"
+#include "steerlab/request.h"
 
 typedef void (*srv_handler)(srv_app *app, srv_ex *ex);
 
@@ -213,10 +216,9 @@ static void get_healthz(srv_app *app, srv_ex *ex)
     sl_buf b = {0};
     sl_buf_printf(&b, "{\"status\":\"%s\",\"models\":%zu,\"workers\":%zu,\"busy\":%zu,"
                       "\"queued\":%zu,\"queue_capacity\":%zu,\"streams\":%zu,"
-                      "\"sweeps\":%s,\"dds\":\"%s\"}",
+                      "\"sweeps\":true,\"dds\":\"%s\"}",
                   stopping ? "stopping" : "ok", sl_model_count(), workers, busy, queued,
-                  app->cfg->queue, srv_http_streams(app), app->sweeps ? "true" : "false",
-                  app->dds ? app->dds : "not_built");
+                  app->cfg->queue, srv_http_streams(app), app->dds ? app->dds : "not_built");
     reply_json(ex, stopping ? 503 : 200, &b);
 }
 
@@ -285,6 +287,19 @@ static void run_finished(srv_app *app, srv_ex *ex, void *arg)
     srv_job_unref(job);
 }
 
+/* Starts the job with output o (when given) or answers the error; returns the job or NULL. */
+static srv_job *start_or_reply(srv_app *app, srv_ex *ex, const sl_request *req,
+                               const srv_job_output *o)
+{
+    srv_job *job = NULL;
+    sl_error err;
+    if (srv_jobs_start(app->jobs, req, o, &job, &err) != 0) {
+        srv_ex_reply_error(ex, &err);
+        return NULL;
+    }
+    return job;
+}
+
 static void post_run(srv_app *app, srv_ex *ex)
 {
     if (refuse_when_stopping(app, ex))
@@ -294,12 +309,12 @@ static void post_run(srv_app *app, srv_ex *ex)
     sl_request req;
     sl_error err;
     sl_error_clear(&err);
-    if (sl_json_parse_request(body, len, NULL, &req, &err) != 0 ||
-        srv_jobs_limit(app->jobs, &req, &err) != 0) {
+    if (sl_request_parse_json(body, len, NULL, srv_jobs_limits(app->jobs), &req, &err) != 0) {
         srv_ex_reply_error(ex, &err);
         return;
     }
     srv_job *job = NULL;
+    srv_job_output o;
     int format = stream_format(srv_ex_header(ex, "Accept"));
     if (format >= 0) {
         if (srv_http_streams(app) >= app->cfg->max_streams) {
@@ -308,16 +323,18 @@ static void post_run(srv_app *app, srv_ex *ex)
             srv_ex_reply_error(ex, &err);
             return;
         }
+        size_t batch = req.batch_frames ? req.batch_frames : app->cfg->stream_batch;
         srv_stream *s = srv_stream_create(format, app->cfg->stream_buffer,
-                                          app->cfg->stream_stall_s, app->cfg->stream_batch);
-        if (s == NULL) {
+                                          app->cfg->stream_stall_s, batch);
+        if (s == NULL || srv_stream_output(&o, s, app->cfg->stream_stall_s) != 0) {
+            if (s)
+                srv_stream_close_reader(s);
             sl_error_set(&err, SL_ENOMEM, "", "out of memory creating a stream");
             srv_ex_reply_error(ex, &err);
             return;
         }
-        if (srv_jobs_start(app->jobs, &req, s, NULL, NULL, &job, &err) != 0) {
+        if ((job = start_or_reply(app, ex, &req, &o)) == NULL) {
             srv_stream_close_reader(s);
-            srv_ex_reply_error(ex, &err);
             return;
         }
         add_run_headers(ex, srv_job_id(job));
@@ -328,10 +345,10 @@ static void post_run(srv_app *app, srv_ex *ex)
     }
     const char *wait = srv_ex_query(ex, "wait");
     if (wait && (strcmp(wait, "false") == 0 || strcmp(wait, "0") == 0)) {
-        if (srv_jobs_start(app->jobs, &req, NULL, NULL, NULL, &job, &err) != 0) {
-            srv_ex_reply_error(ex, &err);
+        /* Nobody waits for a document: the run keeps its metrics (GET /v1/runs/{id}) and no
+         * series is collected in memory. */
+        if ((job = start_or_reply(app, ex, &req, NULL)) == NULL)
             return;
-        }
         add_run_headers(ex, srv_job_id(job));
         sl_buf b = {0};
         srv_job_json(job, &b);
@@ -339,10 +356,13 @@ static void post_run(srv_app *app, srv_ex *ex)
         reply_json(ex, 202, &b);
         return;
     }
-    if (srv_jobs_start(app->jobs, &req, NULL, srv_ex_wake, ex, &job, &err) != 0) {
+    if (srv_reply_output(&o, &req, srv_ex_wake, ex) != 0) {
+        sl_error_set(&err, SL_ENOMEM, "", "out of memory queueing a run");
         srv_ex_reply_error(ex, &err);
         return;
     }
+    if ((job = start_or_reply(app, ex, &req, &o)) == NULL)
+        return;
     srv_ex_defer(ex, run_finished, job);
 }
 
@@ -382,40 +402,33 @@ static void delete_run(srv_app *app, srv_ex *ex)
     reply_json(ex, before < SRV_JOB_DONE ? 202 : 200, &b);
 }
 
-static int sweeps_built(srv_app *app, srv_ex *ex)
-{
-    if (app->sweeps)
-        return 1;
-    srv_ex_reply_status(ex, 501, "not_implemented", NULL,
-                        "sweeps are not built into this steerlabd (lib/run/sweep.c missing)");
-    return 0;
-}
-
 static void post_sweep(srv_app *app, srv_ex *ex)
 {
-    if (refuse_when_stopping(app, ex) || !sweeps_built(app, ex))
+    if (refuse_when_stopping(app, ex))
         return;
     size_t len;
     const char *body = srv_ex_body(ex, &len);
-    char id[32];
     sl_error err;
     sl_error_clear(&err);
-    sl_buf b = {0};
-    if (srv_sweeps_start(app->sweeps, body, len, id, sizeof id, &b, &err) != 0) {
-        sl_buf_free(&b);
+    srv_sweep *sw = NULL;
+    if (srv_sweeps_start(app->sweeps, body, len, NULL, &sw, &err) != 0) {
         srv_ex_reply_error(ex, &err);
         return;
     }
     char loc[64];
-    snprintf(loc, sizeof loc, "/v1/sweeps/%s", id);
+    snprintf(loc, sizeof loc, "/v1/sweeps/%s", srv_sweep_id(sw));
     srv_ex_add_header(ex, "Location", loc);
+    sl_buf b = {0};
+    sl_buf_puts(&b, "{\"id\":");
+    sl_buf_json_string(&b, srv_sweep_id(sw));
+    sl_buf_printf(&b, ",\"state\":\"running\",\"total\":%zu}",
+                  sl_sweep_case_count(srv_sweep_exec(sw)));
+    srv_sweep_unref(sw);
     reply_json(ex, 202, &b);
 }
 
 static void show_sweep(srv_app *app, srv_ex *ex, int cancel)
 {
-    if (!sweeps_built(app, ex))
-        return;
     const char *fmt = srv_ex_query(ex, "format");
     const char *table = srv_ex_query(ex, "table");
     int format = 0;
@@ -431,13 +444,17 @@ static void show_sweep(srv_app *app, srv_ex *ex, int cancel)
                             "table = '%s' is not one of cases, analyses", table);
         return;
     }
-    sl_error err;
-    sl_buf b = {0};
-    if (srv_sweeps_show(app->sweeps, srv_ex_arg(ex, 0), format, cancel, &b, &err) != 0) {
-        sl_buf_free(&b);
-        srv_ex_reply_error(ex, &err);
+    srv_sweep *sw = srv_sweeps_find(app->sweeps, srv_ex_arg(ex, 0));
+    if (sw == NULL) {
+        srv_ex_reply_status(ex, 404, "not_found", "id", "no sweep '%s' (ended sweeps are kept "
+                            "until 100 newer ones exist)", srv_ex_arg(ex, 0));
         return;
     }
+    if (cancel)
+        srv_sweep_cancel(sw);
+    sl_buf b = {0};
+    srv_sweep_document(sw, format, &b);
+    srv_sweep_unref(sw);
     srv_ex_reply(ex, cancel ? 202 : 200, format ? "text/csv; charset=utf-8" : "application/json",
                  &b);
 }

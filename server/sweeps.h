@@ -1,25 +1,45 @@
-/* sweeps.h — private: the sweep registry (in jobs.c), on lib/run's sweep executor
- * (steerlab/sweep.h). Built when lib/run/sweep.c exists (SRV_HAVE_SWEEP); otherwise
- * srv_sweeps_create leaves NULL and the sweep routes answer 501. */
+/* sweeps.h — private: the one sweep registry (sweeps.c), on lib/run's sweep executor
+ * (steerlab/sweep.h), for every interface: a sweep started over HTTP or DDS gets an id
+ * "s-N", is listed, read and canceled by that id on either, and its case and end events go
+ * to every listener (DDS publishes progress and case results of every sweep). */
 #ifndef SRV_SWEEPS_H
 #define SRV_SWEEPS_H
 
 #include "srv.h"
 #include "steerlab/buf.h"
+#include "steerlab/sweep.h"
+
+typedef struct srv_sweep srv_sweep;
 
 int srv_sweeps_create(srv_sweeps **out, srv_app *app);
 void srv_sweeps_destroy(srv_sweeps *sweeps);
 
 /* Parses the spec (server limits applied: max_cases, per-run steps, wall time, samples),
- * starts it on the pool and appends {"id","state","total"} to doc. Returns 0 or an SL_E…
- * code with err (SL_EBUSY → 429). id receives the new id. */
-int srv_sweeps_start(srv_sweeps *sweeps, const char *body, size_t len, char *id, size_t idlen,
-                     sl_buf *doc, sl_error *err);
+ * registers it and starts it on the pool. `tag` (may be NULL; copied) is the starting
+ * interface's own key for it (DDS: the request's sweep_id), readable by listeners with
+ * srv_sweep_tag. On success *out is a reference for the caller. Returns 0 or an SL_E… code
+ * with err (SL_EBUSY → 429). */
+int srv_sweeps_start(srv_sweeps *sweeps, const char *body, size_t len, const char *tag,
+                     srv_sweep **out, sl_error *err);
 
-/* The sweep document of `id` to b: format 0 JSON (sl_sweep_json, everything), 1 cases CSV,
- * 2 analyses CSV. cancel first raises its cancel flag (DELETE). Returns 0 or SL_ENOTFOUND. */
-int srv_sweeps_show(srv_sweeps *sweeps, const char *id, int format, int cancel, sl_buf *b,
-                    sl_error *err);
+/* A reference to the sweep with this id ("s-N"), or NULL. */
+srv_sweep *srv_sweeps_find(srv_sweeps *sweeps, const char *id);
+void srv_sweep_unref(srv_sweep *sw);
+const char *srv_sweep_id(const srv_sweep *sw);
+const char *srv_sweep_tag(const srv_sweep *sw); /* "" when none */
+/* The executor's sweep: progress, cases, documents (steerlab/sweep.h). */
+sl_sweep *srv_sweep_exec(srv_sweep *sw);
+void srv_sweep_cancel(srv_sweep *sw);
+
+/* The sweep document to b: format 0 JSON ({"id", <sl_sweep_json members>}), 1 cases CSV,
+ * 2 analyses CSV. */
+void srv_sweep_document(srv_sweep *sw, int format, sl_buf *b);
+
+/* Called on a worker for each finished case (last = 0, k = its local index) and once when
+ * the sweep has ended (last = 1), for every sweep; must not block. At most 4 listeners,
+ * registered before the daemon takes requests. */
+typedef void (*srv_sweep_listener)(void *ctx, srv_sweep *sw, size_t k, int last);
+int srv_sweeps_listen(srv_sweeps *sweeps, srv_sweep_listener fn, void *ctx);
 
 /* Sweeps still running (for metrics). */
 size_t srv_sweeps_running(srv_sweeps *sweeps);

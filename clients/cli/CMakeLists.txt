@@ -4,3 +4,7 @@ add_executable(steerlab_cli ${SL_CLI_SOURCES})
 set_target_properties(steerlab_cli PROPERTIES OUTPUT_NAME steerlab)
 # cJSON here only to read a daemon's error document in --server mode.
 target_link_libraries(steerlab_cli PRIVATE steerlab PkgConfig::CURL PkgConfig::CJSON)
+if(SL_DDS)
+  target_link_libraries(steerlab_cli PRIVATE steerlab_ddsclient)
+  target_compile_definitions(steerlab_cli PRIVATE SL_HAVE_DDS)
+endif()

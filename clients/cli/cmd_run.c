@@ -14,26 +14,23 @@
 #include "steerlab/json.h"
 #include "steerlab/params.h"
 #include "steerlab/registry.h"
+#include "steerlab/request.h"
 #include "steerlab/result.h"
 #include "steerlab/run.h"
 
-/* Resolves "a,b,c" into channel indices. */
-static int parse_channels(const sl_model *m, const char *list, size_t *idx, size_t *n,
-                          sl_error *err)
+/* Replaces the request's channel subset with "a,b,c". */
+static int set_channels(sl_request *req, const char *list, sl_error *err)
 {
     char copy[1024];
     snprintf(copy, sizeof copy, "%s", list);
-    *n = 0;
+    req->opt.nchannels = 0;
     for (char *save = NULL, *tok = strtok_r(copy, ",", &save); tok;
          tok = strtok_r(NULL, ",", &save)) {
-        int c = sl_channel_index(m, tok);
-        if (c < 0)
-            return sl_error_set(err, SL_ENOTFOUND, tok, "unknown channel '%s' for model %s", tok,
-                                m->name);
-        if (*n >= SL_MAX_CHANNELS)
-            return sl_error_set(err, SL_EPARAM, "channels", "too many channels");
-        idx[(*n)++] = (size_t)c;
+        int rc = sl_request_channel(req, tok, err);
+        if (rc != 0)
+            return rc;
     }
+    sl_request_fix(req);
     return 0;
 }
 
@@ -98,48 +95,14 @@ static void print_table(const sl_model *m, const double *metrics, const sl_run_o
     }
 }
 
-/* --server: the same request, validated locally first (so bad input exits 2 without a round
- * trip), sent to POST /v1/runs; the daemon's result document is printed as it comes. */
-static int run_remote(const char *server, const sl_request *req, int want_series)
+/* --server: the same request (validated locally first, so bad input exits 2 without a round
+ * trip) as its canonical document, sent to POST /v1/runs; the daemon's result document is
+ * printed as it comes. Tolerances, limits and pacing are sent only when set, so the daemon's
+ * own defaults and caps apply. */
+static int run_remote(const char *server, const sl_request *req)
 {
-    sl_error err;
-    if (sl_params_validate(req->model, req->params, &err) != 0 ||
-        sl_run_options_check(req->model, &req->opt, &err) != 0)
-        return cli_fail(&err);
-    const sl_model *m = req->model;
     sl_buf body = {0}, response = {0};
-    sl_buf_puts(&body, "{\"model\":");
-    sl_buf_json_string(&body, m->name);
-    sl_buf_puts(&body, ",\"params\":");
-    sl_json_params(&body, m, req->params);
-    sl_buf_puts(&body, ",\"output\":{\"duration_s\":");
-    sl_buf_number(&body, req->opt.duration_s);
-    sl_buf_puts(&body, ",\"sample_rate_hz\":");
-    sl_buf_number(&body, req->opt.sample_rate_hz);
-    sl_buf_printf(&body, ",\"series\":%s", want_series ? "true" : "false");
-    /* Tolerances and limits only when set, so the daemon's own defaults and caps apply. */
-    const struct {
-        const char *key;
-        double value;
-    } extras[] = {{"rtol", req->opt.rtol},
-                  {"atol", req->opt.atol},
-                  {"max_steps", (double)req->opt.max_steps},
-                  {"max_wall_s", req->opt.max_wall_s}};
-    for (size_t i = 0; i < sizeof extras / sizeof extras[0]; i++)
-        if (extras[i].value > 0) {
-            sl_buf_printf(&body, ",\"%s\":", extras[i].key);
-            sl_buf_number(&body, extras[i].value);
-        }
-    if (req->opt.nchannels) {
-        sl_buf_puts(&body, ",\"channels\":[");
-        for (size_t i = 0; i < req->opt.nchannels; i++) {
-            if (i)
-                sl_buf_puts(&body, ",");
-            sl_buf_json_string(&body, m->channels[req->opt.channels[i]].name);
-        }
-        sl_buf_puts(&body, "]");
-    }
-    sl_buf_puts(&body, "}}");
+    sl_request_json(&body, req);
     long status = 0;
     int rc = body.failed ? 1 : cli_http("POST", server, "/v1/runs", body.data, &response, &status);
     if (rc == 0)
@@ -163,12 +126,9 @@ int cli_run(int argc, char **argv)
     sl_error err = {0};
     int json = 0, want_series = 0, rc = 0;
     int dds = 0;      /* DDS hook: --dds (cmd_run_dds.c) */
-    double pace = 0;  /* DDS hook: --pace R with --dds */
     const char *csv_path = NULL;
     const char *server = NULL;
-    sl_params_defaults(m, req->params);
-    sl_run_options_init(&req->opt, m);
-    req->model = m;
+    sl_request_begin(req, NULL, m, &err);
 
     /* --params first, whatever its position, so --set always overrides the file. */
     for (int i = 2; i < argc; i++)
@@ -179,7 +139,7 @@ int cli_run(int argc, char **argv)
             }
             size_t len = 0;
             char *text = cli_read_file(argv[i + 1], &len, &err);
-            if (text == NULL || sl_json_parse_request(text, len, m, req, &err) != 0) {
+            if (text == NULL || sl_request_parse_json(text, len, m, NULL, req, &err) != 0) {
                 free(text);
                 rc = cli_fail(&err);
                 goto done;
@@ -199,7 +159,7 @@ int cli_run(int argc, char **argv)
             goto done;
         }
         if (strcmp(a, "--set") == 0) {
-            if (sl_params_set_assignment(m, req->params, next, &err) != 0) {
+            if (sl_request_assign(req, next, &err) != 0) {
                 rc = cli_fail(&err);
                 goto done;
             }
@@ -207,23 +167,24 @@ int cli_run(int argc, char **argv)
             csv_path = next;
         } else if (strcmp(a, "--server") == 0) {
             server = next;
-        } else if (strcmp(a, "--duration") == 0) {
-            if ((rc = parse_number_option(a, next, &req->opt.duration_s)))
+        } else if (strcmp(a, "--duration") == 0 || strcmp(a, "--rate") == 0 ||
+                   strcmp(a, "--pace") == 0) {
+            double v = 0;
+            const char *key = a[2] == 'd' ? "duration_s" : a[2] == 'r' ? "sample_rate_hz"
+                                                                       : "pace";
+            if ((rc = parse_number_option(a, next, &v)))
                 goto done;
-        } else if (strcmp(a, "--rate") == 0) {
-            if ((rc = parse_number_option(a, next, &req->opt.sample_rate_hz)))
-                goto done;
-        } else if (strcmp(a, "--channels") == 0) {
-            if (parse_channels(m, next, req->channels, &req->opt.nchannels, &err) != 0) {
+            if (sl_request_output_number(req, key, v, &err) != 0) {
                 rc = cli_fail(&err);
                 goto done;
             }
-            req->opt.channels = req->channels;
+        } else if (strcmp(a, "--channels") == 0) {
+            if (set_channels(req, next, &err) != 0) {
+                rc = cli_fail(&err);
+                goto done;
+            }
         } else if (strcmp(a, "--dds") == 0) { /* DDS hook */
             dds = 1;
-        } else if (strcmp(a, "--pace") == 0) { /* DDS hook */
-            if ((rc = parse_number_option(a, next, &pace)))
-                goto done;
         } else if (strcmp(a, "--json") == 0) {
             json = 1;
         } else if (strcmp(a, "--series") == 0) {
@@ -236,8 +197,13 @@ int cli_run(int argc, char **argv)
             i++;
     }
 
+    req->series = want_series;
+    if (sl_request_finish(req, NULL, &err) != 0) {
+        rc = cli_fail(&err);
+        goto done;
+    }
     if (dds) { /* DDS hook */
-        rc = cli_run_dds(req, csv_path, json, pace);
+        rc = cli_run_dds(req, csv_path, json);
         goto done;
     }
     if (server) {
@@ -246,7 +212,7 @@ int cli_run(int argc, char **argv)
                            "daemon instead)");
             goto done;
         }
-        rc = run_remote(server, req, want_series);
+        rc = run_remote(server, req);
         goto done;
     }
 

@@ -16,12 +16,11 @@
 
 #ifndef SL_HAVE_DDS
 
-int cli_run_dds(const sl_request *req, const char *csv_path, int json, double pace)
+int cli_run_dds(const sl_request *req, const char *csv_path, int json)
 {
     (void)req;
     (void)csv_path;
     (void)json;
-    (void)pace;
     return cli_usage("--dds: this steerlab was built without DDS (SL_DDS=OFF)");
 }
 
@@ -55,7 +54,7 @@ static int csv_frame(void *ctx, const char *id, double t, const double *v, size_
     return bad;
 }
 
-int cli_run_dds(const sl_request *req, const char *csv_path, int json, double pace)
+int cli_run_dds(const sl_request *req, const char *csv_path, int json)
 {
     sl_error err;
     if (sl_params_validate(req->model, req->params, &err) != 0 ||
@@ -83,7 +82,7 @@ int cli_run_dds(const sl_request *req, const char *csv_path, int json, double pa
         .sample_rate_hz = req->opt.sample_rate_hz,
         .channels = {._length = (uint32_t)req->opt.nchannels,
                      ._maximum = (uint32_t)req->opt.nchannels, ._buffer = chans},
-        .pace = pace,
+        .pace = req->pace,
         .client = "steerlab-cli",
     };
     const char *dom = getenv("STEERLAB_DDS_DOMAIN");
@@ -113,8 +112,8 @@ int cli_run_dds(const sl_request *req, const char *csv_path, int json, double pa
     }
     sl_ddsc_run *runs[1] = {&run};
     double limit = req->opt.max_wall_s > 0 ? req->opt.max_wall_s + 30 : 330;
-    if (pace > 0)
-        limit += req->opt.duration_s / pace;
+    if (req->pace > 0)
+        limit += req->opt.duration_s / req->pace;
     int p = sl_ddsc_pump(c, runs, 1, limit, 0, csv.f ? csv_frame : NULL, &csv);
     if (p == 1 || p == 4) {
         fprintf(stderr, "steerlab: %s\n", p == 1 ? "no answer from steerlabd in time"

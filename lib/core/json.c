@@ -1,12 +1,16 @@
-/* json.c — the JSON documents: parsing of run requests and parameter objects (cJSON, used
- * only here and in lib/doe/spec_json.c), and writing of model tables, result documents, stream lines and
- * CSV (written directly into an sl_buf: faster than building a cJSON tree per frame).
+/* json.c — the JSON documents: the checked parse every JSON reader in lib goes through
+ * (json_util.h; cJSON is used only here, in lib/run/request.c and in lib/run/sweep_spec.c),
+ * parameter objects, and the writing of model tables, result documents, stream lines and CSV
+ * (written directly into an sl_buf: faster than building a cJSON tree per frame).
  *
  * cJSON pitfalls handled: cJSON_ParseWithLengthOpts with our own end pointer (the global
- * error pointer is not thread-safe); case-sensitive lookups only; duplicate keys rejected by
- * walking each object; our own nesting limit; numbers checked for finiteness. */
+ * error pointer is not thread-safe); case-sensitive lookups only; duplicate keys rejected with
+ * one sort per object (linear-logarithmic, however many keys); our own nesting and element
+ * limits; strict UTF-8 and no NUL inside strings; numbers checked for finiteness. The run
+ * request parser lives above the model registry, in lib/run/request.c. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cjson/cJSON.h>
@@ -14,8 +18,48 @@
 #include "json_util.h"
 #include "steerlab/json.h"
 #include "steerlab/params.h"
-#include "steerlab/registry.h"
 #include "steerlab/run.h"
+
+/* Checks the raw text before cJSON sees it: strict UTF-8 (no overlong forms, no encoded
+ * surrogates, nothing above U+10FFFF) everywhere, and no "\u0000" escape inside a string (cJSON
+ * would end the C string there, so "pull\u0000evil" would read as "pull"). One linear pass. */
+static int check_text(const unsigned char *s, size_t len, sl_error *err)
+{
+    int in_string = 0;
+    for (size_t i = 0; i < len;) {
+        unsigned c = s[i];
+        if (c < 0x80) {
+            if (c == 0)
+                return sl_error_set(err, SL_EPARSE, "", "NUL byte at byte %zu", i);
+            if (in_string && c == '\\') {
+                if (i + 5 < len && s[i + 1] == 'u' && s[i + 2] == '0' && s[i + 3] == '0' &&
+                    s[i + 4] == '0' && s[i + 5] == '0')
+                    return sl_error_set(err, SL_EPARSE, "", "\\u0000 in a string at byte %zu: "
+                                        "strings must not contain NUL", i);
+                i += 2; /* the escaped character cannot end the string */
+                continue;
+            }
+            if (c == '"')
+                in_string = !in_string;
+            i++;
+            continue;
+        }
+        size_t n = c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : c >= 0xC0 ? 2 : 0;
+        if (n == 0 || c > 0xF4 || c == 0xC0 || c == 0xC1 || i + n > len)
+            return sl_error_set(err, SL_EPARSE, "", "invalid UTF-8 at byte %zu", i);
+        unsigned cp = c & (0x7F >> n);
+        for (size_t k = 1; k < n; k++) {
+            if ((s[i + k] & 0xC0) != 0x80)
+                return sl_error_set(err, SL_EPARSE, "", "invalid UTF-8 at byte %zu", i);
+            cp = cp << 6 | (s[i + k] & 0x3F);
+        }
+        if ((n == 3 && cp < 0x800) || (n == 4 && (cp < 0x10000 || cp > 0x10FFFF)) ||
+            (cp >= 0xD800 && cp <= 0xDFFF))
+            return sl_error_set(err, SL_EPARSE, "", "invalid UTF-8 at byte %zu", i);
+        i += n;
+    }
+    return 0;
+}
 
 int sl__json_parse(const char *buf, size_t len, cJSON **out, sl_error *err)
 {
@@ -23,6 +67,9 @@ int sl__json_parse(const char *buf, size_t len, cJSON **out, sl_error *err)
     *out = NULL;
     if (buf == NULL || len == 0)
         return sl_error_set(err, SL_EPARSE, "", "empty document: expected a JSON object");
+    int rc = check_text((const unsigned char *)buf, len, err);
+    if (rc != 0)
+        return rc;
     cJSON *root = cJSON_ParseWithLengthOpts(buf, len, &end, 0);
     if (root == NULL) {
         size_t at = end && end >= buf ? (size_t)(end - buf) : 0;
@@ -30,13 +77,13 @@ int sl__json_parse(const char *buf, size_t len, cJSON **out, sl_error *err)
     }
     /* Only white space may follow the value. */
     for (const char *p = end; p && p < buf + len; p++)
-        if (*p != ' ' && *p != '\n' && *p != '\r' && *p != '\t' && *p != '\0') {
+        if (*p != ' ' && *p != '\n' && *p != '\r' && *p != '\t') {
             cJSON_Delete(root);
             return sl_error_set(err, SL_EPARSE, "", "trailing characters after the JSON value "
                                                     "at byte %zu",
                                 (size_t)(p - buf));
         }
-    int rc = sl__json_check_tree(root, 1, err);
+    rc = sl__json_check_tree(root, 1, err);
     if (rc != 0) {
         cJSON_Delete(root);
         return rc;
@@ -45,21 +92,55 @@ int sl__json_parse(const char *buf, size_t len, cJSON **out, sl_error *err)
     return 0;
 }
 
+static int cmp_key(const void *a, const void *b)
+{
+    return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+/* Duplicate keys of one object with n members: pairwise for a handful, else sorted once, so
+ * the whole check stays O(n log n) however the keys are arranged. */
+static int check_duplicates(const cJSON *obj, size_t n, sl_error *err)
+{
+    const char *stack[16];
+    const char **keys = n <= SL_COUNT(stack) ? stack : malloc(n * sizeof *keys);
+    if (keys == NULL)
+        return sl_error_set(err, SL_ENOMEM, "", "out of memory checking %zu keys", n);
+    size_t k = 0;
+    for (const cJSON *c = obj->child; c; c = c->next)
+        keys[k++] = c->string ? c->string : "";
+    qsort(keys, n, sizeof *keys, cmp_key);
+    int rc = 0;
+    for (size_t i = 1; i < n && rc == 0; i++)
+        if (strcmp(keys[i - 1], keys[i]) == 0)
+            rc = sl_error_set(err, SL_EPARSE, keys[i], "duplicate key '%s'", keys[i]);
+    if (keys != stack)
+        free((void *)keys);
+    return rc;
+}
+
 int sl__json_check_tree(const cJSON *node, int depth, sl_error *err)
 {
     if (depth > SL_JSON_MAX_DEPTH)
         return sl_error_set(err, SL_EPARSE, "", "document nested deeper than %d levels",
                             SL_JSON_MAX_DEPTH);
+    size_t n = 0;
     for (const cJSON *c = node->child; c; c = c->next) {
-        if (cJSON_IsObject(node) && c->string)
-            for (const cJSON *d = c->next; d; d = d->next)
-                if (d->string && strcmp(c->string, d->string) == 0)
-                    return sl_error_set(err, SL_EPARSE, c->string, "duplicate key '%s'",
-                                        c->string);
+        if (++n > SL_JSON_MAX_ELEMENTS)
+            return sl_error_set(err, SL_ELIMIT, c->string ? c->string : "",
+                                "more than %d elements in one %s", SL_JSON_MAX_ELEMENTS,
+                                cJSON_IsObject(node) ? "object" : "array");
+        if (cJSON_IsString(c) && strlen(c->valuestring) > SL_JSON_MAX_STRING)
+            return sl_error_set(err, SL_ELIMIT, c->string ? c->string : "",
+                                "a string longer than %d bytes", SL_JSON_MAX_STRING);
+        if (c->string && strlen(c->string) > SL_JSON_MAX_STRING)
+            return sl_error_set(err, SL_ELIMIT, "", "a key longer than %d bytes",
+                                SL_JSON_MAX_STRING);
         int rc = sl__json_check_tree(c, depth + 1, err);
         if (rc != 0)
             return rc;
     }
+    if (cJSON_IsObject(node) && n > 1)
+        return check_duplicates(node, n, err);
     return 0;
 }
 
@@ -122,8 +203,20 @@ int sl_json_apply_params(const sl_model *m, const char *buf, size_t len, double 
     return rc;
 }
 
-static const char *const output_keys[] = {"duration_s", "sample_rate_hz", "channels", "series",
-                                          "rtol", "atol", "max_steps", "max_wall_s", NULL};
+int sl__json_unknown_key(const char *key, const char *where, const char *const *allowed,
+                         sl_error *err)
+{
+    char list[256] = "";
+    size_t used = 0;
+    for (size_t i = 0; allowed[i] && used < sizeof list; i++) {
+        int n = snprintf(list + used, sizeof list - used, "%s%s", i ? ", " : "", allowed[i]);
+        if (n < 0)
+            break;
+        used += (size_t)n;
+    }
+    return sl_error_set(err, SL_EPARSE, key, "unknown key '%s' in %s; allowed: %s", key, where,
+                        list);
+}
 
 /* Refuses any key of obj not in the NULL-terminated allowed list, naming the key and listing
  * the allowed ones. */
@@ -134,138 +227,10 @@ int sl__json_check_keys(const cJSON *obj, const char *where, const char *const *
         size_t k = 0;
         while (allowed[k] && strcmp(allowed[k], c->string) != 0)
             k++;
-        if (allowed[k])
-            continue;
-        char list[256] = "";
-        size_t used = 0;
-        for (size_t i = 0; allowed[i] && used < sizeof list; i++) {
-            int n = snprintf(list + used, sizeof list - used, "%s%s", i ? ", " : "", allowed[i]);
-            if (n < 0)
-                break;
-            used += (size_t)n;
-        }
-        return sl_error_set(err, SL_EPARSE, c->string, "unknown key '%s' in %s; allowed: %s",
-                            c->string, where, list);
+        if (!allowed[k])
+            return sl__json_unknown_key(c->string, where, allowed, err);
     }
     return 0;
-}
-
-/* The "output" object of a run request into req->opt / req->channels / req->series. */
-static int parse_output(const cJSON *out, sl_request *req, sl_error *err)
-{
-    if (!cJSON_IsObject(out))
-        return sl_error_set(err, SL_EPARSE, "output", "output must be an object");
-    const sl_model *m = req->model;
-    int krc = sl__json_check_keys(out, "output", output_keys, err);
-    if (krc != 0)
-        return krc;
-    for (const cJSON *c = out->child; c; c = c->next) {
-        const char *k = c->string;
-        double v = 0;
-        int rc = 0;
-        if (strcmp(k, "channels") == 0) {
-            if (!cJSON_IsArray(c))
-                return sl_error_set(err, SL_EPARSE, k, "output.channels must be an array of "
-                                                       "channel names");
-            size_t n = 0;
-            for (const cJSON *e = c->child; e; e = e->next) {
-                if (!cJSON_IsString(e))
-                    return sl_error_set(err, SL_EPARSE, k, "output.channels must hold strings");
-                int ci = sl_channel_index(m, e->valuestring);
-                if (ci < 0)
-                    return sl_error_set(err, SL_ENOTFOUND, e->valuestring,
-                                        "unknown channel '%s' for model %s", e->valuestring,
-                                        m->name);
-                if (n >= SL_MAX_CHANNELS)
-                    return sl_error_set(err, SL_EPARAM, k, "too many channels");
-                req->channels[n++] = (size_t)ci;
-            }
-            req->opt.channels = n ? req->channels : NULL;
-            req->opt.nchannels = n;
-            continue;
-        }
-        if (strcmp(k, "series") == 0) {
-            if (!cJSON_IsBool(c))
-                return sl_error_set(err, SL_EPARSE, k, "output.series must be true or false");
-            req->series = cJSON_IsTrue(c);
-            continue;
-        }
-        rc = sl__json_number(c, k, &v, err);
-        if (rc != 0)
-            return rc;
-        if (strcmp(k, "duration_s") == 0)
-            req->opt.duration_s = v;
-        else if (strcmp(k, "sample_rate_hz") == 0)
-            req->opt.sample_rate_hz = v;
-        else if (strcmp(k, "rtol") == 0)
-            req->opt.rtol = v;
-        else if (strcmp(k, "atol") == 0)
-            req->opt.atol = v;
-        else if (strcmp(k, "max_wall_s") == 0)
-            req->opt.max_wall_s = v;
-        else if (strcmp(k, "max_steps") == 0) {
-            if (v != floor(v) || v < 0 || v > 1e12)
-                return sl_error_set(err, SL_EPARAM, k, "max_steps = %g must be a whole number "
-                                                       ">= 0", v);
-            req->opt.max_steps = (long)v;
-        }
-    }
-    return 0;
-}
-
-static const char *const request_keys[] = {"model", "params", "output", NULL};
-
-int sl_json_parse_request(const char *buf, size_t len, const sl_model *default_model,
-                          sl_request *req, sl_error *err)
-{
-    memset(req, 0, sizeof *req);
-    cJSON *root;
-    int rc = sl__json_parse(buf, len, &root, err);
-    if (rc != 0)
-        return rc;
-    if (!cJSON_IsObject(root)) {
-        rc = sl_error_set(err, SL_EPARSE, "", "a run request must be a JSON object");
-        goto done;
-    }
-    if ((rc = sl__json_check_keys(root, "the request", request_keys, err)))
-        goto done;
-    const cJSON *model = cJSON_GetObjectItemCaseSensitive(root, "model");
-    if (model) {
-        if (!cJSON_IsString(model)) {
-            rc = sl_error_set(err, SL_EPARSE, "model", "model must be a string");
-            goto done;
-        }
-        req->model = sl_model_find(model->valuestring);
-        if (req->model == NULL) {
-            rc = sl_error_set(err, SL_ENOTFOUND, "model", "unknown model '%s'",
-                              model->valuestring);
-            goto done;
-        }
-        if (default_model && req->model != default_model) {
-            rc = sl_error_set(err, SL_EPARSE, "model", "document is for model '%s', not '%s'",
-                              req->model->name, default_model->name);
-            goto done;
-        }
-    } else if (default_model) {
-        req->model = default_model;
-    } else {
-        rc = sl_error_set(err, SL_EPARSE, "model", "missing \"model\"");
-        goto done;
-    }
-    sl_params_defaults(req->model, req->params);
-    sl_run_options_init(&req->opt, req->model);
-    const cJSON *params = cJSON_GetObjectItemCaseSensitive(root, "params");
-    if (params && (rc = sl__json_apply_params_object(req->model, params, req->params, err)))
-        goto done;
-    const cJSON *output = cJSON_GetObjectItemCaseSensitive(root, "output");
-    if (output && (rc = parse_output(output, req, err)))
-        goto done;
-    if ((rc = sl_params_validate(req->model, req->params, err)))
-        goto done;
-    rc = sl_run_options_check(req->model, &req->opt, err);
-done:
-    cJSON_Delete(root);
-    return rc;
 }
 
 /* ---- writing ---- */
@@ -341,17 +306,6 @@ void sl_json_model(sl_buf *b, const sl_model *m)
     sl_buf_puts(b, ",\"metrics\":");
     quantity_table(b, m->metrics, m->nmetrics);
     sl_buf_puts(b, "}");
-}
-
-void sl_json_models(sl_buf *b)
-{
-    sl_buf_puts(b, "{\"models\":[");
-    for (size_t i = 0; sl_models[i]; i++) {
-        if (i)
-            sl_buf_puts(b, ",");
-        sl_json_model(b, sl_models[i]);
-    }
-    sl_buf_puts(b, "]}");
 }
 
 void sl_json_params(sl_buf *b, const sl_model *m, const double *values)

@@ -1,5 +1,6 @@
 /* json_util.h — private helpers shared by the lib files that parse JSON with cJSON
- * (lib/core/json.c and lib/doe/spec_json.c). Nothing outside lib/ includes this. */
+ * (lib/core/json.c, lib/run/request.c, lib/run/sweep_spec.c). Nothing outside lib/ includes
+ * this. */
 #ifndef SL_JSON_UTIL_H
 #define SL_JSON_UTIL_H
 
@@ -9,8 +10,9 @@
 
 #include "steerlab/model.h"
 
-/* Parses buf[0..len) into *out: rejects malformed JSON, trailing garbage, nesting deeper
- * than SL_JSON_MAX_DEPTH and duplicate keys. Caller cJSON_Delete()s *out. */
+/* Parses buf[0..len) into *out: rejects invalid UTF-8, NUL in strings, malformed JSON,
+ * trailing garbage, nesting deeper than SL_JSON_MAX_DEPTH, containers or strings over the
+ * element limits (steerlab/json.h) and duplicate keys. Caller cJSON_Delete()s *out. */
 int sl__json_parse(const char *buf, size_t len, cJSON **out, sl_error *err);
 
 /* Depth and duplicate-key check of a parsed tree. */
@@ -20,6 +22,10 @@ int sl__json_check_tree(const cJSON *node, int depth, sl_error *err);
  * where it was ("output", "design") and the allowed keys. */
 int sl__json_check_keys(const cJSON *obj, const char *where, const char *const *allowed,
                         sl_error *err);
+
+/* SL_EPARSE "unknown key 'key' in where; allowed: …". */
+int sl__json_unknown_key(const char *key, const char *where, const char *const *allowed,
+                         sl_error *err);
 
 /* A finite number, or SL_EPARSE/SL_EPARAM naming `name`. */
 int sl__json_number(const cJSON *item, const char *name, double *out, sl_error *err);

@@ -16,7 +16,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "../doe/spec_json.h"
+#include "sweep_spec.h"
 #include "steerlab/params.h"
 #include "steerlab/run.h"
 #include "steerlab/sweep.h"

@@ -12,6 +12,7 @@
 #include <cmocka.h>
 
 #include "steerlab/json.h"
+#include "steerlab/request.h"
 #include "steerlab/params.h"
 #include "steerlab/registry.h"
 #include "toy_model.h"
@@ -33,7 +34,7 @@ static void round_trip_model(const sl_model *m, int by_name)
     assert_false(b.failed);
     static sl_request req;
     sl_error err;
-    int rc = sl_json_parse_request(b.data, b.len, by_name ? NULL : m, &req, &err);
+    int rc = sl_request_parse_json(b.data, b.len, by_name ? NULL : m, NULL, &req, &err);
     if (rc != 0)
         fail_msg("%s: %s", m->name, err.message);
     assert_ptr_equal(req.model, m);
@@ -64,7 +65,7 @@ static void round_trip_odd_values(void **state)
     sl_buf_puts(&b, "}");
     static sl_request req;
     sl_error err;
-    assert_int_equal(sl_json_parse_request(b.data, b.len, &toy_model, &req, &err), 0);
+    assert_int_equal(sl_request_parse_json(b.data, b.len, &toy_model, NULL, &req, &err), 0);
     assert_true(req.params[TOY_OMEGA] == p[TOY_OMEGA]);
     assert_true(req.params[TOY_X0] == p[TOY_X0]);
     sl_buf_free(&b);
@@ -113,8 +114,8 @@ static void reject_paths(void **state)
     static sl_request req;
     for (size_t i = 0; i < sizeof rejects / sizeof rejects[0]; i++) {
         sl_error err = {0};
-        int rc = sl_json_parse_request(rejects[i].doc, strlen(rejects[i].doc), &toy_model, &req,
-                                       &err);
+        int rc = sl_request_parse_json(rejects[i].doc, strlen(rejects[i].doc), &toy_model, NULL,
+                                       &req, &err);
         if (rc != rejects[i].code || strcmp(err.param, rejects[i].param) != 0 ||
             strstr(err.message, rejects[i].fragment) == NULL)
             fail_msg("case %zu %s: got %d param '%s' message '%s'", i, rejects[i].doc, rc,
@@ -129,7 +130,7 @@ static void output_options(void **state)
     sl_error err;
     const char *doc = "{\"params\":{\"method\":\"bdf\"},\"output\":{\"duration_s\":2,"
                       "\"sample_rate_hz\":50,\"channels\":[\"v_m_per_s\"],\"series\":true}}";
-    assert_int_equal(sl_json_parse_request(doc, strlen(doc), &toy_model, &req, &err), 0);
+    assert_int_equal(sl_request_parse_json(doc, strlen(doc), &toy_model, NULL, &req, &err), 0);
     assert_true(req.params[TOY_METHOD] == 1);
     assert_true(req.opt.duration_s == 2 && req.opt.sample_rate_hz == 50);
     assert_int_equal(req.opt.nchannels, 1);

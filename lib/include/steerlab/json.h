@@ -16,26 +16,12 @@
 #include "steerlab/model.h"
 #include "steerlab/result.h"
 
-/* Limits of accepted documents. */
+/* Limits of accepted documents (beside the interfaces' byte limits): nesting depth, members
+ * of one object or array, bytes of one string or key. The run request itself is
+ * steerlab/request.h. */
 #define SL_JSON_MAX_DEPTH 16
-
-/* A parsed run request: {"model":..,"params":{..},"output":{"duration_s","sample_rate_hz",
- * "channels":[names],"series":bool,"rtol","atol","max_steps"}}. params hold every value
- * (defaults filled in), opt has defaults resolved and points into `channels`. */
-typedef struct sl_request {
-    const sl_model *model;
-    double params[SL_MAX_PARAMS];
-    sl_run_options opt;
-    size_t channels[SL_MAX_CHANNELS];
-    int series;
-} sl_request;
-
-/* Parses and validates a run request. `default_model` is used when the document has no
- * "model" (NULL: "model" is required). Rejects malformed JSON, nesting deeper than
- * SL_JSON_MAX_DEPTH, duplicate keys, unknown keys (with the closest names), wrong types,
- * NaN/Inf, out-of-range and inconsistent values — one message naming the key. */
-int sl_json_parse_request(const char *buf, size_t len, const sl_model *default_model,
-                          sl_request *req, sl_error *err);
+#define SL_JSON_MAX_ELEMENTS 100000
+#define SL_JSON_MAX_STRING 4096
 
 /* Applies a parameter object {"name": value, ...} (choices by name or index) to values.
  * Used for sweep bases and DDS. Does not run the model's consistency check. */
@@ -44,7 +30,6 @@ int sl_json_apply_params(const sl_model *m, const char *buf, size_t len, double 
 
 /* Documents (appended to b). */
 void sl_json_model(sl_buf *b, const sl_model *m);   /* full tables of one model */
-void sl_json_models(sl_buf *b);                      /* {"models":[<full tables>...]} */
 void sl_json_params(sl_buf *b, const sl_model *m, const double *values);  /* {"name":v,..} */
 void sl_json_metrics(sl_buf *b, const sl_model *m, const double *metrics); /* {"name":v,..} */
 void sl_json_channels(sl_buf *b, const sl_model *m, const sl_run_options *opt); /* [..] */

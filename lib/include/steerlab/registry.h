@@ -2,6 +2,7 @@
 #ifndef STEERLAB_REGISTRY_H
 #define STEERLAB_REGISTRY_H
 
+#include "steerlab/buf.h"
 #include "steerlab/model.h"
 
 /* NULL-terminated, constant, in display order. */
@@ -12,5 +13,8 @@ size_t sl_model_count(void);
 
 /* The model called `name` (exact match), or NULL. */
 const sl_model *sl_model_find(const char *name);
+
+/* {"models":[<full tables of every model>…]} (lib/models/catalog_json.c). */
+void sl_json_models(sl_buf *b);
 
 #endif

@@ -57,7 +57,7 @@ typedef struct sl_sweep_spec {
     char *text;
 } sl_sweep_spec;
 
-/* Parses and validates a spec (lib/doe/spec_json.c): malformed JSON, depth, duplicate and
+/* Parses and validates a spec (lib/run/sweep_spec.c): malformed JSON, depth, duplicate and
  * unknown keys (with allowed names), unknown model/parameter/metric, wrong types, values out
  * of range, a design larger than max_cases (SL_ELIMIT; 0 means SL_DOE_MAX_CASES) — one message
  * naming the key. find NULL: the registry. *out is NULL on failure. */

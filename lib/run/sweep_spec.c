@@ -1,5 +1,6 @@
-/* spec_json.c — sweep specs and sweep result documents read from JSON (cJSON; the only lib
- * file besides lib/core/json.c that includes it, through lib/core/json_util.h).
+/* sweep_spec.c — sweep specs and sweep result documents read from JSON (cJSON, through
+ * lib/core/json_util.h). A spec's "base" and "output" go through the run request's builder
+ * (request_json.h), so they are judged, and worded, exactly like a run request's.
  *
  * The spec format is documented in steerlab/sweep.h and lib/doe/README.md. Every rejection
  * names the key (sl_error.param) and says what was expected. Unknown keys are refused with the
@@ -12,7 +13,8 @@
 #include <cjson/cJSON.h>
 
 #include "json_util.h"
-#include "spec_json.h"
+#include "request_json.h"
+#include "sweep_spec.h"
 #include "steerlab/params.h"
 #include "steerlab/registry.h"
 #include "steerlab/run.h"
@@ -419,42 +421,6 @@ done:
     return rc;
 }
 
-static int read_output(const sl_model *m, const cJSON *out, sl_run_options *opt, sl_error *err)
-{
-    sl_run_options_init(opt, m);
-    if (out == NULL)
-        return 0;
-    if (!cJSON_IsObject(out))
-        return sl_error_set(err, SL_EPARSE, "output", "output must be an object");
-    static const char *const keys[] = {"duration_s", "sample_rate_hz", "rtol", "atol",
-                                       "max_steps", "max_wall_s", NULL};
-    int rc = sl__json_check_keys(out, "output", keys, err);
-    if (rc != 0)
-        return rc;
-    for (const cJSON *c = out->child; c; c = c->next) {
-        double v;
-        if (strcmp(c->string, "max_steps") == 0) {
-            if ((rc = whole(c, "max_steps", 0, 1e12, &v, err)))
-                return rc;
-            opt->max_steps = (long)v;
-            continue;
-        }
-        if ((rc = sl__json_number(c, c->string, &v, err)))
-            return rc;
-        if (strcmp(c->string, "duration_s") == 0)
-            opt->duration_s = v;
-        else if (strcmp(c->string, "sample_rate_hz") == 0)
-            opt->sample_rate_hz = v;
-        else if (strcmp(c->string, "rtol") == 0)
-            opt->rtol = v;
-        else if (strcmp(c->string, "atol") == 0)
-            opt->atol = v;
-        else
-            opt->max_wall_s = v;
-    }
-    return sl_run_options_check(m, opt, err);
-}
-
 static int read_metrics(const sl_model *m, const cJSON *list, sl_sweep_spec *spec,
                         sl_error *err)
 {
@@ -501,13 +467,26 @@ static int read_spec(const cJSON *root, sl_model_lookup find, size_t max_cases,
         return sl_error_set(err, SL_ENOTFOUND, "model", "unknown model '%s'",
                             model->valuestring);
     const sl_model *m = spec->model;
-    sl_params_defaults(m, spec->base);
-    const cJSON *base = get(root, "base");
-    if (base && (rc = sl__json_apply_params_object(m, base, spec->base, err)))
-        return rc;
-    if ((rc = sl_params_validate(m, spec->base, err)))
-        return rc;
-    if ((rc = read_output(m, get(root, "output"), &spec->opt, err)))
+    /* "base" and "output" are read like a run request's "params" and "output". */
+    static const char *const output_keys[] = {"duration_s", "sample_rate_hz", "rtol", "atol",
+                                              "max_steps", "max_wall_s", NULL};
+    sl_request *r = malloc(sizeof *r);
+    if (r == NULL)
+        return sl_error_set(err, SL_ENOMEM, "", "out of memory for a sweep spec");
+    const cJSON *base = get(root, "base"), *output = get(root, "output");
+    rc = sl_request_begin(r, NULL, m, err);
+    if (rc == 0 && base)
+        rc = sl__request_params_object(r, base, "base", err);
+    if (rc == 0 && output)
+        rc = sl__request_output_object(r, output, output_keys, err);
+    if (rc == 0)
+        rc = sl_request_finish(r, NULL, err);
+    if (rc == 0) {
+        memcpy(spec->base, r->params, sizeof spec->base);
+        spec->opt = r->opt;
+    }
+    free(r);
+    if (rc != 0)
         return rc;
     if ((rc = read_metrics(m, get(root, "metrics"), spec, err)))
         return rc;

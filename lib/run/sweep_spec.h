@@ -1,8 +1,7 @@
-/* spec_json.h — private: reading sweep result documents back (for sl_sweep_merge in
- * lib/run/sweep.c). The parser lives in lib/doe/spec_json.c, the only lib file besides
- * lib/core/json.c that includes cJSON. */
-#ifndef SL_SPEC_JSON_H
-#define SL_SPEC_JSON_H
+/* sweep_spec.h — private to lib/run: reading sweep result documents back (for sl_sweep_merge
+ * in lib/run/sweep.c). The parser lives in lib/run/sweep_spec.c. */
+#ifndef SL_SWEEP_SPEC_H
+#define SL_SWEEP_SPEC_H
 
 #include "steerlab/sweep.h"
 

@@ -1,0 +1,324 @@
+/* request.c — the run request (steerlab/request.h): the builder every interface feeds, the
+ * JSON request parser on top of it, the server limits, and the canonical request document.
+ *
+ * This file sits above the model registry (it looks models up by name), so lib/core stays
+ * free of it; cJSON is reached only through lib/core/json_util.h. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "json_util.h"
+#include "request_json.h"
+#include "steerlab/json.h"
+#include "steerlab/params.h"
+#include "steerlab/registry.h"
+#include "steerlab/request.h"
+#include "steerlab/run.h"
+
+int sl_request_begin(sl_request *r, const char *name, const sl_model *default_model,
+                     sl_error *err)
+{
+    memset(r, 0, sizeof *r);
+    const sl_model *m = default_model;
+    if (name && name[0]) {
+        m = sl_model_find(name);
+        if (m == NULL)
+            return sl_error_set(err, SL_ENOTFOUND, "model", "unknown model '%s'", name);
+        if (default_model && m != default_model)
+            return sl_error_set(err, SL_EPARSE, "model", "document is for model '%s', not '%s'",
+                                m->name, default_model->name);
+    } else if (m == NULL) {
+        return sl_error_set(err, SL_EPARSE, "model", "missing \"model\"");
+    }
+    r->model = m;
+    sl_params_defaults(m, r->params);
+    sl_run_options_init(&r->opt, m);
+    return 0;
+}
+
+/* Marks parameter `name` as given; SL_EPARSE when it already was. Unknown names pass (the
+ * setter that follows names the closest ones). */
+static int mark_given(sl_request *r, const char *name, sl_error *err)
+{
+    int i = sl_param_index(r->model, name);
+    if (i < 0)
+        return 0;
+    uint64_t bit = (uint64_t)1 << (i % 64);
+    if (r->given[i / 64] & bit)
+        return sl_error_set(err, SL_EPARSE, name, "duplicate key '%s'", name);
+    r->given[i / 64] |= bit;
+    return 0;
+}
+
+int sl_request_param_number(sl_request *r, const char *name, double v, sl_error *err)
+{
+    int rc = mark_given(r, name, err);
+    return rc ? rc : sl_params_set_value(r->model, r->params, name, v, err);
+}
+
+int sl_request_param_text(sl_request *r, const char *name, const char *text, sl_error *err)
+{
+    int rc = mark_given(r, name, err);
+    return rc ? rc : sl_params_set_text(r->model, r->params, name, text, err);
+}
+
+int sl_request_assign(sl_request *r, const char *assignment, sl_error *err)
+{
+    return sl_params_set_assignment(r->model, r->params, assignment, err);
+}
+
+/* The numeric output keys, in the order messages list them. */
+static const char *const output_number_keys[] = {"duration_s", "sample_rate_hz", "rtol",
+                                                 "atol", "max_steps", "max_wall_s", "pace",
+                                                 "batch_frames", NULL};
+
+static int whole_in(const char *key, double v, double max, sl_error *err)
+{
+    if (v != floor(v) || v < 0 || v > max)
+        return sl_error_set(err, SL_EPARAM, key, "%s = %g must be a whole number in 0 to %g",
+                            key, v, max);
+    return 0;
+}
+
+int sl_request_output_number(sl_request *r, const char *key, double v, sl_error *err)
+{
+    sl_run_options *o = &r->opt;
+    if (!isfinite(v))
+        return sl_error_set(err, SL_EPARAM, key, "%s is not a finite number", key);
+    int rc = 0;
+    if (strcmp(key, "duration_s") == 0)
+        o->duration_s = v;
+    else if (strcmp(key, "sample_rate_hz") == 0)
+        o->sample_rate_hz = v;
+    else if (strcmp(key, "rtol") == 0)
+        o->rtol = v;
+    else if (strcmp(key, "atol") == 0)
+        o->atol = v;
+    else if (strcmp(key, "max_wall_s") == 0)
+        o->max_wall_s = v;
+    else if (strcmp(key, "max_steps") == 0) {
+        if ((rc = whole_in(key, v, 1e12, err)) == 0)
+            o->max_steps = (long)v;
+    } else if (strcmp(key, "pace") == 0) {
+        if (v < 0 || v > SL_REQUEST_MAX_PACE)
+            return sl_error_set(err, SL_EPARAM, "pace",
+                                "pace = %g must be 0 (free running) or a real-time factor in "
+                                "(0, %g]", v, SL_REQUEST_MAX_PACE);
+        r->pace = v;
+    } else if (strcmp(key, "batch_frames") == 0) {
+        if ((rc = whole_in(key, v, SL_REQUEST_MAX_BATCH, err)) == 0)
+            r->batch_frames = (size_t)v;
+    } else {
+        return sl__json_unknown_key(key, "output", output_number_keys, err);
+    }
+    return rc;
+}
+
+int sl_request_channel(sl_request *r, const char *name, sl_error *err)
+{
+    const sl_model *m = r->model;
+    int ci = sl_channel_index(m, name);
+    if (ci < 0)
+        return sl_error_set(err, SL_ENOTFOUND, name, "unknown channel '%s' for model %s", name,
+                            m->name);
+    if (r->opt.nchannels >= SL_MAX_CHANNELS)
+        return sl_error_set(err, SL_EPARAM, "channels", "too many channels (at most %d)",
+                            SL_MAX_CHANNELS);
+    r->channels[r->opt.nchannels++] = (size_t)ci;
+    r->opt.channels = r->channels;
+    return 0;
+}
+
+void sl_request_fix(sl_request *r)
+{
+    r->opt.channels = r->opt.nchannels ? r->channels : NULL;
+}
+
+int sl_request_apply_limits(const sl_model *m, sl_run_options *o, int series,
+                            const sl_request_limits *lim, sl_error *err)
+{
+    if (lim == NULL)
+        return 0;
+    if (lim->max_steps > 0 && o->max_steps > lim->max_steps)
+        return sl_error_set(err, SL_ELIMIT, "max_steps",
+                            "output.max_steps = %ld is above the server limit of %ld steps",
+                            o->max_steps, lim->max_steps);
+    if (o->max_steps == 0)
+        o->max_steps = lim->max_steps;
+    if (lim->max_wall_s > 0 && o->max_wall_s > lim->max_wall_s)
+        return sl_error_set(err, SL_ELIMIT, "max_wall_s",
+                            "output.max_wall_s = %g is above the server limit of %g s",
+                            o->max_wall_s, lim->max_wall_s);
+    if (o->max_wall_s == 0)
+        o->max_wall_s = lim->max_wall_s;
+    o->max_samples = series && lim->max_series_samples ? lim->max_series_samples
+                                                       : lim->max_samples;
+    long n = sl_frame_count(o->duration_s, o->sample_rate_hz);
+    if (o->max_samples > 0 && (n < 0 || n > o->max_samples))
+        return sl_error_set(err, SL_ELIMIT, "duration_s",
+                            "duration_s = %g at sample_rate_hz = %g gives %ld frames; the "
+                            "server limit is %ld%s",
+                            o->duration_s, o->sample_rate_hz, n, o->max_samples,
+                            series ? " when output.series collects them (stream instead)" : "");
+    return sl_run_options_check(m, o, err);
+}
+
+int sl_request_finish(sl_request *r, const sl_request_limits *limits, sl_error *err)
+{
+    sl_request_fix(r);
+    int rc = sl_params_validate(r->model, r->params, err);
+    if (rc == 0)
+        rc = sl_run_options_check(r->model, &r->opt, err);
+    if (rc == 0)
+        rc = sl_request_apply_limits(r->model, &r->opt, r->series, limits, err);
+    return rc;
+}
+
+/* ---- JSON ---- */
+
+static const char *const request_keys[] = {"model", "params", "output", NULL};
+static const char *const output_keys[] = {"duration_s", "sample_rate_hz", "channels", "series",
+                                          "rtol", "atol", "max_steps", "max_wall_s", "pace",
+                                          "batch_frames", NULL};
+
+int sl__request_params_object(sl_request *r, const cJSON *obj, const char *where,
+                              sl_error *err)
+{
+    if (!cJSON_IsObject(obj))
+        return sl_error_set(err, SL_EPARSE, where, "%s must be an object", where);
+    for (const cJSON *c = obj->child; c; c = c->next) {
+        const char *name = c->string;
+        int i = sl_param_index(r->model, name);
+        int rc;
+        if (cJSON_IsString(c)) {
+            if (i >= 0 && r->model->params[i].kind != SL_CHOICE)
+                return sl_error_set(err, SL_EPARSE, name, "%s must be a number, not a string",
+                                    name);
+            rc = sl_request_param_text(r, name, c->valuestring, err);
+        } else if (i < 0) {
+            rc = sl_request_param_number(r, name, 0, err); /* unknown: closest names */
+        } else {
+            double v = 0;
+            rc = sl__json_number(c, name, &v, err);
+            if (rc == 0)
+                rc = sl_request_param_number(r, name, v, err);
+        }
+        if (rc != 0)
+            return rc;
+    }
+    return 0;
+}
+
+int sl__request_output_object(sl_request *r, const cJSON *out, const char *const *allowed,
+                              sl_error *err)
+{
+    if (!cJSON_IsObject(out))
+        return sl_error_set(err, SL_EPARSE, "output", "output must be an object");
+    int rc = sl__json_check_keys(out, "output", allowed, err);
+    if (rc != 0)
+        return rc;
+    for (const cJSON *c = out->child; c; c = c->next) {
+        const char *k = c->string;
+        if (strcmp(k, "channels") == 0) {
+            if (!cJSON_IsArray(c))
+                return sl_error_set(err, SL_EPARSE, k, "output.channels must be an array of "
+                                                       "channel names");
+            for (const cJSON *e = c->child; e; e = e->next) {
+                if (!cJSON_IsString(e))
+                    return sl_error_set(err, SL_EPARSE, k, "output.channels must hold strings");
+                if ((rc = sl_request_channel(r, e->valuestring, err)) != 0)
+                    return rc;
+            }
+            continue;
+        }
+        if (strcmp(k, "series") == 0) {
+            if (!cJSON_IsBool(c))
+                return sl_error_set(err, SL_EPARSE, k, "output.series must be true or false");
+            r->series = cJSON_IsTrue(c);
+            continue;
+        }
+        double v = 0;
+        if ((rc = sl__json_number(c, k, &v, err)) != 0)
+            return rc;
+        if ((rc = sl_request_output_number(r, k, v, err)) != 0)
+            return rc;
+    }
+    return 0;
+}
+
+int sl_request_parse_json(const char *buf, size_t len, const sl_model *default_model,
+                          const sl_request_limits *limits, sl_request *r, sl_error *err)
+{
+    memset(r, 0, sizeof *r);
+    cJSON *root;
+    int rc = sl__json_parse(buf, len, &root, err);
+    if (rc != 0)
+        return rc;
+    if (!cJSON_IsObject(root)) {
+        rc = sl_error_set(err, SL_EPARSE, "", "a run request must be a JSON object");
+        goto done;
+    }
+    if ((rc = sl__json_check_keys(root, "the request", request_keys, err)))
+        goto done;
+    const cJSON *model = cJSON_GetObjectItemCaseSensitive(root, "model");
+    if (model && !cJSON_IsString(model)) {
+        rc = sl_error_set(err, SL_EPARSE, "model", "model must be a string");
+        goto done;
+    }
+    if (model && !model->valuestring[0]) { /* "model":"" is not a missing model */
+        rc = sl_error_set(err, SL_ENOTFOUND, "model", "unknown model ''");
+        goto done;
+    }
+    if ((rc = sl_request_begin(r, model ? model->valuestring : NULL, default_model, err)))
+        goto done;
+    const cJSON *params = cJSON_GetObjectItemCaseSensitive(root, "params");
+    if (params && (rc = sl__request_params_object(r, params, "params", err)))
+        goto done;
+    const cJSON *output = cJSON_GetObjectItemCaseSensitive(root, "output");
+    if (output && (rc = sl__request_output_object(r, output, output_keys, err)))
+        goto done;
+    rc = sl_request_finish(r, limits, err);
+done:
+    cJSON_Delete(root);
+    return rc;
+}
+
+void sl_request_json(sl_buf *b, const sl_request *r)
+{
+    const sl_model *m = r->model;
+    const sl_run_options *o = &r->opt;
+    sl_buf_puts(b, "{\"model\":");
+    sl_buf_json_string(b, m->name);
+    sl_buf_puts(b, ",\"params\":");
+    sl_json_params(b, m, r->params);
+    sl_buf_puts(b, ",\"output\":{\"duration_s\":");
+    sl_buf_number(b, o->duration_s);
+    sl_buf_puts(b, ",\"sample_rate_hz\":");
+    sl_buf_number(b, o->sample_rate_hz);
+    if (o->nchannels) {
+        sl_buf_puts(b, ",\"channels\":[");
+        for (size_t i = 0; i < o->nchannels; i++) {
+            if (i)
+                sl_buf_puts(b, ",");
+            sl_buf_json_string(b, m->channels[o->channels[i]].name);
+        }
+        sl_buf_puts(b, "]");
+    }
+    sl_buf_printf(b, ",\"series\":%s", r->series ? "true" : "false");
+    /* Tolerances, limits and pacing only when set, so a receiver's own defaults apply. */
+    const struct {
+        const char *key;
+        double value;
+    } extras[] = {{"rtol", o->rtol},
+                  {"atol", o->atol},
+                  {"max_steps", (double)o->max_steps},
+                  {"max_wall_s", o->max_wall_s},
+                  {"pace", r->pace},
+                  {"batch_frames", (double)r->batch_frames}};
+    for (size_t i = 0; i < SL_COUNT(extras); i++)
+        if (extras[i].value > 0) {
+            sl_buf_printf(b, ",\"%s\":", extras[i].key);
+            sl_buf_number(b, extras[i].value);
+        }
+    sl_buf_puts(b, "}}");
+}

@@ -1,0 +1,301 @@
+/* sweeps.c — the one sweep registry (sweeps.h): ids "s-N", the server's limits on specs,
+ * listeners for every sweep's events, and the kept history of ended sweeps.
+ *
+ * An entry is reference counted: the registry holds one until it is evicted, every caller of
+ * srv_sweeps_start / srv_sweeps_find one until srv_sweep_unref. Ended sweeps beyond the
+ * retention that nobody holds are evicted when a new sweep starts. */
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "jobs.h"
+#include "metrics.h"
+#include "sweeps.h"
+#include "steerlab/request.h"
+
+#define KEEP_SWEEPS_MAX 100
+#define MAX_LISTENERS 4
+#define TAG_LEN 128
+
+struct srv_sweep {
+    unsigned long num;          /* constant */
+    char id[24];                /* constant: "s-<num>" */
+    char tag[TAG_LEN];          /* constant: the starting interface's key, "" when none */
+    sl_sweep *sw;               /* constant */
+    srv_sweeps *owner;          /* constant */
+    int refs;                   /* owner->lock */
+    struct srv_sweep *next;     /* owner->lock: newest first */
+};
+
+struct srv_sweeps {
+    srv_app *app;               /* constant */
+    struct {
+        srv_sweep_listener fn;
+        void *ctx;
+    } listeners[MAX_LISTENERS]; /* constant once requests are taken */
+    size_t nlisteners;          /* constant once requests are taken */
+    pthread_mutex_t lock;
+    unsigned long next_num;     /* lock */
+    srv_sweep *head;            /* lock */
+    size_t count;               /* lock */
+};
+
+int srv_sweeps_create(srv_sweeps **out, srv_app *app)
+{
+    srv_sweeps *s = calloc(1, sizeof *s);
+    *out = s;
+    if (s == NULL)
+        return -1;
+    s->app = app;
+    s->next_num = 1;
+    pthread_mutex_init(&s->lock, NULL);
+    return 0;
+}
+
+static void entry_free(srv_sweep *e)
+{
+    sl_sweep_destroy(e->sw);
+    free(e);
+}
+
+void srv_sweeps_destroy(srv_sweeps *sweeps)
+{
+    if (sweeps == NULL)
+        return;
+    for (srv_sweep *e = sweeps->head, *next; e; e = next) {
+        next = e->next;
+        entry_free(e);
+    }
+    pthread_mutex_destroy(&sweeps->lock);
+    free(sweeps);
+}
+
+int srv_sweeps_listen(srv_sweeps *sweeps, srv_sweep_listener fn, void *ctx)
+{
+    if (sweeps->nlisteners == MAX_LISTENERS)
+        return -1;
+    sweeps->listeners[sweeps->nlisteners].fn = fn;
+    sweeps->listeners[sweeps->nlisteners].ctx = ctx;
+    sweeps->nlisteners++;
+    return 0;
+}
+
+/* The executor's observer: run-duration histogram and log, then the listeners. */
+static void sweep_observer(void *ctx, sl_sweep *sw, size_t k, int last)
+{
+    srv_sweep *e = ctx;
+    srv_sweeps *sweeps = e->owner;
+    if (!last) {
+        sl_sweep_case c;
+        if (sl_sweep_get_case(sw, k, &c, NULL, NULL) == 0)
+            srv_metrics_run(sweeps->app->metrics, c.wall_s);
+    } else {
+        sl_sweep_progress p;
+        sl_sweep_get_progress(sw, &p);
+        srv_log(SRV_LOG_INFO, "sweep", "id=%s model=%s state=%s total=%zu done=%zu failed=%zu "
+                "canceled=%zu elapsed_ms=%.3f", e->id, sl_sweep_spec_of(sw)->model->name,
+                sl_sweep_state_name(p.state), p.total, p.done, p.failed, p.canceled,
+                p.elapsed_s * 1e3);
+    }
+    for (size_t i = 0; i < sweeps->nlisteners; i++)
+        sweeps->listeners[i].fn(sweeps->listeners[i].ctx, e, k, last);
+}
+
+static int ended(sl_sweep *sw)
+{
+    sl_sweep_progress p;
+    sl_sweep_get_progress(sw, &p);
+    return p.state == SL_SWEEP_DONE || p.state == SL_SWEEP_CANCELED;
+}
+
+/* Registers e (newest first), then unlinks the oldest ended sweeps nobody holds beyond the
+ * retention; returns them for freeing outside the lock. */
+static srv_sweep *register_locked(srv_sweeps *sweeps, srv_sweep *e, size_t keep)
+{
+    e->next = sweeps->head;
+    sweeps->head = e;
+    sweeps->count++;
+    srv_sweep *dead = NULL;
+    size_t n = 0;
+    for (srv_sweep **p = &sweeps->head; *p;) {
+        srv_sweep *x = *p;
+        if (++n > keep && x->refs == 1 && ended(x->sw)) {
+            *p = x->next;
+            sweeps->count--;
+            x->next = dead;
+            dead = x;
+        } else {
+            p = &x->next;
+        }
+    }
+    return dead;
+}
+
+int srv_sweeps_start(srv_sweeps *sweeps, const char *body, size_t len, const char *tag,
+                     srv_sweep **out, sl_error *err)
+{
+    *out = NULL;
+    const srv_config *c = sweeps->app->cfg;
+    sl_sweep_spec *spec = NULL;
+    int rc = sl_sweep_spec_parse(body, len, NULL, c->max_cases, &spec, err);
+    if (rc != 0)
+        return rc;
+    /* The same limits as a run's (no series is ever collected for a case). */
+    if ((rc = sl_request_apply_limits(spec->model, &spec->opt, 0,
+                                      srv_jobs_limits(sweeps->app->jobs), err)) != 0) {
+        sl_sweep_spec_free(spec);
+        return rc;
+    }
+    srv_sweep *e = calloc(1, sizeof *e);
+    if (e == NULL) {
+        sl_sweep_spec_free(spec);
+        return sl_error_set(err, SL_ENOMEM, "", "out of memory creating a sweep");
+    }
+    if ((rc = sl_sweep_create(&e->sw, spec, NULL, err)) != 0) { /* takes spec */
+        free(e);
+        return rc;
+    }
+    e->owner = sweeps;
+    e->refs = 2; /* the registry's and the caller's */
+    snprintf(e->tag, sizeof e->tag, "%s", tag ? tag : "");
+    pthread_mutex_lock(&sweeps->lock);
+    e->num = sweeps->next_num++;
+    pthread_mutex_unlock(&sweeps->lock);
+    snprintf(e->id, sizeof e->id, "s-%lu", e->num);
+    sl_sweep_set_observer(e->sw, sweep_observer, e);
+    size_t keep = c->keep_jobs < KEEP_SWEEPS_MAX ? c->keep_jobs : KEEP_SWEEPS_MAX;
+    /* Registered before it starts, so a listener that looks the sweep up finds it. */
+    pthread_mutex_lock(&sweeps->lock);
+    srv_sweep *dead = register_locked(sweeps, e, keep);
+    pthread_mutex_unlock(&sweeps->lock);
+    for (srv_sweep *x = dead, *next; x; x = next) {
+        next = x->next;
+        entry_free(x);
+    }
+    if ((rc = sl_sweep_start(e->sw, sweeps->app->pool, 0, err)) != 0) {
+        if (rc == SL_EBUSY)
+            sl_error_set(err, SL_EBUSY, "", "the job queue is full; retry the sweep later");
+        pthread_mutex_lock(&sweeps->lock);
+        for (srv_sweep **p = &sweeps->head; *p; p = &(*p)->next)
+            if (*p == e) {
+                *p = e->next;
+                sweeps->count--;
+                break;
+            }
+        pthread_mutex_unlock(&sweeps->lock);
+        entry_free(e);
+        return rc;
+    }
+    srv_log(SRV_LOG_INFO, "sweep", "id=%s model=%s state=running total=%zu", e->id,
+            sl_sweep_spec_of(e->sw)->model->name, sl_sweep_case_count(e->sw));
+    *out = e;
+    return 0;
+}
+
+srv_sweep *srv_sweeps_find(srv_sweeps *sweeps, const char *id)
+{
+    pthread_mutex_lock(&sweeps->lock);
+    srv_sweep *e = sweeps->head;
+    while (e && strcmp(e->id, id) != 0)
+        e = e->next;
+    if (e)
+        e->refs++;
+    pthread_mutex_unlock(&sweeps->lock);
+    return e;
+}
+
+void srv_sweep_unref(srv_sweep *e)
+{
+    if (e == NULL)
+        return;
+    srv_sweeps *sweeps = e->owner;
+    pthread_mutex_lock(&sweeps->lock);
+    int last = --e->refs == 0;
+    pthread_mutex_unlock(&sweeps->lock);
+    if (last)
+        entry_free(e);
+}
+
+const char *srv_sweep_id(const srv_sweep *e) { return e->id; }
+const char *srv_sweep_tag(const srv_sweep *e) { return e->tag; }
+sl_sweep *srv_sweep_exec(srv_sweep *e) { return e->sw; }
+void srv_sweep_cancel(srv_sweep *e) { sl_sweep_cancel(e->sw); }
+
+void srv_sweep_document(srv_sweep *e, int format, sl_buf *b)
+{
+    if (format == 1) {
+        sl_sweep_csv(b, e->sw);
+        return;
+    }
+    if (format == 2) {
+        sl_sweep_analyses_csv(b, e->sw);
+        return;
+    }
+    /* {"id":…, <the sweep document's members>} */
+    sl_buf d = {0};
+    sl_sweep_json(&d, e->sw, SL_SWEEP_JSON_ALL);
+    sl_buf_puts(b, "{\"id\":");
+    sl_buf_json_string(b, e->id);
+    if (d.data && d.len > 2) {
+        sl_buf_puts(b, ",");
+        sl_buf_append(b, d.data + 1, d.len - 1);
+    } else {
+        sl_buf_puts(b, "}");
+    }
+    sl_buf_free(&d);
+}
+
+/* References to every registered sweep. */
+static size_t snapshot(srv_sweeps *sweeps, srv_sweep ***out)
+{
+    pthread_mutex_lock(&sweeps->lock);
+    srv_sweep **v = calloc(sweeps->count + 1, sizeof *v);
+    size_t n = 0;
+    for (srv_sweep *e = sweeps->head; e && v; e = e->next) {
+        e->refs++;
+        v[n++] = e;
+    }
+    pthread_mutex_unlock(&sweeps->lock);
+    *out = v;
+    return n;
+}
+
+size_t srv_sweeps_running(srv_sweeps *sweeps)
+{
+    srv_sweep **v;
+    size_t n = snapshot(sweeps, &v), running = 0;
+    for (size_t i = 0; i < n; i++) {
+        running += !ended(v[i]->sw);
+        srv_sweep_unref(v[i]);
+    }
+    free(v);
+    return running;
+}
+
+int srv_sweeps_wait_idle(srv_sweeps *sweeps, double timeout_s)
+{
+    srv_sweep **v;
+    size_t n = snapshot(sweeps, &v);
+    double until = srv_now() + timeout_s;
+    int busy = 0;
+    for (size_t i = 0; i < n; i++) {
+        double left = until - srv_now();
+        if (!sl_sweep_wait_for(v[i]->sw, left > 0 ? left : 0))
+            busy = 1;
+        srv_sweep_unref(v[i]);
+    }
+    free(v);
+    return busy;
+}
+
+void srv_sweeps_cancel_all(srv_sweeps *sweeps)
+{
+    srv_sweep **v;
+    size_t n = snapshot(sweeps, &v);
+    for (size_t i = 0; i < n; i++) {
+        sl_sweep_cancel(v[i]->sw);
+        srv_sweep_unref(v[i]);
+    }
+    free(v);
+}
