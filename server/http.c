@@ -46,6 +46,7 @@ struct srv_http {
     pthread_mutex_t lock;
     sresp *streams;                /* lock: open streaming responses */
     size_t nstreams;               /* lock */
+    size_t ndeferred;              /* lock: deferred exchanges not completed yet */
 };
 
 struct srv_ex {
@@ -69,6 +70,7 @@ struct srv_ex {
     double t0;
     pthread_mutex_t lock;          /* guards woken, suspended (deferred replies) */
     int deferred, woken, suspended;
+    int counted;                   /* HTTP thread: counted in srv_http.ndeferred */
     srv_resume_fn resume;
     void *resume_arg;
 };
@@ -259,10 +261,26 @@ size_t srv_http_streams(const srv_app *app)
     return n;
 }
 
+size_t srv_http_pending(const srv_app *app)
+{
+    srv_http *h = app->http;
+    if (h == NULL)
+        return 0;
+    pthread_mutex_lock(&h->lock);
+    size_t n = h->nstreams + h->ndeferred;
+    pthread_mutex_unlock(&h->lock);
+    return n;
+}
+
 /* ---- deferred replies ---- */
 
 void srv_ex_defer(srv_ex *ex, srv_resume_fn resume, void *arg)
 {
+    srv_http *h = ex->app->http;
+    pthread_mutex_lock(&h->lock);
+    h->ndeferred++;
+    pthread_mutex_unlock(&h->lock);
+    ex->counted = 1;
     ex->deferred = 1;
     ex->resume = resume;
     ex->resume_arg = arg;
@@ -443,6 +461,11 @@ static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
     *con_cls = NULL;
     pthread_mutex_lock(&ex->lock); /* a waker may still be inside srv_ex_wake */
     pthread_mutex_unlock(&ex->lock);
+    if (ex->counted) {
+        pthread_mutex_lock(&app->http->lock);
+        app->http->ndeferred--;
+        pthread_mutex_unlock(&app->http->lock);
+    }
     int status = ex->status ? ex->status : 0;
     srv_metrics_request(app->metrics, ex->route, ex->method, status); /* constant strings */
     if (srv_log_enabled(SRV_LOG_INFO)) {
@@ -536,7 +559,7 @@ void srv_http_stop(srv_app *app)
         for (sresp *r = h->streams; r; r = r->next)
             srv_stream_abort(r->s);
         pthread_mutex_unlock(&h->lock);
-        for (int i = 0; i < 100 && srv_http_streams(app) > 0; i++)
+        for (int i = 0; i < 100 && srv_http_pending(app) > 0; i++)
             nanosleep(&(struct timespec){.tv_nsec = 10000000L}, NULL);
         MHD_stop_daemon(h->daemon);
     }

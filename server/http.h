@@ -28,6 +28,9 @@ void srv_http_quiesce(srv_app *app);
 void srv_http_stop(srv_app *app);
 /* Streaming responses currently open. */
 size_t srv_http_streams(const srv_app *app);
+/* Streams plus deferred replies (a POST waiting for its run) not yet completed: what a
+ * stop lets drain before it closes the connections. */
+size_t srv_http_pending(const srv_app *app);
 
 /* Request. */
 const char *srv_ex_method(const srv_ex *ex);

@@ -16,6 +16,7 @@
 #include "jobs.h"
 #include "metrics.h"
 #include "steerlab/json.h"
+#include "steerlab/pace.h"
 #include "steerlab/run.h"
 
 #define NBUCKETS 1024
@@ -240,9 +241,13 @@ static void job_main(void *arg, size_t worker)
     } else {
         if (o->begin)
             rc = o->begin(o->ctx, job, &job->req.opt, &err);
+        /* A paced run (pace > 0) waits for each frame's wall time, whatever its output. */
+        sl_pacer pacer;
+        sl_sink paced = sl_pacer_sink(&pacer, &o->sink, job->req.pace, job->req.opt.max_wall_s,
+                                      job->req.opt.cancel);
+        const sl_sink *sink = job->req.pace > 0 ? &paced : o->sink.frame ? &o->sink : NULL;
         if (rc == 0)
-            rc = sl_run(job->req.model, job->req.params, &job->req.opt,
-                        o->sink.frame ? &o->sink : NULL, metrics, &err);
+            rc = sl_run(job->req.model, job->req.params, &job->req.opt, sink, metrics, &err);
         if (rc != 0 && o->explain)
             o->explain(o->ctx, job, rc, &err);
     }

@@ -455,8 +455,8 @@ int main(int argc, char **argv)
         if (app.sweeps)
             srv_sweeps_wait_idle(app.sweeps, 60);
     }
-    /* Let finished streams drain to their readers for a moment. */
-    for (int i = 0; i < 200 && srv_http_streams(&app) > 0; i++)
+    /* Let finished streams and waiting replies drain to their readers for a moment. */
+    for (int i = 0; i < 200 && srv_http_pending(&app) > 0; i++)
         nanosleep(&(struct timespec){.tv_nsec = 10000000L}, NULL);
     status = 0;
 err_port:

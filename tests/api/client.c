@@ -9,8 +9,10 @@
  * streams that crossed would disagree. One JSON line per client on stdout; exit status 0
  * only when every stream passed.
  *
- *   client [-p PORT] [-m MODEL] [-d DURATION] [-i STEP] [-r RATE] [-b BODY] [-a ndjson|sse]
+ *   client [-p PORT] [-m MODEL] [-d DURATION] [-i STEP] [-r RATE] [-P PACE] [-b BODY] [-a ndjson|sse]
  *          [-c CLIENTS] [-k FRAMES] [-S SECONDS] [-t TIMEOUT]
+ *   -P PACE   a paced run (output.pace): its wall time is its simulated time / PACE, so a
+ *             run that must still be going when a test acts is long by construction
  *   -b BODY   raw request body instead of the one built from -m/-d/-r
  *   -k N      disconnect (RST) after N frames, then poll GET /v1/runs/{id} and report how
  *             long after the disconnect the run ended ("disconnect_to_end_ms")
@@ -36,7 +38,7 @@
 
 static int port = 8080;
 static const char *model = "stability";
-static double duration = 1, step = 0, rate = 0;
+static double duration = 1, step = 0, rate = 0, pace = 0;
 static const char *raw_body = NULL;
 static int sse = 0;
 static int kill_after = -1;
@@ -317,12 +319,15 @@ static void *client_main(void *arg)
     char json[1024];
     if (raw_body)
         snprintf(json, sizeof json, "%s", raw_body);
-    else if (rate > 0)
-        snprintf(json, sizeof json, "{\"model\":\"%s\",\"output\":{\"duration_s\":%.17g,"
-                 "\"sample_rate_hz\":%.17g}}", model, duration + step * r->index, rate);
-    else
-        snprintf(json, sizeof json, "{\"model\":\"%s\",\"output\":{\"duration_s\":%.17g}}", model,
-                 duration + step * r->index);
+    else {
+        int n = snprintf(json, sizeof json, "{\"model\":\"%s\",\"output\":{\"duration_s\":%.17g",
+                         model, duration + step * r->index);
+        if (rate > 0)
+            n += snprintf(json + n, sizeof json - (size_t)n, ",\"sample_rate_hz\":%.17g", rate);
+        if (pace > 0)
+            n += snprintf(json + n, sizeof json - (size_t)n, ",\"pace\":%.17g", pace);
+        snprintf(json + n, sizeof json - (size_t)n, "}}");
+    }
     conn c;
     head h;
     double t0 = now_real();
@@ -440,13 +445,14 @@ static void *client_main(void *arg)
 int main(int argc, char **argv)
 {
     int clients = 1, opt;
-    while ((opt = getopt(argc, argv, "p:m:d:i:r:b:a:c:k:S:t:x:")) != -1) {
+    while ((opt = getopt(argc, argv, "p:m:d:i:r:P:b:a:c:k:S:t:x:")) != -1) {
         switch (opt) {
         case 'p': port = atoi(optarg); break;
         case 'm': model = optarg; break;
         case 'd': duration = atof(optarg); break;
         case 'i': step = atof(optarg); break;
         case 'r': rate = atof(optarg); break;
+        case 'P': pace = atof(optarg); break;
         case 'b': raw_body = optarg; break;
         case 'a': sse = strcmp(optarg, "sse") == 0; break;
         case 'c': clients = atoi(optarg); break;

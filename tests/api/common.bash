@@ -93,10 +93,11 @@ wait_state() {
 # A model and a request that keeps a worker busy for a long time (bounded by max_wall_s):
 # the first registered model at its default rate for ~5 million frames, no sink.
 long_body() {
+  # Long by construction: a paced run (pace 1: wall time = simulated time) of an hour, so it
+  # is still running when the test acts however fast the build is; wall limit $1 s.
   local wall=${1:-20}
   curl -s --max-time 10 "$URL/v1/models" | jq -c --argjson wall "$wall" '.models[0] |
-    {model: .name, output: {duration_s: (5000000 / .default_sample_rate_hz),
-                            max_wall_s: $wall}}'
+    {model: .name, output: {duration_s: 3600, pace: 1, max_wall_s: $wall}}'
 }
 
 # since T0: seconds elapsed since T0 (a `date +%s.%N` value); less_than A B: A < B.

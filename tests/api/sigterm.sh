@@ -8,11 +8,16 @@
 # 1. short work in flight finishes inside the grace period
 start_daemon --grace 20
 M=$(curl -s --max-time 10 "$URL/v1/models" | jq -r '.models[0].name')
-"$CLIENT" -p "$PORT" -m "$M" -c 4 -d 30 -r 100 -t 60 >"$TMP/s.out" 2>&1 &
+# Paced (3 s each at pace 10, 1 s at pace 1), so all five are still queued or running when
+# SIGTERM comes however fast the build is, and all fit in the grace period on 2 workers.
+"$CLIENT" -p "$PORT" -m "$M" -c 4 -d 30 -r 100 -P 10 -t 60 >"$TMP/s.out" 2>&1 &
 CL=$!
-curl -s --max-time 60 -o "$TMP/w.json" -w '%{http_code}' -d "{\"model\":\"$M\",\"output\":{\"duration_s\":20}}" "$URL/v1/runs" >"$TMP/w.code" &
+curl -s --max-time 60 -o "$TMP/w.json" -w '%{http_code}' -d "{\"model\":\"$M\",\"output\":{\"duration_s\":1,\"pace\":1}}" "$URL/v1/runs" >"$TMP/w.code" &
 W=$!
-sleep 0.3
+for _ in $(seq 1 200); do
+  n=$(curl -s --max-time 2 "$URL/metrics" | awk '/^steerlab_jobs\{state="(queued|running)"\}/ {s += $2} END {print s + 0}')
+  [ "$n" -ge 5 ] && break; sleep 0.05
+done
 t0=$(date +%s.%N)
 stop_daemon; rc=$?
 took=$(since "$t0")
@@ -29,7 +34,7 @@ LONG=$(long_body 60)
 expect_status "a long run" 202 POST '/v1/runs?wait=false' "$LONG"
 A=$(jq -r .id "$TMP/body")
 wait_state "$A" running >/dev/null
-"$CLIENT" -p "$PORT" -m "$M" -d 40000 -r 100 -t 30 >"$TMP/l.out" 2>&1 &
+"$CLIENT" -p "$PORT" -m "$M" -d 40000 -r 100 -P 1 -t 30 >"$TMP/l.out" 2>&1 &
 CL=$!
 sleep 0.3
 t0=$(date +%s.%N)

@@ -74,10 +74,11 @@ done
 http GET "/v1/sweeps/$S?format=csv&table=analyses" >/dev/null
 check "analyses CSV" grep -q '^metric,factor,effect' "$TMP/body"
 
-# progress while running, then DELETE (a long sweep of the first model)
+# progress while running, then DELETE (a long sweep of the first model: 400 cases of 10^6
+# frames each, minutes of work on any build, so it is still running when the test looks)
 M0=$(jq -r '.models[0].name' "$TMP/models")
 spec=$(jq -c '.models[0] | [.params[] | select(.kind == "real" and .max > .min)][0] as $p |
-  {model: .name, output: {duration_s: (100000 / .default_sample_rate_hz)},
+  {model: .name, output: {duration_s: (1000000 / .default_sample_rate_hz)},
    design: {type: "lhs", samples: 400, seed: 1, factors: {($p.name): [$p.min, $p.max]}}}' "$TMP/models")
 expect_status "long sweep accepted" 202 POST /v1/sweeps "$spec"
 S=$(jq -r .id "$TMP/body")
