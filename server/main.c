@@ -1,7 +1,7 @@
-/* main.c — steerlabd: configuration (flags and matching environment variables), signals,
- * start-up and the orderly stop, and the logfmt logger.
+/* main.c — steerlabd: signals, start-up and the orderly stop (the configuration is config.c),
+ * and the logfmt logger.
  *
- * Start-up: options from the environment, then flags (a flag beats its variable); the pool,
+ * Start-up: the configuration table (config.c: defaults, environment, flags); the pool,
  * the job registry, the metrics and the HTTP daemon are created in that order. SIGTERM and
  * SIGINT are blocked in every thread and taken by the main thread with sigwait(), so no
  * handler runs in signal context. Stop: refuse new work (503), stop accepting connections,
@@ -19,6 +19,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "config.h"
 #include "http.h"
 #include "jobs.h"
 #include "metrics.h"
@@ -80,8 +81,6 @@ const char *srv_log_quote(char *dst, size_t n, const char *s)
     return dst;
 }
 
-static const char *const level_names[] = {"debug", "info", "warn", "error"};
-
 void srv_log(int level, const char *msg, const char *fields_fmt, ...)
 {
     if (!srv_log_enabled(level))
@@ -94,7 +93,7 @@ void srv_log(int level, const char *msg, const char *fields_fmt, ...)
     int n = snprintf(line, sizeof line,
                      "ts=%04d-%02d-%02dT%02d:%02d:%02d.%03ldZ level=%s msg=%s",
                      tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min,
-                     tm.tm_sec, ts.tv_nsec / 1000000L, level_names[level], msg);
+                     tm.tm_sec, ts.tv_nsec / 1000000L, srv_config_level_name(level), msg);
     if (n < 0)
         return;
     if (fields_fmt && fields_fmt[0] && (size_t)n < sizeof line - 2) {
@@ -112,252 +111,6 @@ void srv_log(int level, const char *msg, const char *fields_fmt, ...)
     fwrite(line, 1, (size_t)n, stderr); /* one call: lines of different threads do not mix */
 }
 
-/* ---- options ---- */
-
-enum opt_kind { OPT_STR, OPT_SIZE, OPT_LONG, OPT_UINT, OPT_REAL, OPT_INT, OPT_FLAG, OPT_LEVEL,
-                OPT_LISTEN };
-
-/* Column by column: flag, environment variable, kind, field offset in srv_config (or -1),
- * size of a string field, default as shown by --help, one-line meaning. The defaults are
- * set in config_defaults(); --help prints this table. */
-static const struct option_row {
-    const char *flag;
-    const char *env;
-    enum opt_kind kind;
-    size_t offset;
-    size_t size;
-    const char *def;
-    const char *help;
-} options[] = {
-#define F(field) offsetof(srv_config, field)
-    {"--listen", "STEERLABD_LISTEN", OPT_LISTEN, 0, 0, "127.0.0.1:8080",
-     "ADDR:PORT to serve HTTP on (port 0: a free port)"},
-    {"--port-file", "STEERLABD_PORT_FILE", OPT_STR, F(port_file), sizeof(((srv_config *)0)->port_file),
-     "", "write the bound port to FILE once listening"},
-    {"--workers", "STEERLABD_WORKERS", OPT_SIZE, F(workers), 0, "cores",
-     "model worker threads"},
-    {"--queue", "STEERLABD_QUEUE", OPT_SIZE, F(queue), 0, "64",
-     "jobs waiting for a worker; beyond it POST answers 429 with Retry-After"},
-    {"--http-threads", "STEERLABD_HTTP_THREADS", OPT_SIZE, F(http_threads), 0, "cores",
-     "libmicrohttpd thread-pool size (epoll)"},
-    {"--max-body", "STEERLABD_MAX_BODY", OPT_SIZE, F(max_body), 0, "1048576",
-     "request body bytes; larger bodies answer 413"},
-    {"--max-samples", "STEERLABD_MAX_SAMPLES", OPT_LONG, F(max_samples), 0, "10000000",
-     "frames per run (duration_s x sample_rate_hz + 1); above: 422 limit_exceeded"},
-    {"--max-series-samples", "STEERLABD_MAX_SERIES_SAMPLES", OPT_LONG, F(max_series_samples), 0,
-     "200000", "frames per run when output.series collects them in memory"},
-    {"--max-steps", "STEERLABD_MAX_STEPS", OPT_LONG, F(max_steps), 0, "10000000",
-     "integrator steps per run: default and upper bound of output.max_steps"},
-    {"--max-wall", "STEERLABD_MAX_WALL", OPT_REAL, F(max_wall_s), 0, "300",
-     "wall-clock seconds per run: default and upper bound of output.max_wall_s"},
-    {"--max-streams", "STEERLABD_MAX_STREAMS", OPT_SIZE, F(max_streams), 0, "64",
-     "concurrent streaming responses; beyond: 429"},
-    {"--max-connections", "STEERLABD_MAX_CONNECTIONS", OPT_SIZE, F(max_connections), 0, "1024",
-     "open connections in total"},
-    {"--max-conn-per-client", "STEERLABD_MAX_CONN_PER_CLIENT", OPT_SIZE, F(max_conn_per_client),
-     0, "128", "open connections per client address (further ones are closed)"},
-    {"--timeout", "STEERLABD_TIMEOUT", OPT_UINT, F(timeout_s), 0, "30",
-     "seconds an idle connection (slow request, keep-alive) stays open"},
-    {"--max-cases", "STEERLABD_MAX_CASES", OPT_SIZE, F(max_cases), 0, "10000",
-     "cases per sweep; above: 422 limit_exceeded"},
-    {"--stream-buffer", "STEERLABD_STREAM_BUFFER", OPT_SIZE, F(stream_buffer), 0, "262144",
-     "bytes queued per stream before the model waits for the reader"},
-    {"--stream-stall", "STEERLABD_STREAM_STALL", OPT_REAL, F(stream_stall_s), 0, "30",
-     "seconds a model waits on a full stream buffer before the run fails"},
-    {"--stream-batch", "STEERLABD_STREAM_BATCH", OPT_SIZE, F(stream_batch), 0, "256",
-     "frames per streamed `frames` line at most (lines also flush every 100 ms)"},
-    {"--grace", "STEERLABD_GRACE", OPT_REAL, F(grace_s), 0, "10",
-     "on SIGTERM: seconds running jobs may take before they are canceled"},
-    {"--keep-jobs", "STEERLABD_KEEP_JOBS", OPT_SIZE, F(keep_jobs), 0, "1000",
-     "finished runs kept for GET /v1/runs/{id}"},
-    {"--cors-origins", "STEERLABD_CORS_ORIGINS", OPT_STR, F(cors_origins),
-     sizeof(((srv_config *)0)->cors_origins), "",
-     "comma-separated origins allowed to call the API from a browser, * for any"},
-    {"--log-level", "STEERLABD_LOG_LEVEL", OPT_LEVEL, F(log_level), 0, "info",
-     "debug, info, warn or error"},
-    {"--dds-domain", "STEERLABD_DDS_DOMAIN", OPT_INT, F(dds_domain), 0, "0",
-     "DDS domain id (accepted and ignored in a build without DDS)"},
-    {"--dds-config", "STEERLABD_DDS_CONFIG", OPT_STR, F(dds_config),
-     sizeof(((srv_config *)0)->dds_config), "deploy/cyclonedds/loopback.xml",
-     "Cyclone DDS configuration file (CYCLONEDDS_URI wins; see server/dds.h)"},
-    {"--no-dds", "STEERLABD_NO_DDS", OPT_FLAG, F(no_dds), 0, "off",
-     "do not join DDS (always the case in a build without DDS)"},
-#undef F
-};
-
-static void usage(FILE *f)
-{
-    fputs("usage: steerlabd [OPTION VALUE]...\n"
-          "SteerLab daemon: runs the registered models over HTTP/JSON (see README.md).\n"
-          "Every option also reads the environment variable shown; a flag wins.\n\n",
-          f);
-    for (size_t i = 0; i < SL_COUNT(options); i++) {
-        const struct option_row *o = &options[i];
-        fprintf(f, "  %-22s %s%s\n      %s (default %s)\n", o->flag,
-                o->kind == OPT_FLAG ? "" : "VALUE  env ", o->env, o->help,
-                o->def[0] ? o->def : "none");
-    }
-    fputs("  --help                 this text\n"
-          "\nSIGTERM/SIGINT: stop accepting, let jobs finish within --grace, cancel the rest, "
-          "exit 0.\n",
-          f);
-}
-
-static void config_defaults(srv_config *c)
-{
-    long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    size_t n = cores > 0 ? (size_t)cores : 1;
-    memset(c, 0, sizeof *c);
-    snprintf(c->listen_host, sizeof c->listen_host, "127.0.0.1");
-    c->port = 8080;
-    c->workers = n;
-    c->queue = 64;
-    c->http_threads = n;
-    c->max_body = 1048576;
-    c->max_samples = 10000000;
-    c->max_series_samples = 200000;
-    c->max_steps = 10000000;
-    c->max_wall_s = 300;
-    c->max_streams = 64;
-    c->max_connections = 1024;
-    c->max_conn_per_client = 128;
-    c->timeout_s = 30;
-    c->max_cases = 10000;
-    c->stream_buffer = 262144;
-    c->stream_stall_s = 30;
-    c->stream_batch = 256;
-    c->grace_s = 10;
-    c->keep_jobs = 1000;
-    c->log_level = SRV_LOG_INFO;
-    snprintf(c->dds_config, sizeof c->dds_config, "deploy/cyclonedds/loopback.xml");
-}
-
-/* Parses one option value into the config. Returns 0 or -1 with a message on stderr that
- * names the option and the value. */
-static int set_option(srv_config *c, const struct option_row *o, const char *v, const char *who)
-{
-    char *end = NULL;
-    void *field = (char *)c + o->offset;
-    errno = 0;
-    switch (o->kind) {
-    case OPT_STR:
-        if (strlen(v) >= o->size)
-            goto bad;
-        snprintf(field, o->size, "%s", v);
-        return 0;
-    case OPT_SIZE: {
-        unsigned long long x = strtoull(v, &end, 10);
-        if (errno || end == v || *end || v[0] == '-' || x == 0 || x > (1ULL << 40))
-            goto bad;
-        *(size_t *)field = (size_t)x;
-        return 0;
-    }
-    case OPT_LONG: {
-        long x = strtol(v, &end, 10);
-        if (errno || end == v || *end || x <= 0)
-            goto bad;
-        *(long *)field = x;
-        return 0;
-    }
-    case OPT_UINT: {
-        unsigned long x = strtoul(v, &end, 10);
-        if (errno || end == v || *end || v[0] == '-' || x == 0 || x > 86400)
-            goto bad;
-        *(unsigned *)field = (unsigned)x;
-        return 0;
-    }
-    case OPT_INT: {
-        long x = strtol(v, &end, 10);
-        if (errno || end == v || *end || x < 0 || x > 232)
-            goto bad;
-        *(int *)field = (int)x;
-        return 0;
-    }
-    case OPT_REAL: {
-        double x = strtod(v, &end);
-        if (errno || end == v || *end || !(x > 0) || x > 1e9)
-            goto bad;
-        *(double *)field = x;
-        return 0;
-    }
-    case OPT_FLAG:
-        if (strcmp(v, "1") == 0 || strcmp(v, "true") == 0 || strcmp(v, "yes") == 0)
-            *(int *)field = 1;
-        else if (strcmp(v, "0") == 0 || strcmp(v, "false") == 0 || strcmp(v, "no") == 0)
-            *(int *)field = 0;
-        else
-            goto bad;
-        return 0;
-    case OPT_LEVEL:
-        for (int i = 0; i < 4; i++)
-            if (strcmp(v, level_names[i]) == 0) {
-                c->log_level = i;
-                return 0;
-            }
-        goto bad;
-    case OPT_LISTEN: {
-        const char *colon = strrchr(v, ':');
-        if (colon == NULL || colon == v || (size_t)(colon - v) >= sizeof c->listen_host)
-            goto bad;
-        unsigned long p = strtoul(colon + 1, &end, 10);
-        if (end == colon + 1 || *end || p > 65535)
-            goto bad;
-        memcpy(c->listen_host, v, (size_t)(colon - v));
-        c->listen_host[colon - v] = '\0';
-        c->port = (unsigned)p;
-        return 0;
-    }
-    }
-bad:
-    if (who[0] == '-')
-        fprintf(stderr, "steerlabd: %s = '%s' is not valid: %s (default %s)\n", who, v, o->help,
-                o->def[0] ? o->def : "none");
-    else
-        fprintf(stderr, "steerlabd: %s (%s) = '%s' is not valid: %s (default %s)\n", who,
-                o->flag, v, o->help, o->def[0] ? o->def : "none");
-    return -1;
-}
-
-/* Environment first, then flags. Returns 0, 1 for --help, or -1 (message printed). */
-static int configure(srv_config *c, int argc, char **argv)
-{
-    config_defaults(c);
-    for (size_t i = 0; i < SL_COUNT(options); i++) {
-        const char *v = getenv(options[i].env);
-        if (v && v[0] && set_option(c, &options[i], v, options[i].env) != 0)
-            return -1;
-    }
-    for (int a = 1; a < argc; a++) {
-        if (strcmp(argv[a], "--help") == 0 || strcmp(argv[a], "-h") == 0)
-            return 1;
-        const struct option_row *o = NULL;
-        const char *value = NULL;
-        size_t flen = strcspn(argv[a], "=");
-        for (size_t i = 0; i < SL_COUNT(options); i++)
-            if (strlen(options[i].flag) == flen && strncmp(argv[a], options[i].flag, flen) == 0)
-                o = &options[i];
-        if (o == NULL) {
-            fprintf(stderr, "steerlabd: unknown option '%s' (see --help)\n", argv[a]);
-            return -1;
-        }
-        if (argv[a][flen] == '=')
-            value = argv[a] + flen + 1;
-        else if (o->kind == OPT_FLAG)
-            value = "1";
-        else if (a + 1 < argc)
-            value = argv[++a];
-        else {
-            fprintf(stderr, "steerlabd: %s needs a value (see --help)\n", o->flag);
-            return -1;
-        }
-        if (set_option(c, o, value, o->flag) != 0)
-            return -1;
-    }
-    if (c->max_series_samples > c->max_samples)
-        c->max_series_samples = c->max_samples;
-    return 0;
-}
-
 static int write_port_file(const char *path, unsigned port)
 {
     char tmp[300];
@@ -371,12 +124,23 @@ static int write_port_file(const char *path, unsigned port)
     return rename(tmp, path); /* readers never see a half-written file */
 }
 
+/* During an orderly stop a second SIGTERM or SIGINT means "now": exit at once, status 1. */
+static void *second_signal(void *arg)
+{
+    const sigset_t *sigs = arg;
+    int sig = 0;
+    while (sigwait(sigs, &sig) != 0)
+        ;
+    srv_log(SRV_LOG_WARN, "second_signal", "signal=%s action=exit", sig == SIGTERM ? "TERM" : "INT");
+    _exit(1);
+}
+
 int main(int argc, char **argv)
 {
     srv_config cfg;
-    int rc = configure(&cfg, argc, argv);
+    int rc = srv_config_load(&cfg, argc, argv);
     if (rc == 1) {
-        usage(stdout);
+        srv_config_usage(stdout);
         return 0;
     }
     if (rc != 0)
@@ -435,6 +199,9 @@ int main(int argc, char **argv)
     while (sigwait(&sigs, &sig) != 0)
         ;
     double t_stop = srv_now();
+    pthread_t second;
+    if (pthread_create(&second, NULL, second_signal, &sigs) == 0)
+        pthread_detach(second);
     srv_log(SRV_LOG_INFO, "stopping", "signal=%s grace_s=%g", sig == SIGTERM ? "TERM" : "INT",
             cfg.grace_s);
     atomic_store(&app.stopping, 1);

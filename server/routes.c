@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "config.h"
 #include "dashboard.h"
 #include "http.h"
 #include "jobs.h"
@@ -25,6 +26,7 @@ static void get_dashboard(srv_app *app, srv_ex *ex);
 static void get_index(srv_app *app, srv_ex *ex);
 static void get_healthz(srv_app *app, srv_ex *ex);
 static void get_metrics(srv_app *app, srv_ex *ex);
+static void get_config(srv_app *app, srv_ex *ex);
 static void get_models(srv_app *app, srv_ex *ex);
 static void get_model(srv_app *app, srv_ex *ex);
 static void post_run(srv_app *app, srv_ex *ex);
@@ -53,6 +55,8 @@ static const struct route {
      .doc = "liveness and load: workers, queue, streams (503 while stopping)"},
     {.method = "GET", .path = "/metrics", .handler = get_metrics,
      .doc = "Prometheus text: requests, jobs by state, queue, workers, run durations, frames"},
+    {.method = "GET", .path = "/v1/config", .handler = get_config,
+     .doc = "the effective configuration: every option of steerlabd --help with its value"},
     {.method = "GET", .path = "/v1/models", .handler = get_models,
      .doc = "every registered model with its parameter, channel and metric tables"},
     {.method = "GET", .path = "/v1/models/{name}", .handler = get_model,
@@ -227,6 +231,13 @@ static void get_metrics(srv_app *app, srv_ex *ex)
     sl_buf b = {0};
     srv_metrics_render(app->metrics, app, &b);
     srv_ex_reply(ex, 200, "text/plain; version=0.0.4; charset=utf-8", &b);
+}
+
+static void get_config(srv_app *app, srv_ex *ex)
+{
+    sl_buf b = {0};
+    srv_config_json(app->cfg, &b);
+    reply_json(ex, 200, &b);
 }
 
 static void get_models(srv_app *app, srv_ex *ex)

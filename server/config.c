@@ -1,0 +1,348 @@
+/* config.c — the configuration table (config.h). Every option of srv_config is one row; the
+ * loader, the usage text and the JSON document walk the rows, so adding an option is one row
+ * and one field. Numbers are checked against each row's own bounds, so a value the daemon
+ * could not honour (`--workers 5000`, `--stream-batch 1e12`) is refused at start-up with the
+ * range, never accepted and failing later. */
+#include <errno.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "config.h"
+#include "steerlab/model.h" /* SL_COUNT */
+
+enum kind { K_STR, K_SIZE, K_LONG, K_UINT, K_INT, K_REAL, K_FLAG, K_LEVEL, K_LISTEN };
+
+/* Column by column:
+ *   flag   the command-line flag; its name without "--" is the key in GET /v1/config
+ *   env    the environment variable read before the flags
+ *   kind   how the value is parsed and stored
+ *   off    the field's offset in srv_config; size: a string field's size
+ *   def    the default, as text, parsed like any value ("auto": computed, see auto_default)
+ *   min,max  inclusive bounds of numbers (strings: max is unused; size bounds the length)
+ *   help   one line for --help */
+typedef struct row {
+    const char *flag;
+    const char *env;
+    enum kind kind;
+    size_t off, size;
+    const char *def;
+    double min, max;
+    const char *help;
+} row;
+
+#define F(field) offsetof(srv_config, field), 0
+#define S(field) offsetof(srv_config, field), sizeof(((srv_config *)0)->field)
+
+static const row rows[] = {
+    {"--listen", "STEERLABD_LISTEN", K_LISTEN, 0, 0, "127.0.0.1:8080", 0, 65535,
+     "ADDR:PORT to serve HTTP on (numeric IPv4; port 0: a free port)"},
+    {"--port-file", "STEERLABD_PORT_FILE", K_STR, S(port_file), "", 0, 0,
+     "write the bound port to FILE once listening"},
+    {"--workers", "STEERLABD_WORKERS", K_SIZE, F(workers), "auto", 1, 1024,
+     "model worker threads (auto: the CPUs this process may use)"},
+    {"--queue", "STEERLABD_QUEUE", K_SIZE, F(queue), "64", 1, 1000000,
+     "jobs waiting for a worker; beyond it POST answers 429 with Retry-After"},
+    {"--http-threads", "STEERLABD_HTTP_THREADS", K_SIZE, F(http_threads), "auto", 1, 256,
+     "libmicrohttpd thread-pool size, epoll (auto: the CPUs this process may use)"},
+    {"--max-body", "STEERLABD_MAX_BODY", K_SIZE, F(max_body), "1048576", 64, 67108864,
+     "request body bytes; larger bodies answer 413"},
+    {"--max-samples", "STEERLABD_MAX_SAMPLES", K_LONG, F(max_samples), "10000000", 1, 1e12,
+     "frames per run (duration_s x sample_rate_hz + 1); above: 422 limit_exceeded"},
+    {"--max-series-samples", "STEERLABD_MAX_SERIES_SAMPLES", K_LONG, F(max_series_samples),
+     "200000", 1, 1e9, "frames per run when output.series collects them in memory"},
+    {"--max-steps", "STEERLABD_MAX_STEPS", K_LONG, F(max_steps), "10000000", 1, 1e12,
+     "integrator steps per run: default and upper bound of output.max_steps"},
+    {"--max-wall", "STEERLABD_MAX_WALL", K_REAL, F(max_wall_s), "300", 0.001, 1e7,
+     "wall-clock seconds per run: default and upper bound of output.max_wall_s"},
+    {"--max-streams", "STEERLABD_MAX_STREAMS", K_SIZE, F(max_streams), "64", 1, 100000,
+     "concurrent streaming responses; beyond: 429"},
+    {"--max-connections", "STEERLABD_MAX_CONNECTIONS", K_SIZE, F(max_connections), "1024", 1,
+     1000000, "open connections in total"},
+    {"--max-conn-per-client", "STEERLABD_MAX_CONN_PER_CLIENT", K_SIZE, F(max_conn_per_client),
+     "128", 1, 1000000, "open connections per client address (further ones are closed)"},
+    {"--timeout", "STEERLABD_TIMEOUT", K_UINT, F(timeout_s), "30", 1, 86400,
+     "seconds an idle connection (slow request, keep-alive) stays open"},
+    {"--max-cases", "STEERLABD_MAX_CASES", K_SIZE, F(max_cases), "10000", 1, 10000000,
+     "cases per sweep; above: 422 limit_exceeded"},
+    {"--stream-buffer", "STEERLABD_STREAM_BUFFER", K_SIZE, F(stream_buffer), "262144", 4096,
+     1073741824, "bytes queued per stream before the model waits for the reader"},
+    {"--stream-stall", "STEERLABD_STREAM_STALL", K_REAL, F(stream_stall_s), "30", 0.01, 86400,
+     "seconds a model waits on a full stream buffer before the run fails"},
+    {"--stream-batch", "STEERLABD_STREAM_BATCH", K_SIZE, F(stream_batch), "256", 1, 65536,
+     "frames per streamed `frames` line at most (lines also flush every 100 ms)"},
+    {"--grace", "STEERLABD_GRACE", K_REAL, F(grace_s), "10", 0, 86400,
+     "on SIGTERM: seconds running jobs may take before they are canceled (a second signal "
+     "exits at once)"},
+    {"--keep-jobs", "STEERLABD_KEEP_JOBS", K_SIZE, F(keep_jobs), "1000", 1, 10000000,
+     "finished runs kept for GET /v1/runs/{id} (sweeps: at most 100)"},
+    {"--cors-origins", "STEERLABD_CORS_ORIGINS", K_STR, S(cors_origins), "", 0, 0,
+     "comma-separated origins allowed to call the API from a browser, * for any"},
+    {"--log-level", "STEERLABD_LOG_LEVEL", K_LEVEL, F(log_level), "info", 0, 3,
+     "debug, info, warn or error"},
+    {"--dds-domain", "STEERLABD_DDS_DOMAIN", K_INT, F(dds_domain), "0", 0, 232,
+     "DDS domain id"},
+    {"--dds-config", "STEERLABD_DDS_CONFIG", K_STR, S(dds_config),
+     "deploy/cyclonedds/loopback.xml", 0, 0,
+     "Cyclone DDS configuration file (CYCLONEDDS_URI wins; see server/dds.h)"},
+    {"--no-dds", "STEERLABD_NO_DDS", K_FLAG, F(no_dds), "0", 0, 1,
+     "do not join DDS (always the case in a build without DDS)"},
+};
+
+#undef F
+#undef S
+
+static const char *const level_names[] = {"debug", "info", "warn", "error"};
+
+const char *srv_config_level_name(int level)
+{
+    return level >= 0 && level < 4 ? level_names[level] : "info";
+}
+
+/* "auto" defaults: the CPUs this process may run on. */
+static size_t online_cpus(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n > 0 ? (size_t)n : 1;
+}
+
+static void *field(srv_config *c, const row *r) { return (char *)c + r->off; }
+
+/* Whole number in [min, max] from text; 0 or -1. */
+static int whole(const char *v, const row *r, double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    double x = strtod(v, &end);
+    if (errno || end == v || *end || x != floor(x) || x < r->min || x > r->max)
+        return -1;
+    *out = x;
+    return 0;
+}
+
+/* Parses one value into c; 0 or -1. */
+static int parse(srv_config *c, const row *r, const char *v)
+{
+    double x = 0;
+    char *end = NULL;
+    switch (r->kind) {
+    case K_STR:
+        if (strlen(v) >= r->size)
+            return -1;
+        snprintf(field(c, r), r->size, "%s", v);
+        return 0;
+    case K_SIZE:
+        if (strcmp(v, "auto") == 0 && strcmp(r->def, "auto") == 0) {
+            *(size_t *)field(c, r) = online_cpus();
+            return 0;
+        }
+        if (whole(v, r, &x))
+            return -1;
+        *(size_t *)field(c, r) = (size_t)x;
+        return 0;
+    case K_LONG:
+        if (whole(v, r, &x))
+            return -1;
+        *(long *)field(c, r) = (long)x;
+        return 0;
+    case K_UINT:
+        if (whole(v, r, &x))
+            return -1;
+        *(unsigned *)field(c, r) = (unsigned)x;
+        return 0;
+    case K_INT:
+        if (whole(v, r, &x))
+            return -1;
+        *(int *)field(c, r) = (int)x;
+        return 0;
+    case K_REAL:
+        errno = 0;
+        x = strtod(v, &end);
+        if (errno || end == v || *end || !isfinite(x) || x < r->min || x > r->max)
+            return -1;
+        *(double *)field(c, r) = x;
+        return 0;
+    case K_FLAG:
+        if (strcmp(v, "1") == 0 || strcmp(v, "true") == 0 || strcmp(v, "yes") == 0)
+            *(int *)field(c, r) = 1;
+        else if (strcmp(v, "0") == 0 || strcmp(v, "false") == 0 || strcmp(v, "no") == 0)
+            *(int *)field(c, r) = 0;
+        else
+            return -1;
+        return 0;
+    case K_LEVEL:
+        for (int i = 0; i < 4; i++)
+            if (strcmp(v, level_names[i]) == 0) {
+                *(int *)field(c, r) = i;
+                return 0;
+            }
+        return -1;
+    case K_LISTEN: {
+        const char *colon = strrchr(v, ':');
+        if (colon == NULL || colon == v || (size_t)(colon - v) >= sizeof c->listen_host)
+            return -1;
+        unsigned long p = strtoul(colon + 1, &end, 10);
+        if (end == colon + 1 || *end || p > 65535)
+            return -1;
+        memcpy(c->listen_host, v, (size_t)(colon - v));
+        c->listen_host[colon - v] = '\0';
+        c->port = (unsigned)p;
+        return 0;
+    }
+    }
+    return -1;
+}
+
+/* What a row accepts, for messages and --help. */
+static void accepted(const row *r, char *buf, size_t n)
+{
+    switch (r->kind) {
+    case K_STR:
+        snprintf(buf, n, "text of at most %zu bytes", r->size - 1);
+        break;
+    case K_REAL:
+        snprintf(buf, n, "a number in %g to %g", r->min, r->max);
+        break;
+    case K_FLAG:
+        snprintf(buf, n, "1/0, true/false or yes/no");
+        break;
+    case K_LEVEL:
+        snprintf(buf, n, "debug, info, warn or error");
+        break;
+    case K_LISTEN:
+        snprintf(buf, n, "ADDR:PORT with PORT in 0 to 65535");
+        break;
+    default:
+        snprintf(buf, n, "a whole number in %.0f to %.0f%s", r->min, r->max,
+                 strcmp(r->def, "auto") == 0 ? ", or auto" : "");
+    }
+}
+
+static int set(srv_config *c, const row *r, const char *v, const char *who)
+{
+    if (parse(c, r, v) == 0)
+        return 0;
+    char ok[96];
+    accepted(r, ok, sizeof ok);
+    if (who[0] == '-')
+        fprintf(stderr, "steerlabd: %s = '%s' is not valid: expected %s (%s; default %s)\n",
+                who, v, ok, r->help, r->def[0] ? r->def : "none");
+    else
+        fprintf(stderr, "steerlabd: %s (%s) = '%s' is not valid: expected %s (%s; default "
+                "%s)\n", who, r->flag, v, ok, r->help, r->def[0] ? r->def : "none");
+    return -1;
+}
+
+int srv_config_load(srv_config *c, int argc, char **argv)
+{
+    memset(c, 0, sizeof *c);
+    for (size_t i = 0; i < SL_COUNT(rows); i++)
+        if (parse(c, &rows[i], rows[i].def) != 0) { /* a bad default is a bug: say so */
+            fprintf(stderr, "steerlabd: built-in default of %s ('%s') is invalid\n",
+                    rows[i].flag, rows[i].def);
+            return -1;
+        }
+    for (size_t i = 0; i < SL_COUNT(rows); i++) {
+        const char *v = getenv(rows[i].env);
+        if (v && v[0] && set(c, &rows[i], v, rows[i].env) != 0)
+            return -1;
+    }
+    for (int a = 1; a < argc; a++) {
+        if (strcmp(argv[a], "--help") == 0 || strcmp(argv[a], "-h") == 0)
+            return 1;
+        const row *r = NULL;
+        size_t flen = strcspn(argv[a], "=");
+        for (size_t i = 0; i < SL_COUNT(rows); i++)
+            if (strlen(rows[i].flag) == flen && strncmp(argv[a], rows[i].flag, flen) == 0)
+                r = &rows[i];
+        if (r == NULL) {
+            fprintf(stderr, "steerlabd: unknown option '%s' (see --help)\n", argv[a]);
+            return -1;
+        }
+        const char *value;
+        if (argv[a][flen] == '=')
+            value = argv[a] + flen + 1;
+        else if (r->kind == K_FLAG)
+            value = "1";
+        else if (a + 1 < argc)
+            value = argv[++a];
+        else {
+            fprintf(stderr, "steerlabd: %s needs a value (see --help)\n", r->flag);
+            return -1;
+        }
+        if (set(c, r, value, r->flag) != 0)
+            return -1;
+    }
+    if (c->max_series_samples > c->max_samples)
+        c->max_series_samples = c->max_samples;
+    return 0;
+}
+
+void srv_config_usage(FILE *f)
+{
+    fputs("usage: steerlabd [OPTION VALUE]...\n"
+          "SteerLab daemon: runs the registered models over HTTP/JSON and DDS (see README.md).\n"
+          "Every option also reads the environment variable shown; a flag wins.\n\n",
+          f);
+    for (size_t i = 0; i < SL_COUNT(rows); i++) {
+        const row *r = &rows[i];
+        char ok[96];
+        accepted(r, ok, sizeof ok);
+        fprintf(f, "  %-22s %s%s\n      %s (default %s; %s)\n", r->flag,
+                r->kind == K_FLAG ? "" : "VALUE  env ", r->env, r->help,
+                r->def[0] ? r->def : "none", ok);
+    }
+    fputs("  --help                 this text\n"
+          "\nSIGTERM/SIGINT: stop accepting, let jobs finish within --grace, cancel the rest, "
+          "exit 0; a second signal exits at once (status 1).\n",
+          f);
+}
+
+void srv_config_json(const srv_config *c, sl_buf *b)
+{
+    srv_config *m = (srv_config *)c; /* field() only reads here */
+    sl_buf_puts(b, "{");
+    for (size_t i = 0; i < SL_COUNT(rows); i++) {
+        const row *r = &rows[i];
+        if (i)
+            sl_buf_puts(b, ",");
+        sl_buf_json_string(b, r->flag + 2);
+        sl_buf_puts(b, ":");
+        const void *f = field(m, r);
+        switch (r->kind) {
+        case K_STR:
+            sl_buf_json_string(b, f);
+            break;
+        case K_SIZE:
+            sl_buf_printf(b, "%zu", *(const size_t *)f);
+            break;
+        case K_LONG:
+            sl_buf_printf(b, "%ld", *(const long *)f);
+            break;
+        case K_UINT:
+            sl_buf_printf(b, "%u", *(const unsigned *)f);
+            break;
+        case K_INT:
+            sl_buf_printf(b, "%d", *(const int *)f);
+            break;
+        case K_REAL:
+            sl_buf_number(b, *(const double *)f);
+            break;
+        case K_FLAG:
+            sl_buf_puts(b, *(const int *)f ? "true" : "false");
+            break;
+        case K_LEVEL:
+            sl_buf_json_string(b, srv_config_level_name(*(const int *)f));
+            break;
+        case K_LISTEN: {
+            char addr[96];
+            snprintf(addr, sizeof addr, "%s:%u", c->listen_host, c->port);
+            sl_buf_json_string(b, addr);
+            break;
+        }
+        }
+    }
+    sl_buf_puts(b, "}");
+}
