@@ -1,6 +1,6 @@
 # Tests: every tests/unit/test_*.c is a cmocka program and a ctest; tests/cli/*.sh,
 # tests/api/*.sh and tests/browser/*.sh (the dashboard in headless Chromium) drive the built
-# binaries (black box).
+# binaries (black box); tests/static/*.sh check the source tree itself (the layer order).
 file(GLOB SL_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.c)
 foreach(src ${SL_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -14,7 +14,8 @@ endforeach()
 
 file(GLOB SL_SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh
                                             ${CMAKE_CURRENT_SOURCE_DIR}/api/*.sh
-                                            ${CMAKE_CURRENT_SOURCE_DIR}/browser/*.sh)
+                                            ${CMAKE_CURRENT_SOURCE_DIR}/browser/*.sh
+                                            ${CMAKE_CURRENT_SOURCE_DIR}/static/*.sh)
 foreach(script ${SL_SCRIPT_TESTS})
   get_filename_component(name ${script} NAME_WE)
   get_filename_component(dir ${script} DIRECTORY)

@@ -5,11 +5,12 @@
  *
  * cJSON pitfalls handled: cJSON_ParseWithLengthOpts with our own end pointer (the global
  * error pointer is not thread-safe); case-sensitive lookups only; duplicate keys rejected with
- * one sort per object (linear-logarithmic, however many keys); our own nesting and element
+ * one hash-set pass per object (linear, however the keys are arranged); our own nesting and element
  * limits; strict UTF-8 and no NUL inside strings; numbers checked for finiteness. The run
  * request parser lives above the model registry, in lib/run/request.c. */
 #include <math.h>
 #include <stdio.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -92,29 +93,42 @@ int sl__json_parse(const char *buf, size_t len, cJSON **out, sl_error *err)
     return 0;
 }
 
-static int cmp_key(const void *a, const void *b)
+static uint64_t hash_key(const char *s)
 {
-    return strcmp(*(const char *const *)a, *(const char *const *)b);
+    uint64_t h = 1469598103934665603ULL; /* FNV-1a */
+    for (; *s; s++)
+        h = (h ^ (unsigned char)*s) * 1099511628211ULL;
+    return h;
 }
 
-/* Duplicate keys of one object with n members: pairwise for a handful, else sorted once, so
- * the whole check stays O(n log n) however the keys are arranged. */
+/* Duplicate keys of one object with n members: pairwise for a handful, else one pass over an
+ * open-addressing hash set (2n..4n slots), so the whole check is linear in the document. */
 static int check_duplicates(const cJSON *obj, size_t n, sl_error *err)
 {
-    const char *stack[16];
-    const char **keys = n <= SL_COUNT(stack) ? stack : malloc(n * sizeof *keys);
-    if (keys == NULL)
+    if (n <= 8) {
+        for (const cJSON *c = obj->child; c; c = c->next)
+            for (const cJSON *d = c->next; d; d = d->next)
+                if (strcmp(c->string, d->string) == 0)
+                    return sl_error_set(err, SL_EPARSE, c->string, "duplicate key '%s'",
+                                        c->string);
+        return 0;
+    }
+    size_t cap = 16;
+    while (cap < 2 * n)
+        cap <<= 1;
+    const char **slot = calloc(cap, sizeof *slot);
+    if (slot == NULL)
         return sl_error_set(err, SL_ENOMEM, "", "out of memory checking %zu keys", n);
-    size_t k = 0;
-    for (const cJSON *c = obj->child; c; c = c->next)
-        keys[k++] = c->string ? c->string : "";
-    qsort(keys, n, sizeof *keys, cmp_key);
     int rc = 0;
-    for (size_t i = 1; i < n && rc == 0; i++)
-        if (strcmp(keys[i - 1], keys[i]) == 0)
-            rc = sl_error_set(err, SL_EPARSE, keys[i], "duplicate key '%s'", keys[i]);
-    if (keys != stack)
-        free((void *)keys);
+    for (const cJSON *c = obj->child; c && rc == 0; c = c->next) {
+        size_t i = (size_t)hash_key(c->string) & (cap - 1);
+        while (slot[i] && strcmp(slot[i], c->string) != 0)
+            i = (i + 1) & (cap - 1);
+        if (slot[i])
+            rc = sl_error_set(err, SL_EPARSE, c->string, "duplicate key '%s'", c->string);
+        slot[i] = c->string;
+    }
+    free((void *)slot);
     return rc;
 }
 
