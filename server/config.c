@@ -78,6 +78,9 @@ static const row rows[] = {
      "exits at once)"},
     {"--keep-jobs", "STEERLABD_KEEP_JOBS", K_SIZE, F(keep_jobs), "1000", 1, 10000000,
      "finished runs kept for GET /v1/runs/{id} (sweeps: at most 100)"},
+    {"--inline-budget", "STEERLABD_INLINE_BUDGET", K_REAL, F(inline_budget_s), "0.002", 0, 0.1,
+     "seconds of declared cost (frames x the model's frame_cost_s) up to which a run of a "
+     "bounded-cost model is done on the HTTP thread, without the worker hand-off (0: never)"},
     {"--cors-origins", "STEERLABD_CORS_ORIGINS", K_STR, S(cors_origins), "", 0, 0,
      "comma-separated origins allowed to call the API from a browser, * for any"},
     {"--log-level", "STEERLABD_LOG_LEVEL", K_LEVEL, F(log_level), "info", 0, 3,

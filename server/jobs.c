@@ -21,6 +21,7 @@
 
 #define NBUCKETS 1024
 #define MAX_LISTENERS 4
+#define SRV_NOT_A_WORKER ((size_t)-1)
 
 struct srv_job {
     srv_jobs *jobs;             /* constant */
@@ -193,12 +194,13 @@ static void set_state_locked(srv_jobs *jobs, srv_job *job, srv_job_state st)
     jobs->count[st]++;
 }
 
-static void log_job(const srv_job *job, double wall_s, long frames)
+static void log_job(const srv_job *job, double wall_s, long frames, int inline_run)
 {
     char msg[512];
     if (job->state == SRV_JOB_DONE)
-        srv_log(SRV_LOG_INFO, "job", "id=%s model=%s state=done wall_ms=%.3f frames=%ld", job->id,
-                job->req.model->name, wall_s * 1e3, frames);
+        srv_log(SRV_LOG_INFO, "job", "id=%s model=%s state=done wall_ms=%.3f frames=%ld%s",
+                job->id, job->req.model->name, wall_s * 1e3, frames,
+                inline_run ? " inline=1" : "");
     else if (isnan(job->cancel_latency_s))
         srv_log(SRV_LOG_INFO, "job", "id=%s model=%s state=%s wall_ms=%.3f frames=%ld code=%s "
                 "error=%s", job->id, job->req.model->name, srv_job_state_name(job->state),
@@ -211,10 +213,10 @@ static void log_job(const srv_job *job, double wall_s, long frames)
                 job->cancel_latency_s * 1e3);
 }
 
-/* The pool job: runs the model into the job's output and records the outcome. */
+/* The pool job: runs the model into the job's output and records the outcome. worker is the
+ * pool worker's index, or SRV_NOT_A_WORKER for a run done inline on the requesting thread. */
 static void job_main(void *arg, size_t worker)
 {
-    (void)worker;
     srv_job *job = arg;
     srv_jobs *jobs = job->jobs;
     const srv_job_output *o = &job->out;
@@ -267,7 +269,7 @@ static void job_main(void *arg, size_t worker)
 
     srv_metrics_run(jobs->app->metrics, wall);
     if (srv_log_enabled(SRV_LOG_INFO))
-        log_job(job, wall, frames);
+        log_job(job, wall, frames, worker == SRV_NOT_A_WORKER);
     /* The output ends before anyone waiting for idle is told, so a shutdown that waits for
      * the jobs also waits for their closing lines. */
     if (o->end)
@@ -287,8 +289,9 @@ static void job_main(void *arg, size_t worker)
     srv_job_unref(job);
 }
 
-int srv_jobs_start(srv_jobs *jobs, const sl_request *req, const srv_job_output *o,
-                   srv_job **out, sl_error *err)
+/* Registers a job for req and hands it to the pool, or runs it here (run_here). */
+static int start_job(srv_jobs *jobs, const sl_request *req, const srv_job_output *o,
+                     int run_here, srv_job **out, sl_error *err)
 {
     *out = NULL;
     srv_job *job = calloc(1, sizeof *job);
@@ -327,6 +330,11 @@ int srv_jobs_start(srv_jobs *jobs, const sl_request *req, const srv_job_output *
     if (job->out.attach)
         job->out.attach(job->out.ctx, job);
     notify(jobs, job, SRV_JOB_QUEUED);
+    if (run_here) {
+        job_main(job, SRV_NOT_A_WORKER);
+        *out = job;
+        return 0;
+    }
     if (sl_pool_submit(jobs->app->pool, job_main, job) != 0) {
         if (job->out.detach)
             job->out.detach(job->out.ctx, job);
@@ -341,6 +349,22 @@ int srv_jobs_start(srv_jobs *jobs, const sl_request *req, const srv_job_output *
     }
     *out = job;
     return 0;
+}
+
+int srv_jobs_start(srv_jobs *jobs, const sl_request *req, const srv_job_output *o,
+                   srv_job **out, sl_error *err)
+{
+    return start_job(jobs, req, o, 0, out, err);
+}
+
+int srv_jobs_start_or_inline(srv_jobs *jobs, const sl_request *req, const srv_job_output *o,
+                             srv_job **out, int *ran_inline, sl_error *err)
+{
+    double cost = req->model->frame_cost_s *
+                  (double)sl_frame_count(req->opt.duration_s, req->opt.sample_rate_hz);
+    *ran_inline = req->model->frame_cost_s > 0 && req->pace == 0 &&
+                  cost <= jobs->app->cfg->inline_budget_s;
+    return start_job(jobs, req, o, *ran_inline, out, err);
 }
 
 srv_job *srv_jobs_find(srv_jobs *jobs, const char *id)

@@ -61,6 +61,14 @@ typedef struct srv_job_output {
 int srv_jobs_start(srv_jobs *jobs, const sl_request *req, const srv_job_output *o,
                    srv_job **out, sl_error *err);
 
+/* Like srv_jobs_start, but a run whose model declares a bounded cost (sl_model.frame_cost_s)
+ * that fits the inline budget (--inline-budget: frames × frame_cost_s) and that is not paced
+ * is done on the calling thread before this returns — no worker hand-off, no suspended
+ * connection — so no thread is held longer than the budget. *ran_inline tells which way it
+ * went; the job is registered, listed and answered the same either way. */
+int srv_jobs_start_or_inline(srv_jobs *jobs, const sl_request *req, const srv_job_output *o,
+                             srv_job **out, int *ran_inline, sl_error *err);
+
 /* Called (outside the registry's lock, on the thread that changed it) whenever a job is
  * queued, starts running or reaches its final state — for every job, whichever interface
  * started it. At most 4 listeners; registered before the daemon takes requests. */

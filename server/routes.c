@@ -372,9 +372,15 @@ static void post_run(srv_app *app, srv_ex *ex)
         srv_ex_reply_error(ex, &err);
         return;
     }
-    if ((job = start_or_reply(app, ex, &req, &o)) == NULL)
+    int ran_inline = 0;
+    if (srv_jobs_start_or_inline(app->jobs, &req, &o, &job, &ran_inline, &err) != 0) {
+        srv_ex_reply_error(ex, &err);
         return;
-    srv_ex_defer(ex, run_finished, job);
+    }
+    if (ran_inline)
+        run_finished(app, ex, job); /* done already: answer now */
+    else
+        srv_ex_defer(ex, run_finished, job);
 }
 
 static srv_job *find_run(srv_app *app, srv_ex *ex)

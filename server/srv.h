@@ -34,9 +34,10 @@ typedef struct srv_config {
     size_t stream_batch;       /* frames per NDJSON `frames` line at most */
     double grace_s;            /* on SIGTERM: time running jobs get before they are canceled */
     size_t keep_jobs;          /* finished runs kept for GET /v1/runs/{id} */
+    double inline_budget_s;    /* bounded-cost runs up to this cost run on the HTTP thread */
     char cors_origins[512];    /* comma-separated allowed origins, "*" for any, "" for none */
     int log_level;             /* SRV_LOG_… */
-    int dds_domain;            /* DDS domain id (DDS is not built yet) */
+    int dds_domain;            /* DDS domain id */
     char dds_config[256];      /* Cyclone DDS configuration file */
     int no_dds;                /* --no-dds */
 } srv_config;

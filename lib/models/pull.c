@@ -383,6 +383,9 @@ const sl_model sl_model_pull = {
     .nmetrics = SL_COUNT(metrics),
     .default_duration_s = 4.5,
     .default_sample_rate_hz = 20,
+    /* Algebraic: measured ~0.44 us of set-up and ~7 ns per frame (bench_inline, Release);
+     * 1 us per frame bounds both with a wide margin. */
+    .frame_cost_s = 1e-6,
     .check = check,
     .run = run,
 };

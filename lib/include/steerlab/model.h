@@ -122,6 +122,13 @@ typedef struct sl_model {
     size_t nmetrics;
     double default_duration_s;
     double default_sample_rate_hz;
+    /* Optional: for a model whose run costs at most a fixed amount per frame on any input in
+     * range (algebraic: no integrator, no iteration), that bound in seconds per frame, its
+     * one-off work included; 0 when the cost is not bounded that way. A daemon may answer a
+     * run whose bounded cost (frames × frame_cost_s) fits its inline budget on the request's
+     * own thread instead of handing it to a worker. tests/bench/bench_inline.c prints each
+     * declared bound beside the measured cost. */
+    double frame_cost_s;
     /* Optional: rejects inconsistent combinations (range checks are already done). */
     int (*check)(const double *params, sl_error *err);
     /* Runs the model: params in table order (validated), opt with defaults resolved, frames to
