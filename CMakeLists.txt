@@ -1,6 +1,6 @@
 # SteerLab — one build for everything: libsteerlab, the steerlab CLI, steerlabd, tests, benches.
 cmake_minimum_required(VERSION 3.25)
-project(steerlab VERSION 0.1.0 LANGUAGES C)
+project(steerlab VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -31,6 +31,9 @@ pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(FFTW REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(CMINPACK REQUIRED IMPORTED_TARGET cminpack)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+# Shortest round-trip printing of doubles (lib/core/shortest.cc, lib's one C++ file).
+pkg_check_modules(DCONV REQUIRED IMPORTED_TARGET double-conversion)
+set(CMAKE_CXX_STANDARD 11)
 find_package(Threads REQUIRED)
 
 # SUNDIALS 6.4 from Debian: plain libraries (its CMake config drags in MPI targets).

@@ -2,6 +2,7 @@
 # new model or part is one new file (plus its line in models/registry.c).
 file(GLOB SL_LIB_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/core/*.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/parts/*.c
   ${CMAKE_CURRENT_SOURCE_DIR}/models/*.c
   ${CMAKE_CURRENT_SOURCE_DIR}/doe/*.c
@@ -11,4 +12,5 @@ target_include_directories(steerlab PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_link_libraries(steerlab
   PRIVATE PkgConfig::CJSON PkgConfig::LAPACKE PkgConfig::FFTW PkgConfig::CMINPACK
+          PkgConfig::DCONV
   PUBLIC ${SL_SUNDIALS_LIBS} Threads::Threads m)

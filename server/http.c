@@ -42,7 +42,6 @@ typedef struct sresp {
 struct srv_http {
     struct MHD_Daemon *daemon;     /* constant while running */
     unsigned port;                 /* constant */
-    MHD_socket quiesced;           /* main thread: listen socket handed back by quiesce */
     pthread_mutex_t lock;
     sresp *streams;                /* lock: open streaming responses */
     size_t nstreams;               /* lock */
@@ -502,7 +501,6 @@ int srv_http_start(srv_app *app)
     srv_http *h = calloc(1, sizeof *h);
     if (h == NULL)
         return -1;
-    h->quiesced = MHD_INVALID_SOCKET;
     pthread_mutex_init(&h->lock, NULL);
     app->http = h;
     struct sockaddr_in sa;
@@ -539,15 +537,6 @@ int srv_http_start(srv_app *app)
 
 unsigned srv_http_port(const srv_app *app) { return app->http ? app->http->port : 0; }
 
-void srv_http_quiesce(srv_app *app)
-{
-    if (app->http && app->http->daemon) {
-        /* The socket is ours now, but the daemon's threads may still be taking it out of
-         * their epoll sets: close it only after MHD_stop_daemon (srv_http_stop). */
-        app->http->quiesced = MHD_quiesce_daemon(app->http->daemon);
-    }
-}
-
 void srv_http_stop(srv_app *app)
 {
     srv_http *h = app->http;
@@ -563,8 +552,6 @@ void srv_http_stop(srv_app *app)
             nanosleep(&(struct timespec){.tv_nsec = 10000000L}, NULL);
         MHD_stop_daemon(h->daemon);
     }
-    if (h->quiesced != MHD_INVALID_SOCKET)
-        close(h->quiesced);
     pthread_mutex_destroy(&h->lock);
     free(h);
     app->http = NULL;

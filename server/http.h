@@ -22,8 +22,6 @@ typedef struct srv_stream srv_stream;
 int srv_http_start(srv_app *app);
 /* Port actually bound (after srv_http_start). */
 unsigned srv_http_port(const srv_app *app);
-/* Stops accepting connections (SIGTERM); open connections go on. */
-void srv_http_quiesce(srv_app *app);
 /* Resumes every suspended connection, then stops the daemon and frees it. */
 void srv_http_stop(srv_app *app);
 /* Streaming responses currently open. */

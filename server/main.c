@@ -4,7 +4,7 @@
  * Start-up: the configuration table (config.c: defaults, environment, flags); the pool,
  * the job registry, the metrics and the HTTP daemon are created in that order. SIGTERM and
  * SIGINT are blocked in every thread and taken by the main thread with sigwait(), so no
- * handler runs in signal context. Stop: refuse new work (503), stop accepting connections,
+ * handler runs in signal context. Stop: refuse new work (503, the listener stays open),
  * give running jobs `grace_s`, cancel what is left, drain the streams, resume suspended
  * connections, stop the daemon, exit 0. */
 #include <errno.h>
@@ -205,7 +205,8 @@ int main(int argc, char **argv)
     srv_log(SRV_LOG_INFO, "stopping", "signal=%s grace_s=%g", sig == SIGTERM ? "TERM" : "INT",
             cfg.grace_s);
     atomic_store(&app.stopping, 1);
-    srv_http_quiesce(&app);
+    /* The listener stays open while the jobs finish: a new request gets a 503 answer at
+     * once instead of waiting in the accept backlog until the process ends. */
     srv_dds_stop(dds, cfg.grace_s); /* its own runs: grace, then canceled */
     dds = NULL;
     /* Runs and sweeps share the grace period. */

@@ -84,6 +84,8 @@ static void append_scaled(sl_buf *b, double n, int decimals)
  * (parameters, the frame clock), so those skip printf and strtod, which otherwise dominate
  * the cost of small documents. n / 10^k is correctly rounded, like strtod of the printed
  * digits, so equality proves the digits read back to v. Others: %.17g. */
+int sl__shortest(double v, char *buf, int size); /* shortest.cc */
+
 void sl_buf_number(sl_buf *b, double v)
 {
     if (!isfinite(v)) {
@@ -100,38 +102,71 @@ void sl_buf_number(sl_buf *b, double v)
             }
         }
     }
-    /* 17 significant digits always read back exactly; values that reach this point are
-     * computed ones, for which a shorter form rarely exists, so one printf instead of a
-     * %.15g attempt, a strtod and a second printf. */
-    char s[32];
-    int n = snprintf(s, sizeof s, "%.17g", v);
+    /* The shortest digits that read back exactly (shortest.cc, double-conversion): a computed
+     * value costs ~0.1 us instead of %.17g's ~0.5-1 us, and never prints longer. */
+    if (v == 0) { /* -0: ECMAScript form would print "0" */
+        sl_buf_append(b, "-0", 2);
+        return;
+    }
+    char s[40];
+    int n = sl__shortest(v, s, (int)sizeof s);
+    if (n < 0)
+        n = snprintf(s, sizeof s, "%.17g", v);
     sl_buf_append(b, s, (size_t)n);
 }
 
+/* Length of the valid UTF-8 sequence at p (1–4), or 0 when it is not one (stray continuation
+ * byte, overlong form, surrogate, above U+10FFFF, cut short). */
+static size_t utf8_len(const unsigned char *p)
+{
+    unsigned c = p[0];
+    size_t n = c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : c >= 0xC2 ? 2 : 0;
+    if (n == 0 || c > 0xF4)
+        return 0;
+    unsigned cp = c & (0x7F >> n);
+    for (size_t k = 1; k < n; k++) {
+        if ((p[k] & 0xC0) != 0x80)
+            return 0;
+        cp = cp << 6 | (p[k] & 0x3F);
+    }
+    if ((n == 3 && cp < 0x800) || (n == 4 && (cp < 0x10000 || cp > 0x10FFFF)) ||
+        (cp >= 0xD800 && cp <= 0xDFFF))
+        return 0;
+    return n;
+}
+
+/* Always valid UTF-8 JSON, whatever s holds: control characters escaped, and a byte that does
+ * not start a valid UTF-8 sequence replaced by U+FFFD (strings echoed from hostile input). */
 void sl_buf_json_string(sl_buf *b, const char *s)
 {
     sl_buf_append(b, "\"", 1);
-    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
-        /* Copy the run of characters that need no escape in one append. */
+    for (const unsigned char *p = (const unsigned char *)s; *p;) {
+        /* Copy the run of ASCII characters that need no escape in one append. */
         const unsigned char *run = p;
-        while (*p >= 0x20 && *p != '"' && *p != '\\')
+        while (*p >= 0x20 && *p < 0x80 && *p != '"' && *p != '\\')
             p++;
         if (p > run)
             sl_buf_append(b, (const char *)run, (size_t)(p - run));
         if (*p == '\0')
             break;
+        if (*p >= 0x80) {
+            size_t n = utf8_len(p);
+            if (n)
+                sl_buf_append(b, (const char *)p, n);
+            else
+                sl_buf_append(b, "\\ufffd", 6);
+            p += n ? n : 1;
+            continue;
+        }
         switch (*p) {
         case '"': sl_buf_append(b, "\\\"", 2); break;
         case '\\': sl_buf_append(b, "\\\\", 2); break;
         case '\n': sl_buf_append(b, "\\n", 2); break;
         case '\r': sl_buf_append(b, "\\r", 2); break;
         case '\t': sl_buf_append(b, "\\t", 2); break;
-        default:
-            if (*p < 0x20)
-                sl_buf_printf(b, "\\u%04x", *p);
-            else
-                sl_buf_append(b, (const char *)p, 1);
+        default: sl_buf_printf(b, "\\u%04x", *p);
         }
+        p++;
     }
     sl_buf_append(b, "\"", 1);
 }

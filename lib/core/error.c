@@ -5,16 +5,38 @@
 
 #include "steerlab/error.h"
 
+/* A string cut to fit its buffer must not end in the middle of a UTF-8 character, or every
+ * JSON document carrying it would be invalid: drop the bytes of a cut character. */
+static void trim_partial_utf8(char *s, size_t written, size_t cap)
+{
+    if (written < cap)
+        return; /* not truncated */
+    size_t n = strlen(s);
+    size_t i = n;
+    while (i > 0 && ((unsigned char)s[i - 1] & 0xC0) == 0x80)
+        i--; /* continuation bytes */
+    if (i > 0 && (unsigned char)s[i - 1] >= 0xC0) {
+        unsigned lead = (unsigned char)s[i - 1];
+        size_t need = lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : 2;
+        if (n - (i - 1) < need)
+            s[i - 1] = '\0';
+    }
+}
+
 int sl_error_set(sl_error *err, int code, const char *param, const char *fmt, ...)
 {
     if (err == NULL)
         return code;
     err->code = code;
-    snprintf(err->param, sizeof err->param, "%s", param ? param : "");
+    int k = snprintf(err->param, sizeof err->param, "%s", param ? param : "");
+    if (k > 0)
+        trim_partial_utf8(err->param, (size_t)k, sizeof err->param);
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(err->message, sizeof err->message, fmt, ap);
+    k = vsnprintf(err->message, sizeof err->message, fmt, ap);
     va_end(ap);
+    if (k > 0)
+        trim_partial_utf8(err->message, (size_t)k, sizeof err->message);
     return code;
 }
 

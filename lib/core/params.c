@@ -2,6 +2,7 @@
  * "did you mean" suggestions for unknown names. */
 #include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -50,6 +51,12 @@ int sl_param_check(const sl_param *p, double v, sl_error *err)
     if (!isfinite(v))
         return sl_error_set(err, SL_EPARAM, p->name, "%s = %g is not a finite number", p->name,
                             v);
+    /* A subnormal value is never a physical input and makes some models crawl (a friction
+     * of 5e-324 N·m); refused whatever the range says. */
+    if (v != 0 && fabs(v) < DBL_MIN)
+        return sl_error_set(err, SL_EPARAM, p->name,
+                            "%s = %g is too close to zero (|value| below %g); use 0 or a value in "
+                            "%g to %g %s", p->name, v, DBL_MIN, p->min, p->max, p->unit);
     if (p->kind == SL_CHOICE) {
         size_t n = choice_count(p);
         if (v != floor(v) || v < 0 || v >= (double)n) {

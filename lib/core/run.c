@@ -29,14 +29,17 @@ void sl_run_options_init(sl_run_options *opt, const sl_model *m)
 
 int sl_run_options_check(const sl_model *m, const sl_run_options *opt, sl_error *err)
 {
-    if (!isfinite(opt->duration_s) || opt->duration_s <= 0)
+    /* Bounded on both sides, not only through their product (the frame count): a run of
+     * 1e300 s at 1e-300 Hz is two frames but no model can integrate it. */
+    if (!isfinite(opt->duration_s) || opt->duration_s <= 0 || opt->duration_s > SL_MAX_DURATION_S)
         return sl_error_set(err, SL_EPARAM, "duration_s",
-                            "duration_s = %g must be a positive number of seconds",
-                            opt->duration_s);
-    if (!isfinite(opt->sample_rate_hz) || opt->sample_rate_hz <= 0)
+                            "duration_s = %g must be a positive number of seconds, at most %g",
+                            opt->duration_s, SL_MAX_DURATION_S);
+    if (!isfinite(opt->sample_rate_hz) || opt->sample_rate_hz < SL_MIN_SAMPLE_RATE_HZ ||
+        opt->sample_rate_hz > SL_MAX_SAMPLE_RATE_HZ)
         return sl_error_set(err, SL_EPARAM, "sample_rate_hz",
-                            "sample_rate_hz = %g must be a positive rate in Hz",
-                            opt->sample_rate_hz);
+                            "sample_rate_hz = %g must be a rate in %g to %g Hz",
+                            opt->sample_rate_hz, SL_MIN_SAMPLE_RATE_HZ, SL_MAX_SAMPLE_RATE_HZ);
     if (!(opt->rtol >= 0 && opt->rtol < 1) || !(opt->atol >= 0 && isfinite(opt->atol)))
         return sl_error_set(err, SL_EPARAM, "rtol",
                             "tolerances rtol = %g, atol = %g must be >= 0 (rtol < 1)",
