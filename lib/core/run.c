@@ -38,7 +38,7 @@ int sl_run_options_check(const sl_model *m, const sl_run_options *opt, sl_error 
     if (!isfinite(opt->sample_rate_hz) || opt->sample_rate_hz < SL_MIN_SAMPLE_RATE_HZ ||
         opt->sample_rate_hz > SL_MAX_SAMPLE_RATE_HZ)
         return sl_error_set(err, SL_EPARAM, "sample_rate_hz",
-                            "sample_rate_hz = %g must be a rate in %g to %g Hz",
+                            "sample_rate_hz = %g must be a positive rate in %g to %g Hz",
                             opt->sample_rate_hz, SL_MIN_SAMPLE_RATE_HZ, SL_MAX_SAMPLE_RATE_HZ);
     if (!(opt->rtol >= 0 && opt->rtol < 1) || !(opt->atol >= 0 && isfinite(opt->atol)))
         return sl_error_set(err, SL_EPARAM, "rtol",
