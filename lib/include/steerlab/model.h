@@ -27,7 +27,7 @@
 #define SL_MAX_CHANNELS 64
 #define SL_MAX_METRICS 96
 #define SL_MAX_WALL_S 1e7 /* upper bound of sl_run_options.max_wall_s */
-#define SL_MAX_DURATION_S 1e7     /* upper bound of sl_run_options.duration_s (116 days) */
+#define SL_MAX_DURATION_S 1e9     /* upper bound of sl_run_options.duration_s (31 years) */
 #define SL_MIN_SAMPLE_RATE_HZ 1e-3 /* bounds of sl_run_options.sample_rate_hz */
 #define SL_MAX_SAMPLE_RATE_HZ 1e7
 #define SL_COUNT(a) (sizeof(a) / sizeof((a)[0]))
