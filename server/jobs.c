@@ -227,9 +227,9 @@ static void log_job(const srv_job *job, double wall_s, long frames)
 /* The pool job: runs the model, streams or collects its output, records the outcome. */
 static void job_main(void *arg, size_t worker)
 {
-    (void)worker;
     srv_job *job = arg;
     srv_jobs *jobs = job->jobs;
+    job->req.opt.ws = sl_pool_ws(jobs->app->pool, worker); /* the worker's integrators */
     const sl_model *m = job->req.model;
     sl_error err;
     sl_error_clear(&err);

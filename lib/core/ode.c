@@ -1,8 +1,9 @@
 /* ode.c — the integrator wrapper over SUNDIALS CVODE 6.4 (see steerlab/ode.h).
  *
- * One sl_ode owns a SUNContext, an N_Vector, a dense matrix and a dense linear solver (Newton
- * iteration for both BDF and Adams). sl_ode_reset uses CVodeReInit, so a worker that runs
- * many cases of a sweep creates the solver once. Cancellation and the wall-time limit are
+ * One sl_ode owns CVODE memory, an N_Vector, a dense matrix and a dense linear solver (Newton
+ * iteration for both BDF and Adams), on a SUNContext that is its own (sl_ode_create) or its
+ * workspace's (sl_ode_acquire). sl_ode_reset uses CVodeReInit, so a worker that runs many
+ * cases of a sweep creates each integrator once. Cancellation and the wall-time limit are
  * checked inside the right-hand side wrapper: a raised flag makes the RHS fail fatally, CVODE
  * returns at once, and the failure is reported as SL_ECANCELED / SL_ELIMIT. */
 #include <math.h>
@@ -17,8 +18,20 @@
 #include "frame_out.h"
 #include "steerlab/ode.h"
 
+/* Error-test failures CVODE accepts on one step before it gives up (its default is 7). The
+ * stick-slip transitions of the friction laws in the stiffest corners of the ranges (eps with
+ * armature_inductance_h = 1e-6, or Coulomb friction regularised at 1e-6 m/s) need more; the
+ * limit only matters on a step that would otherwise fail, so every run that succeeded with 7
+ * takes exactly the same steps. */
+#define MAX_ERR_TEST_FAILS 20
+#define WS_SLOTS 8 /* integrators kept per workspace: more (n, method) kinds than any worker mixes */
+
 struct sl_ode {
-    SUNContext ctx;
+    SUNContext ctx;         /* own (ws NULL) or the workspace's */
+    sl_ode_ws *ws;          /* owning workspace, or NULL for a stand-alone integrator */
+    int in_use;             /* acquired from ws and not yet released */
+    unsigned long last_use; /* ws's acquisition counter at the last acquisition (LRU) */
+    sl_ode_method method;
     void *cvode;
     N_Vector y;
     SUNMatrix a;
@@ -27,12 +40,21 @@ struct sl_ode {
     sl_rhs_fn rhs;
     void *user_data;
     double rtol, atol;      /* defaults from create */
-    double t;               /* current time */
+    double t;               /* time of the state in y (the last point returned) */
+    double tn;              /* end of CVODE's last internal step (one-step driving) */
+    int stepped;            /* a step was taken since the last reset */
     long max_steps;         /* for the whole run, from the options */
-    long steps_at_reset;
     sl_frame_out *out;      /* for cancel/deadline; may be NULL */
     int stop_code;          /* set by the RHS wrapper when it stopped the solver */
     unsigned calls;
+};
+
+/* A thread's integrators. Every field is touched only by the owning thread. */
+struct sl_ode_ws {
+    SUNContext ctx;
+    sl_ode *slot[WS_SLOTS]; /* NULL or an integrator of this workspace */
+    unsigned long uses;     /* acquisitions so far (the LRU clock) */
+    long created, reused;
 };
 
 /* The RHS CVODE calls: checks the stop conditions, then calls the model's RHS on raw arrays. */
@@ -62,10 +84,9 @@ static void silent_errors(int code, const char *module, const char *function, ch
     (void)data;
 }
 
-void sl_ode_destroy(sl_ode *ode)
+/* Frees the CVODE objects, and the context when it is the integrator's own. */
+static void ode_free(sl_ode *ode)
 {
-    if (ode == NULL)
-        return;
     CVodeFree(&ode->cvode);
     if (ode->ls)
         SUNLinSolFree(ode->ls);
@@ -73,34 +94,37 @@ void sl_ode_destroy(sl_ode *ode)
         SUNMatDestroy(ode->a);
     if (ode->y)
         N_VDestroy(ode->y);
-    if (ode->ctx)
+    if (ode->ctx && ode->ws == NULL)
         SUNContext_Free(&ode->ctx);
     free(ode);
 }
 
-int sl_ode_create(sl_ode **out, size_t n, sl_rhs_fn rhs, void *user_data, sl_ode_method method,
-                  double rtol, double atol, sl_error *err)
+/* Makes an integrator for n states on context ctx (NULL: a context of its own). */
+static int ode_new(sl_ode **out, SUNContext ctx, sl_ode_ws *ws, size_t n, sl_ode_method method,
+                   sl_error *err)
 {
     *out = NULL;
     sl_ode *ode = calloc(1, sizeof *ode);
     if (ode == NULL)
         return sl_error_set(err, SL_ENOMEM, "", "out of memory creating the integrator");
     ode->n = n;
-    ode->rhs = rhs;
-    ode->user_data = user_data;
-    ode->rtol = rtol;
-    ode->atol = atol;
-    if (SUNContext_Create(NULL, &ode->ctx) != 0)
+    ode->method = method;
+    ode->ws = ws;
+    ode->ctx = ctx;
+    if (ctx == NULL && SUNContext_Create(NULL, &ode->ctx) != 0)
         goto err_sundials;
     ode->y = N_VNew_Serial((sunindextype)n, ode->ctx);
     if (ode->y == NULL)
         goto err_sundials;
     N_VConst(0.0, ode->y);
+    /* Fused vector operations: one loop for a linear combination instead of one call per term
+     * (Debian builds SUNDIALS without optimisation, so calls cost); the same arithmetic. */
+    if (N_VEnableFusedOps_Serial(ode->y, SUNTRUE) != 0)
+        goto err_sundials;
     ode->cvode = CVodeCreate(method == SL_ODE_BDF ? CV_BDF : CV_ADAMS, ode->ctx);
     if (ode->cvode == NULL || CVodeInit(ode->cvode, rhs_wrapper, 0.0, ode->y) != CV_SUCCESS)
         goto err_sundials;
-    if (CVodeSetUserData(ode->cvode, ode) != CV_SUCCESS ||
-        CVodeSStolerances(ode->cvode, rtol, atol) != CV_SUCCESS)
+    if (CVodeSetUserData(ode->cvode, ode) != CV_SUCCESS)
         goto err_sundials;
     /* Newton with a dense direct solver for both methods: CVODE 6.4's fixed-point solver
      * treats a fatal RHS failure as recoverable and shrinks the step until mxstep, so a
@@ -110,6 +134,8 @@ int sl_ode_create(sl_ode **out, size_t n, sl_rhs_fn rhs, void *user_data, sl_ode
     ode->ls = ode->a ? SUNLinSol_Dense(ode->y, ode->a, ode->ctx) : NULL;
     if (ode->ls == NULL || CVodeSetLinearSolver(ode->cvode, ode->ls, ode->a) != CV_SUCCESS)
         goto err_sundials;
+    if (CVodeSetMaxErrTestFails(ode->cvode, MAX_ERR_TEST_FAILS) != CV_SUCCESS)
+        goto err_sundials;
     /* lib never prints: CVODE's messages are dropped, its return flag is reported instead. */
     if (CVodeSetErrHandlerFn(ode->cvode, silent_errors, NULL) != CV_SUCCESS)
         goto err_sundials;
@@ -117,9 +143,138 @@ int sl_ode_create(sl_ode **out, size_t n, sl_rhs_fn rhs, void *user_data, sl_ode
     return 0;
 
 err_sundials:
-    sl_ode_destroy(ode);
+    ode_free(ode);
     return sl_error_set(err, SL_ENOMEM, "", "could not create the CVODE integrator (n = %zu)", n);
 }
+
+/* Points an integrator at a model's problem: RHS, its data and default tolerances. */
+static int ode_bind(sl_ode *ode, sl_rhs_fn rhs, void *user_data, double rtol, double atol,
+                    sl_error *err)
+{
+    ode->rhs = rhs;
+    ode->user_data = user_data;
+    ode->rtol = rtol;
+    ode->atol = atol;
+    if (CVodeSStolerances(ode->cvode, rtol, atol) != CV_SUCCESS)
+        return sl_error_set(err, SL_EPARAM, "rtol", "invalid tolerances rtol = %g, atol = %g",
+                            rtol, atol);
+    return 0;
+}
+
+int sl_ode_create(sl_ode **out, size_t n, sl_rhs_fn rhs, void *user_data, sl_ode_method method,
+                  double rtol, double atol, sl_error *err)
+{
+    return sl_ode_acquire(out, NULL, n, rhs, user_data, method, rtol, atol, err);
+}
+
+int sl_ode_ws_create(sl_ode_ws **out, sl_error *err)
+{
+    *out = NULL;
+    sl_ode_ws *ws = calloc(1, sizeof *ws);
+    if (ws == NULL)
+        return sl_error_set(err, SL_ENOMEM, "", "out of memory creating an integrator workspace");
+    if (SUNContext_Create(NULL, &ws->ctx) != 0) {
+        free(ws);
+        return sl_error_set(err, SL_ENOMEM, "", "could not create a SUNDIALS context");
+    }
+    *out = ws;
+    return 0;
+}
+
+void sl_ode_ws_destroy(sl_ode_ws *ws)
+{
+    if (ws == NULL)
+        return;
+    for (size_t i = 0; i < WS_SLOTS; i++)
+        if (ws->slot[i])
+            ode_free(ws->slot[i]);
+    SUNContext_Free(&ws->ctx);
+    free(ws);
+}
+
+void sl_ode_ws_stats(const sl_ode_ws *ws, long *created, long *reused)
+{
+    if (created)
+        *created = ws ? ws->created : 0;
+    if (reused)
+        *reused = ws ? ws->reused : 0;
+}
+
+int sl_ode_acquire(sl_ode **out, sl_ode_ws *ws, size_t n, sl_rhs_fn rhs, void *user_data,
+                   sl_ode_method method, double rtol, double atol, sl_error *err)
+{
+    *out = NULL;
+    sl_ode *ode = NULL;
+    int rc;
+    if (ws == NULL) {
+        if ((rc = ode_new(&ode, NULL, NULL, n, method, err)) != 0)
+            return rc;
+        if ((rc = ode_bind(ode, rhs, user_data, rtol, atol, err)) != 0) {
+            ode_free(ode);
+            return rc;
+        }
+        *out = ode;
+        return 0;
+    }
+    /* An idle integrator of the same kind, else a free slot, else the least recently used
+     * idle one (freed to make room). */
+    size_t pick = WS_SLOTS;
+    for (size_t i = 0; i < WS_SLOTS; i++) {
+        sl_ode *s = ws->slot[i];
+        if (s && !s->in_use && s->n == n && s->method == method) {
+            pick = i;
+            break;
+        }
+    }
+    if (pick < WS_SLOTS) {
+        ode = ws->slot[pick];
+        /* The one option a model changes: back to CVODE's default (no maximum step). */
+        if (CVodeSetMaxStep(ode->cvode, 0.0) != CV_SUCCESS)
+            return sl_error_set(err, SL_ESOLVER, "", "could not reuse the CVODE integrator");
+        ws->reused++;
+    } else {
+        for (size_t i = 0; i < WS_SLOTS && pick == WS_SLOTS; i++)
+            if (ws->slot[i] == NULL)
+                pick = i;
+        if (pick == WS_SLOTS) /* every slot holds one: the least recently used idle one */
+            for (size_t i = 0; i < WS_SLOTS; i++)
+                if (!ws->slot[i]->in_use &&
+                    (pick == WS_SLOTS || ws->slot[i]->last_use < ws->slot[pick]->last_use))
+                    pick = i;
+        if (pick == WS_SLOTS) /* every slot busy (a model holding two): a one-off */
+            return sl_ode_acquire(out, NULL, n, rhs, user_data, method, rtol, atol, err);
+        if ((rc = ode_new(&ode, ws->ctx, ws, n, method, err)) != 0)
+            return rc;
+        ws->created++;
+        if (ws->slot[pick])
+            ode_free(ws->slot[pick]);
+        ws->slot[pick] = ode;
+    }
+    if ((rc = ode_bind(ode, rhs, user_data, rtol, atol, err)) != 0) {
+        sl_ode_release(ode);
+        return rc;
+    }
+    ode->in_use = 1;
+    ode->last_use = ++ws->uses;
+    *out = ode;
+    return 0;
+}
+
+void sl_ode_release(sl_ode *ode)
+{
+    if (ode == NULL)
+        return;
+    if (ode->ws) {
+        ode->in_use = 0;
+        ode->rhs = NULL;
+        ode->user_data = NULL;
+        ode->out = NULL;
+        return;
+    }
+    ode_free(ode);
+}
+
+void sl_ode_destroy(sl_ode *ode) { sl_ode_release(ode); }
 
 int sl_ode_reset(sl_ode *ode, double t0, const double *y0, const sl_run_options *opt,
                  sl_frame_out *out, sl_error *err)
@@ -128,6 +283,8 @@ int sl_ode_reset(sl_ode *ode, double t0, const double *y0, const sl_run_options 
     for (size_t i = 0; i < ode->n; i++)
         y[i] = y0[i];
     ode->t = t0;
+    ode->tn = t0;
+    ode->stepped = 0;
     ode->out = out;
     ode->stop_code = 0;
     ode->calls = 0;
@@ -137,7 +294,6 @@ int sl_ode_reset(sl_ode *ode, double t0, const double *y0, const sl_run_options 
     if (CVodeReInit(ode->cvode, t0, ode->y) != CV_SUCCESS ||
         CVodeSStolerances(ode->cvode, rtol, atol) != CV_SUCCESS)
         return sl_error_set(err, SL_ESOLVER, "", "CVODE re-initialisation failed at t = %g", t0);
-    ode->steps_at_reset = 0;
     return 0;
 }
 
@@ -155,6 +311,26 @@ long sl_ode_steps(const sl_ode *ode)
     return nst;
 }
 
+/* Turns a failed CVode call into the run's error: cancel and wall-time limit (raised in the
+ * RHS wrapper), the step limit, or CVODE's own flag. */
+static int solver_error(sl_ode *ode, int flag, double tret, sl_error *err)
+{
+    if (ode->stop_code == SL_ECANCELED)
+        return sl_error_set(err, SL_ECANCELED, "", "run canceled at t = %g s", tret);
+    if (ode->stop_code == SL_ELIMIT)
+        return sl_error_set(err, SL_ELIMIT, "max_wall_s", "wall-time limit reached at t = %g s",
+                            tret);
+    if (flag == CV_TOO_MUCH_WORK)
+        return sl_error_set(err, SL_ELIMIT, "max_steps",
+                            "integrator step limit max_steps = %ld reached at t = %g s",
+                            ode->max_steps, tret);
+    char *name = CVodeGetReturnFlagName(flag); /* malloc'd by CVODE */
+    sl_error_set(err, SL_ESOLVER, "", "CVODE failed at t = %g s (flag %d: %s)", tret, flag,
+                 name ? name : "?");
+    free(name);
+    return SL_ESOLVER;
+}
+
 int sl_ode_advance(sl_ode *ode, double tout, double *y, sl_error *err)
 {
     if (tout > ode->t) {
@@ -164,27 +340,51 @@ int sl_ode_advance(sl_ode *ode, double tout, double *y, sl_error *err)
                                 "integrator step limit max_steps = %ld reached at t = %g s",
                                 ode->max_steps, ode->t);
         CVodeSetMaxNumSteps(ode->cvode, left);
-        sunrealtype tret = ode->t;
+        sunrealtype tret = ode->t, tcur = ode->tn;
         int flag = CVode(ode->cvode, tout, ode->y, &tret, CV_NORMAL);
         ode->t = tret;
-        if (flag < 0) {
-            if (ode->stop_code == SL_ECANCELED)
-                return sl_error_set(err, SL_ECANCELED, "", "run canceled at t = %g s", tret);
-            if (ode->stop_code == SL_ELIMIT)
-                return sl_error_set(err, SL_ELIMIT, "max_wall_s",
-                                    "wall-time limit reached at t = %g s", tret);
-            if (flag == CV_TOO_MUCH_WORK)
-                return sl_error_set(err, SL_ELIMIT, "max_steps",
-                                    "integrator step limit max_steps = %ld reached at t = %g s",
-                                    ode->max_steps, tret);
-            char *name = CVodeGetReturnFlagName(flag); /* malloc'd by CVODE */
-            sl_error_set(err, SL_ESOLVER, "", "CVODE failed at t = %g s (flag %d: %s)", tret,
-                         flag, name ? name : "?");
-            free(name);
-            return SL_ESOLVER;
+        if (CVodeGetCurrentTime(ode->cvode, &tcur) == CV_SUCCESS && tcur > ode->tn) {
+            ode->tn = tcur;
+            ode->stepped = 1;
         }
+        if (flag < 0)
+            return solver_error(ode, flag, tret, err);
         ode->t = tout;
     }
+    const double *src = N_VGetArrayPointer(ode->y);
+    for (size_t i = 0; i < ode->n; i++)
+        y[i] = src[i];
+    return 0;
+}
+
+/* Takes CVODE steps (one-step mode) until the last one covers t. `hint` is the tout of the
+ * first call after a reset, from which CVODE sizes its first step. */
+static int step_past(sl_ode *ode, double t, double hint, sl_error *err)
+{
+    while (ode->tn < t) {
+        if (sl_ode_steps(ode) >= ode->max_steps)
+            return sl_error_set(err, SL_ELIMIT, "max_steps",
+                                "integrator step limit max_steps = %ld reached at t = %g s",
+                                ode->max_steps, ode->tn);
+        sunrealtype tret = ode->tn;
+        int flag = CVode(ode->cvode, ode->stepped ? t : hint, ode->y, &tret, CV_ONE_STEP);
+        if (flag < 0)
+            return solver_error(ode, flag, tret, err);
+        ode->stepped = 1;
+        ode->tn = tret;
+    }
+    return 0;
+}
+
+/* The state at t (inside the last step, or the reset state before the first) into y. */
+static int state_at(sl_ode *ode, double t, double *y, sl_error *err)
+{
+    if (ode->stepped) {
+        int flag = CVodeGetDky(ode->cvode, t, 0, ode->y);
+        if (flag != CV_SUCCESS)
+            return solver_error(ode, flag, t, err);
+    }
+    ode->t = t;
     const double *src = N_VGetArrayPointer(ode->y);
     for (size_t i = 0; i < ode->n; i++)
         y[i] = src[i];
@@ -194,17 +394,51 @@ int sl_ode_advance(sl_ode *ode, double tout, double *y, sl_error *err)
 int sl_ode_stream(sl_ode *ode, const sl_run_options *opt, sl_output_fn output, void *user_data,
                   double *y, double *values, sl_frame_out *out, sl_error *err)
 {
-    long frames = sl_frame_count(opt->duration_s, opt->sample_rate_hz);
-    double t0 = ode->t;
-    for (long k = 0; k < frames; k++) {
-        double t = t0 + sl_frame_time(k, opt->sample_rate_hz);
-        int rc = sl_ode_advance(ode, t, y, err);
-        if (rc != 0)
-            return rc;
-        rc = output(t, y, values, user_data);
-        if (rc != 0)
-            return rc;
-        rc = sl_emit(out, t, values);
+    return sl_ode_stream_with_clock(ode, opt, output, user_data, NULL, y, values, out, err);
+}
+
+static double clock_time(const sl_ode_clock *c, double t0, long k)
+{
+    return t0 + (c->rate_hz > 0 ? (double)k / c->rate_hz : (double)k * c->step_s);
+}
+
+int sl_ode_stream_with_clock(sl_ode *ode, const sl_run_options *opt, sl_output_fn output,
+                             void *user_data, const sl_ode_clock *clock, double *y,
+                             double *values, sl_frame_out *out, sl_error *err)
+{
+    double t0 = ode->t, rate = opt->sample_rate_hz;
+    long nframes = sl_frame_count(opt->duration_s, rate);
+    long k = clock ? clock->first : 0, k1 = clock ? clock->last : -1, n = 0;
+    int want = sl_frames_wanted(out);
+    /* CVODE sizes its first step from the distance to the first tout: the clock's spacing
+     * when there is a clock (so the steps do not depend on the frame rate), else the first
+     * frame after t0. */
+    double hint = clock && k1 >= k ? clock_time(clock, t0, 1)
+                                   : t0 + sl_frame_time(nframes > 1 ? 1 : 0, rate);
+    if (!(hint > t0)) /* nothing after t0, or a degenerate clock: the end of the run */
+        hint = fmax(t0 + sl_frame_time(nframes - 1, rate),
+                    k1 >= k ? clock_time(clock, t0, k1) : t0);
+    while (n < nframes || k <= k1) {
+        double tf = n < nframes ? t0 + sl_frame_time(n, rate) : INFINITY;
+        double ta = k <= k1 ? clock_time(clock, t0, k) : INFINITY;
+        double t = tf < ta ? tf : ta;
+        int on_clock = fabs(ta - t) <= 1e-12 * (1 + fabs(t));
+        int on_frame = fabs(tf - t) <= 1e-12 * (1 + fabs(t));
+        int last = n + on_frame >= nframes && k + on_clock > k1;
+        int rc = step_past(ode, t, hint, err);
+        if (rc == 0 && (on_clock || (on_frame && want) || last))
+            rc = state_at(ode, t, y, err);
+        if (rc == 0 && on_clock) {
+            rc = clock->sample(ta, y, clock->user_data);
+            k++;
+        }
+        if (rc == 0 && on_frame) {
+            if (want)
+                rc = output(tf, y, values, user_data);
+            if (rc == 0)
+                rc = sl_emit(out, tf, values);
+            n++;
+        }
         if (rc != 0)
             return rc;
     }

@@ -688,14 +688,16 @@ static int output(double t, const double y[], double *v, void *user_data)
     return 0;
 }
 
-/* One sample of the statistics clock at t (inside the window). */
-static void stats_push(eps_ctx *c, double t, const double y[])
+/* One sample of the statistics clock at t (inside the window); an sl_sample_fn. */
+static int stats_push(double t, const double y[], void *user_data)
 {
+    eps_ctx *c = user_data;
     eps_aux a;
     evaluate(c, t, y, &a);
     double cur = c->variant == V_ELECTRIC ? y[Y_I] : a.icmd;
     double delta = 0.5 * (y[Y_XWL] + y[Y_XWR]) / c->larm / DEG;
     accumulate(c, &a, c->kt * cur, cur, delta);
+    return 0;
 }
 
 /* One friction element from the shared law settings; `mass` sets LuGre's bristle damping. */
@@ -824,12 +826,12 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
     c.t_win = sine ? p[P_SETTLE] * period : 0.0;
     c.t_end = sine ? (p[P_SETTLE] + 1) * period : p[P_STATS_DUR];
 
-    double y[Y_COUNT] = {0}, values[C_COUNT];
+    double y[Y_COUNT] = {0}, values[C_COUNT] = {0};
     sl_ode *ode = NULL;
     /* Default tolerances rtol 1e-5, atol 1e-8: the Table 2 quantity agrees with an rtol 1e-7 /
      * atol 1e-11 run to 1e-4 relative at every speed; rtol 1e-4 is twice as fast but 0.5 %
      * off at 0 km/h (eps.md, "Tolerances"). */
-    rc = sl_ode_create(&ode, Y_COUNT, rhs, &c, SL_ODE_BDF, 1e-5, 1e-8, err);
+    rc = sl_ode_acquire(&ode, opt->ws, Y_COUNT, rhs, &c, SL_ODE_BDF, 1e-5, 1e-8, err);
     if (rc != 0)
         return rc;
     rc = sl_ode_reset(ode, 0.0, y, opt, out, err);
@@ -840,31 +842,16 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
     rc = sl_ode_set_max_step(ode, hmax, err);
     if (rc != 0)
         goto cleanup;
-    /* Two clocks, merged (as nibble.c): frames at n / rate up to the output duration,
-     * statistics samples at k / analysis_rate_hz from t_win to t_end. Each time is computed
-     * from its index, never accumulated; a time on both clocks is visited once. */
-    long nframes = sl_frame_count(opt->duration_s, opt->sample_rate_hz);
-    long k0 = (long)ceil(c.t_win * fa - 1e-9), k1 = (long)floor(c.t_end * fa + 1e-9);
-    long n = 0, k = k0;
-    while (n < nframes || k <= k1) {
-        double tf = n < nframes ? sl_frame_time(n, opt->sample_rate_hz) : INFINITY;
-        double ta = k <= k1 ? (double)k / fa : INFINITY;
-        double t = tf < ta ? tf : ta;
-        rc = sl_ode_advance(ode, t, y, err);
-        if (rc != 0)
-            goto cleanup;
-        if (fabs(ta - t) <= 1e-12 * (1 + t)) {
-            stats_push(&c, ta, y);
-            k++;
-        }
-        if (fabs(tf - t) <= 1e-12 * (1 + t)) {
-            output(tf, y, values, &c);
-            rc = sl_emit(out, tf, values);
-            if (rc != 0)
-                goto cleanup;
-            n++;
-        }
-    }
+    /* Frames at n / rate up to the output duration, statistics samples at k / analysis_rate_hz
+     * from t_win to t_end (sl_ode_stream_with_clock merges the two). */
+    sl_ode_clock stats = {.rate_hz = fa,
+                          .first = (long)ceil(c.t_win * fa - 1e-9),
+                          .last = (long)floor(c.t_end * fa + 1e-9),
+                          .sample = stats_push,
+                          .user_data = &c};
+    rc = sl_ode_stream_with_clock(ode, opt, output, &c, &stats, y, values, out, err);
+    if (rc != 0)
+        goto cleanup;
 
     m[M_PINION] = c.pk_pin;
     m[M_TABLE2] = c.pk_motor;
@@ -893,7 +880,7 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
     m[M_STEPS] = (double)sl_ode_steps(ode);
 
 cleanup:
-    sl_ode_destroy(ode);
+    sl_ode_release(ode);
     return rc;
 }
 

@@ -581,10 +581,14 @@ typedef struct analysis {
     sl_stats acc, tie_l, tie_r, angle;
     sl_harmonic h1, h2;
     long samples, rack_slip, col_slip;
+    const struct nibble *model; /* constant: the run's model state */
 } analysis;
 
-static void analysis_push(analysis *a, const nibble *m, double t, const double y[])
+/* The statistics clock's sample (an sl_sample_fn on the analysis). */
+static int analysis_push(double t, const double y[], void *user_data)
 {
+    analysis *a = user_data;
+    const nibble *m = a->model;
     double v[C_COUNT];
     output(t, y, v, (void *)m);
     sl_welch_push(a->psd, v[C_SW_ACCEL]);
@@ -599,6 +603,7 @@ static void analysis_push(analysis *a, const nibble *m, double t, const double y
         a->rack_slip++;
     if (sl_ep_friction_alpha(&m->col_fr, y[ZC], y[WTH]) > 0)
         a->col_slip++;
+    return 0;
 }
 
 static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, double *mx,
@@ -607,7 +612,7 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
     nibble m;
     analysis a = {0};
     sl_ode *ode = NULL;
-    double y[NSTATE] = {0}, v[C_COUNT];
+    double y[NSTATE] = {0}, v[C_COUNT] = {0};
     int rc = setup(&m, p, err);
     if (rc != 0)
         return rc;
@@ -617,7 +622,7 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
         goto cleanup;
     sl_harmonic_init(&a.h1, m.omega);
     sl_harmonic_init(&a.h2, 2 * m.omega);
-    rc = sl_ode_create(&ode, NSTATE, rhs, &m, SL_ODE_BDF, 1e-6, 1e-10, err);
+    rc = sl_ode_acquire(&ode, opt->ws, NSTATE, rhs, &m, SL_ODE_BDF, 1e-6, 1e-10, err);
     if (rc != 0)
         goto cleanup;
     rc = sl_ode_reset(ode, 0.0, y, opt, out, err);
@@ -628,31 +633,17 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
     if (rc != 0)
         goto cleanup;
 
-    /* Two clocks, merged: frames at n / rate up to the output duration, analysis samples at
-     * k / fa from warmup_s to duration_s. Each time is computed from its index, never
-     * accumulated. */
-    long nframes = sl_frame_count(opt->duration_s, opt->sample_rate_hz);
-    long k0 = (long)ceil(warm * fa - 1e-9), k1 = (long)floor(t_stats * fa + 1e-9);
-    long n = 0, k = k0;
-    while (n < nframes || k <= k1) {
-        double tf = n < nframes ? sl_frame_time(n, opt->sample_rate_hz) : INFINITY;
-        double ta = k <= k1 ? (double)k / fa : INFINITY;
-        double t = tf < ta ? tf : ta;
-        rc = sl_ode_advance(ode, t, y, err);
-        if (rc != 0)
-            goto cleanup;
-        if (fabs(ta - t) <= 1e-12 * (1 + t)) {
-            analysis_push(&a, &m, ta, y);
-            k++;
-        }
-        if (fabs(tf - t) <= 1e-12 * (1 + t)) {
-            output(tf, y, v, &m);
-            rc = sl_emit(out, tf, v);
-            if (rc != 0)
-                goto cleanup;
-            n++;
-        }
-    }
+    /* Frames at n / rate up to the output duration, analysis samples at k / fa from warmup_s to
+     * duration_s (sl_ode_stream_with_clock merges the two). */
+    a.model = &m;
+    sl_ode_clock clock = {.rate_hz = fa,
+                          .first = (long)ceil(warm * fa - 1e-9),
+                          .last = (long)floor(t_stats * fa + 1e-9),
+                          .sample = analysis_push,
+                          .user_data = &a};
+    rc = sl_ode_stream_with_clock(ode, opt, output, &m, &clock, y, v, out, err);
+    if (rc != 0)
+        goto cleanup;
 
     /* Metrics, in table order. */
     mx[M_RMS] = sl_stats_rms(&a.acc);
@@ -694,7 +685,7 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
     rc = 0;
 
 cleanup:
-    sl_ode_destroy(ode);
+    sl_ode_release(ode);
     sl_welch_destroy(a.psd);
     return rc;
 }

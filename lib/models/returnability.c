@@ -817,7 +817,7 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
                             "duration_s = %g leaves %g s per test; each test needs hold_s = %g "
                             "plus at least 0.5 s after release",
                             opt->duration_s, half, hold);
-    rc = sl_ode_create(&ode, 4, rhs, &w, SL_ODE_BDF, 1e-5, 1e-8, err);
+    rc = sl_ode_acquire(&ode, opt->ws, 4, rhs, &w, SL_ODE_BDF, 1e-5, 1e-8, err);
     if (rc != 0)
         return rc;
     long n = 0, nframes = sl_frame_count(opt->duration_s, opt->sample_rate_hz);
@@ -859,7 +859,7 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
         metrics[M_FZ_RH] = w.c[1].fz_static;
     }
 cleanup:
-    sl_ode_destroy(ode);
+    sl_ode_release(ode);
     return rc;
 }
 

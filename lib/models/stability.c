@@ -650,10 +650,11 @@ static double hermite(double q0, double d0, double q1, double d1, double h, doub
  * bisection on the slope), the reaction time where it first reaches 0.9 (bisection on the
  * value). Interpolation error ~(h|λ|)⁴/384 ≤ 4e-6 relative with h ≤ 1/(5 max|λ|): 7e-4
  * percentage points on a 237 % overshoot, 2e-5 s on a peak time (against h/10). */
-static void stats_push(step_ctx *s, double t, const double y[])
+static int stats_push(double t, const double y[], void *user_data)
 {
+    step_ctx *s = user_data;
     if (!(isfinite(s->r_ss) && s->r_ss != 0))
-        return;
+        return 0;
     double x[4], dx[4];
     if (s->input == IN_WHEEL_ANGLE) {
         x[0] = y[0];
@@ -706,6 +707,7 @@ static void stats_push(step_ctx *s, double t, const double y[])
     s->prev_q = q;
     s->prev_dq = dq;
     s->n++;
+    return 0;
 }
 
 /* Rejects combinations the ranges cannot: with camber_roll, the camber thrust of the load
@@ -778,41 +780,27 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
      * yaw rate, or of 1e-3 rad/s when there is no finite steady state. The run's rtol/atol
      * override both. */
     double scale = isfinite(s.r_ss) && s.r_ss != 0 ? fabs(s.r_ss) : 1e-3;
-    if ((rc = sl_ode_create(&ode, n, rhs, &s, SL_ODE_ADAMS, 1e-6, 1e-5 * scale, err)) != 0)
+    if ((rc = sl_ode_acquire(&ode, opt->ws, n, rhs, &s, SL_ODE_ADAMS, 1e-6, 1e-5 * scale,
+                             err)) != 0)
         return rc;
     if ((rc = sl_ode_reset(ode, 0.0, y, opt, out, err)) != 0)
         goto cleanup;
 
-    /* Two clocks, merged (as nibble.c): frames at n / rate up to the output duration, and the
-     * statistics clock k·h up to response_window_s, h = 1/(5 max|λ|) of the integrated system,
-     * clamped to [window / STATS_MAX_SAMPLES, STATS_DT_MAX], so the metrics depend on the
-     * parameters only. Each time is computed from its index, never accumulated; a time on both
-     * clocks is visited once. */
+    /* Frames at n / rate up to the output duration, and the statistics clock k·h up to
+     * response_window_s, h = 1/(5 max|λ|) of the integrated system, clamped to
+     * [window / STATS_MAX_SAMPLES, STATS_DT_MAX], so the metrics depend on the parameters only
+     * (sl_ode_stream_with_clock merges the two). */
     double hs = STATS_DT_MAX;
     if (resp_sys.max_mod > 0)
         hs = fmin(hs, 1.0 / (5 * resp_sys.max_mod));
     hs = fmax(hs, p[P_WINDOW] / STATS_MAX_SAMPLES);
-    long nframes = sl_frame_count(opt->duration_s, opt->sample_rate_hz);
-    long k1 = (long)floor(p[P_WINDOW] / hs + 1e-9);
-    long nf = 0, k = 0;
-    while (nf < nframes || k <= k1) {
-        double tf = nf < nframes ? sl_frame_time(nf, opt->sample_rate_hz) : INFINITY;
-        double ta = k <= k1 ? (double)k * hs : INFINITY;
-        double t = tf < ta ? tf : ta;
-        if ((rc = sl_ode_advance(ode, t, y, err)) != 0)
-            goto cleanup;
-        if (fabs(ta - t) <= 1e-12 * (1 + t)) {
-            stats_push(&s, ta, y);
-            k++;
-        }
-        if (fabs(tf - t) <= 1e-12 * (1 + t)) {
-            if (sl_frames_wanted(out))
-                output(tf, y, values, &s);
-            if ((rc = sl_emit(out, tf, values)) != 0)
-                goto cleanup;
-            nf++;
-        }
-    }
+    sl_ode_clock stats = {.step_s = hs,
+                          .first = 0,
+                          .last = (long)floor(p[P_WINDOW] / hs + 1e-9),
+                          .sample = stats_push,
+                          .user_data = &s};
+    if ((rc = sl_ode_stream_with_clock(ode, opt, output, &s, &stats, y, values, out, err)) != 0)
+        goto cleanup;
 
     if (resp_stable && isfinite(gain))
         m[M_YAW_GAIN] = gain;
@@ -826,7 +814,7 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
     }
 
 cleanup:
-    sl_ode_destroy(ode);
+    sl_ode_release(ode);
     return rc;
 }
 

@@ -1,4 +1,5 @@
-/* pool.c — fixed worker threads over a bounded ring of jobs (see steerlab/pool.h). */
+/* pool.c — fixed worker threads over a bounded ring of jobs, and one integrator workspace per
+ * worker (see steerlab/pool.h). */
 #include <pthread.h>
 #include <stdlib.h>
 
@@ -21,6 +22,9 @@ struct sl_pool {
     int stopping;             /* lock */
     size_t nthreads;          /* constant */
     pthread_t *threads;       /* constant */
+    sl_ode_ws **ws;           /* constant pointer to nws entries; entry i touched only by
+                               * worker i (and by destroy after the join) */
+    size_t nws;               /* constant */
     struct worker_arg {
         sl_pool *pool;
         size_t index;
@@ -66,9 +70,11 @@ int sl_pool_create(sl_pool **out, size_t workers, size_t queue_capacity, sl_erro
     pool->ring = calloc(queue_capacity, sizeof *pool->ring);
     pool->threads = calloc(workers, sizeof *pool->threads);
     pool->args = calloc(workers, sizeof *pool->args);
-    if (pool->ring == NULL || pool->threads == NULL || pool->args == NULL)
+    pool->ws = calloc(workers, sizeof *pool->ws);
+    if (pool->ring == NULL || pool->threads == NULL || pool->args == NULL || pool->ws == NULL)
         goto err_alloc;
     pool->capacity = queue_capacity;
+    pool->nws = workers;
     pthread_mutex_init(&pool->lock, NULL);
     pthread_cond_init(&pool->has_job, NULL);
     pthread_cond_init(&pool->has_room, NULL);
@@ -90,6 +96,7 @@ err_alloc:
     free(pool->ring);
     free(pool->threads);
     free(pool->args);
+    free(pool->ws);
     free(pool);
     return sl_error_set(err, SL_ENOMEM, "", "out of memory creating the pool");
 }
@@ -140,6 +147,15 @@ void sl_pool_stats(sl_pool *pool, size_t *queued, size_t *busy, size_t *workers)
     pthread_mutex_unlock(&pool->lock);
 }
 
+sl_ode_ws *sl_pool_ws(sl_pool *pool, size_t worker)
+{
+    if (pool == NULL || worker >= pool->nws)
+        return NULL;
+    if (pool->ws[worker] == NULL && sl_ode_ws_create(&pool->ws[worker], NULL) != 0)
+        return NULL;
+    return pool->ws[worker];
+}
+
 void sl_pool_wait_idle(sl_pool *pool)
 {
     pthread_mutex_lock(&pool->lock);
@@ -163,6 +179,9 @@ void sl_pool_destroy(sl_pool *pool)
     pthread_cond_destroy(&pool->has_job);
     pthread_cond_destroy(&pool->has_room);
     pthread_cond_destroy(&pool->idle);
+    for (size_t i = 0; i < pool->nws; i++)
+        sl_ode_ws_destroy(pool->ws[i]);
+    free(pool->ws);
     free(pool->ring);
     free(pool->threads);
     free(pool->args);

@@ -154,7 +154,7 @@ void sl_sweep_set_observer(sl_sweep *sw, sl_sweep_observer fn, void *ctx)
 }
 
 /* Runs case k (unlocked) and records its outcome. */
-static void run_case(sl_sweep *sw, size_t k)
+static void run_case(sl_sweep *sw, size_t k, size_t worker)
 {
     const sl_sweep_spec *sp = sw->spec;
     const sl_model *m = sp->model;
@@ -164,6 +164,7 @@ static void run_case(sl_sweep *sw, size_t k)
     opt.channels = NULL;
     opt.nchannels = 0;
     opt.cancel = &sw->cancel;
+    opt.ws = sl_pool_ws(sw->pool, worker); /* the worker's integrators, reused case after case */
     sl_error err;
     sl_error_clear(&err);
     for (size_t r = 0; r < m->nmetrics; r++)
@@ -224,7 +225,6 @@ static void chain_end_locked(sl_sweep *sw)
 static void chain_job(void *arg, size_t worker)
 {
     sl_sweep *sw = arg;
-    (void)worker;
     for (;;) {
         pthread_mutex_lock(&sw->lock);
         if (atomic_load(&sw->cancel) || sw->next >= sw->total) {
@@ -236,7 +236,7 @@ static void chain_job(void *arg, size_t worker)
         sw->n_running++;
         pthread_mutex_unlock(&sw->lock);
 
-        run_case(sw, k);
+        run_case(sw, k, worker);
         if (sw->obs)
             sw->obs(sw->obs_ctx, sw, k, 0);
 

@@ -40,7 +40,8 @@ typedef enum sl_param_kind {
  *   unit    unit as printed ("km/h", "deg", "N", "1" for dimensionless, "" for choices)
  *   kind    SL_REAL, SL_INTEGER or SL_CHOICE
  *   def     default value (for a choice: the index of the default option)
- *   min,max inclusive allowed range (for a choice: set automatically from `choices`)
+ *   min,max inclusive allowed range (for a choice: not read — validation accepts the indices
+ *           0 … count(choices) − 1 whatever they say; tables write those two numbers)
  *   choices NULL-terminated option names, for SL_CHOICE only
  *   group   a heading for forms ("vehicle", "tyre", "steering", "input")
  *   doc     one line: what the parameter means, and where the paper leaves it open, which
@@ -77,7 +78,12 @@ typedef struct sl_sink {
  *   max_steps                   integrator step limit over the whole run (0: 10,000,000)
  *   max_samples                 limit on frames (0: 10,000,000) — checked before the run
  *   max_wall_s                  wall-clock limit in seconds (0: none; at most SL_MAX_WALL_S)
- *   cancel                      raised (non-zero) by another thread to stop the run; may be NULL */
+ *   cancel                      raised (non-zero) by another thread to stop the run; may be NULL
+ *   ws                          the calling thread's integrator workspace (steerlab/ode.h), whose
+ *                               integrators the model reuses; NULL: the run makes its own. A
+ *                               workspace belongs to one thread: the pool's worker passes its own
+ *                               (sl_pool_ws), and the results are the same either way. */
+typedef struct sl_ode_ws sl_ode_ws;
 typedef struct sl_run_options {
     double duration_s;
     double sample_rate_hz;
@@ -88,6 +94,7 @@ typedef struct sl_run_options {
     long max_samples;
     double max_wall_s;
     const atomic_int *cancel;
+    sl_ode_ws *ws;
 } sl_run_options;
 
 /* The sink a model writes to: always the full channel vector in table order. sl_run() builds

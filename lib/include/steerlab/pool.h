@@ -9,11 +9,13 @@
 #include <stddef.h>
 
 #include "steerlab/error.h"
+#include "steerlab/ode.h"
 
 typedef struct sl_pool sl_pool;
 
 /* A job: fn(arg) runs on a worker thread; `worker` is that thread's index in [0, workers),
- * so a job can reuse per-worker state (an integrator, a SUNContext) without locking. */
+ * so a job can reuse per-worker state without locking — above all the worker's integrator
+ * workspace, sl_pool_ws(pool, worker). */
 typedef void (*sl_job_fn)(void *arg, size_t worker);
 
 /* Starts `workers` threads (>= 1) and a queue of `queue_capacity` (>= 1) waiting jobs. */
@@ -32,6 +34,14 @@ void sl_pool_stats(sl_pool *pool, size_t *queued, size_t *busy, size_t *workers)
 
 /* Waits until the queue is empty and no job is running. */
 void sl_pool_wait_idle(sl_pool *pool);
+
+/* The integrator workspace of worker `worker` (steerlab/ode.h): one SUNContext and the
+ * integrators the models run on that thread, kept for the pool's lifetime so a sweep's cases
+ * reuse them (CVodeReInit) instead of creating their own. Made on the first call; call it only
+ * from a job running on that worker — with the `worker` index the job was given — and put it
+ * in sl_run_options.ws. Returns NULL when worker is out of range or the workspace cannot be
+ * made (out of memory): the run then makes its own integrators, with the same results. */
+sl_ode_ws *sl_pool_ws(sl_pool *pool, size_t worker);
 
 /* Stops taking jobs, lets queued and running jobs finish, joins the threads, frees the pool.
  * NULL is a no-op. */
