@@ -1,6 +1,8 @@
 /* registry.c — the table of models, in display order. Adding a model: write
- * lib/models/<name>.c exporting `const sl_model sl_model_<name>`, declare it here, add it to
- * the table and to lib/CMakeLists.txt. Nothing else in the code base lists models. */
+ * lib/models/<name>.c exporting `const sl_model sl_model_<name>` (lib/CMakeLists.txt builds
+ * every .c file in the folder), declare it here and add it to the table; write
+ * lib/models/<name>.md and generate its tables (lib/models/gen_docs.sh). Nothing else in the
+ * code base lists models. */
 #include <string.h>
 
 #include "steerlab/registry.h"

@@ -1,13 +1,19 @@
 /* bench_sweep.c — sweep throughput over the worker pool with 1 and 2 workers, and the
- * speed-up (issue 8 target: >= 1.8x on the 2-core machine).
+ * speed-up (issue 8 target: >= 1.8x on the 2-core machine; issue 12: >= 1.5x the cases/s of
+ * commit eb7e16d with the per-worker integrators).
  *
- * The sweep is a 1000-case Latin hypercube of the `stability` model (caster, speed, mass,
- * pneumatic trail; 5 s step response at the model's default output rate, metrics only) — the
- * same path `POST /v1/sweeps` and `steerlab sweep` take: spec parse, one pool job per case,
- * sl_run with a NULL sink. Each configuration runs REPS times (alternating) after a warm-up;
- * the best time is reported (the least disturbed by other processes), with the CPU time per
- * case and the load average so a figure from a busy machine says so.
- * Usage: bench_sweep [CASES=1000] [DURATION_S=5] [REPS=5]. */
+ * Two sweeps, each the same path `POST /v1/sweeps` and `steerlab sweep` take (spec parse, one
+ * pool job per case, sl_run with a NULL sink, the worker's integrator workspace):
+ *   stability  a 1000-case Latin hypercube (caster, speed, mass, pneumatic trail; 5 s step
+ *              response at the model's default output rate, metrics only);
+ *   eps        a 1000-case Latin hypercube of the paper's factors (speed, rack friction,
+ *              column friction) on the default electric model, 0.5 Hz sine, metrics over the
+ *              second period (4 s integrated).
+ * Each configuration runs REPS times (alternating) after a short warm-up; the best time is
+ * reported (the least disturbed by other processes), with the CPU time per case and the load
+ * average so a figure from a busy machine says so.
+ * Usage: bench_sweep [stability|eps] [CASES=1000] [DURATION_S=5 (stability)] [REPS=5 (3 for
+ * eps)]; without a model name both sweeps run. */
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -111,26 +117,17 @@ static const char *load_average(void)
     return text;
 }
 
-int main(int argc, char **argv)
+/* Measures one sweep spec (printf format with the case count) at 1 and 2 workers; prints the
+ * figures. Returns 0, or 1 when the spec does not run. */
+static int bench(const char *name, const char *fmt, long cases, double duration, long reps)
 {
-    long cases = argc > 1 ? strtol(argv[1], NULL, 10) : 1000;
-    double duration = argc > 2 ? strtod(argv[2], NULL) : 5.0;
-    long reps = argc > 3 ? strtol(argv[3], NULL, 10) : 5;
-    if (reps < 1)
-        reps = 1;
-    if (cases < 2)
-        cases = 2;
     char spec[1024];
-    snprintf(spec, sizeof spec,
-             "{\"model\":\"stability\",\"design\":{\"type\":\"lhs\",\"samples\":%ld,\"seed\":1,"
-             "\"factors\":{\"caster_deg\":[3,8],\"speed_kph\":[40,140],\"mass_kg\":[1300,1900],"
-             "\"pneumatic_trail_mm\":[0,20]}},\"metrics\":[\"max_real_eig_per_s\","
-             "\"overshoot_pct\"],\"output\":{\"duration_s\":%g}}",
-             cases, duration);
+    snprintf(spec, sizeof spec, fmt, 20L, duration);
     size_t n = 0;
     double cpu = 0, best_cpu[3] = {0, 0, 0};
     if (run_once(spec, 1, &n, &cpu) < 0) /* warm-up (and a check that the spec runs) */
         return 1;
+    snprintf(spec, sizeof spec, fmt, cases, duration);
     double best[3] = {0, 1e300, 1e300};
     for (long rep = 0; rep < reps; rep++)
         for (size_t w = 1; w <= 2; w++) {
@@ -157,8 +154,7 @@ int main(int argc, char **argv)
                 spin[w] = t;
         }
     double r1 = (double)n / best[1], r2 = (double)n / best[2];
-    printf("bench_sweep: stability LHS, %zu cases, %.3g s step response each, metrics only\n",
-           n, duration);
+    printf("bench_sweep: %s, %zu cases, metrics only, best of %ld\n", name, n, reps);
     printf("  1 worker : %8.1f cases/s  (%.3f s wall, %.3f ms CPU per case)\n", r1, best[1],
            1e3 * best_cpu[1] / (double)n);
     printf("  2 workers: %8.1f cases/s  (%.3f s wall, %.3f ms CPU per case)\n", r2, best[2],
@@ -168,5 +164,40 @@ int main(int argc, char **argv)
     printf("  control  : %.2fx  (same number of pure-CPU pool jobs of the same length: the "
            "speed-up the machine offers now)\n",
            spin[1] / spin[2]);
+    fflush(stdout);
     return 0;
+}
+
+static const char stability_spec[] =
+    "{\"model\":\"stability\",\"design\":{\"type\":\"lhs\",\"samples\":%ld,\"seed\":1,"
+    "\"factors\":{\"caster_deg\":[3,8],\"speed_kph\":[40,140],\"mass_kg\":[1300,1900],"
+    "\"pneumatic_trail_mm\":[0,20]}},\"metrics\":[\"max_real_eig_per_s\","
+    "\"overshoot_pct\"],\"output\":{\"duration_s\":%g}}";
+
+/* The output duration (%g) is the model's default 4 s, the end of its statistics window. */
+static const char eps_spec[] =
+    "{\"model\":\"eps\",\"design\":{\"type\":\"lhs\",\"samples\":%ld,\"seed\":1,"
+    "\"factors\":{\"speed_kph\":[0,160],\"rack_friction_n\":[50,300],"
+    "\"column_friction_nm\":[0,0.5]}},\"metrics\":[\"table2_torque_nm\","
+    "\"hysteresis_area_deg_nm\"],\"output\":{\"duration_s\":%g}}";
+
+int main(int argc, char **argv)
+{
+    int a = 1;
+    const char *only = NULL;
+    if (argc > 1 && (strcmp(argv[1], "stability") == 0 || strcmp(argv[1], "eps") == 0))
+        only = argv[a++];
+    long cases = argc > a ? strtol(argv[a], NULL, 10) : 1000;
+    double duration = argc > a + 1 ? strtod(argv[a + 1], NULL) : 5.0;
+    long reps = argc > a + 2 ? strtol(argv[a + 2], NULL, 10) : 0;
+    if (cases < 2)
+        cases = 2;
+    int rc = 0;
+    if (only == NULL || strcmp(only, "stability") == 0)
+        rc |= bench("stability LHS, 5 s step response", stability_spec, cases, duration,
+                    reps > 0 ? reps : 5);
+    if (only == NULL || strcmp(only, "eps") == 0)
+        rc |= bench("eps LHS, electric, 0.5 Hz sine, 4 s", eps_spec, cases, 4.0,
+                    reps > 0 ? reps : 3);
+    return rc;
 }

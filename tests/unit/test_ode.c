@@ -1,6 +1,8 @@
 /* test_ode.c — the integrator wrapper and the run path: a damped oscillator against its closed
  * form (Adams and BDF), the stiff Robertson problem against published reference values, frame
- * counts, channel subsets, step/sample limits, cancellation and solver failure. */
+ * counts, channel subsets, step/sample limits, cancellation and solver failure; the two-clock
+ * stream (statistics samples against the closed form and independent of the frames), and
+ * integrators reused from a workspace. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -9,6 +11,7 @@
 
 #include <cmocka.h>
 
+#include "steerlab/ode.h"
 #include "steerlab/params.h"
 #include "steerlab/result.h"
 #include "steerlab/run.h"
@@ -254,6 +257,159 @@ static void wall_limit_bounds(void **state)
     assert_int_equal(sl_run(&toy_model, p, &opt, NULL, metrics, &err), 0);
 }
 
+/* The two-clock stream on the oscillator x'' + 2ζω x' + ω² x = 0 (ω 2, ζ 0.1, x0 1): every
+ * statistics sample (at k/40 s, k = 10 … 200) within 1e-6 of the closed form; the samples are
+ * bit-identical whatever the frame rate and duration and whether anybody receives the frames
+ * (the steps do not depend on where frames fall); output() runs only for received frames. */
+typedef struct clock_rec {
+    double t[256], x[256];
+    size_t n;
+    long outputs;
+} clock_rec;
+
+static const double osc_p[TOY_NPARAMS] = {[TOY_OMEGA] = 2.0, [TOY_ZETA] = 0.1, [TOY_X0] = 1.0};
+
+static int rec_sample(double t, const double y[], void *user)
+{
+    clock_rec *r = user;
+    if (r->n < 256) {
+        r->t[r->n] = t;
+        r->x[r->n] = y[0];
+    }
+    r->n++;
+    return 0;
+}
+
+static int rec_output(double t, const double y[], double *values, void *user)
+{
+    clock_rec *r = user;
+    r->outputs++;
+    return toy_output(t, y, values, NULL);
+}
+
+static clock_rec *current_rec; /* the record the next stream_run writes to */
+
+/* A model run: the oscillator streamed with a statistics clock into current_rec. */
+static int stream_run(const double *p, const sl_run_options *opt, sl_frame_out *out,
+                      double *metrics, sl_error *err)
+{
+    (void)p;
+    (void)metrics;
+    sl_ode *ode = NULL;
+    double y[2] = {1, 0}, values[TOY_NCH];
+    int rc = sl_ode_create(&ode, 2, toy_rhs, (void *)osc_p, SL_ODE_ADAMS, 1e-9, 1e-12, err);
+    if (rc != 0)
+        return rc;
+    sl_ode_clock clock = {.rate_hz = 40, .first = 10, .last = 200, .sample = rec_sample,
+                          .user_data = current_rec};
+    rc = sl_ode_reset(ode, 0.0, y, opt, out, err);
+    if (rc == 0)
+        rc = sl_ode_stream_with_clock(ode, opt, rec_output, current_rec, &clock, y, values,
+                                      out, err);
+    sl_ode_destroy(ode);
+    return rc;
+}
+
+static void clock_independent_of_frames(void **state)
+{
+    (void)state;
+    sl_model m = toy_model;
+    m.run = stream_run;
+    static clock_rec ref, r;
+    const double rates[] = {20, 7, 1000, 40};
+    const double durations[] = {5, 1, 6.5, 0.2};
+    for (int c = 0; c < 8; c++) {
+        clock_rec *rec = c == 0 ? &ref : &r;
+        memset(rec, 0, sizeof *rec);
+        double p[TOY_NPARAMS];
+        sl_params_defaults(&toy_model, p);
+        current_rec = rec;
+        sl_run_options opt;
+        sl_run_options_init(&opt, &m);
+        opt.sample_rate_hz = rates[c % 4];
+        opt.duration_s = durations[c % 4];
+        sl_series s;
+        sl_series_init(&s, TOY_NCH);
+        sl_sink sink = sl_series_sink(&s);
+        double metrics[TOY_NMETRICS];
+        sl_error err;
+        int with_sink = c < 4;
+        assert_int_equal(sl_run(&m, p, &opt, with_sink ? &sink : NULL, metrics, &err), 0);
+        long frames = sl_frame_count(opt.duration_s, opt.sample_rate_hz);
+        assert_int_equal(rec->outputs, with_sink ? frames : 0);
+        assert_int_equal(rec->n, 191);
+        if (with_sink) {
+            assert_int_equal((long)s.len, frames);
+            for (size_t k = 0; k < s.len; k++) {
+                assert_true(s.t[k] == (double)k / opt.sample_rate_hz);
+                assert_true(fabs(s.values[k * TOY_NCH] - toy_exact(2.0, 0.1, 1.0, s.t[k])) <
+                            1e-6);
+            }
+        }
+        sl_series_free(&s);
+        for (size_t k = 0; k < rec->n; k++) {
+            assert_true(rec->t[k] == (double)(k + 10) / 40.0);
+            assert_true(fabs(rec->x[k] - toy_exact(2.0, 0.1, 1.0, rec->t[k])) < 1e-6);
+            if (c > 0 && memcmp(&rec->x[k], &ref.x[k], sizeof ref.x[k]) != 0)
+                fail_msg("sample %zu at %g Hz, %g s%s: %.17g, first run %.17g", k,
+                         opt.sample_rate_hz, opt.duration_s, with_sink ? "" : ", no sink",
+                         rec->x[k], ref.x[k]);
+        }
+    }
+}
+
+/* A reused integrator is the same as a new one: the maximum step a previous model set is
+ * cleared, the RHS and tolerances are the new caller's, and it is made once per kind. */
+static void workspace_reuse(void **state)
+{
+    (void)state;
+    sl_ode_ws *ws = NULL;
+    sl_error err;
+    assert_int_equal(sl_ode_ws_create(&ws, &err), 0);
+    long steps_fresh = 0;
+    double x_fresh = 0;
+    for (int round = 0; round < 4; round++) {
+        sl_ode *ode = NULL;
+        sl_ode_ws *from = round == 0 ? NULL : ws;
+        assert_int_equal(
+            sl_ode_acquire(&ode, from, 3, robertson, NULL, SL_ODE_BDF, 1e-8, 1e-14, &err), 0);
+        double y[3] = {1, 0, 0};
+        assert_int_equal(sl_ode_reset(ode, 0.0, y, NULL, NULL, &err), 0);
+        assert_int_equal(sl_ode_advance(ode, 40.0, y, &err), 0);
+        if (round == 0) {
+            steps_fresh = sl_ode_steps(ode);
+            x_fresh = y[0];
+        } else {
+            assert_int_equal(sl_ode_steps(ode), steps_fresh);
+            assert_memory_equal(&y[0], &x_fresh, sizeof x_fresh);
+        }
+        /* leave a tiny maximum step behind for the next user */
+        assert_int_equal(sl_ode_set_max_step(ode, 1e-3, &err), 0);
+        sl_ode_release(ode);
+        /* something else on the workspace in between: another size and method */
+        assert_int_equal(
+            sl_ode_acquire(&ode, ws, 1, failing_rhs, NULL, SL_ODE_ADAMS, 1e-6, 1e-9, &err), 0);
+        double z[1] = {1};
+        assert_int_equal(sl_ode_reset(ode, 0.0, z, NULL, NULL, &err), 0);
+        assert_int_equal(sl_ode_advance(ode, 1.0, z, &err), SL_ESOLVER);
+        sl_ode_release(ode);
+    }
+    /* Two held at once from one workspace are two integrators. */
+    sl_ode *a = NULL, *b = NULL;
+    assert_int_equal(sl_ode_acquire(&a, ws, 3, robertson, NULL, SL_ODE_BDF, 1e-8, 1e-14, &err),
+                     0);
+    assert_int_equal(sl_ode_acquire(&b, ws, 3, robertson, NULL, SL_ODE_BDF, 1e-8, 1e-14, &err),
+                     0);
+    assert_ptr_not_equal(a, b);
+    sl_ode_release(a);
+    sl_ode_release(b);
+    long created = 0, reused = 0;
+    sl_ode_ws_stats(ws, &created, &reused);
+    assert_int_equal(created, 3); /* Robertson's, the failing one, and the second Robertson */
+    assert_int_equal(reused, 6);  /* rounds 2–4 for both, then `a` */
+    sl_ode_ws_destroy(ws);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -261,7 +417,8 @@ int main(void)
         cmocka_unit_test(frame_counts),           cmocka_unit_test(channel_subset),
         cmocka_unit_test(limits),                 cmocka_unit_test(cancellation),
         cmocka_unit_test(solver_failure),         cmocka_unit_test(frame_contract),
-        cmocka_unit_test(wall_limit_bounds),
+        cmocka_unit_test(wall_limit_bounds),      cmocka_unit_test(clock_independent_of_frames),
+        cmocka_unit_test(workspace_reuse),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,6 +1,9 @@
 /* test_pool.c — lib/run/pool.c: every job runs exactly once on a worker index in range, a full
  * queue refuses at once (SL_EBUSY), submit_wait waits for room, wait_idle waits for the end,
- * destroy lets queued jobs finish, and the work really spreads over the workers. */
+ * destroy lets queued jobs finish, and the work really spreads over the workers; each worker
+ * has one integrator workspace of its own, which the ODE models reuse run after run with the
+ * same results as a run that makes its own integrators. */
+#include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stdatomic.h>
@@ -11,7 +14,10 @@
 
 #include <cmocka.h>
 
+#include "steerlab/params.h"
 #include "steerlab/pool.h"
+#include "steerlab/registry.h"
+#include "steerlab/run.h"
 
 #define NJOBS 2000
 
@@ -173,6 +179,122 @@ static void jobs_overlap(void **state)
     sl_pool_destroy(pool);
 }
 
+/* Workspaces: jobs note the workspace their worker got. */
+static sl_pool *ws_pool;
+static sl_ode_ws *seen_ws[NJOBS];
+static size_t seen_worker[NJOBS];
+
+static void ws_job(void *arg, size_t worker)
+{
+    job_arg *a = arg;
+    seen_ws[a->id] = sl_pool_ws(ws_pool, worker);
+    seen_worker[a->id] = worker;
+    if (sl_pool_ws(ws_pool, worker) != seen_ws[a->id]) /* the same on every call */
+        seen_ws[a->id] = NULL;
+}
+
+static void one_workspace_per_worker(void **state)
+{
+    (void)state;
+    reset();
+    assert_int_equal(sl_pool_create(&ws_pool, 3, 16, NULL), 0);
+    for (size_t i = 0; i < 300; i++)
+        assert_int_equal(sl_pool_submit_wait(ws_pool, ws_job, &args[i]), 0);
+    sl_pool_wait_idle(ws_pool);
+    sl_ode_ws *of_worker[3] = {NULL, NULL, NULL};
+    for (size_t i = 0; i < 300; i++) {
+        assert_non_null(seen_ws[i]);
+        size_t w = seen_worker[i];
+        assert_true(w < 3);
+        if (of_worker[w] == NULL)
+            of_worker[w] = seen_ws[i];
+        assert_ptr_equal(seen_ws[i], of_worker[w]); /* one workspace per worker */
+    }
+    for (size_t w = 0; w < 3; w++)
+        for (size_t v = w + 1; v < 3; v++)
+            if (of_worker[w] && of_worker[v])
+                assert_ptr_not_equal(of_worker[w], of_worker[v]);
+    assert_null(sl_pool_ws(ws_pool, 3)); /* out of range */
+    assert_null(sl_pool_ws(NULL, 0));
+    sl_pool_destroy(ws_pool);
+}
+
+/* Models on a worker's workspace: the same metrics, bit for bit, as with integrators made for
+ * the run (ws NULL), whatever ran on the workspace before; and the integrators are reused
+ * (made once per state count and method). The cases alternate models, inputs (stability has 4
+ * states with the kingpin torque input and 2 with the wheel angle) and parameters, so a reused
+ * integrator always follows a different problem. */
+typedef struct ws_case {
+    const char *model;
+    const char *set[2];
+    double duration;
+} ws_case;
+
+static const ws_case ws_cases[] = {
+    {"stability", {"caster_deg=5", NULL}, 2},
+    {"eps", {"speed_kph=40", NULL}, 0.5},
+    {"stability", {"input=wheel_angle", "speed_kph=120"}, 3},
+    {"returnability", {"speed_kph=10", NULL}, 0},
+    {"stability", {"caster_deg=7", "mass_kg=1800"}, 2},
+    {"eps", {"speed_kph=140", "variant=simplified"}, 0.5},
+    {"nibble", {"speed_mph=70", "duration_s=2.3"}, 1},
+    {"stability", {"input=wheel_angle", "speed_kph=60"}, 3},
+    {"returnability", {"speed_kph=20", NULL}, 0},
+    {"nibble", {"speed_mph=80", "duration_s=2.3"}, 1},
+};
+
+static int run_ws_case(const ws_case *c, sl_ode_ws *ws, double *metrics)
+{
+    const sl_model *m = sl_model_find(c->model);
+    assert_non_null(m);
+    double p[SL_MAX_PARAMS];
+    sl_params_defaults(m, p);
+    sl_error err;
+    for (size_t k = 0; k < 2 && c->set[k]; k++)
+        assert_int_equal(sl_params_set_assignment(m, p, c->set[k], &err), 0);
+    if (strcmp(c->model, "nibble") == 0)
+        assert_int_equal(sl_params_set_assignment(m, p, "warmup_s=0.2", &err), 0);
+    sl_run_options opt;
+    sl_run_options_init(&opt, m);
+    if (c->duration > 0)
+        opt.duration_s = c->duration;
+    opt.ws = ws;
+    int rc = sl_run(m, p, &opt, NULL, metrics, &err);
+    if (rc != 0)
+        print_message("%s: %s\n", c->model, err.message);
+    return rc;
+}
+
+static void workspace_runs_identical(void **state)
+{
+    (void)state;
+    sl_ode_ws *ws = NULL;
+    assert_int_equal(sl_ode_ws_create(&ws, NULL), 0);
+    long runs = 0;
+    for (int round = 0; round < 2; round++)
+        for (size_t i = 0; i < SL_COUNT(ws_cases); i++) {
+            double fresh[SL_MAX_METRICS], reused[SL_MAX_METRICS];
+            const sl_model *m = sl_model_find(ws_cases[i].model);
+            assert_int_equal(run_ws_case(&ws_cases[i], NULL, fresh), 0);
+            assert_int_equal(run_ws_case(&ws_cases[i], ws, reused), 0);
+            runs++;
+            for (size_t j = 0; j < m->nmetrics; j++) {
+                if (isnan(fresh[j]) && isnan(reused[j]))
+                    continue;
+                if (memcmp(&fresh[j], &reused[j], sizeof fresh[j]) != 0)
+                    fail_msg("%s case %zu: %s = %.17g on a fresh integrator, %.17g reused",
+                             ws_cases[i].model, i, m->metrics[j].name, fresh[j], reused[j]);
+            }
+        }
+    long created = -1, reused = -1;
+    sl_ode_ws_stats(ws, &created, &reused);
+    /* stability (4 and 2 states, Adams), eps (20, BDF), returnability (4, BDF), nibble */
+    assert_int_equal(created, 5);
+    assert_int_equal(reused, runs - created);
+    sl_ode_ws_destroy(ws);
+    sl_ode_ws_destroy(NULL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -181,6 +303,8 @@ int main(void)
         cmocka_unit_test(destroy_finishes_queued),
         cmocka_unit_test(bad_sizes),
         cmocka_unit_test(jobs_overlap),
+        cmocka_unit_test(one_workspace_per_worker),
+        cmocka_unit_test(workspace_runs_identical),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
