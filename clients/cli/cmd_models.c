@@ -1,4 +1,6 @@
-/* cmd_models.c — `steerlab models` and `steerlab describe`: the registry's tables. */
+/* cmd_models.c — `steerlab models` and `steerlab describe`: the registry's tables, as text,
+ * JSON, or the Markdown tables that lib/models/<name>.md carry between their GENERATED TABLES
+ * markers (lib/models/gen_docs.sh writes them; tests/cli/docs.sh checks them). */
 #include <stdio.h>
 #include <string.h>
 
@@ -59,13 +61,92 @@ static void print_quantities(const char *heading, const sl_quantity *q, size_t n
         printf("  %-32s %-10s %s\n", q[i].name, q[i].unit, q[i].doc);
 }
 
+/* One Markdown table cell: the text with '|' escaped (meanings write |x| for magnitudes). */
+static void md_cell(const char *text)
+{
+    fputs("| ", stdout);
+    for (const char *c = text ? text : ""; *c; c++) {
+        if (*c == '|')
+            fputc('\\', stdout);
+        fputc(*c, stdout);
+    }
+    fputc(' ', stdout);
+}
+
+/* A name cell: `name` in code style. */
+static void md_name(const char *name)
+{
+    printf("| `%s` ", name);
+}
+
+static void md_number(double v)
+{
+    char text[32];
+    snprintf(text, sizeof text, "%.10g", v);
+    md_cell(text);
+}
+
+static const char *kind_text(sl_param_kind k)
+{
+    return k == SL_INTEGER ? "integer" : k == SL_CHOICE ? "choice" : "real";
+}
+
+static void md_quantities(const char *heading, const sl_quantity *q, size_t n)
+{
+    printf("\n### %s\n\n| name | unit | meaning |\n|---|---|---|\n", heading);
+    for (size_t i = 0; i < n; i++) {
+        md_name(q[i].name);
+        md_cell(q[i].unit);
+        md_cell(q[i].doc);
+        puts("|");
+    }
+}
+
+/* The parameter, channel and metric tables as Markdown, nothing else: the block between the
+ * markers of lib/models/<name>.md. A choice's bounds are its option names. */
+static int describe_markdown(const sl_model *m)
+{
+    printf("### Parameters\n\n"
+           "| name | unit | kind | default | min | max | group | meaning |\n"
+           "|---|---|---|---|---|---|---|---|\n");
+    for (size_t i = 0; i < m->nparams; i++) {
+        const sl_param *p = &m->params[i];
+        md_name(p->name);
+        md_cell(p->unit);
+        md_cell(kind_text(p->kind));
+        if (p->kind == SL_CHOICE) {
+            printf("| `%s` ", sl_param_choice_name(p, p->def));
+            md_cell(""); /* min, max: the options below */
+            md_cell("");
+        } else {
+            md_number(p->def);
+            md_number(p->min);
+            md_number(p->max);
+        }
+        md_cell(p->group);
+        md_cell(p->doc);
+        if (p->kind == SL_CHOICE) {
+            fputs("(choices:", stdout);
+            for (size_t k = 0; p->choices[k]; k++)
+                printf("%s `%s`", k ? "," : "", p->choices[k]);
+            fputs(") ", stdout);
+        }
+        puts("|");
+    }
+    md_quantities("Channels", m->channels, m->nchannels);
+    md_quantities("Metrics", m->metrics, m->nmetrics);
+    return fflush(stdout) == 0 && !ferror(stdout) ? 0 : 1;
+}
+
 int cli_describe(int argc, char **argv)
 {
-    int json = 0;
+    int json = 0, markdown = 0;
     const char *name = NULL, *server = NULL;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--json") == 0)
             json = 1;
+        else if (strcmp(argv[i], "--markdown") == 0)
+            markdown = 1;
         else if (strcmp(argv[i], "--server") == 0 && i + 1 < argc)
             server = argv[++i];
         else if (argv[i][0] == '-' || name)
@@ -75,6 +156,9 @@ int cli_describe(int argc, char **argv)
     }
     if (name == NULL)
         return cli_usage("describe: which model? (steerlab models lists them)");
+    if (markdown && (json || server))
+        return cli_usage("describe: --markdown prints the local tables; it takes no --json or "
+                         "--server");
     if (server) {
         char path[256];
         snprintf(path, sizeof path, "/v1/models/%s", name);
@@ -88,6 +172,8 @@ int cli_describe(int argc, char **argv)
         sl_json_model(&b, m);
         return print_buf(&b);
     }
+    if (markdown)
+        return describe_markdown(m);
     printf("%s — %s\n\n%s\n\nSource: %s\n", m->name, m->title, m->doc, m->source);
     printf("\nParameters\n");
     for (size_t i = 0; i < m->nparams; i++) {

@@ -9,7 +9,7 @@
 static const char usage[] =
     "usage: steerlab COMMAND [ARGS]\n"
     "  models [--json] [--server URL]       list the models\n"
-    "  describe MODEL [--json] [--server URL]  parameter, channel and metric tables\n"
+    "  describe MODEL [--json|--markdown] [--server URL]  parameter, channel and metric tables\n"
     "  run MODEL [--set NAME=VALUE]... [--params FILE.json] [--json] [--series]\n"
     "            [--csv FILE] [--duration S] [--rate HZ] [--channels a,b,...]\n"
     "            [--server URL | --dds [--pace R]]\n"
