@@ -10,5 +10,5 @@ add_library(steerlab STATIC ${SL_LIB_SOURCES})
 target_include_directories(steerlab PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_link_libraries(steerlab
-  PRIVATE PkgConfig::CJSON PkgConfig::LAPACKE PkgConfig::FFTW PkgConfig::CMINPACK
+  PRIVATE PkgConfig::CJSON PkgConfig::LAPACKE lapack PkgConfig::FFTW PkgConfig::CMINPACK
   PUBLIC ${SL_SUNDIALS_LIBS} Threads::Threads m)
