@@ -220,6 +220,9 @@ static void job_main(void *arg, size_t worker)
     srv_job *job = arg;
     srv_jobs *jobs = job->jobs;
     const srv_job_output *o = &job->out;
+    /* The worker's integrators; a run done inline on an HTTP thread has none of its own
+     * (bounded-cost models use no integrator). */
+    job->req.opt.ws = worker == SRV_NOT_A_WORKER ? NULL : sl_pool_ws(jobs->app->pool, worker);
     sl_error err;
     sl_error_clear(&err);
     double metrics[SL_MAX_METRICS];
