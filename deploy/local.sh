@@ -5,6 +5,7 @@
 #   deploy/local.sh test    install missing packages, build with ASan+UBSan, run every test
 #   deploy/local.sh bench   install missing packages, build Release, run the benchmarks
 #   deploy/local.sh build   install missing packages, build Release only
+#   deploy/local.sh fuzz [HOURS]  run the libFuzzer harnesses for HOURS (default 1) each
 #
 # Re-running is fast: packages already installed are not touched, builds are incremental.
 # Run as root (apt-get) or with the packages already present.
@@ -21,6 +22,7 @@ packages=(
   libcurl4-openssl-dev curl jq bc wrk procps
   libfastrtps-dev fastddsgen
   chromium fonts-dejavu-core
+  clang libclang-rt-14-dev
 )
 
 install_missing() {
@@ -64,6 +66,12 @@ case "${1:-}" in
     export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
     export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
     ctest --test-dir build/asan --output-on-failure -j"$jobs" --timeout 600
+    # libFuzzer on the request and sweep-spec parsers, bounded (SL_FUZZ_SECONDS per harness)
+    tests/fuzz/run.sh "${SL_FUZZ_SECONDS:-60}" build/fuzz
+    ;;
+  fuzz)
+    install_missing
+    tests/fuzz/run.sh "$(( ${2:-1} * 3600 ))" build/fuzz
     ;;
   bench)
     install_missing
@@ -71,7 +79,7 @@ case "${1:-}" in
     cmake --build build/release --target bench
     ;;
   *)
-    echo "usage: deploy/local.sh run|test|bench|build" >&2
+    echo "usage: deploy/local.sh run|test|bench|build|fuzz [HOURS]" >&2
     exit 2
     ;;
 esac
