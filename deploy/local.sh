@@ -19,7 +19,7 @@ packages=(
   build-essential cmake pkg-config
   libcjson-dev libmicrohttpd-dev libsundials-dev liblapacke-dev libfftw3-dev
   libcminpack-dev libcmocka-dev libdouble-conversion-dev cyclonedds-dev cyclonedds-tools
-  libcurl4-openssl-dev curl jq bc wrk procps
+  libcurl4-openssl-dev curl jq bc wrk procps openssl
   libfastrtps-dev fastddsgen
   chromium fonts-dejavu-core
   clang libclang-rt-14-dev

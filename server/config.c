@@ -81,6 +81,10 @@ static const row rows[] = {
     {"--inline-budget", "STEERLABD_INLINE_BUDGET", K_REAL, F(inline_budget_s), "0.002", 0, 0.1,
      "seconds of declared cost (frames x the model's frame_cost_s) up to which a run of a "
      "bounded-cost model is done on the HTTP thread, without the worker hand-off (0: never)"},
+    {"--tls-cert", "STEERLABD_TLS_CERT", K_STR, S(tls_cert), "", 0, 0,
+     "PEM certificate (chain) file: serve HTTPS through libmicrohttpd's GnuTLS (with --tls-key)"},
+    {"--tls-key", "STEERLABD_TLS_KEY", K_STR, S(tls_key), "", 0, 0,
+     "PEM private key file of --tls-cert"},
     {"--cors-origins", "STEERLABD_CORS_ORIGINS", K_STR, S(cors_origins), "", 0, 0,
      "comma-separated origins allowed to call the API from a browser, * for any"},
     {"--log-level", "STEERLABD_LOG_LEVEL", K_LEVEL, F(log_level), "info", 0, 3,
@@ -280,6 +284,11 @@ int srv_config_load(srv_config *c, int argc, char **argv)
     }
     if (c->max_series_samples > c->max_samples)
         c->max_series_samples = c->max_samples;
+    if (!c->tls_cert[0] != !c->tls_key[0]) {
+        fprintf(stderr, "steerlabd: --tls-cert and --tls-key go together (got only %s)\n",
+                c->tls_cert[0] ? "--tls-cert" : "--tls-key");
+        return -1;
+    }
     return 0;
 }
 

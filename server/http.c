@@ -46,6 +46,7 @@ struct srv_http {
     sresp *streams;                /* lock: open streaming responses */
     size_t nstreams;               /* lock */
     size_t ndeferred;              /* lock: deferred exchanges not completed yet */
+    char *tls_cert, *tls_key;      /* constant: PEM texts, kept while the daemon runs */
 };
 
 struct srv_ex {
@@ -495,6 +496,35 @@ static void mhd_logger(void *cls, const char *fmt, va_list ap)
     srv_log(SRV_LOG_WARN, "libmicrohttpd", "detail=%s", srv_log_quote(q, sizeof q, msg));
 }
 
+/* A whole small file as a NUL-terminated string (PEM), or NULL. */
+static char *read_text_file(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL)
+        return NULL;
+    char *text = NULL;
+    size_t len = 0, cap = 0;
+    char chunk[4096];
+    size_t n;
+    while ((n = fread(chunk, 1, sizeof chunk, f)) > 0 && len + n < (1u << 20)) {
+        if (len + n + 1 > cap) {
+            cap = (len + n + 1) * 2;
+            char *t = realloc(text, cap);
+            if (t == NULL) {
+                free(text);
+                fclose(f);
+                return NULL;
+            }
+            text = t;
+        }
+        memcpy(text + len, chunk, n);
+        len += n;
+        text[len] = '\0';
+    }
+    fclose(f);
+    return text;
+}
+
 int srv_http_start(srv_app *app)
 {
     const srv_config *c = app->cfg;
@@ -514,8 +544,28 @@ int srv_http_start(srv_app *app)
     }
     unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL |
                      MHD_ALLOW_SUSPEND_RESUME | MHD_USE_ERROR_LOG;
+    /* HTTPS: libmicrohttpd's GnuTLS support, the key and certificate from PEM files. */
+    struct MHD_OptionItem tls[3] = {{MHD_OPTION_END, 0, NULL}};
+    if (c->tls_cert[0]) {
+        if (MHD_is_feature_supported(MHD_FEATURE_TLS) != MHD_YES) {
+            srv_log(SRV_LOG_ERROR, "startup_failed", "what=tls reason=\"this libmicrohttpd has "
+                    "no TLS support\"");
+            return -1;
+        }
+        h->tls_cert = read_text_file(c->tls_cert);
+        h->tls_key = read_text_file(c->tls_key);
+        if (h->tls_cert == NULL || h->tls_key == NULL) {
+            srv_log(SRV_LOG_ERROR, "startup_failed", "what=tls reason=\"cannot read %s\"",
+                    h->tls_cert == NULL ? c->tls_cert : c->tls_key);
+            return -1;
+        }
+        flags |= MHD_USE_TLS;
+        tls[0] = (struct MHD_OptionItem){MHD_OPTION_HTTPS_MEM_CERT, 0, h->tls_cert};
+        tls[1] = (struct MHD_OptionItem){MHD_OPTION_HTTPS_MEM_KEY, 0, h->tls_key};
+    }
     h->daemon = MHD_start_daemon(
         flags, (uint16_t)c->port, NULL, NULL, on_access, app,
+        MHD_OPTION_ARRAY, tls,
         MHD_OPTION_EXTERNAL_LOGGER, mhd_logger, NULL, /* first, so every message goes there */
         MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&sa,
         MHD_OPTION_THREAD_POOL_SIZE, (unsigned)c->http_threads,
@@ -553,6 +603,8 @@ void srv_http_stop(srv_app *app)
         MHD_stop_daemon(h->daemon);
     }
     pthread_mutex_destroy(&h->lock);
+    free(h->tls_cert);
+    free(h->tls_key);
     free(h);
     app->http = NULL;
 }

@@ -35,6 +35,8 @@ typedef struct srv_config {
     double grace_s;            /* on SIGTERM: time running jobs get before they are canceled */
     size_t keep_jobs;          /* finished runs kept for GET /v1/runs/{id} */
     double inline_budget_s;    /* bounded-cost runs up to this cost run on the HTTP thread */
+    char tls_cert[256];        /* PEM certificate (chain) file: serve HTTPS; "" for HTTP */
+    char tls_key[256];         /* PEM private key file of tls_cert */
     char cors_origins[512];    /* comma-separated allowed origins, "*" for any, "" for none */
     int log_level;             /* SRV_LOG_… */
     int dds_domain;            /* DDS domain id */

@@ -1,6 +1,7 @@
 /* http_client.c — libcurl glue for `--server URL`. One easy handle per request: the CLI sends
  * one request per invocation, so connection reuse would buy nothing. */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cjson/cJSON.h>
@@ -38,6 +39,11 @@ int cli_http(const char *method, const char *base_url, const char *path, const c
     curl_easy_setopt(curl, CURLOPT_ERRORBUFFER, errbuf);
     curl_easy_setopt(curl, CURLOPT_NOSIGNAL, 1L);
     curl_easy_setopt(curl, CURLOPT_CONNECTTIMEOUT, 10L);
+    /* HTTPS to a daemon with its own (e.g. self-signed) certificate: STEERLAB_CA_BUNDLE names
+     * the PEM file to trust; verification stays on. */
+    const char *ca = getenv("STEERLAB_CA_BUNDLE");
+    if (ca && ca[0])
+        curl_easy_setopt(curl, CURLOPT_CAINFO, ca);
     /* A run may take long, a stalled daemon must not hang the CLI forever: give up when less
      * than 1 byte/s arrives for 600 s (the daemon's default wall-time limit is lower). */
     curl_easy_setopt(curl, CURLOPT_LOW_SPEED_LIMIT, 1L);
