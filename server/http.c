@@ -71,6 +71,7 @@ struct srv_ex {
     pthread_mutex_t lock;          /* guards woken, suspended (deferred replies) */
     int deferred, woken, suspended;
     int counted;                   /* HTTP thread: counted in srv_http.ndeferred */
+    char user[64];                 /* HTTP thread: the token's name, "" without tokens */
     srv_resume_fn resume;
     void *resume_arg;
 };
@@ -271,6 +272,13 @@ size_t srv_http_pending(const srv_app *app)
     pthread_mutex_unlock(&h->lock);
     return n;
 }
+
+void srv_ex_set_user(srv_ex *ex, const char *name)
+{
+    snprintf(ex->user, sizeof ex->user, "%s", name ? name : "");
+}
+
+const char *srv_ex_user(const srv_ex *ex) { return ex->user; }
 
 /* ---- deferred replies ---- */
 

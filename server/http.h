@@ -39,6 +39,9 @@ const char *srv_ex_body(const srv_ex *ex, size_t *len);
 /* Path captures ({name} segments), set by the router. */
 void srv_ex_set_route(srv_ex *ex, const char *route, const char *const *args, size_t nargs);
 const char *srv_ex_arg(const srv_ex *ex, size_t i);
+/* Who asked: the bearer token's name (routes.c sets it), "" without tokens. */
+void srv_ex_set_user(srv_ex *ex, const char *name);
+const char *srv_ex_user(const srv_ex *ex);
 
 /* Response. Headers added before the reply go out with it (at most 8). */
 void srv_ex_add_header(srv_ex *ex, const char *name, const char *value);

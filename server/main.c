@@ -19,6 +19,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "auth.h"
 #include "config.h"
 #include "http.h"
 #include "jobs.h"
@@ -155,7 +156,17 @@ int main(int argc, char **argv)
     pthread_sigmask(SIG_BLOCK, &sigs, NULL);
     signal(SIGPIPE, SIG_IGN);
 
-    srv_app app = {.cfg = &cfg};
+    /* Tokens: required on any address but loopback, unless explicitly waived. */
+    srv_auth *auth = NULL;
+    if (cfg.tokens_file[0] && srv_auth_load(cfg.tokens_file, &auth) != 0)
+        return 2;
+    if (auth == NULL && strncmp(cfg.listen_host, "127.", 4) != 0 && !cfg.insecure_no_auth) {
+        fprintf(stderr, "steerlabd: --listen %s is not a loopback address: give --tokens FILE "
+                "(or --insecure-no-auth to serve it to anyone)\n", cfg.listen_host);
+        return 2;
+    }
+
+    srv_app app = {.cfg = &cfg, .auth = auth};
     atomic_init(&app.stopping, 0);
     sl_error err;
     sl_error_clear(&err);
@@ -244,6 +255,7 @@ err_jobs:
 err_pool:
     srv_metrics_destroy(app.metrics);
 err_metrics:
+    srv_auth_destroy(auth);
     if (status == 0)
         srv_log(SRV_LOG_INFO, "stopped", "after_s=%.3f", srv_now() - t_stop);
     return status;

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "auth.h"
 #include "config.h"
 #include "dashboard.h"
 #include "http.h"
@@ -41,39 +42,53 @@ static void delete_sweep(srv_app *app, srv_ex *ex);
  *   path     pattern; a `{name}` segment matches any one segment, passed as argument 0, 1, …
  *   handler  answers the exchange, at once or deferred (http.h)
  *   doc      one line for GET /v1 and the README
+ *   scope    with --tokens, the token scope it needs (auth.h): read for GET, run for POST and
+ *            DELETE; public (the default 0) only for the dashboard page and /healthz
  * Ends with { .path = NULL }. */
 static const struct route {
     const char *method;
     const char *path;
     srv_handler handler;
     const char *doc;
+    int scope;
 } routes[] = {
     {.method = "GET", .path = "/", .handler = get_dashboard,
      .doc = "the dashboard: a web page to pick a model, set its parameters, run and plot it"},
-    {.method = "GET", .path = "/v1", .handler = get_index, .doc = "this index of routes"},
+    {.method = "GET", .path = "/v1", .handler = get_index, .doc = "this index of routes",
+     .scope = SRV_SCOPE_READ},
     {.method = "GET", .path = "/healthz", .handler = get_healthz,
      .doc = "liveness and load: workers, queue, streams (503 while stopping)"},
     {.method = "GET", .path = "/metrics", .handler = get_metrics,
-     .doc = "Prometheus text: requests, jobs by state, queue, workers, run durations, frames"},
+     .doc = "Prometheus text: requests, jobs by state, queue, workers, run durations, frames",
+     .scope = SRV_SCOPE_READ},
     {.method = "GET", .path = "/v1/config", .handler = get_config,
-     .doc = "the effective configuration: every option of steerlabd --help with its value"},
+     .doc = "the effective configuration: every option of steerlabd --help with its value",
+     .scope = SRV_SCOPE_READ},
     {.method = "GET", .path = "/v1/models", .handler = get_models,
-     .doc = "every registered model with its parameter, channel and metric tables"},
+     .doc = "every registered model with its parameter, channel and metric tables",
+     .scope = SRV_SCOPE_READ},
     {.method = "GET", .path = "/v1/models/{name}", .handler = get_model,
-     .doc = "one model's tables"},
+     .doc = "one model's tables",
+     .scope = SRV_SCOPE_READ},
     {.method = "POST", .path = "/v1/runs", .handler = post_run,
      .doc = "run a model: result document, or a stream with Accept: application/x-ndjson | "
-            "text/event-stream; ?wait=false answers 202 at once"},
+            "text/event-stream; ?wait=false answers 202 at once",
+     .scope = SRV_SCOPE_RUN},
     {.method = "GET", .path = "/v1/runs/{id}", .handler = get_run,
-     .doc = "a run's state, timing and (when done) result"},
+     .doc = "a run's state, timing and (when done) result",
+     .scope = SRV_SCOPE_READ},
     {.method = "DELETE", .path = "/v1/runs/{id}", .handler = delete_run,
-     .doc = "cancel a queued or running run"},
+     .doc = "cancel a queued or running run",
+     .scope = SRV_SCOPE_RUN},
     {.method = "POST", .path = "/v1/sweeps", .handler = post_sweep,
-     .doc = "start a sweep over a design of experiments (202)"},
+     .doc = "start a sweep over a design of experiments (202)",
+     .scope = SRV_SCOPE_RUN},
     {.method = "GET", .path = "/v1/sweeps/{id}", .handler = get_sweep,
-     .doc = "progress, cases, analyses; ?format=csv[&table=analyses]"},
+     .doc = "progress, cases, analyses; ?format=csv[&table=analyses]",
+     .scope = SRV_SCOPE_READ},
     {.method = "DELETE", .path = "/v1/sweeps/{id}", .handler = delete_sweep,
-     .doc = "cancel a sweep"},
+     .doc = "cancel a sweep",
+     .scope = SRV_SCOPE_RUN},
     {.path = NULL},
 };
 
@@ -127,6 +142,64 @@ const char *srv_route_allow(const char *path, char *buf, size_t n)
     return buf;
 }
 
+/* The Host header against --allowed-hosts, or by default the listen address (and on
+ * loopback localhost, 127.0.0.1 and [::1]), each with or without the port: a page on another
+ * site that makes its own name resolve to 127.0.0.1 (DNS rebinding) sends its own Host. */
+static int host_allowed(const srv_app *app, const char *host)
+{
+    const srv_config *c = app->cfg;
+    char list[640];
+    if (c->allowed_hosts[0])
+        snprintf(list, sizeof list, "%s", c->allowed_hosts);
+    else if (strncmp(c->listen_host, "127.", 4) == 0)
+        snprintf(list, sizeof list, "%s,localhost,127.0.0.1,[::1]", c->listen_host);
+    else
+        return 1; /* a public address: a proxy's or a cluster's names, unknown here */
+    if (strcmp(list, "*") == 0)
+        return 1;
+    if (host == NULL)
+        return 0;
+    size_t hlen = host[0] == '[' ? strcspn(host, "]") + 1 : strcspn(host, ":");
+    if (hlen > strlen(host))
+        return 0;
+    char port[16];
+    snprintf(port, sizeof port, ":%u", srv_http_port(app));
+    if (host[hlen] && strcmp(host + hlen, port) != 0) /* a port, when given, must be ours */
+        return 0;
+    for (char *save = NULL, *h = strtok_r(list, ",", &save); h; h = strtok_r(NULL, ",", &save)) {
+        while (*h == ' ')
+            h++;
+        if (strlen(h) == hlen && strncmp(h, host, hlen) == 0)
+            return 1;
+    }
+    return 0;
+}
+
+/* With --tokens: 401 without a valid bearer token, 403 without the route's scope; the
+ * token's name becomes the exchange's user (the owner of what it starts). */
+static int authorize(srv_app *app, srv_ex *ex, int scope)
+{
+    if (app->auth == NULL || scope == SRV_SCOPE_PUBLIC)
+        return 1;
+    int known = 0;
+    const char *who = srv_auth_check(app->auth, srv_ex_header(ex, "Authorization"), scope,
+                                     &known);
+    if (who) {
+        srv_ex_set_user(ex, who);
+        return 1;
+    }
+    if (!known) {
+        srv_ex_add_header(ex, "WWW-Authenticate", "Bearer realm=\"steerlabd\"");
+        srv_ex_reply_status(ex, 401, "unauthorized", "Authorization",
+                            "a valid bearer token is required (Authorization: Bearer TOKEN)");
+    } else {
+        srv_ex_reply_status(ex, 403, "forbidden", "Authorization",
+                            "this token lacks the '%s' scope", scope == SRV_SCOPE_RUN ? "run"
+                                                                                  : "read");
+    }
+    return 0;
+}
+
 void srv_route(srv_app *app, srv_ex *ex)
 {
     const char *method = srv_ex_method(ex);
@@ -136,12 +209,19 @@ void srv_route(srv_app *app, srv_ex *ex)
     const char *args[SRV_MAX_ARGS];
     size_t nargs;
     const struct route *found = NULL;
+    if (!host_allowed(app, srv_ex_header(ex, "Host"))) {
+        srv_ex_reply_status(ex, 421, "parse_error", "Host",
+                            "this server does not serve Host '%s' (see --allowed-hosts)",
+                            srv_ex_header(ex, "Host") ? srv_ex_header(ex, "Host") : "");
+        return;
+    }
     for (const struct route *r = routes; r->path; r++)
         if (match(r->path, path, tmp, sizeof tmp, args, &nargs)) {
             found = r;
             if (strcmp(r->method, want) == 0) {
                 srv_ex_set_route(ex, r->path, args, nargs);
-                r->handler(app, ex);
+                if (authorize(app, ex, r->scope))
+                    r->handler(app, ex);
                 return;
             }
         }
@@ -190,7 +270,9 @@ static void get_dashboard(srv_app *app, srv_ex *ex)
     srv_ex_add_header(ex, "Cache-Control", "no-cache");
     srv_ex_add_header(ex, "Content-Security-Policy",
                       "default-src 'none'; script-src 'unsafe-inline'; style-src 'unsafe-inline'; "
-                      "connect-src 'self'; img-src data:; base-uri 'none'; form-action 'none'");
+                      "connect-src 'self'; img-src data:; base-uri 'none'; form-action 'none'; "
+                      "frame-ancestors 'none'");
+    srv_ex_add_header(ex, "X-Frame-Options", "DENY"); /* no framing (clickjacking) */
     srv_ex_reply(ex, 200, "text/html; charset=utf-8", &b);
 }
 
@@ -324,6 +406,7 @@ static void post_run(srv_app *app, srv_ex *ex)
         srv_ex_reply_error(ex, &err);
         return;
     }
+    snprintf(req.client, sizeof req.client, "%s", srv_ex_user(ex));
     srv_job *job = NULL;
     srv_job_output o;
     int format = stream_format(srv_ex_header(ex, "Accept"));
@@ -383,9 +466,19 @@ static void post_run(srv_app *app, srv_ex *ex)
         srv_ex_defer(ex, run_finished, job);
 }
 
+/* Another token's run is answered like one that does not exist. */
+static int owned(const srv_app *app, const srv_ex *ex, const char *owner)
+{
+    return app->auth == NULL || strcmp(owner, srv_ex_user(ex)) == 0;
+}
+
 static srv_job *find_run(srv_app *app, srv_ex *ex)
 {
     srv_job *job = srv_jobs_find(app->jobs, srv_ex_arg(ex, 0));
+    if (job && !owned(app, ex, srv_job_request(job)->client)) {
+        srv_job_unref(job);
+        job = NULL;
+    }
     if (job == NULL) {
         sl_error err;
         sl_error_set(&err, SL_ENOTFOUND, "id", "no run '%s' (finished runs are kept until %zu "
@@ -432,6 +525,7 @@ static void post_sweep(srv_app *app, srv_ex *ex)
         srv_ex_reply_error(ex, &err);
         return;
     }
+    srv_sweep_set_owner(sw, srv_ex_user(ex));
     char loc[64];
     snprintf(loc, sizeof loc, "/v1/sweeps/%s", srv_sweep_id(sw));
     srv_ex_add_header(ex, "Location", loc);
@@ -462,6 +556,10 @@ static void show_sweep(srv_app *app, srv_ex *ex, int cancel)
         return;
     }
     srv_sweep *sw = srv_sweeps_find(app->sweeps, srv_ex_arg(ex, 0));
+    if (sw && !owned(app, ex, srv_sweep_owner(sw))) {
+        srv_sweep_unref(sw);
+        sw = NULL;
+    }
     if (sw == NULL) {
         srv_ex_reply_status(ex, 404, "not_found", "id", "no sweep '%s' (ended sweeps are kept "
                             "until 100 newer ones exist)", srv_ex_arg(ex, 0));

@@ -37,6 +37,10 @@ typedef struct srv_config {
     double inline_budget_s;    /* bounded-cost runs up to this cost run on the HTTP thread */
     char tls_cert[256];        /* PEM certificate (chain) file: serve HTTPS; "" for HTTP */
     char tls_key[256];         /* PEM private key file of tls_cert */
+    char tokens_file[256];     /* bearer token file (auth.h); "" for none */
+    int insecure_no_auth;      /* allow a non-loopback listen address without tokens */
+    char allowed_hosts[512];   /* Host header values served ("" = the listen address and, on
+                                  loopback, localhost/127.0.0.1/[::1] with the port) */
     char cors_origins[512];    /* comma-separated allowed origins, "*" for any, "" for none */
     int log_level;             /* SRV_LOG_… */
     int dds_domain;            /* DDS domain id */
@@ -48,6 +52,7 @@ typedef struct srv_jobs srv_jobs;
 typedef struct srv_sweeps srv_sweeps;
 typedef struct srv_metrics srv_metrics;
 typedef struct srv_http srv_http;
+typedef struct srv_auth srv_auth;
 
 /* What every module sees. Pointers are constant after start-up. */
 typedef struct srv_app {
@@ -57,6 +62,7 @@ typedef struct srv_app {
     srv_sweeps *sweeps;   /* NULL when the sweep executor is not built */
     srv_metrics *metrics;
     srv_http *http;
+    srv_auth *auth;       /* NULL: no tokens (loopback, or --insecure-no-auth) */
     const char *dds;      /* constant: DDS state for /healthz ("not_built", "off", "domain=0") */
     atomic_int stopping;  /* raised on SIGTERM/SIGINT: new work is refused with 503 */
 } srv_app;

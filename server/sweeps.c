@@ -22,6 +22,7 @@ struct srv_sweep {
     unsigned long num;          /* constant */
     char id[24];                /* constant: "s-<num>" */
     char tag[TAG_LEN];          /* constant: the starting interface's key, "" when none */
+    char started_by[64];        /* set once right after start: who started it */
     sl_sweep *sw;               /* constant */
     srv_sweeps *owner;          /* constant */
     int refs;                   /* owner->lock */
@@ -219,6 +220,11 @@ void srv_sweep_unref(srv_sweep *e)
 
 const char *srv_sweep_id(const srv_sweep *e) { return e->id; }
 const char *srv_sweep_tag(const srv_sweep *e) { return e->tag; }
+const char *srv_sweep_owner(const srv_sweep *e) { return e->started_by; }
+void srv_sweep_set_owner(srv_sweep *e, const char *owner)
+{
+    snprintf(e->started_by, sizeof e->started_by, "%s", owner ? owner : "");
+}
 sl_sweep *srv_sweep_exec(srv_sweep *e) { return e->sw; }
 void srv_sweep_cancel(srv_sweep *e) { sl_sweep_cancel(e->sw); }
 

@@ -27,6 +27,10 @@ srv_sweep *srv_sweeps_find(srv_sweeps *sweeps, const char *id);
 void srv_sweep_unref(srv_sweep *sw);
 const char *srv_sweep_id(const srv_sweep *sw);
 const char *srv_sweep_tag(const srv_sweep *sw); /* "" when none */
+/* Who started it (the token's name; "" without tokens): set by the starting interface right
+ * after srv_sweeps_start, before the id is handed out. */
+void srv_sweep_set_owner(srv_sweep *sw, const char *owner);
+const char *srv_sweep_owner(const srv_sweep *sw);
 /* The executor's sweep: progress, cases, documents (steerlab/sweep.h). */
 sl_sweep *srv_sweep_exec(srv_sweep *sw);
 void srv_sweep_cancel(srv_sweep *sw);
