@@ -42,6 +42,10 @@ endforeach()
 
 enable_testing()
 
+# Install layout (bin/, lib/, include/, share/man/); the git revision for --version is looked
+# up at build time (clients/cli/version.cmake).
+include(GNUInstallDirs)
+
 add_subdirectory(lib)
 if(SL_DDS)
   add_subdirectory(idl)
@@ -70,6 +74,13 @@ if(SL_DDS)
   endif()
 endif()
 add_subdirectory(tests)
+
+# cmake --install: the two programs and their man pages (the library installs from lib/).
+install(TARGETS steerlab_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET steerlabd)
+  install(TARGETS steerlabd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+install(FILES docs/man/steerlab.1 docs/man/steerlabd.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 
 # `cmake --build build --target bench` builds and runs every benchmark, printing figures.
 add_custom_target(bench)

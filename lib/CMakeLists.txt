@@ -6,9 +6,51 @@ file(GLOB SL_LIB_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/models/*.c
   ${CMAKE_CURRENT_SOURCE_DIR}/doe/*.c
   ${CMAKE_CURRENT_SOURCE_DIR}/run/*.c)
-add_library(steerlab STATIC ${SL_LIB_SOURCES})
-target_include_directories(steerlab PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
+
+# The sources compile once, position-independent, into an object library; the static library
+# (what the programs and tests link) and the shared one (installed for users) are both made
+# from those objects, so the shared variant costs one link, not a second compile.
+add_library(steerlab_objects OBJECT ${SL_LIB_SOURCES})
+set_target_properties(steerlab_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(steerlab_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
+target_link_libraries(steerlab_objects
+  PRIVATE PkgConfig::CJSON PkgConfig::LAPACKE PkgConfig::FFTW PkgConfig::CMINPACK)
+
+add_library(steerlab STATIC $<TARGET_OBJECTS:steerlab_objects>)
+target_include_directories(steerlab PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(steerlab
   PRIVATE PkgConfig::CJSON PkgConfig::LAPACKE PkgConfig::FFTW PkgConfig::CMINPACK
   PUBLIC ${SL_SUNDIALS_LIBS} Threads::Threads m)
+
+add_library(steerlab_shared SHARED $<TARGET_OBJECTS:steerlab_objects>)
+set_target_properties(steerlab_shared PROPERTIES OUTPUT_NAME steerlab
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(steerlab_shared PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(steerlab_shared
+  PRIVATE PkgConfig::CJSON PkgConfig::LAPACKE PkgConfig::FFTW PkgConfig::CMINPACK
+          ${SL_SUNDIALS_LIBS} Threads::Threads m)
+
+# Install: headers, both libraries and steerlab.pc (docs/install.md). The .pc file is written
+# at install time so it names the prefix actually installed to (cmake --install --prefix P).
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/steerlab
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(TARGETS steerlab steerlab_shared
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+set(SL_PC_SUNDIALS "")
+foreach(lib sundials_cvode sundials_nvecserial sundials_sunmatrixdense sundials_sunlinsoldense)
+  string(APPEND SL_PC_SUNDIALS " -l${lib}")
+endforeach()
+# The prefix stays a placeholder until install time.
+set(SL_PC_PREFIX "@CMAKE_INSTALL_PREFIX@")
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/steerlab.pc.in
+               ${CMAKE_CURRENT_BINARY_DIR}/steerlab.pc.tmpl @ONLY)
+install(CODE "configure_file(\"${CMAKE_CURRENT_BINARY_DIR}/steerlab.pc.tmpl\"
+                             \"${CMAKE_CURRENT_BINARY_DIR}/steerlab.pc\" @ONLY)")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/steerlab.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

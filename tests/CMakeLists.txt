@@ -1,6 +1,7 @@
 # Tests: every tests/unit/test_*.c is a cmocka program and a ctest; tests/cli/*.sh,
 # tests/api/*.sh and tests/browser/*.sh (the dashboard in headless Chromium) drive the built
-# binaries (black box).
+# binaries (black box); tests/install/*.sh installs and builds against the library,
+# tests/python/*.sh drives the Python client against a live steerlabd.
 file(GLOB SL_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.c)
 foreach(src ${SL_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -14,14 +15,16 @@ endforeach()
 
 file(GLOB SL_SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh
                                             ${CMAKE_CURRENT_SOURCE_DIR}/api/*.sh
-                                            ${CMAKE_CURRENT_SOURCE_DIR}/browser/*.sh)
+                                            ${CMAKE_CURRENT_SOURCE_DIR}/browser/*.sh
+                                            ${CMAKE_CURRENT_SOURCE_DIR}/install/*.sh
+                                            ${CMAKE_CURRENT_SOURCE_DIR}/python/*.sh)
 foreach(script ${SL_SCRIPT_TESTS})
   get_filename_component(name ${script} NAME_WE)
   get_filename_component(dir ${script} DIRECTORY)
   get_filename_component(kind ${dir} NAME)
   add_test(NAME ${kind}.${name} COMMAND bash ${script})
   set_tests_properties(${kind}.${name} PROPERTIES TIMEOUT 300
-    ENVIRONMENT "STEERLAB=$<TARGET_FILE:steerlab_cli>;BUILD_DIR=${PROJECT_BINARY_DIR};SOURCE_DIR=${PROJECT_SOURCE_DIR};$<$<TARGET_EXISTS:steerlabd>:STEERLABD=$<TARGET_FILE:steerlabd>>")
+    ENVIRONMENT "STEERLAB=$<TARGET_FILE:steerlab_cli>;BUILD_DIR=${PROJECT_BINARY_DIR};SOURCE_DIR=${PROJECT_SOURCE_DIR};SL_SANITIZE=$<IF:$<BOOL:${SL_SANITIZE}>,ON,OFF>;$<$<TARGET_EXISTS:steerlabd>:STEERLABD=$<TARGET_FILE:steerlabd>>")
 endforeach()
 
 if(SL_DDS)

@@ -1,6 +1,16 @@
 pkg_check_modules(CURL REQUIRED IMPORTED_TARGET libcurl)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 file(GLOB SL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 add_executable(steerlab_cli ${SL_CLI_SOURCES})
 set_target_properties(steerlab_cli PROPERTIES OUTPUT_NAME steerlab)
-# cJSON here only to read a daemon's error document in --server mode.
-target_link_libraries(steerlab_cli PRIVATE steerlab PkgConfig::CURL PkgConfig::CJSON)
+# cJSON here only to read a daemon's error document in --server mode; matio for --mat.
+target_link_libraries(steerlab_cli PRIVATE steerlab PkgConfig::CURL PkgConfig::CJSON
+                                           PkgConfig::MATIO)
+
+# sl_version.h (SL_VERSION, SL_GIT_REVISION) for --version, refreshed at every build.
+add_custom_target(steerlab_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/sl_version.h -P ${CMAKE_CURRENT_SOURCE_DIR}/version.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/sl_version.h VERBATIM)
+add_dependencies(steerlab_cli steerlab_version)
+target_include_directories(steerlab_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR})

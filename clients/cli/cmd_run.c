@@ -11,6 +11,7 @@
 #include "cli.h"
 #include "cli_dds.h" /* DDS hook */
 #include "http_client.h"
+#include "mat_out.h" /* --mat */
 #include "steerlab/json.h"
 #include "steerlab/params.h"
 #include "steerlab/registry.h"
@@ -165,6 +166,7 @@ int cli_run(int argc, char **argv)
     int dds = 0;      /* DDS hook: --dds (cmd_run_dds.c) */
     double pace = 0;  /* DDS hook: --pace R with --dds */
     const char *csv_path = NULL;
+    const char *mat_path = NULL; /* --mat FILE (mat_out.c) */
     const char *server = NULL;
     sl_params_defaults(m, req->params);
     sl_run_options_init(&req->opt, m);
@@ -193,7 +195,8 @@ int cli_run(int argc, char **argv)
         int takes_value = strcmp(a, "--set") == 0 || strcmp(a, "--params") == 0 ||
                           strcmp(a, "--csv") == 0 || strcmp(a, "--duration") == 0 ||
                           strcmp(a, "--rate") == 0 || strcmp(a, "--channels") == 0 ||
-                          strcmp(a, "--server") == 0 || strcmp(a, "--pace") == 0;
+                          strcmp(a, "--server") == 0 || strcmp(a, "--pace") == 0 ||
+                          strcmp(a, "--mat") == 0;
         if (takes_value && next == NULL) {
             rc = cli_usage("%s needs a value", a);
             goto done;
@@ -205,6 +208,8 @@ int cli_run(int argc, char **argv)
             }
         } else if (strcmp(a, "--csv") == 0) {
             csv_path = next;
+        } else if (strcmp(a, "--mat") == 0) {
+            mat_path = next;
         } else if (strcmp(a, "--server") == 0) {
             server = next;
         } else if (strcmp(a, "--duration") == 0) {
@@ -236,6 +241,10 @@ int cli_run(int argc, char **argv)
             i++;
     }
 
+    if (mat_path && (dds || server)) {
+        rc = cli_usage("--mat is not available with --server or --dds");
+        goto done;
+    }
     if (dds) { /* DDS hook */
         rc = cli_run_dds(req, csv_path, json, pace);
         goto done;
@@ -266,7 +275,7 @@ int cli_run(int argc, char **argv)
     }
     tee_out tee = {
         .a = csv_path ? (sl_sink){.frame = csv_frame, .ctx = &csv} : (sl_sink){0},
-        .b = want_series ? sl_series_sink(&series) : (sl_sink){0},
+        .b = want_series || mat_path ? sl_series_sink(&series) : (sl_sink){0},
     };
     sl_sink sink = {.frame = tee_frame, .ctx = &tee};
     double metrics[SL_MAX_METRICS];
@@ -275,6 +284,12 @@ int cli_run(int argc, char **argv)
         run_rc = sl_error_set(&err, SL_EIO, "", "error writing %s", csv_path);
     sl_buf_free(&csv.line);
     if (run_rc != 0) {
+        rc = cli_fail(&err);
+        sl_series_free(&series);
+        goto done;
+    }
+    if (mat_path && cli_mat_write_run(mat_path, m, req->params, metrics, &req->opt, &series,
+                                      &err) != 0) {
         rc = cli_fail(&err);
         sl_series_free(&series);
         goto done;

@@ -1,12 +1,17 @@
 /* cmd_sweep.c — `steerlab sweep SPEC.json [--workers N] [--shard K/N] [--json|--csv|
- * --analyses-csv] [--progress]`: a sweep in-process on a worker pool, no daemon needed.
+ * --analyses-csv] [--mat FILE] [--progress|--quiet]`: a sweep in-process on a worker pool,
+ * no daemon needed.
  *
  * The spec is the same document `POST /v1/sweeps` takes (lib/doe/README.md). --shard K/N runs
  * only the cases i with i mod N = K-1; its --json output is what `steerlab merge` joins.
  * Output: a readable summary and the analyses (default), the result document (--json), the
  * per-case table (--csv) or the analyses table (--analyses-csv). Failed cases are part of the
  * output and do not change the exit status; a bad spec exits 2. SIGINT/SIGTERM cancel the
- * sweep: the cases finished so far are printed (state "canceled") and the exit status is 1. */
+ * sweep: the cases finished so far are printed (state "canceled") and the exit status is 1.
+ *
+ * Progress: when stderr is a terminal, a bar with the ETA redrawn in place (off with --quiet);
+ * --progress prints a line every half second instead, terminal or not (logs, CI). --mat FILE
+ * writes the cases as a MAT file too (mat_out.c). */
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -15,6 +20,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "mat_out.h"
 #include "steerlab/sweep.h"
 
 /* The readable form: one summary line, the failed cases, the analyses per metric. */
@@ -84,6 +90,27 @@ int cli_sweep_format_option(const char *arg, int *format)
     return 1;
 }
 
+/* One redraw of the terminal progress bar: "[####......]  12/40  30 %  1.2 s  eta 3.4 s". */
+static void draw_bar(const sl_sweep_progress *p)
+{
+    enum { WIDTH = 30 };
+    size_t finished = p->done + p->failed + p->canceled;
+    size_t fill = p->total ? finished * WIDTH / p->total : WIDTH;
+    char bar[WIDTH + 1];
+    for (size_t i = 0; i < WIDTH; i++)
+        bar[i] = i < fill ? '#' : '.';
+    bar[WIDTH] = '\0';
+    fprintf(stderr, "\r[%s] %zu/%zu %3.0f %%  %.1f s", bar, finished, p->total,
+            p->total ? 100.0 * (double)finished / (double)p->total : 100.0, p->elapsed_s);
+    if (p->failed)
+        fprintf(stderr, "  %zu failed", p->failed);
+    if (isnan(p->eta_s))
+        fputs("  eta ?\033[K", stderr);
+    else
+        fprintf(stderr, "  eta %.1f s\033[K", p->eta_s);
+    fflush(stderr);
+}
+
 static volatile sig_atomic_t interrupted;
 
 static void on_signal(int sig)
@@ -95,7 +122,8 @@ static void on_signal(int sig)
 int cli_sweep(int argc, char **argv)
 {
     const char *path = NULL;
-    int format = CLI_SWEEP_TABLE, progress = 0;
+    int format = CLI_SWEEP_TABLE, progress = 0, quiet = 0;
+    const char *mat_path = NULL;
     long nproc = sysconf(_SC_NPROCESSORS_ONLN);
     size_t workers = nproc > 0 ? (size_t)nproc : 1;
     sl_shard shard = {1, 1};
@@ -106,6 +134,12 @@ int cli_sweep(int argc, char **argv)
             continue;
         if (strcmp(a, "--progress") == 0) {
             progress = 1;
+        } else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0) {
+            quiet = 1;
+        } else if (strcmp(a, "--mat") == 0) {
+            if (i + 1 >= argc)
+                return cli_usage("--mat needs a file");
+            mat_path = argv[++i];
         } else if (strcmp(a, "--workers") == 0 || strcmp(a, "--shard") == 0) {
             if (i + 1 >= argc)
                 return cli_usage("%s needs a value", a);
@@ -150,18 +184,32 @@ int cli_sweep(int argc, char **argv)
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
+    int bar = !quiet && !progress && isatty(STDERR_FILENO);
+    sl_sweep_progress p;
     for (int ticks = 1; !sl_sweep_wait_for(sw, 0.1); ticks++) {
         if (interrupted)
             sl_sweep_cancel(sw);
-        if (!progress || ticks % 5 != 0)
+        if (bar) {
+            sl_sweep_get_progress(sw, &p);
+            draw_bar(&p);
+        }
+        if (!progress || quiet || ticks % 5 != 0)
             continue;
-        sl_sweep_progress p;
         sl_sweep_get_progress(sw, &p);
         fprintf(stderr, "steerlab: %zu/%zu done, %zu failed, %.1f s, eta %.1f s\n",
                 p.done + p.failed, p.total, p.failed, p.elapsed_s, isnan(p.eta_s) ? 0 : p.eta_s);
     }
+    if (bar) { /* the final state, then leave the line for the output */
+        sl_sweep_get_progress(sw, &p);
+        draw_bar(&p);
+        fputs("\n", stderr);
+    }
     sigaction(SIGINT, &old_int, NULL);
     sigaction(SIGTERM, &old_term, NULL);
+    if (mat_path && cli_mat_write_sweep(mat_path, sw, &err) != 0) {
+        rc = cli_fail(&err);
+        goto done;
+    }
     rc = cli_sweep_output(sw, format);
     if (rc == 0 && interrupted) {
         fprintf(stderr, "steerlab: sweep canceled\n");

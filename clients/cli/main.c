@@ -1,27 +1,12 @@
-/* main.c — `steerlab`: dispatch to the sub-commands. */
+/* main.c — `steerlab`: dispatch to the sub-commands; --version, help (help.c). */
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "cli.h"
+#include "help.h"
+#include "sl_version.h" /* generated: SL_VERSION, SL_GIT_REVISION (version.cmake) */
 #include "steerlab/buf.h"
-
-static const char usage[] =
-    "usage: steerlab COMMAND [ARGS]\n"
-    "  models [--json] [--server URL]       list the models\n"
-    "  describe MODEL [--json] [--server URL]  parameter, channel and metric tables\n"
-    "  run MODEL [--set NAME=VALUE]... [--params FILE.json] [--json] [--series]\n"
-    "            [--csv FILE] [--duration S] [--rate HZ] [--channels a,b,...]\n"
-    "            [--server URL | --dds [--pace R]]\n"
-    "                                       run a model in-process and print its result\n"
-    "  sweep SPEC.json [--workers N] [--shard K/N] [--json|--csv|--analyses-csv]\n"
-    "            [--progress]                run a sweep spec in-process on N workers\n"
-    "  merge SHARD.json... [--json|--csv|--analyses-csv|--table]\n"
-    "                                       join shard outputs into the whole sweep\n"
-    "--server URL sends the request to a steerlabd (e.g. http://127.0.0.1:8080) and prints\n"
-    "its JSON answer; --dds runs it on a steerlabd over DDS topics (loopback config by\n"
-    "default), --pace R asks for frames at R times wall-clock rate\n"
-    "exit status: 0 success, 2 bad input (message on stderr), 1 model failure\n";
 
 /* Column by column: sub-command name, handler. */
 static const struct {
@@ -81,15 +66,47 @@ int cli_write_stdout(const char *data, size_t len)
     return fflush(stdout) == 0 ? 0 : 1;
 }
 
+/* `CMD --help` (or -h) anywhere among CMD's arguments asks for CMD's help, not a run. */
+static int wants_help(int argc, char **argv)
+{
+    for (int i = 2; i < argc; i++)
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0)
+            return 1;
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
-    if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
-        fputs(usage, argc < 2 ? stderr : stdout);
-        return argc < 2 ? 2 : 0;
+    if (argc < 2) {
+        cli_help_overview(stderr);
+        return 2;
+    }
+    const char *cmd = argv[1];
+    if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0) {
+        cli_help_overview(stdout);
+        return 0;
+    }
+    if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "-V") == 0) {
+        printf("steerlab %s (git %s)\n", SL_VERSION, SL_GIT_REVISION);
+        return 0;
+    }
+    if (strcmp(cmd, "help") == 0) {
+        if (argc < 3) {
+            cli_help_overview(stdout);
+            return 0;
+        }
+        if (cli_help_command(stdout, argv[2]) == 0)
+            return 0;
+        return cli_usage("help: unknown command '%s' (steerlab help lists them)", argv[2]);
     }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        if (strcmp(argv[1], commands[i].name) == 0)
+        if (strcmp(cmd, commands[i].name) == 0) {
+            if (wants_help(argc, argv)) {
+                cli_help_command(stdout, cmd);
+                return 0;
+            }
             return commands[i].run(argc - 1, argv + 1);
-    fputs(usage, stderr);
-    return cli_usage("unknown command '%s'", argv[1]);
+        }
+    cli_help_overview(stderr);
+    return cli_usage("unknown command '%s'", cmd);
 }

@@ -1,0 +1,87 @@
+/* help.c — the `steerlab` help texts: one row per sub-command (name, one-line summary, full
+ * text). docs/man/steerlab.1 says the same in roff; tests/cli/help.sh checks that every
+ * command here has a page section and that every option a command's help names is one the
+ * command accepts. */
+#include <string.h>
+
+#include "help.h"
+
+/* Column by column: the command, its one-line summary (overview), its full help text. */
+static const struct {
+    const char *name, *summary, *text;
+} help[] = {
+    {"models", "list the models",
+     "usage: steerlab models [--json] [--server URL]\n"
+     "List every registered model: name and title.\n"
+     "  --json        the full tables (parameters, channels, metrics) as JSON\n"
+     "  --server URL  ask a steerlabd instead (GET /v1/models)\n"},
+    {"describe", "a model's parameter, channel and metric tables",
+     "usage: steerlab describe MODEL [--json] [--server URL]\n"
+     "Print MODEL's parameter table (name, unit, default, range, meaning), its channels\n"
+     "(time-history outputs) and metrics (scalar results), each with its unit.\n"
+     "  --json        the same as JSON (what GET /v1/models/MODEL answers)\n"
+     "  --server URL  ask a steerlabd instead\n"},
+    {"run", "run a model in-process and print its result",
+     "usage: steerlab run MODEL [--set NAME=VALUE]... [--params FILE.json] [--json]\n"
+     "                  [--series] [--csv FILE] [--mat FILE] [--duration S] [--rate HZ]\n"
+     "                  [--channels a,b,...] [--server URL | --dds [--pace R]]\n"
+     "Run MODEL once, in this process (no daemon needed), and print its metrics.\n"
+     "  --set NAME=VALUE    set a parameter (repeatable; applied after --params)\n"
+     "  --params FILE.json  a run request {\"model\":..,\"params\":{..},\"output\":{..}}\n"
+     "  --json              print the result document instead of a table\n"
+     "  --series            include every frame (t and each channel) in the output\n"
+     "  --csv FILE          stream every frame to FILE as CSV while it is computed\n"
+     "  --mat FILE          write a MATLAB MAT file (v5): t, one variable per channel,\n"
+     "                      and structs metrics, units and params\n"
+     "  --duration S        simulated seconds (default: the model's)\n"
+     "  --rate HZ           output frames per second (default: the model's)\n"
+     "  --channels a,b      only these channels\n"
+     "  --server URL        send the request to a steerlabd (POST /v1/runs)\n"
+     "  --dds               run it on a steerlabd over DDS; --pace R paces frames at R x\n"
+     "                      wall-clock rate\n"
+     "Exit status: 0 success, 2 bad input (message on stderr), 1 model failure.\n"},
+    {"sweep", "run a sweep spec in-process on N workers",
+     "usage: steerlab sweep SPEC.json [--workers N] [--shard K/N]\n"
+     "                    [--json|--csv|--analyses-csv] [--mat FILE] [--progress|--quiet]\n"
+     "Run every case of a sweep spec (the document POST /v1/sweeps takes) on a pool of\n"
+     "worker threads and print a summary with the analyses per metric.\n"
+     "  --workers N      worker threads (default: the number of cores)\n"
+     "  --shard K/N      only cases i with i mod N = K-1 (join shards with steerlab merge)\n"
+     "  --json           the sweep result document\n"
+     "  --csv            one line per case: parameters and metrics\n"
+     "  --analyses-csv   the analyses table\n"
+     "  --mat FILE       also write a MAT file: one variable per parameter and metric\n"
+     "                   (a column over the cases), and structs units and status\n"
+     "  --progress       progress lines on stderr even when it is not a terminal\n"
+     "  --quiet          no progress bar (shown by default when stderr is a terminal)\n"
+     "SIGINT/SIGTERM cancel the sweep: finished cases are printed, exit status 1.\n"},
+    {"merge", "join shard outputs into the whole sweep",
+     "usage: steerlab merge SHARD.json... [--json|--csv|--analyses-csv|--table]\n"
+     "Join the --json outputs of `steerlab sweep --shard K/N` into one sweep and print it\n"
+     "as a summary (--table, default), result document, case table or analyses table.\n"},
+    {"help", "help on a command",
+     "usage: steerlab help [COMMAND]   (also: steerlab COMMAND --help)\n"
+     "Without COMMAND, the list of commands; steerlab --version prints the version.\n"},
+};
+
+void cli_help_overview(FILE *f)
+{
+    fputs("usage: steerlab COMMAND [ARGS]   (steerlab help COMMAND for its options)\n", f);
+    for (size_t i = 0; i < sizeof help / sizeof help[0]; i++)
+        fprintf(f, "  %-10s %s\n", help[i].name, help[i].summary);
+    fputs("  --version  version and git revision\n"
+          "Most commands take --server URL to send the same request to a steerlabd.\n"
+          "Exit status: 0 success, 2 bad input (message on stderr), 1 model failure.\n"
+          "Manual: man steerlab\n",
+          f);
+}
+
+int cli_help_command(FILE *f, const char *name)
+{
+    for (size_t i = 0; i < sizeof help / sizeof help[0]; i++)
+        if (strcmp(name, help[i].name) == 0) {
+            fputs(help[i].text, f);
+            return 0;
+        }
+    return -1;
+}
