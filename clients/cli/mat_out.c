@@ -163,9 +163,22 @@ static int put_params(mat_out *o, const char *name, const sl_model *m, const dou
     return put(o, s, err);
 }
 
-/* The struct `units`: n names → their units. */
+/* The struct `units`: n names → their units. A name listed twice (a channel and a metric of
+ * the same quantity, e.g. pull's pull_distance_m) is one field when both units agree. */
 static int put_units(mat_out *o, const char **names, const char **units, size_t n, sl_error *err)
 {
+    size_t kept = 0;
+    for (size_t i = 0; i < n; i++) {
+        size_t j = 0;
+        while (j < kept && strcmp(names[j], names[i]) != 0)
+            j++;
+        if (j < kept && strcmp(units[j], units[i]) != 0)
+            return sl_error_set(err, SL_EPARAM, names[i], "'%s' has two units, %s and %s",
+                                names[i], units[j], units[i]);
+        if (j == kept)
+            names[kept] = names[i], units[kept++] = units[i];
+    }
+    n = kept;
     int rc = claim(o, "units", err);
     matvar_t *s = rc ? NULL : new_struct("units", names, n, err);
     if (s == NULL)
