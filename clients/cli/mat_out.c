@@ -64,9 +64,16 @@ static matvar_t *scalar(const char *name, double v)
     return Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, &v, 0);
 }
 
+/* A char row vector, stored as UTF-8 (miUTF8, read by MATLAB and scipy). matio counts a
+ * MAT_T_UTF8 variable's dims in characters, not bytes (given bytes, it reads past the end of
+ * a string with multi-byte units like "N·m": ASan's global-buffer-overflow in
+ * Mat_VarCreate), so the dims are the number of code points. */
 static matvar_t *text(const char *name, const char *s)
 {
-    size_t dims[2] = {1, strlen(s)};
+    size_t chars = 0;
+    for (const unsigned char *p = (const unsigned char *)s; *p; p++)
+        chars += (*p & 0xC0) != 0x80; /* count lead bytes, not continuation bytes */
+    size_t dims[2] = {1, chars};
     return Mat_VarCreate(name, MAT_C_CHAR, MAT_T_UTF8, 2, dims, (void *)s, 0);
 }
 
@@ -97,16 +104,13 @@ static matvar_t *new_struct(const char *name, const char **fields, size_t n, sl_
     return s;
 }
 
-/* Sets field of s to v (taking it); on failure frees v and returns nonzero. */
+/* Sets field of s to v (taking it); on failure frees v and returns nonzero. matio returns
+ * the field's previous value (none in a new struct), so success is checked by reading back. */
 static int set_field(matvar_t *s, const char *field, matvar_t *v)
 {
     if (v == NULL)
         return 1;
-    if (Mat_VarSetStructFieldByName(s, field, 0, v) != NULL) {
-        /* matio returns the field's previous value (none here): free it if any. */
-        return 0;
-    }
-    /* NULL is also returned when the field had no previous value: check it was set. */
+    Mat_VarSetStructFieldByName(s, field, 0, v);
     if (Mat_VarGetStructFieldByName(s, field, 0) == v)
         return 0;
     Mat_VarFree(v);
@@ -203,6 +207,27 @@ static int put_column(mat_out *o, const char *name, const double *v, size_t n, s
     return rc ? rc : put(o, column(name, v, n), err);
 }
 
+/* A choice factor over the cases: a cell column of option names (what the JSON prints). */
+static int put_choice_column(mat_out *o, const sl_param *p, const double *v, size_t n,
+                             sl_error *err)
+{
+    int rc = claim(o, p->name, err);
+    if (rc != 0)
+        return rc;
+    size_t dims[2] = {n, 1};
+    matvar_t *cell = Mat_VarCreate(p->name, MAT_C_CELL, MAT_T_CELL, 2, dims, NULL, 0);
+    for (size_t k = 0; cell && k < n; k++) {
+        matvar_t *e = param_value(p, v[k]);
+        Mat_VarSetCell(cell, (int)k, e);
+        if (e == NULL || Mat_VarGetCell(cell, (int)k) != e) {
+            Mat_VarFree(e);
+            Mat_VarFree(cell);
+            cell = NULL;
+        }
+    }
+    return put(o, cell, err);
+}
+
 int cli_mat_write_run(const char *path, const sl_model *m, const double *params,
                       const double *metrics, const sl_run_options *opt, const sl_series *series,
                       sl_error *err)
@@ -280,13 +305,12 @@ int cli_mat_write_sweep(const char *path, sl_sweep *sw, sl_error *err)
             cols[(1 + j) * n + k] = params[cs->param[j]];
         for (size_t r = 0; r < sp->nmetrics; r++)
             cols[(1 + cs->nfactors + r) * n + k] = c.status == SL_CASE_OK ? c.metrics[r] : NAN;
+        /* Mat_VarSetCell returns the previous cell (none here): check that it took st. */
         matvar_t *st = text("status", sl_case_status_name(c.status));
-        if (st == NULL || Mat_VarSetCell(status, (int)k, st) == NULL) {
-            /* Mat_VarSetCell returns the previous cell (NULL here) — check it took st. */
-            if (st == NULL || Mat_VarGetCell(status, (int)k) != st) {
-                Mat_VarFree(st);
-                rc = sl_error_set(err, SL_ENOMEM, "", "out of memory");
-            }
+        Mat_VarSetCell(status, (int)k, st);
+        if (st == NULL || Mat_VarGetCell(status, (int)k) != st) {
+            Mat_VarFree(st);
+            rc = sl_error_set(err, SL_ENOMEM, "", "out of memory");
         }
     }
     const char *names[SL_DOE_MAX_FACTORS + SL_MAX_METRICS], *units[SL_DOE_MAX_FACTORS + SL_MAX_METRICS];
@@ -299,7 +323,8 @@ int cli_mat_write_sweep(const char *path, sl_sweep *sw, sl_error *err)
         rc = put_column(&o, "case", cols, n, err);
     for (size_t j = 0; j < cs->nfactors && rc == 0; j++) {
         const sl_param *p = &m->params[cs->param[j]];
-        rc = put_column(&o, p->name, cols + (1 + j) * n, n, err);
+        rc = p->kind == SL_CHOICE ? put_choice_column(&o, p, cols + (1 + j) * n, n, err)
+                                  : put_column(&o, p->name, cols + (1 + j) * n, n, err);
         names[nu] = p->name, units[nu++] = p->unit;
     }
     for (size_t r = 0; r < sp->nmetrics && rc == 0; r++) {
