@@ -12,8 +12,13 @@ export PYTHONPATH=$SOURCE_DIR/clients/python
 export PYTHONDONTWRITEBYTECODE=1
 TMP=$(mktemp -d)
 DPID=
-cleanup() {
-  [ -n "$DPID" ] && kill -KILL "$DPID" 2>/dev/null
+cleanup() { # SIGTERM (a clean stop, so ASan's leak check runs), SIGKILL after 10 s
+  if [ -n "$DPID" ]; then
+    kill -TERM "$DPID" 2>/dev/null
+    for _ in $(seq 1 200); do kill -0 "$DPID" 2>/dev/null || break; sleep 0.05; done
+    kill -KILL "$DPID" 2>/dev/null
+    wait "$DPID" 2>/dev/null
+  fi
   rm -rf "$TMP"
 }
 trap cleanup EXIT

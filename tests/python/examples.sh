@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# examples.sh — every script in clients/python/examples/ (with --fast) and the five-line
+# sweep of clients/python/README.md, against a live steerlabd, so neither can drift from the
+# client or the daemon. Each example ends with "ok: N of N cases".
+. "$(dirname "$0")/daemon.bash"
+start_daemon --workers 2
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+ex=$SOURCE_DIR/clients/python/examples
+n=0
+for script in "$ex"/*.py; do
+  case $(basename "$script") in _*) continue ;; esac
+  n=$((n + 1))
+  if ! (cd "$ex" && timeout 240 "$PY" "$script" "$STEERLAB_URL" --fast) >"$TMP/out" 2>&1; then
+    fail "$(basename "$script") exited nonzero"; tail -20 "$TMP/out"; continue
+  fi
+  line=$(grep '^ok: ' "$TMP/out" | tail -1)
+  if ! echo "$line" | grep -Eq '^ok: ([0-9]+) of \1 cases$' || echo "$line" | grep -q '^ok: 0 '; then
+    fail "$(basename "$script"): '$line'"; tail -20 "$TMP/out"; continue
+  fi
+  echo "ok   - $(basename "$script"): ${line#ok: }"
+done
+[ "$n" -eq 5 ] || fail "expected 5 example scripts, found $n"
+
+# The README's five lines: the fenced block after <!-- five-lines -->, the address replaced by
+# this test's daemon. It must be five lines, run, and print the three pull distances the CLI
+# computes for the same speeds.
+readme=$SOURCE_DIR/clients/python/README.md
+awk '/<!-- five-lines -->/{f=1;next} f&&/^```python/{c=1;next} c&&/^```/{exit} c' "$readme" >"$TMP/five.py"
+[ "$(wc -l <"$TMP/five.py")" -eq 5 ] || fail "README five-line block has $(wc -l <"$TMP/five.py") lines"
+sed -i "s|http://127.0.0.1:8080|$STEERLAB_URL|" "$TMP/five.py"
+if "$PY" "$TMP/five.py" >"$TMP/five.out" 2>&1; then
+  want=$(for v in 60 80 100; do "$STEERLAB" run pull --set speed_kph=$v --json; done |
+         "$PY" -c 'import json,sys; print([json.loads(l)["metrics"]["pull_distance_m"] for l in sys.stdin])')
+  got=$(tail -1 "$TMP/five.out")
+  [ "$got" = "$want" ] && echo "ok   - README five lines: $got" || fail "README five lines printed '$got', CLI gives '$want'"
+  grep -q '^3 / 3$' "$TMP/five.out" || fail "README five lines: no final progress '3 / 3'"
+else
+  fail "README five lines failed:"; cat "$TMP/five.out"
+fi
+[ "$failures" -eq 0 ] && echo "examples: all checks passed" || echo "examples: $failures failure(s)"
+[ "$failures" -eq 0 ]
