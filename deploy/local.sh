@@ -21,6 +21,8 @@ packages=(
   libcurl4-openssl-dev curl jq bc wrk procps
   libfastrtps-dev fastddsgen
   chromium fonts-dejavu-core
+  libmatio-dev git groff-base man-db bsdutils
+  python3 python3-numpy python3-pandas python3-scipy python3-jsonschema
 )
 
 install_missing() {
