@@ -1,7 +1,8 @@
 # Tests: every tests/unit/test_*.c is a cmocka program and a ctest; tests/cli/*.sh,
 # tests/api/*.sh and tests/browser/*.sh (the dashboard in headless Chromium) drive the built
 # binaries (black box); tests/install/*.sh installs and builds against the library,
-# tests/python/*.sh drives the Python client against a live steerlabd.
+# tests/python/*.sh drives the Python client against a live steerlabd, tests/openapi/*.sh
+# validates the OpenAPI document and real answers against it.
 file(GLOB SL_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.c)
 foreach(src ${SL_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -17,7 +18,8 @@ file(GLOB SL_SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh
                                             ${CMAKE_CURRENT_SOURCE_DIR}/api/*.sh
                                             ${CMAKE_CURRENT_SOURCE_DIR}/browser/*.sh
                                             ${CMAKE_CURRENT_SOURCE_DIR}/install/*.sh
-                                            ${CMAKE_CURRENT_SOURCE_DIR}/python/*.sh)
+                                            ${CMAKE_CURRENT_SOURCE_DIR}/python/*.sh
+                                            ${CMAKE_CURRENT_SOURCE_DIR}/openapi/*.sh)
 foreach(script ${SL_SCRIPT_TESTS})
   get_filename_component(name ${script} NAME_WE)
   get_filename_component(dir ${script} DIRECTORY)
@@ -27,6 +29,7 @@ foreach(script ${SL_SCRIPT_TESTS})
     ENVIRONMENT "STEERLAB=$<TARGET_FILE:steerlab_cli>;BUILD_DIR=${PROJECT_BINARY_DIR};SOURCE_DIR=${PROJECT_SOURCE_DIR};SL_SANITIZE=$<IF:$<BOOL:${SL_SANITIZE}>,ON,OFF>;$<$<TARGET_EXISTS:steerlabd>:STEERLABD=$<TARGET_FILE:steerlabd>>")
 endforeach()
 
+add_subdirectory(openapi)
 if(SL_DDS)
   add_subdirectory(dds)
 endif()

@@ -1,0 +1,572 @@
+/* openapi.c — the OpenAPI 3.1 document of steerlabd's HTTP API, built from two tables: the
+ * route list below (what each route takes and answers) and lib's model registry (each model's
+ * parameter, channel and metric tables), so a model added to lib/models/registry.c appears
+ * here with its schemas without an edit.
+ *
+ * Schemas are JSON Schema 2020-12 (OpenAPI 3.1's dialect). Per model M: Params_M (every
+ * parameter: type, unit as "x-unit", range, default, choices as an enum of option names;
+ * unknown names refused), Output_M (run options, channel names as an enum), RunRequest_M,
+ * Metrics_M (every metric, number or null), Series_M, Result_M and SweepSpec_M. RunRequest,
+ * Result and SweepSpec are their oneOf, discriminated by "model". The generic documents
+ * (stream lines, run state, sweep document, errors, health, route index, model tables) are
+ * written out below as the code in server/ and lib/ prints them; tests/openapi/ validates
+ * the document with an independent validator and every route's real answers against it. */
+#include <string.h>
+
+#include "openapi.h"
+#include "steerlab/model.h"
+#include "steerlab/registry.h"
+
+#define REF(name) "{\"$ref\":\"#/components/schemas/" name "\"}"
+
+/* One documented answer of a route. Column by column: HTTP status ("200"), description,
+ * media type (NULL: no body), schema: a component name, or NULL for a plain string (text). */
+typedef struct oa_response {
+    const char *status, *desc, *type, *schema;
+} oa_response;
+
+/* One route. Column by column: method, path (with {param}s, declared automatically as path
+ * parameters), operationId, summary, request body schema (component name, NULL: none),
+ * query parameters (a JSON array of Parameter objects, NULL: none), answers (several media
+ * types of one status are consecutive rows), and error statuses (space-separated, each an
+ * application/json Error). */
+typedef struct oa_route {
+    const char *method, *path, *id, *summary, *body, *query;
+    oa_response responses[6];
+    const char *errors;
+} oa_route;
+
+static const oa_route routes[] = {
+    {.method = "get", .path = "/", .id = "dashboard", .summary = "the dashboard web page",
+     .responses = {{"200", "the page", "text/html", NULL}}},
+    {.method = "get", .path = "/v1", .id = "routeIndex", .summary = "the index of routes",
+     .responses = {{"200", "every route with its method and one line", "application/json",
+                    "RouteIndex"}}},
+    {.method = "get", .path = "/v1/openapi.json", .id = "openapi",
+     .summary = "this document",
+     .responses = {{"200", "the OpenAPI 3.1 document", "application/json", NULL}}},
+    {.method = "get", .path = "/healthz", .id = "health",
+     .summary = "liveness and load (503 while stopping)",
+     .responses = {{"200", "serving", "application/json", "Health"},
+                   {"503", "stopping", "application/json", "Health"}}},
+    {.method = "get", .path = "/metrics", .id = "metrics", .summary = "Prometheus metrics",
+     .responses = {{"200", "Prometheus text exposition format", "text/plain", NULL}}},
+    {.method = "get", .path = "/v1/models", .id = "listModels",
+     .summary = "every registered model with its tables",
+     .responses = {{"200", "the models", "application/json", "ModelList"}}},
+    {.method = "get", .path = "/v1/models/{name}", .id = "getModel",
+     .summary = "one model's parameter, channel and metric tables",
+     .responses = {{"200", "the model", "application/json", "ModelDescription"}},
+     .errors = "404"},
+    {.method = "post", .path = "/v1/runs", .id = "run",
+     .summary = "run a model: the result document when it has finished, a stream of lines with "
+                "Accept: application/x-ndjson or text/event-stream, or 202 at once with "
+                "?wait=false",
+     .body = "RunRequest",
+     .query = "[{\"name\":\"wait\",\"in\":\"query\",\"required\":false,\"description\":\"false "
+              "or 0: queue the run and answer 202 with its state at once\",\"schema\":"
+              "{\"type\":\"string\",\"enum\":[\"true\",\"false\",\"1\",\"0\"]}}]",
+     .responses = {{"200", "the result document (or the stream)", "application/json", "Result"},
+                   {"200", "", "application/x-ndjson", "StreamLine"},
+                   {"200", "", "text/event-stream", NULL},
+                   {"202", "queued (?wait=false)", "application/json", "RunState"}},
+     .errors = "400 404 413 422 429 500 503"},
+    {.method = "get", .path = "/v1/runs/{id}", .id = "getRun",
+     .summary = "a run's state, timing and (when done) result without series",
+     .responses = {{"200", "the run", "application/json", "RunState"}},
+     .errors = "404"},
+    {.method = "delete", .path = "/v1/runs/{id}", .id = "cancelRun",
+     .summary = "raise a run's cancel flag",
+     .responses = {{"200", "the run had already ended", "application/json", "RunState"},
+                   {"202", "canceling", "application/json", "RunState"}},
+     .errors = "404"},
+    {.method = "post", .path = "/v1/sweeps", .id = "startSweep",
+     .summary = "start a sweep over a design of experiments",
+     .body = "SweepSpec",
+     .responses = {{"202", "started (Location: /v1/sweeps/{id})", "application/json",
+                    "SweepStarted"}},
+     .errors = "400 404 413 422 429 501 503"},
+    {.method = "get", .path = "/v1/sweeps/{id}", .id = "getSweep",
+     .summary = "a sweep's progress, cases and (when done) analyses",
+     .query = "[{\"name\":\"format\",\"in\":\"query\",\"required\":false,\"schema\":{\"type\":"
+              "\"string\",\"enum\":[\"json\",\"csv\"]}},{\"name\":\"table\",\"in\":\"query\","
+              "\"required\":false,\"description\":\"with format=csv: the cases (default) or the "
+              "analyses\",\"schema\":{\"type\":\"string\",\"enum\":[\"cases\",\"analyses\"]}}]",
+     .responses = {{"200", "the sweep document (or CSV)", "application/json", "SweepDocument"},
+                   {"200", "", "text/csv", NULL}},
+     .errors = "400 404 501"},
+    {.method = "delete", .path = "/v1/sweeps/{id}", .id = "cancelSweep",
+     .summary = "cancel a sweep (finished cases keep their results)",
+     .responses = {{"202", "the sweep document after the cancel", "application/json",
+                    "SweepDocument"}},
+     .errors = "404 501"},
+};
+
+/* Every machine-readable error code (lib/core/error.c's table and the daemon's own). */
+static const char error_codes[] =
+    "[\"parse_error\",\"invalid_param\",\"not_found\",\"model_failed\",\"canceled\","
+    "\"limit_exceeded\",\"out_of_memory\",\"busy\",\"io_error\",\"method_not_allowed\","
+    "\"unavailable\",\"not_implemented\"]";
+
+static const char *error_desc(const char *status)
+{
+    static const struct {
+        const char *status, *desc;
+    } rows[] = {{"400", "malformed JSON, unknown or duplicate keys, wrong types"},
+                {"404", "unknown route, model, channel, run or sweep"},
+                {"413", "request body too large"},
+                {"422", "a value out of range or inconsistent, or over a limit"},
+                {"429", "queue or streams full (Retry-After)"},
+                {"500", "the model failed"},
+                {"501", "not built into this steerlabd"},
+                {"503", "stopping, or out of memory"}};
+    for (size_t i = 0; i < sizeof rows / sizeof rows[0]; i++)
+        if (strcmp(rows[i].status, status) == 0)
+            return rows[i].desc;
+    return "error";
+}
+
+/* "name" → "M_<suffix>"-style component names: Params_pull, Result_pull, … */
+static void ref(sl_buf *b, const char *kind, const char *model)
+{
+    sl_buf_printf(b, "{\"$ref\":\"#/components/schemas/%s_%s\"}", kind, model);
+}
+
+static void key(sl_buf *b, int *first, const char *k)
+{
+    sl_buf_puts(b, *first ? "" : ",");
+    *first = 0;
+    sl_buf_json_string(b, k);
+    sl_buf_puts(b, ":");
+}
+
+/* ---- per-model schemas ---------------------------------------------------------------- */
+
+static void param_schema(sl_buf *b, const sl_param *p)
+{
+    sl_buf_puts(b, "{");
+    if (p->kind == SL_CHOICE) {
+        sl_buf_puts(b, "\"type\":\"string\",\"enum\":[");
+        for (size_t k = 0; p->choices && p->choices[k]; k++) {
+            sl_buf_puts(b, k ? "," : "");
+            sl_buf_json_string(b, p->choices[k]);
+        }
+        sl_buf_puts(b, "],\"default\":");
+        size_t d = (size_t)p->def;
+        sl_buf_json_string(b, p->choices ? p->choices[d] : "");
+    } else {
+        sl_buf_printf(b, "\"type\":\"%s\",\"minimum\":", p->kind == SL_INTEGER ? "integer" : "number");
+        sl_buf_number(b, p->min);
+        sl_buf_puts(b, ",\"maximum\":");
+        sl_buf_number(b, p->max);
+        sl_buf_puts(b, ",\"default\":");
+        sl_buf_number(b, p->def);
+    }
+    sl_buf_puts(b, ",\"x-unit\":");
+    sl_buf_json_string(b, p->unit);
+    sl_buf_puts(b, ",\"x-group\":");
+    sl_buf_json_string(b, p->group ? p->group : "");
+    sl_buf_puts(b, ",\"description\":");
+    sl_buf_json_string(b, p->doc ? p->doc : "");
+    sl_buf_puts(b, "}");
+}
+
+static void params_schema(sl_buf *b, const sl_model *m)
+{
+    sl_buf_printf(b, "\"Params_%s\":{\"type\":\"object\",\"additionalProperties\":false,"
+                     "\"description\":\"parameters of %s; any not given keep their default\","
+                     "\"properties\":{", m->name, m->name);
+    for (size_t i = 0; i < m->nparams; i++) {
+        sl_buf_puts(b, i ? "," : "");
+        sl_buf_json_string(b, m->params[i].name);
+        sl_buf_puts(b, ":");
+        param_schema(b, &m->params[i]);
+    }
+    sl_buf_puts(b, "}},");
+    /* The full vector as result documents carry it: every parameter present. */
+    sl_buf_printf(b, "\"ParamsFull_%s\":{\"allOf\":[", m->name);
+    ref(b, "Params", m->name);
+    sl_buf_puts(b, "],\"required\":[");
+    for (size_t i = 0; i < m->nparams; i++) {
+        sl_buf_puts(b, i ? "," : "");
+        sl_buf_json_string(b, m->params[i].name);
+    }
+    sl_buf_puts(b, "]},");
+}
+
+static void names_enum(sl_buf *b, const sl_quantity *q, size_t n)
+{
+    sl_buf_puts(b, "{\"type\":\"string\",\"enum\":[");
+    for (size_t i = 0; i < n; i++) {
+        sl_buf_puts(b, i ? "," : "");
+        sl_buf_json_string(b, q[i].name);
+    }
+    sl_buf_puts(b, "]}");
+}
+
+static void output_schema(sl_buf *b, const sl_model *m)
+{
+    sl_buf_printf(b, "\"Output_%s\":{\"type\":\"object\",\"additionalProperties\":false,"
+                     "\"properties\":{\"duration_s\":{\"type\":\"number\",\"exclusiveMinimum\":0,"
+                     "\"default\":", m->name);
+    sl_buf_number(b, m->default_duration_s);
+    sl_buf_puts(b, ",\"x-unit\":\"s\"},\"sample_rate_hz\":{\"type\":\"number\","
+                   "\"exclusiveMinimum\":0,\"default\":");
+    sl_buf_number(b, m->default_sample_rate_hz);
+    sl_buf_puts(b, ",\"x-unit\":\"Hz\",\"description\":\"frames at t = n / rate, n = 0 … "
+                   "floor(duration × rate)\"},\"channels\":{\"type\":\"array\",\"items\":");
+    names_enum(b, m->channels, m->nchannels);
+    sl_buf_puts(b, ",\"description\":\"a subset of the channels (default: all)\"},"
+                   "\"series\":{\"type\":\"boolean\",\"default\":false,\"description\":"
+                   "\"include every frame in the result document\"},"
+                   "\"rtol\":{\"type\":\"number\",\"minimum\":0},"
+                   "\"atol\":{\"type\":\"number\",\"minimum\":0},"
+                   "\"max_steps\":{\"type\":\"integer\",\"minimum\":0},"
+                   "\"max_wall_s\":{\"type\":\"number\",\"minimum\":0,\"x-unit\":\"s\"}}},");
+}
+
+static void quantities_object(sl_buf *b, const char *name, const sl_model *m,
+                              const sl_quantity *q, size_t n, int with_t, const char *value)
+{
+    sl_buf_printf(b, "\"%s_%s\":{\"type\":\"object\",\"additionalProperties\":false,"
+                     "\"properties\":{", name, m->name);
+    int first = 1;
+    if (with_t) {
+        key(b, &first, "t");
+        sl_buf_printf(b, "{\"type\":\"array\",\"items\":{\"type\":\"number\"},\"x-unit\":\"s\"}");
+    }
+    for (size_t i = 0; i < n; i++) {
+        key(b, &first, q[i].name);
+        sl_buf_printf(b, "{%s,\"x-unit\":", value);
+        sl_buf_json_string(b, q[i].unit);
+        sl_buf_puts(b, ",\"description\":");
+        sl_buf_json_string(b, q[i].doc ? q[i].doc : "");
+        sl_buf_puts(b, "}");
+    }
+    sl_buf_puts(b, "}");
+    if (!with_t) { /* metrics: every one is always present (null where it does not exist) */
+        sl_buf_puts(b, ",\"required\":[");
+        for (size_t i = 0; i < n; i++) {
+            sl_buf_puts(b, i ? "," : "");
+            sl_buf_json_string(b, q[i].name);
+        }
+        sl_buf_puts(b, "]");
+    }
+    sl_buf_puts(b, "},");
+}
+
+static void model_schemas(sl_buf *b, const sl_model *m)
+{
+    params_schema(b, m);
+    output_schema(b, m);
+    quantities_object(b, "Metrics", m, m->metrics, m->nmetrics, 0,
+                      "\"type\":[\"number\",\"null\"]");
+    quantities_object(b, "Series", m, m->channels, m->nchannels, 1,
+                      "\"type\":\"array\",\"items\":{\"type\":[\"number\",\"null\"]}");
+    sl_buf_printf(b, "\"RunRequest_%s\":{\"type\":\"object\",\"additionalProperties\":false,"
+                     "\"required\":[\"model\"],\"description\":", m->name);
+    sl_buf_json_string(b, m->title);
+    sl_buf_printf(b, ",\"properties\":{\"model\":{\"const\":\"%s\"},\"params\":", m->name);
+    ref(b, "Params", m->name);
+    sl_buf_puts(b, ",\"output\":");
+    ref(b, "Output", m->name);
+    sl_buf_puts(b, "}},");
+    sl_buf_printf(b, "\"Result_%s\":{\"type\":\"object\",\"additionalProperties\":false,"
+                     "\"required\":[\"model\",\"params\",\"metrics\",\"channels\"],"
+                     "\"properties\":{\"model\":{\"const\":\"%s\"},\"params\":", m->name, m->name);
+    ref(b, "ParamsFull", m->name);
+    sl_buf_puts(b, ",\"metrics\":");
+    ref(b, "Metrics", m->name);
+    sl_buf_puts(b, ",\"channels\":{\"type\":\"array\",\"items\":" REF("Channel") "},\"series\":");
+    ref(b, "Series", m->name);
+    sl_buf_puts(b, "}},");
+    sl_buf_printf(b, "\"SweepSpec_%s\":{\"type\":\"object\",\"additionalProperties\":false,"
+                     "\"required\":[\"model\",\"design\"],\"properties\":{\"model\":"
+                     "{\"const\":\"%s\"},\"base\":", m->name, m->name);
+    ref(b, "Params", m->name);
+    sl_buf_puts(b, ",\"design\":" REF("Design") ",\"metrics\":{\"type\":\"array\",\"items\":");
+    names_enum(b, m->metrics, m->nmetrics);
+    sl_buf_puts(b, "},\"output\":{\"type\":\"object\",\"additionalProperties\":false,"
+                   "\"properties\":{\"duration_s\":{\"type\":\"number\",\"exclusiveMinimum\":0},"
+                   "\"sample_rate_hz\":{\"type\":\"number\",\"exclusiveMinimum\":0},"
+                   "\"rtol\":{\"type\":\"number\",\"minimum\":0},"
+                   "\"atol\":{\"type\":\"number\",\"minimum\":0},"
+                   "\"max_steps\":{\"type\":\"integer\",\"minimum\":0},"
+                   "\"max_wall_s\":{\"type\":\"number\",\"minimum\":0}}}}},");
+}
+
+/* oneOf over the models' NAME_M schemas, discriminated by "model". */
+static void by_model(sl_buf *b, const char *name)
+{
+    sl_buf_printf(b, "\"%s\":{\"oneOf\":[", name);
+    for (size_t i = 0; sl_models[i]; i++) {
+        sl_buf_puts(b, i ? "," : "");
+        ref(b, name, sl_models[i]->name);
+    }
+    sl_buf_puts(b, "],\"discriminator\":{\"propertyName\":\"model\",\"mapping\":{");
+    for (size_t i = 0; sl_models[i]; i++)
+        sl_buf_printf(b, "%s\"%s\":\"#/components/schemas/%s_%s\"", i ? "," : "",
+                      sl_models[i]->name, name, sl_models[i]->name);
+    sl_buf_puts(b, "}}},");
+}
+
+/* ---- generic schemas (as server/ and lib/ print the documents) ------------------------- */
+
+/* One element per schema (ISO C caps a string literal at 4095 characters); ErrorBody's %s is
+ * the error-code list. */
+static const char *const generic_schemas[] = {
+    "\"ErrorBody\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"code\",\"message\",\"param\"],\"properties\":{"
+    "\"code\":{\"type\":\"string\",\"enum\":%s},\"message\":{\"type\":\"string\"},"
+    "\"param\":{\"type\":[\"string\",\"null\"],\"description\":\"the parameter, option or key "
+    "the error is about\"}}},",
+    "\"Error\":{\"type\":\"object\",\"additionalProperties\":false,\"required\":[\"error\"],"
+    "\"properties\":{\"error\":" REF("ErrorBody") "}},",
+    "\"Channel\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"name\",\"unit\"],\"properties\":{\"name\":{\"type\":\"string\"},"
+    "\"unit\":{\"type\":\"string\"}}},",
+    "\"Quantity\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"name\",\"unit\",\"doc\"],\"properties\":{\"name\":{\"type\":\"string\"},"
+    "\"unit\":{\"type\":\"string\"},\"doc\":{\"type\":\"string\"}}},",
+    "\"ParamRow\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"name\",\"unit\",\"kind\",\"default\",\"group\",\"doc\"],\"properties\":{"
+    "\"name\":{\"type\":\"string\"},\"unit\":{\"type\":\"string\"},"
+    "\"kind\":{\"type\":\"string\",\"enum\":[\"real\",\"integer\",\"choice\"]},"
+    "\"default\":{\"type\":[\"number\",\"string\"]},\"min\":{\"type\":\"number\"},"
+    "\"max\":{\"type\":\"number\"},\"choices\":{\"type\":\"array\",\"items\":{\"type\":\"string\"}},"
+    "\"group\":{\"type\":\"string\"},\"doc\":{\"type\":\"string\"}}},",
+    "\"ModelDescription\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"name\",\"title\",\"doc\",\"source\",\"default_duration_s\","
+    "\"default_sample_rate_hz\",\"params\",\"channels\",\"metrics\"],\"properties\":{"
+    "\"name\":{\"type\":\"string\"},\"title\":{\"type\":\"string\"},\"doc\":{\"type\":\"string\"},"
+    "\"source\":{\"type\":\"string\"},\"default_duration_s\":{\"type\":\"number\"},"
+    "\"default_sample_rate_hz\":{\"type\":\"number\"},"
+    "\"params\":{\"type\":\"array\",\"items\":" REF("ParamRow") "},"
+    "\"channels\":{\"type\":\"array\",\"items\":" REF("Quantity") "},"
+    "\"metrics\":{\"type\":\"array\",\"items\":" REF("Quantity") "}}},",
+    "\"ModelList\":{\"type\":\"object\",\"required\":[\"models\"],\"properties\":{"
+    "\"models\":{\"type\":\"array\",\"items\":" REF("ModelDescription") "}}},",
+    "\"StreamHeader\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"type\",\"model\",\"params\",\"channels\",\"frames\",\"duration_s\","
+    "\"sample_rate_hz\"],\"properties\":{\"type\":{\"const\":\"header\"},"
+    "\"model\":{\"type\":\"string\"},\"params\":{\"type\":\"object\"},"
+    "\"channels\":{\"type\":\"array\",\"items\":" REF("Channel") "},"
+    "\"frames\":{\"type\":\"integer\",\"minimum\":1},\"duration_s\":{\"type\":\"number\"},"
+    "\"sample_rate_hz\":{\"type\":\"number\"}}},",
+    "\"StreamFrames\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"type\",\"seq\",\"t\",\"values\"],\"properties\":{"
+    "\"type\":{\"const\":\"frames\"},\"seq\":{\"type\":\"integer\",\"minimum\":0,"
+    "\"description\":\"index of the batch's first frame\"},"
+    "\"t\":{\"type\":\"array\",\"items\":{\"type\":\"number\"}},"
+    "\"values\":{\"type\":\"array\",\"description\":\"one row per frame, channels in header "
+    "order\",\"items\":{\"type\":\"array\",\"items\":{\"type\":[\"number\",\"null\"]}}}}},",
+    "\"StreamResult\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"type\",\"metrics\"],\"properties\":{\"type\":{\"const\":\"result\"},"
+    "\"metrics\":{\"type\":\"object\",\"additionalProperties\":{\"type\":[\"number\",\"null\"]}}}},",
+    "\"StreamError\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"type\",\"error\"],\"properties\":{\"type\":{\"const\":\"error\"},"
+    "\"error\":" REF("ErrorBody") "}},",
+    "\"StreamLine\":{\"description\":\"one NDJSON line (one SSE event's data): a header, then "
+    "frames lines, then a result or an error line\",\"oneOf\":[" REF("StreamHeader") ","
+    REF("StreamFrames") "," REF("StreamResult") "," REF("StreamError") "],"
+    "\"discriminator\":{\"propertyName\":\"type\",\"mapping\":{"
+    "\"header\":\"#/components/schemas/StreamHeader\","
+    "\"frames\":\"#/components/schemas/StreamFrames\","
+    "\"result\":\"#/components/schemas/StreamResult\","
+    "\"error\":\"#/components/schemas/StreamError\"}}},",
+    "\"RunState\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"id\",\"model\",\"state\",\"streaming\",\"created_s\",\"started_s\","
+    "\"finished_s\",\"frames\",\"expected_frames\"],\"properties\":{"
+    "\"id\":{\"type\":\"string\"},\"model\":{\"type\":\"string\"},"
+    "\"state\":{\"type\":\"string\",\"enum\":[\"queued\",\"running\",\"done\",\"failed\","
+    "\"canceled\"]},\"streaming\":{\"type\":\"boolean\"},"
+    "\"created_s\":{\"type\":\"number\",\"description\":\"Unix time\"},"
+    "\"started_s\":{\"type\":[\"number\",\"null\"]},\"finished_s\":{\"type\":[\"number\",\"null\"]},"
+    "\"frames\":{\"type\":\"integer\",\"minimum\":0},"
+    "\"expected_frames\":{\"type\":\"integer\",\"minimum\":0},"
+    "\"cancel_latency_s\":{\"type\":\"number\"},\"error\":" REF("ErrorBody") ","
+    "\"result\":" REF("Result") "}},",
+    "\"SweepStarted\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"id\",\"state\",\"total\"],\"properties\":{\"id\":{\"type\":\"string\"},"
+    "\"state\":{\"type\":\"string\"},\"total\":{\"type\":\"integer\",\"minimum\":0}}},",
+    "\"Design\":{\"type\":\"object\",\"required\":[\"type\"],\"description\":\"lib/doe/README.md "
+    "documents every design\",\"properties\":{\"type\":{\"type\":\"string\",\"enum\":[\"grid\","
+    "\"oat\",\"factorial\",\"plackett_burman\",\"lhs\",\"cases\"]},\"factors\":{\"type\":"
+    "\"object\"},\"cases\":{\"type\":\"array\",\"items\":{\"type\":\"object\"}},"
+    "\"runs\":{\"type\":\"integer\"},\"samples\":{\"type\":\"integer\"},"
+    "\"seed\":{\"type\":\"integer\",\"minimum\":0}}},",
+    "\"SweepProgress\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"total\",\"done\",\"failed\",\"canceled\",\"running\",\"pending\","
+    "\"elapsed_s\",\"eta_s\"],\"properties\":{\"total\":{\"type\":\"integer\"},"
+    "\"done\":{\"type\":\"integer\"},\"failed\":{\"type\":\"integer\"},"
+    "\"canceled\":{\"type\":\"integer\"},\"running\":{\"type\":\"integer\"},"
+    "\"pending\":{\"type\":\"integer\"},\"elapsed_s\":{\"type\":\"number\"},"
+    "\"eta_s\":{\"type\":[\"number\",\"null\"],\"description\":\"null until a case has "
+    "finished, 0 once the sweep has ended\"}}},",
+    "\"SweepCase\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"case\",\"status\",\"params\"],\"properties\":{"
+    "\"case\":{\"type\":\"integer\",\"minimum\":0},\"status\":{\"type\":\"string\",\"enum\":"
+    "[\"pending\",\"running\",\"ok\",\"failed\",\"canceled\"]},"
+    "\"params\":{\"type\":\"object\",\"description\":\"the design's factors\"},"
+    "\"metrics\":{\"type\":\"object\",\"additionalProperties\":{\"type\":[\"number\",\"null\"]}},"
+    "\"error\":" REF("ErrorBody") "}},",
+    "\"SweepFactor\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"name\",\"unit\",\"base\",\"low\",\"high\"],\"properties\":{"
+    "\"name\":{\"type\":\"string\"},\"unit\":{\"type\":\"string\"},"
+    "\"base\":{\"type\":[\"number\",\"string\"]},\"low\":{\"type\":[\"number\",\"string\"]},"
+    "\"high\":{\"type\":[\"number\",\"string\"]}}},",
+    "\"SweepDocument\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"id\",\"sweep\",\"spec\",\"factors\",\"progress\"],\"properties\":{"
+    "\"id\":{\"type\":\"string\"},\"sweep\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"model\",\"design\",\"ncases\",\"shard\",\"state\"],\"properties\":{"
+    "\"model\":{\"type\":\"string\"},\"design\":{\"type\":\"string\"},"
+    "\"ncases\":{\"type\":\"integer\"},\"shard\":{\"type\":\"object\",\"required\":[\"index\","
+    "\"count\"],\"properties\":{\"index\":{\"type\":\"integer\"},\"count\":{\"type\":"
+    "\"integer\"}}},\"state\":{\"type\":\"string\",\"enum\":[\"created\",\"running\",\"done\","
+    "\"canceled\"]}}},\"spec\":" REF("SweepSpec") ","
+    "\"factors\":{\"type\":\"array\",\"items\":" REF("SweepFactor") "},"
+    "\"progress\":" REF("SweepProgress") ","
+    "\"cases\":{\"type\":\"array\",\"items\":" REF("SweepCase") "},"
+    "\"analyses\":{\"type\":[\"object\",\"null\"],\"description\":\"per metric: n, mean, "
+    "ss_total, residual_pct and per factor effect, mean_low, mean_high, ss, contribution_pct, "
+    "sensitivity, nlevels; null until the sweep is done\",\"additionalProperties\":"
+    "{\"type\":[\"object\",\"null\"]}}}},",
+    "\"Health\":{\"type\":\"object\",\"required\":[\"status\"],\"properties\":{"
+    "\"status\":{\"type\":\"string\"},\"models\":{\"type\":\"integer\"},"
+    "\"workers\":{\"type\":\"integer\"},\"busy\":{\"type\":\"integer\"},"
+    "\"queued\":{\"type\":\"integer\"},\"queue_capacity\":{\"type\":\"integer\"},"
+    "\"streams\":{\"type\":\"integer\"},\"sweeps\":{\"type\":\"boolean\"},"
+    "\"dds\":{\"type\":\"string\"}}},",
+    "\"RouteIndex\":{\"type\":\"object\",\"required\":[\"routes\"],\"properties\":{"
+    "\"service\":{\"type\":\"string\"},\"routes\":{\"type\":\"array\",\"items\":{\"type\":"
+    "\"object\",\"required\":[\"method\",\"path\"],\"properties\":{\"method\":{\"type\":"
+    "\"string\"},\"path\":{\"type\":\"string\"},\"doc\":{\"type\":\"string\"}}}}}}",
+    NULL,
+};
+
+/* ---- paths ---------------------------------------------------------------------------- */
+
+static void path_params(sl_buf *b, const char *path, int *first)
+{
+    for (const char *p = strchr(path, '{'); p; p = strchr(p + 1, '{')) {
+        const char *end = strchr(p, '}');
+        if (end == NULL)
+            break;
+        sl_buf_puts(b, *first ? "" : ",");
+        *first = 0;
+        sl_buf_printf(b, "{\"name\":\"%.*s\",\"in\":\"path\",\"required\":true,"
+                         "\"schema\":{\"type\":\"string\"}}", (int)(end - p - 1), p + 1);
+    }
+}
+
+static void content_entry(sl_buf *b, const oa_response *r)
+{
+    sl_buf_json_string(b, r->type);
+    if (r->schema)
+        sl_buf_printf(b, ":{\"schema\":{\"$ref\":\"#/components/schemas/%s\"}}", r->schema);
+    else if (strcmp(r->type, "application/json") == 0)
+        sl_buf_puts(b, ":{\"schema\":{\"type\":\"object\"}}");
+    else
+        sl_buf_puts(b, ":{\"schema\":{\"type\":\"string\"}}");
+}
+
+static void operation(sl_buf *b, const oa_route *r)
+{
+    sl_buf_printf(b, "\"%s\":{\"operationId\":\"%s\",\"summary\":", r->method, r->id);
+    sl_buf_json_string(b, r->summary);
+    int first = 1;
+    sl_buf_puts(b, ",\"parameters\":[");
+    path_params(b, r->path, &first);
+    if (r->query) { /* a JSON array: splice its elements */
+        size_t n = strlen(r->query);
+        sl_buf_puts(b, first ? "" : ",");
+        sl_buf_append(b, r->query + 1, n - 2);
+    }
+    sl_buf_puts(b, "]");
+    if (r->body)
+        sl_buf_printf(b, ",\"requestBody\":{\"required\":true,\"content\":{\"application/json\":"
+                         "{\"schema\":{\"$ref\":\"#/components/schemas/%s\"}}}}", r->body);
+    sl_buf_puts(b, ",\"responses\":{");
+    size_t n = 0;
+    while (n < sizeof r->responses / sizeof r->responses[0] && r->responses[n].status)
+        n++;
+    for (size_t i = 0; i < n; i++) {
+        const oa_response *x = &r->responses[i];
+        if (i > 0 && strcmp(x->status, r->responses[i - 1].status) == 0)
+            continue; /* grouped with its status's first row below */
+        sl_buf_printf(b, "%s\"%s\":{\"description\":", i ? "," : "", x->status);
+        sl_buf_json_string(b, x->desc);
+        if (x->type) {
+            sl_buf_puts(b, ",\"content\":{");
+            for (size_t j = i; j < n && strcmp(r->responses[j].status, x->status) == 0; j++) {
+                sl_buf_puts(b, j > i ? "," : "");
+                content_entry(b, &r->responses[j]);
+            }
+            sl_buf_puts(b, "}");
+        }
+        sl_buf_puts(b, "}");
+    }
+    for (const char *e = r->errors; e && *e;) {
+        char status[4] = {0};
+        memcpy(status, e, 3);
+        sl_buf_printf(b, ",\"%s\":{\"description\":\"%s\",\"content\":{\"application/json\":"
+                         "{\"schema\":" REF("Error") "}}}", status, error_desc(status));
+        e += e[3] ? 4 : 3;
+    }
+    sl_buf_puts(b, "}}");
+}
+
+static void paths(sl_buf *b)
+{
+    size_t n = sizeof routes / sizeof routes[0];
+    sl_buf_puts(b, "\"paths\":{");
+    int first_path = 1;
+    for (size_t i = 0; i < n; i++) {
+        int seen = 0;
+        for (size_t j = 0; j < i; j++)
+            seen |= strcmp(routes[j].path, routes[i].path) == 0;
+        if (seen)
+            continue;
+        sl_buf_puts(b, first_path ? "" : ",");
+        first_path = 0;
+        sl_buf_json_string(b, routes[i].path);
+        sl_buf_puts(b, ":{");
+        int first_op = 1;
+        for (size_t j = i; j < n; j++)
+            if (strcmp(routes[j].path, routes[i].path) == 0) {
+                sl_buf_puts(b, first_op ? "" : ",");
+                first_op = 0;
+                operation(b, &routes[j]);
+            }
+        sl_buf_puts(b, "}");
+    }
+    sl_buf_puts(b, "}");
+}
+
+void srv_openapi(sl_buf *b)
+{
+    sl_buf_puts(b, "{\"openapi\":\"3.1.0\",\"info\":{\"title\":\"steerlabd\",\"version\":"
+                   "\"0.1.0\",\"summary\":\"SteerLab steering-system simulation service\","
+                   "\"description\":\"Runs the registered steering models (one per paper) and "
+                   "sweeps over designs of experiments. Every model's parameters, channels and "
+                   "metrics are in components/schemas as Params_<model>, Output_<model>, "
+                   "Metrics_<model>, Series_<model>; units are in x-unit.\"},"
+                   "\"servers\":[{\"url\":\"http://127.0.0.1:8080\"}],"
+                   /* No authentication on loopback (DESIGN.md: bearer tokens off loopback are
+                    * planned); an empty list says so explicitly. */
+                   "\"security\":[],");
+    paths(b);
+    sl_buf_puts(b, ",\"components\":{\"schemas\":{");
+    for (size_t i = 0; sl_models[i]; i++)
+        model_schemas(b, sl_models[i]);
+    by_model(b, "RunRequest");
+    by_model(b, "Result");
+    by_model(b, "SweepSpec");
+    for (size_t i = 0; generic_schemas[i]; i++) { /* each but the last ends with its comma */
+        if (i == 0)
+            sl_buf_printf(b, generic_schemas[0], error_codes);
+        else
+            sl_buf_puts(b, generic_schemas[i]);
+    }
+    sl_buf_puts(b, "}}}");
+}
