@@ -23,6 +23,7 @@ packages=(
   chromium fonts-dejavu-core
   libmatio-dev git groff-base man-db bsdutils
   python3 python3-numpy python3-pandas python3-scipy python3-jsonschema
+  python3-pip python3-setuptools python3-wheel
 )
 
 install_missing() {

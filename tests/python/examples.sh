@@ -22,14 +22,32 @@ for script in "$ex"/*.py; do
 done
 [ "$n" -eq 5 ] || fail "expected 5 example scripts, found $n"
 
-# The README's five lines: the fenced block after <!-- five-lines -->, the address replaced by
-# this test's daemon. It must be five lines, run, and print the three pull distances the CLI
-# computes for the same speeds.
+# Install the client as a user would (pip, from a copy of clients/python so the build leaves
+# nothing in the source tree; offline: no index, no build isolation, Debian's setuptools),
+# into a target folder that replaces the source tree on PYTHONPATH below.
+cp -r "$SOURCE_DIR/clients/python" "$TMP/src"
+if "$PY" -m pip install --quiet --no-index --no-build-isolation --no-deps --target "$TMP/site" \
+     "$TMP/src" >"$TMP/pip.log" 2>&1 && [ -f "$TMP/site/steerlab/client.py" ]; then
+  echo "ok   - pip install clients/python"
+  export PYTHONPATH=$TMP/site
+else
+  fail "pip install of clients/python:"; cat "$TMP/pip.log"
+fi
+[ "$(cd "$TMP" && "$PY" -c 'import steerlab; print(steerlab.__file__)')" = "$TMP/site/steerlab/__init__.py" ] ||
+  fail "the installed package is not the one imported"
+"$PY" - "$SOURCE_DIR/clients/python/pyproject.toml" <<'PY' || fail "pyproject.toml version differs from steerlab.__version__"
+import sys, tomllib, steerlab
+sys.exit(0 if tomllib.load(open(sys.argv[1], "rb"))["project"]["version"] == steerlab.__version__ else 1)
+PY
+
+# The README's five lines, run with the installed package: the fenced block after
+# <!-- five-lines -->, the address replaced by this test's daemon. It must be five lines, run,
+# and print the three pull distances the CLI computes for the same speeds.
 readme=$SOURCE_DIR/clients/python/README.md
 awk '/<!-- five-lines -->/{f=1;next} f&&/^```python/{c=1;next} c&&/^```/{exit} c' "$readme" >"$TMP/five.py"
 [ "$(wc -l <"$TMP/five.py")" -eq 5 ] || fail "README five-line block has $(wc -l <"$TMP/five.py") lines"
 sed -i "s|http://127.0.0.1:8080|$STEERLAB_URL|" "$TMP/five.py"
-if "$PY" "$TMP/five.py" >"$TMP/five.out" 2>&1; then
+if (cd "$TMP" && "$PY" five.py) >"$TMP/five.out" 2>&1; then
   want=$(for v in 60 80 100; do "$STEERLAB" run pull --set speed_kph=$v --json; done |
          "$PY" -c 'import json,sys; print([json.loads(l)["metrics"]["pull_distance_m"] for l in sys.stdin])')
   got=$(tail -1 "$TMP/five.out")
