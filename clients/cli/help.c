@@ -1,7 +1,7 @@
 /* help.c — the `steerlab` help texts: one row per sub-command (name, one-line summary, full
- * text). docs/man/steerlab.1 says the same in roff; tests/cli/help.sh checks that every
- * command here has a page section and that every option a command's help names is one the
- * command accepts. */
+ * text). docs/man/steerlab.1 says the same in roff; tests/install/cli_polish.sh checks that
+ * every command and every option named here is in the man page, and that `steerlab help CMD`
+ * equals `steerlab CMD --help`. */
 #include <string.h>
 
 #include "help.h"
