@@ -293,12 +293,21 @@ class Sweep:
         """Polls until the sweep has ended and returns its SweepResult. ``progress``, when
         given, is called with the progress dict at each poll (e.g. ``progress=print``)."""
         deadline = None if timeout is None else time.monotonic() + timeout
+        ended_at = None
         while True:
             res = self.status()
             if progress is not None:
                 progress(res.progress)
             if res.state in ("done", "canceled"):
-                return res
+                # lib/run/sweep.c publishes the final state a moment before the sweep counts as
+                # ended, and only an ended sweep carries its analyses: a whole (unsharded)
+                # sweep is polled on briefly (at most 5 s) until they appear.
+                whole = res.doc.get("sweep", {}).get("shard", {}).get("count", 1) <= 1
+                ended_at = ended_at or time.monotonic()
+                if res.analyses is not None or not whole or time.monotonic() - ended_at > 5:
+                    return res
+                time.sleep(0.01)
+                continue
             if deadline is not None and time.monotonic() > deadline:
                 raise TimeoutError("sweep %s still %s after %s s" % (self.id, res.state, timeout))
             time.sleep(poll)
