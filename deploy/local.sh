@@ -23,6 +23,9 @@ packages=(
   libfastrtps-dev fastddsgen
   chromium fonts-dejavu-core
   clang libclang-rt-14-dev
+  libmatio-dev git groff-base man-db bsdutils
+  python3 python3-numpy python3-pandas python3-scipy python3-jsonschema
+  python3-pip python3-setuptools python3-wheel
 )
 
 install_missing() {

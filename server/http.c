@@ -12,6 +12,7 @@
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -36,6 +37,7 @@ typedef struct sresp {
     srv_stream *s;                 /* constant: the reader's reference */
     struct MHD_Connection *conn;   /* constant */
     srv_http *http;                /* constant */
+    atomic_int suspended;          /* counted in http->nsuspended */
     struct sresp *prev, *next;     /* http->lock */
 } sresp;
 
@@ -46,6 +48,8 @@ struct srv_http {
     sresp *streams;                /* lock: open streaming responses */
     size_t nstreams;               /* lock */
     size_t ndeferred;              /* lock: deferred exchanges not completed yet */
+    atomic_long nsuspended;        /* connections suspended and not yet run again by MHD:
+                                      MHD_stop_daemon must not see one (it aborts) */
     char *tls_cert, *tls_key;      /* constant: PEM texts, kept while the daemon runs */
 };
 
@@ -71,6 +75,7 @@ struct srv_ex {
     pthread_mutex_t lock;          /* guards woken, suspended (deferred replies) */
     int deferred, woken, suspended;
     int counted;                   /* HTTP thread: counted in srv_http.ndeferred */
+    int was_suspended;             /* HTTP thread: counted in srv_http.nsuspended */
     char user[64];                 /* HTTP thread: the token's name, "" without tokens */
     srv_resume_fn resume;
     void *resume_arg;
@@ -185,7 +190,16 @@ void srv_ex_reply_status(srv_ex *ex, int status, const char *code, const char *p
 static void stream_suspend(void *arg)
 {
     sresp *r = arg;
+    if (!atomic_exchange(&r->suspended, 1))
+        atomic_fetch_add(&r->http->nsuspended, 1);
     MHD_suspend_connection(r->conn);
+}
+
+/* MHD runs a resumed (or closing) connection again: it no longer counts as suspended. */
+static void stream_running(sresp *r)
+{
+    if (atomic_exchange(&r->suspended, 0))
+        atomic_fetch_sub(&r->http->nsuspended, 1);
 }
 
 static void stream_resume(void *arg)
@@ -198,6 +212,7 @@ static ssize_t stream_reader(void *cls, uint64_t pos, char *buf, size_t max)
 {
     (void)pos;
     sresp *r = cls;
+    stream_running(r);
     ssize_t n = srv_stream_read(r->s, buf, max);
     return n < 0 ? MHD_CONTENT_READER_END_OF_STREAM : n; /* 0 only once suspended */
 }
@@ -206,6 +221,7 @@ static void stream_free(void *cls)
 {
     sresp *r = cls;
     srv_http *h = r->http;
+    stream_running(r);
     pthread_mutex_lock(&h->lock);
     if (r->prev)
         r->prev->next = r->next;
@@ -435,6 +451,10 @@ static enum MHD_Result on_access(void *cls, struct MHD_Connection *conn, const c
         pthread_mutex_unlock(&ex->lock);
         if (!woken) /* spurious: should not happen while suspended */
             return MHD_YES;
+        if (ex->was_suspended) { /* MHD runs it again: no longer suspended */
+            ex->was_suspended = 0;
+            atomic_fetch_sub(&app->http->nsuspended, 1);
+        }
         ex->deferred = 0;
         ex->resume(app, ex, ex->resume_arg);
     } else if (ex->too_large) {
@@ -447,6 +467,8 @@ static enum MHD_Result on_access(void *cls, struct MHD_Connection *conn, const c
         pthread_mutex_lock(&ex->lock);
         if (!ex->woken) {
             ex->suspended = 1;
+            ex->was_suspended = 1;
+            atomic_fetch_add(&app->http->nsuspended, 1);
             MHD_suspend_connection(conn);
             pthread_mutex_unlock(&ex->lock);
             return MHD_YES;
@@ -469,6 +491,8 @@ static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
     *con_cls = NULL;
     pthread_mutex_lock(&ex->lock); /* a waker may still be inside srv_ex_wake */
     pthread_mutex_unlock(&ex->lock);
+    if (ex->was_suspended)
+        atomic_fetch_sub(&app->http->nsuspended, 1);
     if (ex->counted) {
         pthread_mutex_lock(&app->http->lock);
         app->http->ndeferred--;
@@ -608,6 +632,13 @@ void srv_http_stop(srv_app *app)
         pthread_mutex_unlock(&h->lock);
         for (int i = 0; i < 100 && srv_http_pending(app) > 0; i++)
             nanosleep(&(struct timespec){.tv_nsec = 10000000L}, NULL);
+        /* Every job has ended, so every suspended connection has been resumed; MHD must have
+         * run each again before it stops (it aborts on a suspended one). Bounded: 10 s. */
+        for (int i = 0; i < 1000 && atomic_load(&h->nsuspended) > 0; i++)
+            nanosleep(&(struct timespec){.tv_nsec = 10000000L}, NULL);
+        if (atomic_load(&h->nsuspended) > 0)
+            srv_log(SRV_LOG_WARN, "stop_suspended", "connections=%ld",
+                    (long)atomic_load(&h->nsuspended));
         MHD_stop_daemon(h->daemon);
     }
     pthread_mutex_destroy(&h->lock);

@@ -462,6 +462,7 @@ void srv_job_json(srv_job *job, sl_buf *b)
     sl_buf_json_string(b, m->name);
     sl_buf_puts(b, ",\"state\":");
     sl_buf_json_string(b, srv_job_state_name(job->state));
+    sl_buf_printf(b, ",\"streaming\":%s", job->out.streaming ? "true" : "false");
     time_field(b, "created_s", job->created, job->created, job->created_wall);
     time_field(b, "started_s", job->started, job->created, job->created_wall);
     time_field(b, "finished_s", job->finished, job->created, job->created_wall);

@@ -52,6 +52,7 @@ typedef struct srv_job_output {
     void (*end)(void *ctx, srv_job *job, srv_job_state state, const double *metrics,
                 const sl_error *err);
     void *ctx;
+    int streaming; /* a live stream of frames (reported as "streaming" in the state document) */
 } srv_job_output;
 
 /* Queues a run of req (copied; validated with srv_jobs_limits already). On success *out is a

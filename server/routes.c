@@ -12,6 +12,7 @@
 #include "http.h"
 #include "jobs.h"
 #include "metrics.h"
+#include "openapi.h"
 #include "routes.h"
 #include "reply.h"
 #include "stream.h"
@@ -28,6 +29,7 @@ static void get_index(srv_app *app, srv_ex *ex);
 static void get_healthz(srv_app *app, srv_ex *ex);
 static void get_metrics(srv_app *app, srv_ex *ex);
 static void get_config(srv_app *app, srv_ex *ex);
+static void get_openapi(srv_app *app, srv_ex *ex);
 static void get_models(srv_app *app, srv_ex *ex);
 static void get_model(srv_app *app, srv_ex *ex);
 static void post_run(srv_app *app, srv_ex *ex);
@@ -60,6 +62,9 @@ static const struct route {
      .doc = "liveness and load: workers, queue, streams (503 while stopping)"},
     {.method = "GET", .path = "/metrics", .handler = get_metrics,
      .doc = "Prometheus text: requests, jobs by state, queue, workers, run durations, frames",
+     .scope = SRV_SCOPE_READ},
+    {.method = "GET", .path = "/v1/openapi.json", .handler = get_openapi,
+     .doc = "the OpenAPI 3.1 description of this API, with every model's parameters as schemas",
      .scope = SRV_SCOPE_READ},
     {.method = "GET", .path = "/v1/config", .handler = get_config,
      .doc = "the effective configuration: every option of steerlabd --help with its value",
@@ -313,6 +318,14 @@ static void get_metrics(srv_app *app, srv_ex *ex)
     sl_buf b = {0};
     srv_metrics_render(app->metrics, app, &b);
     srv_ex_reply(ex, 200, "text/plain; version=0.0.4; charset=utf-8", &b);
+}
+
+static void get_openapi(srv_app *app, srv_ex *ex)
+{
+    (void)app;
+    sl_buf b = {0};
+    srv_openapi(&b);
+    reply_json(ex, 200, &b);
 }
 
 static void get_config(srv_app *app, srv_ex *ex)

@@ -82,6 +82,7 @@ int srv_stream_output(srv_job_output *o, srv_stream *s, double stall_s)
                           .sink = srv_stream_sink(s),
                           .explain = out_explain,
                           .end = out_end,
-                          .ctx = so};
+                          .ctx = so,
+                          .streaming = 1};
     return 0;
 }

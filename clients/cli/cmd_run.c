@@ -11,7 +11,9 @@
 #include "cli.h"
 #include "cli_dds.h" /* DDS hook */
 #include "http_client.h"
+#include "mat_out.h" /* --mat */
 #include "steerlab/json.h"
+#include "steerlab/pace.h"
 #include "steerlab/params.h"
 #include "steerlab/registry.h"
 #include "steerlab/request.h"
@@ -127,6 +129,7 @@ int cli_run(int argc, char **argv)
     int json = 0, want_series = 0, rc = 0;
     int dds = 0;      /* DDS hook: --dds (cmd_run_dds.c) */
     const char *csv_path = NULL;
+    const char *mat_path = NULL; /* --mat FILE (mat_out.c) */
     const char *server = NULL;
     sl_request_begin(req, NULL, m, &err);
 
@@ -153,7 +156,8 @@ int cli_run(int argc, char **argv)
         int takes_value = strcmp(a, "--set") == 0 || strcmp(a, "--params") == 0 ||
                           strcmp(a, "--csv") == 0 || strcmp(a, "--duration") == 0 ||
                           strcmp(a, "--rate") == 0 || strcmp(a, "--channels") == 0 ||
-                          strcmp(a, "--server") == 0 || strcmp(a, "--pace") == 0;
+                          strcmp(a, "--server") == 0 || strcmp(a, "--pace") == 0 ||
+                          strcmp(a, "--mat") == 0;
         if (takes_value && next == NULL) {
             rc = cli_usage("%s needs a value", a);
             goto done;
@@ -165,6 +169,8 @@ int cli_run(int argc, char **argv)
             }
         } else if (strcmp(a, "--csv") == 0) {
             csv_path = next;
+        } else if (strcmp(a, "--mat") == 0) {
+            mat_path = next;
         } else if (strcmp(a, "--server") == 0) {
             server = next;
         } else if (strcmp(a, "--duration") == 0 || strcmp(a, "--rate") == 0 ||
@@ -197,6 +203,10 @@ int cli_run(int argc, char **argv)
             i++;
     }
 
+    if (mat_path && (dds || server)) {
+        rc = cli_usage("--mat is not available with --server or --dds");
+        goto done;
+    }
     req->series = want_series;
     if (sl_request_finish(req, NULL, &err) != 0) {
         rc = cli_fail(&err);
@@ -232,15 +242,25 @@ int cli_run(int argc, char **argv)
     }
     tee_out tee = {
         .a = csv_path ? (sl_sink){.frame = csv_frame, .ctx = &csv} : (sl_sink){0},
-        .b = want_series ? sl_series_sink(&series) : (sl_sink){0},
+        .b = want_series || mat_path ? sl_series_sink(&series) : (sl_sink){0},
     };
     sl_sink sink = {.frame = tee_frame, .ctx = &tee};
+    sl_pacer pacer; /* --pace R: frames at R x wall-clock rate, as over HTTP and DDS */
+    if (req->pace > 0)
+        sink = sl_pacer_sink(&pacer, &(sl_sink){.frame = tee_frame, .ctx = &tee}, req->pace,
+                             req->opt.max_wall_s, NULL);
     double metrics[SL_MAX_METRICS];
     int run_rc = sl_run(m, req->params, &req->opt, &sink, metrics, &err);
     if (csv.f && fclose(csv.f) != 0 && run_rc == 0)
         run_rc = sl_error_set(&err, SL_EIO, "", "error writing %s", csv_path);
     sl_buf_free(&csv.line);
     if (run_rc != 0) {
+        rc = cli_fail(&err);
+        sl_series_free(&series);
+        goto done;
+    }
+    if (mat_path && cli_mat_write_run(mat_path, m, req->params, metrics, &req->opt, &series,
+                                      &err) != 0) {
         rc = cli_fail(&err);
         sl_series_free(&series);
         goto done;

@@ -37,9 +37,15 @@ start_daemon() {
   URL=http://127.0.0.1:$PORT
 }
 
-# stop_daemon: SIGTERM, wait (bounded), returns the exit status.
+# stop_daemon: SIGTERM, wait (bounded), returns the exit status. (A second SIGTERM during a
+# stop exits at once: a test that sent its own SIGTERM waits with wait_daemon instead.)
 stop_daemon() {
   kill -TERM "$PID" 2>/dev/null
+  wait_daemon
+}
+
+# wait_daemon: waits for the daemon to exit (bounded, 30 s), returns the exit status.
+wait_daemon() {
   local i
   for i in $(seq 1 600); do kill -0 "$PID" 2>/dev/null || break; sleep 0.05; done
   if kill -0 "$PID" 2>/dev/null; then echo "FAIL: steerlabd did not stop within 30 s"; return 99; fi

@@ -42,7 +42,7 @@ kill -TERM "$PID"
 sleep 0.2
 code=$(curl -s --max-time 5 -o "$TMP/body" -w '%{http_code}' -d "{\"model\":\"$M\"}" "$URL/v1/runs")
 check "while stopping, new work is refused (got $code: 503 or connection refused)" bash -c "[ '$code' = 503 ] || [ '$code' = 000 ]"
-stop_daemon; rc=$?
+wait_daemon; rc=$?
 took=$(since "$t0")
 wait "$CL"
 check "SIGTERM past the grace exits 0 (after ${took}s)" test "$rc" = 0
