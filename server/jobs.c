@@ -399,6 +399,23 @@ srv_job_state srv_job_state_of(srv_job *job)
     return s;
 }
 
+srv_job_state srv_job_outcome(srv_job *job, long *frames, double *wall_s, sl_error *err)
+{
+    pthread_mutex_lock(&job->jobs->lock);
+    srv_job_state s = job->state;
+    *frames = job->frames;
+    double end = job->finished > 0 ? job->finished : srv_now();
+    *wall_s = job->started > 0 ? end - job->started : 0;
+    if (err) {
+        if (s == SRV_JOB_FAILED || s == SRV_JOB_CANCELED)
+            *err = job->err;
+        else
+            sl_error_clear(err);
+    }
+    pthread_mutex_unlock(&job->jobs->lock);
+    return s;
+}
+
 srv_job_state srv_job_cancel(srv_job *job)
 {
     pthread_mutex_lock(&job->jobs->lock);

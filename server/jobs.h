@@ -77,6 +77,10 @@ const sl_request *srv_job_request(const srv_job *job);
 srv_job_state srv_job_state_of(srv_job *job);
 /* Raises the cancel flag (queued jobs end without running). Returns the state seen. */
 srv_job_state srv_job_cancel(srv_job *job);
+/* A snapshot for an interface that publishes the job's state (DDS RunStatus): frames
+ * delivered, wall seconds since it started (0 while queued), and the error of a failed or
+ * canceled job (cleared otherwise). Returns the state. err may be NULL. */
+srv_job_state srv_job_outcome(srv_job *job, long *frames, double *wall_s, sl_error *err);
 /* Frames delivered so far, reported by a streaming output for GET /v1/runs/{id}. */
 void srv_job_set_frames(srv_job *job, long frames);
 /* The output's reader went away (a client disconnected): raises the cancel flag and records

@@ -169,7 +169,8 @@ static int refuse_when_stopping(srv_app *app, srv_ex *ex)
 {
     if (!atomic_load(&app->stopping))
         return 0;
-    srv_ex_reply_status(ex, 503, "unavailable", NULL, "steerlabd is shutting down");
+    srv_ex_reply_status(ex, sl_error_http_status(SL_EUNAVAILABLE), sl_strerror(SL_EUNAVAILABLE),
+                        NULL, "steerlabd is shutting down");
     return 1;
 }
 

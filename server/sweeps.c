@@ -135,6 +135,12 @@ static srv_sweep *register_locked(srv_sweeps *sweeps, srv_sweep *e, size_t keep)
 int srv_sweeps_start(srv_sweeps *sweeps, const char *body, size_t len, const char *tag,
                      srv_sweep **out, sl_error *err)
 {
+    return srv_sweeps_start_n(sweeps, body, len, tag, 0, out, err);
+}
+
+int srv_sweeps_start_n(srv_sweeps *sweeps, const char *body, size_t len, const char *tag,
+                       size_t concurrency, srv_sweep **out, sl_error *err)
+{
     *out = NULL;
     const srv_config *c = sweeps->app->cfg;
     sl_sweep_spec *spec = NULL;
@@ -173,7 +179,7 @@ int srv_sweeps_start(srv_sweeps *sweeps, const char *body, size_t len, const cha
         next = x->next;
         entry_free(x);
     }
-    if ((rc = sl_sweep_start(e->sw, sweeps->app->pool, 0, err)) != 0) {
+    if ((rc = sl_sweep_start(e->sw, sweeps->app->pool, concurrency, err)) != 0) {
         if (rc == SL_EBUSY)
             sl_error_set(err, SL_EBUSY, "", "the job queue is full; retry the sweep later");
         pthread_mutex_lock(&sweeps->lock);

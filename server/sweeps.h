@@ -21,6 +21,10 @@ void srv_sweeps_destroy(srv_sweeps *sweeps);
  * with err (SL_EBUSY → 429). */
 int srv_sweeps_start(srv_sweeps *sweeps, const char *body, size_t len, const char *tag,
                      srv_sweep **out, sl_error *err);
+/* The same with at most `concurrency` cases at a time (0: the pool's worker count; DDS's
+ * SweepRequest.concurrency). */
+int srv_sweeps_start_n(srv_sweeps *sweeps, const char *body, size_t len, const char *tag,
+                       size_t concurrency, srv_sweep **out, sl_error *err);
 
 /* A reference to the sweep with this id ("s-N"), or NULL. */
 srv_sweep *srv_sweeps_find(srv_sweeps *sweeps, const char *id);

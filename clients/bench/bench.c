@@ -6,7 +6,9 @@
  *                  [--stall-after N --stall-for S] [--reader-depth N] [--cancel-after S]
  *                  [--result-json FILE] [--partition NAME]
  *   steerlab-bench sweep SPEC.json [--csv FILE] [--concurrency N] [--id ID] [--timeout S]
+ *   steerlab-bench follow-sweep ID [--csv FILE] [--timeout S]
  *   steerlab-bench status [--timeout S] [--want ID]   (a late-joining status reader)
+ *   steerlab-bench cancel ID [--sweep]
  *
  * `run` submits --count requests (at once, or one after another with --sequential), follows
  * their RunStatus, FrameBatch and RunResult samples, checks the frame sequence of each run
@@ -21,7 +23,11 @@
  * every client there), so a client that stops reading never holds back this one's runs.
  *
  * `sweep` sends the spec document (the same as POST /v1/sweeps) and collects the
- * SweepCaseResult samples into CSV (case,status,<param>…,<metric>…).
+ * SweepCaseResult samples into CSV (case,status,<param>…,<metric>…). `follow-sweep` does the
+ * same for a sweep it did not request: another client's sweep_id, or the id "s-N" of a sweep
+ * started over HTTP (POST /v1/sweeps). `cancel` disposes a RunRequest (or, with --sweep, a
+ * SweepRequest) instance: a request id of this or another bench, or a daemon id "r-N" /
+ * "s-N" of a run or sweep started over HTTP.
  *
  * Every participant reads CYCLONEDDS_URI; unset, the loopback configuration of the source
  * tree is used. */
@@ -57,7 +63,9 @@ static void usage(void)
           "         [--result-json FILE] [--partition NAME]\n"
           "       steerlab-bench sweep SPEC.json [--csv FILE] [--concurrency N] [--id ID]\n"
           "         [--timeout S]\n"
+          "       steerlab-bench follow-sweep ID [--csv FILE] [--timeout S]\n"
           "       steerlab-bench status [--timeout S] [--want ID]\n"
+          "       steerlab-bench cancel ID [--sweep]\n"
           "options --domain N (DDS domain, default 0); CYCLONEDDS_URI picks the config\n",
           stderr);
 }
@@ -118,10 +126,10 @@ static double percentile(double *v, size_t n, double p)
 
 static void print_run(const sl_ddsc_run *r)
 {
-    printf("request=%s state=%d frames=%lld expected=%lld status_frames=%lld batches=%lld "
-           "gaps=%lld dups=%lld misplaced=%lld bad_times=%lld last=%d result=%d "
+    printf("request=%s job=%s state=%d frames=%lld expected=%lld status_frames=%lld "
+           "batches=%lld gaps=%lld dups=%lld misplaced=%lld bad_times=%lld last=%d result=%d "
            "latency_first_ms=%.3f wall_s=%.3f",
-           r->id, r->state, r->frames, r->frames_total, r->status_frames, r->batches, r->gaps,
+           r->id, r->job_id[0] ? r->job_id : "-", r->state, r->frames, r->frames_total, r->status_frames, r->batches, r->gaps,
            r->dups, r->misplaced, r->bad_times, r->saw_last, r->saw_result,
            r->t_first > 0 ? (r->t_first - r->t_submit) * 1e3 : -1.0,
            r->t_end > 0 ? r->t_end - r->t_submit : -1.0);
@@ -437,7 +445,8 @@ static char *read_all(const char *path)
     return buf;
 }
 
-static int cmd_sweep(int argc, char **argv, int domain)
+/* `sweep SPEC.json` (follow = 0) or `follow-sweep ID` (follow = 1). */
+static int cmd_sweep(int argc, char **argv, int domain, int follow)
 {
     if (argc < 2) {
         usage();
@@ -467,12 +476,14 @@ static int cmd_sweep(int argc, char **argv, int domain)
         }
         i++;
     }
-    char *spec = read_all(argv[1]);
-    if (spec == NULL) {
+    char *spec = follow ? NULL : read_all(argv[1]);
+    if (!follow && spec == NULL) {
         fprintf(stderr, "steerlab-bench: cannot read %s\n", argv[1]);
         return 2;
     }
     char idbuf[64];
+    if (follow)
+        id = argv[1];
     if (id == NULL) {
         snprintf(idbuf, sizeof idbuf, "sweep-%ld", (long)getpid());
         id = idbuf;
@@ -496,13 +507,16 @@ static int cmd_sweep(int argc, char **argv, int domain)
         goto done;
     }
     sl_ddsc_sweep sw;
-    if (sl_ddsc_submit_sweep(c, id, spec, (unsigned)conc, &sw) != 0) {
+    if (follow)
+        sl_ddsc_follow_sweep(c, id, &sw);
+    else if (sl_ddsc_submit_sweep(c, id, spec, (unsigned)conc, &sw) != 0) {
         fprintf(stderr, "steerlab-bench: writing SweepRequest failed\n");
         goto done;
     }
     int rc = sl_ddsc_pump_sweep(c, &sw, timeout, case_line, &csv);
-    printf("sweep=%s state=%d total=%u done=%u failed=%u canceled=%u cases_received=%zu "
-           "timeout=%d wall_s=%.3f\n", sw.id, sw.state, sw.total, sw.done, sw.failed,
+    printf("sweep=%s server_id=%s state=%d total=%u done=%u failed=%u canceled=%u "
+           "cases_received=%zu timeout=%d wall_s=%.3f\n", sw.id,
+           sw.server_id[0] ? sw.server_id : "-", sw.state, sw.total, sw.done, sw.failed,
            sw.canceled, sw.cases_seen, rc == 1, sw.t_end > 0 ? sw.t_end - sw.t_submit : -1);
     if (sw.state == SL_DDS_REJECTED) {
         fprintf(stderr, "steerlab-bench: sweep %s rejected: %s\n", sw.id, sw.message);
@@ -559,6 +573,36 @@ static int cmd_status(int argc, char **argv, int domain)
     return n > 0 ? 0 : 1;
 }
 
+/* ---- cancel ---- */
+
+static int cmd_cancel(int argc, char **argv, int domain)
+{
+    int sweep = argc == 3 && strcmp(argv[2], "--sweep") == 0;
+    if (argc < 2 || (argc > 2 && !sweep)) {
+        usage();
+        return 2;
+    }
+    sl_ddsc_options o = {.domain = domain};
+    sl_ddsc *c = NULL;
+    char msg[256];
+    if (sl_ddsc_create(&c, &o, msg, sizeof msg) != 0) {
+        fprintf(stderr, "steerlab-bench: %s\n", msg);
+        return 1;
+    }
+    int status = 1;
+    if (sl_ddsc_wait_daemon(c, 10, sweep) != 0) {
+        fprintf(stderr, "steerlab-bench: no steerlabd found on DDS domain %d\n", domain);
+    } else {
+        int rc = sweep ? sl_ddsc_cancel_sweep(c, argv[1]) : sl_ddsc_cancel(c, argv[1]);
+        printf("cancel %s=%s rc=%d\n", sweep ? "sweep" : "request", argv[1], rc);
+        /* The dispose is reliable, but only while we are there to resend it. */
+        dds_sleepfor(DDS_MSECS(200));
+        status = rc == 0 ? 0 : 1;
+    }
+    sl_ddsc_destroy(c);
+    return status;
+}
+
 int main(int argc, char **argv)
 {
     int domain = 0;
@@ -584,7 +628,11 @@ int main(int argc, char **argv)
     if (strcmp(argv[1], "run") == 0)
         return cmd_run(argc - 1, argv + 1, domain);
     if (strcmp(argv[1], "sweep") == 0)
-        return cmd_sweep(argc - 1, argv + 1, domain);
+        return cmd_sweep(argc - 1, argv + 1, domain, 0);
+    if (strcmp(argv[1], "follow-sweep") == 0)
+        return cmd_sweep(argc - 1, argv + 1, domain, 1);
+    if (strcmp(argv[1], "cancel") == 0)
+        return cmd_cancel(argc - 1, argv + 1, domain);
     if (strcmp(argv[1], "status") == 0)
         return cmd_status(argc - 1, argv + 1, domain);
     usage();

@@ -203,7 +203,11 @@ int cli_run(int argc, char **argv)
         goto done;
     }
     if (dds) { /* DDS hook */
+#ifdef SL_HAVE_DDS
         rc = cli_run_dds(req, csv_path, json);
+#else
+        rc = cli_usage("--dds: this steerlab was built without DDS (SL_DDS=OFF)");
+#endif
         goto done;
     }
     if (server) {

@@ -1,8 +1,9 @@
 /* cmd_run_dds.c — `steerlab run MODEL … --dds`: one run on a steerlabd over DDS
- * (clients/bench/ddsclient.h), the counterpart of --server for test benches. The request is
- * validated locally first with the same lib calls the daemon makes; the daemon validates it
- * again and answers a rejection with the same message. Frames are checked for continuity
- * like the bench does; a gap or a duplicate fails the command (exit 1). */
+ * (clients/ddsclient), the counterpart of --server for test benches; compiled only with
+ * SL_DDS=ON. The request was built and validated locally (cmd_run.c, the same builder the
+ * daemon uses); the daemon validates it again and answers a rejection with the same
+ * message. Frames are checked for continuity like the bench does; a gap or a duplicate fails
+ * the command (exit 1). */
 #include "cli_dds.h"
 
 #include <stdio.h>
@@ -13,19 +14,6 @@
 #include "cli.h"
 #include "steerlab/params.h"
 #include "steerlab/run.h"
-
-#ifndef SL_HAVE_DDS
-
-int cli_run_dds(const sl_request *req, const char *csv_path, int json)
-{
-    (void)req;
-    (void)csv_path;
-    (void)json;
-    return cli_usage("--dds: this steerlab was built without DDS (SL_DDS=OFF)");
-}
-
-#else
-
 #include "ddsclient.h"
 #include "steerlab_qos.h"
 
@@ -82,6 +70,11 @@ int cli_run_dds(const sl_request *req, const char *csv_path, int json)
         .sample_rate_hz = req->opt.sample_rate_hz,
         .channels = {._length = (uint32_t)req->opt.nchannels,
                      ._maximum = (uint32_t)req->opt.nchannels, ._buffer = chans},
+        .rtol = req->opt.rtol,
+        .atol = req->opt.atol,
+        .max_steps = req->opt.max_steps,
+        .max_wall_s = req->opt.max_wall_s,
+        .batch_frames = (uint32_t)req->batch_frames,
         .pace = req->pace,
         .client = "steerlab-cli",
     };
@@ -147,5 +140,3 @@ done:
     sl_ddsc_destroy(c);
     return rc;
 }
-
-#endif

@@ -44,6 +44,7 @@ static const struct {
     {SL_ENOMEM, "out_of_memory", 503, 1},
     {SL_EBUSY, "busy", 429, 1},
     {SL_EIO, "io_error", 500, 1},
+    {SL_EUNAVAILABLE, "unavailable", 503, 1},
 };
 
 static size_t error_row(int code)

@@ -19,7 +19,8 @@ enum {
     SL_ELIMIT = -6,     /* a per-run limit (samples, steps, wall time) was exceeded (422) */
     SL_ENOMEM = -7,     /* allocation failed (503) */
     SL_EBUSY = -8,      /* queue full (429) */
-    SL_EIO = -9         /* an output or file could not be written (500) */
+    SL_EIO = -9,        /* an output or file could not be written (500) */
+    SL_EUNAVAILABLE = -10 /* the daemon is stopping and takes no new work (503) */
 };
 
 #define SL_ERROR_PARAM_LEN 64

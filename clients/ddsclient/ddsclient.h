@@ -1,5 +1,6 @@
 /* ddsclient.h — the client side of steerlabd's DDS interface, shared by the test bench
- * (bench.c), `steerlab run --dds` (clients/cli/cmd_run_dds.c) and the DDS tests.
+ * (clients/bench/bench.c), `steerlab run --dds` (clients/cli/cmd_run_dds.c) and the DDS
+ * tests (library steerlab_ddsclient).
  *
  * One client is one participant with the request writers and the status, frame and result
  * readers (QoS from idl/steerlab_qos.h), all read through one waitset. A run is tracked from
@@ -37,6 +38,7 @@ typedef int (*sl_ddsc_frame_fn)(void *ctx, const char *request_id, double t,
 /* What the client saw of one run. */
 typedef struct sl_ddsc_run {
     char id[129];
+    char job_id[32];         /* the daemon's job id ("r-3", GET /v1/runs/r-3), "" until known */
     double rate_hz;          /* the request's sample rate (for the time check), 0: unknown */
     double t_submit;         /* monotonic time the request was written */
     double t_first;          /* monotonic time the first FrameBatch arrived (0: none yet) */
@@ -79,8 +81,12 @@ int sl_ddsc_wait_daemon(sl_ddsc *c, double timeout_s, int sweeps);
  * ignored). Returns 0 or the DDS return code. */
 int sl_ddsc_submit(sl_ddsc *c, const steerlab_RunRequest *req, sl_ddsc_run *run);
 
-/* Disposes the request instance (the daemon cancels the run). */
+/* Disposes the request instance (the daemon cancels the run). A request_id of the form
+ * "r-N" cancels the daemon's job r-N, whichever interface started it. */
 int sl_ddsc_cancel(sl_ddsc *c, const char *request_id);
+/* Disposes the SweepRequest instance (the daemon cancels the sweep; "s-N": the daemon's
+ * sweep s-N, whichever interface started it). */
+int sl_ddsc_cancel_sweep(sl_ddsc *c, const char *sweep_id);
 
 /* Processes samples until every run in runs[] is complete or timeout_s has passed; with
  * stall_after > 0, stops reading (returns 2) once that many batches of runs[0] arrived.
@@ -102,6 +108,7 @@ void sl_ddsc_run_free(sl_ddsc_run *run);
 typedef int (*sl_ddsc_case_fn)(void *ctx, const steerlab_SweepCaseResult *c);
 typedef struct sl_ddsc_sweep {
     char id[129];
+    char server_id[32];      /* the daemon's sweep id ("s-2", GET /v1/sweeps/s-2) */
     int state;               /* last SweepProgress state, -1 before any */
     unsigned total, done, failed, canceled;
     size_t cases_seen;
@@ -113,6 +120,10 @@ typedef struct sl_ddsc_sweep {
 
 int sl_ddsc_submit_sweep(sl_ddsc *c, const char *sweep_id, const char *spec_json,
                          unsigned concurrency, sl_ddsc_sweep *sw);
+/* Starts following the sweep keyed sweep_id without requesting it: one started by another
+ * DDS client, or over HTTP (sweep_id = its id "s-N"). SweepProgress and SweepCaseResult are
+ * transient-local, so what was published before is received too. */
+void sl_ddsc_follow_sweep(sl_ddsc *c, const char *sweep_id, sl_ddsc_sweep *sw);
 /* Processes sweep samples until complete or timeout. Returns 0 complete, 1 timeout. */
 int sl_ddsc_pump_sweep(sl_ddsc *c, sl_ddsc_sweep *sw, double timeout_s, sl_ddsc_case_fn fn,
                        void *ctx);

@@ -197,6 +197,15 @@ int sl_ddsc_cancel(sl_ddsc *c, const char *request_id)
     return (int)dds_dispose(c->wr_req, &key);
 }
 
+int sl_ddsc_cancel_sweep(sl_ddsc *c, const char *sweep_id)
+{
+    steerlab_SweepRequest key;
+    memset(&key, 0, sizeof key);
+    key.sweep_id = (char *)sweep_id;
+    key.spec_json = key.client = "";
+    return (int)dds_dispose(c->wr_sweep, &key);
+}
+
 const char *sl_ddsc_partition(const sl_ddsc *c)
 {
     return c->partition;
@@ -280,6 +289,7 @@ static void take_status(sl_ddsc *c, sl_ddsc_run **runs, size_t n)
             if (r->state >= SL_DDS_DONE && s->state < SL_DDS_DONE)
                 continue; /* an older sample of an earlier run with the same id */
             r->state = s->state;
+            copy_str(r->job_id, sizeof r->job_id, s->job_id);
             r->status_frames = s->frames;
             r->frames_total = s->frames_total;
             r->error_code = s->error_code;
@@ -429,6 +439,15 @@ int sl_ddsc_submit_sweep(sl_ddsc *c, const char *sweep_id, const char *spec_json
     return (int)dds_write(c->wr_sweep, &r);
 }
 
+void sl_ddsc_follow_sweep(sl_ddsc *c, const char *sweep_id, sl_ddsc_sweep *sw)
+{
+    (void)c;
+    memset(sw, 0, sizeof *sw);
+    copy_str(sw->id, sizeof sw->id, sweep_id);
+    sw->state = -1;
+    sw->t_submit = sl_ddsc_now();
+}
+
 int sl_ddsc_pump_sweep(sl_ddsc *c, sl_ddsc_sweep *sw, double timeout_s, sl_ddsc_case_fn fn,
                        void *ctx)
 {
@@ -462,6 +481,7 @@ int sl_ddsc_pump_sweep(sl_ddsc *c, sl_ddsc_sweep *sw, double timeout_s, sl_ddsc_
                 sw->canceled = s->canceled;
                 sw->error_code = s->error_code;
                 copy_str(sw->message, sizeof sw->message, s->message);
+                copy_str(sw->server_id, sizeof sw->server_id, s->server_id);
             }
             dds_return_loan(c->rd_sprog, samples, k);
         }

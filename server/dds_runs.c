@@ -1,0 +1,420 @@
+/* dds_runs.c — RunRequest samples become jobs of the one job registry; RunStatus and
+ * RunResult go out for them; disposal cancels; bad requests are rejected.
+ *
+ * A RunRequest is read on Cyclone's receive thread (a listener) and fed through the request
+ * builder every interface uses (sl_request_begin, _param_…, _output_number, _channel,
+ * _finish with the server's limits), so a value is judged and every message worded as for
+ * POST /v1/runs. The run is then a job of the registry like an HTTP run (an id "r-N",
+ * GET/DELETE /v1/runs/r-N, /metrics) whose output is this file's end() and dds_frames.c's
+ * begin/frame. The listener never waits for anything but short mutexes, and every writer it
+ * uses is keep-last (a keep-last writer never blocks in Cyclone).
+ *
+ * The registry's listener (srv__dds_job_listener) sees every job: a DDS run's record (drun)
+ * is freed when its job reaches its final state; a job started elsewhere (HTTP) gets a
+ * RunStatus keyed by its job id "r-N" when it starts running and when it ends (not while
+ * queued: a queued job may still be refused with 429 and never exist). A client disposing a
+ * RunRequest instance "r-N" cancels that job whichever interface started it. */
+#include "dds_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "steerlab/json.h"
+#include "steerlab/run.h"
+
+static char *or_empty(const char *s) { return (char *)(s ? s : ""); }
+
+/* The RunStatus fields that differ between DDS runs and runs seen through the registry. */
+typedef struct status_src {
+    const char *key, *job_id;
+    const sl_request *req;     /* NULL: a rejected request that named no valid model */
+    int state;
+    long long frames, batches;
+    double lag_s, wall_s;
+} status_src;
+
+static void write_status(srv_dds *d, const status_src *x, const sl_error *err)
+{
+    const sl_model *m = x->req ? x->req->model : NULL;
+    steerlab_RunStatus s;
+    memset(&s, 0, sizeof s);
+    char *names[SL_MAX_CHANNELS], *units[SL_MAX_CHANNELS];
+    size_t nch = 0;
+    if (m) {
+        const sl_run_options *o = &x->req->opt;
+        nch = o->nchannels ? o->nchannels : m->nchannels;
+        for (size_t j = 0; j < nch; j++) {
+            size_t c = o->nchannels ? x->req->channels[j] : j;
+            names[j] = (char *)m->channels[c].name;
+            units[j] = (char *)m->channels[c].unit;
+        }
+    }
+    s.request_id = (char *)x->key;
+    s.job_id = or_empty(x->job_id);
+    s.model = or_empty(m ? m->name : "");
+    s.state = x->state;
+    s.state_name = (char *)srv__dds_state_word(x->state);
+    s.frames = x->frames;
+    s.frames_total = m ? sl_frame_count(x->req->opt.duration_s, x->req->opt.sample_rate_hz) : 0;
+    s.progress = s.frames_total > 0 ? (double)s.frames / (double)s.frames_total : 0;
+    s.batches = x->batches;
+    s.error_code = err ? err->code : 0;
+    s.error_name = (char *)(err ? sl_strerror(err->code) : "");
+    s.error_param = or_empty(err ? err->param : "");
+    s.message = or_empty(err ? err->message : "");
+    s.channels._length = s.channels._maximum = (uint32_t)nch;
+    s.channels._buffer = names;
+    s.units._length = s.units._maximum = (uint32_t)nch;
+    s.units._buffer = units;
+    s.pace = x->req ? x->req->pace : 0;
+    s.lag_s = x->lag_s;
+    s.wall_s = x->wall_s;
+    dds_return_t rc = dds_write(d->wr_status, &s);
+    if (rc != DDS_RETCODE_OK)
+        srv_log(SRV_LOG_WARN, "dds_write_failed", "topic=RunStatus request=%s rc=%d", x->key,
+                (int)rc);
+}
+
+void srv__dds_write_status_locked(srv_dds *d, drun *r, const sl_error *err)
+{
+    status_src x = {.key = r->id,
+                    .job_id = r->job ? srv_job_id(r->job) : "",
+                    .req = r->req.model ? &r->req : NULL,
+                    .state = r->state,
+                    .frames = r->frames,
+                    .batches = r->batches,
+                    .lag_s = r->lag_s,
+                    .wall_s = r->t_start > 0 ? srv_now() - r->t_start : 0};
+    write_status(d, &x, err);
+}
+
+static drun *find_active_locked(srv_dds *d, const char *id)
+{
+    for (drun *r = d->active; r; r = r->next)
+        if (!r->ended && strcmp(r->id, id) == 0)
+            return r;
+    return NULL;
+}
+
+/* ---- the job output's attach, detach and end ---- */
+
+static void out_attach(void *ctx, srv_job *job)
+{
+    drun *r = ctx;
+    pthread_mutex_lock(&r->dds->lock);
+    r->job = job; /* the registry and the worker hold it until the final listener call */
+    pthread_mutex_unlock(&r->dds->lock);
+}
+
+static void out_detach(void *ctx, srv_job *job)
+{
+    (void)job;
+    drun *r = ctx;
+    pthread_mutex_lock(&r->dds->lock);
+    r->job = NULL;
+    pthread_mutex_unlock(&r->dds->lock);
+}
+
+/* Fills the Metric sequence of a result (names and units point into the model's table). */
+static void fill_metrics(dds_sequence_steerlab_Metric *seq, steerlab_Metric *buf,
+                         const sl_model *m, const double *metrics)
+{
+    for (size_t i = 0; i < m->nmetrics; i++) {
+        buf[i].name = (char *)m->metrics[i].name;
+        buf[i].unit = (char *)m->metrics[i].unit;
+        buf[i].value = metrics[i];
+    }
+    seq->_length = seq->_maximum = (uint32_t)m->nmetrics;
+    seq->_buffer = buf;
+}
+
+static void write_result(srv_dds *d, drun *r, srv_job *job, const double *metrics)
+{
+    const sl_model *m = r->req.model;
+    steerlab_RunResult res;
+    memset(&res, 0, sizeof res);
+    steerlab_Metric mb[SL_MAX_METRICS];
+    sl_buf doc = {0};
+    sl_json_result(&doc, m, r->req.params, metrics, &r->req.opt, NULL);
+    res.request_id = r->id;
+    res.job_id = (char *)srv_job_id(job);
+    res.model = (char *)m->name;
+    pthread_mutex_lock(&d->lock);
+    res.frames = r->frames;
+    res.batches = r->batches;
+    pthread_mutex_unlock(&d->lock);
+    fill_metrics(&res.metrics, mb, m, metrics);
+    res.document = doc.data ? doc.data : "";
+    dds_return_t wrc = dds_write(d->wr_result, &res);
+    if (wrc != DDS_RETCODE_OK)
+        srv_log(SRV_LOG_WARN, "dds_write_failed", "topic=RunResult request=%s rc=%d", r->id,
+                (int)wrc);
+    sl_buf_free(&doc);
+}
+
+/* On the worker, once the job's state is final: the closing batch, the RunResult of a done
+ * run, the final RunStatus. The record stays in the active list (ended) until the registry
+ * tells its listeners, which frees it. */
+static void out_end(void *ctx, srv_job *job, srv_job_state state, const double *metrics,
+                    const sl_error *err_in)
+{
+    drun *r = ctx;
+    srv_dds *d = r->dds;
+    sl_error err;
+    if (err_in)
+        err = *err_in;
+    else
+        sl_error_clear(&err);
+    int rc = srv__dds_frames_close(r);
+    if (rc == SL_EIO && state == SRV_JOB_DONE) {
+        state = SRV_JOB_FAILED;
+        sl_error_set(&err, SL_EIO, "", "the final FrameBatch of %s could not be written", r->id);
+    }
+    if (state != SRV_JOB_DONE && err.code == SL_EIO)
+        sl_error_set(&err, SL_EIO, "", "FrameBatch writes of %s were blocked for %g s (a "
+                     "reliable reader stopped reading); run stopped", r->id,
+                     d->app->cfg->stream_stall_s);
+    if (state == SRV_JOB_DONE)
+        write_result(d, r, job, metrics);
+    /* Before the run leaves the active list: srv_dds_stop frees the partitions once it is
+     * empty. */
+    srv__dds_part_collect(d);
+    pthread_mutex_lock(&d->lock);
+    r->state = state == SRV_JOB_DONE       ? SL_DDS_DONE
+               : state == SRV_JOB_CANCELED ? SL_DDS_CANCELED
+                                           : SL_DDS_FAILED;
+    srv__dds_write_status_locked(d, r, state == SRV_JOB_DONE ? NULL : &err);
+    r->ended = 1;
+    srv__dds_keep_run_locked(d, r->id, state == SRV_JOB_DONE);
+    srv__dds_part_release_locked(r->part);
+    r->part = NULL; /* the entry may go once idle */
+    pthread_mutex_unlock(&d->lock);
+}
+
+/* ---- the registry's listener: every job ---- */
+
+/* A job started elsewhere (HTTP): its RunStatus keyed by the job id. */
+static void publish_foreign_locked(srv_dds *d, srv_job *job, srv_job_state state)
+{
+    long frames = 0;
+    double wall = 0;
+    sl_error err;
+    srv_job_outcome(job, &frames, &wall, &err);
+    int st = state == SRV_JOB_RUNNING  ? SL_DDS_RUNNING
+             : state == SRV_JOB_DONE   ? SL_DDS_DONE
+             : state == SRV_JOB_FAILED ? SL_DDS_FAILED
+                                       : SL_DDS_CANCELED;
+    status_src x = {.key = srv_job_id(job),
+                    .job_id = srv_job_id(job),
+                    .req = srv_job_request(job),
+                    .state = st,
+                    .frames = frames,
+                    .wall_s = wall};
+    write_status(d, &x, st >= SL_DDS_FAILED ? &err : NULL);
+    if (state >= SRV_JOB_DONE)
+        srv__dds_keep_run_locked(d, x.key, 0);
+}
+
+void srv__dds_job_listener(void *ctx, srv_job *job, srv_job_state state)
+{
+    (void)ctx;
+    srv_dds *d = srv__dds_hold();
+    if (d == NULL) {
+        srv__dds_release();
+        return;
+    }
+    pthread_mutex_lock(&d->lock);
+    drun **pp = &d->active;
+    while (*pp && (*pp)->job != job)
+        pp = &(*pp)->next;
+    drun *r = *pp;
+    if (r && state == SRV_JOB_QUEUED) {
+        r->state = SL_DDS_QUEUED; /* on the starting thread, before the job can run */
+        srv__dds_write_status_locked(d, r, NULL);
+    } else if (r && state >= SRV_JOB_DONE) {
+        *pp = r->next; /* end() has published everything */
+        pthread_cond_broadcast(&d->cond);
+    } else if (r == NULL && state != SRV_JOB_QUEUED) {
+        publish_foreign_locked(d, job, state);
+    }
+    pthread_mutex_unlock(&d->lock);
+    if (r && state >= SRV_JOB_DONE)
+        free(r);
+    srv__dds_release();
+}
+
+/* ---- requests (listener thread) ---- */
+
+/* The sl_request of a RunRequest sample, through the one builder. Zero output fields are
+ * the defaults (the IDL has no optional members). Returns 0 or SL_E… with err. */
+static int build_request(srv_dds *d, const steerlab_RunRequest *s, sl_request *req,
+                         sl_error *err)
+{
+    int rc = sl_request_begin(req, s->model, NULL, err);
+    for (uint32_t i = 0; rc == 0 && i < s->params._length; i++) {
+        const steerlab_Param *p = &s->params._buffer[i];
+        const char *name = or_empty(p->name);
+        rc = p->text && p->text[0] ? sl_request_param_text(req, name, p->text, err)
+                                   : sl_request_param_number(req, name, p->value, err);
+    }
+    const struct {
+        const char *key;
+        double v;
+    } out[] = {{"duration_s", s->duration_s}, {"sample_rate_hz", s->sample_rate_hz},
+               {"rtol", s->rtol}, {"atol", s->atol}, {"max_steps", (double)s->max_steps},
+               {"max_wall_s", s->max_wall_s}, {"pace", s->pace},
+               {"batch_frames", (double)s->batch_frames}};
+    for (size_t i = 0; rc == 0 && i < SL_COUNT(out); i++)
+        if (out[i].v != 0) /* NaN too: the builder refuses it */
+            rc = sl_request_output_number(req, out[i].key, out[i].v, err);
+    for (uint32_t i = 0; rc == 0 && i < s->channels._length; i++)
+        rc = sl_request_channel(req, or_empty(s->channels._buffer[i]), err);
+    if (rc == 0)
+        rc = sl_request_finish(req, srv_jobs_limits(d->app->jobs), err);
+    return rc;
+}
+
+/* A rejected request: a RunStatus "rejected" with the message (lock held), kept like a
+ * finished run's so the instance is unregistered in turn. */
+static void reject_locked(srv_dds *d, const char *id, const sl_request *req,
+                          const sl_error *err)
+{
+    srv__dds_reuse_run_locked(d, id);
+    status_src x = {.key = id, .req = req && req->model ? req : NULL, .state = SL_DDS_REJECTED};
+    write_status(d, &x, err);
+    srv__dds_keep_run_locked(d, id, 0);
+    char q[512];
+    srv_log(SRV_LOG_INFO, "dds_rejected", "request=%s code=%s error=%s", id,
+            sl_strerror(err->code), srv_log_quote(q, sizeof q, err->message));
+}
+
+static int check_id(const char *id, sl_error *err)
+{
+    if (id[0] == '\0' || strlen(id) > SRV_DDS_MAX_ID)
+        return sl_error_set(err, SL_EPARSE, "request_id",
+                            "request_id must be 1 to %d characters (got %zu)", SRV_DDS_MAX_ID,
+                            strlen(id));
+    if (srv__dds_is_registry_id(id, 'r'))
+        return sl_error_set(err, SL_EPARAM, "request_id",
+                            "request_id '%s' has the form of a job id (r-N), which keys the "
+                            "RunStatus of runs started over HTTP; choose another", id);
+    return 0;
+}
+
+static void on_run_request(srv_dds *d, const steerlab_RunRequest *s)
+{
+    sl_error err;
+    sl_error_clear(&err);
+    const char *id = or_empty(s->request_id);
+    char idbuf[SRV_DDS_MAX_ID + 1];
+    snprintf(idbuf, sizeof idbuf, "%s", id);
+    sl_request req;
+    memset(&req, 0, sizeof req);
+    const char *part = or_empty(s->partition);
+    int rc = check_id(id, &err);
+    if (rc == 0 && (atomic_load(&d->app->stopping) || atomic_load(&d->closing)))
+        rc = sl_error_set(&err, SL_EUNAVAILABLE, "", "steerlabd is shutting down");
+    if (rc == 0)
+        rc = build_request(d, s, &req, &err);
+    if (rc == 0 && (strlen(part) > SRV_DDS_MAX_PART || strpbrk(part, "*?")))
+        rc = sl_error_set(&err, SL_EPARAM, "partition",
+                          "partition must be at most %d characters without '*' or '?' (got "
+                          "%zu characters)", SRV_DDS_MAX_PART, strlen(part));
+    drun *r = NULL;
+    pthread_mutex_lock(&d->lock);
+    if (rc == 0 && find_active_locked(d, idbuf))
+        rc = sl_error_set(&err, SL_EPARAM, "request_id",
+                          "request_id '%s' is already queued or running", idbuf);
+    if (rc == 0 && (r = calloc(1, sizeof *r)) == NULL)
+        rc = sl_error_set(&err, SL_ENOMEM, "", "out of memory queueing a run");
+    if (rc == 0 && part[0] && (r->part = srv__dds_part_acquire_locked(d, part, &err)) == NULL)
+        rc = err.code;
+    if (rc != 0) {
+        free(r);
+        reject_locked(d, idbuf, &req, &err);
+        pthread_mutex_unlock(&d->lock);
+        return;
+    }
+    r->dds = d;
+    snprintf(r->id, sizeof r->id, "%s", idbuf);
+    r->req = req;
+    sl_request_fix(&r->req);
+    r->batch = srv__dds_batch_size(&req);
+    r->writer = r->part ? 0 : req.pace > 0 ? d->wr_paced : d->wr_frames;
+    r->state = SL_DDS_QUEUED;
+    srv__dds_reuse_run_locked(d, idbuf);
+    /* Listed before the job starts (its listener calls look it up), and started without our
+     * lock, which attach and the listener take. */
+    r->next = d->active;
+    d->active = r;
+    pthread_mutex_unlock(&d->lock);
+    srv_job_output o = {.attach = out_attach,
+                        .detach = out_detach,
+                        .begin = srv__dds_frames_begin,
+                        .sink = {.frame = srv__dds_frames_frame, .ctx = r},
+                        .end = out_end,
+                        .ctx = r};
+    srv_job *job = NULL;
+    if (srv_jobs_start(d->app->jobs, &req, &o, &job, &err) != 0) {
+        pthread_mutex_lock(&d->lock); /* never queued: nobody else holds r */
+        for (drun **pp = &d->active; *pp; pp = &(*pp)->next)
+            if (*pp == r) {
+                *pp = r->next;
+                break;
+            }
+        srv__dds_part_release_locked(r->part);
+        reject_locked(d, idbuf, &req, &err);
+        pthread_mutex_unlock(&d->lock);
+        free(r);
+        return;
+    }
+    srv_log(SRV_LOG_INFO, "dds_run", "request=%s job=%s model=%s client=%s partition=%s pace=%g",
+            idbuf, srv_job_id(job), req.model->name, s->client && s->client[0] ? s->client : "-",
+            part[0] ? part : "-", req.pace);
+    srv_job_unref(job); /* r->job stays valid until the final listener call */
+}
+
+/* A disposed request, or one whose writers are all gone: cancel its run. A key of the form
+ * "r-N" that no DDS run has names a job of the registry (a run started over HTTP). */
+static void on_run_gone(srv_dds *d, const steerlab_RunRequest *key, int disposed)
+{
+    if (key->request_id == NULL)
+        return;
+    pthread_mutex_lock(&d->lock);
+    drun *r = find_active_locked(d, key->request_id);
+    if (r && r->job) {
+        srv_job_cancel(r->job);
+        srv_log(SRV_LOG_INFO, "dds_cancel", "request=%s job=%s why=%s", r->id,
+                srv_job_id(r->job), disposed ? "disposed" : "no_writers");
+    }
+    pthread_mutex_unlock(&d->lock);
+    if (r == NULL && disposed && srv__dds_is_registry_id(key->request_id, 'r')) {
+        srv_job *job = srv_jobs_find(d->app->jobs, key->request_id);
+        if (job) {
+            srv_job_state before = srv_job_cancel(job);
+            srv_log(SRV_LOG_INFO, "dds_cancel", "job=%s why=disposed state=%s",
+                    srv_job_id(job), srv_job_state_name(before));
+            srv_job_unref(job);
+        }
+    }
+}
+
+void srv__dds_run_request_listener(dds_entity_t reader, void *arg)
+{
+    srv_dds *d = arg;
+    void *samples[16] = {NULL};
+    dds_sample_info_t infos[16];
+    int n;
+    while ((n = dds_take(reader, samples, infos, 16, 16)) > 0) {
+        for (int i = 0; i < n; i++) {
+            const steerlab_RunRequest *s = samples[i];
+            if (infos[i].valid_data)
+                on_run_request(d, s);
+            else if (infos[i].instance_state != DDS_IST_ALIVE)
+                on_run_gone(d, s, infos[i].instance_state == DDS_IST_NOT_ALIVE_DISPOSED);
+        }
+        dds_return_loan(reader, samples, n);
+    }
+}
