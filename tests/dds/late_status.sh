@@ -6,7 +6,8 @@ source "$(dirname "$0")/common.bash"
 start_daemon --workers 2
 bench run pull --id late-ok && ok "a run done before the reader joins" || bad "run: $(head -c 300 "$TMP/out")"
 bench run pull --id late-bad --set speed_kph=1e6; [ $? = 2 ] && ok "a rejected run" || bad "rejected run: $(head -c 300 "$TMP/out")"
-bench run stability --duration 3000 --rate 1000 --id late-cancel --cancel-after 0.5 --timeout 30
+# Long by construction: paced at real time, 600 s of frames cannot end before the dispose.
+bench run stability --duration 600 --rate 100 --pace 1 --id late-cancel --cancel-after 0.5 --timeout 30
 [ "$(field state)" = 4 ] && ok "disposing the RunRequest canceled the run after $(field frames) frames, its batches closed (last=$(field last))" ||
   bad "cancel: $(head -c 300 "$TMP/out") $(head -c 300 "$TMP/err")"
 [ "$(field last)" = 1 ] && [ "$(field gaps)" = 0 ] && ok "canceled run's frames continuous up to the closing batch" || bad "canceled run frames: $(head -c 300 "$TMP/out")"

@@ -2,28 +2,43 @@
 # Daemon shutdown while clients wait: SIGTERM with a 1 s grace during a long run. The run is
 # canceled, its client gets the final RunStatus (canceled) and the closing batch, the daemon
 # exits 0, and a client still waiting afterwards sees the daemon's writers lose liveliness
-# (daemon_left) instead of waiting for its timeout.
+# (daemon_left) instead of waiting for its timeout. The long runs are long by construction:
+# paced at real time (pace 1), 600 s of frames take 600 s of wall time on any build.
 source "$(dirname "$0")/common.bash"
+
+# wait_running ID: until GET /v1/runs/ID (the one job registry) says running, at most 20 s.
+wait_running() {
+  local i
+  for i in $(seq 1 400); do
+    [ "$(curl -s --max-time 5 "$URL/v1/runs/$1" | jq -r .state 2>/dev/null)" = running ] && return 0
+    sleep 0.05
+  done
+  return 1
+}
+
 start_daemon --workers 2 --grace 1
-timeout -k 5 60 "$BENCH" --domain "$DDS_DOMAIN" run stability --duration 3000 --rate 1000 --id longrun --timeout 40 >"$TMP/l" 2>&1 &
+timeout -k 5 60 "$BENCH" --domain "$DDS_DOMAIN" run stability --duration 600 --rate 100 --pace 1 --id longrun --timeout 40 >"$TMP/l" 2>&1 &
 l=$!
-sleep 1.5
+wait_running r-1 && ok "the DDS run is job r-1, running (GET /v1/runs/r-1)" || bad "r-1 not running: $(curl -s "$URL/v1/runs/r-1")"
 t0=$(date +%s)
 stop_daemon; rc=$?
 [ $rc = 0 ] && ok "steerlabd exit 0 after SIGTERM" || bad "steerlabd exit $rc"
 wait $l; rl=$?
 t1=$(date +%s)
 st=$(field state "$TMP/l")
-if [ "$st" = 4 ] && grep -q 'last=1' "$TMP/l"; then ok "waiting client got canceled + closing batch ($(field frames "$TMP/l") frames, no gap: gaps=$(field gaps "$TMP/l"))"
-elif [ "$(field daemon_left "$TMP/l")" = 1 ]; then ok "waiting client saw the daemon leave (state=$st)"
-else bad "client after shutdown: exit $rl $(head -c 500 "$TMP/l")"; fi
+if [ "$st" = 4 ] && grep -q 'last=1' "$TMP/l" && [ "$(field gaps "$TMP/l")" = 0 ]; then
+  ok "waiting client got canceled + closing batch ($(field frames "$TMP/l") frames, no gap)"
+else
+  bad "client after shutdown: exit $rl $(head -c 500 "$TMP/l")"
+fi
+grep -q 'msg=job id=r-1 .*state=canceled' "$LOG" && ok "the registry logged r-1 canceled" || bad "no canceled r-1 in the log"
 [ $((t1 - t0)) -le 15 ] && ok "client done $((t1 - t0)) s after SIGTERM" || bad "client took $((t1 - t0)) s"
-# Liveliness: a fresh daemon, a client whose request is queued behind nothing — kill -9 the
-# daemon mid-run: the client must notice through liveliness (lease), not a timeout.
+# Liveliness: a fresh daemon, a long run — kill -9 the daemon mid-run: the client must notice
+# through liveliness (lease), not a timeout.
 start_daemon --workers 1
-timeout -k 5 60 "$BENCH" --domain "$DDS_DOMAIN" run stability --duration 3000 --rate 1000 --id killed --timeout 40 >"$TMP/k" 2>&1 &
+timeout -k 5 60 "$BENCH" --domain "$DDS_DOMAIN" run stability --duration 600 --rate 100 --pace 1 --id killed --timeout 40 >"$TMP/k" 2>&1 &
 k=$!
-sleep 1.5
+wait_running r-1 || bad "killed run not running"
 kill -KILL "$PID"
 t0=$(date +%s)
 wait $k
