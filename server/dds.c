@@ -352,32 +352,44 @@ static int wait_own_work_locked(srv_dds *d, const struct timespec *until)
     }
 }
 
+/* Cancels the DDS runs and sweeps still going and waits (lock held) at most wait_s. */
+static void cancel_own_work_locked(srv_dds *d, double wait_s)
+{
+    for (drun *r = d->active; r; r = r->next)
+        if (r->job && !r->ended)
+            srv_job_cancel(r->job);
+    pthread_mutex_unlock(&d->lock);
+    srv__dds_sweeps_cancel(d);
+    pthread_mutex_lock(&d->lock);
+    /* Canceled runs end within a frame or an integrator step; a run whose end never comes
+     * (a wedged worker) is left, and its entities die with the participant. */
+    struct timespec until;
+    clock_gettime(CLOCK_REALTIME, &until);
+    until.tv_sec += (time_t)wait_s;
+    wait_own_work_locked(d, &until);
+}
+
 void srv_dds_stop(srv_dds *d, double grace_s)
 {
     if (d == NULL)
         return;
+    /* Requests from now on are rejected as unavailable (the readers stay through the grace,
+     * so a client is told, and disposing a request still cancels its run). */
     atomic_store(&d->closing, 1);
-    /* No new requests: the readers (and their listeners) go first. */
-    dds_delete(d->rd_run);
-    dds_delete(d->rd_sweep);
     struct timespec until;
     clock_gettime(CLOCK_REALTIME, &until);
     until.tv_sec += (time_t)grace_s + 1;
     pthread_mutex_lock(&d->lock);
-    int idle = wait_own_work_locked(d, &until);
-    if (!idle) {
-        for (drun *r = d->active; r; r = r->next)
-            if (r->job && !r->ended)
-                srv_job_cancel(r->job);
-        pthread_mutex_unlock(&d->lock);
-        srv__dds_sweeps_cancel(d);
-        pthread_mutex_lock(&d->lock);
-        /* Canceled runs end within a frame or an integrator step; a run whose end never
-         * comes (a wedged worker) is left, and its entities die with the participant. */
-        clock_gettime(CLOCK_REALTIME, &until);
-        until.tv_sec += 30;
-        wait_own_work_locked(d, &until);
-    }
+    if (!wait_own_work_locked(d, &until))
+        cancel_own_work_locked(d, 30);
+    pthread_mutex_unlock(&d->lock);
+    /* No more requests: deleting a reader waits for its listener, which may have started a
+     * run just before closing rose. */
+    dds_delete(d->rd_run);
+    dds_delete(d->rd_sweep);
+    pthread_mutex_lock(&d->lock);
+    if (d->active || srv__dds_sweeps_running_locked(d))
+        cancel_own_work_locked(d, 30);
     int leftover = d->active != NULL;
     pthread_mutex_unlock(&d->lock);
     /* From here on the registries' listeners no longer reach us (runs and sweeps started

@@ -4,7 +4,7 @@
  *                  [--channels a,b] [--batch N] [--pace R] [--count N] [--sequential]
  *                  [--csv FILE] [--id PREFIX] [--timeout S] [--paced-reader]
  *                  [--stall-after N --stall-for S] [--reader-depth N] [--cancel-after S]
- *                  [--result-json FILE] [--partition NAME]
+ *                  [--result-json FILE] [--partition NAME] [--wait-file FILE]
  *   steerlab-bench sweep SPEC.json [--csv FILE] [--concurrency N] [--id ID] [--timeout S]
  *   steerlab-bench follow-sweep ID [--csv FILE] [--timeout S]
  *   steerlab-bench status [--timeout S] [--want ID]   (a late-joining status reader)
@@ -60,7 +60,7 @@ static void usage(void)
           "         [--channels a,b] [--batch N] [--pace R] [--count N] [--sequential]\n"
           "         [--csv FILE] [--id PREFIX] [--timeout S] [--paced-reader]\n"
           "         [--stall-after N --stall-for S] [--reader-depth N] [--cancel-after S]\n"
-          "         [--result-json FILE] [--partition NAME]\n"
+          "         [--result-json FILE] [--partition NAME] [--wait-file FILE]\n"
           "       steerlab-bench sweep SPEC.json [--csv FILE] [--concurrency N] [--id ID]\n"
           "         [--timeout S]\n"
           "       steerlab-bench follow-sweep ID [--csv FILE] [--timeout S]\n"
@@ -167,7 +167,8 @@ static int cmd_run(int argc, char **argv, int domain)
     double count = 1, timeout = 60, stall_after = 0, stall_for = 0, reader_depth = 0,
            cancel_after = 0, batch = 0;
     int sequential = 0, paced_reader = 0;
-    const char *csv_path = NULL, *prefix = NULL, *result_json = NULL, *partition = NULL;
+    const char *csv_path = NULL, *prefix = NULL, *result_json = NULL, *partition = NULL,
+               *wait_file = NULL;
     char chan_copy[1024] = "";
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -216,6 +217,8 @@ static int cmd_run(int argc, char **argv, int domain)
             result_json = v;
         else if (strcmp(a, "--partition") == 0 && v)
             partition = v;
+        else if (strcmp(a, "--wait-file") == 0 && v)
+            wait_file = v;
         else if (strcmp(a, "--channels") == 0 && v) {
             snprintf(chan_copy, sizeof chan_copy, "%s", v);
             for (char *save = NULL, *t = strtok_r(chan_copy, ",", &save); t && nchan < 64;
@@ -281,6 +284,17 @@ static int cmd_run(int argc, char **argv, int domain)
         }
         csv.with_id = n > 1;
         csv.first = &runs[0];
+    }
+    /* --wait-file: the daemon is found; the request goes out once the file exists (a test
+     * chooses the moment, e.g. after SIGTERM, independent of how long discovery took). */
+    if (wait_file)
+        printf("waiting file=%s\n", wait_file);
+    for (double until = sl_ddsc_now() + timeout; wait_file && access(wait_file, F_OK) != 0;) {
+        if (sl_ddsc_now() > until || stop_requested) {
+            fprintf(stderr, "steerlab-bench: %s did not appear\n", wait_file);
+            goto done;
+        }
+        dds_sleepfor(DDS_MSECS(10));
     }
     char pfx[64];
     if (prefix)

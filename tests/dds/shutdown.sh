@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Daemon shutdown while clients wait: SIGTERM with a 1 s grace during a long run. The run is
+# Daemon shutdown while clients wait: SIGTERM with a 3 s grace during a long run. A request
+# sent during the grace is rejected as unavailable (HTTP's 503 code and words). The run is
 # canceled, its client gets the final RunStatus (canceled) and the closing batch, the daemon
-# exits 0, and a client still waiting afterwards sees the daemon's writers lose liveliness
-# (daemon_left) instead of waiting for its timeout. The long runs are long by construction:
+# exits 0, and a client still waiting after a kill -9 sees the daemon's writers lose
+# liveliness (daemon_left) instead of waiting for its timeout. The long runs are long by construction:
 # paced at real time (pace 1), 600 s of frames take 600 s of wall time on any build.
 source "$(dirname "$0")/common.bash"
 
@@ -16,12 +17,26 @@ wait_running() {
   return 1
 }
 
-start_daemon --workers 2 --grace 1
+start_daemon --workers 2 --grace 3
 timeout -k 5 60 "$BENCH" --domain "$DDS_DOMAIN" run stability --duration 600 --rate 100 --pace 1 --id longrun --timeout 40 >"$TMP/l" 2>&1 &
 l=$!
+# A second client has found the daemon and sends its request once told to (after SIGTERM).
+timeout -k 5 60 "$BENCH" --domain "$DDS_DOMAIN" run pull --id latecomer --wait-file "$TMP/go" --timeout 40 >"$TMP/lc" 2>"$TMP/lcerr" &
+lc=$!
 wait_running r-1 && ok "the DDS run is job r-1, running (GET /v1/runs/r-1)" || bad "r-1 not running: $(curl -s "$URL/v1/runs/r-1")"
+for i in $(seq 1 400); do grep -q '^waiting' "$TMP/lc" && break; sleep 0.05; done
 t0=$(date +%s)
-stop_daemon; rc=$?
+kill -TERM "$PID"
+for i in $(seq 1 400); do grep -q 'msg=stopping' "$LOG" && break; sleep 0.05; done
+touch "$TMP/go" # during the grace: the daemon still reads requests, and refuses them
+wait "$lc"; rlc=$?
+msg=$(sed -n 's/^steerlab-bench: [^ ]* rejected: //p' "$TMP/lcerr")
+[ $rlc = 2 ] && [ "$(field state "$TMP/lc")" = 5 ] && [ "$(field error "$TMP/lc")" = unavailable ] &&
+  [ "$msg" = "steerlabd is shutting down" ] &&
+  ok "a request during the grace: rejected, unavailable, '$msg' (HTTP's 503 words)" ||
+  bad "request during shutdown: exit $rlc $(head -c 300 "$TMP/lc") $(cat "$TMP/lcerr")"
+for i in $(seq 1 600); do kill -0 "$PID" 2>/dev/null || break; sleep 0.05; done
+wait "$PID"; rc=$?
 [ $rc = 0 ] && ok "steerlabd exit 0 after SIGTERM" || bad "steerlabd exit $rc"
 wait $l; rl=$?
 t1=$(date +%s)
