@@ -1,6 +1,6 @@
 /* steerlab_qos.h — the QoS of every steerlab DDS topic, in one place, for steerlabd
- * (server/dds.c), the test bench (clients/bench), `steerlab run --dds` and the tests, so both
- * ends of a topic always ask for what the other offers. README.md ("DDS interface") has the
+ * (server/dds*.c), the client library (clients/ddsclient: the bench, `steerlab run --dds`)
+ * and the tests, so both ends of a topic always ask for what the other offers. README.md ("DDS interface") has the
  * same table in prose. Header-only (static inline); include after <dds/dds.h>.
  *
  * Every writer sends XCDR1 only (the types are @final without @optional, DESIGN.md) and every
