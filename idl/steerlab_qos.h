@@ -1,7 +1,8 @@
 /* steerlab_qos.h — the QoS of every steerlab DDS topic, in one place, for steerlabd
  * (server/dds*.c), the client library (clients/ddsclient: the bench, `steerlab run --dds`)
- * and the tests, so both ends of a topic always ask for what the other offers. README.md ("DDS interface") has the
- * same table in prose. Header-only (static inline); include after <dds/dds.h>.
+ * and the tests, so both ends of a topic always ask for what the other offers. README.md
+ * ("DDS interface") has the same table in prose. Header-only (static inline); include after
+ * <dds/dds.h>.
  *
  * Every writer sends XCDR1 only (the types are @final without @optional, DESIGN.md) and every
  * reader accepts XCDR1 (and XCDR2 for Cyclone peers), so an XCDR1-only DDS (Fast DDS 2.9)
