@@ -1,6 +1,6 @@
 # DDS round-trip tests (tests/dds/*.sh): each drives the real steerlabd and steerlab-bench on
-# its own DDS domain (30, 31, … in file order), so they may run in parallel without seeing
-# each other. Every participant reads deploy/cyclonedds/loopback.xml through CYCLONEDDS_URI:
+# its own DDS domain (SL_DDS_TEST_DOMAIN = 30, 31, … in file order), so they may run in
+# parallel without seeing each other. Every participant reads deploy/cyclonedds/loopback.xml through CYCLONEDDS_URI:
 # interface lo, multicast off, unicast peer 127.0.0.1 — no DDS packet leaves the machine.
 # Included from tests/CMakeLists.txt when SL_DDS is on.
 if(NOT TARGET steerlabd)
@@ -32,7 +32,9 @@ endif()
 
 file(GLOB SL_DDS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.sh)
 list(SORT SL_DDS_TESTS)
-set(domain 30)
+# The first test's domain: another value keeps two builds' test runs on one machine apart.
+set(SL_DDS_TEST_DOMAIN 30 CACHE STRING "DDS domain of the first tests/dds test (one per test)")
+set(domain ${SL_DDS_TEST_DOMAIN})
 foreach(script ${SL_DDS_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME dds.${name} COMMAND bash ${script})
