@@ -250,7 +250,9 @@ static void job_main(void *arg, size_t worker)
         sl_pacer pacer;
         sl_sink paced = sl_pacer_sink(&pacer, &o->sink, job->req.pace, job->req.opt.max_wall_s,
                                       job->req.opt.cancel);
-        const sl_sink *sink = job->req.pace > 0 ? &paced : o->sink.frame ? &o->sink : NULL;
+        const sl_sink *sink = job->req.pace > 0 && !o->paces ? &paced
+                              : o->sink.frame                ? &o->sink
+                                                             : NULL;
         if (rc == 0)
             rc = sl_run(job->req.model, job->req.params, &job->req.opt, sink, metrics, &err);
         if (rc != 0 && o->explain)
@@ -427,6 +429,23 @@ srv_job_state srv_job_state_of(srv_job *job)
 {
     pthread_mutex_lock(&job->jobs->lock);
     srv_job_state s = job->state;
+    pthread_mutex_unlock(&job->jobs->lock);
+    return s;
+}
+
+srv_job_state srv_job_outcome(srv_job *job, long *frames, double *wall_s, sl_error *err)
+{
+    pthread_mutex_lock(&job->jobs->lock);
+    srv_job_state s = job->state;
+    *frames = job->frames;
+    double end = job->finished > 0 ? job->finished : srv_now();
+    *wall_s = job->started > 0 ? end - job->started : 0;
+    if (err) {
+        if (s == SRV_JOB_FAILED || s == SRV_JOB_CANCELED)
+            *err = job->err;
+        else
+            sl_error_clear(err);
+    }
     pthread_mutex_unlock(&job->jobs->lock);
     return s;
 }

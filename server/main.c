@@ -26,23 +26,8 @@
 #include "metrics.h"
 #include "srv.h"
 #include "sweeps.h"
-#ifdef SL_HAVE_DDS
+#ifdef SL_HAVE_DDS /* -DSL_DDS=ON: the DDS interface (dds*.c) */
 #include "dds.h"
-#else
-typedef struct srv_dds srv_dds; /* server/dds.c not in this build: DDS is off */
-static int srv_dds_start(srv_app *app, srv_dds **out)
-{
-    (void)app;
-    *out = NULL;
-    return 0;
-}
-static void srv_dds_stop(srv_dds *dds, double grace_s) { (void)dds, (void)grace_s; }
-static const char *srv_dds_describe(const srv_dds *dds, char *buf, size_t n)
-{
-    (void)dds;
-    snprintf(buf, n, "not_built");
-    return buf;
-}
 #endif
 
 /* ---- logging ---- */
@@ -190,11 +175,15 @@ int main(int argc, char **argv)
         srv_log(SRV_LOG_ERROR, "startup_failed", "what=sweeps");
         goto err_sweeps;
     }
+#ifdef SL_HAVE_DDS
     srv_dds *dds = NULL;
     char dds_word[64];
     if (srv_dds_start(&app, &dds) != 0)
         goto err_dds;
     app.dds = srv_dds_describe(dds, dds_word, sizeof dds_word);
+#else
+    app.dds = "not_built";
+#endif
     if (srv_http_start(&app) != 0)
         goto err_http;
     unsigned port = srv_http_port(&app);
@@ -218,8 +207,10 @@ int main(int argc, char **argv)
     atomic_store(&app.stopping, 1);
     /* The listener stays open while the jobs finish: a new request gets a 503 answer at
      * once instead of waiting in the accept backlog until the process ends. */
+#ifdef SL_HAVE_DDS
     srv_dds_stop(dds, cfg.grace_s); /* its own runs: grace, then canceled */
     dds = NULL;
+#endif
     /* Runs and sweeps share the grace period. */
     double left = cfg.grace_s - (srv_now() - t_stop);
     int busy = srv_jobs_wait_idle(app.jobs, left > 0 ? left : 0);
@@ -241,8 +232,10 @@ int main(int argc, char **argv)
 err_port:
     srv_http_stop(&app);
 err_http:
+#ifdef SL_HAVE_DDS
     srv_dds_stop(dds, 0);
 err_dds:
+#endif
     sl_pool_destroy(app.pool); /* joins the workers: no job runs after this */
     app.pool = NULL;
     srv_sweeps_destroy(app.sweeps);

@@ -4,9 +4,11 @@
  *                  [--channels a,b] [--batch N] [--pace R] [--count N] [--sequential]
  *                  [--csv FILE] [--id PREFIX] [--timeout S] [--paced-reader]
  *                  [--stall-after N --stall-for S] [--reader-depth N] [--cancel-after S]
- *                  [--result-json FILE] [--partition NAME]
+ *                  [--result-json FILE] [--partition NAME] [--wait-file FILE]
  *   steerlab-bench sweep SPEC.json [--csv FILE] [--concurrency N] [--id ID] [--timeout S]
+ *   steerlab-bench follow-sweep ID [--csv FILE] [--timeout S]
  *   steerlab-bench status [--timeout S] [--want ID]   (a late-joining status reader)
+ *   steerlab-bench cancel ID [--sweep]
  *
  * `run` submits --count requests (at once, or one after another with --sequential), follows
  * their RunStatus, FrameBatch and RunResult samples, checks the frame sequence of each run
@@ -21,7 +23,13 @@
  * every client there), so a client that stops reading never holds back this one's runs.
  *
  * `sweep` sends the spec document (the same as POST /v1/sweeps) and collects the
- * SweepCaseResult samples into CSV (case,status,<param>…,<metric>…).
+ * SweepCaseResult samples into CSV (case,status,<param>…,<metric>…). `follow-sweep` does the
+ * same for a sweep it did not request: another client's sweep_id, or the id "s-N" of a sweep
+ * started over HTTP (POST /v1/sweeps). `cancel` disposes a RunRequest (or, with --sweep, a
+ * SweepRequest) instance: a request id of this or another bench, or a daemon id "r-N" /
+ * "s-N" of a run or sweep started over HTTP.
+ *
+ * The sweep, follow-sweep, status and cancel commands are in bench_sweep.c.
  *
  * Every participant reads CYCLONEDDS_URI; unset, the loopback configuration of the source
  * tree is used. */
@@ -32,6 +40,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bench.h"
 #include "ddsclient.h"
 #include "steerlab_qos.h"
 
@@ -48,21 +57,23 @@ static void on_signal(int sig)
     stop_requested = 1;
 }
 
-static void usage(void)
+void bench_usage(void)
 {
     fputs("usage: steerlab-bench run MODEL [--set NAME=VALUE]... [--duration S] [--rate HZ]\n"
           "         [--channels a,b] [--batch N] [--pace R] [--count N] [--sequential]\n"
           "         [--csv FILE] [--id PREFIX] [--timeout S] [--paced-reader]\n"
           "         [--stall-after N --stall-for S] [--reader-depth N] [--cancel-after S]\n"
-          "         [--result-json FILE] [--partition NAME]\n"
+          "         [--result-json FILE] [--partition NAME] [--wait-file FILE]\n"
           "       steerlab-bench sweep SPEC.json [--csv FILE] [--concurrency N] [--id ID]\n"
           "         [--timeout S]\n"
+          "       steerlab-bench follow-sweep ID [--csv FILE] [--timeout S]\n"
           "       steerlab-bench status [--timeout S] [--want ID]\n"
+          "       steerlab-bench cancel ID [--sweep]\n"
           "options --domain N (DDS domain, default 0); CYCLONEDDS_URI picks the config\n",
           stderr);
 }
 
-static int num(const char *opt, const char *text, double *out)
+int bench_num(const char *opt, const char *text, double *out)
 {
     char *end = NULL;
     double v = strtod(text ? text : "", &end);
@@ -118,10 +129,10 @@ static double percentile(double *v, size_t n, double p)
 
 static void print_run(const sl_ddsc_run *r)
 {
-    printf("request=%s state=%d frames=%lld expected=%lld status_frames=%lld batches=%lld "
-           "gaps=%lld dups=%lld misplaced=%lld bad_times=%lld last=%d result=%d "
+    printf("request=%s job=%s state=%d frames=%lld expected=%lld status_frames=%lld "
+           "batches=%lld gaps=%lld dups=%lld misplaced=%lld bad_times=%lld last=%d result=%d "
            "latency_first_ms=%.3f wall_s=%.3f",
-           r->id, r->state, r->frames, r->frames_total, r->status_frames, r->batches, r->gaps,
+           r->id, r->job_id[0] ? r->job_id : "-", r->state, r->frames, r->frames_total, r->status_frames, r->batches, r->gaps,
            r->dups, r->misplaced, r->bad_times, r->saw_last, r->saw_result,
            r->t_first > 0 ? (r->t_first - r->t_submit) * 1e3 : -1.0,
            r->t_end > 0 ? r->t_end - r->t_submit : -1.0);
@@ -146,7 +157,7 @@ static int run_ok(const sl_ddsc_run *r)
 static int cmd_run(int argc, char **argv, int domain)
 {
     if (argc < 2 || argv[1][0] == '-') {
-        usage();
+        bench_usage();
         return 2;
     }
     static steerlab_Param params[MAX_PARAMS];
@@ -159,7 +170,8 @@ static int cmd_run(int argc, char **argv, int domain)
     double count = 1, timeout = 60, stall_after = 0, stall_for = 0, reader_depth = 0,
            cancel_after = 0, batch = 0;
     int sequential = 0, paced_reader = 0;
-    const char *csv_path = NULL, *prefix = NULL, *result_json = NULL, *partition = NULL;
+    const char *csv_path = NULL, *prefix = NULL, *result_json = NULL, *partition = NULL,
+               *wait_file = NULL;
     char chan_copy[1024] = "";
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -181,25 +193,25 @@ static int cmd_run(int argc, char **argv, int domain)
             }
             nparams++;
         } else if (strcmp(a, "--duration") == 0)
-            rc = num(a, v, &req.duration_s);
+            rc = bench_num(a, v, &req.duration_s);
         else if (strcmp(a, "--rate") == 0)
-            rc = num(a, v, &req.sample_rate_hz);
+            rc = bench_num(a, v, &req.sample_rate_hz);
         else if (strcmp(a, "--pace") == 0)
-            rc = num(a, v, &req.pace);
+            rc = bench_num(a, v, &req.pace);
         else if (strcmp(a, "--batch") == 0)
-            rc = num(a, v, &batch);
+            rc = bench_num(a, v, &batch);
         else if (strcmp(a, "--count") == 0)
-            rc = num(a, v, &count);
+            rc = bench_num(a, v, &count);
         else if (strcmp(a, "--timeout") == 0)
-            rc = num(a, v, &timeout);
+            rc = bench_num(a, v, &timeout);
         else if (strcmp(a, "--stall-after") == 0)
-            rc = num(a, v, &stall_after);
+            rc = bench_num(a, v, &stall_after);
         else if (strcmp(a, "--stall-for") == 0)
-            rc = num(a, v, &stall_for);
+            rc = bench_num(a, v, &stall_for);
         else if (strcmp(a, "--reader-depth") == 0)
-            rc = num(a, v, &reader_depth);
+            rc = bench_num(a, v, &reader_depth);
         else if (strcmp(a, "--cancel-after") == 0)
-            rc = num(a, v, &cancel_after);
+            rc = bench_num(a, v, &cancel_after);
         else if (strcmp(a, "--csv") == 0 && v)
             csv_path = v;
         else if (strcmp(a, "--id") == 0 && v)
@@ -208,6 +220,8 @@ static int cmd_run(int argc, char **argv, int domain)
             result_json = v;
         else if (strcmp(a, "--partition") == 0 && v)
             partition = v;
+        else if (strcmp(a, "--wait-file") == 0 && v)
+            wait_file = v;
         else if (strcmp(a, "--channels") == 0 && v) {
             snprintf(chan_copy, sizeof chan_copy, "%s", v);
             for (char *save = NULL, *t = strtok_r(chan_copy, ",", &save); t && nchan < 64;
@@ -221,7 +235,7 @@ static int cmd_run(int argc, char **argv, int domain)
             takes = 0;
         } else {
             fprintf(stderr, "steerlab-bench: unknown option '%s' (or missing value)\n", a);
-            usage();
+            bench_usage();
             return 2;
         }
         if (rc)
@@ -273,6 +287,17 @@ static int cmd_run(int argc, char **argv, int domain)
         }
         csv.with_id = n > 1;
         csv.first = &runs[0];
+    }
+    /* --wait-file: the daemon is found; the request goes out once the file exists (a test
+     * chooses the moment, e.g. after SIGTERM, independent of how long discovery took). */
+    if (wait_file)
+        printf("waiting file=%s\n", wait_file);
+    for (double until = sl_ddsc_now() + timeout; wait_file && access(wait_file, F_OK) != 0;) {
+        if (sl_ddsc_now() > until || stop_requested) {
+            fprintf(stderr, "steerlab-bench: %s did not appear\n", wait_file);
+            goto done;
+        }
+        dds_sleepfor(DDS_MSECS(10));
     }
     char pfx[64];
     if (prefix)
@@ -375,190 +400,6 @@ done:
     return status;
 }
 
-/* ---- sweep ---- */
-
-typedef struct case_csv {
-    FILE *f;
-    int header_done;
-} case_csv;
-
-static int case_line(void *ctx, const steerlab_SweepCaseResult *s)
-{
-    case_csv *c = ctx;
-    if (c->f == NULL)
-        return 0;
-    if (!c->header_done) {
-        fputs("case,status", c->f);
-        for (uint32_t i = 0; i < s->params._length; i++)
-            fprintf(c->f, ",%s", s->params._buffer[i].name);
-        for (uint32_t i = 0; i < s->metrics._length; i++)
-            fprintf(c->f, ",%s", s->metrics._buffer[i].name);
-        fputs(",error\n", c->f);
-        c->header_done = 1;
-    }
-    fprintf(c->f, "%u,%s", (unsigned)s->case_index, s->status_name);
-    for (uint32_t i = 0; i < s->params._length; i++) {
-        const steerlab_Param *p = &s->params._buffer[i];
-        if (p->text && p->text[0])
-            fprintf(c->f, ",%s", p->text);
-        else
-            fprintf(c->f, ",%.17g", p->value);
-    }
-    for (uint32_t i = 0; i < s->metrics._length; i++)
-        fprintf(c->f, ",%.17g", s->metrics._buffer[i].value);
-    fprintf(c->f, ",\"%s\"\n", s->message ? s->message : "");
-    return 0;
-}
-
-static char *read_all(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (f == NULL)
-        return NULL;
-    size_t cap = 4096, len = 0;
-    char *buf = malloc(cap);
-    size_t k;
-    while (buf && (k = fread(buf + len, 1, cap - len - 1, f)) > 0) {
-        len += k;
-        if (cap - len < 2) {
-            char *nb = realloc(buf, cap * 2);
-            if (nb == NULL) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = nb;
-            cap *= 2;
-        }
-    }
-    fclose(f);
-    if (buf)
-        buf[len] = '\0';
-    return buf;
-}
-
-static int cmd_sweep(int argc, char **argv, int domain)
-{
-    if (argc < 2) {
-        usage();
-        return 2;
-    }
-    const char *csv_path = NULL, *id = NULL;
-    double timeout = 120, conc = 0;
-    for (int i = 2; i < argc; i++) {
-        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (v == NULL) {
-            fprintf(stderr, "steerlab-bench: %s needs a value\n", a);
-            return 2;
-        }
-        if (strcmp(a, "--csv") == 0)
-            csv_path = v;
-        else if (strcmp(a, "--id") == 0)
-            id = v;
-        else if (strcmp(a, "--timeout") == 0) {
-            if (num(a, v, &timeout))
-                return 2;
-        } else if (strcmp(a, "--concurrency") == 0) {
-            if (num(a, v, &conc))
-                return 2;
-        } else {
-            fprintf(stderr, "steerlab-bench: unknown option '%s'\n", a);
-            return 2;
-        }
-        i++;
-    }
-    char *spec = read_all(argv[1]);
-    if (spec == NULL) {
-        fprintf(stderr, "steerlab-bench: cannot read %s\n", argv[1]);
-        return 2;
-    }
-    char idbuf[64];
-    if (id == NULL) {
-        snprintf(idbuf, sizeof idbuf, "sweep-%ld", (long)getpid());
-        id = idbuf;
-    }
-    sl_ddsc_options o = {.domain = domain};
-    sl_ddsc *c = NULL;
-    char msg[256];
-    int status = 1;
-    case_csv csv = {0};
-    if (sl_ddsc_create(&c, &o, msg, sizeof msg) != 0) {
-        fprintf(stderr, "steerlab-bench: %s\n", msg);
-        free(spec);
-        return 1;
-    }
-    if (sl_ddsc_wait_daemon(c, 10, 1) != 0) {
-        fprintf(stderr, "steerlab-bench: no steerlabd found on DDS domain %d\n", domain);
-        goto done;
-    }
-    if (csv_path && (csv.f = fopen(csv_path, "w")) == NULL) {
-        fprintf(stderr, "steerlab-bench: cannot write %s\n", csv_path);
-        goto done;
-    }
-    sl_ddsc_sweep sw;
-    if (sl_ddsc_submit_sweep(c, id, spec, (unsigned)conc, &sw) != 0) {
-        fprintf(stderr, "steerlab-bench: writing SweepRequest failed\n");
-        goto done;
-    }
-    int rc = sl_ddsc_pump_sweep(c, &sw, timeout, case_line, &csv);
-    printf("sweep=%s state=%d total=%u done=%u failed=%u canceled=%u cases_received=%zu "
-           "timeout=%d wall_s=%.3f\n", sw.id, sw.state, sw.total, sw.done, sw.failed,
-           sw.canceled, sw.cases_seen, rc == 1, sw.t_end > 0 ? sw.t_end - sw.t_submit : -1);
-    if (sw.state == SL_DDS_REJECTED) {
-        fprintf(stderr, "steerlab-bench: sweep %s rejected: %s\n", sw.id, sw.message);
-        status = 2;
-    } else {
-        status = rc == 0 && sw.state == SL_DDS_DONE &&
-                         sw.cases_seen == (size_t)sw.total && sw.total > 0
-                     ? 0
-                     : 1;
-    }
-done:
-    if (csv.f && fclose(csv.f) != 0)
-        status = 1;
-    free(spec);
-    sl_ddsc_destroy(c);
-    return status;
-}
-
-/* ---- status ---- */
-
-static void print_status(void *ctx, const steerlab_RunStatus *s)
-{
-    (void)ctx;
-    printf("status request=%s job=%s model=%s state=%s frames=%lld/%lld error=%s message=\"%s\"\n",
-           s->request_id, s->job_id, s->model, s->state_name, (long long)s->frames,
-           (long long)s->frames_total, s->error_name[0] ? s->error_name : "-", s->message);
-}
-
-static int cmd_status(int argc, char **argv, int domain)
-{
-    double timeout = 3;
-    const char *want = NULL;
-    for (int i = 1; i + 1 < argc; i += 2) {
-        if (strcmp(argv[i], "--timeout") == 0) {
-            if (num(argv[i], argv[i + 1], &timeout))
-                return 2;
-        } else if (strcmp(argv[i], "--want") == 0) {
-            want = argv[i + 1];
-        } else {
-            fprintf(stderr, "steerlab-bench: unknown option '%s'\n", argv[i]);
-            return 2;
-        }
-    }
-    sl_ddsc_options o = {.domain = domain};
-    sl_ddsc *c = NULL;
-    char msg[256];
-    if (sl_ddsc_create(&c, &o, msg, sizeof msg) != 0) {
-        fprintf(stderr, "steerlab-bench: %s\n", msg);
-        return 1;
-    }
-    long n = sl_ddsc_read_status(c, timeout, want, print_status, NULL);
-    printf("summary status_samples=%ld daemon_alive=%d\n", n, sl_ddsc_daemon_alive(c));
-    sl_ddsc_destroy(c);
-    return n > 0 ? 0 : 1;
-}
-
 int main(int argc, char **argv)
 {
     int domain = 0;
@@ -571,7 +412,7 @@ int main(int argc, char **argv)
             break;
         }
     if (argc < 2) {
-        usage();
+        bench_usage();
         return 2;
     }
     setvbuf(stdout, NULL, _IOLBF, 0);
@@ -584,9 +425,13 @@ int main(int argc, char **argv)
     if (strcmp(argv[1], "run") == 0)
         return cmd_run(argc - 1, argv + 1, domain);
     if (strcmp(argv[1], "sweep") == 0)
-        return cmd_sweep(argc - 1, argv + 1, domain);
+        return bench_sweep(argc - 1, argv + 1, domain, 0);
+    if (strcmp(argv[1], "follow-sweep") == 0)
+        return bench_sweep(argc - 1, argv + 1, domain, 1);
+    if (strcmp(argv[1], "cancel") == 0)
+        return bench_cancel(argc - 1, argv + 1, domain);
     if (strcmp(argv[1], "status") == 0)
-        return cmd_status(argc - 1, argv + 1, domain);
-    usage();
+        return bench_status(argc - 1, argv + 1, domain);
+    bench_usage();
     return 2;
 }
