@@ -9,15 +9,31 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds.c)
 endif()
 target_link_libraries(steerlabd PRIVATE steerlab PkgConfig::MHD PkgConfig::CJSON Threads::Threads)
 
-# The dashboard (clients/dashboard/index.html), served at GET /: embedded as a byte array in a
-# C source generated in the build directory, regenerated whenever the page changes.
+# The dashboard (clients/dashboard/index.html, its js/*.js and uPlot from npm), served at GET /:
+# spliced into one page (build dir: dashboard.html) and embedded as a byte array in a C source
+# generated in the build directory, regenerated whenever any part changes. uPlot comes from
+# clients/dashboard/node_modules, installed by `npm ci` from package-lock.json (deploy/local.sh
+# runs it; here too, once, when it is missing).
 set(SL_DASHBOARD ${PROJECT_SOURCE_DIR}/clients/dashboard)
+set(SL_UPLOT ${SL_DASHBOARD}/node_modules/uplot/dist)
+if(NOT EXISTS ${SL_UPLOT}/uPlot.iife.min.js)
+  find_program(SL_NPM npm REQUIRED)
+  message(STATUS "Installing the dashboard's npm packages (npm ci in clients/dashboard)")
+  execute_process(COMMAND ${SL_NPM} ci --no-audit --no-fund
+                  WORKING_DIRECTORY ${SL_DASHBOARD} RESULT_VARIABLE sl_npm_rc)
+  if(NOT sl_npm_rc EQUAL 0)
+    message(FATAL_ERROR "npm ci in clients/dashboard failed (${sl_npm_rc})")
+  endif()
+endif()
+file(GLOB SL_DASHBOARD_JS CONFIGURE_DEPENDS ${SL_DASHBOARD}/js/*.js)
 add_custom_command(
-  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/dashboard_html.c
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/dashboard_html.c ${CMAKE_CURRENT_BINARY_DIR}/dashboard.html
   COMMAND ${CMAKE_COMMAND} -DIN=${SL_DASHBOARD}/index.html
+          -DHTML=${CMAKE_CURRENT_BINARY_DIR}/dashboard.html
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dashboard_html.c -P ${SL_DASHBOARD}/embed.cmake
-  DEPENDS ${SL_DASHBOARD}/index.html ${SL_DASHBOARD}/embed.cmake
-  COMMENT "Embedding clients/dashboard/index.html"
+  DEPENDS ${SL_DASHBOARD}/index.html ${SL_DASHBOARD}/embed.cmake ${SL_DASHBOARD_JS}
+          ${SL_DASHBOARD}/package-lock.json ${SL_UPLOT}/uPlot.iife.min.js ${SL_UPLOT}/uPlot.min.css
+  COMMENT "Embedding the dashboard (clients/dashboard)"
   VERBATIM)
 target_sources(steerlabd PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/dashboard_html.c)
 target_include_directories(steerlabd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
