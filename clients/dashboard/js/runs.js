@@ -30,6 +30,7 @@ function field(id, fieldId, p, value) {
 // Fills the form for model `name`; q (URLSearchParams or a Map-like) overrides defaults.
 function selectModel(name, q) {
   if (controller) controller.abort();
+  const changed = !model || model.name !== name;
   model = models.find((m) => m.name === name);
   document.querySelectorAll("nav button").forEach((b) => b.classList.toggle("on", b.id === "model-" + name));
   $("title").textContent = model.name + " — " + model.title;
@@ -54,7 +55,7 @@ function selectModel(name, q) {
   $("psd-from").value = model.params.some((p) => p.name === "warmup_s") ? $("p-warmup_s").value : 0;
   renderHistory();
   render();
-  if (typeof sweepModelChanged === "function") sweepModelChanged();
+  if (changed) sweepModelChanged();      // the sweep builder starts over for another model
 }
 
 // ---- errors: next to the field the message names, else under the buttons ----
