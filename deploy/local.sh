@@ -22,6 +22,10 @@ packages=(
   libfastrtps-dev fastddsgen
   chromium fonts-dejavu-core
 )
+# Node.js and npm for the dashboard (uPlot, inlined into the page at build time) and its
+# browser tests (playwright-core driving Debian's chromium). A machine that already has node
+# and npm (e.g. from another repository) keeps them: Debian's npm would conflict with them.
+command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
 
 install_missing() {
   local missing=()
@@ -36,6 +40,15 @@ install_missing() {
   fi
 }
 
+# The dashboard's npm packages, exactly as package-lock.json pins them (node_modules is not in
+# git); re-run only when the lock file is newer than the installed tree.
+npm_ci() {
+  local d=clients/dashboard
+  if [ ! -f "$d/node_modules/.package-lock.json" ] || [ "$d/package-lock.json" -nt "$d/node_modules/.package-lock.json" ]; then
+    (cd "$d" && npm ci --no-audit --no-fund)
+  fi
+}
+
 jobs=$(nproc 2>/dev/null || echo 2)
 
 build() { # build DIR [cmake args...]
@@ -47,6 +60,7 @@ build() { # build DIR [cmake args...]
 case "${1:-}" in
   run)
     install_missing
+    npm_ci
     build build/release -DCMAKE_BUILD_TYPE=Release
     shift
     if [ -x build/release/server/steerlabd ]; then
@@ -56,10 +70,12 @@ case "${1:-}" in
     ;;
   build)
     install_missing
+    npm_ci
     build build/release -DCMAKE_BUILD_TYPE=Release
     ;;
   test)
     install_missing
+    npm_ci
     build build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSL_SANITIZE=ON
     export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
     export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
@@ -67,6 +83,7 @@ case "${1:-}" in
     ;;
   bench)
     install_missing
+    npm_ci
     build build/release -DCMAKE_BUILD_TYPE=Release
     cmake --build build/release --target bench
     ;;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# dashboard.sh — the dashboard (clients/dashboard/index.html, served by steerlabd at GET /) in
+# dashboard.sh — the dashboard (clients/dashboard, built into one page and served by steerlabd at GET /) in
 # Debian's headless Chromium: the page lists the models, builds the form from a model's
 # parameter table, runs it over the NDJSON stream and shows the metrics; the server's own
 # validation message lands next to the field it names; client-side checks stop a bad run
@@ -8,7 +8,9 @@
 # else). No Chromium is a failure, not a skip: deploy/local.sh installs it.
 . "$(dirname "$0")/../api/common.bash"
 SOURCE_DIR=${SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
-PAGE=$SOURCE_DIR/clients/dashboard/index.html
+# The page as built: index.html with uPlot and js/*.js spliced in (clients/dashboard/embed.cmake).
+PAGE=$BUILD_DIR/server/dashboard.html
+[ -s "$PAGE" ] || { echo "FAIL: no built page at $PAGE"; exit 1; }
 CHROMIUM=${CHROMIUM:-$(command -v chromium || command -v chromium-browser || true)}
 [ -n "$CHROMIUM" ] || { echo "FAIL: no chromium (apt-get install chromium; deploy/local.sh lists it)"; exit 1; }
 
@@ -37,9 +39,11 @@ start_daemon
 # GET / is the page itself, byte for byte, as UTF-8 HTML; the route index moved to /v1.
 expect_status "GET / serves the dashboard" 200 GET /
 check "GET / says text/html; charset=utf-8" bash -c "[ \"$(header Content-Type)\" = 'text/html; charset=utf-8' ]"
-check "GET / is clients/dashboard/index.html as built in" cmp -s "$TMP/body" "$PAGE"
+check "GET / is the page as built (server/dashboard.html)" cmp -s "$TMP/body" "$PAGE"
+check "the built page has every inline part spliced in" bash -c "! grep -q '/\*@inline ' '$PAGE'"
+check "the built page carries uPlot" grep -q 'uPlot v\?1\.6\|uPlot (v1\.6' "$PAGE"
 check "GET / sends a policy allowing no other origin" bash -c "[[ \"$(header Content-Security-Policy)\" == *\"default-src 'none'\"*\"connect-src 'self'\"* ]]"
-check "the page names no external URL (no CDN, no fonts)" bash -c "! grep -Eiq 'https?://|//[a-z0-9.-]+\.[a-z]{2,}/|@import|url\(' '$PAGE'"
+check "the page names no external URL (no CDN, no fonts)" bash -c "! grep -Eiq 'https?://|//[a-z0-9.-]+\.[a-z]{2,}/|@import' '$PAGE' && ! grep -Eq '(^|[^A-Za-z])url\(' '$PAGE'"
 expect_status "GET /v1 lists the routes" 200 GET /v1
 check "the index lists GET / as the dashboard" jq -e '.routes | any(.path == "/" and .method == "GET")' "$TMP/body"
 
@@ -74,7 +78,7 @@ if [ -n "$null_metric" ]; then
   got=$(tr '\n' ' ' <"$TMP/run.html" | grep -o "<tr id=\"m-$null_metric\"[^>]*><td>[^<]*</td><td class=\"num\">[^<]*" | sed 's/.*>//')
   check "null metric $null_metric shows as — (shown: '$got')" test "$got" = "—"
 fi
-check "the plot canvas is there" has '<canvas id="plot"' "$TMP/run.html"
+check "the chart is drawn by uPlot" has 'class="uplot' "$TMP/run.html"
 
 # 2. The server's message next to the field it names (client checks off with check=0).
 P=$(jq -r --arg m "$M" '[.models[] | select(.name == $m) | .params[] | select(.kind == "real" and .max != null)][0] | .name' "$TMP/models.json")
