@@ -107,6 +107,13 @@ for (const c of gdoc.cases) {
 }
 check("heat map: 3 × 3 cells with the API's values", heat.length === 4 && heat[0].length === 4 && hw === 0, `${hw} wrong`);
 await shot(page, "sweeps-grid-heatmap", page.locator("#view-sweep"));
+await page.setViewportSize({ width: 900, height: 1000 });
+await page.waitForTimeout(300);
+check("at 900 px the sweep view does not scroll sideways", await page.evaluate(() => document.documentElement.scrollWidth <= 900));
+const vsw = await page.evaluate(() => sweepCharts.map((c) => [c.u.width, c.u.root.parentElement.parentElement.getBoundingClientRect().width]));
+check(`at 900 px each sweep chart fits its card (${JSON.stringify(vsw)})`, vsw.length > 0 && vsw.every(([w, box]) => w <= box + 1 && w > 300));
+await shot(page, "sweeps-900", page.locator("#view-sweep"));
+await page.setViewportSize({ width: 1920, height: 1080 });
 
 // 5. The sweep link reproduces the sweep.
 const link = await page.getAttribute("#sw-link", "href");

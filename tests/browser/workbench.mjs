@@ -162,4 +162,11 @@ const narrow = await page.evaluate(() => [charts[0].u.width, document.getElement
 check(`at 900 px the chart is redrawn to its box (${wide} → ${narrow[0]} px, box ${Math.round(narrow[1])})`, narrow[0] < wide && narrow[0] > 600 && Math.abs(narrow[0] - narrow[1]) <= 2);
 check("at 900 px nothing scrolls sideways", await page.evaluate(() => document.documentElement.scrollWidth <= 900));
 await shot(page, "workbench-900");
+
+// 9. A model whose frame axis is not time says so on the axis (chain: "t is a frame clock").
+await page.setViewportSize({ width: 1920, height: 1080 });
+await open(page, "?model=chain&autorun=1");
+await page.waitForFunction(() => document.getElementById("state").dataset.state === "done");
+const chainAxis = await axisLabels();
+check(`chain's frame axis is labelled as a frame clock (${chainAxis[0]})`, chainAxis[0].includes("frame clock"));
 await finish(b);

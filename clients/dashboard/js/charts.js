@@ -83,7 +83,7 @@ function range(vals) {
 // A chart in its own box appended to parent. spec: {title, xy, data, series, axes, scales,
 // csv: () => [header, rows], legend: () => [{text, color}], readout(u) → text}.
 function makeChart(parent, spec) {
-  const box = el("div", { class: "chart", tabindex: "0", "aria-label": spec.title + " (chart; keys: arrows pan, + − zoom, 0 reset)" });
+  const box = el("div", { class: spec.xy ? "chart xy" : "chart", tabindex: "0", "aria-label": spec.title + " (chart; keys: arrows pan, + − zoom, 0 reset)" });
   parent.append(box);
   // The full view to return to (Reset zoom, key 0; double click is uPlot's own): the data's
   // own ranges, recomputed by uPlot when the data is set again with its scales reset.
