@@ -118,6 +118,7 @@ await page.setViewportSize({ width: 1920, height: 1080 });
 // 5. The sweep link reproduces the sweep.
 const link = await page.getAttribute("#sw-link", "href");
 await open(page, link + "&autorun=1");
+
 await page.waitForFunction(() => document.getElementById("sw-state").dataset.state === "done", null, { timeout: 120000 });
 const lid = await page.getAttribute("#sw-id", "data-id"), ldoc = await api("/v1/sweeps/" + lid);
 check("the sweep link runs the same spec with the same cases",
@@ -127,4 +128,14 @@ await page.focus('#sw-cases th button[data-key="case"]');
 await page.keyboard.press("Enter");
 await page.keyboard.press("Enter");
 check("Enter on a column header sorts (case, descending)", (await page.$eval("#sw-cases tbody tr", (r) => r.id)) === "case-8");
+// 6. Cancel: a long Latin hypercube stopped from the page stops in the daemon.
+await page.fill("#sw-spec", JSON.stringify({ model: "stability", design: { type: "lhs", samples: 5000, seed: 3,
+  factors: { caster_deg: [2, 8] } }, metrics: ["overshoot_pct"], output: { duration_s: 20 } }));
+await page.click("#sw-run");
+await page.waitForFunction(() => !document.getElementById("sw-cancel").disabled && document.getElementById("sw-progress").value > 0, null, { timeout: 60000 });
+await page.click("#sw-cancel");
+await page.waitForFunction(() => ["canceled", "done"].includes(document.getElementById("sw-state").dataset.state), null, { timeout: 60000 });
+const cid = await page.getAttribute("#sw-id", "data-id"), cdoc = await api("/v1/sweeps/" + cid);
+check(`Cancel stops the sweep (page: ${await page.textContent("#sw-state")}, daemon: ${cdoc.sweep.state}, ${cdoc.progress.canceled} cases canceled)`,
+  (await page.textContent("#sw-state")) === "canceled" && cdoc.sweep.state === "canceled" && cdoc.progress.canceled > 0);
 await finish(b);

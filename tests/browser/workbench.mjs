@@ -48,6 +48,12 @@ for (const x of m.metrics) {
 }
 check(`metrics side by side, the ${marks} differing ones highlighted`, wrong.length === 0 && marks > 0, wrong.join(","));
 await shot(page, "workbench-overlay");
+{
+  const mc = parseCsv((await downloadOf(page, page.locator("#compare-csv"))).bytes.toString());
+  const i1 = mc.header.findIndex((h) => h.startsWith("#1")), i2 = mc.header.findIndex((h) => h.startsWith("#2"));
+  check("metrics CSV: both runs' values at full precision",
+    mc.rows.length === m.metrics.length && mc.rows.every((r) => r[i1] === api1.metrics[r[0]] && r[i2] === api2.metrics[r[0]]), mc.header.join(","));
+}
 
 // 3. Zoom: drag over 20–50 % of the first chart's plot area; the other chart follows.
 const over = page.locator("#plot .u-over").first(), bb = await over.boundingBox();

@@ -126,6 +126,10 @@ async function runSweep() {
   clearTimeout(sweepTimer);
   $("sw-results").hidden = true;
   $("sw-run").disabled = true;
+  $("sw-progress").value = 0;
+  $("sw-count").textContent = "0 / … cases";
+  $("sw-id").textContent = "";
+  $("sw-id").dataset.id = "";
   setState($("sw-state"), "running", "starting");
   let res, msg;
   try {
