@@ -86,6 +86,21 @@ await page.locator("#plot .chart").first().focus();
 await page.keyboard.press("ArrowRight");
 const [pl] = await xScale(0);
 check("→ pans right", pl > wl);
+// shift-drag pans: dragging left by a quarter of the plot moves the window right by a quarter
+{
+  const [a0, a1] = await xScale(0);
+  await page.keyboard.down("Shift");
+  await page.mouse.move(bb.x + bb.width * 0.6, bb.y + bb.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(bb.x + bb.width * 0.45, bb.y + bb.height / 2, { steps: 5 });
+  await page.mouse.move(bb.x + bb.width * 0.35, bb.y + bb.height / 2, { steps: 5 });
+  await page.mouse.up();
+  await page.keyboard.up("Shift");
+  const [b0, b1] = await xScale(0);
+  check(`shift-drag pans by the dragged distance (${fmt(a0)}–${fmt(a1)} → ${fmt(b0)}–${fmt(b1)} s)`,
+    near(b1 - b0, a1 - a0, 1e-9) && near(b0 - a0, 0.25 * (a1 - a0), 0.02 * (a1 - a0)));
+}
+await page.locator("#plot .chart").first().focus();
 await page.keyboard.press("0");
 [lo, hi] = await xScale(0);
 check("0 resets to the whole run", near(lo, 0, 1e-9) && near(hi, dur, 1e-9), `${lo}-${hi}`);
