@@ -2,7 +2,7 @@
 // NDJSON stream, the run history (kept in localStorage), and the chart of the overlaid runs in
 // three views (time, X–Y, PSD) with the metrics of the overlaid runs side by side.
 "use strict";
-const MAX_POINTS = 4000;            // kept points per channel: longer runs are thinned
+const MAX_POINTS = 50000;           // kept points per channel (uPlot draws 10⁵ at ease): longer runs are thinned
 const MAX_HISTORY = 30;             // runs kept in the history
 const STORE_KEY = "steerlab.runs.v1";
 let models = [], model = null, controller = null;
@@ -442,7 +442,8 @@ function renderPsd(list, chans, labels) {
   legendKeys(h);
   charts.push(h);
   $("readout").replaceChildren(...peaks.map((pk) => el("span", { class: "peak", "data-run": pk.s.r.n, "data-peak-hz": pk.f,
-    text: `${labels[pk.s.i]}: peak ${fmt(pk.f)} Hz (${pk.p.toPrecision(4)} ${unit}; resolution ${fmt(pk.df)} Hz, ${pk.segs} segments)  ` })));
+    text: `${labels[pk.s.i]}: peak ${fmt(pk.f)} Hz (${pk.p.toPrecision(4)} ${unit}; resolution ${fmt(pk.df)} Hz, ${pk.segs} segments` +
+      (pk.s.r.every > 1 ? `; the run was thinned to every ${pk.s.r.every}th frame: content above ${fmt(pk.s.fs / 2)} Hz folds back` : "") + ")  " })));
 }
 
 // Metrics of the overlaid runs side by side; a value that differs from the first run's (at
