@@ -30,6 +30,7 @@ export function deadline(seconds) {
 export async function launch() {
   fs.mkdirSync(ARTEFACTS, { recursive: true });
   const profile = fs.mkdtempSync(path.join(os.tmpdir(), "sl-chromium-"));
+  process.on("exit", () => fs.rmSync(profile, { recursive: true, force: true }));   // also on failure
   const ctx = await chromium.launchPersistentContext(profile, {
     executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
     headless: true,
