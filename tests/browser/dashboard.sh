@@ -3,8 +3,7 @@
 # Debian's headless Chromium: the page lists the models, builds the form from a model's
 # parameter table, runs it over the NDJSON stream and shows the metrics; the server's own
 # validation message lands next to the field it names; client-side checks stop a bad run
-# before it is sent; Cancel (here ?cancel_after=N) aborts the fetch and the daemon cancels the
-# run. Chromium talks only to the daemon on 127.0.0.1 (flags below; the page loads nothing
+# before it is sent (Cancel: tests/browser/workbench.mjs). Chromium talks only to the daemon on 127.0.0.1 (flags below; the page loads nothing
 # else). No Chromium is a failure, not a skip: deploy/local.sh installs it.
 . "$(dirname "$0")/../api/common.bash"
 SOURCE_DIR=${SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
@@ -98,13 +97,8 @@ hint=$(tr '\n' ' ' <"$TMP/invalid.html" | grep -o "id=\"f-$P\".*" | grep -o '<sm
 check "the page's own message names $P and its range: '$hint'" bash -c "[[ '$hint' == *'$P'*'out of range'* ]]"
 check "no run request reached the daemon" test "$(grep -c 'path="/v1/runs"' "$LOG")" = "$before"
 
-# 4. Cancel: aborting the fetch cancels the run in the daemon.
-rate=$(jq -r --arg m "$M" '.models[] | select(.name == $m) | .default_sample_rate_hz' "$TMP/models.json")
-dom "?model=$M&duration_s=$((2000000 / rate))&cancel_after=1000&autorun=1" >"$TMP/cancel.html"
-check "Cancel shows canceled" test "$(text_of state "$TMP/cancel.html")" = canceled
-id=$(grep -o 'id="run-id" data-id="[^"]*"' "$TMP/cancel.html" | sed 's/.*data-id="//; s/"$//')
-check "the page shows the run id ($id)" test -n "$id"
-[ -n "$id" ] && check "the daemon canceled run $id" wait_state "$id" canceled
+# 4. Cancel (the page aborting its fetch cancels the run in the daemon) is in workbench.mjs,
+# which can wait for the page's state instead of a virtual-time budget.
 
 # The page asked for nothing the daemon does not serve.
 check "no 404 in the daemon's log" bash -c "! grep -q 'status=404' '$LOG'"

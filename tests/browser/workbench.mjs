@@ -190,4 +190,17 @@ await open(page, "?model=chain&autorun=1");
 await page.waitForFunction(() => document.getElementById("state").dataset.state === "done");
 const chainAxis = await axisLabels();
 check(`chain's frame axis is labelled as a frame clock (${chainAxis[0]})`, chainAxis[0].includes("frame clock"));
+
+// 10. Cancel (?cancel_after=N presses it after N frames): the fetch is aborted and the daemon
+// cancels the run.
+await open(page, `?model=${M}&duration_s=${2000000 / m.default_sample_rate_hz}&cancel_after=1000&autorun=1`);
+await page.waitForFunction(() => ["canceled", "done", "error"].includes(document.getElementById("state").dataset.state), null, { timeout: 120000 });
+check("Cancel shows canceled", (await page.textContent("#state")) === "canceled");
+const rid = await page.getAttribute("#run-id", "data-id");
+let rstate = "";
+for (let i = 0; i < 200 && rstate !== "canceled"; i++) {
+  rstate = (await api("/v1/runs/" + rid)).state;
+  if (rstate !== "canceled") await page.waitForTimeout(100);
+}
+check(`the daemon canceled run ${rid} (${rstate})`, rid && rstate === "canceled");
 await finish(b);
