@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
-# dashboard.sh — the dashboard (clients/dashboard/index.html, served by steerlabd at GET /) in
+# dashboard.sh — the dashboard (clients/dashboard, built into one page and served by steerlabd at GET /) in
 # Debian's headless Chromium: the page lists the models, builds the form from a model's
 # parameter table, runs it over the NDJSON stream and shows the metrics; the server's own
 # validation message lands next to the field it names; client-side checks stop a bad run
-# before it is sent; Cancel (here ?cancel_after=N) aborts the fetch and the daemon cancels the
-# run. Chromium talks only to the daemon on 127.0.0.1 (flags below; the page loads nothing
+# before it is sent (Cancel: tests/browser/workbench.mjs). Chromium talks only to the daemon on 127.0.0.1 (flags below; the page loads nothing
 # else). No Chromium is a failure, not a skip: deploy/local.sh installs it.
 . "$(dirname "$0")/../api/common.bash"
 SOURCE_DIR=${SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
-PAGE=$SOURCE_DIR/clients/dashboard/index.html
+# The page as built: index.html with uPlot and js/*.js spliced in (clients/dashboard/embed.cmake).
+PAGE=$BUILD_DIR/server/dashboard.html
+[ -s "$PAGE" ] || { echo "FAIL: no built page at $PAGE"; exit 1; }
 CHROMIUM=${CHROMIUM:-$(command -v chromium || command -v chromium-browser || true)}
 [ -n "$CHROMIUM" ] || { echo "FAIL: no chromium (apt-get install chromium; deploy/local.sh lists it)"; exit 1; }
 
@@ -37,9 +38,11 @@ start_daemon
 # GET / is the page itself, byte for byte, as UTF-8 HTML; the route index moved to /v1.
 expect_status "GET / serves the dashboard" 200 GET /
 check "GET / says text/html; charset=utf-8" bash -c "[ \"$(header Content-Type)\" = 'text/html; charset=utf-8' ]"
-check "GET / is clients/dashboard/index.html as built in" cmp -s "$TMP/body" "$PAGE"
+check "GET / is the page as built (server/dashboard.html)" cmp -s "$TMP/body" "$PAGE"
+check "the built page has every inline part spliced in" bash -c "! grep -q '/\*@inline ' '$PAGE'"
+check "the built page carries uPlot" grep -q 'uPlot v\?1\.6\|uPlot (v1\.6' "$PAGE"
 check "GET / sends a policy allowing no other origin" bash -c "[[ \"$(header Content-Security-Policy)\" == *\"default-src 'none'\"*\"connect-src 'self'\"* ]]"
-check "the page names no external URL (no CDN, no fonts)" bash -c "! grep -Eiq 'https?://|//[a-z0-9.-]+\.[a-z]{2,}/|@import|url\(' '$PAGE'"
+check "the page names no external URL (no CDN, no fonts)" bash -c "! grep -Eiq 'https?://|//[a-z0-9.-]+\.[a-z]{2,}/|@import' '$PAGE' && ! grep -Eq '(^|[^A-Za-z])url\(' '$PAGE'"
 expect_status "GET /v1 lists the routes" 200 GET /v1
 check "the index lists GET / as the dashboard" jq -e '.routes | any(.path == "/" and .method == "GET")' "$TMP/body"
 
@@ -74,7 +77,7 @@ if [ -n "$null_metric" ]; then
   got=$(tr '\n' ' ' <"$TMP/run.html" | grep -o "<tr id=\"m-$null_metric\"[^>]*><td>[^<]*</td><td class=\"num\">[^<]*" | sed 's/.*>//')
   check "null metric $null_metric shows as — (shown: '$got')" test "$got" = "—"
 fi
-check "the plot canvas is there" has '<canvas id="plot"' "$TMP/run.html"
+check "the chart is drawn by uPlot" has 'class="uplot' "$TMP/run.html"
 
 # 2. The server's message next to the field it names (client checks off with check=0).
 P=$(jq -r --arg m "$M" '[.models[] | select(.name == $m) | .params[] | select(.kind == "real" and .max != null)][0] | .name' "$TMP/models.json")
@@ -94,13 +97,8 @@ hint=$(tr '\n' ' ' <"$TMP/invalid.html" | grep -o "id=\"f-$P\".*" | grep -o '<sm
 check "the page's own message names $P and its range: '$hint'" bash -c "[[ '$hint' == *'$P'*'out of range'* ]]"
 check "no run request reached the daemon" test "$(grep -c 'path="/v1/runs"' "$LOG")" = "$before"
 
-# 4. Cancel: aborting the fetch cancels the run in the daemon.
-rate=$(jq -r --arg m "$M" '.models[] | select(.name == $m) | .default_sample_rate_hz' "$TMP/models.json")
-dom "?model=$M&duration_s=$((2000000 / rate))&cancel_after=1000&autorun=1" >"$TMP/cancel.html"
-check "Cancel shows canceled" test "$(text_of state "$TMP/cancel.html")" = canceled
-id=$(grep -o 'id="run-id" data-id="[^"]*"' "$TMP/cancel.html" | sed 's/.*data-id="//; s/"$//')
-check "the page shows the run id ($id)" test -n "$id"
-[ -n "$id" ] && check "the daemon canceled run $id" wait_state "$id" canceled
+# 4. Cancel (the page aborting its fetch cancels the run in the daemon) is in workbench.mjs,
+# which can wait for the page's state instead of a virtual-time budget.
 
 # The page asked for nothing the daemon does not serve.
 check "no 404 in the daemon's log" bash -c "! grep -q 'status=404' '$LOG'"
