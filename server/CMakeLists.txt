@@ -1,6 +1,6 @@
 # steerlabd — the daemon (HTTP/JSON on libmicrohttpd). Sweeps are compiled in once lib/run has
 # the sweep executor (lib/run/sweep.c); until then the sweep routes answer 501.
-add_executable(steerlabd main.c http.c routes.c jobs.c stream.c metrics.c)
+add_executable(steerlabd main.c http.c routes.c jobs.c stream.c metrics.c cpu_quota.c)
 # server/dds.c (the DDS glue, its own issue) compiles to a stub without Cyclone DDS; the
 # top-level CMakeLists.txt links Cyclone and defines SL_HAVE_DDS when SL_DDS is on.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds.c)

@@ -19,6 +19,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cpu_quota.h"
 #include "http.h"
 #include "jobs.h"
 #include "metrics.h"
@@ -205,8 +206,7 @@ static void usage(FILE *f)
 
 static void config_defaults(srv_config *c)
 {
-    long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    size_t n = cores > 0 ? (size_t)cores : 1;
+    size_t n = srv_cpu_count(); /* affinity and cgroup CPU quota (server/cpu_quota.c) */
     memset(c, 0, sizeof *c);
     snprintf(c->listen_host, sizeof c->listen_host, "127.0.0.1");
     c->port = 8080;
