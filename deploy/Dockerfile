@@ -1,22 +1,55 @@
-# SteerLab container: build on Debian 12 with the same packages as deploy/local.sh, run
-# steerlabd bound to all interfaces (the container's network is its boundary).
-FROM debian:12 AS build
-RUN apt-get update && apt-get install -y --no-install-recommends \
+# SteerLab image: a build stage with the -dev packages, a runtime stage with only the shared
+# libraries steerlabd and steerlab link against (checked with ldd/dpkg -S), a non-root user,
+# nothing written at run time (works with a read-only root filesystem and no capabilities).
+#
+#   podman build --format docker -f deploy/Dockerfile -t steerlab:latest .
+#
+# --format docker keeps HEALTHCHECK (podman's default OCI format drops it; Kubernetes ignores
+# it either way and probes GET /healthz itself, see deploy/k8s/deployment.yaml).
+# BASE is any Debian 12 image: debian:12 from a registry, or a local one made with
+# debootstrap + podman import (tests/deploy/container.sh does that; no registry needed).
+ARG BASE=docker.io/library/debian:12
+
+FROM ${BASE} AS build
+# The package layer comes before COPY, so a source change reuses it from the build cache.
+RUN apt-get update \
+    && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake pkg-config libcjson-dev libmicrohttpd-dev libsundials-dev \
-      liblapacke-dev libfftw3-dev libcminpack-dev libcmocka-dev cyclonedds-dev cyclonedds-tools \
-      libcurl4-openssl-dev \
+      liblapacke-dev libfftw3-dev libcminpack-dev libcmocka-dev cyclonedds-dev \
+      cyclonedds-tools libcurl4-openssl-dev \
     && rm -rf /var/lib/apt/lists/*
 COPY . /src
-RUN cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release && cmake --build /build -j"$(nproc)"
+RUN cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release >/dev/null \
+    && cmake --build /build -j"$(nproc)" --target steerlabd steerlab_cli \
+    && strip /build/server/steerlabd /build/clients/cli/steerlab
 
-FROM debian:12
-RUN apt-get update && apt-get install -y --no-install-recommends \
+FROM ${BASE}
+# Runtime libraries only: cJSON, libmicrohttpd, SUNDIALS (CVODE, serial N_Vector, dense
+# matrix and linear solver), LAPACKE, FFTW, cminpack, Cyclone DDS, libcurl (the CLI's
+# --server mode); curl for HEALTHCHECK. Docs and man pages are not kept.
+RUN printf 'path-exclude /usr/share/doc/*\npath-exclude /usr/share/man/*\npath-exclude /usr/share/locale/*\n' \
+      > /etc/dpkg/dpkg.cfg.d/01-nodoc \
+    && apt-get update \
+    && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libcjson1 libmicrohttpd12 libsundials-cvode6 libsundials-nvecserial6 \
-      libsundials-sunlinsoldense4 libsundials-sunmatrixdense4 liblapacke libfftw3-double3 \
-      libcminpack1 libddsc0debian libcurl4 curl \
-    && rm -rf /var/lib/apt/lists/*
+      libsundials-sunmatrix4 libsundials-sunlinsol3 liblapacke libfftw3-double3 libcminpack1 \
+      libddsc0debian libcurl4 curl \
+    && rm -rf /var/lib/apt/lists/* /var/cache/apt/* /var/log/apt /var/log/dpkg.log \
+    && useradd --system --uid 10001 --user-group --no-create-home --home-dir /nonexistent \
+      --shell /usr/sbin/nologin steerlab
 COPY --from=build /build/server/steerlabd /build/clients/cli/steerlab /usr/local/bin/
-COPY deploy/cyclonedds /etc/steerlab/cyclonedds
-EXPOSE 8080
-HEALTHCHECK CMD curl -fsS http://127.0.0.1:8080/healthz || exit 1
-ENTRYPOINT ["steerlabd", "--listen", "0.0.0.0:8080", "--dds-config", "/etc/steerlab/cyclonedds/loopback.xml"]
+COPY deploy/cyclonedds/ /etc/steerlab/cyclonedds/
+# Numeric user, so Kubernetes' runAsNonRoot can verify it without reading /etc/passwd.
+USER 10001:10001
+WORKDIR /
+# Every flag has an environment variable (steerlabd --help): set them here, not in
+# ENTRYPOINT, so `podman run IMAGE --workers 4` or a pod's args add flags without repeating
+# these. DDS: the container configuration (interface, multicast and peer from STEERLAB_DDS_*
+# variables, see deploy/cyclonedds/container.xml). Workers: from the cgroup CPU quota.
+ENV STEERLABD_LISTEN=0.0.0.0:8080 \
+    STEERLABD_DDS_CONFIG=/etc/steerlab/cyclonedds/container.xml
+EXPOSE 8080 7400-7500/udp
+HEALTHCHECK --interval=10s --timeout=3s --start-period=5s --retries=3 \
+  CMD curl -fsS "http://127.0.0.1:${STEERLABD_LISTEN##*:}/healthz" >/dev/null || exit 1
+STOPSIGNAL SIGTERM
+ENTRYPOINT ["steerlabd"]
