@@ -21,6 +21,7 @@ packages=(
   libcurl4-openssl-dev curl jq bc wrk procps
   libfastrtps-dev fastddsgen
   chromium fonts-dejavu-core
+  podman runc debootstrap podman-compose munge slurmctld slurmd slurm-client iproute2 python3
 )
 
 install_missing() {
@@ -64,6 +65,15 @@ case "${1:-}" in
     export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
     export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
     ctest --test-dir build/asan --output-on-failure -j"$jobs" --timeout 600
+    # Deployment (docs/deploy.md), after ctest and one at a time: the Kubernetes manifests
+    # offline, the Slurm array sweep on a one-node cluster, the image built and run with
+    # podman (minutes from a cold cache, so not ctest entries under its 300 s timeout).
+    deploy_fail=0
+    for t in k8s slurm container; do
+      echo "local.sh: tests/deploy/$t.sh"
+      SOURCE_DIR=$here BUILD_DIR=$here/build/asan bash "tests/deploy/$t.sh" || deploy_fail=1
+    done
+    [ "$deploy_fail" = 0 ]
     ;;
   bench)
     install_missing

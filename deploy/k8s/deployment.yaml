@@ -1,33 +1,103 @@
-# steerlabd as a Deployment behind a ClusterIP Service. DDS uses unicast peers through the
-# headless Service (deploy/cyclonedds/kubernetes.xml, mounted from a ConfigMap).
+# steerlabd on Kubernetes: the DDS ConfigMap, a one-replica Deployment, its HTTP Service and
+# the headless DDS peers Service.
+#
+# One replica per store: run and sweep ids live in the memory of the steerlabd that created
+# them, so a second replica behind the same Service would answer 404 to half the polls and
+# cancels. Scale by running more Deployments (one per team or bench), each with its own
+# Service, or shard large sweeps with deploy/k8s/sweep-job.yaml, which needs no daemon.
+#
+# Image: build it with `podman build --format docker -f deploy/Dockerfile -t steerlab:latest .`
+# and push it where the cluster pulls from. The image's ENV already sets --listen 0.0.0.0:8080
+# and the container DDS config; this file only changes what differs (no repeated flags).
+apiVersion: v1
+kind: ConfigMap
+metadata:
+  name: steerlab-dds
+  labels: {app.kubernetes.io/name: steerlabd}
+# Exactly deploy/cyclonedds/kubernetes.xml (tests/deploy/k8s.sh checks it).
+data:
+  kubernetes.xml: |
+    <?xml version="1.0" encoding="UTF-8"?>
+    <!-- Cyclone DDS for Kubernetes: pod networks rarely carry multicast, so discovery is unicast
+         through the headless Service steerlabd-peers; participant indices are automatic. -->
+    <CycloneDDS xmlns="https://cdds.io/config">
+      <Domain Id="any">
+        <General>
+          <AllowMulticast>false</AllowMulticast>
+        </General>
+        <Discovery>
+          <ParticipantIndex>auto</ParticipantIndex>
+          <MaxAutoParticipantIndex>100</MaxAutoParticipantIndex>
+          <Peers>
+            <Peer Address="steerlabd-peers"/>
+          </Peers>
+        </Discovery>
+      </Domain>
+    </CycloneDDS>
+---
 apiVersion: apps/v1
 kind: Deployment
 metadata:
   name: steerlabd
+  labels: {app.kubernetes.io/name: steerlabd}
 spec:
-  replicas: 1
+  replicas: 1 # one replica per store: see the header
+  strategy:
+    type: Recreate # never two pods owning ids at once
   selector:
-    matchLabels: {app: steerlabd}
+    matchLabels: {app.kubernetes.io/name: steerlabd}
   template:
     metadata:
-      labels: {app: steerlabd}
+      labels: {app.kubernetes.io/name: steerlabd}
     spec:
+      automountServiceAccountToken: false
+      enableServiceLinks: false
+      securityContext:
+        runAsNonRoot: true
+        runAsUser: 10001
+        runAsGroup: 10001
+        seccompProfile: {type: RuntimeDefault}
+      # steerlabd stops in --grace (30 s here) plus a few seconds of draining
+      terminationGracePeriodSeconds: 45
       containers:
         - name: steerlabd
           image: steerlab:latest
-          args: ["--listen", "0.0.0.0:8080", "--dds-config", "/etc/steerlab/dds/kubernetes.xml"]
+          imagePullPolicy: IfNotPresent
+          args: ["--grace", "30"]
+          env:
+            - name: STEERLABD_DDS_CONFIG
+              value: /etc/steerlab/dds/kubernetes.xml
+            # worker threads = the CPU limit (rounded up); steerlabd would read the same
+            # from its cgroup, this makes it explicit and visible in the pod spec
+            - name: STEERLABD_WORKERS
+              valueFrom:
+                resourceFieldRef: {containerName: steerlabd, resource: limits.cpu, divisor: "1"}
           ports:
-            - {containerPort: 8080, name: http}
+            - {name: http, containerPort: 8080, protocol: TCP}
+            - {name: dds-discovery, containerPort: 7410, protocol: UDP}
+          startupProbe:
+            httpGet: {path: /healthz, port: http}
+            periodSeconds: 1
+            failureThreshold: 30
           readinessProbe:
             httpGet: {path: /healthz, port: http}
+            periodSeconds: 5
+            timeoutSeconds: 2
           livenessProbe:
             httpGet: {path: /healthz, port: http}
+            periodSeconds: 10
+            timeoutSeconds: 3
+            failureThreshold: 3
           resources:
             requests: {cpu: "2", memory: 1Gi}
             limits: {cpu: "2", memory: 2Gi}
+          securityContext:
+            allowPrivilegeEscalation: false
+            readOnlyRootFilesystem: true
+            privileged: false
+            capabilities: {drop: [ALL]}
           volumeMounts:
-            - {name: dds, mountPath: /etc/steerlab/dds}
-      terminationGracePeriodSeconds: 40
+            - {name: dds, mountPath: /etc/steerlab/dds, readOnly: true}
       volumes:
         - name: dds
           configMap: {name: steerlab-dds}
@@ -36,17 +106,23 @@ apiVersion: v1
 kind: Service
 metadata:
   name: steerlabd
+  labels: {app.kubernetes.io/name: steerlabd}
 spec:
-  selector: {app: steerlabd}
+  selector: {app.kubernetes.io/name: steerlabd}
   ports:
-    - {port: 8080, targetPort: http, name: http}
+    - {name: http, port: 8080, targetPort: http, protocol: TCP}
 ---
+# Headless: its DNS name resolves to the pods' own addresses, the unicast DDS peers.
+# publishNotReadyAddresses: a starting pod is listed before it is ready, so steerlabd's
+# discovery finds its peers at start-up instead of an unknown address.
 apiVersion: v1
 kind: Service
 metadata:
   name: steerlabd-peers
+  labels: {app.kubernetes.io/name: steerlabd}
 spec:
   clusterIP: None
-  selector: {app: steerlabd}
+  publishNotReadyAddresses: true
+  selector: {app.kubernetes.io/name: steerlabd}
   ports:
-    - {port: 7400, protocol: UDP, name: dds}
+    - {name: dds-discovery, port: 7410, targetPort: dds-discovery, protocol: UDP}

@@ -221,5 +221,46 @@ else
   bad "podman-compose is missing (deploy/local.sh installs it)"
 fi
 
+# 9. The Kubernetes sweep Jobs' own commands (deploy/k8s/sweep-job.yaml and
+#    sweep-merge-job.yaml, read by tests/deploy/k8s/validate.mjs --pods) in this image, the
+#    way the pods run them: every index of the Indexed Job, then the merge; the merged
+#    cases and analyses equal the unsharded sweep of the same spec.
+V=$SOURCE_DIR/tests/deploy/k8s
+if [ ! -d "$V/node_modules/kubernetes-models" ]; then
+  (cd "$V" && timeout 300 npm ci --no-audit --no-fund --loglevel=error) >/dev/null 2>&1
+fi
+if node "$V/validate.mjs" --pods "$SOURCE_DIR" >"$T/pods.json" 2>"$T/pods.err"; then
+  mkdir -p "$T/spec" "$T/out"
+  jq -r '.[] | select(.spec) | .spec' "$T/pods.json" >"$T/spec/sweep.json"
+  chown 10001:10001 "$T/out"
+  job_run() { # job_run JOB_INDEX_IN_JSON [extra podman args...]: runs that container's command
+    local j=$1; shift
+    local cmd envs=()
+    mapfile -t cmd < <(jq -r ".[$j].command[], .[$j].args[]" "$T/pods.json")
+    while IFS= read -r e; do envs+=(-e "$e"); done < <(jq -r ".[$j].env[] | \"\(.name)=\(.value)\"" "$T/pods.json")
+    podman run --rm --network none --read-only --cap-drop ALL --security-opt no-new-privileges \
+      --user 10001:10001 -v "$T/spec:/spec:ro,Z" -v "$T/out:/out:Z" -e WORKERS=1 "${envs[@]}" "$@" \
+      --entrypoint "${cmd[0]}" "$IMAGE" "${cmd[@]:1}"
+  }
+  shard=$(jq 'map(.indexed == true) | index(true)' "$T/pods.json")
+  merge=$(jq 'map(.job == "steerlab-sweep-merge") | index(true)' "$T/pods.json")
+  n=$(jq -r ".[$shard].completions" "$T/pods.json")
+  jfail=0
+  for i in $(seq 0 $((n - 1))); do
+    job_run "$shard" -e JOB_COMPLETION_INDEX=$i >/dev/null 2>"$T/job.err" || { jfail=1; cat "$T/job.err"; }
+  done
+  [ $jfail = 0 ] && [ "$(ls "$T/out"/shard-*.json | wc -l)" = "$n" ] && ok "k8s Indexed Job: $n shards written by the pods' command" ||
+    bad "k8s Indexed Job commands failed"
+  job_run "$merge" >"$T/merge.out" 2>&1 && ok "k8s merge Job's command ran" || bad "k8s merge Job: $(tail -3 "$T/merge.out")"
+  podman run --rm --network none --read-only -v "$T/spec:/spec:ro,Z" --entrypoint steerlab "$IMAGE" \
+    sweep /spec/sweep.json --json >"$T/whole.json"
+  tail_of() { sed -n '/^"cases":/,$p' "$1"; }
+  [ -s "$T/out/sweep.json" ] && cmp -s <(tail_of "$T/out/sweep.json") <(tail_of "$T/whole.json") &&
+    ok "k8s: merged /out/sweep.json equals the unsharded sweep ($(grep -o '"status":"ok"' "$T/whole.json" | wc -l) cases)" ||
+    bad "k8s: merged sweep differs from the unsharded one"
+else
+  bad "validate.mjs --pods: $(cat "$T/pods.err")"
+fi
+
 [ "$FAILS" = 0 ] && echo "container.sh: all passed" || echo "container.sh: $FAILS failed"
 [ "$FAILS" = 0 ]
