@@ -18,7 +18,9 @@ FROM ${BASE} AS build
 # and the two others are unpacked without their dependencies: the headers and .so links of
 # libsundials-dev, and libsundials_sunlinsoldense.so from libsundials-sunlinsol3 (which
 # needs only CVODE, the serial N_Vector and the dense matrix).
-RUN apt-get update \
+# force-unsafe-io: dpkg skips its fsyncs (a crash mid-build just means rebuilding the layer).
+RUN echo force-unsafe-io >/etc/dpkg/dpkg.cfg.d/02-unsafe-io \
+    && apt-get update \
     && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake pkg-config libcjson-dev libmicrohttpd-dev liblapacke-dev \
       libfftw3-dev libcminpack-dev libcmocka-dev cyclonedds-dev cyclonedds-tools \
@@ -39,12 +41,14 @@ FROM ${BASE}
 # Docs and man pages are not kept.
 RUN printf 'path-exclude /usr/share/doc/*\npath-exclude /usr/share/man/*\npath-exclude /usr/share/locale/*\n' \
       > /etc/dpkg/dpkg.cfg.d/01-nodoc \
+    && echo force-unsafe-io >/etc/dpkg/dpkg.cfg.d/02-unsafe-io \
     && apt-get update \
     && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libcjson1 libmicrohttpd12 libsundials-cvode6 libsundials-nvecserial6 \
       libsundials-sunmatrix4 liblapacke libfftw3-double3 libcminpack1 \
       libddsc0debian libcurl4 curl \
     && rm -rf /var/lib/apt/lists/* /var/cache/apt/* /var/log/apt /var/log/dpkg.log \
+      /etc/dpkg/dpkg.cfg.d/02-unsafe-io \
     && useradd --system --uid 10001 --user-group --no-create-home --home-dir /nonexistent \
       --shell /usr/sbin/nologin steerlab
 COPY --from=build /build/server/steerlabd /build/clients/cli/steerlab /usr/local/bin/

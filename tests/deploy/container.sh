@@ -47,7 +47,7 @@ export CONTAINERS_CONF=$CACHE/containers.conf
 
 cleanup() {
   podman rm -f -t 0 "$NAME" "$NAME-cpu" >/dev/null 2>&1
-  [ -n "${COMPOSE_UP:-}" ] && (cd "$SOURCE_DIR/deploy" && timeout 60 podman-compose -p "$NAME" down >/dev/null 2>&1)
+  [ -n "${COMPOSE_NAME:-}" ] && podman rm -f -t 0 "$COMPOSE_NAME" >/dev/null 2>&1
   rm -rf "$T"
 }
 trap cleanup EXIT
@@ -103,7 +103,11 @@ free_port() { # a TCP port nobody on this host listens on
 
 # The hardened way to run it: read-only root, every capability dropped, no privilege gain.
 # DDS for the host network: container.xml on lo without multicast, this test's domain.
-HARDEN=(--network host --read-only --cap-drop ALL --security-opt no-new-privileges)
+# No tmpfs either (--read-only-tmpfs=false): steerlabd needs no writable directory at all.
+# --health-interval=disable: podman would run the HEALTHCHECK from a systemd timer, and
+# there is no systemd here; the test runs it itself (podman healthcheck run).
+HARDEN=(--network host --read-only --read-only-tmpfs=false --cap-drop ALL
+        --security-opt no-new-privileges --health-interval=disable)
 DDS_ENV=(-e STEERLAB_DDS_AUTODETERMINE=false -e STEERLAB_DDS_INTERFACE=lo
          -e STEERLAB_DDS_MULTICAST=false -e STEERLAB_DDS_PEER=127.0.0.1
          -e STEERLABD_DDS_DOMAIN=$DOMAIN)
@@ -135,10 +139,11 @@ uid=$(podman exec "$NAME" id -u)
 [ "$uid" = 10001 ] && ok "runs as uid $uid" || bad "runs as uid '$uid'"
 caps=$(podman exec "$NAME" sh -c 'grep CapEff /proc/1/status' | awk '{print $2}')
 [ "$caps" = 0000000000000000 ] && ok "steerlabd has no capabilities" || bad "CapEff $caps"
-if podman exec "$NAME" sh -c 'touch /usr/local/bin/x || touch /tmp/x || touch /x' 2>/dev/null; then
-  bad "the root filesystem is writable"
+# uid 10001 could not write / anyway: root in the same container must fail too
+if podman exec --user 0 "$NAME" sh -c 'touch /x || touch /etc/x || touch /tmp/x || touch /run/x' 2>/dev/null; then
+  bad "the root filesystem (or /tmp, /run) is writable"
 else
-  ok "root filesystem is read-only"
+  ok "root filesystem read-only, no tmpfs anywhere: steerlabd writes nothing"
 fi
 
 # 4. A run of every model the daemon lists.
@@ -146,8 +151,9 @@ models=$(curl -fsS --max-time 10 "$URL/v1/models" | jq -r '.models[].name')
 [ -n "$models" ] || bad "GET /v1/models listed no model"
 for m in $models; do
   code=$(curl -s --max-time 120 -o "$T/run.json" -w '%{http_code}' -d "{\"model\":\"$m\"}" "$URL/v1/runs")
-  if [ "$code" = 200 ] && jq -e '.result' "$T/run.json" >/dev/null 2>&1; then
-    ok "model $m: POST /v1/runs 200 with a result"
+  if [ "$code" = 200 ] && jq -e --arg m "$m" '.model == $m and ([.metrics[] | numbers] | length > 0)' \
+      "$T/run.json" >/dev/null 2>&1; then
+    ok "model $m: POST /v1/runs 200, $(jq '[.metrics[] | numbers] | length' "$T/run.json") numeric metrics"
   else
     bad "model $m: HTTP $code $(head -c 300 "$T/run.json")"
   fi
@@ -190,33 +196,54 @@ done
 podman logs "$NAME-cpu" >"$T/log" 2>&1
 grep -q 'msg=listening.* workers=1 ' "$T/log" && ok "--cpus 1: workers=1" ||
   bad "--cpus 1: $(grep listening "$T/log")"
-podman run --rm --network host --cpus 1 -e STEERLABD_WORKERS=3 -e STEERLABD_NO_DDS=1 \
-  -e STEERLABD_LISTEN=127.0.0.1:0 "$IMAGE" --help >/dev/null 2>&1 # --help parses the env too
 podman rm -f -t 0 "$NAME-cpu" >/dev/null
 
-# 8. Compose (deploy/compose.yaml) on one host with podman-compose: the same image, HTTP on
-#    the host's loopback, DDS on lo; the host's CLI runs a model over DDS.
+# 8. Compose (deploy/compose.yaml) on one host: the same image, HTTP on the host's loopback,
+#    DDS on lo; the host's CLI runs a model over DDS. Debian 12's podman-compose 1.0.3 adds
+#    the project's default network to a `network_mode: host` service, which podman refuses
+#    ("cannot set multiple networks without bridge network mode"; podman-compose issues 397
+#    and 1186), so `podman-compose up` cannot start it there. The test takes the `podman run`
+#    command podman-compose itself makes from the file (--dry-run), drops that extra
+#    `--net PROJECT_default --network-alias` pair, and runs it (docs/deploy.md shows it).
 if command -v podman-compose >/dev/null; then
   PORT=$(free_port)
   export STEERLAB_IMAGE=$IMAGE STEERLAB_HTTP_PORT=$PORT STEERLAB_DDS_DOMAIN=$DOMAIN
-  COMPOSE_UP=1
-  (cd "$SOURCE_DIR/deploy" && timeout 120 podman-compose -p "$NAME" up -d --no-build) >"$T/compose.log" 2>&1 ||
-    bad "podman-compose up: $(tail -5 "$T/compose.log")"
-  up=
-  for _ in $(seq 1 300); do
-    curl -fsS --max-time 2 "http://127.0.0.1:$PORT/healthz" >/dev/null 2>&1 && { up=1; break; }
-    sleep 0.05
+  (cd "$SOURCE_DIR/deploy" && timeout 60 podman-compose --dry-run -p "$NAME" up -d --no-build) >"$T/compose.log" 2>&1
+  podman network rm "${NAME}_default" >/dev/null 2>&1 # 1.0.3 creates it even in --dry-run
+  grep '^podman run ' "$T/compose.log" >"$T/compose.cmd"
+  mapfile -t cmd < <(python3 -c '
+import shlex, sys
+a = shlex.split(open(sys.argv[1]).read())
+out, i = [], 0
+while i < len(a):
+    if a[i] in ("--net", "--network-alias"): i += 2; continue
+    out.append(a[i]); i += 1
+print("\n".join(out[2:]))' "$T/compose.cmd")
+  for want in "--network host" "--read-only" "--cap-drop ALL" "no-new-privileges:true" \
+              "STEERLABD_LISTEN=127.0.0.1:$PORT" "STEERLAB_DDS_INTERFACE=lo" "$IMAGE"; do
+    grep -q -- "$want" "$T/compose.cmd" || bad "compose: '$want' not in podman-compose's command"
   done
-  [ -n "$up" ] && ok "compose: healthy on 127.0.0.1:$PORT" || bad "compose: not healthy $(tail -5 "$T/compose.log")"
-  code=$(curl -s --max-time 60 -o "$T/run.json" -w '%{http_code}' -d '{"model":"eps"}' "http://127.0.0.1:$PORT/v1/runs")
-  [ "$code" = 200 ] && ok "compose: POST /v1/runs eps 200" || bad "compose: run HTTP $code"
-  CYCLONEDDS_URI=file://$SOURCE_DIR/deploy/cyclonedds/loopback.xml \
-    timeout 60 "$HOST_CLI" run eps --dds --json >"$T/dds.json" 2>"$T/dds.err"; rc=$?
-  [ $rc = 0 ] && jq -e '.result' "$T/dds.json" >/dev/null 2>&1 &&
-    ok "compose: host client over DDS got an eps result" || bad "compose DDS: exit $rc $(head -c 300 "$T/dds.err")"
-  (cd "$SOURCE_DIR/deploy" && timeout 60 podman-compose -p "$NAME" down) >>"$T/compose.log" 2>&1 ||
-    bad "podman-compose down: $(tail -5 "$T/compose.log")"
-  COMPOSE_UP=
+  COMPOSE_NAME=$(printf '%s\n' "${cmd[@]}" | sed -n 's/^--name=//p')
+  if podman run "${cmd[@]}" >/dev/null 2>"$T/compose.err"; then
+    up=
+    for _ in $(seq 1 300); do
+      curl -fsS --max-time 2 "http://127.0.0.1:$PORT/healthz" >/dev/null 2>&1 && { up=1; break; }
+      sleep 0.05
+    done
+    [ -n "$up" ] && ok "compose: healthy on 127.0.0.1:$PORT" || bad "compose: not healthy $(podman logs "$COMPOSE_NAME" 2>&1 | tail -3)"
+    code=$(curl -s --max-time 60 -o "$T/run.json" -w '%{http_code}' -d '{"model":"eps"}' "http://127.0.0.1:$PORT/v1/runs")
+    [ "$code" = 200 ] && ok "compose: POST /v1/runs eps 200" || bad "compose: run HTTP $code"
+    CYCLONEDDS_URI=file://$SOURCE_DIR/deploy/cyclonedds/loopback.xml \
+      timeout 60 "$HOST_CLI" run eps --dds --json >"$T/dds.json" 2>"$T/dds.err"; rc=$?
+    [ $rc = 0 ] && jq -e '.model == "eps" and ([.metrics[] | numbers] | length > 0)' "$T/dds.json" >/dev/null 2>&1 &&
+      ok "compose: host client over DDS got an eps result" || bad "compose DDS: exit $rc $(head -c 300 "$T/dds.err")"
+    podman stop -t 20 "$COMPOSE_NAME" >/dev/null
+    code=$(podman inspect --format '{{.State.ExitCode}}' "$COMPOSE_NAME")
+    [ "$code" = 0 ] && ok "compose: stopped, exit 0" || bad "compose: exit code $code"
+    podman rm -f -t 0 "$COMPOSE_NAME" >/dev/null 2>&1
+  else
+    bad "compose's podman run: $(cat "$T/compose.err")"
+  fi
 else
   bad "podman-compose is missing (deploy/local.sh installs it)"
 fi
