@@ -89,7 +89,7 @@ user=$(podman image inspect --format '{{.Config.User}}' "$IMAGE")
 hc=$(podman image inspect --format '{{json .Config.Healthcheck}}' "$IMAGE")
 echo "$hc" | grep -q healthz && ok "HEALTHCHECK kept (--format docker)" || bad "no HEALTHCHECK: $hc"
 # no build tools or headers in the runtime image
-podman run --rm --network none --health-interval=disable --entrypoint /bin/sh "$IMAGE" -c \
+podman run --rm --network none --no-healthcheck --entrypoint /bin/sh "$IMAGE" -c \
   'test ! -e /usr/bin/cc && test ! -e /usr/include/cvode && test ! -e /usr/include/cjson' &&
   ok "runtime image has no compiler or headers" || bad "build tools in the runtime image"
 
@@ -104,10 +104,11 @@ free_port() { # a TCP port nobody on this host listens on
 # The hardened way to run it: read-only root, every capability dropped, no privilege gain.
 # DDS for the host network: container.xml on lo without multicast, this test's domain.
 # No tmpfs either (--read-only-tmpfs=false): steerlabd needs no writable directory at all.
-# --health-interval=disable: podman would run the HEALTHCHECK from a systemd timer, and
-# there is no systemd here; the test runs it itself (podman healthcheck run).
+# The HEALTHCHECK stays defined (the test runs it with `podman healthcheck run`); podman
+# logs that it cannot schedule it without systemd, which is harmless. One-off containers
+# below run with --no-healthcheck.
 HARDEN=(--network host --read-only --read-only-tmpfs=false --cap-drop ALL
-        --security-opt no-new-privileges --health-interval=disable)
+        --security-opt no-new-privileges)
 DDS_ENV=(-e STEERLAB_DDS_AUTODETERMINE=false -e STEERLAB_DDS_INTERFACE=lo
          -e STEERLAB_DDS_MULTICAST=false -e STEERLAB_DDS_PEER=127.0.0.1
          -e STEERLABD_DDS_DOMAIN=$DOMAIN)
@@ -265,7 +266,7 @@ if node "$V/validate.mjs" --pods "$SOURCE_DIR" >"$T/pods.json" 2>"$T/pods.err"; 
     local cmd envs=()
     mapfile -t cmd < <(jq -r ".[$j].command[], .[$j].args[]" "$T/pods.json")
     while IFS= read -r e; do envs+=(-e "$e"); done < <(jq -r ".[$j].env[] | \"\(.name)=\(.value)\"" "$T/pods.json")
-    podman run --rm --network none --health-interval=disable --read-only --cap-drop ALL --security-opt no-new-privileges \
+    podman run --rm --network none --no-healthcheck --read-only --cap-drop ALL --security-opt no-new-privileges \
       --user 10001:10001 -v "$T/spec:/spec:ro,Z" -v "$T/out:/out:Z" -e WORKERS=1 "${envs[@]}" "$@" \
       --entrypoint "${cmd[0]}" "$IMAGE" "${cmd[@]:1}"
   }
@@ -279,7 +280,7 @@ if node "$V/validate.mjs" --pods "$SOURCE_DIR" >"$T/pods.json" 2>"$T/pods.err"; 
   [ $jfail = 0 ] && [ "$(ls "$T/out"/shard-*.json | wc -l)" = "$n" ] && ok "k8s Indexed Job: $n shards written by the pods' command" ||
     bad "k8s Indexed Job commands failed"
   job_run "$merge" >"$T/merge.out" 2>&1 && ok "k8s merge Job's command ran" || bad "k8s merge Job: $(tail -3 "$T/merge.out")"
-  podman run --rm --network none --health-interval=disable --read-only -v "$T/spec:/spec:ro,Z" --entrypoint steerlab "$IMAGE" \
+  podman run --rm --network none --no-healthcheck --read-only -v "$T/spec:/spec:ro,Z" --entrypoint steerlab "$IMAGE" \
     sweep /spec/sweep.json --json >"$T/whole.json"
   tail_of() { sed -n '/^"cases":/,$p' "$1"; }
   [ -s "$T/out/sweep.json" ] && cmp -s <(tail_of "$T/out/sweep.json") <(tail_of "$T/whole.json") &&
