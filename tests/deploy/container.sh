@@ -101,6 +101,15 @@ free_port() { # a TCP port nobody on this host listens on
   done
 }
 
+wait_healthy() { # wait_healthy URL SECONDS: until GET URL/healthz answers 200 (deadline, not count)
+  local end=$(($(date +%s) + $2))
+  while [ "$(date +%s)" -lt "$end" ]; do
+    curl -fsS --max-time 2 "$1/healthz" >/dev/null 2>&1 && return 0
+    sleep 0.05
+  done
+  return 1
+}
+
 # The hardened way to run it: read-only root, every capability dropped, no privilege gain.
 # DDS for the host network: container.xml on lo without multicast, this test's domain.
 # No tmpfs either (--read-only-tmpfs=false): steerlabd needs no writable directory at all.
@@ -119,13 +128,7 @@ URL=http://127.0.0.1:$PORT
 t0=$(now)
 podman run -d --name "$NAME" "${HARDEN[@]}" "${DDS_ENV[@]}" -e STEERLABD_LISTEN=127.0.0.1:$PORT \
   "$IMAGE" --grace 5 >/dev/null || { echo "FAIL: podman run"; exit 1; }
-healthy=
-for _ in $(seq 1 300); do
-  if curl -fsS --max-time 2 "$URL/healthz" >/dev/null 2>&1; then healthy=1; break; fi
-  [ "$(podman inspect --format '{{.State.Running}}' "$NAME")" = true ] || break
-  sleep 0.05
-done
-if [ -z "$healthy" ]; then
+if ! wait_healthy "$URL" 60; then
   podman logs "$NAME" 2>&1 | tail -20
   echo "FAIL: the container did not become healthy"
   exit 1
@@ -190,10 +193,7 @@ podman rm "$NAME" >/dev/null
 PORT=$(free_port)
 podman run -d --name "$NAME-cpu" "${HARDEN[@]}" --cpus 1 -e STEERLABD_NO_DDS=1 \
   -e STEERLABD_LISTEN=127.0.0.1:$PORT "$IMAGE" >/dev/null
-for _ in $(seq 1 200); do
-  curl -fsS --max-time 2 "http://127.0.0.1:$PORT/healthz" >/dev/null 2>&1 && break
-  sleep 0.05
-done
+wait_healthy "http://127.0.0.1:$PORT" 60
 podman logs "$NAME-cpu" >"$T/log" 2>&1
 grep -q 'msg=listening.* workers=1 ' "$T/log" && ok "--cpus 1: workers=1" ||
   bad "--cpus 1: $(grep listening "$T/log")"
@@ -226,12 +226,7 @@ print("\n".join(out[2:]))' "$T/compose.cmd")
   done
   COMPOSE_NAME=$(printf '%s\n' "${cmd[@]}" | sed -n 's/^--name=//p')
   if podman run "${cmd[@]}" >/dev/null 2>"$T/compose.err"; then
-    up=
-    for _ in $(seq 1 300); do
-      curl -fsS --max-time 2 "http://127.0.0.1:$PORT/healthz" >/dev/null 2>&1 && { up=1; break; }
-      sleep 0.05
-    done
-    [ -n "$up" ] && ok "compose: healthy on 127.0.0.1:$PORT" || bad "compose: not healthy $(podman logs "$COMPOSE_NAME" 2>&1 | tail -3)"
+    wait_healthy "http://127.0.0.1:$PORT" 60 && ok "compose: healthy on 127.0.0.1:$PORT" || bad "compose: not healthy $(podman logs "$COMPOSE_NAME" 2>&1 | tail -3)"
     code=$(curl -s --max-time 60 -o "$T/run.json" -w '%{http_code}' -d '{"model":"eps"}' "http://127.0.0.1:$PORT/v1/runs")
     [ "$code" = 200 ] && ok "compose: POST /v1/runs eps 200" || bad "compose: run HTTP $code"
     CYCLONEDDS_URI=file://$SOURCE_DIR/deploy/cyclonedds/loopback.xml \
