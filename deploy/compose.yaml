@@ -2,7 +2,11 @@
 # run: non-root, read-only root filesystem, every capability dropped.
 #
 #   podman build --format docker -f deploy/Dockerfile -t steerlab:latest .
-#   cd deploy && podman-compose up -d
+#   cd deploy && docker compose up -d
+#
+# Debian 12's podman-compose 1.0.3 adds a network to host-network services, which podman
+# refuses; docs/deploy.md gives the equivalent `podman run` (what podman-compose generates,
+# minus that network), which tests/deploy/container.sh runs.
 #
 # Host network: HTTP binds the host's loopback only (127.0.0.1:${STEERLAB_HTTP_PORT}), and DDS
 # runs on the host's lo interface without multicast (deploy/cyclonedds/container.xml, set by
@@ -11,7 +15,6 @@
 #   steerlab run pull --dds
 # Nothing is reachable from other machines. For a bench elsewhere, drop network_mode,
 # publish the port, and set STEERLAB_DDS_INTERFACE / STEERLAB_DDS_PEER (docs/deploy.md).
-# tests/deploy/container.sh runs this file with podman-compose 1.0.3 (Debian 12).
 services:
   steerlabd:
     image: ${STEERLAB_IMAGE:-localhost/steerlab:latest}
