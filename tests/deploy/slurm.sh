@@ -170,14 +170,14 @@ run_array 1
 echo '{"model":' >"$T/broken.json" # every shard exits 2 on it
 ids=$(bash "$SOURCE_DIR/deploy/slurm/submit.sh" "$T/broken.json" "$T/outbad" 2 2>&1) || bad "submit.sh for the failure case"
 JOBS+=(${ids% *} "${ids#* }")
-for _ in $(seq 1 600); do
+# with --kill-on-invalid-dep=yes the merge, whose dependency can never be met, is cancelled
+for _ in $(seq 1 1200); do
   st=$(job_state "${ids#* }")
-  [ -n "$st" ] && [ "$st" != PENDING ] && break
-  squeue -h -j "${ids%% *}" 2>/dev/null | grep -q . || { st=$(job_state "${ids#* }"); break; }
+  case "$st" in CANCELLED | COMPLETED | FAILED) break ;; esac
   sleep 0.1
 done
-[ ! -e "$T/outbad/sweep.json" ] && ok "failed shards: no merged sweep (merge job ${st:-gone})" ||
-  bad "a merge ran over failed shards"
+[ "$st" = CANCELLED ] && [ ! -e "$T/outbad/sweep.json" ] && ok "failed shards: the merge job is cancelled, no merged sweep" ||
+  bad "failed shards: merge job state '$st', sweep.json $( [ -e "$T/outbad/sweep.json" ] && echo written || echo absent)"
 
 [ "$FAILS" = 0 ] && echo "slurm.sh: all passed" || echo "slurm.sh: $FAILS failed"
 [ "$FAILS" = 0 ]
