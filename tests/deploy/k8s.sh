@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # tests/deploy/k8s.sh — validate deploy/k8s/*.yaml offline: the Kubernetes API schemas of the
-# npm package kubernetes-models (pinned in tests/deploy/k8s/package-lock.json, installed
-# with `npm ci` from the npm registry, nothing else downloaded) and the project's rules
-# (tests/deploy/k8s/validate.mjs). Then a deliberately broken copy must fail, so the check
+# npm package kubernetes-models, unknown fields through TypeScript on kubernetes-types (both
+# pinned in tests/deploy/k8s/package-lock.json, installed with `npm ci` from the npm
+# registry, nothing else downloaded) and the project's rules (tests/deploy/k8s/validate.mjs). Then a deliberately broken copy must fail, so the check
 # can fail. Run by `deploy/local.sh test`.
 set -u
 SOURCE_DIR=${SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
@@ -10,17 +10,19 @@ V=$SOURCE_DIR/tests/deploy/k8s
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 command -v node >/dev/null && command -v npm >/dev/null || { echo "FAIL: node/npm missing"; exit 1; }
-if [ ! -d "$V/node_modules/kubernetes-models" ]; then
+if [ ! -d "$V/node_modules/kubernetes-models" ] || [ ! -d "$V/node_modules/typescript" ]; then
   (cd "$V" && timeout 300 npm ci --no-audit --no-fund --loglevel=error) || { echo "FAIL: npm ci"; exit 1; }
 fi
 node "$V/validate.mjs" "$SOURCE_DIR" || exit 1
 
-# Negative checks: a wrong type, a missing ConfigMap, a repeated ENTRYPOINT flag.
+# Negative checks: a wrong type, a missing ConfigMap, a repeated ENTRYPOINT flag, a field
+# the API does not have (terminationGracePeriod for terminationGracePeriodSeconds).
 sed 's/containerPort: 8080/containerPort: http8080/' "$SOURCE_DIR/deploy/k8s/deployment.yaml" >"$T/type.yaml"
 sed 's/configMap: {name: steerlab-dds}/configMap: {name: steerlab-nowhere}/' "$SOURCE_DIR/deploy/k8s/deployment.yaml" >"$T/cm.yaml"
 sed 's/args: \["--grace", "30"\]/args: ["--listen", "0.0.0.0:8080"]/' "$SOURCE_DIR/deploy/k8s/deployment.yaml" >"$T/args.yaml"
+sed 's/terminationGracePeriodSeconds: 45/terminationGracePeriod: 45/' "$SOURCE_DIR/deploy/k8s/deployment.yaml" >"$T/field.yaml"
 fails=0
-for f in type cm args; do
+for f in type cm args field; do
   if node "$V/validate.mjs" "$SOURCE_DIR" "$T/$f.yaml" >"$T/$f.out" 2>&1; then
     echo "FAIL - the broken manifest ($f) passed validation"; fails=$((fails + 1))
   else

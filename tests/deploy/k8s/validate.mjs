@@ -3,8 +3,10 @@
 //   node validate.mjs REPO_DIR [FILE.yaml...]     (default: every REPO_DIR/deploy/k8s/*.yaml)
 //
 // 1. Schema: every document against the Kubernetes API schema of its apiVersion/kind, as
-//    compiled into the npm package kubernetes-models (types, enums, required fields). The
-//    package does not reject unknown fields, so (2) checks the fields this project relies on.
+//    compiled into the npm package kubernetes-models (types, enums, required fields). That
+//    package does not reject unknown fields, so every document is also type-checked by the
+//    TypeScript compiler as an object literal of its kubernetes-types interface, whose
+//    excess-property check rejects any field the API does not have (a typo, a wrong level).
 // 2. Project rules: every pod runs non-root with a read-only root filesystem, no privilege
 //    escalation and every capability dropped, and has resources; every ConfigMap and
 //    PersistentVolumeClaim a pod mounts is defined in these files; probes on the daemon;
@@ -15,7 +17,9 @@
 // Jobs as JSON instead (tests/deploy/container.sh runs their commands in the real image).
 import fs from "node:fs";
 import path from "node:path";
+import { fileURLToPath } from "node:url";
 import yaml from "js-yaml";
+import ts from "typescript";
 
 const args = process.argv.slice(2);
 const podsMode = args[0] === "--pods";
@@ -66,6 +70,43 @@ async function schemaCheck({ file, doc }) {
     ok(`${name}: valid against the ${doc.apiVersion} ${doc.kind} schema`);
   } catch (e) {
     bad(`${name}: ${e.message}`);
+  }
+}
+
+// Unknown fields: each document as `const dN: Kind = {...}` against kubernetes-types, compiled
+// (no output) with the TypeScript compiler; each diagnostic is mapped back to its document.
+const typesModule = { v1: "core/v1", "apps/v1": "apps/v1", "batch/v1": "batch/v1" };
+function unknownFieldCheck() {
+  const here = path.dirname(fileURLToPath(import.meta.url));
+  const src = path.join(here, `.manifests-${process.pid}.ts`);
+  const lines = [];
+  const at = []; // [first line, last line, doc] per document
+  docs.forEach(({ file, doc }, i) => {
+    const mod = typesModule[doc.apiVersion];
+    const name = `${file}: ${doc.kind} ${doc.metadata?.name}`;
+    if (!mod) return bad(`${name}: no kubernetes-types module for ${doc.apiVersion}`);
+    lines.push(`import type { ${doc.kind} as T${i} } from "kubernetes-types/${mod}";`);
+    const body = JSON.stringify(doc, null, 1).split("\n");
+    at.push([lines.length, lines.length + body.length - 1, name]);
+    lines.push(`export const d${i}: T${i} = ${body[0]}`, ...body.slice(1));
+  });
+  fs.writeFileSync(src, lines.join("\n") + "\n");
+  try {
+    const program = ts.createProgram([src], { noEmit: true, strict: true, skipLibCheck: true,
+      module: ts.ModuleKind.ESNext, moduleResolution: ts.ModuleResolutionKind.Node10 });
+    const diags = ts.getPreEmitDiagnostics(program);
+    const failed = new Set();
+    for (const d of diags) {
+      const line = d.file ? d.file.getLineAndCharacterOfPosition(d.start).line : -1;
+      const owner = at.find(([a, b]) => line >= a && line <= b);
+      const msg = ts.flattenDiagnosticMessageText(d.messageText, " ").slice(0, 300);
+      bad(`${owner ? owner[2] : "manifests"}: ${msg}`);
+      if (owner) failed.add(owner[2]);
+    }
+    for (const [, , name] of at)
+      if (!failed.has(name)) ok(`${name}: no field the Kubernetes API does not have`);
+  } finally {
+    fs.rmSync(src, { force: true });
   }
 }
 
@@ -147,6 +188,7 @@ if (podsMode) {
 
 check(docs.length > 0, `${docs.length} documents in ${files.length} files`);
 for (const d of docs) await schemaCheck(d);
+unknownFieldCheck();
 rules();
 console.log(fails ? `validate.mjs: ${fails} failed` : "validate.mjs: all passed");
 process.exit(fails ? 1 : 0);
