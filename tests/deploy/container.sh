@@ -249,7 +249,7 @@ fi
 #    way the pods run them: every index of the Indexed Job, then the merge; the merged
 #    cases and analyses equal the unsharded sweep of the same spec.
 V=$SOURCE_DIR/tests/deploy/k8s
-if [ ! -d "$V/node_modules/kubernetes-models" ]; then
+if [ ! -d "$V/node_modules/kubernetes-models" ] || [ ! -d "$V/node_modules/typescript" ]; then
   (cd "$V" && timeout 300 npm ci --no-audit --no-fund --loglevel=error) >/dev/null 2>&1
 fi
 if node "$V/validate.mjs" --pods "$SOURCE_DIR" >"$T/pods.json" 2>"$T/pods.err"; then
