@@ -26,6 +26,7 @@ packages=(
   libmatio-dev git groff-base man-db bsdutils
   python3 python3-numpy python3-pandas python3-scipy python3-jsonschema
   python3-pip python3-setuptools python3-wheel
+  podman runc debootstrap podman-compose munge slurmctld slurmd slurm-client iproute2
 )
 # Node.js and npm for the dashboard (uPlot, inlined into the page at build time) and its
 # browser tests (playwright-core driving Debian's chromium). A machine that already has node
@@ -84,9 +85,20 @@ case "${1:-}" in
     build build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSL_SANITIZE=ON
     export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
     export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-    ctest --test-dir build/asan --output-on-failure -j"$jobs" --timeout 600
+    # ctest, the fuzzers and the deployment tests all run; the exit status says whether all
+    # passed (a failure in one does not hide the others' results).
+    fail=0
+    ctest --test-dir build/asan --output-on-failure -j"$jobs" --timeout 600 || fail=1
     # libFuzzer on the request and sweep-spec parsers, bounded (SL_FUZZ_SECONDS per harness)
-    tests/fuzz/run.sh "${SL_FUZZ_SECONDS:-60}" build/fuzz
+    tests/fuzz/run.sh "${SL_FUZZ_SECONDS:-60}" build/fuzz || fail=1
+    # Deployment (docs/deploy.md), after ctest and one at a time: the Kubernetes manifests
+    # offline, the Slurm array sweep on a one-node cluster, the image built and run with
+    # podman (minutes from a cold cache, so not ctest entries under its 300 s timeout).
+    for t in k8s slurm container; do
+      echo "local.sh: tests/deploy/$t.sh"
+      SOURCE_DIR=$here BUILD_DIR=$here/build/asan bash "tests/deploy/$t.sh" || fail=1
+    done
+    [ "$fail" = 0 ]
     ;;
   fuzz)
     install_missing

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "config.h"
+#include "cpu_quota.h"
 #include "steerlab/model.h" /* SL_COUNT */
 
 enum kind { K_STR, K_SIZE, K_LONG, K_UINT, K_INT, K_REAL, K_FLAG, K_LEVEL, K_LISTEN };
@@ -116,12 +117,9 @@ const char *srv_config_level_name(int level)
     return level >= 0 && level < 4 ? level_names[level] : "info";
 }
 
-/* "auto" defaults: the CPUs this process may run on. */
-static size_t online_cpus(void)
-{
-    long n = sysconf(_SC_NPROCESSORS_ONLN);
-    return n > 0 ? (size_t)n : 1;
-}
+/* "auto" defaults: the CPUs this process may really use — its affinity mask lowered to its
+ * cgroup's CPU quota (cpu_quota.c), so a container limited to one CPU runs one worker. */
+static size_t online_cpus(void) { return srv_cpu_count(); }
 
 static void *field(srv_config *c, const row *r) { return (char *)c + r->off; }
 
