@@ -1,11 +1,13 @@
 /* ode_lapack.c — private: a dense direct linear solver for CVODE's Newton iteration on
- * LAPACK (dgetrf/dgetrs through LAPACKE), in place of SUNDIALS's own SUNLinSol_Dense.
+ * LAPACK (the unblocked LU dgetf2 and dgetrs), in place of SUNDIALS's own SUNLinSol_Dense.
  *
  * Why: Debian 12's libsundials 6.4 is built without optimisation (every local lives on the
  * stack), and its dense LU factor and solve took a third of an `eps` run; LAPACK does the same
  * partial-pivoting LU, optimised. SUNDIALS 6.4 has a LAPACK solver (SUNLinSol_LapackDense) but
  * Debian does not ship it, so this is the same thing through the generic SUNLinearSolver
- * interface: setup factors the matrix CVODE built (I − γJ) in place, solve back-substitutes. */
+ * interface: setup factors the matrix CVODE built (I − γJ) in place, solve back-substitutes.
+ * dgetf2 pivots, scales and updates in the order SUNDIALS's dense LU does, so the solutions
+ * are the same to the last bit (test_ode.c: lapack_lu_matches_sundials). */
 #include <stdlib.h>
 #include <string.h>
 

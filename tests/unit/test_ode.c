@@ -11,6 +11,11 @@
 
 #include <cmocka.h>
 
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "ode_lapack.h"
 #include "steerlab/ode.h"
 #include "steerlab/params.h"
 #include "steerlab/result.h"
@@ -410,6 +415,54 @@ static void workspace_reuse(void **state)
     sl_ode_ws_destroy(ws);
 }
 
+/* The LAPACK linear solver (lib/core/ode_lapack.c) against SUNDIALS's own dense one on the
+ * kind of matrix CVODE factors, I − γJ with a random J, sizes 1 to 24: the same solutions to
+ * the last bit (so swapping them changed no result), and a singular matrix is recoverable. */
+static void lapack_lu_matches_sundials(void **state)
+{
+    (void)state;
+    SUNContext ctx;
+    assert_int_equal(SUNContext_Create(NULL, &ctx), 0);
+    unsigned long seed = 12345;
+    for (sunindextype n = 1; n <= 24; n++) {
+        SUNMatrix a = SUNDenseMatrix(n, n, ctx), b = SUNDenseMatrix(n, n, ctx);
+        N_Vector rhs = N_VNew_Serial(n, ctx), x1 = N_VNew_Serial(n, ctx),
+                 x2 = N_VNew_Serial(n, ctx);
+        SUNLinearSolver ours = sl__lapack_dense_solver((size_t)n, ctx);
+        SUNLinearSolver theirs = SUNLinSol_Dense(rhs, b, ctx);
+        assert_non_null(ours);
+        assert_non_null(theirs);
+        for (int trial = 0; trial < 5; trial++) {
+            double *ad = SUNDenseMatrix_Data(a), *r = N_VGetArrayPointer(rhs);
+            for (sunindextype k = 0; k < n * n; k++) {
+                seed = seed * 6364136223846793005UL + 1442695040888963407UL;
+                ad[k] = -0.3 * ((double)(seed >> 11) / 9007199254740992.0 - 0.5);
+            }
+            for (sunindextype i = 0; i < n; i++) {
+                ad[i * n + i] += 1.0;
+                r[i] = (double)(i + 1) / (double)n - 0.37;
+            }
+            SUNMatCopy(a, b);
+            assert_int_equal(SUNLinSolSetup(ours, a), 0);
+            assert_int_equal(SUNLinSolSetup(theirs, b), 0);
+            assert_int_equal(SUNLinSolSolve(ours, a, x1, rhs, 0.0), 0);
+            assert_int_equal(SUNLinSolSolve(theirs, b, x2, rhs, 0.0), 0);
+            assert_memory_equal(N_VGetArrayPointer(x1), N_VGetArrayPointer(x2),
+                                (size_t)n * sizeof(double));
+        }
+        SUNMatZero(a); /* singular: CVODE must be able to retry */
+        assert_true(SUNLinSolSetup(ours, a) > 0);
+        SUNLinSolFree(ours);
+        SUNLinSolFree(theirs);
+        N_VDestroy(rhs);
+        N_VDestroy(x1);
+        N_VDestroy(x2);
+        SUNMatDestroy(a);
+        SUNMatDestroy(b);
+    }
+    SUNContext_Free(&ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -418,7 +471,7 @@ int main(void)
         cmocka_unit_test(limits),                 cmocka_unit_test(cancellation),
         cmocka_unit_test(solver_failure),         cmocka_unit_test(frame_contract),
         cmocka_unit_test(wall_limit_bounds),      cmocka_unit_test(clock_independent_of_frames),
-        cmocka_unit_test(workspace_reuse),
+        cmocka_unit_test(workspace_reuse),        cmocka_unit_test(lapack_lu_matches_sundials),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
