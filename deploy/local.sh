@@ -21,6 +21,7 @@ packages=(
   libcurl4-openssl-dev curl jq bc wrk procps
   libfastrtps-dev fastddsgen
   chromium fonts-dejavu-core
+  libsqlite3-dev nettle-dev zlib1g-dev
 )
 
 install_missing() {

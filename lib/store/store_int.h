@@ -1,0 +1,77 @@
+/* store_int.h — private to lib/store: the store object, its connections and shared helpers. */
+#ifndef SL_STORE_INT_H
+#define SL_STORE_INT_H
+
+#include <pthread.h>
+#include <sqlite3.h>
+
+#include "steerlab/store.h"
+
+#define SL__STORE_STMTS 32
+#define SL__STORE_READERS 8
+
+/* One SQLite connection with its prepared statements, keyed by the address of their (static)
+ * SQL text. Used by one thread at a time (SQLite's multi-thread mode, SQLITE_OPEN_NOMUTEX). */
+typedef struct sl__conn {
+    sqlite3 *db;
+    struct {
+        const char *sql;
+        sqlite3_stmt *stmt;
+    } cache[SL__STORE_STMTS];
+    struct sl__conn *next; /* reader free list; guarded by sl_store.rlock */
+} sl__conn;
+
+struct sl_store {
+    char *dir;            /* constant */
+    char *path;           /* constant: DIR/steerlab.db */
+    int lock_fd;          /* constant: DIR/steerlab.lock, flock()ed; -1 when read-only */
+    int readonly;         /* constant */
+    int immutable;        /* constant: read through ?immutable=1 (read-only folder fallback) */
+    size_t interrupted_runs, interrupted_sweeps; /* constant after open */
+    pthread_mutex_t wlock; /* guards writer */
+    sl__conn *writer;      /* NULL when read-only */
+    pthread_mutex_t rlock; /* guards readers, nreaders */
+    sl__conn *readers;     /* idle reader connections */
+    size_t nreaders;
+};
+
+/* *s = the cached prepared statement of c for sql (static storage: keyed by address), reset
+ * and unbound. 0 or an SL_E… code. */
+int sl__stmt(sl__conn *c, const char *sql, sqlite3_stmt **s, sl_error *err);
+
+/* Maps an SQLite failure on db to SL_E… with a message naming what was done (`what`). */
+int sl__sqlerr(sqlite3 *db, int rc, const char *what, sl_error *err);
+
+/* Writer: locks, BEGIN IMMEDIATE. SL_EIO when read-only. On success *c is the writer. */
+int sl__write_begin(sl_store *st, sl__conn **c, sl_error *err);
+/* COMMIT (rc == 0) or ROLLBACK (rc != 0), unlock. Returns rc, or the commit's error. */
+int sl__write_end(sl_store *st, sl__conn *c, int rc, sl_error *err);
+
+/* Reader: takes an idle reader connection (opening one when none is idle). */
+int sl__read_begin(sl_store *st, sl__conn **c, sl_error *err);
+void sl__read_end(sl_store *st, sl__conn *c);
+
+/* Schema: migrates db from its user_version to target (schema.c). */
+int sl__store_migrate(sqlite3 *db, int target, sl_error *err);
+
+/* Executes a statement that returns no rows. */
+int sl__exec(sqlite3 *db, const char *sql, sl_error *err);
+
+/* Bind helpers: NULL / NaN bind SQL NULL. */
+int sl__bind_text(sqlite3_stmt *s, int i, const char *v);
+int sl__bind_real(sqlite3_stmt *s, int i, double v);
+double sl__col_real(sqlite3_stmt *s, int i);
+
+/* States accepted for runs and sweeps; 1 when s is one of them. */
+int sl__state_valid(const char *s);
+/* 1 for a state that will not change any more (retention may remove it). */
+int sl__state_final(const char *s);
+
+/* Binds a filter to a listing statement shaped like runs.c's sql_list (?1 model, ?2 state,
+ * ?3 since, ?4 until, ?5 cursor, ?6 limit + 1); *limit is the page size. */
+int sl__bind_filter(sqlite3_stmt *s, const sl_store_filter *f, size_t *limit);
+
+/* Row byte counts for retention: text/blob lengths. */
+int64_t sl__len(const void *p, size_t n);
+
+#endif
