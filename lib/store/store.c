@@ -301,13 +301,14 @@ static int open_readonly(sl_store *st, sl_error *err)
         sl_error_clear(&e);
         int rc = conn_open(st, 0, &c, &e);
         sqlite3_stmt *s = NULL;
+        int mismatch = 0;
         if (rc == 0) {
             int q = sqlite3_prepare_v2(c->db, "PRAGMA user_version", -1, &s, NULL);
             if (q == SQLITE_OK)
                 q = sqlite3_step(s);
             if (q != SQLITE_ROW)
                 rc = sl__sqlerr(c->db, q, "reading the schema version", &e);
-            else if (sqlite3_column_int(s, 0) != SL_STORE_SCHEMA_VERSION)
+            else if ((mismatch = sqlite3_column_int(s, 0) != SL_STORE_SCHEMA_VERSION))
                 rc = sl_error_set(&e, SL_EIO, "store",
                                   "store: read-only database %s has schema version %d, this "
                                   "steerlab needs %d", st->path, sqlite3_column_int(s, 0),
@@ -319,7 +320,7 @@ static int open_readonly(sl_store *st, sl_error *err)
             return 0;
         }
         conn_close(c);
-        if (attempt == 1 || e.code != SL_EIO || strstr(e.message, "schema version") != NULL) {
+        if (attempt == 1 || e.code != SL_EIO || mismatch) {
             if (err != NULL)
                 *err = e;
             return rc;
