@@ -85,8 +85,15 @@ static int trim_bytes(sl__conn *c, int64_t max_bytes, size_t *removed, sl_error 
     return rc;
 }
 
-int sl_store_retain(sl_store *st, const sl_store_limits *lim, size_t *removed, sl_error *err)
+typedef struct retain_arg {
+    const sl_store_limits *lim;
+    size_t gone;
+} retain_arg;
+
+static int retain(sl_store *st, void *arg, sl_error *err)
 {
+    retain_arg *ra = arg;
+    const sl_store_limits *lim = ra->lim;
     size_t gone = 0;
     sl__conn *c;
     int rc = sl__write_begin(st, &c, err);
@@ -110,7 +117,15 @@ int sl_store_retain(sl_store *st, const sl_store_limits *lim, size_t *removed, s
         sqlite3_exec(c->db, "PRAGMA incremental_vacuum", NULL, NULL, NULL);
         pthread_mutex_unlock(&st->wlock);
     }
+    ra->gone = rc == 0 ? gone : 0;
+    return rc;
+}
+
+int sl_store_retain(sl_store *st, const sl_store_limits *lim, size_t *removed, sl_error *err)
+{
+    retain_arg ra = {.lim = lim};
+    int rc = sl__deleting(st, retain, &ra, err);
     if (removed != NULL)
-        *removed = rc == 0 ? gone : 0;
+        *removed = rc == 0 ? ra.gone : 0;
     return rc;
 }

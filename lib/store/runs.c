@@ -313,8 +313,9 @@ int sl_store_runs_list(sl_store *st, const sl_store_filter *f,
 
 static const char sql_delete[] = "DELETE FROM runs WHERE id = ?1";
 
-int sl_store_run_delete(sl_store *st, int64_t id, sl_error *err)
+static int delete_one(sl_store *st, void *arg, sl_error *err)
 {
+    int64_t id = *(int64_t *)arg;
     sl__conn *c;
     int rc = sl__write_begin(st, &c, err);
     if (rc != 0)
@@ -327,6 +328,11 @@ int sl_store_run_delete(sl_store *st, int64_t id, sl_error *err)
             rc = sl_error_set(err, SL_ENOTFOUND, "id", "store: no run %lld", (long long)id);
     }
     return sl__write_end(st, c, rc, err);
+}
+
+int sl_store_run_delete(sl_store *st, int64_t id, sl_error *err)
+{
+    return sl__deleting(st, delete_one, &id, err);
 }
 
 /* ---- reading a history back ---- */

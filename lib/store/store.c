@@ -16,6 +16,7 @@
 #include <string.h>
 #include <sys/file.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include "store_int.h"
@@ -241,6 +242,55 @@ void sl__read_end(sl_store *st, sl__conn *c)
     conn_close(c);
 }
 
+int sl__reserve_release(sl_store *st)
+{
+    return st->reserve != NULL && unlink(st->reserve) == 0;
+}
+
+void sl__reserve_make(sl_store *st)
+{
+    if (st->readonly || st->reserve == NULL)
+        return;
+    pthread_mutex_lock(&st->wlock);
+    sqlite3_wal_checkpoint_v2(st->writer->db, NULL, SQLITE_CHECKPOINT_TRUNCATE, NULL, NULL);
+    struct stat sb;
+    struct statvfs fs;
+    /* Only from room to spare: a reserve that takes the last free bytes would turn the
+     * deletion that just freed them into a full disk again. */
+    if ((stat(st->reserve, &sb) != 0 || sb.st_size < SL__STORE_RESERVE) &&
+        statvfs(st->dir, &fs) == 0 &&
+        (double)fs.f_bavail * (double)fs.f_frsize >= 2.0 * SL__STORE_RESERVE) {
+        int fd = open(st->reserve, O_WRONLY | O_CREAT | O_CLOEXEC, 0600);
+        if (fd >= 0) {
+            if (posix_fallocate(fd, 0, SL__STORE_RESERVE) != 0) {
+                close(fd);
+                fd = -1;
+                unlink(st->reserve); /* no half reserve: it would hide how full the disk is */
+            }
+            if (fd >= 0)
+                close(fd);
+        }
+    }
+    pthread_mutex_unlock(&st->wlock);
+}
+
+int sl__deleting(sl_store *st, int (*fn)(sl_store *, void *, sl_error *), void *arg,
+                 sl_error *err)
+{
+    sl_error e;
+    sl_error_clear(&e);
+    int rc = fn(st, arg, &e);
+    if (rc == SL_EIO && strstr(e.message, "disk full") != NULL && sl__reserve_release(st)) {
+        sl_error_clear(&e);
+        rc = fn(st, arg, &e);
+    }
+    if (rc == 0)
+        sl__reserve_make(st);
+    else if (err != NULL)
+        *err = e;
+    return rc;
+}
+
 /* Marks what a previous process left unfinished. Failures (a full disk) are not fatal: the
  * rows stay as they are and the next open tries again. */
 static void mark_interrupted(sl_store *st)
@@ -262,9 +312,18 @@ static int open_writer(sl_store *st, unsigned flags, sl_error *err)
     sqlite3 *db = st->writer->db;
     /* auto_vacuum only takes effect before the first table: a new database gets incremental
      * vacuum, so retention can hand freed pages back to a full disk. */
-    if ((rc = sl__exec(db, "PRAGMA auto_vacuum = INCREMENTAL", err)) != 0)
-        return rc;
     sqlite3_stmt *s = NULL;
+    rc = sqlite3_prepare_v2(db, "SELECT count(*) FROM sqlite_master", -1, &s, NULL);
+    if (rc == SQLITE_OK)
+        rc = sqlite3_step(s);
+    if (rc != SQLITE_ROW) {
+        sqlite3_finalize(s);
+        return sl__sqlerr(db, rc, "reading the schema", err);
+    }
+    int fresh = sqlite3_column_int(s, 0) == 0;
+    sqlite3_finalize(s);
+    if (fresh && (rc = sl__exec(db, "PRAGMA auto_vacuum = INCREMENTAL", err)) != 0)
+        return rc;
     rc = sqlite3_prepare_v2(db, "PRAGMA journal_mode = WAL", -1, &s, NULL);
     if (rc == SQLITE_OK)
         rc = sqlite3_step(s);
@@ -276,12 +335,30 @@ static int open_writer(sl_store *st, unsigned flags, sl_error *err)
     sqlite3_finalize(s);
     if (!wal)
         return sl_error_set(err, SL_EIO, "store", "store: %s cannot use WAL mode", st->path);
+    /* Debian builds SQLite with SECURE_DELETE, which rewrites every freed page: a deletion
+     * would then need as much room as the data it frees, and fail on a full disk. FAST only
+     * zeroes what costs no extra I/O. */
+    if ((rc = sl__exec(db, "PRAGMA secure_delete = FAST", err)) != 0)
+        return rc;
+    /* A short WAL (checkpoint every 64 pages = 256 KiB, the file cut back to 1 MiB): on a
+     * full disk the data then sits in the database file, where pages that retention frees are
+     * reused, instead of in a WAL that could only be checkpointed by growing the file (SQLite's
+     * default of 1000 pages left a full store unable to take writes even after deletions). */
+    if ((rc = sl__exec(db, "PRAGMA wal_autocheckpoint = 64", err)) != 0 ||
+        (rc = sl__exec(db, "PRAGMA journal_size_limit = 1048576", err)) != 0)
+        return rc;
     rc = sl__exec(db, (flags & SL_STORE_SYNC_FULL) ? "PRAGMA synchronous = FULL"
                                                    : "PRAGMA synchronous = NORMAL", err);
     if (rc == 0)
         rc = sl__store_migrate(db, SL_STORE_SCHEMA_VERSION, err);
     if (rc == 0)
         mark_interrupted(st);
+    if (rc == 0) {
+        size_t n = strlen(st->dir) + 24;
+        if ((st->reserve = malloc(n)) != NULL)
+            snprintf(st->reserve, n, "%s/steerlab.reserve", st->dir);
+        sl__reserve_make(st);
+    }
     return rc;
 }
 
@@ -414,6 +491,7 @@ void sl_store_close(sl_store *st)
     pthread_mutex_destroy(&st->rlock);
     free(st->dir);
     free(st->path);
+    free(st->reserve);
     free(st);
 }
 

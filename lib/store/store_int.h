@@ -27,6 +27,7 @@ struct sl_store {
     int lock_fd;          /* constant: DIR/steerlab.lock, flock()ed; -1 when read-only */
     int readonly;         /* constant */
     int immutable;        /* constant: read through ?immutable=1 (read-only folder fallback) */
+    char *reserve;        /* constant: DIR/steerlab.reserve, room kept back for deletions */
     size_t interrupted_runs, interrupted_sweeps; /* constant after open */
     pthread_mutex_t wlock; /* guards writer */
     sl__conn *writer;      /* NULL when read-only */
@@ -50,6 +51,19 @@ int sl__write_end(sl_store *st, sl__conn *c, int rc, sl_error *err);
 /* Reader: takes an idle reader connection (opening one when none is idle). */
 int sl__read_begin(sl_store *st, sl__conn **c, sl_error *err);
 void sl__read_end(sl_store *st, sl__conn *c);
+
+/* The reserve: a file of SL__STORE_RESERVE bytes kept in the data folder so that deletions
+ * and retention, which need a little room themselves (WAL frames), still work on a full disk.
+ * sl__reserve_release removes it (1 when there was one); sl__reserve_make recreates it, best
+ * effort, after the WAL is checkpointed and truncated. Both take the writer lock. */
+#define SL__STORE_RESERVE (192 * 1024)
+int sl__reserve_release(sl_store *st);
+void sl__reserve_make(sl_store *st);
+
+/* Runs a deleting write fn(st, arg, err); when it fails because the disk is full, releases the
+ * reserve and runs it once more. Re-makes the reserve after a success. */
+int sl__deleting(sl_store *st, int (*fn)(sl_store *, void *, sl_error *), void *arg,
+                 sl_error *err);
 
 /* Schema: migrates db from its user_version to target (schema.c). */
 int sl__store_migrate(sqlite3 *db, int target, sl_error *err);

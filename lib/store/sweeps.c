@@ -324,8 +324,9 @@ done:
 
 static const char sql_delete[] = "DELETE FROM sweeps WHERE id = ?1";
 
-int sl_store_sweep_delete(sl_store *st, int64_t id, sl_error *err)
+static int delete_one(sl_store *st, void *arg, sl_error *err)
 {
+    int64_t id = *(int64_t *)arg;
     sl__conn *c;
     int rc = sl__write_begin(st, &c, err);
     if (rc != 0)
@@ -338,6 +339,11 @@ int sl_store_sweep_delete(sl_store *st, int64_t id, sl_error *err)
             rc = sl_error_set(err, SL_ENOTFOUND, "id", "store: no sweep %lld", (long long)id);
     }
     return sl__write_end(st, c, rc, err);
+}
+
+int sl_store_sweep_delete(sl_store *st, int64_t id, sl_error *err)
+{
+    return sl__deleting(st, delete_one, &id, err);
 }
 
 int sl_store_sweeps_list(sl_store *st, const sl_store_filter *f,

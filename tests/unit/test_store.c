@@ -778,17 +778,25 @@ static void full_disk(void **state)
     assert_int_equal(count_runs(st), (int)nok);
     sl_store_limits lim = {.max_runs = 1};
     size_t removed = 0;
+    /* Deletions need a little room themselves; the store's reserve file provides it. */
     rc = sl_store_retain(st, &lim, &removed, &err);
-    fprintf(stderr, "full_disk: %zu runs fitted in 1 MiB; retention on the full disk: %s\n", nok,
-            rc == 0 ? "freed room" : err.message);
-    if (rc == 0) {
-        assert_int_equal(removed, nok - 1);
-        sl_store_run_in in = run_in("pull", "{}", "done");
+    if (rc != 0)
+        print_error("retention on the full disk: %s\n", err.message);
+    assert_int_equal(rc, 0);
+    assert_int_equal(removed, nok - 1);
+    fprintf(stderr, "full_disk: %zu runs fitted in 1 MiB; retention freed room\n", nok);
+    sl_store_run_in in = run_in("pull", "{}", "done");
+    in.series = &ser;
+    assert_int_equal(sl_store_run_put(st, &in, NULL, &err), 0);
+    /* Full again, then a plain delete works too. */
+    int64_t last = 0;
+    for (int i = 0; i < 256 && rc == 0; i++) {
+        in = run_in("pull", "{}", "done");
         in.series = &ser;
-        assert_int_equal(sl_store_run_put(st, &in, NULL, &err), 0);
-    } else {
-        assert_int_equal(rc, SL_EIO); /* the deletion itself needed room: still intact */
+        rc = sl_store_run_put(st, &in, &last, &err);
     }
+    assert_int_equal(rc, SL_EIO);
+    assert_int_equal(sl_store_run_delete(st, ok_ids[nok - 1], &err), 0);
     assert_int_equal(sl_store_check(st, &err), 0);
     sl_store_close(st);
     hist_free(&h);
