@@ -45,7 +45,8 @@ static int step_done(sl__conn *c, sqlite3_stmt *s, const char *what, sl_error *e
     return rc == SQLITE_DONE ? 0 : sl__sqlerr(c->db, rc, what, err);
 }
 
-static int put_series(sl__conn *c, int64_t id, const sl_store_series_in *ser, sl_error *err)
+static int put_series(sl__conn *c, int codec, int64_t id, const sl_store_series_in *ser,
+                      sl_error *err)
 {
     sqlite3_stmt *s;
     int rc = sl__stmt(c, sql_series_clear, &s, err);
@@ -57,8 +58,8 @@ static int put_series(sl__conn *c, int64_t id, const sl_store_series_in *ser, sl
     for (size_t col = 0; col <= ser->nchannels; col++) {
         unsigned char *blob = NULL;
         size_t len = 0;
-        rc = col == 0 ? sl__codec_encode(SL__CODEC_AUTO, ser->t, ser->nframes, 1, &blob, &len)
-                      : sl__codec_encode(SL__CODEC_AUTO, ser->values + (col - 1), ser->nframes,
+        rc = col == 0 ? sl__codec_encode(codec, ser->t, ser->nframes, 1, &blob, &len)
+                      : sl__codec_encode(codec, ser->values + (col - 1), ser->nframes,
                                          ser->nchannels, &blob, &len);
         if (rc != 0)
             return sl_error_set(err, rc, "store", "store: out of memory encoding a history");
@@ -98,7 +99,8 @@ static int check_in(const sl_store_run_in *in, sl_error *err)
     return 0;
 }
 
-static int write_run(sl__conn *c, const sl_store_run_in *in, int64_t *id, sl_error *err)
+static int write_run(sl__conn *c, int codec, const sl_store_run_in *in, int64_t *id,
+                     sl_error *err)
 {
     sqlite3_stmt *s;
     int rc = sl__stmt(c, in->id == 0 ? sql_insert : sql_update, &s, err);
@@ -124,7 +126,7 @@ static int write_run(sl__conn *c, const sl_store_run_in *in, int64_t *id, sl_err
     if (in->id != 0 && sqlite3_changes(c->db) == 0)
         return sl_error_set(err, SL_ENOTFOUND, "id", "store: no run %lld", (long long)in->id);
     *id = in->id != 0 ? in->id : sqlite3_last_insert_rowid(c->db);
-    if (in->series != NULL && (rc = put_series(c, *id, in->series, err)) != 0)
+    if (in->series != NULL && (rc = put_series(c, codec, *id, in->series, err)) != 0)
         return rc;
     if (in->cache_key != NULL) {
         if ((rc = sl__stmt(c, sql_cache_put, &s, err)) != 0)
@@ -152,7 +154,7 @@ int sl_store_run_put(sl_store *st, const sl_store_run_in *in, int64_t *id, sl_er
     if ((rc = sl__write_begin(st, &c, err)) != 0)
         return rc;
     int64_t got = 0;
-    rc = write_run(c, in, &got, err);
+    rc = write_run(c, st->compress ? SL__CODEC_AUTO : SL__CODEC_RAW, in, &got, err);
     rc = sl__write_end(st, c, rc, err);
     if (rc == 0 && id != NULL)
         *id = got;

@@ -281,6 +281,10 @@ int sl__deleting(sl_store *st, int (*fn)(sl_store *, void *, sl_error *), void *
     sl_error_clear(&e);
     int rc = fn(st, arg, &e);
     if (rc == SL_EIO && strstr(e.message, "disk full") != NULL && sl__reserve_release(st)) {
+        /* The released room lets the WAL be copied into the database and cut back. */
+        pthread_mutex_lock(&st->wlock);
+        sqlite3_wal_checkpoint_v2(st->writer->db, NULL, SQLITE_CHECKPOINT_TRUNCATE, NULL, NULL);
+        pthread_mutex_unlock(&st->wlock);
         sl_error_clear(&e);
         rc = fn(st, arg, &e);
     }
@@ -340,12 +344,12 @@ static int open_writer(sl_store *st, unsigned flags, sl_error *err)
      * zeroes what costs no extra I/O. */
     if ((rc = sl__exec(db, "PRAGMA secure_delete = FAST", err)) != 0)
         return rc;
-    /* A short WAL (checkpoint every 64 pages = 256 KiB, the file cut back to 1 MiB): on a
-     * full disk the data then sits in the database file, where pages that retention frees are
-     * reused, instead of in a WAL that could only be checkpointed by growing the file (SQLite's
-     * default of 1000 pages left a full store unable to take writes even after deletions). */
-    if ((rc = sl__exec(db, "PRAGMA wal_autocheckpoint = 64", err)) != 0 ||
-        (rc = sl__exec(db, "PRAGMA journal_size_limit = 1048576", err)) != 0)
+    /* The WAL is checkpointed at SQLite's default 1000 pages (4 MiB): each checkpoint costs
+     * two fsyncs, and a shorter WAL cut stored runs/s by 3x (docs/store.md). The file is cut
+     * back to 8 MiB after a checkpoint. The reserve (SL__STORE_RESERVE) is larger than the
+     * WAL, so on a full disk releasing it lets a checkpoint finish and deletions proceed. */
+    if ((rc = sl__exec(db, "PRAGMA wal_autocheckpoint = 1000", err)) != 0 ||
+        (rc = sl__exec(db, "PRAGMA journal_size_limit = 8388608", err)) != 0)
         return rc;
     rc = sl__exec(db, (flags & SL_STORE_SYNC_FULL) ? "PRAGMA synchronous = FULL"
                                                    : "PRAGMA synchronous = NORMAL", err);
@@ -463,6 +467,7 @@ int sl_store_open(sl_store **out, const char *dir, unsigned flags, sl_error *err
     if (!readonly && (rc = take_lock(st, &readonly, err)) != 0)
         goto fail;
     st->readonly = readonly;
+    st->compress = (flags & SL_STORE_COMPRESS) != 0;
     rc = readonly ? open_readonly(st, err) : open_writer(st, flags, err);
     if (rc != 0)
         goto fail;

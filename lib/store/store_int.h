@@ -27,6 +27,7 @@ struct sl_store {
     int lock_fd;          /* constant: DIR/steerlab.lock, flock()ed; -1 when read-only */
     int readonly;         /* constant */
     int immutable;        /* constant: read through ?immutable=1 (read-only folder fallback) */
+    int compress;         /* constant: SL_STORE_COMPRESS given */
     char *reserve;        /* constant: DIR/steerlab.reserve, room kept back for deletions */
     size_t interrupted_runs, interrupted_sweeps; /* constant after open */
     pthread_mutex_t wlock; /* guards writer */
@@ -56,7 +57,7 @@ void sl__read_end(sl_store *st, sl__conn *c);
  * and retention, which need a little room themselves (WAL frames), still work on a full disk.
  * sl__reserve_release removes it (1 when there was one); sl__reserve_make recreates it, best
  * effort, after the WAL is checkpointed and truncated. Both take the writer lock. */
-#define SL__STORE_RESERVE (192 * 1024)
+#define SL__STORE_RESERVE (5 * 1024 * 1024)
 int sl__reserve_release(sl_store *st);
 void sl__reserve_make(sl_store *st);
 

@@ -250,6 +250,40 @@ static void run_round_trip(void **state)
     free(dir);
 }
 
+/* SL_STORE_COMPRESS: smaller, and still bit for bit (awkward values included). */
+static void compressed_history(void **state)
+{
+    (void)state;
+    char *dir = temp_dir();
+    sl_store *raw = open_ok(dir);
+    hist h;
+    hist_make(&h, 4, 5001, 2);
+    int64_t a = put_done_run(raw, "pull", NAN, &h);
+    sl_store_run *ra;
+    sl_error err;
+    assert_int_equal(sl_store_run_get(raw, a, &ra, &err), 0);
+    sl_store_close(raw);
+    sl_store *st = NULL;
+    assert_int_equal(sl_store_open(&st, dir, SL_STORE_COMPRESS, &err), 0);
+    int64_t b = put_done_run(st, "pull", NAN, &h);
+    sl_store_run *rb;
+    assert_int_equal(sl_store_run_get(st, b, &rb, &err), 0);
+    assert_true(rb->bytes < ra->bytes * 7 / 8);
+    for (int64_t id = a; id <= b; id++) {
+        sl_store_series *s = NULL;
+        assert_int_equal(sl_store_series_get(st, id, NULL, &s, &err), 0);
+        assert_memory_equal(s->t, h.t, h.nframes * sizeof(double));
+        assert_memory_equal(s->values, h.v, h.nframes * h.nch * sizeof(double));
+        sl_store_series_free(s);
+    }
+    sl_store_run_free(ra);
+    sl_store_run_free(rb);
+    sl_store_close(st);
+    hist_free(&h);
+    remove_tree(dir);
+    free(dir);
+}
+
 static void sweep_round_trip(void **state)
 {
     (void)state;
@@ -726,8 +760,9 @@ static void full_disk(void **state)
 {
     (void)state;
     char *mnt = temp_dir();
-    if (mount("tmpfs", mnt, "tmpfs", 0, "size=1m") != 0) {
-        fprintf(stderr, "full_disk: SKIPPED: cannot mount a 1 MiB tmpfs on %s (%s); "
+    /* 16 MiB: room for the store's 5 MiB reserve beside a full 4 MiB WAL and some runs. */
+    if (mount("tmpfs", mnt, "tmpfs", 0, "size=16m") != 0) {
+        fprintf(stderr, "full_disk: SKIPPED: cannot mount a 16 MiB tmpfs on %s (%s); "
                         "needs root with CAP_SYS_ADMIN\n", mnt, strerror(errno));
         rmdir(mnt);
         free(mnt);
@@ -784,7 +819,7 @@ static void full_disk(void **state)
         print_error("retention on the full disk: %s\n", err.message);
     assert_int_equal(rc, 0);
     assert_int_equal(removed, nok - 1);
-    fprintf(stderr, "full_disk: %zu runs fitted in 1 MiB; retention freed room\n", nok);
+    fprintf(stderr, "full_disk: %zu runs fitted in 16 MiB; retention freed room\n", nok);
     sl_store_run_in in = run_in("pull", "{}", "done");
     in.series = &ser;
     assert_int_equal(sl_store_run_put(st, &in, NULL, &err), 0);
@@ -889,6 +924,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(run_round_trip),
+        cmocka_unit_test(compressed_history),
         cmocka_unit_test(sweep_round_trip),
         cmocka_unit_test(interrupted_runs),
         cmocka_unit_test(cache_key_and_hit),

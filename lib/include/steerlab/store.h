@@ -46,8 +46,11 @@ typedef struct sl_store sl_store;
  *                       survives power loss (default NORMAL: survives a crash or kill -9 of the
  *                       process; a power cut may lose the last commits, never consistency)
  *   SL_STORE_READONLY   open for reading only (also chosen by itself when the folder or the
- *                       database cannot be written) */
-enum { SL_STORE_SYNC_FULL = 1u << 0, SL_STORE_READONLY = 1u << 1 };
+ *                       database cannot be written)
+ *   SL_STORE_COMPRESS   store histories XOR-delta + byte-shuffled + deflated where that saves
+ *                       1/8 or more (about 29% smaller for smooth model output, but encoding
+ *                       costs about as much as the run; default: raw little-endian doubles) */
+enum { SL_STORE_SYNC_FULL = 1u << 0, SL_STORE_READONLY = 1u << 1, SL_STORE_COMPRESS = 1u << 2 };
 
 /* Opens (creating DIR with mode 0700 and the database when missing) the store in dir, migrates
  * the schema, and marks every run and sweep a previous process left "queued" or "running" as
@@ -63,7 +66,7 @@ void sl_store_interrupted(const sl_store *st, size_t *runs, size_t *sweeps);
 /* ---- runs ---------------------------------------------------------------------------------- */
 
 /* A time history to store: nframes frames of t and nchannels values (values[k*nchannels + j]),
- * channel names[j]. Stored per column as little-endian doubles, compressed when it pays; read
+ * channel names[j]. Stored per column as little-endian doubles (see SL_STORE_COMPRESS); read
  * back bit for bit. */
 typedef struct sl_store_series_in {
     size_t nframes, nchannels;
