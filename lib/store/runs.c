@@ -339,8 +339,10 @@ int sl_store_run_delete(sl_store *st, int64_t id, sl_error *err)
 
 /* ---- reading a history back ---- */
 
+static const char sql_series_names[] =
+    "SELECT col, name FROM series WHERE run_id = ?1 ORDER BY col";
 static const char sql_series_get[] =
-    "SELECT col, name, data FROM series WHERE run_id = ?1 ORDER BY col";
+    "SELECT col, data FROM series WHERE run_id = ?1 ORDER BY col";
 static const char sql_nframes[] = "SELECT nframes, nchannels FROM runs WHERE id = ?1";
 
 void sl_store_series_query_init(sl_store_series_query *q)
@@ -362,15 +364,8 @@ void sl_store_series_free(sl_store_series *s)
     free(s);
 }
 
-/* The stored columns of one run, decoded lazily: blobs are copied out of the statement. */
-typedef struct column {
-    char *name;
-    unsigned char *data;
-    size_t len;
-} column;
-
-static int load_columns(sl__conn *c, int64_t id, column **cols, size_t *ncols, size_t *cap,
-                        size_t *nframes, sl_error *err)
+/* The stored shape of run id: frames and channels; SL_ENOTFOUND without a history. */
+static int series_shape(sl__conn *c, int64_t id, size_t *nframes, size_t *nch, sl_error *err)
 {
     sqlite3_stmt *s;
     int rc = sl__stmt(c, sql_nframes, &s, err);
@@ -383,106 +378,127 @@ static int load_columns(sl__conn *c, int64_t id, column **cols, size_t *ncols, s
     if (q != SQLITE_ROW)
         return sl__sqlerr(c->db, q, "reading a history", err);
     *nframes = (size_t)sqlite3_column_int64(s, 0);
-    size_t want = (size_t)sqlite3_column_int64(s, 1) + 1;
+    *nch = (size_t)sqlite3_column_int64(s, 1);
     sqlite3_reset(s);
     if (*nframes == 0)
         return sl_error_set(err, SL_ENOTFOUND, "id", "store: run %lld has no stored history",
                             (long long)id);
-    *cols = calloc(want, sizeof **cols);
-    *cap = want;
-    if (*cols == NULL)
-        return sl_error_set(err, SL_ENOMEM, "store", "store: out of memory");
-    if ((rc = sl__stmt(c, sql_series_get, &s, err)) != 0)
-        return rc;
-    sqlite3_bind_int64(s, 1, id);
-    *ncols = 0;
-    while ((q = sqlite3_step(s)) == SQLITE_ROW && *ncols < want) {
-        column *k = &(*cols)[*ncols];
-        size_t len = (size_t)sqlite3_column_bytes(s, 2);
-        k->name = strdup(col_text(s, 1));
-        k->data = malloc(len + 1);
-        if (k->name == NULL || k->data == NULL)
-            return sl_error_set(err, SL_ENOMEM, "store", "store: out of memory");
-        memcpy(k->data, sqlite3_column_blob(s, 2), len);
-        k->len = len;
-        (*ncols)++;
-    }
-    if (q != SQLITE_ROW && q != SQLITE_DONE)
-        return sl__sqlerr(c->db, q, "reading a history", err);
-    if (*ncols != want)
-        return sl_error_set(err, SL_EIO, "store", "store: run %lld: %zu of %zu history columns",
-                            (long long)id, *ncols, want);
     return 0;
 }
 
-static int select_series(column *cols, size_t ncols, size_t nframes,
-                         const sl_store_series_query *q, sl_store_series *out, sl_error *err)
+/* Maps the query's channel names to stored columns: slot[col] = output index + 1 (0: not
+ * wanted); fills out->names. A name asked twice keeps its first slot. */
+static int select_columns(sl__conn *c, int64_t id, size_t nch, const sl_store_series_query *q,
+                          size_t *slot, sl_store_series *out, sl_error *err)
 {
-    double *t = malloc(nframes * sizeof *t), *tmp = malloc(nframes * sizeof *tmp);
-    size_t *keep = malloc(nframes * sizeof *keep);
-    size_t nsel = q->nchannels > 0 ? q->nchannels : ncols - 1;
-    size_t *sel = malloc((nsel + 1) * sizeof *sel);
-    int rc = 0;
-    if (t == NULL || tmp == NULL || keep == NULL || sel == NULL) {
+    sqlite3_stmt *s;
+    int rc = sl__stmt(c, sql_series_names, &s, err);
+    if (rc != 0)
+        return rc;
+    out->nchannels = q->nchannels > 0 ? q->nchannels : nch;
+    out->names = calloc(out->nchannels + 1, sizeof *out->names);
+    if (out->names == NULL)
+        return sl_error_set(err, SL_ENOMEM, "store", "store: out of memory");
+    sqlite3_bind_int64(s, 1, id);
+    int r;
+    while ((r = sqlite3_step(s)) == SQLITE_ROW) {
+        size_t col = (size_t)sqlite3_column_int64(s, 0);
+        const char *name = (const char *)sqlite3_column_text(s, 1);
+        if (col == 0 || col > nch || name == NULL)
+            continue;
+        for (size_t j = 0; j < out->nchannels; j++) {
+            int want = q->nchannels > 0 ? strcmp(q->channels[j], name) == 0 : j + 1 == col;
+            if (want && out->names[j] == NULL) {
+                if ((out->names[j] = strdup(name)) == NULL)
+                    return sl_error_set(err, SL_ENOMEM, "store", "store: out of memory");
+                if (slot[col] == 0)
+                    slot[col] = j + 1;
+            }
+        }
+    }
+    if (r != SQLITE_DONE)
+        return sl__sqlerr(c->db, r, "reading a history", err);
+    for (size_t j = 0; j < out->nchannels; j++)
+        if (out->names[j] == NULL) {
+            const char *n = q->nchannels > 0 ? q->channels[j] : "?";
+            return sl_error_set(err, SL_ENOTFOUND, n, "store: no stored channel '%s'", n);
+        }
+    return 0;
+}
+
+/* Decodes straight from SQLite's blobs: t first (col 0) decides which frames are kept, then
+ * each wanted column lands in its output slot. A name asked twice is copied after. */
+static int read_columns(sl__conn *c, int64_t id, size_t nframes, size_t nch,
+                        const sl_store_series_query *q, const size_t *slot,
+                        sl_store_series *out, sl_error *err)
+{
+    double *col_buf = malloc((nframes + 1) * sizeof *col_buf);
+    size_t *keep = malloc((nframes + 1) * sizeof *keep);
+    size_t nout = out->nchannels, n = 0;
+    int rc = 0, seen_t = 0;
+    sqlite3_stmt *s;
+    if (col_buf == NULL || keep == NULL) {
         rc = sl_error_set(err, SL_ENOMEM, "store", "store: out of memory");
         goto done;
     }
-    for (size_t j = 0; j < nsel; j++) {
-        if (q->nchannels == 0) {
-            sel[j] = j + 1;
+    if ((rc = sl__stmt(c, sql_series_get, &s, err)) != 0)
+        goto done;
+    sqlite3_bind_int64(s, 1, id);
+    int r;
+    while ((r = sqlite3_step(s)) == SQLITE_ROW) {
+        size_t col = (size_t)sqlite3_column_int64(s, 0);
+        if (col > nch || (col > 0 && slot[col] == 0))
+            continue;
+        const unsigned char *blob = sqlite3_column_blob(s, 1);
+        size_t len = (size_t)sqlite3_column_bytes(s, 1);
+        if (sl__codec_decode(blob, len, nframes, col_buf, 1) != 0) {
+            rc = sl_error_set(err, SL_EIO, "store", "store: run %lld: stored column %zu is "
+                              "damaged", (long long)id, col);
+            goto done;
+        }
+        if (col == 0) {
+            size_t every = q->every > 1 ? q->every : 1, inrange = 0;
+            for (size_t k = 0; k < nframes; k++) {
+                double t = col_buf[k];
+                if ((!isnan(q->t_from) && t < q->t_from) || (!isnan(q->t_to) && t > q->t_to))
+                    continue;
+                if (inrange++ % every == 0)
+                    keep[n++] = k;
+            }
+            out->nframes = n;
+            out->t = malloc((n + 1) * sizeof *out->t);
+            out->values = malloc((n * nout + 1) * sizeof *out->values);
+            if (out->t == NULL || out->values == NULL) {
+                rc = sl_error_set(err, SL_ENOMEM, "store", "store: out of memory");
+                goto done;
+            }
+            for (size_t i = 0; i < n; i++)
+                out->t[i] = col_buf[keep[i]];
+            seen_t = 1;
             continue;
         }
-        sel[j] = 0;
-        for (size_t k = 1; k < ncols; k++)
-            if (strcmp(cols[k].name, q->channels[j]) == 0)
-                sel[j] = k;
-        if (sel[j] == 0) {
-            rc = sl_error_set(err, SL_ENOTFOUND, q->channels[j],
-                              "store: no stored channel '%s'", q->channels[j]);
-            goto done;
-        }
-    }
-    if (sl__codec_decode(cols[0].data, cols[0].len, nframes, t, 1) != 0) {
-        rc = sl_error_set(err, SL_EIO, "store", "store: a stored time column is damaged");
-        goto done;
-    }
-    size_t every = q->every > 1 ? q->every : 1, n = 0, inrange = 0;
-    for (size_t k = 0; k < nframes; k++) {
-        if ((!isnan(q->t_from) && t[k] < q->t_from) || (!isnan(q->t_to) && t[k] > q->t_to))
-            continue;
-        if (inrange++ % every == 0)
-            keep[n++] = k;
-    }
-    out->nframes = n;
-    out->nchannels = nsel;
-    out->t = malloc((n + 1) * sizeof *out->t);
-    out->values = malloc((n * nsel + 1) * sizeof *out->values);
-    out->names = calloc(nsel + 1, sizeof *out->names);
-    if (out->t == NULL || out->values == NULL || out->names == NULL) {
-        rc = sl_error_set(err, SL_ENOMEM, "store", "store: out of memory");
-        goto done;
-    }
-    for (size_t i = 0; i < n; i++)
-        out->t[i] = t[keep[i]];
-    for (size_t j = 0; j < nsel; j++) {
-        column *k = &cols[sel[j]];
-        if ((out->names[j] = strdup(k->name)) == NULL) {
-            rc = sl_error_set(err, SL_ENOMEM, "store", "store: out of memory");
-            goto done;
-        }
-        if (sl__codec_decode(k->data, k->len, nframes, tmp, 1) != 0) {
-            rc = sl_error_set(err, SL_EIO, k->name, "store: stored channel '%s' is damaged",
-                              k->name);
-            goto done;
-        }
+        if (!seen_t)
+            break;
+        size_t j = slot[col] - 1;
         for (size_t i = 0; i < n; i++)
-            out->values[i * nsel + j] = tmp[keep[i]];
+            out->values[i * nout + j] = col_buf[keep[i]];
     }
+    if (rc == 0 && r != SQLITE_ROW && r != SQLITE_DONE)
+        rc = sl__sqlerr(c->db, r, "reading a history", err);
+    if (rc == 0 && !seen_t)
+        rc = sl_error_set(err, SL_EIO, "store", "store: run %lld: no stored time column",
+                          (long long)id);
+    /* A channel asked for twice: copy from its first slot. */
+    for (size_t j = 0; rc == 0 && j < nout; j++)
+        for (size_t k = 0; k < j; k++)
+            if (strcmp(out->names[j], out->names[k]) == 0) {
+                for (size_t i = 0; i < n; i++)
+                    out->values[i * nout + j] = out->values[i * nout + k];
+                break;
+            }
 done:
-    free(t);
-    free(tmp);
+    free(col_buf);
     free(keep);
-    free(sel);
     return rc;
 }
 
@@ -499,20 +515,28 @@ int sl_store_series_get(sl_store *st, int64_t run_id, const sl_store_series_quer
     int rc = sl__read_begin(st, &c, err);
     if (rc != 0)
         return rc;
-    column *cols = NULL;
-    size_t ncols = 0, cap = 0, nframes = 0;
-    rc = load_columns(c, run_id, &cols, &ncols, &cap, &nframes, err);
-    sl__read_end(st, c);
+    size_t nframes = 0, nch = 0, *slot = NULL;
     sl_store_series *s = calloc(1, sizeof *s);
-    if (rc == 0 && s == NULL)
+    if (s == NULL) {
         rc = sl_error_set(err, SL_ENOMEM, "store", "store: out of memory");
-    if (rc == 0)
-        rc = select_series(cols, ncols, nframes, q, s, err);
-    for (size_t k = 0; cols != NULL && k < cap; k++) {
-        free(cols[k].name);
-        free(cols[k].data);
+        goto done;
     }
-    free(cols);
+    /* One read transaction: the shape, the names and the blobs are of one committed state. */
+    if ((rc = sl__exec(c->db, "BEGIN", err)) != 0)
+        goto done;
+    if ((rc = series_shape(c, run_id, &nframes, &nch, err)) != 0)
+        goto done;
+    if ((slot = calloc(nch + 1, sizeof *slot)) == NULL) {
+        rc = sl_error_set(err, SL_ENOMEM, "store", "store: out of memory");
+        goto done;
+    }
+    if ((rc = select_columns(c, run_id, nch, q, slot, s, err)) != 0)
+        goto done;
+    rc = read_columns(c, run_id, nframes, nch, q, slot, s, err);
+done:
+    sqlite3_exec(c->db, "COMMIT", NULL, NULL, NULL);
+    sl__read_end(st, c);
+    free(slot);
     if (rc != 0) {
         sl_store_series_free(s);
         return rc;

@@ -179,6 +179,11 @@ static int conn_open(sl_store *st, int writer, sl__conn **out, sl_error *err)
         conn_close(c);
         return rc;
     }
+    /* Readers map the file: a history is hundreds of overflow pages, read by memcpy from the
+     * page cache instead of one pread each (an I/O error then is SIGBUS, not an error code,
+     * which SQLite's docs accept for reads; writes never go through the map). */
+    if (!writer)
+        sqlite3_exec(c->db, "PRAGMA mmap_size = 268435456", NULL, NULL, NULL);
     *out = c;
     return 0;
 }
