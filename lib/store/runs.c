@@ -18,7 +18,8 @@ static double now_s(void)
 
 static const char sql_insert[] =
     "INSERT INTO runs(model, state, request, metrics, created, started, finished, err_code,"
-    " err_message, err_param) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, coalesce(?8, 0), ?9, ?10)";
+    " err_message, err_param, id) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, coalesce(?8, 0), ?9, ?10,"
+    " ?11)";
 static const char sql_update[] =
     "UPDATE runs SET state = coalesce(?2, state), metrics = coalesce(?4, metrics),"
     " created = coalesce(?5, created), started = coalesce(?6, started),"
@@ -121,8 +122,12 @@ static int write_run(sl__conn *c, int codec, const sl_store_run_in *in, int64_t 
         sl__bind_text(s, 9, in->error->message);
         sl__bind_text(s, 10, in->error->param);
     }
-    if ((rc = step_done(c, s, "storing a run", err)) != 0)
-        return rc;
+    if (in->id == 0 && in->new_id > 0)
+        sqlite3_bind_int64(s, 11, in->new_id);
+    if ((rc = sqlite3_step(s)) == SQLITE_CONSTRAINT_PRIMARYKEY)
+        return sl_error_set(err, SL_EBUSY, "id", "store: run %lld exists", (long long)in->new_id);
+    if (rc != SQLITE_DONE)
+        return sl__sqlerr(c->db, rc, "storing a run", err);
     if (in->id != 0 && sqlite3_changes(c->db) == 0)
         return sl_error_set(err, SL_ENOTFOUND, "id", "store: no run %lld", (long long)in->id);
     *id = in->id != 0 ? in->id : sqlite3_last_insert_rowid(c->db);
@@ -158,6 +163,30 @@ int sl_store_run_put(sl_store *st, const sl_store_run_in *in, int64_t *id, sl_er
     rc = sl__write_end(st, c, rc, err);
     if (rc == 0 && id != NULL)
         *id = got;
+    return rc;
+}
+
+static const char sql_next[] =
+    "SELECT coalesce((SELECT seq FROM sqlite_sequence WHERE name = 'runs'), 0) + 1,"
+    " coalesce((SELECT seq FROM sqlite_sequence WHERE name = 'sweeps'), 0) + 1";
+
+int sl_store_next_ids(sl_store *st, int64_t *next_run, int64_t *next_sweep, sl_error *err)
+{
+    sl__conn *c;
+    int rc = sl__read_begin(st, &c, err);
+    if (rc != 0)
+        return rc;
+    sqlite3_stmt *s;
+    if ((rc = sl__stmt(c, sql_next, &s, err)) == 0) {
+        int q = sqlite3_step(s);
+        if (q == SQLITE_ROW) {
+            *next_run = sqlite3_column_int64(s, 0);
+            *next_sweep = sqlite3_column_int64(s, 1);
+        } else {
+            rc = sl__sqlerr(c->db, q, "reading ids", err);
+        }
+    }
+    sl__read_end(st, c);
     return rc;
 }
 

@@ -11,8 +11,8 @@
 #include "store_int.h"
 
 static const char sql_insert[] =
-    "INSERT INTO sweeps(model, state, spec, ncases, created, started, finished, analyses)"
-    " VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)";
+    "INSERT INTO sweeps(model, state, spec, ncases, created, started, finished, analyses, id)"
+    " VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)";
 static const char sql_update[] =
     "UPDATE sweeps SET state = coalesce(?2, state), ncases = coalesce(?4, ncases),"
     " created = coalesce(?5, created), started = coalesce(?6, started),"
@@ -62,8 +62,13 @@ static int write_sweep(sl__conn *c, const sl_store_sweep_in *in, int64_t *id, sl
     sl__bind_real(s, 6, in->started_s);
     sl__bind_real(s, 7, in->finished_s);
     sl__bind_text(s, 8, in->analyses);
-    if ((rc = step_done(c, s, "storing a sweep", err)) != 0)
-        return rc;
+    if (in->id == 0 && in->new_id > 0)
+        sqlite3_bind_int64(s, 9, in->new_id);
+    if ((rc = sqlite3_step(s)) == SQLITE_CONSTRAINT_PRIMARYKEY)
+        return sl_error_set(err, SL_EBUSY, "id", "store: sweep %lld exists",
+                            (long long)in->new_id);
+    if (rc != SQLITE_DONE)
+        return sl__sqlerr(c->db, rc, "storing a sweep", err);
     if (in->id != 0 && sqlite3_changes(c->db) == 0)
         return sl_error_set(err, SL_ENOTFOUND, "id", "store: no sweep %lld", (long long)in->id);
     *id = in->id != 0 ? in->id : sqlite3_last_insert_rowid(c->db);

@@ -242,6 +242,17 @@ static void run_round_trip(void **state)
     assert_int_equal(stats.runs, 1);
     int64_t again = put_done_run(st, "eps", NAN, NULL);
     assert_true(again > bare);
+    /* A caller that numbers its own runs: explicit ids, taken ones refused, next ids. */
+    sl_store_run_in mine = run_in("eps", "{}", "done");
+    mine.new_id = again + 50;
+    int64_t got = 0;
+    assert_int_equal(sl_store_run_put(st, &mine, &got, &err), 0);
+    assert_int_equal(got, again + 50);
+    assert_int_equal(sl_store_run_put(st, &mine, &got, &err), SL_EBUSY);
+    int64_t next_run = 0, next_sweep = 0;
+    assert_int_equal(sl_store_next_ids(st, &next_run, &next_sweep, &err), 0);
+    assert_int_equal(next_run, again + 51);
+    assert_int_equal(next_sweep, 1);
 
     assert_int_equal(sl_store_check(st, &err), 0);
     sl_store_close(st);

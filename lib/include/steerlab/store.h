@@ -84,6 +84,8 @@ typedef struct sl_store_series_in {
  *   cache_key     with answer: also enters the cache, key → (this run, these bytes, type) */
 typedef struct sl_store_run_in {
     int64_t id;
+    int64_t new_id; /* with id 0: create the run under this id (0: the store picks one above
+                       every id ever used); an id in use is SL_EBUSY */
     const char *model;
     const char *request;
     const char *state;
@@ -98,9 +100,12 @@ typedef struct sl_store_run_in {
 } sl_store_run_in;
 
 /* Writes one run in one transaction; returns when it is committed. *id (may be NULL) is the
- * run's id. SL_ENOTFOUND when updating an id that is not stored, SL_EPARSE for a missing
+ * run's id. sl_store_next_ids tells a caller that numbers its own runs where to start. SL_ENOTFOUND when updating an id that is not stored, SL_EPARSE for a missing
  * model/request/state or a state not in the list above. */
 int sl_store_run_put(sl_store *st, const sl_store_run_in *in, int64_t *id, sl_error *err);
+
+/* One above the largest run and sweep id ever stored (deleted ones included). */
+int sl_store_next_ids(sl_store *st, int64_t *next_run, int64_t *next_sweep, sl_error *err);
 
 /* A stored run (one allocation; strings point inside it). error.code 0 when none; metrics
  * NULL when none; nframes/nchannels 0 without history; bytes is what it costs in the store. */
@@ -195,6 +200,7 @@ void sl_store_answer_free(sl_store_answer *a);
  * "interrupted". analyses: the analyses JSON once done. */
 typedef struct sl_store_sweep_in {
     int64_t id;
+    int64_t new_id; /* as in sl_store_run_in */
     const char *model;
     const char *spec;
     const char *state;
