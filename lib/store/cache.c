@@ -5,7 +5,9 @@
  * can share a key by concatenation ("ab"+"c" vs "a"+"bc") and a collision is not a practical
  * concern. The caller decides what is canonical (lib/run renders parameters with every
  * default filled in, in table order, numbers in shortest round-trip form). */
+#include <errno.h>
 #include <nettle/sha2.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -31,6 +33,26 @@ void sl_store_cache_key(const char *model, const char *model_version, const char
     field(&h, params_json);
     field(&h, output_json);
     sha256_digest(&h, SL_STORE_KEY_LEN, key);
+}
+
+int sl_store_hash_file(const char *path, uint8_t out[SL_STORE_KEY_LEN], sl_error *err)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL)
+        return sl_error_set(err, SL_EIO, "store", "store: cannot read %s: %s", path,
+                            strerror(errno));
+    struct sha256_ctx h;
+    sha256_init(&h);
+    uint8_t buf[65536];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, f)) > 0)
+        sha256_update(&h, n, buf);
+    int bad = ferror(f);
+    fclose(f);
+    if (bad)
+        return sl_error_set(err, SL_EIO, "store", "store: error reading %s", path);
+    sha256_digest(&h, SL_STORE_KEY_LEN, out);
+    return 0;
 }
 
 static const char sql_get[] = "SELECT run_id, type, answer FROM cache WHERE key = ?1";

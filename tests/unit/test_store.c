@@ -428,6 +428,20 @@ static void cache_key_and_hit(void **state)
     assert_memory_not_equal(k1, k2, sizeof k1);
 
     char *dir = temp_dir();
+    /* A file's digest: the same reference bytes written to a file. */
+    char fpath[512];
+    snprintf(fpath, sizeof fpath, "%s/ref.bin", dir);
+    FILE *f = fopen(fpath, "wb");
+    assert_non_null(f);
+    fwrite("\x04\0\0\0\0\0\0\0pull\x01\0\0\0\0\0\0\0" "3\x07\0\0\0\0\0\0\0{\"a\":1}"
+           "\x02\0\0\0\0\0\0\0{}", 1, 8 + 4 + 8 + 1 + 8 + 7 + 8 + 2, f);
+    fclose(f);
+    uint8_t fd[SL_STORE_KEY_LEN];
+    sl_error ferr;
+    assert_int_equal(sl_store_hash_file(fpath, fd, &ferr), 0);
+    assert_memory_equal(fd, k1, sizeof fd);
+    assert_int_equal(sl_store_hash_file("/nonexistent/x", fd, &ferr), SL_EIO);
+    unlink(fpath);
     sl_store *st = open_ok(dir);
     sl_error err;
     sl_store_answer *a = NULL;

@@ -180,6 +180,10 @@ void sl_store_series_free(sl_store_series *s);
 void sl_store_cache_key(const char *model, const char *model_version, const char *params_json,
                         const char *output_json, uint8_t key[SL_STORE_KEY_LEN]);
 
+/* SHA-256 of a file's bytes (steerlabd hashes its own executable: the model version of every
+ * cache key, so any change to a model's code or defaults invalidates its cached answers). */
+int sl_store_hash_file(const char *path, uint8_t out[SL_STORE_KEY_LEN], sl_error *err);
+
 /* A cached answer: the run it came from and its exact bytes. */
 typedef struct sl_store_answer {
     int64_t run_id;
