@@ -1,0 +1,297 @@
+/* store_glue.c — steerlabd's result store (store_glue.h): opening it per the configuration,
+ * runs from jobs.c's hooks, sweeps from a sweep listener, the answer cache's keys. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+#include "store_glue.h"
+#include "sweeps.h"
+#include "steerlab/json.h"
+#include "steerlab/sweep.h"
+
+/* One per process: the daemon has one store. Constant after srv_store_start. */
+static struct {
+    sl_store *db;
+    uint8_t exe[SL_STORE_KEY_LEN]; /* SHA-256 of this executable: every model's version */
+    char exe_hex[2 * SL_STORE_KEY_LEN + 1];
+    long max_frames;
+    atomic_long failures; /* writes that failed (full disk, read-only); logged once each */
+} g;
+
+sl_store *srv_store_db(const srv_app *app)
+{
+    (void)app;
+    return g.db;
+}
+
+static double wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* The data folder: --data, else $XDG_STATE_HOME/steerlab, else ./steerlab-data. */
+static void data_dir(const srv_config *c, char *out, size_t n)
+{
+    const char *xdg = getenv("XDG_STATE_HOME");
+    if (c->data_dir[0])
+        snprintf(out, n, "%s", c->data_dir);
+    else if (xdg != NULL && xdg[0] == '/')
+        snprintf(out, n, "%s/steerlab", xdg);
+    else
+        snprintf(out, n, "./steerlab-data");
+}
+
+static void log_failure(const char *what, const sl_error *err)
+{
+    char q[512];
+    atomic_fetch_add(&g.failures, 1);
+    srv_log(SRV_LOG_WARN, "store_failed", "what=%s code=%s error=%s", what,
+            sl_strerror(err->code), srv_log_quote(q, sizeof q, err->message));
+}
+
+/* ---- sweeps: one listener event per finished case, one at the end ---- */
+
+static unsigned long id_num(const char *id)
+{
+    const char *dash = strchr(id, '-');
+    return dash ? strtoul(dash + 1, NULL, 10) : 0;
+}
+
+static int sweep_row(srv_sweep *sw, const char *state, sl_error *err)
+{
+    sl_sweep *e = srv_sweep_exec(sw);
+    const sl_sweep_spec *spec = sl_sweep_spec_of(e);
+    sl_store_sweep_in in = {.new_id = (int64_t)id_num(srv_sweep_id(sw)),
+                            .model = spec->model->name, .spec = spec->text, .state = state,
+                            .ncases = sl_sweep_case_count(e), .created_s = wall_now(),
+                            .started_s = wall_now(), .finished_s = NAN};
+    int rc = sl_store_sweep_put(g.db, &in, NULL, err);
+    return rc == SL_EBUSY ? 0 : rc; /* another case created it first */
+}
+
+static void on_sweep(void *ctx, srv_sweep *sw, size_t k, int last)
+{
+    (void)ctx;
+    if (g.db == NULL)
+        return;
+    sl_sweep *e = srv_sweep_exec(sw);
+    int64_t id = (int64_t)id_num(srv_sweep_id(sw));
+    sl_error err;
+    sl_error_clear(&err);
+    if (!last) {
+        const sl_sweep_spec *spec = sl_sweep_spec_of(e);
+        sl_sweep_case c;
+        double params[SL_MAX_PARAMS];
+        if (sl_sweep_get_case(e, k, &c, params, &err) != 0)
+            return;
+        sl_store_case sc = {.index = c.index, .status = sl_case_status_name(c.status),
+                            .nparams = spec->model->nparams, .nmetrics = spec->nmetrics,
+                            .params = params, .metrics = c.metrics, .error = c.error,
+                            .wall_s = c.wall_s};
+        int rc = sl_store_case_put(g.db, id, &sc, &err);
+        if (rc == SL_ENOTFOUND && sweep_row(sw, "running", &err) == 0)
+            rc = sl_store_case_put(g.db, id, &sc, &err);
+        if (rc != 0)
+            log_failure("sweep_case", &err);
+        return;
+    }
+    sl_sweep_progress p;
+    sl_sweep_get_progress(e, &p);
+    sl_buf b = {0};
+    sl_sweep_json(&b, e, SL_SWEEP_JSON_ANALYSES);
+    sl_store_sweep_in in = {.id = id, .state = p.state == SL_SWEEP_DONE ? "done" : "canceled",
+                            .created_s = NAN, .started_s = NAN, .finished_s = wall_now(),
+                            .analyses = b.data};
+    int rc = sl_store_sweep_put(g.db, &in, NULL, &err);
+    if (rc == SL_ENOTFOUND && sweep_row(sw, in.state, &err) == 0) /* an empty sweep */
+        rc = sl_store_sweep_put(g.db, &in, NULL, &err);
+    if (rc != 0)
+        log_failure("sweep", &err);
+    sl_buf_free(&b);
+}
+
+/* ---- start and stop ---- */
+
+int srv_store_start(srv_app *app, unsigned long *first_run, unsigned long *first_sweep)
+{
+    const srv_config *c = app->cfg;
+    *first_run = *first_sweep = 1;
+    atomic_init(&g.failures, 0);
+    g.max_frames = c->store_max_frames;
+    sl_error err;
+    if (sl_store_hash_file("/proc/self/exe", g.exe, &err) != 0)
+        memset(g.exe, 0, sizeof g.exe); /* no /proc: keys still differ by everything else */
+    for (size_t i = 0; i < SL_STORE_KEY_LEN; i++)
+        snprintf(g.exe_hex + 2 * i, 3, "%02x", g.exe[i]);
+    if (c->no_store)
+        return 0;
+    char dir[512];
+    data_dir(c, dir, sizeof dir);
+    unsigned flags = (c->store_fsync ? SL_STORE_SYNC_FULL : 0) |
+                     (c->store_compress ? SL_STORE_COMPRESS : 0);
+    char q[512];
+    if (sl_store_open(&g.db, dir, flags, &err) != 0) {
+        srv_log(SRV_LOG_ERROR, "startup_failed", "what=store dir=%s error=%s", dir,
+                srv_log_quote(q, sizeof q, err.message));
+        return -1;
+    }
+    int64_t nr = 1, ns = 1;
+    if (sl_store_next_ids(g.db, &nr, &ns, &err) != 0) {
+        srv_log(SRV_LOG_ERROR, "startup_failed", "what=store error=%s",
+                srv_log_quote(q, sizeof q, err.message));
+        sl_store_close(g.db);
+        g.db = NULL;
+        return -1;
+    }
+    *first_run = (unsigned long)nr;
+    *first_sweep = (unsigned long)ns;
+    size_t ir = 0, is = 0, removed = 0;
+    sl_store_interrupted(g.db, &ir, &is);
+    sl_store_limits lim = {.max_runs = (int64_t)c->retain_runs,
+                           .max_sweeps = (int64_t)c->retain_sweeps,
+                           .max_bytes = (int64_t)c->retain_bytes,
+                           .max_age_s = c->retain_days * 86400.0, .now_s = wall_now()};
+    if (!sl_store_readonly(g.db) && sl_store_retain(g.db, &lim, &removed, &err) != 0)
+        log_failure("retention", &err);
+    srv_log(SRV_LOG_INFO, "store", "dir=%s readonly=%d interrupted_runs=%zu "
+            "interrupted_sweeps=%zu retained_removed=%zu next_run=%lu next_sweep=%lu", dir,
+            sl_store_readonly(g.db), ir, is, removed, *first_run, *first_sweep);
+    if (app->sweeps != NULL && srv_sweeps_listen(app->sweeps, on_sweep, NULL) != 0)
+        srv_log(SRV_LOG_WARN, "store", "msg=%s", "no room for the sweep listener");
+    return 0;
+}
+
+void srv_store_stop(srv_app *app)
+{
+    (void)app;
+    sl_store_close(g.db);
+    g.db = NULL;
+}
+
+/* ---- runs ---- */
+
+static int tee_frame(void *ctx, double t, const double *values, size_t n)
+{
+    srv_store_tee *tee = ctx;
+    if (tee->on) {
+        if ((long)tee->series.len >= tee->cap) {
+            tee->on = 0; /* too long to keep: metrics only */
+            sl_series_free(&tee->series);
+        } else {
+            sl_sink s = sl_series_sink(&tee->series);
+            if (s.frame(s.ctx, t, values, n) != 0) {
+                tee->on = 0;
+                sl_series_free(&tee->series);
+            }
+        }
+    }
+    return tee->inner != NULL && tee->inner->frame != NULL
+               ? tee->inner->frame(tee->inner->ctx, t, values, n)
+               : 0;
+}
+
+const sl_sink *srv_store_tee(srv_app *app, const sl_request *req, const sl_sink *inner,
+                             srv_store_tee *t)
+{
+    (void)app;
+    memset(t, 0, sizeof *t);
+    if (g.db == NULL || sl_store_readonly(g.db) || g.max_frames <= 0)
+        return inner;
+    size_t nch = req->opt.nchannels ? req->opt.nchannels : req->model->nchannels;
+    t->inner = inner;
+    t->cap = g.max_frames;
+    t->on = 1;
+    sl_series_init(&t->series, nch);
+    t->sink = (sl_sink){.frame = tee_frame, .ctx = t};
+    return &t->sink;
+}
+
+void srv_store_tee_free(srv_store_tee *t)
+{
+    if (t->on)
+        sl_series_free(&t->series);
+    t->on = 0;
+}
+
+void srv_store_run_end(srv_app *app, const srv_store_run *r)
+{
+    (void)app;
+    if (g.db == NULL || sl_store_readonly(g.db))
+        return;
+    const sl_model *m = r->req->model;
+    sl_buf req = {0}, met = {0};
+    sl_request_json(&req, r->req);
+    if (r->err == NULL)
+        sl_json_metrics(&met, m, r->metrics);
+    const char *names[SL_MAX_CHANNELS];
+    sl_store_series_in ser;
+    const srv_store_tee *t = r->tee;
+    int with_series = t != NULL && t->on && !t->series.failed && t->series.len > 0;
+    if (with_series) {
+        for (size_t j = 0; j < t->series.nch; j++)
+            names[j] = m->channels[r->req->opt.nchannels ? r->req->opt.channels[j] : j].name;
+        ser = (sl_store_series_in){.nframes = t->series.len, .nchannels = t->series.nch,
+                                   .t = t->series.t, .values = t->series.values,
+                                   .names = names};
+    }
+    sl_store_run_in in = {.new_id = (int64_t)r->num, .model = m->name, .request = req.data,
+                          .state = r->state, .created_s = r->created_s,
+                          .started_s = r->started_s, .finished_s = r->finished_s,
+                          .error = r->err, .metrics = met.data,
+                          .series = with_series ? &ser : NULL};
+    sl_error err;
+    if (req.failed || met.failed)
+        sl_error_set(&err, SL_ENOMEM, "store", "out of memory");
+    else if (sl_store_run_put(g.db, &in, NULL, &err) == 0)
+        err.code = 0;
+    if (err.code != 0)
+        log_failure("run", &err);
+    sl_buf_free(&req);
+    sl_buf_free(&met);
+}
+
+/* ---- the cache ---- */
+
+void srv_store_key(const sl_request *req, const char *type, uint8_t key[SL_STORE_KEY_LEN])
+{
+    sl_buf canon = {0};
+    sl_request_json(&canon, req); /* every parameter and resolved output option */
+    sl_buf out = {0};
+    sl_buf_printf(&out, "type=%s series=%d", type, req->series);
+    sl_store_cache_key(req->model->name, g.exe_hex, canon.data ? canon.data : "",
+                       out.data ? out.data : "", key);
+    sl_buf_free(&canon);
+    sl_buf_free(&out);
+}
+
+int srv_store_cache_hit(srv_app *app, const uint8_t key[SL_STORE_KEY_LEN], sl_buf *b)
+{
+    (void)app;
+    if (g.db == NULL)
+        return 0;
+    sl_store_answer *a = NULL;
+    if (sl_store_cache_get(g.db, key, &a, NULL) != 0)
+        return 0;
+    sl_buf_append(b, (const char *)a->bytes, a->len);
+    sl_store_answer_free(a);
+    return !b->failed;
+}
+
+void srv_store_cache_put(srv_app *app, unsigned long num, const uint8_t key[SL_STORE_KEY_LEN],
+                         const char *type, const char *bytes, size_t len)
+{
+    (void)app;
+    if (g.db == NULL || sl_store_readonly(g.db))
+        return;
+    sl_store_run_in in = {.id = (int64_t)num, .created_s = NAN, .started_s = NAN,
+                          .finished_s = NAN, .cache_key = key, .answer = bytes,
+                          .answer_len = len, .answer_type = type};
+    sl_error err;
+    if (sl_store_run_put(g.db, &in, NULL, &err) != 0)
+        log_failure("cache", &err);
+}
