@@ -177,7 +177,7 @@ void srv_store_stop(srv_app *app)
 
 static int tee_frame(void *ctx, double t, const double *values, size_t n)
 {
-    srv_store_tee *tee = ctx;
+    srv_store_frames *tee = ctx;
     if (tee->on) {
         if ((long)tee->series.len >= tee->cap) {
             tee->on = 0; /* too long to keep: metrics only */
@@ -196,7 +196,7 @@ static int tee_frame(void *ctx, double t, const double *values, size_t n)
 }
 
 const sl_sink *srv_store_tee(srv_app *app, const sl_request *req, const sl_sink *inner,
-                             srv_store_tee *t)
+                             srv_store_frames *t)
 {
     (void)app;
     memset(t, 0, sizeof *t);
@@ -211,7 +211,7 @@ const sl_sink *srv_store_tee(srv_app *app, const sl_request *req, const sl_sink 
     return &t->sink;
 }
 
-void srv_store_tee_free(srv_store_tee *t)
+void srv_store_tee_free(srv_store_frames *t)
 {
     if (t->on)
         sl_series_free(&t->series);
@@ -230,7 +230,7 @@ void srv_store_run_end(srv_app *app, const srv_store_run *r)
         sl_json_metrics(&met, m, r->metrics);
     const char *names[SL_MAX_CHANNELS];
     sl_store_series_in ser;
-    const srv_store_tee *t = r->tee;
+    const srv_store_frames *t = r->tee;
     int with_series = t != NULL && t->on && !t->series.failed && t->series.len > 0;
     if (with_series) {
         for (size_t j = 0; j < t->series.nch; j++)

@@ -23,16 +23,16 @@ sl_store *srv_store_db(const srv_app *app);
 /* The frames of one run on their way to its output, collected (up to --store-max-frames) for
  * the store. srv_store_tee fills *t and returns the sink to give the model (inner when the
  * store is off); srv_store_tee_free releases what was collected. */
-typedef struct srv_store_tee {
+typedef struct srv_store_frames {
     const sl_sink *inner;
     sl_sink sink;
     sl_series series;
     long cap;
     int on;
-} srv_store_tee;
+} srv_store_frames;
 const sl_sink *srv_store_tee(srv_app *app, const sl_request *req, const sl_sink *inner,
-                             srv_store_tee *t);
-void srv_store_tee_free(srv_store_tee *t);
+                             srv_store_frames *t);
+void srv_store_tee_free(srv_store_frames *t);
 
 /* A finished run as jobs.c knows it. num is the N of its id "r-N"; err NULL on success. */
 typedef struct srv_store_run {
@@ -42,7 +42,7 @@ typedef struct srv_store_run {
     const double *metrics;
     const sl_error *err;
     double created_s, started_s, finished_s; /* Unix time; NaN when not reached */
-    const srv_store_tee *tee;                /* NULL: no history */
+    const srv_store_frames *tee;                /* NULL: no history */
 } srv_store_run;
 
 /* Stores the run; a failure (full disk, read-only folder) is logged and counted, never fails

@@ -2,15 +2,18 @@
 # store_kill.sh — kill -9 in mid-sweep, then a restart on the same --data folder: every case
 # finished before the kill is stored, the sweep is marked "interrupted" with its spec, and the
 # documented way to resume (POST the stored spec again) finishes with the analyses of an
-# uninterrupted sweep. Bounded: paced cases (about 4 s of work in all), 30 s deadlines.
+# uninterrupted sweep, and the stored cases' metrics equal the rerun's exactly. Bounded: 60
+# cases of about 50 ms each on one worker, 30 s deadlines.
 . "$(dirname "$0")/common.bash"
+unset STEERLABD_NO_STORE # the suite runs other tests without a store (tests/CMakeLists.txt)
 D=$TMP/data
 start_daemon --data "$D" --workers 1
 code=$(http GET /v1/sweeps)
 if [ "$code" = 404 ] || [ "$code" = 405 ]; then echo "SKIP: no result store in this steerlabd"; exit 77; fi
-# 20 cases of 0.2 s each, paced at real time on one worker: about 4 s
-spec='{"model":"stability","design":{"type":"grid","factors":{"speed_kph":[20,25,30,35,40,45,50,55,60,65,70,75,80,85,90,95,100,105,110,115]}},"output":{"duration_s":0.2,"sample_rate_hz":50,"pace":1}}'
-expect_status "a paced sweep" 202 POST /v1/sweeps "$spec"
+# 60 cases of a 60-s stability run each (about 50 ms of work per case) on one worker
+spec=$(jq -cn '{model: "stability", design: {type: "grid", factors: {speed_kph: [range(20; 140; 2)]}},
+                output: {duration_s: 60, sample_rate_hz: 1000}}')
+expect_status "a slow sweep" 202 POST /v1/sweeps "$spec"
 S=$(jq -r .id "$TMP/body")
 done_n=0
 for _ in $(seq 1 300); do
@@ -25,8 +28,8 @@ expect_status "$S after kill -9 and a restart" 200 GET "/v1/sweeps/$S"
 cp "$TMP/body" "$TMP/after"
 check "marked interrupted" jq -e '.state == "interrupted"' "$TMP/after"
 n=$(jq '.cases_stored' "$TMP/after")
-check "the finished cases are stored ($n >= $done_n, < 20)" test "$n" -ge "$done_n" -a "$n" -lt 20
-check "each stored case is ok with its metrics" jq -e '[.cases[] | select(.status == "ok" and (.metrics | length) > 0)] | length == .cases_stored' "$TMP/after"
+check "the finished cases are stored ($n >= $done_n, < 60)" test "$n" -ge "$done_n" -a "$n" -lt 60
+check "each stored case is ok with its metrics" jq -e '.cases_stored as $n | [.cases[] | select(.status == "ok" and (.metrics | length) > 0)] | length == $n' "$TMP/after"
 expect_status "listed as interrupted" 200 GET "/v1/sweeps?state=interrupted"
 check "$S is listed" jq -e --arg s "$S" '[.sweeps[].id] | index($s) != null' "$TMP/body"
 # Resume: POST the stored spec again (docs/store.md)
@@ -40,9 +43,8 @@ for _ in $(seq 1 300); do
 done
 check "the resumed sweep finished ($st)" test "$st" = done
 curl -s --max-time 5 "$URL/v1/sweeps/$S2" >"$TMP/resumed"
-# the same spec without pacing, uninterrupted: the analyses agree exactly
-plain=$(jq -c 'del(.output.pace)' "$TMP/spec")
-expect_status "an uninterrupted sweep" 202 POST /v1/sweeps "$plain"
+# the same spec once more, uninterrupted: the analyses agree exactly
+expect_status "an uninterrupted sweep" 202 POST /v1/sweeps "$(cat "$TMP/spec")"
 S3=$(jq -r .id "$TMP/body")
 for _ in $(seq 1 300); do
   st=$(curl -s --max-time 5 "$URL/v1/sweeps/$S3" | jq -r .sweep.state)

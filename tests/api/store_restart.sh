@@ -4,6 +4,7 @@
 # metrics; ids never repeat; listings filter and page by cursor; DELETE removes stored
 # results; --no-store answers 503 on the store's routes.
 . "$(dirname "$0")/common.bash"
+unset STEERLABD_NO_STORE # the suite runs other tests without a store (tests/CMakeLists.txt)
 D=$TMP/data
 start_daemon --data "$D"
 code=$(http GET /v1/runs)

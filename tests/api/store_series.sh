@@ -4,6 +4,7 @@
 # both sides print the shortest exact form, so equal text means equal bits); channel subset,
 # time range and decimation select exactly the frames they name.
 . "$(dirname "$0")/common.bash"
+unset STEERLABD_NO_STORE # the suite runs other tests without a store (tests/CMakeLists.txt)
 start_daemon --data "$TMP/data"
 code=$(http GET /v1/runs)
 if [ "$code" = 404 ] || [ "$code" = 405 ]; then echo "SKIP: no result store in this steerlabd"; exit 77; fi
