@@ -42,10 +42,11 @@ typedef struct sresp {
 struct srv_http {
     struct MHD_Daemon *daemon;     /* constant while running */
     unsigned port;                 /* constant */
-    MHD_socket quiesced;           /* main thread: listen socket handed back by quiesce */
     pthread_mutex_t lock;
     sresp *streams;                /* lock: open streaming responses */
     size_t nstreams;               /* lock */
+    size_t ndeferred;              /* lock: deferred exchanges not completed yet */
+    char *tls_cert, *tls_key;      /* constant: PEM texts, kept while the daemon runs */
 };
 
 struct srv_ex {
@@ -69,6 +70,8 @@ struct srv_ex {
     double t0;
     pthread_mutex_t lock;          /* guards woken, suspended (deferred replies) */
     int deferred, woken, suspended;
+    int counted;                   /* HTTP thread: counted in srv_http.ndeferred */
+    char user[64];                 /* HTTP thread: the token's name, "" without tokens */
     srv_resume_fn resume;
     void *resume_arg;
 };
@@ -259,10 +262,33 @@ size_t srv_http_streams(const srv_app *app)
     return n;
 }
 
+size_t srv_http_pending(const srv_app *app)
+{
+    srv_http *h = app->http;
+    if (h == NULL)
+        return 0;
+    pthread_mutex_lock(&h->lock);
+    size_t n = h->nstreams + h->ndeferred;
+    pthread_mutex_unlock(&h->lock);
+    return n;
+}
+
+void srv_ex_set_user(srv_ex *ex, const char *name)
+{
+    snprintf(ex->user, sizeof ex->user, "%s", name ? name : "");
+}
+
+const char *srv_ex_user(const srv_ex *ex) { return ex->user; }
+
 /* ---- deferred replies ---- */
 
 void srv_ex_defer(srv_ex *ex, srv_resume_fn resume, void *arg)
 {
+    srv_http *h = ex->app->http;
+    pthread_mutex_lock(&h->lock);
+    h->ndeferred++;
+    pthread_mutex_unlock(&h->lock);
+    ex->counted = 1;
     ex->deferred = 1;
     ex->resume = resume;
     ex->resume_arg = arg;
@@ -443,6 +469,11 @@ static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
     *con_cls = NULL;
     pthread_mutex_lock(&ex->lock); /* a waker may still be inside srv_ex_wake */
     pthread_mutex_unlock(&ex->lock);
+    if (ex->counted) {
+        pthread_mutex_lock(&app->http->lock);
+        app->http->ndeferred--;
+        pthread_mutex_unlock(&app->http->lock);
+    }
     int status = ex->status ? ex->status : 0;
     srv_metrics_request(app->metrics, ex->route, ex->method, status); /* constant strings */
     if (srv_log_enabled(SRV_LOG_INFO)) {
@@ -473,13 +504,41 @@ static void mhd_logger(void *cls, const char *fmt, va_list ap)
     srv_log(SRV_LOG_WARN, "libmicrohttpd", "detail=%s", srv_log_quote(q, sizeof q, msg));
 }
 
+/* A whole small file as a NUL-terminated string (PEM), or NULL. */
+static char *read_text_file(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL)
+        return NULL;
+    char *text = NULL;
+    size_t len = 0, cap = 0;
+    char chunk[4096];
+    size_t n;
+    while ((n = fread(chunk, 1, sizeof chunk, f)) > 0 && len + n < (1u << 20)) {
+        if (len + n + 1 > cap) {
+            cap = (len + n + 1) * 2;
+            char *t = realloc(text, cap);
+            if (t == NULL) {
+                free(text);
+                fclose(f);
+                return NULL;
+            }
+            text = t;
+        }
+        memcpy(text + len, chunk, n);
+        len += n;
+        text[len] = '\0';
+    }
+    fclose(f);
+    return text;
+}
+
 int srv_http_start(srv_app *app)
 {
     const srv_config *c = app->cfg;
     srv_http *h = calloc(1, sizeof *h);
     if (h == NULL)
         return -1;
-    h->quiesced = MHD_INVALID_SOCKET;
     pthread_mutex_init(&h->lock, NULL);
     app->http = h;
     struct sockaddr_in sa;
@@ -493,8 +552,28 @@ int srv_http_start(srv_app *app)
     }
     unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL |
                      MHD_ALLOW_SUSPEND_RESUME | MHD_USE_ERROR_LOG;
+    /* HTTPS: libmicrohttpd's GnuTLS support, the key and certificate from PEM files. */
+    struct MHD_OptionItem tls[3] = {{MHD_OPTION_END, 0, NULL}};
+    if (c->tls_cert[0]) {
+        if (MHD_is_feature_supported(MHD_FEATURE_TLS) != MHD_YES) {
+            srv_log(SRV_LOG_ERROR, "startup_failed", "what=tls reason=\"this libmicrohttpd has "
+                    "no TLS support\"");
+            return -1;
+        }
+        h->tls_cert = read_text_file(c->tls_cert);
+        h->tls_key = read_text_file(c->tls_key);
+        if (h->tls_cert == NULL || h->tls_key == NULL) {
+            srv_log(SRV_LOG_ERROR, "startup_failed", "what=tls reason=\"cannot read %s\"",
+                    h->tls_cert == NULL ? c->tls_cert : c->tls_key);
+            return -1;
+        }
+        flags |= MHD_USE_TLS;
+        tls[0] = (struct MHD_OptionItem){MHD_OPTION_HTTPS_MEM_CERT, 0, h->tls_cert};
+        tls[1] = (struct MHD_OptionItem){MHD_OPTION_HTTPS_MEM_KEY, 0, h->tls_key};
+    }
     h->daemon = MHD_start_daemon(
         flags, (uint16_t)c->port, NULL, NULL, on_access, app,
+        MHD_OPTION_ARRAY, tls,
         MHD_OPTION_EXTERNAL_LOGGER, mhd_logger, NULL, /* first, so every message goes there */
         MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&sa,
         MHD_OPTION_THREAD_POOL_SIZE, (unsigned)c->http_threads,
@@ -516,15 +595,6 @@ int srv_http_start(srv_app *app)
 
 unsigned srv_http_port(const srv_app *app) { return app->http ? app->http->port : 0; }
 
-void srv_http_quiesce(srv_app *app)
-{
-    if (app->http && app->http->daemon) {
-        /* The socket is ours now, but the daemon's threads may still be taking it out of
-         * their epoll sets: close it only after MHD_stop_daemon (srv_http_stop). */
-        app->http->quiesced = MHD_quiesce_daemon(app->http->daemon);
-    }
-}
-
 void srv_http_stop(srv_app *app)
 {
     srv_http *h = app->http;
@@ -536,13 +606,13 @@ void srv_http_stop(srv_app *app)
         for (sresp *r = h->streams; r; r = r->next)
             srv_stream_abort(r->s);
         pthread_mutex_unlock(&h->lock);
-        for (int i = 0; i < 100 && srv_http_streams(app) > 0; i++)
+        for (int i = 0; i < 100 && srv_http_pending(app) > 0; i++)
             nanosleep(&(struct timespec){.tv_nsec = 10000000L}, NULL);
         MHD_stop_daemon(h->daemon);
     }
-    if (h->quiesced != MHD_INVALID_SOCKET)
-        close(h->quiesced);
     pthread_mutex_destroy(&h->lock);
+    free(h->tls_cert);
+    free(h->tls_key);
     free(h);
     app->http = NULL;
 }

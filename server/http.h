@@ -22,12 +22,13 @@ typedef struct srv_stream srv_stream;
 int srv_http_start(srv_app *app);
 /* Port actually bound (after srv_http_start). */
 unsigned srv_http_port(const srv_app *app);
-/* Stops accepting connections (SIGTERM); open connections go on. */
-void srv_http_quiesce(srv_app *app);
 /* Resumes every suspended connection, then stops the daemon and frees it. */
 void srv_http_stop(srv_app *app);
 /* Streaming responses currently open. */
 size_t srv_http_streams(const srv_app *app);
+/* Streams plus deferred replies (a POST waiting for its run) not yet completed: what a
+ * stop lets drain before it closes the connections. */
+size_t srv_http_pending(const srv_app *app);
 
 /* Request. */
 const char *srv_ex_method(const srv_ex *ex);
@@ -38,6 +39,9 @@ const char *srv_ex_body(const srv_ex *ex, size_t *len);
 /* Path captures ({name} segments), set by the router. */
 void srv_ex_set_route(srv_ex *ex, const char *route, const char *const *args, size_t nargs);
 const char *srv_ex_arg(const srv_ex *ex, size_t i);
+/* Who asked: the bearer token's name (routes.c sets it), "" without tokens. */
+void srv_ex_set_user(srv_ex *ex, const char *name);
+const char *srv_ex_user(const srv_ex *ex);
 
 /* Response. Headers added before the reply go out with it (at most 8). */
 void srv_ex_add_header(srv_ex *ex, const char *name, const char *value);

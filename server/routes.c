@@ -1,20 +1,25 @@
 /* routes.c — the route table and its handlers. Every model goes through the same generic
- * path: sl_json_parse_request → the server's limits → a pool job running sl_run → the result
- * document, or the NDJSON / SSE stream when the client asks for one with Accept. No model is
- * named here. */
+ * path: sl_request_parse_json (with the server's limits) → a job of the one registry
+ * (jobs.h) whose output is the waiting reply, the NDJSON / SSE stream the client asked for
+ * with Accept, or nothing (?wait=false) → sl_run on a worker. No model is named here. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "auth.h"
+#include "config.h"
 #include "dashboard.h"
 #include "http.h"
 #include "jobs.h"
 #include "metrics.h"
 #include "routes.h"
+#include "reply.h"
 #include "stream.h"
+#include "stream_output.h"
 #include "sweeps.h"
 #include "steerlab/json.h"
 #include "steerlab/registry.h"
+#include "steerlab/request.h"
 
 typedef void (*srv_handler)(srv_app *app, srv_ex *ex);
 
@@ -22,6 +27,7 @@ static void get_dashboard(srv_app *app, srv_ex *ex);
 static void get_index(srv_app *app, srv_ex *ex);
 static void get_healthz(srv_app *app, srv_ex *ex);
 static void get_metrics(srv_app *app, srv_ex *ex);
+static void get_config(srv_app *app, srv_ex *ex);
 static void get_models(srv_app *app, srv_ex *ex);
 static void get_model(srv_app *app, srv_ex *ex);
 static void post_run(srv_app *app, srv_ex *ex);
@@ -36,37 +42,53 @@ static void delete_sweep(srv_app *app, srv_ex *ex);
  *   path     pattern; a `{name}` segment matches any one segment, passed as argument 0, 1, …
  *   handler  answers the exchange, at once or deferred (http.h)
  *   doc      one line for GET /v1 and the README
+ *   scope    with --tokens, the token scope it needs (auth.h): read for GET, run for POST and
+ *            DELETE; public (the default 0) only for the dashboard page and /healthz
  * Ends with { .path = NULL }. */
 static const struct route {
     const char *method;
     const char *path;
     srv_handler handler;
     const char *doc;
+    int scope;
 } routes[] = {
     {.method = "GET", .path = "/", .handler = get_dashboard,
      .doc = "the dashboard: a web page to pick a model, set its parameters, run and plot it"},
-    {.method = "GET", .path = "/v1", .handler = get_index, .doc = "this index of routes"},
+    {.method = "GET", .path = "/v1", .handler = get_index, .doc = "this index of routes",
+     .scope = SRV_SCOPE_READ},
     {.method = "GET", .path = "/healthz", .handler = get_healthz,
      .doc = "liveness and load: workers, queue, streams (503 while stopping)"},
     {.method = "GET", .path = "/metrics", .handler = get_metrics,
-     .doc = "Prometheus text: requests, jobs by state, queue, workers, run durations, frames"},
+     .doc = "Prometheus text: requests, jobs by state, queue, workers, run durations, frames",
+     .scope = SRV_SCOPE_READ},
+    {.method = "GET", .path = "/v1/config", .handler = get_config,
+     .doc = "the effective configuration: every option of steerlabd --help with its value",
+     .scope = SRV_SCOPE_READ},
     {.method = "GET", .path = "/v1/models", .handler = get_models,
-     .doc = "every registered model with its parameter, channel and metric tables"},
+     .doc = "every registered model with its parameter, channel and metric tables",
+     .scope = SRV_SCOPE_READ},
     {.method = "GET", .path = "/v1/models/{name}", .handler = get_model,
-     .doc = "one model's tables"},
+     .doc = "one model's tables",
+     .scope = SRV_SCOPE_READ},
     {.method = "POST", .path = "/v1/runs", .handler = post_run,
      .doc = "run a model: result document, or a stream with Accept: application/x-ndjson | "
-            "text/event-stream; ?wait=false answers 202 at once"},
+            "text/event-stream; ?wait=false answers 202 at once",
+     .scope = SRV_SCOPE_RUN},
     {.method = "GET", .path = "/v1/runs/{id}", .handler = get_run,
-     .doc = "a run's state, timing and (when done) result"},
+     .doc = "a run's state, timing and (when done) result",
+     .scope = SRV_SCOPE_READ},
     {.method = "DELETE", .path = "/v1/runs/{id}", .handler = delete_run,
-     .doc = "cancel a queued or running run"},
+     .doc = "cancel a queued or running run",
+     .scope = SRV_SCOPE_RUN},
     {.method = "POST", .path = "/v1/sweeps", .handler = post_sweep,
-     .doc = "start a sweep over a design of experiments (202)"},
+     .doc = "start a sweep over a design of experiments (202)",
+     .scope = SRV_SCOPE_RUN},
     {.method = "GET", .path = "/v1/sweeps/{id}", .handler = get_sweep,
-     .doc = "progress, cases, analyses; ?format=csv[&table=analyses]"},
+     .doc = "progress, cases, analyses; ?format=csv[&table=analyses]",
+     .scope = SRV_SCOPE_READ},
     {.method = "DELETE", .path = "/v1/sweeps/{id}", .handler = delete_sweep,
-     .doc = "cancel a sweep"},
+     .doc = "cancel a sweep",
+     .scope = SRV_SCOPE_RUN},
     {.path = NULL},
 };
 
@@ -120,6 +142,64 @@ const char *srv_route_allow(const char *path, char *buf, size_t n)
     return buf;
 }
 
+/* The Host header against --allowed-hosts, or by default the listen address (and on
+ * loopback localhost, 127.0.0.1 and [::1]), each with or without the port: a page on another
+ * site that makes its own name resolve to 127.0.0.1 (DNS rebinding) sends its own Host. */
+static int host_allowed(const srv_app *app, const char *host)
+{
+    const srv_config *c = app->cfg;
+    char list[640];
+    if (c->allowed_hosts[0])
+        snprintf(list, sizeof list, "%s", c->allowed_hosts);
+    else if (strncmp(c->listen_host, "127.", 4) == 0)
+        snprintf(list, sizeof list, "%s,localhost,127.0.0.1,[::1]", c->listen_host);
+    else
+        return 1; /* a public address: a proxy's or a cluster's names, unknown here */
+    if (strcmp(list, "*") == 0)
+        return 1;
+    if (host == NULL)
+        return 0;
+    size_t hlen = host[0] == '[' ? strcspn(host, "]") + 1 : strcspn(host, ":");
+    if (hlen > strlen(host))
+        return 0;
+    char port[16];
+    snprintf(port, sizeof port, ":%u", srv_http_port(app));
+    if (host[hlen] && strcmp(host + hlen, port) != 0) /* a port, when given, must be ours */
+        return 0;
+    for (char *save = NULL, *h = strtok_r(list, ",", &save); h; h = strtok_r(NULL, ",", &save)) {
+        while (*h == ' ')
+            h++;
+        if (strlen(h) == hlen && strncmp(h, host, hlen) == 0)
+            return 1;
+    }
+    return 0;
+}
+
+/* With --tokens: 401 without a valid bearer token, 403 without the route's scope; the
+ * token's name becomes the exchange's user (the owner of what it starts). */
+static int authorize(srv_app *app, srv_ex *ex, int scope)
+{
+    if (app->auth == NULL || scope == SRV_SCOPE_PUBLIC)
+        return 1;
+    int known = 0;
+    const char *who = srv_auth_check(app->auth, srv_ex_header(ex, "Authorization"), scope,
+                                     &known);
+    if (who) {
+        srv_ex_set_user(ex, who);
+        return 1;
+    }
+    if (!known) {
+        srv_ex_add_header(ex, "WWW-Authenticate", "Bearer realm=\"steerlabd\"");
+        srv_ex_reply_status(ex, 401, "unauthorized", "Authorization",
+                            "a valid bearer token is required (Authorization: Bearer TOKEN)");
+    } else {
+        srv_ex_reply_status(ex, 403, "forbidden", "Authorization",
+                            "this token lacks the '%s' scope", scope == SRV_SCOPE_RUN ? "run"
+                                                                                  : "read");
+    }
+    return 0;
+}
+
 void srv_route(srv_app *app, srv_ex *ex)
 {
     const char *method = srv_ex_method(ex);
@@ -129,12 +209,19 @@ void srv_route(srv_app *app, srv_ex *ex)
     const char *args[SRV_MAX_ARGS];
     size_t nargs;
     const struct route *found = NULL;
+    if (!host_allowed(app, srv_ex_header(ex, "Host"))) {
+        srv_ex_reply_status(ex, 421, "parse_error", "Host",
+                            "this server does not serve Host '%s' (see --allowed-hosts)",
+                            srv_ex_header(ex, "Host") ? srv_ex_header(ex, "Host") : "");
+        return;
+    }
     for (const struct route *r = routes; r->path; r++)
         if (match(r->path, path, tmp, sizeof tmp, args, &nargs)) {
             found = r;
             if (strcmp(r->method, want) == 0) {
                 srv_ex_set_route(ex, r->path, args, nargs);
-                r->handler(app, ex);
+                if (authorize(app, ex, r->scope))
+                    r->handler(app, ex);
                 return;
             }
         }
@@ -183,7 +270,9 @@ static void get_dashboard(srv_app *app, srv_ex *ex)
     srv_ex_add_header(ex, "Cache-Control", "no-cache");
     srv_ex_add_header(ex, "Content-Security-Policy",
                       "default-src 'none'; script-src 'unsafe-inline'; style-src 'unsafe-inline'; "
-                      "connect-src 'self'; img-src data:; base-uri 'none'; form-action 'none'");
+                      "connect-src 'self'; img-src data:; base-uri 'none'; form-action 'none'; "
+                      "frame-ancestors 'none'");
+    srv_ex_add_header(ex, "X-Frame-Options", "DENY"); /* no framing (clickjacking) */
     srv_ex_reply(ex, 200, "text/html; charset=utf-8", &b);
 }
 
@@ -213,10 +302,9 @@ static void get_healthz(srv_app *app, srv_ex *ex)
     sl_buf b = {0};
     sl_buf_printf(&b, "{\"status\":\"%s\",\"models\":%zu,\"workers\":%zu,\"busy\":%zu,"
                       "\"queued\":%zu,\"queue_capacity\":%zu,\"streams\":%zu,"
-                      "\"sweeps\":%s,\"dds\":\"%s\"}",
+                      "\"sweeps\":true,\"dds\":\"%s\"}",
                   stopping ? "stopping" : "ok", sl_model_count(), workers, busy, queued,
-                  app->cfg->queue, srv_http_streams(app), app->sweeps ? "true" : "false",
-                  app->dds ? app->dds : "not_built");
+                  app->cfg->queue, srv_http_streams(app), app->dds ? app->dds : "not_built");
     reply_json(ex, stopping ? 503 : 200, &b);
 }
 
@@ -225,6 +313,13 @@ static void get_metrics(srv_app *app, srv_ex *ex)
     sl_buf b = {0};
     srv_metrics_render(app->metrics, app, &b);
     srv_ex_reply(ex, 200, "text/plain; version=0.0.4; charset=utf-8", &b);
+}
+
+static void get_config(srv_app *app, srv_ex *ex)
+{
+    sl_buf b = {0};
+    srv_config_json(app->cfg, &b);
+    reply_json(ex, 200, &b);
 }
 
 static void get_models(srv_app *app, srv_ex *ex)
@@ -285,6 +380,19 @@ static void run_finished(srv_app *app, srv_ex *ex, void *arg)
     srv_job_unref(job);
 }
 
+/* Starts the job with output o (when given) or answers the error; returns the job or NULL. */
+static srv_job *start_or_reply(srv_app *app, srv_ex *ex, const sl_request *req,
+                               const srv_job_output *o)
+{
+    srv_job *job = NULL;
+    sl_error err;
+    if (srv_jobs_start(app->jobs, req, o, &job, &err) != 0) {
+        srv_ex_reply_error(ex, &err);
+        return NULL;
+    }
+    return job;
+}
+
 static void post_run(srv_app *app, srv_ex *ex)
 {
     if (refuse_when_stopping(app, ex))
@@ -294,12 +402,13 @@ static void post_run(srv_app *app, srv_ex *ex)
     sl_request req;
     sl_error err;
     sl_error_clear(&err);
-    if (sl_json_parse_request(body, len, NULL, &req, &err) != 0 ||
-        srv_jobs_limit(app->jobs, &req, &err) != 0) {
+    if (sl_request_parse_json(body, len, NULL, srv_jobs_limits(app->jobs), &req, &err) != 0) {
         srv_ex_reply_error(ex, &err);
         return;
     }
+    snprintf(req.client, sizeof req.client, "%s", srv_ex_user(ex));
     srv_job *job = NULL;
+    srv_job_output o;
     int format = stream_format(srv_ex_header(ex, "Accept"));
     if (format >= 0) {
         if (srv_http_streams(app) >= app->cfg->max_streams) {
@@ -308,16 +417,18 @@ static void post_run(srv_app *app, srv_ex *ex)
             srv_ex_reply_error(ex, &err);
             return;
         }
+        size_t batch = req.batch_frames ? req.batch_frames : app->cfg->stream_batch;
         srv_stream *s = srv_stream_create(format, app->cfg->stream_buffer,
-                                          app->cfg->stream_stall_s, app->cfg->stream_batch);
-        if (s == NULL) {
+                                          app->cfg->stream_stall_s, batch);
+        if (s == NULL || srv_stream_output(&o, s, app->cfg->stream_stall_s) != 0) {
+            if (s)
+                srv_stream_close_reader(s);
             sl_error_set(&err, SL_ENOMEM, "", "out of memory creating a stream");
             srv_ex_reply_error(ex, &err);
             return;
         }
-        if (srv_jobs_start(app->jobs, &req, s, NULL, NULL, &job, &err) != 0) {
+        if ((job = start_or_reply(app, ex, &req, &o)) == NULL) {
             srv_stream_close_reader(s);
-            srv_ex_reply_error(ex, &err);
             return;
         }
         add_run_headers(ex, srv_job_id(job));
@@ -328,10 +439,10 @@ static void post_run(srv_app *app, srv_ex *ex)
     }
     const char *wait = srv_ex_query(ex, "wait");
     if (wait && (strcmp(wait, "false") == 0 || strcmp(wait, "0") == 0)) {
-        if (srv_jobs_start(app->jobs, &req, NULL, NULL, NULL, &job, &err) != 0) {
-            srv_ex_reply_error(ex, &err);
+        /* Nobody waits for a document: the run keeps its metrics (GET /v1/runs/{id}) and no
+         * series is collected in memory. */
+        if ((job = start_or_reply(app, ex, &req, NULL)) == NULL)
             return;
-        }
         add_run_headers(ex, srv_job_id(job));
         sl_buf b = {0};
         srv_job_json(job, &b);
@@ -339,16 +450,35 @@ static void post_run(srv_app *app, srv_ex *ex)
         reply_json(ex, 202, &b);
         return;
     }
-    if (srv_jobs_start(app->jobs, &req, NULL, srv_ex_wake, ex, &job, &err) != 0) {
+    if (srv_reply_output(&o, &req, srv_ex_wake, ex) != 0) {
+        sl_error_set(&err, SL_ENOMEM, "", "out of memory queueing a run");
         srv_ex_reply_error(ex, &err);
         return;
     }
-    srv_ex_defer(ex, run_finished, job);
+    int ran_inline = 0;
+    if (srv_jobs_start_or_inline(app->jobs, &req, &o, &job, &ran_inline, &err) != 0) {
+        srv_ex_reply_error(ex, &err);
+        return;
+    }
+    if (ran_inline)
+        run_finished(app, ex, job); /* done already: answer now */
+    else
+        srv_ex_defer(ex, run_finished, job);
+}
+
+/* Another token's run is answered like one that does not exist. */
+static int owned(const srv_app *app, const srv_ex *ex, const char *owner)
+{
+    return app->auth == NULL || strcmp(owner, srv_ex_user(ex)) == 0;
 }
 
 static srv_job *find_run(srv_app *app, srv_ex *ex)
 {
     srv_job *job = srv_jobs_find(app->jobs, srv_ex_arg(ex, 0));
+    if (job && !owned(app, ex, srv_job_request(job)->client)) {
+        srv_job_unref(job);
+        job = NULL;
+    }
     if (job == NULL) {
         sl_error err;
         sl_error_set(&err, SL_ENOTFOUND, "id", "no run '%s' (finished runs are kept until %zu "
@@ -382,40 +512,34 @@ static void delete_run(srv_app *app, srv_ex *ex)
     reply_json(ex, before < SRV_JOB_DONE ? 202 : 200, &b);
 }
 
-static int sweeps_built(srv_app *app, srv_ex *ex)
-{
-    if (app->sweeps)
-        return 1;
-    srv_ex_reply_status(ex, 501, "not_implemented", NULL,
-                        "sweeps are not built into this steerlabd (lib/run/sweep.c missing)");
-    return 0;
-}
-
 static void post_sweep(srv_app *app, srv_ex *ex)
 {
-    if (refuse_when_stopping(app, ex) || !sweeps_built(app, ex))
+    if (refuse_when_stopping(app, ex))
         return;
     size_t len;
     const char *body = srv_ex_body(ex, &len);
-    char id[32];
     sl_error err;
     sl_error_clear(&err);
-    sl_buf b = {0};
-    if (srv_sweeps_start(app->sweeps, body, len, id, sizeof id, &b, &err) != 0) {
-        sl_buf_free(&b);
+    srv_sweep *sw = NULL;
+    if (srv_sweeps_start(app->sweeps, body, len, NULL, &sw, &err) != 0) {
         srv_ex_reply_error(ex, &err);
         return;
     }
+    srv_sweep_set_owner(sw, srv_ex_user(ex));
     char loc[64];
-    snprintf(loc, sizeof loc, "/v1/sweeps/%s", id);
+    snprintf(loc, sizeof loc, "/v1/sweeps/%s", srv_sweep_id(sw));
     srv_ex_add_header(ex, "Location", loc);
+    sl_buf b = {0};
+    sl_buf_puts(&b, "{\"id\":");
+    sl_buf_json_string(&b, srv_sweep_id(sw));
+    sl_buf_printf(&b, ",\"state\":\"running\",\"total\":%zu}",
+                  sl_sweep_case_count(srv_sweep_exec(sw)));
+    srv_sweep_unref(sw);
     reply_json(ex, 202, &b);
 }
 
 static void show_sweep(srv_app *app, srv_ex *ex, int cancel)
 {
-    if (!sweeps_built(app, ex))
-        return;
     const char *fmt = srv_ex_query(ex, "format");
     const char *table = srv_ex_query(ex, "table");
     int format = 0;
@@ -431,13 +555,21 @@ static void show_sweep(srv_app *app, srv_ex *ex, int cancel)
                             "table = '%s' is not one of cases, analyses", table);
         return;
     }
-    sl_error err;
-    sl_buf b = {0};
-    if (srv_sweeps_show(app->sweeps, srv_ex_arg(ex, 0), format, cancel, &b, &err) != 0) {
-        sl_buf_free(&b);
-        srv_ex_reply_error(ex, &err);
+    srv_sweep *sw = srv_sweeps_find(app->sweeps, srv_ex_arg(ex, 0));
+    if (sw && !owned(app, ex, srv_sweep_owner(sw))) {
+        srv_sweep_unref(sw);
+        sw = NULL;
+    }
+    if (sw == NULL) {
+        srv_ex_reply_status(ex, 404, "not_found", "id", "no sweep '%s' (ended sweeps are kept "
+                            "until 100 newer ones exist)", srv_ex_arg(ex, 0));
         return;
     }
+    if (cancel)
+        srv_sweep_cancel(sw);
+    sl_buf b = {0};
+    srv_sweep_document(sw, format, &b);
+    srv_sweep_unref(sw);
     srv_ex_reply(ex, cancel ? 202 : 200, format ? "text/csv; charset=utf-8" : "application/json",
                  &b);
 }

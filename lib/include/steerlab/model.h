@@ -27,6 +27,9 @@
 #define SL_MAX_CHANNELS 64
 #define SL_MAX_METRICS 96
 #define SL_MAX_WALL_S 1e7 /* upper bound of sl_run_options.max_wall_s */
+#define SL_MAX_DURATION_S 1e9     /* upper bound of sl_run_options.duration_s (31 years) */
+#define SL_MIN_SAMPLE_RATE_HZ 1e-3 /* bounds of sl_run_options.sample_rate_hz */
+#define SL_MAX_SAMPLE_RATE_HZ 1e7
 #define SL_COUNT(a) (sizeof(a) / sizeof((a)[0]))
 
 typedef enum sl_param_kind {
@@ -40,7 +43,8 @@ typedef enum sl_param_kind {
  *   unit    unit as printed ("km/h", "deg", "N", "1" for dimensionless, "" for choices)
  *   kind    SL_REAL, SL_INTEGER or SL_CHOICE
  *   def     default value (for a choice: the index of the default option)
- *   min,max inclusive allowed range (for a choice: set automatically from `choices`)
+ *   min,max inclusive allowed range (for a choice: not read — validation accepts the indices
+ *           0 … count(choices) − 1 whatever they say; tables write those two numbers)
  *   choices NULL-terminated option names, for SL_CHOICE only
  *   group   a heading for forms ("vehicle", "tyre", "steering", "input")
  *   doc     one line: what the parameter means, and where the paper leaves it open, which
@@ -77,7 +81,12 @@ typedef struct sl_sink {
  *   max_steps                   integrator step limit over the whole run (0: 10,000,000)
  *   max_samples                 limit on frames (0: 10,000,000) — checked before the run
  *   max_wall_s                  wall-clock limit in seconds (0: none; at most SL_MAX_WALL_S)
- *   cancel                      raised (non-zero) by another thread to stop the run; may be NULL */
+ *   cancel                      raised (non-zero) by another thread to stop the run; may be NULL
+ *   ws                          the calling thread's integrator workspace (steerlab/ode.h), whose
+ *                               integrators the model reuses; NULL: the run makes its own. A
+ *                               workspace belongs to one thread: the pool's worker passes its own
+ *                               (sl_pool_ws), and the results are the same either way. */
+typedef struct sl_ode_ws sl_ode_ws;
 typedef struct sl_run_options {
     double duration_s;
     double sample_rate_hz;
@@ -88,6 +97,7 @@ typedef struct sl_run_options {
     long max_samples;
     double max_wall_s;
     const atomic_int *cancel;
+    sl_ode_ws *ws;
 } sl_run_options;
 
 /* The sink a model writes to: always the full channel vector in table order. sl_run() builds
@@ -122,6 +132,13 @@ typedef struct sl_model {
     size_t nmetrics;
     double default_duration_s;
     double default_sample_rate_hz;
+    /* Optional: for a model whose run costs at most a fixed amount per frame on any input in
+     * range (algebraic: no integrator, no iteration), that bound in seconds per frame, its
+     * one-off work included; 0 when the cost is not bounded that way. A daemon may answer a
+     * run whose bounded cost (frames × frame_cost_s) fits its inline budget on the request's
+     * own thread instead of handing it to a worker. tests/bench/bench_inline.c prints each
+     * declared bound beside the measured cost. */
+    double frame_cost_s;
     /* Optional: rejects inconsistent combinations (range checks are already done). */
     int (*check)(const double *params, sl_error *err);
     /* Runs the model: params in table order (validated), opt with defaults resolved, frames to
