@@ -1,7 +1,7 @@
 # steerlabd — the daemon: HTTP/JSON on libmicrohttpd and, with SL_DDS, DDS on Cyclone DDS,
 # both on one job and one sweep registry.
 add_executable(steerlabd main.c config.c auth.c http.c routes.c jobs.c sweeps.c reply.c stream.c
-                         stream_output.c metrics.c)
+                         stream_output.c metrics.c store_glue.c store_routes.c)
 if(SL_DDS)
   target_sources(steerlabd PRIVATE dds.c)
   target_include_directories(steerlabd PRIVATE ${PROJECT_SOURCE_DIR}/idl)

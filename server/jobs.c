@@ -14,6 +14,7 @@
 #include <time.h>
 
 #include "jobs.h"
+#include "store_glue.h"
 #include "metrics.h"
 #include "steerlab/json.h"
 #include "steerlab/pace.h"
@@ -171,6 +172,13 @@ static srv_job *evict_locked(srv_jobs *jobs)
 
 const sl_request_limits *srv_jobs_limits(const srv_jobs *jobs) { return &jobs->limits; }
 
+void srv_jobs_set_first(srv_jobs *jobs, unsigned long num)
+{
+    pthread_mutex_lock(&jobs->lock);
+    jobs->next_num = num > 0 ? num : 1;
+    pthread_mutex_unlock(&jobs->lock);
+}
+
 int srv_jobs_listen(srv_jobs *jobs, srv_job_listener fn, void *ctx)
 {
     if (jobs->nlisteners == MAX_LISTENERS)
@@ -229,6 +237,8 @@ static void job_main(void *arg, size_t worker)
     for (size_t i = 0; i < SL_MAX_METRICS; i++)
         metrics[i] = NAN;
     int rc = 0;
+    srv_store_frames tee;
+    memset(&tee, 0, sizeof tee);
 
     pthread_mutex_lock(&jobs->lock);
     int canceled = atomic_load(&job->cancel);
@@ -251,6 +261,7 @@ static void job_main(void *arg, size_t worker)
         sl_sink paced = sl_pacer_sink(&pacer, &o->sink, job->req.pace, job->req.opt.max_wall_s,
                                       job->req.opt.cancel);
         const sl_sink *sink = job->req.pace > 0 ? &paced : o->sink.frame ? &o->sink : NULL;
+        sink = srv_store_tee(jobs->app, &job->req, sink, &tee); /* the history for the store */
         if (rc == 0)
             rc = sl_run(job->req.model, job->req.params, &job->req.opt, sink, metrics, &err);
         if (rc != 0 && o->explain)
@@ -273,6 +284,14 @@ static void job_main(void *arg, size_t worker)
     srv_metrics_run(jobs->app->metrics, wall);
     if (srv_log_enabled(SRV_LOG_INFO))
         log_job(job, wall, frames, worker == SRV_NOT_A_WORKER);
+    /* Stored before the output answers: a result a client has seen is in the store. */
+    srv_store_run sr = {
+        .num = job->num, .req = &job->req, .state = srv_job_state_name(final),
+        .metrics = metrics, .err = rc ? &err : NULL, .created_s = job->created_wall,
+        .started_s = canceled ? NAN : job->created_wall + (job->started - job->created),
+        .finished_s = job->created_wall + (job->finished - job->created), .tee = &tee};
+    srv_store_run_end(jobs->app, &sr);
+    srv_store_tee_free(&tee);
     /* The output ends before anyone waiting for idle is told, so a shutdown that waits for
      * the jobs also waits for their closing lines. */
     if (o->end)

@@ -24,6 +24,9 @@ typedef struct srv_job srv_job;
 const char *srv_job_state_name(srv_job_state s);
 
 int srv_jobs_create(srv_jobs **out, srv_app *app);
+/* The number the next job's id "r-N" gets (the result store's next id, so ids are never
+ * reused across restarts); call before requests are taken. */
+void srv_jobs_set_first(srv_jobs *jobs, unsigned long num);
 void srv_jobs_destroy(srv_jobs *jobs);
 
 /* The server's per-run limits from the configuration, for sl_request_finish (constant). */

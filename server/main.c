@@ -23,6 +23,7 @@
 #include "config.h"
 #include "http.h"
 #include "jobs.h"
+#include "store_glue.h"
 #include "metrics.h"
 #include "srv.h"
 #include "sweeps.h"
@@ -190,6 +191,12 @@ int main(int argc, char **argv)
         srv_log(SRV_LOG_ERROR, "startup_failed", "what=sweeps");
         goto err_sweeps;
     }
+    unsigned long first_run = 1, first_sweep = 1;
+    if (srv_store_start(&app, &first_run, &first_sweep) != 0)
+        goto err_store;
+    srv_jobs_set_first(app.jobs, first_run);
+    if (app.sweeps)
+        srv_sweeps_set_first(app.sweeps, first_sweep);
     srv_dds *dds = NULL;
     char dds_word[64];
     if (srv_dds_start(&app, &dds) != 0)
@@ -244,6 +251,10 @@ err_http:
     srv_dds_stop(dds, 0);
 err_dds:
     sl_pool_destroy(app.pool); /* joins the workers: no job runs after this */
+    app.pool = NULL;
+    srv_store_stop(&app);
+err_store:
+    sl_pool_destroy(app.pool);
     app.pool = NULL;
     srv_sweeps_destroy(app.sweeps);
 err_sweeps:

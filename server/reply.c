@@ -4,6 +4,7 @@
 #include <stdlib.h>
 
 #include "reply.h"
+#include "store_glue.h"
 #include "steerlab/json.h"
 #include "steerlab/result.h"
 
@@ -33,6 +34,12 @@ static void out_end(void *ctx, srv_job *job, srv_job_state state, const double *
         sl_json_error(&doc, &e);
     }
     sl_series_free(&ro->series);
+    if (state == SRV_JOB_DONE && r->pace == 0 && !doc.failed) {
+        uint8_t key[SL_STORE_KEY_LEN];
+        srv_store_key(r, "application/json", key);
+        srv_store_cache_put(NULL, strtoul(srv_job_id(job) + 2, NULL, 10), key,
+                            "application/json", doc.data, doc.len);
+    }
     srv_job_set_reply(job, sl_buf_take(&doc));
     ro->wake(ro->arg);
     free(ro);

@@ -13,6 +13,8 @@
 #include "jobs.h"
 #include "metrics.h"
 #include "routes.h"
+#include "store_glue.h"
+#include "store_routes.h"
 #include "reply.h"
 #include "stream.h"
 #include "stream_output.h"
@@ -70,15 +72,25 @@ static const struct route {
     {.method = "GET", .path = "/v1/models/{name}", .handler = get_model,
      .doc = "one model's tables",
      .scope = SRV_SCOPE_READ},
+    {.method = "GET", .path = "/v1/runs", .handler = srv_store_get_runs,
+     .doc = "stored runs, newest first: ?model=&state=&since=&until=&limit=&cursor=",
+     .scope = SRV_SCOPE_READ},
+    {.method = "GET", .path = "/v1/runs/{id}/series", .handler = srv_store_get_series,
+     .doc = "a stored history: ?channels=a,b&from=&to=&every=; JSON, NDJSON (Accept) or "
+            "?format=csv",
+     .scope = SRV_SCOPE_READ},
+    {.method = "GET", .path = "/v1/sweeps", .handler = srv_store_get_sweeps,
+     .doc = "stored sweeps, newest first: the same filters as GET /v1/runs",
+     .scope = SRV_SCOPE_READ},
     {.method = "POST", .path = "/v1/runs", .handler = post_run,
      .doc = "run a model: result document, or a stream with Accept: application/x-ndjson | "
             "text/event-stream; ?wait=false answers 202 at once",
      .scope = SRV_SCOPE_RUN},
     {.method = "GET", .path = "/v1/runs/{id}", .handler = get_run,
-     .doc = "a run's state, timing and (when done) result",
+     .doc = "a run's state, timing and (when done) result; from the store after a restart",
      .scope = SRV_SCOPE_READ},
     {.method = "DELETE", .path = "/v1/runs/{id}", .handler = delete_run,
-     .doc = "cancel a queued or running run",
+     .doc = "cancel a queued or running run; a stored one is removed from the store",
      .scope = SRV_SCOPE_RUN},
     {.method = "POST", .path = "/v1/sweeps", .handler = post_sweep,
      .doc = "start a sweep over a design of experiments (202)",
@@ -450,6 +462,24 @@ static void post_run(srv_app *app, srv_ex *ex)
         reply_json(ex, 202, &b);
         return;
     }
+    /* An identical request answered before: the same bytes, from the store. */
+    const char *fresh = srv_ex_query(ex, "fresh");
+    const char *cc = srv_ex_header(ex, "Cache-Control");
+    int use_cache = req.pace == 0 && !(fresh && strcmp(fresh, "0") != 0) &&
+                    !(cc && strstr(cc, "no-cache"));
+    if (use_cache && srv_store_db(app) != NULL) {
+        uint8_t key[SL_STORE_KEY_LEN];
+        srv_store_key(&req, "application/json", key);
+        sl_buf hit = {0};
+        if (srv_store_cache_hit(app, key, &hit)) {
+            srv_ex_add_header(ex, "X-SteerLab-Cache", "hit");
+            reply_json(ex, 200, &hit);
+            return;
+        }
+        sl_buf_free(&hit);
+    }
+    if (srv_store_db(app) != NULL)
+        srv_ex_add_header(ex, "X-SteerLab-Cache", "miss");
     if (srv_reply_output(&o, &req, srv_ex_wake, ex) != 0) {
         sl_error_set(&err, SL_ENOMEM, "", "out of memory queueing a run");
         srv_ex_reply_error(ex, &err);
@@ -490,6 +520,11 @@ static srv_job *find_run(srv_app *app, srv_ex *ex)
 
 static void get_run(srv_app *app, srv_ex *ex)
 {
+    srv_job *live = srv_jobs_find(app->jobs, srv_ex_arg(ex, 0));
+    if (live == NULL && srv_store_run_fallback(app, ex, srv_ex_arg(ex, 0), 0))
+        return;
+    if (live != NULL)
+        srv_job_unref(live);
     srv_job *job = find_run(app, ex);
     if (job == NULL)
         return;
@@ -501,6 +536,11 @@ static void get_run(srv_app *app, srv_ex *ex)
 
 static void delete_run(srv_app *app, srv_ex *ex)
 {
+    srv_job *live = srv_jobs_find(app->jobs, srv_ex_arg(ex, 0));
+    if (live == NULL && srv_store_run_fallback(app, ex, srv_ex_arg(ex, 0), 1))
+        return;
+    if (live != NULL)
+        srv_job_unref(live);
     srv_job *job = find_run(app, ex);
     if (job == NULL)
         return;
@@ -560,6 +600,8 @@ static void show_sweep(srv_app *app, srv_ex *ex, int cancel)
         srv_sweep_unref(sw);
         sw = NULL;
     }
+    if (sw == NULL && srv_store_sweep_fallback(app, ex, srv_ex_arg(ex, 0), cancel))
+        return;
     if (sw == NULL) {
         srv_ex_reply_status(ex, 404, "not_found", "id", "no sweep '%s' (ended sweeps are kept "
                             "until 100 newer ones exist)", srv_ex_arg(ex, 0));

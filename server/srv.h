@@ -46,6 +46,15 @@ typedef struct srv_config {
     int dds_domain;            /* DDS domain id */
     char dds_config[256];      /* Cyclone DDS configuration file */
     int no_dds;                /* --no-dds */
+    char data_dir[256];        /* --data: the result store's folder ("": the default) */
+    int no_store;              /* --no-store: results in memory only */
+    int store_fsync;           /* --store-fsync: synchronous=FULL */
+    int store_compress;        /* --store-compress: compressed histories */
+    long store_max_frames;     /* longest history stored per run (0: none) */
+    size_t retain_runs;        /* retention: runs kept (0: no limit) */
+    size_t retain_sweeps;      /* retention: sweeps kept (0: no limit) */
+    size_t retain_bytes;       /* retention: stored bytes (0: no limit) */
+    double retain_days;        /* retention: age limit in days (0: none) */
 } srv_config;
 
 typedef struct srv_jobs srv_jobs;

@@ -23,7 +23,10 @@ static sl_store *store_or_503(srv_app *app, srv_ex *ex)
     if (db == NULL)
         srv_ex_reply_status(ex, 503, "store_off", NULL,
                             "steerlabd runs with --no-store: no stored results");
-    return db;
+    else if (app->auth != NULL) /* stored results carry no owner yet: nobody sees others' */
+        srv_ex_reply_status(ex, 503, "store_off", NULL,
+                            "stored results are not served when bearer tokens are configured");
+    return app->auth != NULL ? NULL : db;
 }
 
 /* "r-12" (prefix r) or "12" → 12; 0 when not an id of that kind. */
@@ -366,7 +369,7 @@ static void deleted(srv_ex *ex, const char *id)
 
 int srv_store_run_fallback(srv_app *app, srv_ex *ex, const char *ids, int delete)
 {
-    sl_store *db = srv_store_db(app);
+    sl_store *db = app->auth == NULL ? srv_store_db(app) : NULL;
     int64_t id = parse_id(ids, 'r');
     if (db == NULL || id == 0)
         return 0;
@@ -399,7 +402,7 @@ int srv_store_run_fallback(srv_app *app, srv_ex *ex, const char *ids, int delete
 
 int srv_store_sweep_fallback(srv_app *app, srv_ex *ex, const char *ids, int delete)
 {
-    sl_store *db = srv_store_db(app);
+    sl_store *db = app->auth == NULL ? srv_store_db(app) : NULL;
     int64_t id = parse_id(ids, 's');
     if (db == NULL || id == 0)
         return 0;

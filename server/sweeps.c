@@ -72,6 +72,13 @@ void srv_sweeps_destroy(srv_sweeps *sweeps)
     free(sweeps);
 }
 
+void srv_sweeps_set_first(srv_sweeps *sweeps, unsigned long num)
+{
+    pthread_mutex_lock(&sweeps->lock);
+    sweeps->next_num = num > 0 ? num : 1;
+    pthread_mutex_unlock(&sweeps->lock);
+}
+
 int srv_sweeps_listen(srv_sweeps *sweeps, srv_sweep_listener fn, void *ctx)
 {
     if (sweeps->nlisteners == MAX_LISTENERS)

@@ -12,6 +12,8 @@
 typedef struct srv_sweep srv_sweep;
 
 int srv_sweeps_create(srv_sweeps **out, srv_app *app);
+/* The number the next sweep's id "s-N" gets (see srv_jobs_set_first). */
+void srv_sweeps_set_first(srv_sweeps *sweeps, unsigned long num);
 void srv_sweeps_destroy(srv_sweeps *sweeps);
 
 /* Parses the spec (server limits applied: max_cases, per-run steps, wall time, samples),

@@ -22,7 +22,7 @@ foreach(script ${SL_SCRIPT_TESTS})
   get_filename_component(kind ${dir} NAME)
   add_test(NAME ${kind}.${name} COMMAND bash ${script})
   set_tests_properties(${kind}.${name} PROPERTIES TIMEOUT 300
-    ENVIRONMENT "STEERLAB=$<TARGET_FILE:steerlab_cli>;BUILD_DIR=${PROJECT_BINARY_DIR};SOURCE_DIR=${PROJECT_SOURCE_DIR};$<$<TARGET_EXISTS:steerlabd>:STEERLABD=$<TARGET_FILE:steerlabd>>")
+    ENVIRONMENT "STEERLABD_NO_STORE=1;STEERLAB=$<TARGET_FILE:steerlab_cli>;BUILD_DIR=${PROJECT_BINARY_DIR};SOURCE_DIR=${PROJECT_SOURCE_DIR};$<$<TARGET_EXISTS:steerlabd>:STEERLABD=$<TARGET_FILE:steerlabd>>")
 endforeach()
 
 if(SL_DDS)

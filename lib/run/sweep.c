@@ -400,7 +400,8 @@ int sl_sweep_get_case(sl_sweep *sw, size_t k, sl_sweep_case *out, double *params
 /* Analyses exist once the sweep has ended and covers the whole design (lock held). */
 static int analysable_locked(const sl_sweep *sw)
 {
-    return sw->shard.count <= 1 && sw->ended &&
+    /* chains == 0: every case job has ended (the end observer sees it, before `ended`). */
+    return sw->shard.count <= 1 && (sw->ended || sw->chains == 0) &&
            (sw->state == SL_SWEEP_DONE || sw->state == SL_SWEEP_CANCELED);
 }
 

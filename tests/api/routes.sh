@@ -47,8 +47,8 @@ expect_status "unknown route" 404 GET /v1/nothing
 expect_status "unknown route under a known prefix" 404 GET /v1/models/a/b
 expect_status "wrong method on /v1/models" 405 POST /v1/models '{}'
 check "405 carries Allow: GET" grep -qi '^Allow: GET, HEAD, OPTIONS' "$TMP/headers"
-expect_status "wrong method on /v1/runs" 405 GET /v1/runs
-check "405 on /v1/runs allows POST" grep -qi '^Allow: POST' "$TMP/headers"
+expect_status "wrong method on /v1/runs" 405 PUT /v1/runs '{}'
+check "405 on /v1/runs allows POST" grep -qi '^Allow: .*POST' "$TMP/headers"
 expect_status "PUT on a run" 405 PUT /v1/runs/r-1 '{}'
 check "405 code" jq -e '.error.code == "method_not_allowed"' "$TMP/body"
 
@@ -56,7 +56,7 @@ check "405 code" jq -e '.error.code == "method_not_allowed"' "$TMP/body"
 got=$(http OPTIONS /v1/runs "" -H 'Origin: http://dash.example' -H 'Access-Control-Request-Method: POST')
 check "preflight answers 204" test "$got" = 204
 check "preflight allows the origin" grep -qi '^Access-Control-Allow-Origin: http://dash.example' "$TMP/headers"
-check "preflight lists methods" grep -qi '^Access-Control-Allow-Methods: POST' "$TMP/headers"
+check "preflight lists methods" grep -qi '^Access-Control-Allow-Methods: .*POST' "$TMP/headers"
 http GET /healthz "" -H 'Origin: http://evil.example' >/dev/null
 check "other origins get no CORS header" bash -c "! grep -qi '^Access-Control-Allow-Origin' '$TMP/headers'"
 
@@ -121,7 +121,7 @@ if [ "$code" = 501 ]; then ok "sweeps not built: 501"; else
   expect_status "bad sweep spec" 400 POST /v1/sweeps '{"model":'
   expect_status "bad format" 400 GET "/v1/sweeps/s-1?format=xml"
 fi
-expect_status "wrong method on sweeps" 405 GET /v1/sweeps
+expect_status "wrong method on sweeps" 405 PUT /v1/sweeps '{}'
 
 # /metrics in Prometheus text format
 expect_status "GET /metrics" 200 GET /metrics

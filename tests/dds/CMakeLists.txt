@@ -37,6 +37,6 @@ foreach(script ${SL_DDS_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME dds.${name} COMMAND bash ${script})
   set_tests_properties(dds.${name} PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77
-    ENVIRONMENT "STEERLABD=$<TARGET_FILE:steerlabd>;BENCH=$<TARGET_FILE:steerlab_bench>;STEERLAB=$<TARGET_FILE:steerlab_cli>;SOURCE_DIR=${PROJECT_SOURCE_DIR};BUILD_DIR=${PROJECT_BINARY_DIR};DDS_DOMAIN=${domain};CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml${SL_FASTDDS_ENV}")
+    ENVIRONMENT "STEERLABD_NO_STORE=1;STEERLABD=$<TARGET_FILE:steerlabd>;BENCH=$<TARGET_FILE:steerlab_bench>;STEERLAB=$<TARGET_FILE:steerlab_cli>;SOURCE_DIR=${PROJECT_SOURCE_DIR};BUILD_DIR=${PROJECT_BINARY_DIR};DDS_DOMAIN=${domain};CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/cyclonedds/loopback.xml${SL_FASTDDS_ENV}")
   math(EXPR domain "${domain} + 1")
 endforeach()
