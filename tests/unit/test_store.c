@@ -781,6 +781,20 @@ static void readonly_folder(void **state)
     free(dir);
 }
 
+/* The tmpfs full_disk mounted, unmounted by the teardown also when an assertion failed. */
+static char full_mnt[64];
+
+static int full_disk_teardown(void **state)
+{
+    (void)state;
+    if (full_mnt[0]) {
+        umount(full_mnt);
+        rmdir(full_mnt);
+        full_mnt[0] = '\0';
+    }
+    return 0;
+}
+
 static void full_disk(void **state)
 {
     (void)state;
@@ -793,6 +807,7 @@ static void full_disk(void **state)
         free(mnt);
         skip();
     }
+    snprintf(full_mnt, sizeof full_mnt, "%s", mnt);
     char dir[600];
     snprintf(dir, sizeof dir, "%s/data", mnt);
     sl_store *st = open_ok(dir);
@@ -861,6 +876,7 @@ static void full_disk(void **state)
     sl_store_close(st);
     hist_free(&h);
     assert_int_equal(umount(mnt), 0);
+    full_mnt[0] = '\0';
     rmdir(mnt);
     free(mnt);
 }
@@ -957,7 +973,7 @@ int main(void)
         cmocka_unit_test(pages_with_concurrent_inserts),
         cmocka_unit_test(retention_oldest_first),
         cmocka_unit_test(readonly_folder),
-        cmocka_unit_test(full_disk),
+        cmocka_unit_test_teardown(full_disk, full_disk_teardown),
         cmocka_unit_test(kill_safety),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
