@@ -6,7 +6,12 @@ file(GLOB SL_LIB_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/parts/*.c
   ${CMAKE_CURRENT_SOURCE_DIR}/models/*.c
   ${CMAKE_CURRENT_SOURCE_DIR}/doe/*.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/run/*.c)
+  ${CMAKE_CURRENT_SOURCE_DIR}/run/*.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/store/*.c)
+# The result store (store/): SQLite, Nettle's SHA-256 for cache keys, zlib for histories.
+pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
+pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 
 # The sources compile once, position-independent, into an object library; the static library
 # (what the programs and tests link) and the shared one (installed for users) are both made
@@ -17,7 +22,7 @@ target_include_directories(steerlab_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
                                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_link_libraries(steerlab_objects
   PRIVATE PkgConfig::CJSON PkgConfig::LAPACKE PkgConfig::FFTW PkgConfig::CMINPACK
-          PkgConfig::DCONV)
+          PkgConfig::DCONV PkgConfig::SQLITE3 PkgConfig::NETTLE PkgConfig::ZLIB)
 
 add_library(steerlab STATIC $<TARGET_OBJECTS:steerlab_objects>)
 target_include_directories(steerlab PUBLIC
@@ -25,7 +30,7 @@ target_include_directories(steerlab PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(steerlab
   PRIVATE PkgConfig::CJSON PkgConfig::LAPACKE lapack PkgConfig::FFTW PkgConfig::CMINPACK
-          PkgConfig::DCONV
+          PkgConfig::DCONV PkgConfig::SQLITE3 PkgConfig::NETTLE PkgConfig::ZLIB
   PUBLIC ${SL_SUNDIALS_LIBS} Threads::Threads m)
 
 add_library(steerlab_shared SHARED $<TARGET_OBJECTS:steerlab_objects>)
@@ -36,7 +41,8 @@ target_include_directories(steerlab_shared PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(steerlab_shared
   PRIVATE PkgConfig::CJSON PkgConfig::LAPACKE lapack PkgConfig::FFTW PkgConfig::CMINPACK
-          PkgConfig::DCONV ${SL_SUNDIALS_LIBS} Threads::Threads m)
+          PkgConfig::DCONV PkgConfig::SQLITE3 PkgConfig::NETTLE PkgConfig::ZLIB
+          ${SL_SUNDIALS_LIBS} Threads::Threads m)
 
 # Install: headers, both libraries and steerlab.pc (docs/install.md). The .pc file is written
 # at install time so it names the prefix actually installed to (cmake --install --prefix P).
