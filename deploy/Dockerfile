@@ -25,7 +25,7 @@ RUN echo force-unsafe-io >/etc/dpkg/dpkg.cfg.d/02-unsafe-io \
       build-essential cmake pkg-config libcjson-dev libmicrohttpd-dev liblapacke-dev \
       libfftw3-dev libcminpack-dev libcmocka-dev cyclonedds-dev cyclonedds-tools \
       libcurl4-openssl-dev libsundials-cvode6 libsundials-nvecserial6 libsundials-sunmatrix4 \
-      libdouble-conversion-dev libmatio-dev nodejs npm \
+      libdouble-conversion-dev libmatio-dev libsqlite3-dev nettle-dev zlib1g-dev nodejs npm \
     && cd /tmp && apt-get download libsundials-dev libsundials-sunlinsol3 \
     && dpkg-deb -x libsundials-dev_*.deb / && dpkg-deb -x libsundials-sunlinsol3_*.deb /sunlinsol \
     && cp -a /sunlinsol/usr/lib/x86_64-linux-gnu/libsundials_sunlinsoldense.so.* /usr/lib/x86_64-linux-gnu/ \
@@ -47,7 +47,7 @@ RUN printf 'path-exclude /usr/share/doc/*\npath-exclude /usr/share/man/*\npath-e
     && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libcjson1 libmicrohttpd12 libsundials-cvode6 libsundials-nvecserial6 \
       libsundials-sunmatrix4 liblapacke libfftw3-double3 libcminpack1 \
-      libddsc0debian libcurl4 curl libdouble-conversion3 libmatio11 \
+      libddsc0debian libcurl4 curl libdouble-conversion3 libmatio11 libsqlite3-0 libnettle8 \
     && rm -rf /var/lib/apt/lists/* /var/cache/apt/* /var/log/apt /var/log/dpkg.log \
       /etc/dpkg/dpkg.cfg.d/02-unsafe-io \
     && useradd --system --uid 10001 --user-group --no-create-home --home-dir /nonexistent \
