@@ -25,7 +25,7 @@ RUN echo force-unsafe-io >/etc/dpkg/dpkg.cfg.d/02-unsafe-io \
       build-essential cmake pkg-config libcjson-dev libmicrohttpd-dev liblapacke-dev \
       libfftw3-dev libcminpack-dev libcmocka-dev cyclonedds-dev cyclonedds-tools \
       libcurl4-openssl-dev libsundials-cvode6 libsundials-nvecserial6 libsundials-sunmatrix4 \
-      libdouble-conversion-dev libmatio-dev libsqlite3-dev nettle-dev zlib1g-dev nodejs npm \
+      libdouble-conversion-dev libmatio-dev libsqlite3-dev nettle-dev zlib1g-dev \
     && cd /tmp && apt-get download libsundials-dev libsundials-sunlinsol3 \
     && dpkg-deb -x libsundials-dev_*.deb / && dpkg-deb -x libsundials-sunlinsol3_*.deb /sunlinsol \
     && cp -a /sunlinsol/usr/lib/x86_64-linux-gnu/libsundials_sunlinsoldense.so.* /usr/lib/x86_64-linux-gnu/ \
