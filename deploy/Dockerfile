@@ -26,6 +26,8 @@ RUN echo force-unsafe-io >/etc/dpkg/dpkg.cfg.d/02-unsafe-io \
       libfftw3-dev libcminpack-dev libcmocka-dev cyclonedds-dev cyclonedds-tools \
       libcurl4-openssl-dev libsundials-cvode6 libsundials-nvecserial6 libsundials-sunmatrix4 \
       libdouble-conversion-dev libmatio-dev libsqlite3-dev nettle-dev zlib1g-dev \
+    && rm -rf /var/lib/apt/lists/*
+RUN apt-get update \
     && cd /tmp && apt-get download libsundials-dev libsundials-sunlinsol3 \
     && dpkg-deb -x libsundials-dev_*.deb / && dpkg-deb -x libsundials-sunlinsol3_*.deb /sunlinsol \
     && cp -a /sunlinsol/usr/lib/x86_64-linux-gnu/libsundials_sunlinsoldense.so.* /usr/lib/x86_64-linux-gnu/ \
