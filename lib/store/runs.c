@@ -306,9 +306,9 @@ int sl__bind_filter(sqlite3_stmt *s, const sl_store_filter *f, size_t *limit)
     return 0;
 }
 
-int sl_store_runs_list(sl_store *st, const sl_store_filter *f,
-                       int (*cb)(void *ctx, const sl_store_run *r), void *ctx,
-                       int64_t *next_cursor, sl_error *err)
+int sl__list_page(sl_store *st, const char *sql, const sl_store_filter *f,
+                  int (*row)(void *ctx, sqlite3_stmt *s, int64_t *id), void *ctx,
+                  int64_t *next_cursor, const char *what, sl_error *err)
 {
     if (next_cursor != NULL)
         *next_cursor = 0;
@@ -318,28 +318,47 @@ int sl_store_runs_list(sl_store *st, const sl_store_filter *f,
         return rc;
     sqlite3_stmt *s;
     size_t limit, n = 0;
-    if ((rc = sl__stmt(c, sql_list, &s, err)) == 0) {
+    if ((rc = sl__stmt(c, sql, &s, err)) == 0) {
         sl__bind_filter(s, f, &limit);
         int q;
         int64_t last = 0;
         while ((q = sqlite3_step(s)) == SQLITE_ROW) {
-            if (n == limit) {
+            if (n == limit) { /* the one extra row: there is a next page */
                 if (next_cursor != NULL)
                     *next_cursor = last;
                 break;
             }
-            sl_store_run r;
-            run_of_row(s, &r);
-            last = r.id;
             n++;
-            if ((rc = cb(ctx, &r)) != 0)
+            if ((rc = row(ctx, s, &last)) != 0)
                 break;
         }
         if (rc == 0 && q != SQLITE_ROW && q != SQLITE_DONE)
-            rc = sl__sqlerr(c->db, q, "listing runs", err);
+            rc = sl__sqlerr(c->db, q, what, err);
     }
     sl__read_end(st, c);
     return rc;
+}
+
+typedef struct run_lister {
+    int (*cb)(void *ctx, const sl_store_run *r);
+    void *ctx;
+} run_lister;
+
+static int run_row(void *ctx, sqlite3_stmt *s, int64_t *id)
+{
+    run_lister *l = ctx;
+    sl_store_run r;
+    run_of_row(s, &r);
+    *id = r.id;
+    return l->cb(l->ctx, &r);
+}
+
+int sl_store_runs_list(sl_store *st, const sl_store_filter *f,
+                       int (*cb)(void *ctx, const sl_store_run *r), void *ctx,
+                       int64_t *next_cursor, sl_error *err)
+{
+    run_lister l = {cb, ctx};
+    return sl__list_page(st, sql_list, f, run_row, &l, next_cursor, "listing runs", err);
 }
 
 static const char sql_delete[] = "DELETE FROM runs WHERE id = ?1";

@@ -86,6 +86,15 @@ int sl__state_final(const char *s);
  * ?3 since, ?4 until, ?5 cursor, ?6 limit + 1); *limit is the page size. */
 int sl__bind_filter(sqlite3_stmt *s, const sl_store_filter *f, size_t *limit);
 
+/* One page of a listing (runs or sweeps): runs `sql` (shaped as above) with the filter on a
+ * read connection and hands each row to row(ctx, stmt, &id), which decodes it, calls the
+ * caller's callback and returns its status (non-zero stops). *next_cursor (may be NULL) gets
+ * the id to pass as the next page's cursor, 0 on the last page. `what` names the listing in
+ * errors ("listing runs"). */
+int sl__list_page(sl_store *st, const char *sql, const sl_store_filter *f,
+                  int (*row)(void *ctx, sqlite3_stmt *s, int64_t *id), void *ctx,
+                  int64_t *next_cursor, const char *what, sl_error *err);
+
 /* Row byte counts for retention: text/blob lengths. */
 int64_t sl__len(const void *p, size_t n);
 

@@ -351,38 +351,24 @@ int sl_store_sweep_delete(sl_store *st, int64_t id, sl_error *err)
     return sl__deleting(st, delete_one, &id, err);
 }
 
+typedef struct sweep_lister {
+    int (*cb)(void *ctx, const sl_store_sweep *s);
+    void *ctx;
+} sweep_lister;
+
+static int sweep_row(void *ctx, sqlite3_stmt *s, int64_t *id)
+{
+    sweep_lister *l = ctx;
+    sl_store_sweep w;
+    sweep_of_row(s, &w);
+    *id = w.id;
+    return l->cb(l->ctx, &w);
+}
+
 int sl_store_sweeps_list(sl_store *st, const sl_store_filter *f,
                          int (*cb)(void *ctx, const sl_store_sweep *s), void *ctx,
                          int64_t *next_cursor, sl_error *err)
 {
-    if (next_cursor != NULL)
-        *next_cursor = 0;
-    sl__conn *c;
-    int rc = sl__read_begin(st, &c, err);
-    if (rc != 0)
-        return rc;
-    sqlite3_stmt *s;
-    size_t limit, n = 0;
-    if ((rc = sl__stmt(c, sql_list, &s, err)) == 0) {
-        sl__bind_filter(s, f, &limit);
-        int q;
-        int64_t last = 0;
-        while ((q = sqlite3_step(s)) == SQLITE_ROW) {
-            if (n == limit) {
-                if (next_cursor != NULL)
-                    *next_cursor = last;
-                break;
-            }
-            sl_store_sweep w;
-            sweep_of_row(s, &w);
-            last = w.id;
-            n++;
-            if ((rc = cb(ctx, &w)) != 0)
-                break;
-        }
-        if (rc == 0 && q != SQLITE_ROW && q != SQLITE_DONE)
-            rc = sl__sqlerr(c->db, q, "listing sweeps", err);
-    }
-    sl__read_end(st, c);
-    return rc;
+    sweep_lister l = {cb, ctx};
+    return sl__list_page(st, sql_list, f, sweep_row, &l, next_cursor, "listing sweeps", err);
 }
