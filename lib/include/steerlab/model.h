@@ -119,6 +119,61 @@ int sl_frames_wanted(const sl_frame_out *out);
  * with long loops that do not go through the integrator poll it. */
 int sl_should_stop(const sl_frame_out *out);
 
+/* One value of a named parameter set: the parameter's name and the value that replaces its
+ * default. */
+typedef struct sl_preset_value {
+    const char *param;
+    double value;
+} sl_preset_value;
+
+/* A named parameter set (`paper_fit`, `physical`, …): the defaults with some values replaced,
+ * so a user chooses knowingly between "reproduces the paper" and "physically plausible".
+ *   name     identifier used by requests (`"preset":"paper_fit"`) and the CLI (`--preset`)
+ *   doc      one line: what the set reproduces or assumes; for a fitted set, which parameters
+ *            were fitted to which of the paper's points
+ *   values   the replaced values; parameters not listed keep their defaults */
+typedef struct sl_preset {
+    const char *name;
+    const char *doc;
+    const sl_preset_value *values;
+    size_t nvalues;
+} sl_preset;
+
+/* How a model value compared with a paper's value came about. */
+typedef enum sl_validation_kind {
+    SL_PREDICTED = 0, /* computed from inputs the paper gives or physics fixes: validation */
+    SL_FITTED = 1,    /* parameters were chosen to meet this value: a regression check only */
+    SL_CHOSEN = 2     /* follows from a reading of the paper where it is ambiguous */
+} sl_validation_kind;
+
+/* One row of a model's validation register (one comparison with its paper).
+ *   quantity  what is compared ("pull distance, 0.7° bank, 100 m")
+ *   source    where the paper gives it ("Table 3", "Fig. 8", "§5.1")
+ *   paper     the paper's value with unit, as text ("0.58 m")
+ *   model     the model's value with unit, as text, checked by the test named in `test`
+ *   preset    the parameter set it is computed with (NULL: the defaults)
+ *   kind      predicted, fitted or chosen
+ *   note      fitted: which parameters, to which points; chosen: the reading; predicted: how
+ *             close and why it differs
+ *   test      the test that recomputes `model` (file and case name) */
+typedef struct sl_validation {
+    const char *quantity;
+    const char *source;
+    const char *paper;
+    const char *model;
+    const char *preset;
+    sl_validation_kind kind;
+    const char *note;
+    const char *test;
+} sl_validation;
+
+/* A parameter, channel or metric name that changed: requests that use `old` are refused with a
+ * message naming `now`, so scripts learn the new name instead of a bare "unknown". */
+typedef struct sl_rename {
+    const char *old;
+    const char *now;
+} sl_rename;
+
 typedef struct sl_model {
     const char *name;   /* `stability`, `pull`, … */
     const char *title;  /* one line for lists */
@@ -146,6 +201,14 @@ typedef struct sl_model {
      * no critical speed in range) to metrics. Returns 0 or a negative SL_E… code with err set. */
     int (*run)(const double *params, const sl_run_options *opt, sl_frame_out *out,
                double *metrics, sl_error *err);
+    /* Optional tables (NULL/0 when the model has none): named parameter sets, the validation
+     * register against the model's paper, and the names changed since earlier releases. */
+    const sl_preset *presets;
+    size_t npresets;
+    const sl_validation *validation;
+    size_t nvalidation;
+    const sl_rename *renames;
+    size_t nrenames;
 } sl_model;
 
 /* Number of frames a run with these options delivers: floor(duration*rate + 1e-9) + 1. */
