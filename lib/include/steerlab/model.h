@@ -167,13 +167,6 @@ typedef struct sl_validation {
     const char *test;
 } sl_validation;
 
-/* A parameter, channel or metric name that changed: requests that use `old` are refused with a
- * message naming `now`, so scripts learn the new name instead of a bare "unknown". */
-typedef struct sl_rename {
-    const char *old;
-    const char *now;
-} sl_rename;
-
 typedef struct sl_model {
     const char *name;   /* `stability`, `pull`, … */
     const char *title;  /* one line for lists */
@@ -201,14 +194,12 @@ typedef struct sl_model {
      * no critical speed in range) to metrics. Returns 0 or a negative SL_E… code with err set. */
     int (*run)(const double *params, const sl_run_options *opt, sl_frame_out *out,
                double *metrics, sl_error *err);
-    /* Optional tables (NULL/0 when the model has none): named parameter sets, the validation
-     * register against the model's paper, and the names changed since earlier releases. */
+    /* Optional tables (NULL/0 when the model has none): named parameter sets and the
+     * validation register against the model's paper. */
     const sl_preset *presets;
     size_t npresets;
     const sl_validation *validation;
     size_t nvalidation;
-    const sl_rename *renames;
-    size_t nrenames;
 } sl_model;
 
 /* Number of frames a run with these options delivers: floor(duration*rate + 1e-9) + 1. */
