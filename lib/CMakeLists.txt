@@ -33,6 +33,13 @@ target_link_libraries(steerlab
           PkgConfig::DCONV PkgConfig::SQLITE3 PkgConfig::NETTLE PkgConfig::ZLIB
   PUBLIC ${SL_SUNDIALS_LIBS} Threads::Threads m)
 
+# MAT files (mat/): libmatio, for the CLI's --mat and the daemon's ?format=mat. A library of
+# its own above libsteerlab, so the installed libsteerlab does not pull in matio.
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+add_library(steerlab_mat STATIC ${CMAKE_CURRENT_SOURCE_DIR}/mat/mat_file.c)
+target_include_directories(steerlab_mat PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mat)
+target_link_libraries(steerlab_mat PUBLIC steerlab PRIVATE PkgConfig::MATIO)
+
 add_library(steerlab_shared SHARED $<TARGET_OBJECTS:steerlab_objects>)
 set_target_properties(steerlab_shared PROPERTIES OUTPUT_NAME steerlab
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})

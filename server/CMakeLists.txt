@@ -1,14 +1,14 @@
 # steerlabd — the daemon: HTTP/JSON on libmicrohttpd and, with SL_DDS, DDS on Cyclone DDS,
 # both on one job and one sweep registry.
 add_executable(steerlabd main.c config.c auth.c openapi.c http.c routes.c jobs.c sweeps.c reply.c stream.c
-                         stream_output.c metrics.c cpu_quota.c store_glue.c store_routes.c)
+                         stream_output.c metrics.c cpu_quota.c store_glue.c store_routes.c mat_reply.c)
 if(SL_DDS)
   target_sources(steerlabd PRIVATE dds.c dds_runs.c dds_frames.c dds_sweeps.c)
   target_include_directories(steerlabd PRIVATE ${PROJECT_SOURCE_DIR}/idl)
   target_link_libraries(steerlabd PRIVATE steerlab_idl)
   target_compile_definitions(steerlabd PRIVATE SL_HAVE_DDS SL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
-target_link_libraries(steerlabd PRIVATE steerlab PkgConfig::MHD PkgConfig::CJSON Threads::Threads)
+target_link_libraries(steerlabd PRIVATE steerlab steerlab_mat PkgConfig::MHD PkgConfig::CJSON Threads::Threads)
 
 # The dashboard (clients/dashboard/index.html, its js/*.js and uPlot from npm), served at GET /:
 # spliced into one page (build dir: dashboard.html) and embedded as a byte array in a C source

@@ -55,11 +55,12 @@ static const oa_route routes[] = {
      .responses = {{"200", "a page of runs and the next cursor", "application/json", NULL}},
      .errors = "400 503"},
     {.method = "get", .path = "/v1/runs/{id}/series", .id = "getRunSeries",
-     .summary = "a stored run's time history: ?format=json|ndjson|csv, ?channels, ?from, ?to, "
-                "?every",
+     .summary = "a stored run's time history: ?format=json|ndjson|csv|mat, ?channels, ?from, "
+                "?to, ?every",
      .responses = {{"200", "the history", "application/json", NULL},
                    {"200", "", "application/x-ndjson", NULL},
-                   {"200", "", "text/csv", NULL}},
+                   {"200", "", "text/csv", NULL},
+                   {"200", "", "application/x-matlab-data", NULL}},
      .errors = "400 404 503"},
     {.method = "get", .path = "/v1/sweeps", .id = "listSweeps",
      .summary = "stored and kept sweeps, newest first, with the same filters and cursor",
@@ -79,15 +80,19 @@ static const oa_route routes[] = {
      .errors = "404"},
     {.method = "post", .path = "/v1/runs", .id = "run",
      .summary = "run a model: the result document when it has finished, a stream of lines with "
-                "Accept: application/x-ndjson or text/event-stream, or 202 at once with "
-                "?wait=false",
+                "Accept: application/x-ndjson or text/event-stream, a MATLAB MAT file with the "
+                "history with ?format=mat, or 202 at once with ?wait=false",
      .body = "RunRequest",
      .query = "[{\"name\":\"wait\",\"in\":\"query\",\"required\":false,\"description\":\"false "
               "or 0: queue the run and answer 202 with its state at once\",\"schema\":"
-              "{\"type\":\"string\",\"enum\":[\"true\",\"false\",\"1\",\"0\"]}}]",
+              "{\"type\":\"string\",\"enum\":[\"true\",\"false\",\"1\",\"0\"]}},"
+              "{\"name\":\"format\",\"in\":\"query\",\"required\":false,\"description\":"
+              "\"mat: the finished run as a MAT file (v5) with its history\",\"schema\":"
+              "{\"type\":\"string\",\"enum\":[\"json\",\"mat\"]}}]",
      .responses = {{"200", "the result document (or the stream)", "application/json", "Result"},
                    {"200", "", "application/x-ndjson", "StreamLine"},
                    {"200", "", "text/event-stream", NULL},
+                   {"200", "", "application/x-matlab-data", NULL},
                    {"202", "queued (?wait=false)", "application/json", "RunState"}},
      .errors = "400 404 413 422 429 500 503"},
     {.method = "get", .path = "/v1/runs/{id}", .id = "getRun",
@@ -108,11 +113,13 @@ static const oa_route routes[] = {
     {.method = "get", .path = "/v1/sweeps/{id}", .id = "getSweep",
      .summary = "a sweep's progress, cases and (when done) analyses",
      .query = "[{\"name\":\"format\",\"in\":\"query\",\"required\":false,\"schema\":{\"type\":"
-              "\"string\",\"enum\":[\"json\",\"csv\"]}},{\"name\":\"table\",\"in\":\"query\","
+              "\"string\",\"enum\":[\"json\",\"csv\",\"mat\"]}},{\"name\":\"table\",\"in\":\"query\","
               "\"required\":false,\"description\":\"with format=csv: the cases (default) or the "
               "analyses\",\"schema\":{\"type\":\"string\",\"enum\":[\"cases\",\"analyses\"]}}]",
-     .responses = {{"200", "the sweep document (or CSV)", "application/json", "SweepDocument"},
-                   {"200", "", "text/csv", NULL}},
+     .responses = {{"200", "the sweep document (or CSV, or a MAT file)", "application/json",
+                    "SweepDocument"},
+                   {"200", "", "text/csv", NULL},
+                   {"200", "", "application/x-matlab-data", NULL}},
      .errors = "400 404 501"},
     {.method = "delete", .path = "/v1/sweeps/{id}", .id = "cancelSweep",
      .summary = "cancel a sweep (finished cases keep their results)",

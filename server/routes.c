@@ -11,6 +11,7 @@
 #include "dashboard.h"
 #include "http.h"
 #include "jobs.h"
+#include "mat_reply.h"
 #include "metrics.h"
 #include "openapi.h"
 #include "routes.h"
@@ -81,15 +82,15 @@ static const struct route {
      .doc = "stored runs, newest first: ?model=&state=&since=&until=&limit=&cursor=",
      .scope = SRV_SCOPE_READ},
     {.method = "GET", .path = "/v1/runs/{id}/series", .handler = srv_store_get_series,
-     .doc = "a stored history: ?channels=a,b&from=&to=&every=; JSON, NDJSON (Accept) or "
-            "?format=csv",
+     .doc = "a stored history: ?channels=a,b&from=&to=&every=; JSON, NDJSON (Accept), "
+            "?format=csv or ?format=mat",
      .scope = SRV_SCOPE_READ},
     {.method = "GET", .path = "/v1/sweeps", .handler = srv_store_get_sweeps,
      .doc = "stored sweeps, newest first: the same filters as GET /v1/runs",
      .scope = SRV_SCOPE_READ},
     {.method = "POST", .path = "/v1/runs", .handler = post_run,
      .doc = "run a model: result document, or a stream with Accept: application/x-ndjson | "
-            "text/event-stream; ?wait=false answers 202 at once",
+            "text/event-stream; ?format=mat a MAT file; ?wait=false answers 202 at once",
      .scope = SRV_SCOPE_RUN},
     {.method = "GET", .path = "/v1/runs/{id}", .handler = get_run,
      .doc = "a run's state, timing and (when done) result; from the store after a restart",
@@ -101,7 +102,7 @@ static const struct route {
      .doc = "start a sweep over a design of experiments (202)",
      .scope = SRV_SCOPE_RUN},
     {.method = "GET", .path = "/v1/sweeps/{id}", .handler = get_sweep,
-     .doc = "progress, cases, analyses; ?format=csv[&table=analyses]",
+     .doc = "progress, cases, analyses; ?format=csv[&table=analyses] or ?format=mat",
      .scope = SRV_SCOPE_READ},
     {.method = "DELETE", .path = "/v1/sweeps/{id}", .handler = delete_sweep,
      .doc = "cancel a sweep",
@@ -402,7 +403,10 @@ static void run_finished(srv_app *app, srv_ex *ex, void *arg)
     add_run_headers(ex, srv_job_id(job));
     if (status == 429)
         srv_ex_add_header(ex, "Retry-After", "1");
-    reply_json(ex, status, &b);
+    if (srv_wants_mat(ex))
+        srv_reply_mat_doc(ex, status, &b, srv_job_id(job));
+    else
+        reply_json(ex, status, &b);
     srv_job_unref(job);
 }
 
@@ -436,6 +440,24 @@ static void post_run(srv_app *app, srv_ex *ex)
     srv_job *job = NULL;
     srv_job_output o;
     int format = stream_format(srv_ex_header(ex, "Accept"));
+    const char *fmt = srv_ex_query(ex, "format");
+    const char *wait = srv_ex_query(ex, "wait");
+    int nowait = wait && (strcmp(wait, "false") == 0 || strcmp(wait, "0") == 0);
+    if (fmt && strcmp(fmt, "json") != 0 && strcmp(fmt, "mat") != 0) {
+        srv_ex_reply_status(ex, 400, "parse_error", "format",
+                            "format = '%s' is not one of json, mat", fmt);
+        return;
+    }
+    if (srv_wants_mat(ex)) {
+        /* A MAT file is one whole file with the history: not a stream, not a 202. */
+        if (format >= 0 || nowait) {
+            srv_ex_reply_status(ex, 400, "parse_error", "format", "format = mat answers the "
+                                "finished run as one file: it cannot be streamed (Accept) or "
+                                "asked for with wait=false");
+            return;
+        }
+        req.series = 1;
+    }
     if (format >= 0) {
         if (srv_http_streams(app) >= app->cfg->max_streams) {
             sl_error_set(&err, SL_EBUSY, "", "%zu streams are open, the limit is %zu; retry "
@@ -463,8 +485,7 @@ static void post_run(srv_app *app, srv_ex *ex)
         srv_job_unref(job);
         return;
     }
-    const char *wait = srv_ex_query(ex, "wait");
-    if (wait && (strcmp(wait, "false") == 0 || strcmp(wait, "0") == 0)) {
+    if (nowait) {
         /* Nobody waits for a document: the run keeps its metrics (GET /v1/runs/{id}) and no
          * series is collected in memory. */
         if ((job = start_or_reply(app, ex, &req, NULL)) == NULL)
@@ -487,7 +508,10 @@ static void post_run(srv_app *app, srv_ex *ex)
         sl_buf hit = {0};
         if (srv_store_cache_hit(app, key, &hit)) {
             srv_ex_add_header(ex, "X-SteerLab-Cache", "hit");
-            reply_json(ex, 200, &hit);
+            if (srv_wants_mat(ex))
+                srv_reply_mat_doc(ex, 200, &hit, "run");
+            else
+                reply_json(ex, 200, &hit);
             return;
         }
         sl_buf_free(&hit);
@@ -597,11 +621,12 @@ static void show_sweep(srv_app *app, srv_ex *ex, int cancel)
     const char *fmt = srv_ex_query(ex, "format");
     const char *table = srv_ex_query(ex, "table");
     int format = 0;
+    int mat = srv_wants_mat(ex);
     if (fmt && strcmp(fmt, "csv") == 0)
         format = table && strcmp(table, "analyses") == 0 ? 2 : 1;
-    else if (fmt && strcmp(fmt, "json") != 0) {
+    else if (fmt && strcmp(fmt, "json") != 0 && !mat) {
         srv_ex_reply_status(ex, 400, "parse_error", "format",
-                            "format = '%s' is not one of json, csv", fmt);
+                            "format = '%s' is not one of json, csv, mat", fmt);
         return;
     }
     if (table && strcmp(table, "cases") != 0 && strcmp(table, "analyses") != 0) {
@@ -614,6 +639,12 @@ static void show_sweep(srv_app *app, srv_ex *ex, int cancel)
         srv_sweep_unref(sw);
         sw = NULL;
     }
+    if (sw == NULL && mat && !cancel) {
+        srv_ex_reply_status(ex, 404, "not_found", "id", "no sweep '%s' in memory: format=mat "
+                            "is written for the sweeps kept in memory (the last 100); a stored "
+                            "sweep is read without format=mat", srv_ex_arg(ex, 0));
+        return;
+    }
     if (sw == NULL && srv_store_sweep_fallback(app, ex, srv_ex_arg(ex, 0), cancel))
         return;
     if (sw == NULL) {
@@ -623,6 +654,11 @@ static void show_sweep(srv_app *app, srv_ex *ex, int cancel)
     }
     if (cancel)
         srv_sweep_cancel(sw);
+    if (mat && !cancel) {
+        srv_reply_mat_sweep(ex, sw);
+        srv_sweep_unref(sw);
+        return;
+    }
     sl_buf b = {0};
     srv_sweep_document(sw, format, &b);
     srv_sweep_unref(sw);

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "mat_reply.h"
 #include "store_glue.h"
 #include "store_routes.h"
 #include "steerlab/json.h"
@@ -216,14 +217,17 @@ void srv_store_get_sweeps(srv_app *app, srv_ex *ex) { get_listing(app, ex, 1); }
 
 /* ---- histories ---- */
 
-enum { FMT_JSON, FMT_NDJSON, FMT_CSV };
+enum { FMT_JSON, FMT_NDJSON, FMT_CSV, FMT_MAT };
 
 static int format_of(srv_ex *ex)
 {
     const char *f = srv_ex_query(ex, "format");
     const char *accept = srv_ex_header(ex, "Accept");
     if (f != NULL)
-        return strcmp(f, "csv") == 0 ? FMT_CSV : strcmp(f, "ndjson") == 0 ? FMT_NDJSON : FMT_JSON;
+        return strcmp(f, "csv") == 0      ? FMT_CSV
+               : strcmp(f, "ndjson") == 0 ? FMT_NDJSON
+               : strcmp(f, "mat") == 0    ? FMT_MAT
+                                          : FMT_JSON;
     if (accept != NULL && strstr(accept, "text/csv"))
         return FMT_CSV;
     if (accept != NULL && strstr(accept, "application/x-ndjson"))
@@ -345,6 +349,16 @@ void srv_store_get_series(srv_app *app, srv_ex *ex)
         return;
     }
     int fmt = format_of(ex);
+    if (fmt == FMT_MAT) {
+        sl_store_run *r = NULL;
+        if (sl_store_run_get(db, id, &r, &err) != 0)
+            srv_ex_reply_error(ex, &err);
+        else
+            srv_reply_mat_stored(ex, r, s);
+        sl_store_run_free(r);
+        sl_store_series_free(s);
+        return;
+    }
     char idtext[32];
     snprintf(idtext, sizeof idtext, "r-%lld", (long long)id);
     sl_buf b = {0};

@@ -1,13 +1,12 @@
 pkg_check_modules(CURL REQUIRED IMPORTED_TARGET libcurl)
-pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 file(GLOB SL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 # cmd_run_dds.c (`steerlab run --dds`) only with DDS: added below.
 list(REMOVE_ITEM SL_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cmd_run_dds.c)
 add_executable(steerlab_cli ${SL_CLI_SOURCES})
 set_target_properties(steerlab_cli PROPERTIES OUTPUT_NAME steerlab)
-# cJSON here only to read a daemon's error document in --server mode; matio for --mat.
+# cJSON here only to read a daemon's error document in --server mode; steerlab_mat for --mat.
 target_link_libraries(steerlab_cli PRIVATE steerlab PkgConfig::CURL PkgConfig::CJSON
-                                           PkgConfig::MATIO)
+                                           steerlab_mat)
 
 # sl_version.h (SL_VERSION, SL_GIT_REVISION) for --version, refreshed at every build.
 add_custom_target(steerlab_version

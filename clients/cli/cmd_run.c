@@ -3,7 +3,8 @@
  * Parameters come from the model's defaults, then --params FILE.json (a run request document
  * {"model":..,"params":{..},"output":{..}}), then each --set NAME=VALUE in order. The result is
  * a readable table, or with --json the result document. --csv streams every frame to a file as
- * it is computed; --series adds the whole series to the output. */
+ * it is computed; --series adds the whole series to the output. With --server URL the run goes
+ * to a daemon and comes back as the same table, CSV, MAT file or document. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,13 +12,14 @@
 #include "cli.h"
 #include "cli_dds.h" /* DDS hook */
 #include "http_client.h"
-#include "mat_out.h" /* --mat */
+#include "mat_file.h" /* --mat */
 #include "steerlab/json.h"
 #include "steerlab/pace.h"
 #include "steerlab/params.h"
 #include "steerlab/registry.h"
 #include "steerlab/request.h"
 #include "steerlab/result.h"
+#include "steerlab/result_doc.h" /* --server */
 #include "steerlab/run.h"
 
 /* Replaces the request's channel subset with "a,b,c". */
@@ -97,18 +99,75 @@ static void print_table(const sl_model *m, const double *metrics, const sl_run_o
     }
 }
 
+/* --csv after a remote run: the document's series, written like a local run's frames. */
+static int write_csv(const char *path, const sl_model *m, const sl_run_options *opt,
+                     const sl_series *series, sl_error *err)
+{
+    FILE *f = fopen(path, "w");
+    if (f == NULL)
+        return sl_error_set(err, SL_EIO, "", "cannot write %s", path);
+    sl_buf line = {0};
+    sl_csv_header(&line, m, opt);
+    int rc = line.failed || fwrite(line.data, 1, line.len, f) != line.len;
+    for (size_t k = 0; k < series->len && rc == 0; k++) {
+        sl_buf_reset(&line);
+        sl_csv_frame(&line, series->t[k], series->values + k * series->nch, series->nch);
+        rc = line.failed || fwrite(line.data, 1, line.len, f) != line.len;
+    }
+    sl_buf_free(&line);
+    if (fclose(f) != 0)
+        rc = 1;
+    return rc ? sl_error_set(err, SL_EIO, "", "error writing %s", path) : 0;
+}
+
+/* What a run prints and writes, the same for a local run and a remote one. */
+typedef struct run_outputs {
+    int json, want_series;
+    const char *csv_path, *mat_path;
+} run_outputs;
+
 /* --server: the same request (validated locally first, so bad input exits 2 without a round
- * trip) as its canonical document, sent to POST /v1/runs; the daemon's result document is
- * printed as it comes. Tolerances, limits and pacing are sent only when set, so the daemon's
- * own defaults and caps apply. */
-static int run_remote(const char *server, const sl_request *req)
+ * trip) as its canonical document, sent to POST /v1/runs. With --json alone the daemon's
+ * result document is printed as it comes; otherwise it is read back (sl_result_doc_read) and
+ * printed as a table, and written to --csv / --mat, by the code a local run uses. Tolerances,
+ * limits and pacing are sent only when set, so the daemon's own defaults and caps apply. */
+static int run_remote(const char *server, sl_request *req, const run_outputs *out)
 {
     sl_buf body = {0}, response = {0};
+    if (out->csv_path || out->mat_path)
+        req->series = 1;
     sl_request_json(&body, req);
     long status = 0;
     int rc = body.failed ? 1 : cli_http("POST", server, "/v1/runs", body.data, &response, &status);
-    if (rc == 0)
+    int plain = out->json && !out->csv_path && !out->mat_path;
+    if (rc == 0 && (plain || status < 200 || status >= 300)) {
         rc = cli_http_finish(&response, status);
+        goto done;
+    }
+    if (rc != 0)
+        goto done;
+    sl_result_doc *doc = malloc(sizeof *doc);
+    sl_error err = {0};
+    if (doc == NULL || sl_result_doc_read(response.data, response.len, doc, &err) != 0) {
+        fprintf(stderr, "steerlab: %s\n", doc ? err.message : "out of memory");
+        free(doc);
+        rc = 1;
+        goto done;
+    }
+    const sl_series *series = doc->has_series ? &doc->series : NULL;
+    if (out->csv_path && series && write_csv(out->csv_path, doc->model, &doc->opt, series, &err))
+        rc = cli_fail(&err);
+    if (rc == 0 && out->mat_path &&
+        sl_mat_write_run(out->mat_path, doc->model, doc->params, doc->metrics, &doc->opt, series,
+                         &err) != 0)
+        rc = cli_fail(&err);
+    if (rc == 0 && out->json)
+        rc = cli_write_stdout(response.data, response.len);
+    else if (rc == 0)
+        print_table(doc->model, doc->metrics, &doc->opt, out->want_series ? series : NULL);
+    sl_result_doc_free(doc);
+    free(doc);
+done:
     sl_buf_free(&body);
     sl_buf_free(&response);
     return rc;
@@ -129,7 +188,7 @@ int cli_run(int argc, char **argv)
     int json = 0, want_series = 0, rc = 0;
     int dds = 0;      /* DDS hook: --dds (cmd_run_dds.c) */
     const char *csv_path = NULL;
-    const char *mat_path = NULL; /* --mat FILE (mat_out.c) */
+    const char *mat_path = NULL; /* --mat FILE (lib/mat/mat_file.c) */
     const char *server = NULL;
     sl_request_begin(req, NULL, m, &err);
 
@@ -203,8 +262,8 @@ int cli_run(int argc, char **argv)
             i++;
     }
 
-    if (mat_path && (dds || server)) {
-        rc = cli_usage("--mat is not available with --server or --dds");
+    if (mat_path && dds) {
+        rc = cli_usage("--mat is not available with --dds");
         goto done;
     }
     req->series = want_series;
@@ -221,12 +280,9 @@ int cli_run(int argc, char **argv)
         goto done;
     }
     if (server) {
-        if (csv_path) {
-            rc = cli_usage("--csv is not available with --server (stream NDJSON from the "
-                           "daemon instead)");
-            goto done;
-        }
-        rc = run_remote(server, req);
+        run_outputs out = {.json = json, .want_series = want_series, .csv_path = csv_path,
+                           .mat_path = mat_path};
+        rc = run_remote(server, req, &out);
         goto done;
     }
 
@@ -263,7 +319,7 @@ int cli_run(int argc, char **argv)
         sl_series_free(&series);
         goto done;
     }
-    if (mat_path && cli_mat_write_run(mat_path, m, req->params, metrics, &req->opt, &series,
+    if (mat_path && sl_mat_write_run(mat_path, m, req->params, metrics, &req->opt, &series,
                                       &err) != 0) {
         rc = cli_fail(&err);
         sl_series_free(&series);

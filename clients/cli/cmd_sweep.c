@@ -11,7 +11,7 @@
  *
  * Progress: when stderr is a terminal, a bar with the ETA redrawn in place (off with --quiet);
  * --progress prints a line every half second instead, terminal or not (logs, CI). --mat FILE
- * writes the cases as a MAT file too (mat_out.c). */
+ * writes the cases as a MAT file too (lib/mat/mat_file.c). */
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -20,7 +20,7 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "mat_out.h"
+#include "mat_file.h"
 #include "steerlab/sweep.h"
 
 /* The readable form: one summary line, the failed cases, the analyses per metric. */
@@ -206,7 +206,7 @@ int cli_sweep(int argc, char **argv)
     }
     sigaction(SIGINT, &old_int, NULL);
     sigaction(SIGTERM, &old_term, NULL);
-    if (mat_path && cli_mat_write_sweep(mat_path, sw, &err) != 0) {
+    if (mat_path && sl_mat_write_sweep(mat_path, sw, &err) != 0) {
         rc = cli_fail(&err);
         goto done;
     }

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # layers.sh — the include graph against DESIGN.md's layer order. Layers only look down:
-#   server/, clients/  →  lib/store  →  lib/run  →  lib/doe  →  lib/models  →  lib/parts  →  lib/core
+#   server/, clients/  →  lib/mat  →  lib/store  →  lib/run  →  lib/doe  →  lib/models  →  lib/parts  →  lib/core
 # A lib file (source or private header, or a public header by the folder that implements it)
 # may include only headers of its own layer or a lower one. Also: no lib file includes a
 # network or DDS library, cJSON is reached only by lib's JSON files, and clients/cli does not
@@ -9,14 +9,14 @@ set -u
 SRC=${SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
 cd "$SRC" || exit 1
 
-declare -A rank=([core]=0 [parts]=1 [models]=2 [doe]=3 [run]=4 [store]=5 [unknown]=9)
+declare -A rank=([core]=0 [parts]=1 [models]=2 [doe]=3 [run]=4 [store]=5 [mat]=6 [unknown]=9)
 
 # Public header → the layer that implements it (lib/<layer>/*.c defines its functions).
 declare -A public=(
   [model.h]=core [params.h]=core [error.h]=core [buf.h]=core [json.h]=core [result.h]=core
   [ode.h]=core [linalg.h]=core [spectrum.h]=core [calibrate.h]=core [run.h]=core
   [registry.h]=models [doe.h]=doe [sensitivity.h]=doe
-  [pool.h]=run [sweep.h]=run [request.h]=run [pace.h]=run [store.h]=store)
+  [pool.h]=run [sweep.h]=run [request.h]=run [pace.h]=run [result_doc.h]=run [store.h]=store)
 
 fails=0
 fail() { echo "FAIL - $*"; fails=$((fails + 1)); }
@@ -65,7 +65,7 @@ done < <(git ls-files 'lib/*.c' 'lib/*.h' 2>/dev/null; git ls-files --others --e
 bad=$(grep -lE '#[[:space:]]*include[[:space:]]*<(microhttpd\.h|dds/|curl/)' $(git ls-files 'lib/*.c' 'lib/*.h'))
 for f in $bad; do fail "$f includes a network or DDS library (lib has no sockets)"; done
 for f in $(grep -lE '#[[:space:]]*include[[:space:]]*<cjson/' $(git ls-files 'lib/*.c' 'lib/*.h')); do
-  case $f in lib/core/json.c|lib/core/json_util.h|lib/run/request.c|lib/run/request_json.h|lib/run/sweep_spec.c) ;;
+  case $f in lib/core/json.c|lib/core/json_util.h|lib/run/request.c|lib/run/request_json.h|lib/run/sweep_spec.c|lib/run/result_doc.c) ;;
     *) fail "$f includes cJSON (only lib's JSON files may)";;
   esac
 done

@@ -1,17 +1,21 @@
-/* mat_out.c — MAT files through libmatio: the writers of mat_out.h.
+/* mat_file.c — MAT files through libmatio: the writers of mat_file.h.
  *
  * Why v5 and not v7.3: v7.3 is HDF5, which scipy.io.loadmat cannot read; v5 with zlib is read
  * by every MATLAB since 7 and by Octave and scipy. Columns are written as frames × 1 doubles
  * (what MATLAB users index as x(k)). Every name is checked (a MATLAB identifier of at most 63
  * characters, not used twice), so a file never silently loses or renames a variable. */
+#define _GNU_SOURCE /* memfd_create */
 #include <ctype.h>
 #include <math.h>
+#include <stdio.h>
+#include <sys/mman.h>
+#include <unistd.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <matio.h>
 
-#include "mat_out.h"
+#include "mat_file.h"
 #include "steerlab/sweep.h"
 
 #define MAT_NAME_MAX 63 /* MATLAB's namelengthmax */
@@ -228,7 +232,7 @@ static int put_choice_column(mat_out *o, const sl_param *p, const double *v, siz
     return put(o, cell, err);
 }
 
-int cli_mat_write_run(const char *path, const sl_model *m, const double *params,
+int sl_mat_write_run(const char *path, const sl_model *m, const double *params,
                       const double *metrics, const sl_run_options *opt, const sl_series *series,
                       sl_error *err)
 {
@@ -280,7 +284,7 @@ int cli_mat_write_run(const char *path, const sl_model *m, const double *params,
     return close_out(&o, rc, err);
 }
 
-int cli_mat_write_sweep(const char *path, sl_sweep *sw, sl_error *err)
+int sl_mat_write_sweep(const char *path, sl_sweep *sw, sl_error *err)
 {
     const sl_sweep_spec *sp = sl_sweep_spec_of(sw);
     const sl_model *m = sp->model;
@@ -344,4 +348,51 @@ int cli_mat_write_sweep(const char *path, sl_sweep *sw, sl_error *err)
     free(cols);
     free(params);
     return close_out(&o, rc, err);
+}
+
+/* A memory file's path that matio can open by name (Linux: /proc/self/fd/N). */
+static int memfile_open(char *path, size_t size, sl_error *err)
+{
+    int fd = memfd_create("steerlab-mat", MFD_CLOEXEC);
+    if (fd < 0)
+        return sl_error_set(err, SL_EIO, "", "cannot create a memory file for a MAT file");
+    snprintf(path, size, "/proc/self/fd/%d", fd);
+    return fd;
+}
+
+/* Appends the memory file's bytes to out and closes it. */
+static int memfile_take(int fd, sl_buf *out, int rc, sl_error *err)
+{
+    char chunk[65536];
+    off_t at = 0;
+    ssize_t n;
+    while (rc == 0 && (n = pread(fd, chunk, sizeof chunk, at)) > 0) {
+        sl_buf_append(out, chunk, (size_t)n);
+        at += n;
+    }
+    if (rc == 0 && out->failed)
+        rc = sl_error_set(err, SL_ENOMEM, "", "out of memory reading a MAT file");
+    close(fd);
+    return rc;
+}
+
+int sl_mat_doc_bytes(sl_buf *out, const sl_result_doc *doc, sl_error *err)
+{
+    char path[64];
+    int fd = memfile_open(path, sizeof path, err);
+    if (fd < 0)
+        return err->code;
+    int rc = sl_mat_write_run(path, doc->model, doc->params, doc->metrics, &doc->opt,
+                              doc->has_series ? &doc->series : NULL, err);
+    return memfile_take(fd, out, rc, err);
+}
+
+int sl_mat_sweep_bytes(sl_buf *out, sl_sweep *sw, sl_error *err)
+{
+    char path[64];
+    int fd = memfile_open(path, sizeof path, err);
+    if (fd < 0)
+        return err->code;
+    int rc = sl_mat_write_sweep(path, sw, err);
+    return memfile_take(fd, out, rc, err);
 }
