@@ -92,10 +92,11 @@ case "${1:-}" in
     ctest --test-dir build/asan --output-on-failure -j"$jobs" --timeout 600 || fail=1
     # libFuzzer on the request and sweep-spec parsers, bounded (SL_FUZZ_SECONDS per harness)
     tests/fuzz/run.sh "${SL_FUZZ_SECONDS:-60}" build/fuzz || fail=1
-    # Deployment (docs/deploy.md), after ctest and one at a time: the Kubernetes manifests
-    # offline, the Slurm array sweep on a one-node cluster, the image built and run with
-    # podman (minutes from a cold cache, so not ctest entries under its 300 s timeout).
-    for t in k8s slurm container; do
+    # Deployment (docs/deploy.md), after ctest and one at a time: the README's
+    # `deploy/local.sh run` (a Release build), the Kubernetes manifests offline, the Slurm
+    # array sweep on a one-node cluster, the image built and run with podman (minutes from a
+    # cold cache, so not ctest entries under their 300 s timeout).
+    for t in local_run k8s slurm container; do
       echo "local.sh: tests/deploy/$t.sh"
       SOURCE_DIR=$here BUILD_DIR=$here/build/asan bash "tests/deploy/$t.sh" || fail=1
     done
