@@ -8,11 +8,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "cli_dds.h" /* DDS hook */
 #include "http_client.h"
 #include "mat_file.h" /* --mat */
+#include "progress_bar.h"
 #include "steerlab/json.h"
 #include "steerlab/pace.h"
 #include "steerlab/params.h"
@@ -185,7 +187,7 @@ int cli_run(int argc, char **argv)
     if (req == NULL)
         return 1;
     sl_error err = {0};
-    int json = 0, want_series = 0, rc = 0;
+    int json = 0, want_series = 0, rc = 0, quiet = 0;
     int dds = 0;      /* DDS hook: --dds (cmd_run_dds.c) */
     const char *csv_path = NULL;
     const char *mat_path = NULL; /* --mat FILE (lib/mat/mat_file.c) */
@@ -252,6 +254,8 @@ int cli_run(int argc, char **argv)
             dds = 1;
         } else if (strcmp(a, "--json") == 0) {
             json = 1;
+        } else if (strcmp(a, "--quiet") == 0) {
+            quiet = 1;
         } else if (strcmp(a, "--series") == 0) {
             want_series = 1;
         } else if (strcmp(a, "--params") != 0) {
@@ -305,12 +309,22 @@ int cli_run(int argc, char **argv)
         .b = want_series || mat_path ? sl_series_sink(&series) : (sl_sink){0},
     };
     sl_sink sink = {.frame = tee_frame, .ctx = &tee};
+    cli_bar_sink bar; /* a progress bar on a terminal, drawn as frames are delivered */
+    int show_bar = !quiet && isatty(STDERR_FILENO);
+    if (show_bar) { /* progress = the time of the frame delivered against the last frame's */
+        double d = req->opt.duration_s > 0 ? req->opt.duration_s : m->default_duration_s;
+        double r = req->opt.sample_rate_hz > 0 ? req->opt.sample_rate_hz
+                                                : m->default_sample_rate_hz;
+        sink = cli_bar_sink_wrap(&bar, sink, sl_frame_time(sl_frame_count(d, r) - 1, r));
+    }
+    sl_sink inner = sink;
     sl_pacer pacer; /* --pace R: frames at R x wall-clock rate, as over HTTP and DDS */
     if (req->pace > 0)
-        sink = sl_pacer_sink(&pacer, &(sl_sink){.frame = tee_frame, .ctx = &tee}, req->pace,
-                             req->opt.max_wall_s, NULL);
+        sink = sl_pacer_sink(&pacer, &inner, req->pace, req->opt.max_wall_s, NULL);
     double metrics[SL_MAX_METRICS];
     int run_rc = sl_run(m, req->params, &req->opt, &sink, metrics, &err);
+    if (show_bar)
+        cli_bar_sink_end(&bar);
     if (csv.f && fclose(csv.f) != 0 && run_rc == 0)
         run_rc = sl_error_set(&err, SL_EIO, "", "error writing %s", csv_path);
     sl_buf_free(&csv.line);

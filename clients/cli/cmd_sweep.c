@@ -21,6 +21,7 @@
 
 #include "cli.h"
 #include "mat_file.h"
+#include "progress_bar.h"
 #include "steerlab/sweep.h"
 
 /* The readable form: one summary line, the failed cases, the analyses per metric. */
@@ -90,25 +91,15 @@ int cli_sweep_format_option(const char *arg, int *format)
     return 1;
 }
 
-/* One redraw of the terminal progress bar: "[####......]  12/40  30 %  1.2 s  eta 3.4 s". */
+/* One redraw of the terminal progress bar: "[####......] 12/40  30 %  1.2 s  eta 3.4 s". */
 static void draw_bar(const sl_sweep_progress *p)
 {
-    enum { WIDTH = 30 };
     size_t finished = p->done + p->failed + p->canceled;
-    size_t fill = p->total ? finished * WIDTH / p->total : WIDTH;
-    char bar[WIDTH + 1];
-    for (size_t i = 0; i < WIDTH; i++)
-        bar[i] = i < fill ? '#' : '.';
-    bar[WIDTH] = '\0';
-    fprintf(stderr, "\r[%s] %zu/%zu %3.0f %%  %.1f s", bar, finished, p->total,
-            p->total ? 100.0 * (double)finished / (double)p->total : 100.0, p->elapsed_s);
-    if (p->failed)
-        fprintf(stderr, "  %zu failed", p->failed);
-    if (isnan(p->eta_s))
-        fputs("  eta ?\033[K", stderr);
-    else
-        fprintf(stderr, "  eta %.1f s\033[K", p->eta_s);
-    fflush(stderr);
+    char count[64], failed[32];
+    snprintf(count, sizeof count, "%zu/%zu", finished, p->total);
+    snprintf(failed, sizeof failed, "%zu failed", p->failed);
+    cli_bar_draw(p->total ? (double)finished / (double)p->total : 1.0, count, p->elapsed_s,
+                 p->eta_s, p->failed ? failed : NULL);
 }
 
 static volatile sig_atomic_t interrupted;

@@ -25,7 +25,7 @@ static const struct {
     {"run", "run a model in-process and print its result",
      "usage: steerlab run MODEL [--set NAME=VALUE]... [--params FILE.json] [--json]\n"
      "                  [--series] [--csv FILE] [--mat FILE] [--duration S] [--rate HZ]\n"
-     "                  [--channels a,b,...] [--pace R] [--server URL | --dds]\n"
+     "                  [--channels a,b,...] [--pace R] [--quiet] [--server URL | --dds]\n"
      "Run MODEL once, in this process (no daemon needed), and print its metrics.\n"
      "  --set NAME=VALUE    set a parameter (repeatable; applied after --params)\n"
      "  --params FILE.json  a run request {\"model\":..,\"params\":{..},\"output\":{..}}\n"
@@ -42,6 +42,7 @@ static const struct {
      "  --dds               run it on a steerlabd over DDS\n"
      "  --pace R            a paced run: frames at R x wall-clock rate (here, over HTTP and\n"
      "                      over DDS alike)\n"
+     "  --quiet             no progress bar (shown on a terminal for a run of over 0.1 s)\n"
      "Exit status: 0 success, 2 bad input (message on stderr), 1 model failure.\n"},
     {"sweep", "run a sweep spec in-process on N workers",
      "usage: steerlab sweep SPEC.json [--workers N] [--shard K/N]\n"

@@ -79,5 +79,16 @@ grep -q '\[#' "$tmp/quiet" && fail "--quiet still draws the progress bar"
 "$STEERLAB" sweep "$tmp/spec.json" --workers 1 --csv >/dev/null 2>"$tmp/notty"
 [ -s "$tmp/notty" ] && { fail "progress output when stderr is not a terminal:"; head -c 300 "$tmp/notty"; }
 
+# A run's bar: a paced run (3 simulated seconds at 10x real time: at least 0.3 s whatever the
+# build's speed) on a pseudo-terminal draws it and ends at 100 %; --quiet and a pipe get none.
+script -qec "'$STEERLAB' run stability --duration 3 --rate 50 --pace 10 >/dev/null" /dev/null >"$tmp/rtty" 2>&1 ||
+  fail "paced run on a terminal exited $?"
+grep -q '\[##############################\] t 3/3 s 100 %' "$tmp/rtty" || { fail "no finished run progress bar:"; tail -c 300 "$tmp/rtty"; echo; }
+grep -q 'eta' "$tmp/rtty" || fail "run progress bar without eta"
+script -qec "'$STEERLAB' run stability --duration 3 --rate 50 --pace 10 --quiet >/dev/null" /dev/null >"$tmp/rquiet" 2>&1
+grep -q '\[#' "$tmp/rquiet" && fail "run --quiet still draws the progress bar"
+"$STEERLAB" run stability --duration 3 --rate 50 --pace 10 >/dev/null 2>"$tmp/rnotty"
+[ -s "$tmp/rnotty" ] && { fail "run progress output when stderr is not a terminal:"; head -c 300 "$tmp/rnotty"; }
+
 [ "$failures" -eq 0 ] && echo "cli_polish: all checks passed" || echo "cli_polish: $failures failure(s)"
 [ "$failures" -eq 0 ]
