@@ -4,6 +4,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include <cjson/cJSON.h>
+
 #include "cli.h"
 #include "http_client.h"
 #include "steerlab/json.h"
@@ -30,6 +32,33 @@ static int remote_get(const char *server, const char *path)
     return rc;
 }
 
+/* `steerlab models --server URL` without --json: the daemon's list printed as the local one. */
+static int remote_models_table(const char *server)
+{
+    sl_buf response = {0};
+    long status = 0;
+    int rc = cli_http("GET", server, "/v1/models", NULL, &response, &status);
+    if (rc == 0 && (status < 200 || status >= 300))
+        rc = cli_http_finish(&response, status);
+    else if (rc == 0) {
+        cJSON *doc = cJSON_ParseWithLength(response.data ? response.data : "", response.len);
+        const cJSON *list = cJSON_GetObjectItemCaseSensitive(doc, "models");
+        if (!cJSON_IsArray(list)) {
+            fprintf(stderr, "steerlab: %s answered no model list\n", server);
+            rc = 1;
+        }
+        for (const cJSON *m = list ? list->child : NULL; rc == 0 && m; m = m->next) {
+            const cJSON *name = cJSON_GetObjectItemCaseSensitive(m, "name");
+            const cJSON *title = cJSON_GetObjectItemCaseSensitive(m, "title");
+            if (cJSON_IsString(name) && cJSON_IsString(title))
+                printf("%-14s %s\n", name->valuestring, title->valuestring);
+        }
+        cJSON_Delete(doc);
+    }
+    sl_buf_free(&response);
+    return rc;
+}
+
 int cli_models(int argc, char **argv)
 {
     int json = 0;
@@ -43,7 +72,7 @@ int cli_models(int argc, char **argv)
             return cli_usage("models: unknown option '%s'", argv[i]);
     }
     if (server)
-        return remote_get(server, "/v1/models");
+        return json ? remote_get(server, "/v1/models") : remote_models_table(server);
     if (json) {
         sl_buf b = {0};
         sl_json_models(&b);
