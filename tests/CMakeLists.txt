@@ -21,14 +21,22 @@ file(GLOB SL_SCRIPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh
                                             ${CMAKE_CURRENT_SOURCE_DIR}/install/*.sh
                                             ${CMAKE_CURRENT_SOURCE_DIR}/python/*.sh
                                             ${CMAKE_CURRENT_SOURCE_DIR}/openapi/*.sh
+                                            ${CMAKE_CURRENT_SOURCE_DIR}/fmu/*.sh
                                             ${CMAKE_CURRENT_SOURCE_DIR}/static/*.sh)
+# The FMU importer (tests/fmu/importer.c): `steerlab fmu`'s output as a foreign FMI 3.0 tool
+# loads it (libxml2 for modelDescription.xml, dlopen for the binary).
+pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
+add_executable(steerlab_fmu_importer fmu/importer.c)
+target_include_directories(steerlab_fmu_importer PRIVATE ${PROJECT_SOURCE_DIR}/clients/fmu)
+target_link_libraries(steerlab_fmu_importer PRIVATE PkgConfig::LIBXML2 ${CMAKE_DL_LIBS})
+
 foreach(script ${SL_SCRIPT_TESTS})
   get_filename_component(name ${script} NAME_WE)
   get_filename_component(dir ${script} DIRECTORY)
   get_filename_component(kind ${dir} NAME)
   add_test(NAME ${kind}.${name} COMMAND bash ${script})
   set_tests_properties(${kind}.${name} PROPERTIES TIMEOUT 300
-    ENVIRONMENT "STEERLABD_NO_STORE=1;STEERLAB=$<TARGET_FILE:steerlab_cli>;BUILD_DIR=${PROJECT_BINARY_DIR};SOURCE_DIR=${PROJECT_SOURCE_DIR};SL_SANITIZE=$<IF:$<BOOL:${SL_SANITIZE}>,ON,OFF>;$<$<TARGET_EXISTS:steerlabd>:STEERLABD=$<TARGET_FILE:steerlabd>>")
+    ENVIRONMENT "STEERLABD_NO_STORE=1;STEERLAB=$<TARGET_FILE:steerlab_cli>;BUILD_DIR=${PROJECT_BINARY_DIR};SOURCE_DIR=${PROJECT_SOURCE_DIR};SL_SANITIZE=$<IF:$<BOOL:${SL_SANITIZE}>,ON,OFF>;FMU_IMPORTER=$<TARGET_FILE:steerlab_fmu_importer>;$<$<TARGET_EXISTS:steerlabd>:STEERLABD=$<TARGET_FILE:steerlabd>>")
 endforeach()
 
 add_subdirectory(openapi)

@@ -5,8 +5,14 @@ list(REMOVE_ITEM SL_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cmd_run_dds.c)
 add_executable(steerlab_cli ${SL_CLI_SOURCES})
 set_target_properties(steerlab_cli PROPERTIES OUTPUT_NAME steerlab)
 # cJSON here only to read a daemon's error document in --server mode; steerlab_mat for --mat.
+# libzip for `steerlab fmu` (cmd_fmu.c), which packs the FMU binary of clients/fmu.
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 target_link_libraries(steerlab_cli PRIVATE steerlab PkgConfig::CURL PkgConfig::CJSON
-                                           steerlab_mat)
+                                           steerlab_mat PkgConfig::LIBZIP)
+add_dependencies(steerlab_cli steerlab_fmu)
+target_compile_definitions(steerlab_cli PRIVATE
+  SL_FMU_BINARY_BUILD="$<TARGET_FILE:steerlab_fmu>"
+  SL_FMU_BINARY_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/steerlab/steerlab_fmu.so")
 
 # sl_version.h (SL_VERSION, SL_GIT_REVISION) for --version, refreshed at every build.
 add_custom_target(steerlab_version

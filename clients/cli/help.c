@@ -63,6 +63,13 @@ static const struct {
      "usage: steerlab merge SHARD.json... [--json|--csv|--analyses-csv|--table]\n"
      "Join the --json outputs of `steerlab sweep --shard K/N` into one sweep and print it\n"
      "as a summary (--table, default), result document, case table or analyses table.\n"},
+    {"fmu", "the model as an FMI 3.0 co-simulation FMU",
+     "usage: steerlab fmu MODEL -o FILE.fmu [--binary PATH]\n"
+     "Write MODEL as an FMI 3.0 co-simulation FMU: modelDescription.xml from its tables\n"
+     "(parameters, channels as outputs, units) and the FMU binary for x86_64-linux.\n"
+     "  -o FILE.fmu    the FMU to write\n"
+     "  --binary PATH  the FMU binary (default: $STEERLAB_FMU_BINARY, the build's, the\n"
+     "                 installed <libdir>/steerlab/steerlab_fmu.so)\n"},
     {"help", "help on a command",
      "usage: steerlab help [COMMAND]   (also: steerlab COMMAND --help)\n"
      "Without COMMAND, the list of commands; steerlab --version prints the version.\n"},

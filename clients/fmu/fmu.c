@@ -1,0 +1,451 @@
+/* fmu.c — every SteerLab model as an FMI 3.0 co-simulation FMU (one binary, renamed per model
+ * by `steerlab fmu`; the instantiation token names the model, steerlab/fmi.h).
+ *
+ * Why a thread: a model's run() is one loop that integrates and hands frames to a sink; it
+ * cannot return between frames. The FMU runs it on its own thread from
+ * fmi3ExitInitializationMode, and the sink waits after each frame until fmi3DoStep asks for
+ * the next ones (lock-step: the model never runs ahead of the master). The frames are the
+ * model's own frame clock at `frame_rate_hz` (value reference 1000, default 1000 Hz), so a
+ * communication step must be a whole number of frames; the outputs at the communication
+ * points are then exactly the frames `steerlab run --rate <frame_rate_hz>` gives. The run
+ * lasts from startTime to stopTime (the default experiment's when the master gives none).
+ * Parameters are fixed: set in Instantiated or Initialization Mode. */
+#include <math.h>
+#include <pthread.h>
+#include <stdarg.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmi3.h"
+#include "steerlab/fmi.h"
+#include "steerlab/params.h"
+#include "steerlab/registry.h"
+#include "steerlab/run.h"
+
+#define VR_FRAME_RATE 1000u
+
+typedef enum { ST_INSTANTIATED, ST_INIT, ST_STEP, ST_TERMINATED, ST_FAILED } fmu_state;
+
+typedef struct fmu {
+    const sl_model *m;      /* constant */
+    char name[128];         /* instance name, constant */
+    fmi3LogMessageCallback log; /* constant */
+    fmi3InstanceEnvironment env; /* constant */
+    fmu_state state;        /* the master's thread only */
+    double params[SL_MAX_PARAMS];
+    double frame_rate_hz;
+    double start_s, stop_s, tolerance;
+    int tolerance_defined;
+    long current;           /* the frame the master is at */
+    pthread_t thread;
+    int started;
+    pthread_mutex_t mu;
+    pthread_cond_t cv;
+    long allowed;           /* mu: the last frame the model may deliver before it waits */
+    long delivered;         /* mu: the index of the latest frame delivered, -1 before any */
+    double values[SL_MAX_CHANNELS]; /* mu: that frame's channels */
+    int done;               /* mu: the run has returned */
+    int run_rc;             /* mu: its status */
+    sl_error err;           /* mu: its error */
+    atomic_int cancel;
+} fmu;
+
+static void logf_(fmu *f, fmi3Status st, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static void logf_(fmu *f, fmi3Status st, const char *fmt, ...)
+{
+    if (f == NULL || f->log == NULL)
+        return;
+    char msg[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    f->log(f->env, st, st == fmi3OK ? "logEvents" : "logStatusError", msg);
+}
+
+/* The model's sink: publish frame n, then wait until the master allows frame n + 1. */
+static int lockstep_frame(void *ctx, double t, const double *values, size_t n)
+{
+    (void)t;
+    fmu *f = ctx;
+    pthread_mutex_lock(&f->mu);
+    memcpy(f->values, values, n * sizeof *values);
+    f->delivered++;
+    pthread_cond_broadcast(&f->cv);
+    while (f->allowed < f->delivered + 1 && !atomic_load(&f->cancel))
+        pthread_cond_wait(&f->cv, &f->mu);
+    int stop = atomic_load(&f->cancel);
+    pthread_mutex_unlock(&f->mu);
+    return stop;
+}
+
+static void *run_main(void *arg)
+{
+    fmu *f = arg;
+    sl_run_options opt;
+    sl_run_options_init(&opt, f->m);
+    opt.duration_s = f->stop_s - f->start_s;
+    opt.sample_rate_hz = f->frame_rate_hz;
+    opt.cancel = &f->cancel;
+    if (f->tolerance_defined)
+        opt.rtol = f->tolerance;
+    sl_sink sink = {.frame = lockstep_frame, .ctx = f};
+    double metrics[SL_MAX_METRICS];
+    sl_error err;
+    sl_error_clear(&err);
+    int rc = sl_run(f->m, f->params, &opt, &sink, metrics, &err);
+    pthread_mutex_lock(&f->mu);
+    f->done = 1;
+    f->run_rc = rc;
+    f->err = err;
+    pthread_cond_broadcast(&f->cv);
+    pthread_mutex_unlock(&f->mu);
+    return NULL;
+}
+
+/* Waits until frame k is delivered or the run ended; 0 when frame k is there. */
+static int wait_frame(fmu *f, long k)
+{
+    pthread_mutex_lock(&f->mu);
+    if (f->allowed < k)
+        f->allowed = k;
+    pthread_cond_broadcast(&f->cv);
+    while (f->delivered < k && !f->done)
+        pthread_cond_wait(&f->cv, &f->mu);
+    int ok = f->delivered >= k;
+    pthread_mutex_unlock(&f->mu);
+    return ok ? 0 : -1;
+}
+
+static void stop_run(fmu *f)
+{
+    if (!f->started)
+        return;
+    pthread_mutex_lock(&f->mu);
+    atomic_store(&f->cancel, 1);
+    pthread_cond_broadcast(&f->cv);
+    pthread_mutex_unlock(&f->mu);
+    pthread_join(f->thread, NULL);
+    f->started = 0;
+}
+
+/* ---- common functions ---- */
+
+SL_FMI3_EXPORT const char *fmi3GetVersion(void) { return "3.0"; }
+
+SL_FMI3_EXPORT fmi3Status fmi3SetDebugLogging(fmi3Instance instance, fmi3Boolean loggingOn,
+                                              size_t nCategories, const fmi3String categories[])
+{
+    (void)instance, (void)loggingOn, (void)nCategories, (void)categories;
+    return fmi3OK; /* errors are always logged; there is nothing else to log */
+}
+
+/* The model named by the token "{steerlab:<model>:<hash>}", if the hash matches its tables. */
+static const sl_model *model_of_token(fmi3String token)
+{
+    if (token == NULL || strncmp(token, "{steerlab:", 10) != 0)
+        return NULL;
+    char name[64];
+    const char *end = strchr(token + 10, ':');
+    if (end == NULL || (size_t)(end - token - 10) >= sizeof name)
+        return NULL;
+    memcpy(name, token + 10, (size_t)(end - token - 10));
+    name[end - token - 10] = '\0';
+    const sl_model *m = sl_model_find(name);
+    char mine[128];
+    if (m == NULL)
+        return NULL;
+    sl_fmi_instantiation_token(mine, sizeof mine, m);
+    return strcmp(mine, token) == 0 ? m : NULL;
+}
+
+SL_FMI3_EXPORT fmi3Instance fmi3InstantiateCoSimulation(
+    fmi3String instanceName, fmi3String instantiationToken, fmi3String resourcePath,
+    fmi3Boolean visible, fmi3Boolean loggingOn, fmi3Boolean eventModeUsed,
+    fmi3Boolean earlyReturnAllowed, const fmi3ValueReference requiredIntermediateVariables[],
+    size_t nRequiredIntermediateVariables, fmi3InstanceEnvironment instanceEnvironment,
+    fmi3LogMessageCallback logMessage, fmi3IntermediateUpdateCallback intermediateUpdate)
+{
+    (void)resourcePath, (void)visible, (void)loggingOn, (void)earlyReturnAllowed;
+    (void)requiredIntermediateVariables, (void)nRequiredIntermediateVariables;
+    (void)intermediateUpdate;
+    fmu probe = {.log = logMessage, .env = instanceEnvironment};
+    const sl_model *m = model_of_token(instantiationToken);
+    if (m == NULL) {
+        logf_(&probe, fmi3Error, "instantiation token %s is not one this binary's models have "
+              "(the FMU was built for other tables)", instantiationToken ? instantiationToken : "");
+        return NULL;
+    }
+    if (eventModeUsed) {
+        logf_(&probe, fmi3Error, "event mode is not supported (hasEventMode=\"false\")");
+        return NULL;
+    }
+    fmu *f = calloc(1, sizeof *f);
+    if (f == NULL)
+        return NULL;
+    f->m = m;
+    snprintf(f->name, sizeof f->name, "%s", instanceName ? instanceName : "");
+    f->log = logMessage;
+    f->env = instanceEnvironment;
+    sl_params_defaults(m, f->params);
+    f->frame_rate_hz = 1000;
+    f->delivered = -1;
+    pthread_mutex_init(&f->mu, NULL);
+    pthread_cond_init(&f->cv, NULL);
+    return f;
+}
+
+SL_FMI3_EXPORT void fmi3FreeInstance(fmi3Instance instance)
+{
+    fmu *f = instance;
+    if (f == NULL)
+        return;
+    stop_run(f);
+    pthread_mutex_destroy(&f->mu);
+    pthread_cond_destroy(&f->cv);
+    free(f);
+}
+
+SL_FMI3_EXPORT fmi3Status fmi3EnterInitializationMode(fmi3Instance instance,
+                                                      fmi3Boolean toleranceDefined,
+                                                      fmi3Float64 tolerance,
+                                                      fmi3Float64 startTime,
+                                                      fmi3Boolean stopTimeDefined,
+                                                      fmi3Float64 stopTime)
+{
+    fmu *f = instance;
+    if (f == NULL || f->state != ST_INSTANTIATED)
+        return fmi3Error;
+    f->start_s = startTime;
+    f->stop_s = stopTimeDefined ? stopTime : startTime + f->m->default_duration_s;
+    f->tolerance_defined = toleranceDefined;
+    f->tolerance = tolerance;
+    if (!(f->stop_s > f->start_s) || !isfinite(f->stop_s)) {
+        logf_(f, fmi3Error, "stopTime %g must be after startTime %g", f->stop_s, f->start_s);
+        return fmi3Error;
+    }
+    f->state = ST_INIT;
+    return fmi3OK;
+}
+
+SL_FMI3_EXPORT fmi3Status fmi3ExitInitializationMode(fmi3Instance instance)
+{
+    fmu *f = instance;
+    if (f == NULL || f->state != ST_INIT)
+        return fmi3Error;
+    sl_error err;
+    sl_error_clear(&err);
+    if (sl_params_validate(f->m, f->params, &err) != 0) {
+        logf_(f, fmi3Error, "%s", err.message);
+        f->state = ST_FAILED;
+        return fmi3Error;
+    }
+    if (pthread_create(&f->thread, NULL, run_main, f) != 0) {
+        logf_(f, fmi3Error, "cannot start the model's thread");
+        f->state = ST_FAILED;
+        return fmi3Error;
+    }
+    f->started = 1;
+    f->current = 0;
+    if (wait_frame(f, 0) != 0) { /* the outputs at startTime (InitialUnknowns) */
+        logf_(f, fmi3Error, "%s: %s", f->m->name, f->err.message);
+        f->state = ST_FAILED;
+        return fmi3Error;
+    }
+    f->state = ST_STEP;
+    return fmi3OK;
+}
+
+SL_FMI3_EXPORT fmi3Status fmi3Terminate(fmi3Instance instance)
+{
+    fmu *f = instance;
+    if (f == NULL)
+        return fmi3Error;
+    stop_run(f);
+    f->state = ST_TERMINATED;
+    return fmi3OK;
+}
+
+SL_FMI3_EXPORT fmi3Status fmi3Reset(fmi3Instance instance)
+{
+    fmu *f = instance;
+    if (f == NULL)
+        return fmi3Error;
+    stop_run(f);
+    sl_params_defaults(f->m, f->params);
+    f->frame_rate_hz = 1000;
+    f->delivered = -1;
+    f->allowed = 0;
+    f->done = 0;
+    atomic_store(&f->cancel, 0);
+    f->state = ST_INSTANTIATED;
+    return fmi3OK;
+}
+
+/* ---- values ---- */
+
+SL_FMI3_EXPORT fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference vr[],
+                                         size_t nvr, fmi3Float64 values[], size_t nValues)
+{
+    fmu *f = instance;
+    if (f == NULL || nvr != nValues)
+        return fmi3Error;
+    pthread_mutex_lock(&f->mu);
+    fmi3Status st = fmi3OK;
+    for (size_t i = 0; i < nvr && st == fmi3OK; i++) {
+        fmi3ValueReference r = vr[i];
+        if (r == SL_FMI_VR_TIME)
+            values[i] = f->start_s + (double)f->current / f->frame_rate_hz;
+        else if (r == VR_FRAME_RATE)
+            values[i] = f->frame_rate_hz;
+        else if (r >= SL_FMI_VR_PARAM0 && r < SL_FMI_VR_PARAM0 + f->m->nparams &&
+                 f->m->params[r - SL_FMI_VR_PARAM0].kind == SL_REAL)
+            values[i] = f->params[r - SL_FMI_VR_PARAM0];
+        else if (r >= SL_FMI_VR_CHANNEL0 && r < SL_FMI_VR_CHANNEL0 + f->m->nchannels &&
+                 f->delivered >= 0)
+            values[i] = f->values[r - SL_FMI_VR_CHANNEL0];
+        else
+            st = fmi3Error;
+    }
+    pthread_mutex_unlock(&f->mu);
+    if (st != fmi3OK)
+        logf_(f, fmi3Error, "fmi3GetFloat64: no Float64 variable with that value reference here");
+    return st;
+}
+
+/* A parameter value from the master: fixed parameters only before the run starts. */
+static fmi3Status set_param(fmu *f, fmi3ValueReference r, double v, int integer)
+{
+    if (f->state != ST_INSTANTIATED && f->state != ST_INIT) {
+        logf_(f, fmi3Error, "value reference %u: parameters are fixed once the run started", r);
+        return fmi3Error;
+    }
+    if (r == VR_FRAME_RATE && !integer) {
+        if (!(v >= SL_MIN_SAMPLE_RATE_HZ && v <= SL_MAX_SAMPLE_RATE_HZ)) {
+            logf_(f, fmi3Error, "frame_rate_hz = %g is outside [%g, %g]", v,
+                  SL_MIN_SAMPLE_RATE_HZ, SL_MAX_SAMPLE_RATE_HZ);
+            return fmi3Error;
+        }
+        f->frame_rate_hz = v;
+        return fmi3OK;
+    }
+    if (r < SL_FMI_VR_PARAM0 || r >= SL_FMI_VR_PARAM0 + f->m->nparams)
+        return fmi3Error;
+    const sl_param *p = &f->m->params[r - SL_FMI_VR_PARAM0];
+    if ((p->kind == SL_REAL) == integer) {
+        logf_(f, fmi3Error, "%s is %s: set it with fmi3Set%s", p->name,
+              p->kind == SL_REAL ? "Float64" : "Int32", p->kind == SL_REAL ? "Float64" : "Int32");
+        return fmi3Error;
+    }
+    double saved = f->params[r - SL_FMI_VR_PARAM0];
+    f->params[r - SL_FMI_VR_PARAM0] = v;
+    sl_error err;
+    sl_error_clear(&err);
+    if (sl_param_check(p, v, &err) != 0) {
+        f->params[r - SL_FMI_VR_PARAM0] = saved;
+        logf_(f, fmi3Error, "%s", err.message);
+        return fmi3Error;
+    }
+    return fmi3OK;
+}
+
+SL_FMI3_EXPORT fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference vr[],
+                                         size_t nvr, const fmi3Float64 values[], size_t nValues)
+{
+    fmu *f = instance;
+    if (f == NULL || nvr != nValues)
+        return fmi3Error;
+    for (size_t i = 0; i < nvr; i++)
+        if (set_param(f, vr[i], values[i], 0) != fmi3OK)
+            return fmi3Error;
+    return fmi3OK;
+}
+
+SL_FMI3_EXPORT fmi3Status fmi3GetInt32(fmi3Instance instance, const fmi3ValueReference vr[],
+                                       size_t nvr, fmi3Int32 values[], size_t nValues)
+{
+    fmu *f = instance;
+    if (f == NULL || nvr != nValues)
+        return fmi3Error;
+    for (size_t i = 0; i < nvr; i++) {
+        fmi3ValueReference r = vr[i];
+        if (r < SL_FMI_VR_PARAM0 || r >= SL_FMI_VR_PARAM0 + f->m->nparams ||
+            f->m->params[r - SL_FMI_VR_PARAM0].kind == SL_REAL)
+            return fmi3Error;
+        values[i] = (fmi3Int32)f->params[r - SL_FMI_VR_PARAM0];
+    }
+    return fmi3OK;
+}
+
+SL_FMI3_EXPORT fmi3Status fmi3SetInt32(fmi3Instance instance, const fmi3ValueReference vr[],
+                                       size_t nvr, const fmi3Int32 values[], size_t nValues)
+{
+    fmu *f = instance;
+    if (f == NULL || nvr != nValues)
+        return fmi3Error;
+    for (size_t i = 0; i < nvr; i++)
+        if (set_param(f, vr[i], (double)values[i], 1) != fmi3OK)
+            return fmi3Error;
+    return fmi3OK;
+}
+
+/* ---- co-simulation ---- */
+
+SL_FMI3_EXPORT fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentCommunicationPoint,
+                                     fmi3Float64 communicationStepSize,
+                                     fmi3Boolean noSetFMUStatePriorToCurrentPoint,
+                                     fmi3Boolean *eventHandlingNeeded,
+                                     fmi3Boolean *terminateSimulation, fmi3Boolean *earlyReturn,
+                                     fmi3Float64 *lastSuccessfulTime)
+{
+    (void)noSetFMUStatePriorToCurrentPoint;
+    fmu *f = instance;
+    if (f == NULL || f->state != ST_STEP)
+        return fmi3Error;
+    *eventHandlingNeeded = false;
+    *earlyReturn = false;
+    *terminateSimulation = false;
+    double rate = f->frame_rate_hz;
+    double now = f->start_s + (double)f->current / rate;
+    *lastSuccessfulTime = now;
+    double frames = communicationStepSize * rate;
+    long k = lround(frames);
+    if (k < 1 || fabs(frames - (double)k) > 1e-6 * fmax(1.0, frames)) {
+        logf_(f, fmi3Error, "communication step %g s is not a whole number of frames at "
+              "frame_rate_hz = %g", communicationStepSize, rate);
+        return fmi3Error;
+    }
+    if (fabs(currentCommunicationPoint - now) > 1e-9 * fmax(1.0, fabs(now)) + 0.5 / rate) {
+        logf_(f, fmi3Error, "currentCommunicationPoint %.17g is not the FMU's time %.17g",
+              currentCommunicationPoint, now);
+        return fmi3Error;
+    }
+    if (wait_frame(f, f->current + k) != 0) {
+        pthread_mutex_lock(&f->mu);
+        int rc = f->run_rc;
+        sl_error err = f->err;
+        long last = f->delivered;
+        pthread_mutex_unlock(&f->mu);
+        *lastSuccessfulTime = f->start_s + (double)last / rate;
+        if (rc == 0) { /* the run ended at stopTime */
+            logf_(f, fmi3Error, "the step to %g s goes past stopTime %g s",
+                  now + communicationStepSize, f->stop_s);
+            *terminateSimulation = true;
+        } else {
+            logf_(f, fmi3Error, "%s: %s", f->m->name, err.message);
+        }
+        f->state = ST_FAILED;
+        return fmi3Error;
+    }
+    f->current += k;
+    *lastSuccessfulTime = f->start_s + (double)f->current / rate;
+    return fmi3OK;
+}
+
+SL_FMI3_EXPORT fmi3Status fmi3EnterStepMode(fmi3Instance instance)
+{
+    fmu *f = instance;
+    return f && f->state == ST_STEP ? fmi3OK : fmi3Error;
+}

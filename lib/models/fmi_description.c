@@ -1,0 +1,165 @@
+/* fmi_description.c — modelDescription.xml for FMI 3.0 co-simulation, written from a model's
+ * tables (see steerlab/fmi.h for the variable numbering). Written to the FMI 3.0 standard's
+ * chapter 2.4 (fmiModelDescription, UnitDefinitions, DefaultExperiment, ModelVariables,
+ * ModelStructure) and 4.3 (the CoSimulation element); tests/fmu/fmu.sh checks the rules that
+ * can be checked offline. */
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "steerlab/fmi.h"
+
+void sl_fmi_model_identifier(char *out, size_t size, const sl_model *m)
+{
+    snprintf(out, size, "steerlab_%s", m->name);
+}
+
+static uint64_t fnv(uint64_t h, const char *s)
+{
+    for (; s && *s; s++)
+        h = (h ^ (unsigned char)*s) * 1099511628211ULL;
+    return (h ^ 0xff) * 1099511628211ULL; /* a separator, so "ab","c" differs from "a","bc" */
+}
+
+void sl_fmi_instantiation_token(char *out, size_t size, const sl_model *m)
+{
+    uint64_t h = fnv(1469598103934665603ULL, m->name);
+    char num[128];
+    for (size_t i = 0; i < m->nparams; i++) {
+        const sl_param *p = &m->params[i];
+        snprintf(num, sizeof num, "%d %.17g %.17g %.17g", (int)p->kind, p->def, p->min, p->max);
+        h = fnv(fnv(fnv(h, p->name), p->unit), num);
+    }
+    for (size_t j = 0; j < m->nchannels; j++)
+        h = fnv(fnv(h, m->channels[j].name), m->channels[j].unit);
+    snprintf(out, size, "{steerlab:%s:%016llx}", m->name, (unsigned long long)h);
+}
+
+/* An attribute value: the text with XML's five special characters escaped. */
+static void attr(sl_buf *b, const char *name, const char *text)
+{
+    sl_buf_printf(b, " %s=\"", name);
+    for (const char *c = text ? text : ""; *c; c++) {
+        switch (*c) {
+        case '&': sl_buf_puts(b, "&amp;"); break;
+        case '<': sl_buf_puts(b, "&lt;"); break;
+        case '>': sl_buf_puts(b, "&gt;"); break;
+        case '"': sl_buf_puts(b, "&quot;"); break;
+        case '\'': sl_buf_puts(b, "&apos;"); break;
+        default: sl_buf_append(b, c, 1);
+        }
+    }
+    sl_buf_puts(b, "\"");
+}
+
+static void attr_number(sl_buf *b, const char *name, double v)
+{
+    char text[40];
+    snprintf(text, sizeof text, "%.17g", v);
+    attr(b, name, text);
+}
+
+/* Whether unit u was already declared (units are few: a linear search). */
+static int seen_unit(const char **units, size_t n, const char *u)
+{
+    for (size_t i = 0; i < n; i++)
+        if (strcmp(units[i], u) == 0)
+            return 1;
+    return 0;
+}
+
+static void unit_definitions(sl_buf *b, const sl_model *m)
+{
+    const char *units[SL_MAX_PARAMS + SL_MAX_CHANNELS];
+    size_t n = 0;
+    for (size_t i = 0; i < m->nparams; i++)
+        if (m->params[i].kind == SL_REAL && m->params[i].unit[0] &&
+            !seen_unit(units, n, m->params[i].unit))
+            units[n++] = m->params[i].unit;
+    for (size_t j = 0; j < m->nchannels; j++)
+        if (m->channels[j].unit[0] && !seen_unit(units, n, m->channels[j].unit))
+            units[n++] = m->channels[j].unit;
+    sl_buf_puts(b, "  <UnitDefinitions>\n");
+    for (size_t i = 0; i < n; i++) {
+        sl_buf_puts(b, "    <Unit");
+        attr(b, "name", units[i]);
+        sl_buf_puts(b, "/>\n");
+    }
+    sl_buf_puts(b, "  </UnitDefinitions>\n");
+}
+
+static void parameter(sl_buf *b, const sl_param *p, unsigned vr)
+{
+    sl_buf_puts(b, p->kind == SL_REAL ? "    <Float64" : "    <Int32");
+    attr(b, "name", p->name);
+    sl_buf_printf(b, " valueReference=\"%u\" causality=\"parameter\" variability=\"fixed\"", vr);
+    if (p->kind == SL_CHOICE) {
+        sl_buf doc = {0};
+        sl_buf_puts(&doc, p->doc);
+        sl_buf_puts(&doc, " (options by index:");
+        size_t k = 0;
+        for (; p->choices[k]; k++)
+            sl_buf_printf(&doc, " %zu = %s", k, p->choices[k]);
+        sl_buf_puts(&doc, ")");
+        attr(b, "description", doc.failed ? p->doc : doc.data);
+        sl_buf_free(&doc);
+        sl_buf_printf(b, " min=\"0\" max=\"%zu\" start=\"%d\"", k ? k - 1 : 0, (int)p->def);
+    } else {
+        attr(b, "description", p->doc);
+        if (p->kind == SL_REAL && p->unit[0])
+            attr(b, "unit", p->unit);
+        attr_number(b, "min", p->min);
+        attr_number(b, "max", p->max);
+        attr_number(b, "start", p->def);
+    }
+    sl_buf_puts(b, "/>\n");
+}
+
+void sl_fmi_model_description(sl_buf *b, const sl_model *m, const char *version)
+{
+    char id[96], token[128];
+    sl_fmi_model_identifier(id, sizeof id, m);
+    sl_fmi_instantiation_token(token, sizeof token, m);
+    sl_buf_puts(b, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription"
+                   " fmiVersion=\"3.0\"");
+    attr(b, "modelName", m->name);
+    attr(b, "instantiationToken", token);
+    attr(b, "description", m->title);
+    attr(b, "generationTool", "SteerLab (steerlab fmu)");
+    attr(b, "version", version);
+    sl_buf_puts(b, ">\n  <CoSimulation");
+    attr(b, "modelIdentifier", id);
+    /* The model runs on its own frame clock (t_n = n h): one step size for a whole run. */
+    sl_buf_puts(b, " canHandleVariableCommunicationStepSize=\"false\""
+                   " canReturnEarlyAfterIntermediateUpdate=\"false\" hasEventMode=\"false\""
+                   " canGetAndSetFMUState=\"false\" canSerializeFMUState=\"false\"/>\n");
+    unit_definitions(b, m);
+    sl_buf_puts(b, "  <DefaultExperiment startTime=\"0\"");
+    attr_number(b, "stopTime", m->default_duration_s);
+    attr_number(b, "stepSize", 1.0 / m->default_sample_rate_hz);
+    sl_buf_puts(b, "/>\n  <ModelVariables>\n");
+    sl_buf_printf(b, "    <Float64 name=\"time\" valueReference=\"%u\" causality=\"independent\""
+                     " variability=\"continuous\" unit=\"s\" description=\"simulated time\"/>\n",
+                  SL_FMI_VR_TIME);
+    for (size_t i = 0; i < m->nparams; i++)
+        parameter(b, &m->params[i], SL_FMI_VR_PARAM0 + (unsigned)i);
+    for (size_t j = 0; j < m->nchannels; j++) {
+        const sl_quantity *q = &m->channels[j];
+        sl_buf_puts(b, "    <Float64");
+        attr(b, "name", q->name);
+        sl_buf_printf(b, " valueReference=\"%u\" causality=\"output\" variability=\"continuous\""
+                         " initial=\"calculated\"", SL_FMI_VR_CHANNEL0 + (unsigned)j);
+        attr(b, "description", q->doc);
+        if (q->unit[0])
+            attr(b, "unit", q->unit);
+        sl_buf_puts(b, "/>\n");
+    }
+    sl_buf_puts(b, "  </ModelVariables>\n  <ModelStructure>\n");
+    for (size_t j = 0; j < m->nchannels; j++)
+        sl_buf_printf(b, "    <Output valueReference=\"%u\"/>\n",
+                      SL_FMI_VR_CHANNEL0 + (unsigned)j);
+    for (size_t j = 0; j < m->nchannels; j++)
+        sl_buf_printf(b, "    <InitialUnknown valueReference=\"%u\"/>\n",
+                      SL_FMI_VR_CHANNEL0 + (unsigned)j);
+    sl_buf_puts(b, "  </ModelStructure>\n</fmiModelDescription>\n");
+}

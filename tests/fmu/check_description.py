@@ -1,0 +1,73 @@
+"""check_description.py FMU_DIR — the rules of the FMI 3.0 standard (chapter 2.4) that can be
+checked offline on a SteerLab FMU's modelDescription.xml, without the standard's XSD (not
+available offline here): the root's required attributes, a CoSimulation element whose
+modelIdentifier names a binary in the FMU, unique names and value references, exactly one
+independent variable, valid causality/variability pairs, start values inside [min, max], every
+unit declared in UnitDefinitions, every output listed once as Output and as InitialUnknown, and
+a DefaultExperiment with stopTime > startTime. Prints each violation; exit 1 if any."""
+import os
+import sys
+import xml.etree.ElementTree as ET
+
+d = sys.argv[1]
+problems = []
+root = ET.parse(os.path.join(d, "modelDescription.xml")).getroot()
+if root.tag != "fmiModelDescription" or root.get("fmiVersion") != "3.0":
+    problems.append("root is not fmiModelDescription fmiVersion=3.0")
+for a in ("modelName", "instantiationToken"):
+    if not root.get(a):
+        problems.append("root lacks " + a)
+cs = root.find("CoSimulation")
+if cs is None:
+    problems.append("no CoSimulation element")
+else:
+    mid = cs.get("modelIdentifier", "")
+    if not mid.replace("_", "a").isalnum() or mid[0].isdigit():
+        problems.append("modelIdentifier %r is not a C identifier" % mid)
+    if not os.path.isfile(os.path.join(d, "binaries", "x86_64-linux", mid + ".so")):
+        problems.append("no binaries/x86_64-linux/%s.so" % mid)
+units = {u.get("name") for u in root.iter("Unit")}
+valid = {  # causality -> allowed variabilities (FMI 3.0 table in 2.4.7.4)
+    "parameter": {"fixed", "tunable"}, "calculatedParameter": {"fixed", "tunable"},
+    "input": {"discrete", "continuous"}, "output": {"constant", "discrete", "continuous"},
+    "local": {"constant", "fixed", "tunable", "discrete", "continuous"},
+    "independent": {"continuous"}, "structuralParameter": {"fixed", "tunable"}}
+names, vrs, outputs, independents = set(), set(), [], 0
+for v in root.find("ModelVariables"):
+    n, vr = v.get("name"), v.get("valueReference")
+    if n in names:
+        problems.append("name %s twice" % n)
+    if vr in vrs:
+        problems.append("valueReference %s twice" % vr)
+    names.add(n), vrs.add(vr)
+    c, var = v.get("causality", "local"), v.get("variability", "continuous")
+    if var not in valid.get(c, set()):
+        problems.append("%s: causality %s with variability %s" % (n, c, var))
+    if c == "independent":
+        independents += 1
+        if v.get("start") is not None:
+            problems.append("independent %s has a start value" % n)
+    if c == "output":
+        outputs.append(vr)
+    if c == "parameter" and v.get("start") is None:
+        problems.append("parameter %s has no start value" % n)
+    if v.get("start") is not None and v.get("min") is not None:
+        s, lo, hi = float(v.get("start")), float(v.get("min")), float(v.get("max"))
+        if not lo <= s <= hi:
+            problems.append("%s: start %g outside [%g, %g]" % (n, s, lo, hi))
+    if v.get("unit") is not None and v.get("unit") not in units:
+        problems.append("%s: unit %r not in UnitDefinitions" % (n, v.get("unit")))
+if independents != 1:
+    problems.append("%d independent variables, expected 1" % independents)
+ms = root.find("ModelStructure")
+for tag in ("Output", "InitialUnknown"):
+    listed = [e.get("valueReference") for e in ms.findall(tag)]
+    if sorted(listed) != sorted(outputs):
+        problems.append("ModelStructure %s does not list every output once" % tag)
+de = root.find("DefaultExperiment")
+if de is None or not float(de.get("stopTime")) > float(de.get("startTime", "0")):
+    problems.append("DefaultExperiment missing or stopTime <= startTime")
+for p in problems:
+    print("FAIL - modelDescription.xml: " + p)
+print("%d variables, %d outputs, %d problem(s)" % (len(names), len(outputs), len(problems)))
+sys.exit(1 if problems else 0)
