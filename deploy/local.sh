@@ -27,7 +27,7 @@ packages=(
   python3 python3-numpy python3-pandas python3-scipy python3-jsonschema
   python3-pip python3-setuptools python3-wheel
   podman runc debootstrap podman-compose munge slurmctld slurmd slurm-client iproute2
-  libsqlite3-dev nettle-dev zlib1g-dev libzip-dev libxml2-dev unzip
+  libsqlite3-dev nettle-dev zlib1g-dev libzip-dev libxml2-dev libxml2-utils unzip time
 )
 # Node.js and npm for the dashboard (uPlot, inlined into the page at build time) and its
 # browser tests (playwright-core driving Debian's chromium). A machine that already has node

@@ -29,6 +29,11 @@ pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 add_executable(steerlab_fmu_importer fmu/importer.c)
 target_include_directories(steerlab_fmu_importer PRIVATE ${PROJECT_SOURCE_DIR}/clients/fmu)
 target_link_libraries(steerlab_fmu_importer PRIVATE PkgConfig::LIBXML2 ${CMAKE_DL_LIBS})
+add_custom_target(bench_fmu
+  COMMAND env STEERLAB=$<TARGET_FILE:steerlab_cli> FMU_IMPORTER=$<TARGET_FILE:steerlab_fmu_importer>
+          bash ${PROJECT_SOURCE_DIR}/tests/bench/bench_fmu.sh
+  DEPENDS steerlab_cli steerlab_fmu_importer steerlab_fmu USES_TERMINAL VERBATIM)
+cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL add_dependencies bench bench_fmu)
 
 foreach(script ${SL_SCRIPT_TESTS})
   get_filename_component(name ${script} NAME_WE)

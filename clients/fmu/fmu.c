@@ -24,7 +24,7 @@
 #include "steerlab/registry.h"
 #include "steerlab/run.h"
 
-#define VR_FRAME_RATE 1000u
+#define VR_FRAME_RATE SL_FMI_VR_FRAME_RATE
 
 typedef enum { ST_INSTANTIATED, ST_INIT, ST_STEP, ST_TERMINATED, ST_FAILED } fmu_state;
 
@@ -190,7 +190,7 @@ SL_FMI3_EXPORT fmi3Instance fmi3InstantiateCoSimulation(
     f->log = logMessage;
     f->env = instanceEnvironment;
     sl_params_defaults(m, f->params);
-    f->frame_rate_hz = 1000;
+    f->frame_rate_hz = SL_FMI_DEFAULT_FRAME_RATE_HZ;
     f->delivered = -1;
     pthread_mutex_init(&f->mu, NULL);
     pthread_cond_init(&f->cv, NULL);
@@ -275,7 +275,7 @@ SL_FMI3_EXPORT fmi3Status fmi3Reset(fmi3Instance instance)
         return fmi3Error;
     stop_run(f);
     sl_params_defaults(f->m, f->params);
-    f->frame_rate_hz = 1000;
+    f->frame_rate_hz = SL_FMI_DEFAULT_FRAME_RATE_HZ;
     f->delivered = -1;
     f->allowed = 0;
     f->done = 0;

@@ -70,8 +70,10 @@ static int seen_unit(const char **units, size_t n, const char *u)
 
 static void unit_definitions(sl_buf *b, const sl_model *m)
 {
-    const char *units[SL_MAX_PARAMS + SL_MAX_CHANNELS];
+    const char *units[SL_MAX_PARAMS + SL_MAX_CHANNELS + 2];
     size_t n = 0;
+    units[n++] = "s";  /* time */
+    units[n++] = "Hz"; /* frame_rate_hz */
     for (size_t i = 0; i < m->nparams; i++)
         if (m->params[i].kind == SL_REAL && m->params[i].unit[0] &&
             !seen_unit(units, n, m->params[i].unit))
@@ -141,6 +143,15 @@ void sl_fmi_model_description(sl_buf *b, const sl_model *m, const char *version)
     sl_buf_printf(b, "    <Float64 name=\"time\" valueReference=\"%u\" causality=\"independent\""
                      " variability=\"continuous\" unit=\"s\" description=\"simulated time\"/>\n",
                   SL_FMI_VR_TIME);
+    sl_buf_printf(b, "    <Float64 name=\"frame_rate_hz\" valueReference=\"%u\""
+                     " causality=\"parameter\" variability=\"fixed\" unit=\"Hz\""
+                     " description=\"the FMU's frame clock: the model delivers frames at n / "
+                     "frame_rate_hz; a communication step must be a whole number of frames\"",
+                  SL_FMI_VR_FRAME_RATE);
+    attr_number(b, "min", SL_MIN_SAMPLE_RATE_HZ);
+    attr_number(b, "max", SL_MAX_SAMPLE_RATE_HZ);
+    attr_number(b, "start", SL_FMI_DEFAULT_FRAME_RATE_HZ);
+    sl_buf_puts(b, "/>\n");
     for (size_t i = 0; i < m->nparams; i++)
         parameter(b, &m->params[i], SL_FMI_VR_PARAM0 + (unsigned)i);
     for (size_t j = 0; j < m->nchannels; j++) {

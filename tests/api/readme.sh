@@ -43,7 +43,16 @@ while IFS= read -r c; do run_curl "$c"; done < <(
     awk '/^```/{f=!f; next} f && /^curl /' "$README"; })
 check "README curl examples run ($k)" test "$k" -gt 10
 
-# 3. the daemon's path
+# 3. the `steerlab fmu` lines of code blocks, run in a scratch folder: exit 0 and the file
+fm=0
+while IFS= read -r line; do
+  fm=$((fm + 1))
+  out=${line##* -o }
+  check "README: $line" bash -c "cd '$TMP' && \"\$STEERLAB\" ${line#steerlab } && unzip -l '$out' | grep -q modelDescription.xml"
+done < <(awk '/^```/{f=!f; next} f && /^steerlab fmu /' "$README")
+check "README has steerlab fmu lines ($fm)" test "$fm" -gt 0
+
+# 4. the daemon's path
 check "README names the build's steerlabd path (server/steerlabd)" bash -c \
   "grep -q 'build/release/server/steerlabd' '$README' && [ -x '$STEERLABD' ] && [[ '$STEERLABD' == */server/steerlabd ]]"
 finish

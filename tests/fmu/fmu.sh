@@ -38,6 +38,14 @@ fmu_case() {
 }
 fmu_case eps 1 --set speed_kph=60 -- speed_kph=60
 fmu_case stability 2 --set caster_deg=5 --set input=wheel_angle -- caster_deg=5 input=1
+# The frame clock declared in the description, set by the master: 500 Hz frames, 10 ms steps.
+"$STEERLAB" run stability --duration 1 --rate 500 --csv "$tmp/s500.csv" >/dev/null
+if "$FMU_IMPORTER" "$tmp/stability" 0.01 1 frame_rate_hz=500 >"$tmp/f500.csv" 2>"$tmp/f500.err"; then
+  $PY "$SOURCE_DIR/tests/fmu/compare.py" "$tmp/f500.csv" "$tmp/s500.csv" 5 &&
+    ok "frame_rate_hz = 500 set by the master: equals steerlab run --rate 500" || fail "frame_rate_hz = 500 differs"
+else
+  fail "frame_rate_hz=500: $(head -c 300 "$tmp/f500.err")"
+fi
 
 # Refusals a master must see: a step that is not a whole number of frames; a parameter out of
 # range; a token for other tables (the binary refuses to instantiate).

@@ -8,6 +8,8 @@
  *                   real ones as Float64 with unit, default, min and max; integer and choice
  *                   ones as Int32 (a choice as its option's index, the options listed in
  *                   the description)
+ *   1000            `frame_rate_hz`, the FMU's frame clock (parameter, fixed; default 1000 Hz):
+ *                   a communication step must be a whole number of its frames
  *   1001 … 1000+nch the channels in table order (causality output, variability continuous)
  * The instantiation token names the model and a hash of these tables, so a binary refuses a
  * description written for other tables. */
@@ -19,6 +21,8 @@
 
 #define SL_FMI_VR_TIME 0u
 #define SL_FMI_VR_PARAM0 1u      /* + parameter index */
+#define SL_FMI_VR_FRAME_RATE 1000u
+#define SL_FMI_DEFAULT_FRAME_RATE_HZ 1000.0
 #define SL_FMI_VR_CHANNEL0 1001u /* + channel index */
 
 /* The FMU's modelIdentifier (binary and C-symbol-safe name): "steerlab_<model>". */
