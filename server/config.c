@@ -79,6 +79,17 @@ static const row rows[] = {
      "exits at once)"},
     {"--keep-jobs", "STEERLABD_KEEP_JOBS", K_SIZE, F(keep_jobs), "1000", 1, 10000000,
      "finished runs kept for GET /v1/runs/{id} (sweeps: at most 100)"},
+    {"--kept-bytes", "STEERLABD_KEPT_BYTES", K_SIZE, F(kept_bytes), "268435456", 65536, 1e15,
+     "bytes of memory the kept runs may hold (documents, replies); above it the oldest "
+     "finished runs are evicted first and their ids answer 410"},
+    {"--client-queue", "STEERLABD_CLIENT_QUEUE", K_SIZE, F(client_queue), "48", 1, 1000000,
+     "jobs (runs, sweep cases) one client may have waiting; beyond: 429 (at most --queue)"},
+    {"--max-pending-cases", "STEERLABD_MAX_PENDING_CASES", K_SIZE, F(max_pending_cases),
+     "100000", 1, 1e9, "sweep cases accepted and not finished yet, all clients; a sweep above "
+     "it answers 429"},
+    {"--client-pending-cases", "STEERLABD_CLIENT_PENDING_CASES", K_SIZE,
+     F(client_pending_cases), "20000", 1, 1e9,
+     "sweep cases accepted and not finished yet, per client; a sweep above it answers 429"},
     {"--inline-budget", "STEERLABD_INLINE_BUDGET", K_REAL, F(inline_budget_s), "0.002", 0, 0.1,
      "seconds of declared cost (frames x the model's frame_cost_s) up to which a run of a "
      "bounded-cost model is done on the HTTP thread, without the worker hand-off (0: never)"},

@@ -23,6 +23,7 @@
 
 #include <microhttpd.h>
 
+#include "hangup.h"
 #include "http.h"
 #include "metrics.h"
 #include "routes.h"
@@ -38,6 +39,7 @@ typedef struct sresp {
     struct MHD_Connection *conn;   /* constant */
     srv_http *http;                /* constant */
     atomic_int suspended;          /* counted in http->nsuspended */
+    atomic_ulong hup;              /* hang-up watch while suspended (hangup.h), 0 if none */
     struct sresp *prev, *next;     /* http->lock */
 } sresp;
 
@@ -51,6 +53,7 @@ struct srv_http {
     atomic_long nsuspended;        /* connections suspended and not yet run again by MHD:
                                       MHD_stop_daemon must not see one (it aborts) */
     char *tls_cert, *tls_key;      /* constant: PEM texts, kept while the daemon runs */
+    srv_hangup *hup;               /* constant: notices clients leaving suspended exchanges */
 };
 
 struct srv_ex {
@@ -77,6 +80,10 @@ struct srv_ex {
     int counted;                   /* HTTP thread: counted in srv_http.ndeferred */
     int was_suspended;             /* HTTP thread: counted in srv_http.nsuspended */
     char user[64];                 /* HTTP thread: the token's name, "" without tokens */
+    char client[64];               /* HTTP thread: srv_ex_client's answer, "" until asked */
+    void (*on_hangup)(void *);     /* constant once deferred: the client left while waiting */
+    void *hangup_arg;
+    unsigned long hup;             /* HTTP thread: hang-up watch while suspended, 0 if none */
     srv_resume_fn resume;
     void *resume_arg;
 };
@@ -187,19 +194,40 @@ void srv_ex_reply_status(srv_ex *ex, int status, const char *code, const char *p
 
 /* ---- streaming responses ---- */
 
+/* The socket of a connection, or -1. */
+static int conn_fd(struct MHD_Connection *conn)
+{
+    const union MHD_ConnectionInfo *ci =
+        MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CONNECTION_FD);
+    return ci ? (int)ci->connect_fd : -1;
+}
+
+/* The hang-up watcher saw a stream's client leave while nothing was being written: end the
+ * stream, so libmicrohttpd runs the connection again, frees the response, and the stream's
+ * close cancels the run (stream_output.c) — now instead of at the next frame. */
+static void stream_hangup(void *arg)
+{
+    sresp *r = arg;
+    srv_stream_abort(r->s);
+}
+
 static void stream_suspend(void *arg)
 {
     sresp *r = arg;
     if (!atomic_exchange(&r->suspended, 1))
         atomic_fetch_add(&r->http->nsuspended, 1);
+    if (atomic_load(&r->hup) == 0)
+        atomic_store(&r->hup, srv_hangup_watch(r->http->hup, conn_fd(r->conn), stream_hangup, r));
     MHD_suspend_connection(r->conn);
 }
 
-/* MHD runs a resumed (or closing) connection again: it no longer counts as suspended. */
+/* MHD runs a resumed (or closing) connection again: it no longer counts as suspended. Called
+ * on the connection's HTTP thread, without the stream's lock. */
 static void stream_running(sresp *r)
 {
     if (atomic_exchange(&r->suspended, 0))
         atomic_fetch_sub(&r->http->nsuspended, 1);
+    srv_hangup_unwatch(r->http->hup, atomic_exchange(&r->hup, 0));
 }
 
 static void stream_resume(void *arg)
@@ -308,6 +336,47 @@ void srv_ex_defer(srv_ex *ex, srv_resume_fn resume, void *arg)
     ex->deferred = 1;
     ex->resume = resume;
     ex->resume_arg = arg;
+}
+
+void srv_ex_on_hangup(srv_ex *ex, void (*fn)(void *arg), void *arg)
+{
+    ex->on_hangup = fn;
+    ex->hangup_arg = arg;
+}
+
+/* The hang-up watcher saw the client of a deferred exchange leave. */
+static void ex_hangup(void *arg)
+{
+    srv_ex *ex = arg;
+    ex->on_hangup(ex->hangup_arg);
+}
+
+const char *srv_ex_client(srv_ex *ex)
+{
+    if (ex->client[0])
+        return ex->client;
+    const char *id = ex->user[0] ? ex->user : srv_ex_header(ex, "X-SteerLab-Client");
+    char addr[64] = "";
+    if (id == NULL || id[0] == '\0') {
+        const union MHD_ConnectionInfo *ci =
+            MHD_get_connection_info(ex->conn, MHD_CONNECTION_INFO_CLIENT_ADDRESS);
+        const struct sockaddr *sa = ci ? ci->client_addr : NULL;
+        if (sa && sa->sa_family == AF_INET)
+            inet_ntop(AF_INET, &((const struct sockaddr_in *)sa)->sin_addr, addr, sizeof addr);
+        else if (sa && sa->sa_family == AF_INET6)
+            inet_ntop(AF_INET6, &((const struct sockaddr_in6 *)sa)->sin6_addr, addr,
+                      sizeof addr);
+        id = addr[0] ? addr : "unknown";
+    }
+    /* Printable ASCII only: the identity goes into logs and error messages verbatim. */
+    size_t j = 0;
+    for (const char *p = id; *p && j + 1 < sizeof ex->client; p++)
+        if ((unsigned char)*p > 0x20 && (unsigned char)*p < 0x7f)
+            ex->client[j++] = *p;
+    ex->client[j] = '\0';
+    if (j == 0)
+        snprintf(ex->client, sizeof ex->client, "unknown");
+    return ex->client;
 }
 
 void srv_ex_wake(void *arg)
@@ -455,6 +524,8 @@ static enum MHD_Result on_access(void *cls, struct MHD_Connection *conn, const c
             ex->was_suspended = 0;
             atomic_fetch_sub(&app->http->nsuspended, 1);
         }
+        srv_hangup_unwatch(app->http->hup, ex->hup);
+        ex->hup = 0;
         ex->deferred = 0;
         ex->resume(app, ex, ex->resume_arg);
     } else if (ex->too_large) {
@@ -469,6 +540,8 @@ static enum MHD_Result on_access(void *cls, struct MHD_Connection *conn, const c
             ex->suspended = 1;
             ex->was_suspended = 1;
             atomic_fetch_add(&app->http->nsuspended, 1);
+            if (ex->on_hangup)
+                ex->hup = srv_hangup_watch(app->http->hup, conn_fd(conn), ex_hangup, ex);
             MHD_suspend_connection(conn);
             pthread_mutex_unlock(&ex->lock);
             return MHD_YES;
@@ -489,6 +562,8 @@ static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
     if (ex == NULL)
         return;
     *con_cls = NULL;
+    srv_hangup_unwatch(app->http->hup, ex->hup); /* before ex and its socket go */
+    ex->hup = 0;
     pthread_mutex_lock(&ex->lock); /* a waker may still be inside srv_ex_wake */
     pthread_mutex_unlock(&ex->lock);
     if (ex->was_suspended)
@@ -565,6 +640,10 @@ int srv_http_start(srv_app *app)
         return -1;
     pthread_mutex_init(&h->lock, NULL);
     app->http = h;
+    if (srv_hangup_create(&h->hup) != 0) {
+        srv_log(SRV_LOG_ERROR, "startup_failed", "what=hangup_watcher");
+        return -1;
+    }
     struct sockaddr_in sa;
     memset(&sa, 0, sizeof sa);
     sa.sin_family = AF_INET;
@@ -641,6 +720,7 @@ void srv_http_stop(srv_app *app)
                     (long)atomic_load(&h->nsuspended));
         MHD_stop_daemon(h->daemon);
     }
+    srv_hangup_destroy(h->hup);
     pthread_mutex_destroy(&h->lock);
     free(h->tls_cert);
     free(h->tls_key);

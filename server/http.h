@@ -43,6 +43,12 @@ const char *srv_ex_arg(const srv_ex *ex, size_t i);
 void srv_ex_set_user(srv_ex *ex, const char *name);
 const char *srv_ex_user(const srv_ex *ex);
 
+/* Who asked, as the identity fairness and budgets count by: the token's name when tokens are
+ * on, else the X-SteerLab-Client header when given, else the peer's address (on loopback
+ * every client shares 127.0.0.1: send the header to be told apart). Printable ASCII, at most
+ * 63 bytes; valid for the exchange. */
+const char *srv_ex_client(srv_ex *ex);
+
 /* Response. Headers added before the reply go out with it (at most 8). */
 void srv_ex_add_header(srv_ex *ex, const char *name, const char *value);
 /* Answers with status and the text in body (taken: body is emptied). */
@@ -62,6 +68,9 @@ void srv_ex_reply_stream(srv_ex *ex, srv_stream *s, const char *content_type);
  * connection is suspended meanwhile, so no HTTP thread waits. */
 typedef void (*srv_resume_fn)(srv_app *app, srv_ex *ex, void *arg);
 void srv_ex_defer(srv_ex *ex, srv_resume_fn resume, void *arg);
+/* Optional, with srv_ex_defer: fn(arg) runs once (on the hang-up watcher's thread, hangup.h)
+ * when the client leaves while the exchange waits — within about 50 ms, not at the reply. */
+void srv_ex_on_hangup(srv_ex *ex, void (*fn)(void *arg), void *arg);
 void srv_ex_wake(void *ex);
 
 #endif

@@ -5,13 +5,29 @@
  * A job is reference counted: the registry holds one until the job is evicted, the worker
  * one until it has finished, the caller one (srv_jobs_start's *out), and each output or
  * interface that keeps a pointer takes its own (srv_job_ref). All mutable job fields are
- * guarded by the registry's lock. */
+ * guarded by the registry's lock.
+ *
+ * Memory: every registered job counts its bytes (the record and a reply document it holds)
+ * against --kept-bytes; finished jobs beyond that or beyond --keep-jobs are evicted oldest
+ * first, and an evicted id is told apart from one never issued (srv_jobs_evicted: 410). A
+ * kept run holds no series: GET /v1/runs/{id} cannot return one, so none is collected for it
+ * (the result store keeps the histories that its routes can fetch, reply.c collects one only
+ * for the POST that waits for it).
+ *
+ * Queuing: each job is queued for its client (srv_jobs_start_for), so the pool's round-robin
+ * keeps one client's backlog from starving another's runs, and its per-client budget
+ * (--client-queue) and the global one (--queue) answer 429 naming the budget.
+ *
+ * Test-only fault hook: STEERLABD_TEST_STUCK_RUNS=N, read at start-up, makes the first N runs
+ * that reach a worker spin in a loop that never checks the stop conditions — the stuck model
+ * the orderly stop must survive (tests/api/sigterm_stuck.sh). No request can turn it on. */
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "jobs.h"
 #include "store_glue.h"
@@ -31,6 +47,9 @@ struct srv_job {
     sl_request req;             /* constant once queued; req.opt.cancel → cancel */
     atomic_int cancel;          /* raised by DELETE, a closed stream reader, shutdown */
     srv_job_output out;         /* constant */
+    char client[SL_POOL_CLIENT_LEN]; /* constant: who it is queued for (pool fairness) */
+    size_t bytes;               /* lock: memory it holds (record + reply), in jobs->bytes */
+    int registered;             /* lock: in the registry's list (its bytes count there) */
     double created_wall;        /* constant: Unix time of creation */
     int refs;                   /* lock */
     srv_job_state state;        /* lock */
@@ -56,6 +75,9 @@ struct srv_jobs {
     pthread_mutex_t lock;
     pthread_cond_t idle;        /* signalled when a job finishes */
     unsigned long next_num;     /* lock */
+    unsigned long first_num;    /* lock: the first id number this daemon issued */
+    size_t bytes;               /* lock: sum of the registered jobs' bytes */
+    atomic_int stuck_left;      /* test-only fault hook: runs still to be made stuck */
     srv_job *head, *tail;       /* lock */
     srv_job *buckets[NBUCKETS]; /* lock */
     size_t count[SRV_JOB_NSTATES]; /* lock */
@@ -77,6 +99,12 @@ int srv_jobs_create(srv_jobs **out, srv_app *app)
         return -1;
     j->app = app;
     j->next_num = 1;
+    j->first_num = 1;
+    const char *stuck = getenv("STEERLABD_TEST_STUCK_RUNS"); /* test-only, see the top */
+    atomic_init(&j->stuck_left, stuck ? atoi(stuck) : 0);
+    if (atomic_load(&j->stuck_left) > 0)
+        srv_log(SRV_LOG_WARN, "test_fault", "STEERLABD_TEST_STUCK_RUNS=%d",
+                atomic_load(&j->stuck_left));
     const srv_config *c = app->cfg;
     j->limits = (sl_request_limits){.max_samples = c->max_samples,
                                     .max_series_samples = c->max_series_samples,
@@ -146,17 +174,21 @@ static void unlink_locked(srv_jobs *jobs, srv_job *job)
     if (*p)
         *p = job->hnext;
     jobs->count[job->state]--;
+    jobs->bytes -= job->bytes;
+    job->registered = 0;
 }
 
-/* Evicts the oldest finished jobs beyond keep_jobs; lock held. Returns a chain (through
+/* Evicts the oldest finished jobs beyond keep_jobs or while the registry holds more than
+ * kept_bytes; lock held. Returns a chain (through
  * hnext) of jobs to free outside the lock. */
 static srv_job *evict_locked(srv_jobs *jobs)
 {
     size_t kept = jobs->count[SRV_JOB_DONE] + jobs->count[SRV_JOB_FAILED] +
                   jobs->count[SRV_JOB_CANCELED];
     srv_job *dead = NULL;
-    for (srv_job *job = jobs->head, *next; job && kept > jobs->app->cfg->keep_jobs;
-         job = next) {
+    const srv_config *c = jobs->app->cfg;
+    for (srv_job *job = jobs->head, *next;
+         job && kept > 0 && (kept > c->keep_jobs || jobs->bytes > c->kept_bytes); job = next) {
         next = job->next;
         if (job->state < SRV_JOB_DONE)
             continue;
@@ -176,6 +208,7 @@ void srv_jobs_set_first(srv_jobs *jobs, unsigned long num)
 {
     pthread_mutex_lock(&jobs->lock);
     jobs->next_num = num > 0 ? num : 1;
+    jobs->first_num = jobs->next_num;
     pthread_mutex_unlock(&jobs->lock);
 }
 
@@ -264,6 +297,12 @@ static void job_main(void *arg, size_t worker)
                               : o->sink.frame                ? &o->sink
                                                              : NULL;
         sink = srv_store_tee(jobs->app, &job->req, sink, &tee); /* the history for the store */
+        if (rc == 0 && worker != SRV_NOT_A_WORKER && atomic_load(&jobs->stuck_left) > 0 &&
+            atomic_fetch_sub(&jobs->stuck_left, 1) > 0) {
+            srv_log(SRV_LOG_WARN, "test_fault", "id=%s action=stuck", job->id);
+            for (;;) /* the stuck model: never checks its cancel flag nor any limit */
+                sleep(1);
+        }
         if (rc == 0)
             rc = sl_run(job->req.model, job->req.params, &job->req.opt, sink, metrics, &err);
         if (rc != 0 && o->explain)
@@ -314,8 +353,8 @@ static void job_main(void *arg, size_t worker)
 }
 
 /* Registers a job for req and hands it to the pool, or runs it here (run_here). */
-static int start_job(srv_jobs *jobs, const sl_request *req, const srv_job_output *o,
-                     int run_here, srv_job **out, sl_error *err)
+static int start_job(srv_jobs *jobs, const sl_request *req, const char *client,
+                     const srv_job_output *o, int run_here, srv_job **out, sl_error *err)
 {
     *out = NULL;
     srv_job *job = calloc(1, sizeof *job);
@@ -329,6 +368,8 @@ static int start_job(srv_jobs *jobs, const sl_request *req, const srv_job_output
     if (o)
         job->out = *o;
     job->cancel_latency_s = NAN;
+    snprintf(job->client, sizeof job->client, "%s", client ? client : "");
+    job->bytes = sizeof *job;
     struct timespec wall;
     clock_gettime(CLOCK_REALTIME, &wall);
     job->created_wall = (double)wall.tv_sec + (double)wall.tv_nsec * 1e-9;
@@ -341,6 +382,8 @@ static int start_job(srv_jobs *jobs, const sl_request *req, const srv_job_output
     job->created = srv_now();
     job->state = SRV_JOB_QUEUED;
     jobs->count[SRV_JOB_QUEUED]++;
+    jobs->bytes += job->bytes;
+    job->registered = 1;
     job->prev = jobs->tail;
     if (jobs->tail)
         jobs->tail->next = job;
@@ -359,36 +402,97 @@ static int start_job(srv_jobs *jobs, const sl_request *req, const srv_job_output
         *out = job;
         return 0;
     }
-    if (sl_pool_submit(jobs->app->pool, job_main, job) != 0) {
+    sl_pool_refusal why = SL_POOL_ACCEPTED;
+    if (sl_pool_submit_as(jobs->app->pool, job->client, 0, job_main, job, &why) != 0) {
         if (job->out.detach)
             job->out.detach(job->out.ctx, job);
         pthread_mutex_lock(&jobs->lock);
         unlink_locked(jobs, job);
         pthread_mutex_unlock(&jobs->lock);
+        int rc = srv_jobs_refusal(jobs, why, job->client, err);
         job_free(job);
-        size_t queued = 0, busy = 0, workers = 0;
-        sl_pool_stats(jobs->app->pool, &queued, &busy, &workers);
-        return sl_error_set(err, SL_EBUSY, "", "the job queue is full (%zu waiting, %zu of %zu "
-                            "workers busy); retry later", queued, busy, workers);
+        return rc;
     }
     *out = job;
     return 0;
 }
 
+int srv_jobs_refusal(srv_jobs *jobs, sl_pool_refusal why, const char *client, sl_error *err)
+{
+    const srv_config *c = jobs->app->cfg;
+    size_t queued = 0, busy = 0, workers = 0;
+    sl_pool_stats(jobs->app->pool, &queued, &busy, &workers);
+    if (why == SL_POOL_CLIENT_FULL)
+        return sl_error_set(err, SL_EBUSY, "", "client '%s' has %zu jobs waiting, its budget "
+                            "(--client-queue) is %zu; retry later", client,
+                            sl_pool_client_queued(jobs->app->pool, client), c->client_queue);
+    if (why == SL_POOL_STOPPING)
+        return sl_error_set(err, SL_EUNAVAILABLE, "", "the daemon is stopping");
+    return sl_error_set(err, SL_EBUSY, "", "the job queue is full (%zu waiting, the budget "
+                        "(--queue) is %zu; %zu of %zu workers busy); retry later", queued,
+                        c->queue, busy, workers);
+}
+
 int srv_jobs_start(srv_jobs *jobs, const sl_request *req, const srv_job_output *o,
                    srv_job **out, sl_error *err)
 {
-    return start_job(jobs, req, o, 0, out, err);
+    return start_job(jobs, req, "", o, 0, out, err);
+}
+
+int srv_jobs_start_for(srv_jobs *jobs, const sl_request *req, const char *client,
+                       const srv_job_output *o, srv_job **out, sl_error *err)
+{
+    return start_job(jobs, req, client, o, 0, out, err);
 }
 
 int srv_jobs_start_or_inline(srv_jobs *jobs, const sl_request *req, const srv_job_output *o,
                              srv_job **out, int *ran_inline, sl_error *err)
 {
+    return srv_jobs_start_or_inline_for(jobs, req, "", o, out, ran_inline, err);
+}
+
+int srv_jobs_start_or_inline_for(srv_jobs *jobs, const sl_request *req, const char *client,
+                                 const srv_job_output *o, srv_job **out, int *ran_inline,
+                                 sl_error *err)
+{
     double cost = req->model->frame_cost_s *
                   (double)sl_frame_count(req->opt.duration_s, req->opt.sample_rate_hz);
     *ran_inline = req->model->frame_cost_s > 0 && req->pace == 0 &&
                   cost <= jobs->app->cfg->inline_budget_s;
-    return start_job(jobs, req, o, *ran_inline, out, err);
+    return start_job(jobs, req, client, o, *ran_inline, out, err);
+}
+
+/* The number of an id "r-N", or 0. */
+static unsigned long id_num(const char *id)
+{
+    if (strncmp(id, "r-", 2) != 0)
+        return 0;
+    char *end = NULL;
+    unsigned long num = strtoul(id + 2, &end, 10);
+    return end == id + 2 || *end || id[2] == '-' || id[2] == '+' ? 0 : num;
+}
+
+int srv_jobs_evicted(srv_jobs *jobs, const char *id)
+{
+    unsigned long num = id_num(id);
+    if (num == 0)
+        return 0;
+    pthread_mutex_lock(&jobs->lock);
+    int issued = num >= jobs->first_num && num < jobs->next_num;
+    srv_job *job = jobs->buckets[num % NBUCKETS];
+    while (job && job->num != num)
+        job = job->hnext;
+    pthread_mutex_unlock(&jobs->lock);
+    return issued && job == NULL;
+}
+
+void srv_jobs_memory(srv_jobs *jobs, size_t *bytes, size_t *kept)
+{
+    pthread_mutex_lock(&jobs->lock);
+    *bytes = jobs->bytes;
+    *kept = jobs->count[SRV_JOB_DONE] + jobs->count[SRV_JOB_FAILED] +
+            jobs->count[SRV_JOB_CANCELED];
+    pthread_mutex_unlock(&jobs->lock);
 }
 
 srv_job *srv_jobs_find(srv_jobs *jobs, const char *id)
@@ -436,9 +540,18 @@ void srv_job_reader_gone(srv_job *job)
     pthread_mutex_unlock(&job->jobs->lock);
 }
 
+/* Changes the bytes a job holds by delta (reply kept or taken); lock held. */
+static void account_locked(srv_job *job, size_t old_len, size_t new_len)
+{
+    job->bytes = job->bytes - old_len + new_len;
+    if (job->registered)
+        job->jobs->bytes = job->jobs->bytes - old_len + new_len;
+}
+
 void srv_job_set_reply(srv_job *job, char *doc)
 {
     pthread_mutex_lock(&job->jobs->lock);
+    account_locked(job, job->reply ? strlen(job->reply) : 0, doc ? strlen(doc) : 0);
     free(job->reply);
     job->reply = doc;
     pthread_mutex_unlock(&job->jobs->lock);
@@ -530,8 +643,10 @@ int srv_job_reply(srv_job *job, sl_buf *b)
 {
     pthread_mutex_lock(&job->jobs->lock);
     int status = job->state == SRV_JOB_DONE ? 200 : sl_error_http_status(job->err.code);
-    if (job->reply)
+    if (job->reply) {
         sl_buf_puts(b, job->reply);
+        account_locked(job, strlen(job->reply), 0);
+    }
     free(job->reply);
     job->reply = NULL;
     pthread_mutex_unlock(&job->jobs->lock);

@@ -67,6 +67,15 @@ typedef struct srv_job_output {
 int srv_jobs_start(srv_jobs *jobs, const sl_request *req, const srv_job_output *o,
                    srv_job **out, sl_error *err);
 
+/* srv_jobs_start for a client (an identity: the token's name, X-SteerLab-Client, the peer
+ * address; "" anonymous): the job waits in that client's queue of the pool, served
+ * round-robin with the other clients', within the per-client budget --client-queue. */
+int srv_jobs_start_for(srv_jobs *jobs, const sl_request *req, const char *client,
+                       const srv_job_output *o, srv_job **out, sl_error *err);
+/* The error for a job the pool refused (why): SL_EBUSY naming the budget (--queue or
+ * --client-queue) with its figures, SL_EUNAVAILABLE while stopping. Returns the code. */
+int srv_jobs_refusal(srv_jobs *jobs, sl_pool_refusal why, const char *client, sl_error *err);
+
 /* Like srv_jobs_start, but a run whose model declares a bounded cost (sl_model.frame_cost_s)
  * that fits the inline budget (--inline-budget: frames × frame_cost_s) and that is not paced
  * is done on the calling thread before this returns — no worker hand-off, no suspended
@@ -74,12 +83,21 @@ int srv_jobs_start(srv_jobs *jobs, const sl_request *req, const srv_job_output *
  * went; the job is registered, listed and answered the same either way. */
 int srv_jobs_start_or_inline(srv_jobs *jobs, const sl_request *req, const srv_job_output *o,
                              srv_job **out, int *ran_inline, sl_error *err);
+int srv_jobs_start_or_inline_for(srv_jobs *jobs, const sl_request *req, const char *client,
+                                 const srv_job_output *o, srv_job **out, int *ran_inline,
+                                 sl_error *err);
 
 /* Called (outside the registry's lock, on the thread that changed it) whenever a job is
  * queued, starts running or reaches its final state — for every job, whichever interface
  * started it. At most 4 listeners; registered before the daemon takes requests. */
 typedef void (*srv_job_listener)(void *ctx, srv_job *job, srv_job_state state);
 int srv_jobs_listen(srv_jobs *jobs, srv_job_listener fn, void *ctx);
+
+/* 1 when id was issued by this daemon and its run has been evicted (--keep-jobs,
+ * --kept-bytes): GET answers 410 instead of 404. */
+int srv_jobs_evicted(srv_jobs *jobs, const char *id);
+/* Bytes the registered jobs hold (counted against --kept-bytes) and finished jobs kept. */
+void srv_jobs_memory(srv_jobs *jobs, size_t *bytes, size_t *kept);
 
 /* A reference to the job with this id, or NULL. */
 srv_job *srv_jobs_find(srv_jobs *jobs, const char *id);

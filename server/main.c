@@ -6,7 +6,14 @@
  * SIGINT are blocked in every thread and taken by the main thread with sigwait(), so no
  * handler runs in signal context. Stop: refuse new work (503, the listener stays open),
  * give running jobs `grace_s`, cancel what is left, drain the streams, resume suspended
- * connections, stop the daemon, exit 0. */
+ * connections, stop the daemon, exit 0.
+ *
+ * A run that does not end within CANCEL_WAIT_S of its cancel flag (a model loop that never
+ * checks it) cannot be joined, and its suspended connection keeps libmicrohttpd from stopping
+ * (MHD_stop_daemon aborts on one). Then the stop abandons it: the other clients' replies and
+ * closing lines drain as usual, the store is closed (its writes are done per run, so
+ * everything finished is in it), and the process ends with _exit(0) without joining the stuck
+ * worker — SIGTERM always exits 0 within --grace plus a few seconds. */
 #include <errno.h>
 #include <limits.h>
 #include <pthread.h>
@@ -27,6 +34,9 @@
 #include "metrics.h"
 #include "srv.h"
 #include "sweeps.h"
+
+/* Seconds a canceled run may take to stop before the stop abandons it (see the top). */
+#define CANCEL_WAIT_S 3.0
 #ifdef SL_HAVE_DDS /* -DSL_DDS=ON: the DDS interface (dds*.c) */
 #include "dds.h"
 #endif
@@ -168,6 +178,9 @@ int main(int argc, char **argv)
                 srv_log_quote(q, sizeof q, err.message));
         goto err_pool;
     }
+    /* Fair queuing: no client may hold more than its budget of the shared queue. */
+    sl_pool_set_client_limit(app.pool, cfg.client_queue < cfg.queue ? cfg.client_queue
+                                                                     : cfg.queue);
     if (srv_jobs_create(&app.jobs, &app) != 0) {
         srv_log(SRV_LOG_ERROR, "startup_failed", "what=jobs");
         goto err_jobs;
@@ -228,13 +241,26 @@ int main(int argc, char **argv)
         if (app.sweeps)
             srv_sweeps_cancel_all(app.sweeps);
         srv_jobs_cancel_all(app.jobs);
-        srv_jobs_wait_idle(app.jobs, 60);
-        if (app.sweeps)
-            srv_sweeps_wait_idle(app.sweeps, 60);
+        double until = srv_now() + CANCEL_WAIT_S;
+        busy = srv_jobs_wait_idle(app.jobs, CANCEL_WAIT_S);
+        if (app.sweeps) {
+            double rest = until - srv_now();
+            busy |= srv_sweeps_wait_idle(app.sweeps, rest > 0 ? rest : 0);
+        }
     }
     /* Let finished streams and waiting replies drain to their readers for a moment. */
     for (int i = 0; i < 200 && srv_http_pending(&app) > 0; i++)
         nanosleep(&(struct timespec){.tv_nsec = 10000000L}, NULL);
+    if (busy) { /* a run ignored its cancel flag: abandon it (see the top) */
+        size_t counts[SRV_JOB_NSTATES];
+        srv_jobs_counts(app.jobs, counts);
+        srv_log(SRV_LOG_WARN, "stuck_runs", "queued=%zu running=%zu action=abandon",
+                counts[SRV_JOB_QUEUED], counts[SRV_JOB_RUNNING]);
+        srv_store_stop(&app);
+        srv_log(SRV_LOG_INFO, "stopped", "after_s=%.3f abandoned=%zu", srv_now() - t_stop,
+                counts[SRV_JOB_QUEUED] + counts[SRV_JOB_RUNNING]);
+        _exit(0); /* stderr is unbuffered: the log lines are out */
+    }
     status = 0;
 err_port:
     srv_http_stop(&app);

@@ -406,13 +406,20 @@ static void run_finished(srv_app *app, srv_ex *ex, void *arg)
     srv_job_unref(job);
 }
 
+/* The client of a waiting POST left (hangup.h): cancel its run (the job stays referenced by
+ * the deferred reply until run_finished). */
+static void waiter_gone(void *arg)
+{
+    srv_job_reader_gone(arg);
+}
+
 /* Starts the job with output o (when given) or answers the error; returns the job or NULL. */
 static srv_job *start_or_reply(srv_app *app, srv_ex *ex, const sl_request *req,
                                const srv_job_output *o)
 {
     srv_job *job = NULL;
     sl_error err;
-    if (srv_jobs_start(app->jobs, req, o, &job, &err) != 0) {
+    if (srv_jobs_start_for(app->jobs, req, srv_ex_client(ex), o, &job, &err) != 0) {
         srv_ex_reply_error(ex, &err);
         return NULL;
     }
@@ -500,14 +507,17 @@ static void post_run(srv_app *app, srv_ex *ex)
         return;
     }
     int ran_inline = 0;
-    if (srv_jobs_start_or_inline(app->jobs, &req, &o, &job, &ran_inline, &err) != 0) {
+    if (srv_jobs_start_or_inline_for(app->jobs, &req, srv_ex_client(ex), &o, &job, &ran_inline,
+                                     &err) != 0) {
         srv_ex_reply_error(ex, &err);
         return;
     }
-    if (ran_inline)
+    if (ran_inline) {
         run_finished(app, ex, job); /* done already: answer now */
-    else
+    } else {
         srv_ex_defer(ex, run_finished, job);
+        srv_ex_on_hangup(ex, waiter_gone, job); /* the client left: cancel the run now */
+    }
 }
 
 /* Another token's run is answered like one that does not exist. */
@@ -522,6 +532,13 @@ static srv_job *find_run(srv_app *app, srv_ex *ex)
     if (job && !owned(app, ex, srv_job_request(job)->client)) {
         srv_job_unref(job);
         job = NULL;
+    }
+    if (job == NULL && srv_jobs_evicted(app->jobs, srv_ex_arg(ex, 0))) {
+        srv_ex_reply_status(ex, 410, "evicted", "id", "run '%s' was evicted from memory: "
+                            "finished runs are kept within --keep-jobs %zu and --kept-bytes %zu, "
+                            "oldest first", srv_ex_arg(ex, 0), app->cfg->keep_jobs,
+                            app->cfg->kept_bytes);
+        return NULL;
     }
     if (job == NULL) {
         sl_error err;
@@ -575,7 +592,8 @@ static void post_sweep(srv_app *app, srv_ex *ex)
     sl_error err;
     sl_error_clear(&err);
     srv_sweep *sw = NULL;
-    if (srv_sweeps_start(app->sweeps, body, len, NULL, &sw, &err) != 0) {
+    if (srv_sweeps_start_for(app->sweeps, body, len, NULL, srv_ex_client(ex), 0, &sw, &err) !=
+        0) {
         srv_ex_reply_error(ex, &err);
         return;
     }

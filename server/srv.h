@@ -34,6 +34,10 @@ typedef struct srv_config {
     size_t stream_batch;       /* frames per NDJSON `frames` line at most */
     double grace_s;            /* on SIGTERM: time running jobs get before they are canceled */
     size_t keep_jobs;          /* finished runs kept for GET /v1/runs/{id} */
+    size_t kept_bytes;         /* bytes the kept runs may hold in memory (oldest evicted) */
+    size_t client_queue;       /* jobs one client may have waiting for a worker */
+    size_t max_pending_cases;  /* sweep cases not finished yet, every client */
+    size_t client_pending_cases; /* sweep cases not finished yet, per client */
     double inline_budget_s;    /* bounded-cost runs up to this cost run on the HTTP thread */
     char tls_cert[256];        /* PEM certificate (chain) file: serve HTTPS; "" for HTTP */
     char tls_key[256];         /* PEM private key file of tls_cert */

@@ -3,7 +3,12 @@
  *
  * An entry is reference counted: the registry holds one until it is evicted, every caller of
  * srv_sweeps_start / srv_sweeps_find one until srv_sweep_unref. Ended sweeps beyond the
- * retention that nobody holds are evicted when a new sweep starts. */
+ * retention that nobody holds are evicted when a new sweep starts.
+ *
+ * Budgets: a sweep's cases are queued work too. A new sweep is refused (429 naming the
+ * budget) when the cases accepted and not finished yet — of its client, or of everyone —
+ * would pass --client-pending-cases or --max-pending-cases; its chain jobs wait in the
+ * pool under its client's key, so the round-robin serves other clients between its cases. */
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,6 +28,7 @@ struct srv_sweep {
     char id[24];                /* constant: "s-<num>" */
     char tag[TAG_LEN];          /* constant: the starting interface's key, "" when none */
     char started_by[64];        /* set once right after start: who started it */
+    char client[SL_POOL_CLIENT_LEN]; /* constant: the queue identity its cases wait under */
     sl_sweep *sw;               /* constant */
     srv_sweeps *owner;          /* constant */
     int refs;                   /* owner->lock */
@@ -140,15 +146,41 @@ static srv_sweep *register_locked(srv_sweeps *sweeps, srv_sweep *e, size_t keep)
     return dead;
 }
 
+/* Cases accepted and not finished of the registered sweeps: of everyone (*all) and of
+ * client (*mine); lock held. */
+static void pending_locked(srv_sweeps *sweeps, const char *client, size_t *all, size_t *mine)
+{
+    *all = *mine = 0;
+    for (srv_sweep *x = sweeps->head; x; x = x->next) {
+        sl_sweep_progress p;
+        sl_sweep_get_progress(x->sw, &p);
+        if (p.state == SL_SWEEP_DONE || p.state == SL_SWEEP_CANCELED)
+            continue;
+        size_t ended_cases = p.done + p.failed + p.canceled;
+        size_t left = p.total > ended_cases ? p.total - ended_cases : 0;
+        *all += left;
+        if (strcmp(x->client, client) == 0)
+            *mine += left;
+    }
+}
+
 int srv_sweeps_start(srv_sweeps *sweeps, const char *body, size_t len, const char *tag,
                      srv_sweep **out, sl_error *err)
 {
-    return srv_sweeps_start_n(sweeps, body, len, tag, 0, out, err);
+    return srv_sweeps_start_for(sweeps, body, len, tag, "", 0, out, err);
 }
 
 int srv_sweeps_start_n(srv_sweeps *sweeps, const char *body, size_t len, const char *tag,
                        size_t concurrency, srv_sweep **out, sl_error *err)
 {
+    return srv_sweeps_start_for(sweeps, body, len, tag, "", concurrency, out, err);
+}
+
+int srv_sweeps_start_for(srv_sweeps *sweeps, const char *body, size_t len, const char *tag,
+                         const char *client, size_t concurrency, srv_sweep **out,
+                         sl_error *err)
+{
+    client = client ? client : "";
     *out = NULL;
     const srv_config *c = sweeps->app->cfg;
     sl_sweep_spec *spec = NULL;
@@ -173,14 +205,31 @@ int srv_sweeps_start_n(srv_sweeps *sweeps, const char *body, size_t len, const c
     e->owner = sweeps;
     e->refs = 2; /* the registry's and the caller's */
     snprintf(e->tag, sizeof e->tag, "%s", tag ? tag : "");
-    pthread_mutex_lock(&sweeps->lock);
-    e->num = sweeps->next_num++;
-    pthread_mutex_unlock(&sweeps->lock);
-    snprintf(e->id, sizeof e->id, "s-%lu", e->num);
+    snprintf(e->client, sizeof e->client, "%s", client);
+    sl_sweep_set_client(e->sw, e->client);
     sl_sweep_set_observer(e->sw, sweep_observer, e);
     size_t keep = c->keep_jobs < KEEP_SWEEPS_MAX ? c->keep_jobs : KEEP_SWEEPS_MAX;
-    /* Registered before it starts, so a listener that looks the sweep up finds it. */
+    size_t total = sl_sweep_case_count(e->sw), all = 0, mine = 0;
+    /* The budgets are checked and the sweep registered under one lock, so two sweeps
+     * starting at once cannot both pass a budget only one of them fits. Registered before
+     * it starts, so a listener that looks the sweep up finds it. */
     pthread_mutex_lock(&sweeps->lock);
+    pending_locked(sweeps, e->client, &all, &mine);
+    if (mine + total > c->client_pending_cases || all + total > c->max_pending_cases) {
+        pthread_mutex_unlock(&sweeps->lock);
+        if (mine + total > c->client_pending_cases)
+            rc = sl_error_set(err, SL_EBUSY, "", "client '%s' has %zu sweep cases pending; "
+                              "%zu more would pass its budget (--client-pending-cases) of %zu; "
+                              "retry later", e->client, mine, total, c->client_pending_cases);
+        else
+            rc = sl_error_set(err, SL_EBUSY, "", "%zu sweep cases are pending; %zu more would "
+                              "pass the budget (--max-pending-cases) of %zu; retry later", all,
+                              total, c->max_pending_cases);
+        entry_free(e);
+        return rc;
+    }
+    e->num = sweeps->next_num++;
+    snprintf(e->id, sizeof e->id, "s-%lu", e->num);
     srv_sweep *dead = register_locked(sweeps, e, keep);
     pthread_mutex_unlock(&sweeps->lock);
     for (srv_sweep *x = dead, *next; x; x = next) {
@@ -188,8 +237,13 @@ int srv_sweeps_start_n(srv_sweeps *sweeps, const char *body, size_t len, const c
         entry_free(x);
     }
     if ((rc = sl_sweep_start(e->sw, sweeps->app->pool, concurrency, err)) != 0) {
-        if (rc == SL_EBUSY)
-            sl_error_set(err, SL_EBUSY, "", "the job queue is full; retry the sweep later");
+        if (rc == SL_EBUSY) { /* not even its first case found room: say which budget */
+            const srv_config *cf = sweeps->app->cfg;
+            int mine_full = sl_pool_client_queued(sweeps->app->pool, e->client) >=
+                            cf->client_queue;
+            srv_jobs_refusal(sweeps->app->jobs,
+                             mine_full ? SL_POOL_CLIENT_FULL : SL_POOL_FULL, e->client, err);
+        }
         pthread_mutex_lock(&sweeps->lock);
         for (srv_sweep **p = &sweeps->head; *p; p = &(*p)->next)
             if (*p == e) {

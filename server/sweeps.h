@@ -28,6 +28,13 @@ int srv_sweeps_start(srv_sweeps *sweeps, const char *body, size_t len, const cha
 int srv_sweeps_start_n(srv_sweeps *sweeps, const char *body, size_t len, const char *tag,
                        size_t concurrency, srv_sweep **out, sl_error *err);
 
+/* The same for a client (an identity, see srv_jobs_start_for): its cases wait in that
+ * client's pool queue, and the sweep counts against the client's and the global budget of
+ * pending cases (--client-pending-cases, --max-pending-cases: SL_EBUSY naming it). */
+int srv_sweeps_start_for(srv_sweeps *sweeps, const char *body, size_t len, const char *tag,
+                         const char *client, size_t concurrency, srv_sweep **out,
+                         sl_error *err);
+
 /* A reference to the sweep with this id ("s-N"), or NULL. */
 srv_sweep *srv_sweeps_find(srv_sweeps *sweeps, const char *id);
 void srv_sweep_unref(srv_sweep *sw);

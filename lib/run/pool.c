@@ -1,23 +1,41 @@
-/* pool.c — fixed worker threads over a bounded ring of jobs, and one integrator workspace per
- * worker (see steerlab/pool.h). */
+/* pool.c — fixed worker threads over per-client FIFOs served round-robin, and one integrator
+ * workspace per worker (see steerlab/pool.h).
+ *
+ * Queued jobs are nodes on their client's FIFO; clients with queued work form a circular list
+ * and `rr` points at the one served next. A worker takes the head job of `rr`'s client, then
+ * moves `rr` on, so every client with work gets one job per turn whatever its queue length.
+ * A client whose FIFO empties leaves the circle (its record goes to a free list). */
 #include <pthread.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "steerlab/pool.h"
 
-typedef struct job {
+typedef struct node {
     sl_job_fn fn;
     void *arg;
-} job;
+    struct node *next;
+} node;
+
+typedef struct client_q {
+    char key[SL_POOL_CLIENT_LEN];
+    node *head, *tail;         /* this client's FIFO */
+    size_t n;                  /* jobs in it */
+    struct client_q *prev, *next; /* the circle of clients with work (or the free list) */
+} client_q;
 
 struct sl_pool {
     pthread_mutex_t lock;
     pthread_cond_t has_job;   /* signalled when a job is queued or on shutdown */
     pthread_cond_t has_room;  /* signalled when a job leaves the queue */
     pthread_cond_t idle;      /* signalled when a job finishes */
-    job *ring;                /* constant pointer; entries guarded by lock */
+    client_q *rr;             /* lock: the client served next; NULL when nothing is queued */
+    client_q *spare;          /* lock: free client records */
+    node *spare_nodes;        /* lock: free job nodes */
     size_t capacity;          /* constant */
-    size_t head, count;       /* lock */
+    size_t client_limit;      /* lock: jobs one client may have waiting (0: no own limit) */
+    size_t count;             /* lock: jobs queued, every client */
     size_t busy;              /* lock: workers running a job */
     int stopping;             /* lock */
     size_t nthreads;          /* constant */
@@ -31,6 +49,47 @@ struct sl_pool {
     } *args;                  /* constant */
 };
 
+/* The queued client with this key, or NULL; lock held. Linear in the clients with queued
+ * work, which are few next to the jobs. */
+static client_q *find_client(sl_pool *pool, const char *key)
+{
+    client_q *c = pool->rr;
+    if (c == NULL)
+        return NULL;
+    do {
+        if (strcmp(c->key, key) == 0)
+            return c;
+        c = c->next;
+    } while (c != pool->rr);
+    return NULL;
+}
+
+/* Takes the next job round-robin; lock held, count > 0. */
+static node *dequeue(sl_pool *pool)
+{
+    client_q *c = pool->rr;
+    node *n = c->head;
+    c->head = n->next;
+    if (c->head == NULL)
+        c->tail = NULL;
+    c->n--;
+    pool->count--;
+    if (c->n > 0) {
+        pool->rr = c->next;
+    } else { /* leaves the circle */
+        if (c->next == c) {
+            pool->rr = NULL;
+        } else {
+            c->prev->next = c->next;
+            c->next->prev = c->prev;
+            pool->rr = c->next;
+        }
+        c->next = pool->spare;
+        pool->spare = c;
+    }
+    return n;
+}
+
 static void *worker_main(void *p)
 {
     struct worker_arg *wa = p;
@@ -41,9 +100,10 @@ static void *worker_main(void *p)
             pthread_cond_wait(&pool->has_job, &pool->lock);
         if (pool->count == 0 && pool->stopping)
             break;
-        job j = pool->ring[pool->head];
-        pool->head = (pool->head + 1) % pool->capacity;
-        pool->count--;
+        node *n = dequeue(pool);
+        node j = *n;
+        n->next = pool->spare_nodes;
+        pool->spare_nodes = n;
         pool->busy++;
         pthread_cond_signal(&pool->has_room);
         pthread_mutex_unlock(&pool->lock);
@@ -67,11 +127,10 @@ int sl_pool_create(sl_pool **out, size_t workers, size_t queue_capacity, sl_erro
     sl_pool *pool = calloc(1, sizeof *pool);
     if (pool == NULL)
         return sl_error_set(err, SL_ENOMEM, "", "out of memory creating the pool");
-    pool->ring = calloc(queue_capacity, sizeof *pool->ring);
     pool->threads = calloc(workers, sizeof *pool->threads);
     pool->args = calloc(workers, sizeof *pool->args);
     pool->ws = calloc(workers, sizeof *pool->ws);
-    if (pool->ring == NULL || pool->threads == NULL || pool->args == NULL || pool->ws == NULL)
+    if (pool->threads == NULL || pool->args == NULL || pool->ws == NULL)
         goto err_alloc;
     pool->capacity = queue_capacity;
     pool->nws = workers;
@@ -93,7 +152,6 @@ int sl_pool_create(sl_pool **out, size_t workers, size_t queue_capacity, sl_erro
     return 0;
 
 err_alloc:
-    free(pool->ring);
     free(pool->threads);
     free(pool->args);
     free(pool->ws);
@@ -101,36 +159,110 @@ err_alloc:
     return sl_error_set(err, SL_ENOMEM, "", "out of memory creating the pool");
 }
 
-/* Puts a job in the ring; the caller holds the lock and has checked for room. */
-static void enqueue(sl_pool *pool, sl_job_fn fn, void *arg)
+/* Puts a job on its client's FIFO; lock held, limits checked. Returns 0 or SL_ENOMEM. */
+static int enqueue(sl_pool *pool, const char *client, sl_job_fn fn, void *arg)
 {
-    pool->ring[(pool->head + pool->count) % pool->capacity] = (job){fn, arg};
+    node *n = pool->spare_nodes;
+    if (n)
+        pool->spare_nodes = n->next;
+    else if ((n = malloc(sizeof *n)) == NULL)
+        return SL_ENOMEM;
+    *n = (node){fn, arg, NULL};
+    client_q *c = find_client(pool, client);
+    if (c == NULL) {
+        c = pool->spare;
+        if (c)
+            pool->spare = c->next;
+        else if ((c = malloc(sizeof *c)) == NULL) {
+            n->next = pool->spare_nodes;
+            pool->spare_nodes = n;
+            return SL_ENOMEM;
+        }
+        memset(c, 0, sizeof *c);
+        snprintf(c->key, sizeof c->key, "%s", client);
+        if (pool->rr == NULL) { /* the circle of one */
+            c->prev = c->next = c;
+            pool->rr = c;
+        } else { /* joins just before rr: served last in the current turn */
+            c->next = pool->rr;
+            c->prev = pool->rr->prev;
+            c->prev->next = c;
+            pool->rr->prev = c;
+        }
+    }
+    if (c->tail)
+        c->tail->next = n;
+    else
+        c->head = n;
+    c->tail = n;
+    c->n++;
     pool->count++;
     pthread_cond_signal(&pool->has_job);
+    return 0;
+}
+
+int sl_pool_submit_as(sl_pool *pool, const char *client, int flags, sl_job_fn fn, void *arg,
+                      sl_pool_refusal *why)
+{
+    char key[SL_POOL_CLIENT_LEN];
+    snprintf(key, sizeof key, "%s", client ? client : "");
+    sl_pool_refusal r = SL_POOL_ACCEPTED;
+    int rc = 0;
+    pthread_mutex_lock(&pool->lock);
+    if (pool->stopping) {
+        r = SL_POOL_STOPPING;
+    } else if (!(flags & SL_POOL_REQUEUE)) {
+        if (pool->count >= pool->capacity) {
+            r = SL_POOL_FULL;
+        } else if (pool->client_limit > 0) {
+            client_q *c = find_client(pool, key);
+            if (c && c->n >= pool->client_limit)
+                r = SL_POOL_CLIENT_FULL;
+        }
+    }
+    if (r != SL_POOL_ACCEPTED)
+        rc = SL_EBUSY;
+    else
+        rc = enqueue(pool, key, fn, arg);
+    pthread_mutex_unlock(&pool->lock);
+    if (why)
+        *why = r;
+    return rc;
 }
 
 int sl_pool_submit(sl_pool *pool, sl_job_fn fn, void *arg)
 {
-    int rc = 0;
+    return sl_pool_submit_as(pool, "", 0, fn, arg, NULL) == 0 ? 0 : SL_EBUSY;
+}
+
+void sl_pool_set_client_limit(sl_pool *pool, size_t client_limit)
+{
     pthread_mutex_lock(&pool->lock);
-    if (pool->stopping || pool->count == pool->capacity)
-        rc = SL_EBUSY;
-    else
-        enqueue(pool, fn, arg);
+    pool->client_limit = client_limit;
     pthread_mutex_unlock(&pool->lock);
-    return rc;
+}
+
+size_t sl_pool_client_queued(sl_pool *pool, const char *client)
+{
+    char key[SL_POOL_CLIENT_LEN];
+    snprintf(key, sizeof key, "%s", client ? client : "");
+    pthread_mutex_lock(&pool->lock);
+    client_q *c = find_client(pool, key);
+    size_t n = c ? c->n : 0;
+    pthread_mutex_unlock(&pool->lock);
+    return n;
 }
 
 int sl_pool_submit_wait(sl_pool *pool, sl_job_fn fn, void *arg)
 {
     int rc = 0;
     pthread_mutex_lock(&pool->lock);
-    while (!pool->stopping && pool->count == pool->capacity)
+    while (!pool->stopping && pool->count >= pool->capacity)
         pthread_cond_wait(&pool->has_room, &pool->lock);
     if (pool->stopping)
         rc = SL_EBUSY;
     else
-        enqueue(pool, fn, arg);
+        rc = enqueue(pool, "", fn, arg);
     pthread_mutex_unlock(&pool->lock);
     return rc;
 }
@@ -181,8 +313,15 @@ void sl_pool_destroy(sl_pool *pool)
     pthread_cond_destroy(&pool->idle);
     for (size_t i = 0; i < pool->nws; i++)
         sl_ode_ws_destroy(pool->ws[i]);
+    for (client_q *c = pool->spare, *next; c; c = next) {
+        next = c->next;
+        free(c);
+    }
+    for (node *n = pool->spare_nodes, *next; n; n = next) {
+        next = n->next;
+        free(n);
+    }
     free(pool->ws);
-    free(pool->ring);
     free(pool->threads);
     free(pool->args);
     free(pool);

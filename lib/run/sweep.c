@@ -28,6 +28,7 @@ struct sl_sweep {
     size_t nm;               /* constant: spec->nmetrics */
     sl_pool *pool;           /* set once by sl_sweep_start, then constant */
     size_t concurrency;      /* set once by sl_sweep_start */
+    char client[SL_POOL_CLIENT_LEN]; /* constant after sl_sweep_start: the pool client */
     sl_sweep_observer obs;   /* constant after sl_sweep_start */
     void *obs_ctx;           /* constant after sl_sweep_start */
     atomic_int cancel;       /* atomic: raised by sl_sweep_cancel, read by every case's run */
@@ -244,10 +245,18 @@ static void chain_job(void *arg, size_t worker)
         int more = !atomic_load(&sw->cancel) && sw->next < sw->total;
         pthread_mutex_unlock(&sw->lock);
         /* Hand the chain on as a new job; the sweep must not be touched once it is queued. */
-        if (more && sl_pool_submit(sw->pool, chain_job, sw) == 0)
+        /* A continuation of admitted work: the queue limits do not refuse it, so the chain
+         * goes back behind the other clients' jobs instead of running on in place. */
+        if (more && sl_pool_submit_as(sw->pool, sw->client, SL_POOL_REQUEUE, chain_job, sw,
+                                      NULL) == 0)
             return;
-        /* Queue full (run the next case here) or nothing left (end the chain). */
+        /* Stopping pool or no memory (run the next case here) or nothing left (end it). */
     }
+}
+
+void sl_sweep_set_client(sl_sweep *sw, const char *client)
+{
+    snprintf(sw->client, sizeof sw->client, "%s", client ? client : "");
 }
 
 int sl_sweep_start(sl_sweep *sw, sl_pool *pool, size_t concurrency, sl_error *err)
@@ -274,7 +283,7 @@ int sl_sweep_start(sl_sweep *sw, sl_pool *pool, size_t concurrency, sl_error *er
      * call — always happens on a pool thread, never inside this call (sl_pool_submit takes
      * only the pool's lock, and no pool code holds it while running a job). */
     size_t want = concurrency < sw->total ? concurrency : sw->total, queued = 0;
-    while (queued < want && sl_pool_submit(pool, chain_job, sw) == 0)
+    while (queued < want && sl_pool_submit_as(pool, sw->client, 0, chain_job, sw, NULL) == 0)
         queued++;
     if (sw->total > 0 && queued == 0) {
         sw->state = SL_SWEEP_CREATED;

@@ -1,7 +1,7 @@
 /* test_pool.c — lib/run/pool.c: every job runs exactly once on a worker index in range, a full
  * queue refuses at once (SL_EBUSY), submit_wait waits for room, wait_idle waits for the end,
- * destroy lets queued jobs finish, and the work really spreads over the workers; each worker
- * has one integrator workspace of its own, which the ODE models reuse run after run with the
+ * destroy lets queued jobs finish, clients are served round-robin within their budgets, and
+ * the work really spreads over the workers; each worker has one integrator workspace of its own, which the ODE models reuse run after run with the
  * same results as a run that makes its own integrators. */
 #include <math.h>
 #include <setjmp.h>
@@ -121,6 +121,92 @@ static void full_queue_refuses(void **state)
     assert_int_equal(atomic_load(&cnt.runs[3]), 0); /* the refused one never ran */
     for (size_t i = 0; i < 3; i++)
         assert_int_equal(atomic_load(&cnt.runs[i]), 1);
+    sl_pool_destroy(pool);
+}
+
+/* Fair queuing: the order jobs ran in, by client letter. */
+static char order[64];
+static atomic_int norder;
+
+static void letter_job(void *arg, size_t worker)
+{
+    (void)worker;
+    int i = atomic_fetch_add(&norder, 1);
+    if (i < (int)sizeof order - 1)
+        order[i] = *(const char *)arg;
+}
+
+static void wait_started(int n)
+{
+    while (atomic_load(&started) < n) {
+        struct timespec nap = {0, 500000};
+        nanosleep(&nap, NULL);
+    }
+}
+
+/* One worker, held; client A queues 10 jobs, then B 2 and C 1: the worker serves the three
+ * round-robin (A B C A B A A …), so B's and C's first jobs wait behind one of A's at most,
+ * where a single FIFO would run them after all ten. */
+static void clients_served_round_robin(void **state)
+{
+    (void)state;
+    atomic_store(&gate, 0);
+    atomic_store(&started, 0);
+    atomic_store(&norder, 0);
+    memset(order, 0, sizeof order);
+    static const char a = 'A', b = 'B', c = 'C';
+    sl_pool *pool = NULL;
+    assert_int_equal(sl_pool_create(&pool, 1, 64, NULL), 0);
+    assert_int_equal(sl_pool_submit_as(pool, "a", 0, held_job, NULL, NULL), 0);
+    wait_started(1);
+    for (int i = 0; i < 10; i++)
+        assert_int_equal(sl_pool_submit_as(pool, "a", 0, letter_job, (void *)&a, NULL), 0);
+    for (int i = 0; i < 2; i++)
+        assert_int_equal(sl_pool_submit_as(pool, "b", 0, letter_job, (void *)&b, NULL), 0);
+    assert_int_equal(sl_pool_submit_as(pool, "c", 0, letter_job, (void *)&c, NULL), 0);
+    assert_int_equal(sl_pool_client_queued(pool, "a"), 10);
+    assert_int_equal(sl_pool_client_queued(pool, "b"), 2);
+    atomic_store(&gate, 1);
+    sl_pool_wait_idle(pool);
+    assert_string_equal(order, "ABCABAAAAAAAA");
+    assert_int_equal(sl_pool_client_queued(pool, "a"), 0);
+    sl_pool_destroy(pool);
+}
+
+/* The per-client budget refuses a client's job (SL_POOL_CLIENT_FULL) while another client
+ * still gets in; the global one refuses everyone (SL_POOL_FULL); a continuation
+ * (SL_POOL_REQUEUE) passes both. */
+static void client_budget_refuses(void **state)
+{
+    (void)state;
+    reset();
+    atomic_store(&gate, 0);
+    atomic_store(&started, 0);
+    sl_pool *pool = NULL;
+    assert_int_equal(sl_pool_create(&pool, 1, 5, NULL), 0);
+    sl_pool_set_client_limit(pool, 3);
+    assert_int_equal(sl_pool_submit_as(pool, "a", 0, held_job, NULL, NULL), 0);
+    wait_started(1);
+    sl_pool_refusal why = SL_POOL_STOPPING;
+    for (size_t i = 0; i < 3; i++) {
+        assert_int_equal(sl_pool_submit_as(pool, "a", 0, count_job, &args[i], &why), 0);
+        assert_int_equal(why, SL_POOL_ACCEPTED);
+    }
+    assert_int_equal(sl_pool_submit_as(pool, "a", 0, count_job, &args[3], &why), SL_EBUSY);
+    assert_int_equal(why, SL_POOL_CLIENT_FULL);
+    assert_int_equal(sl_pool_submit_as(pool, "b", 0, count_job, &args[4], &why), 0);
+    assert_int_equal(sl_pool_submit_as(pool, "c", 0, count_job, &args[5], &why), 0);
+    assert_int_equal(sl_pool_submit_as(pool, "d", 0, count_job, &args[6], &why), SL_EBUSY);
+    assert_int_equal(why, SL_POOL_FULL);
+    assert_int_equal(sl_pool_submit_as(pool, "a", SL_POOL_REQUEUE, count_job, &args[7], &why),
+                     0);
+    size_t queued = 0;
+    sl_pool_stats(pool, &queued, NULL, NULL);
+    assert_int_equal(queued, 6);
+    atomic_store(&gate, 1);
+    sl_pool_wait_idle(pool);
+    for (size_t i = 0; i < 8; i++)
+        assert_int_equal(atomic_load(&cnt.runs[i]), i == 3 || i == 6 ? 0 : 1);
     sl_pool_destroy(pool);
 }
 
@@ -300,6 +386,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(each_job_once),
         cmocka_unit_test(full_queue_refuses),
+        cmocka_unit_test(clients_served_round_robin),
+        cmocka_unit_test(client_budget_refuses),
         cmocka_unit_test(destroy_finishes_queued),
         cmocka_unit_test(bad_sizes),
         cmocka_unit_test(jobs_overlap),

@@ -135,10 +135,13 @@ int sl_sweep_create(sl_sweep **out, sl_sweep_spec *spec, const sl_shard *shard, 
 
 /* Optional, before sl_sweep_start. */
 void sl_sweep_set_observer(sl_sweep *sw, sl_sweep_observer fn, void *ctx);
+/* Optional, before sl_sweep_start: the pool client (steerlab/pool.h) the cases are queued
+ * for, so the pool's round-robin weighs the whole sweep as one client's work ("" default). */
+void sl_sweep_set_client(sl_sweep *sw, const char *client);
 
 /* Starts the cases on pool, at most `concurrency` at a time (0: the pool's worker count). Each
- * case is its own pool job; a finished case queues the next with sl_pool_submit (and runs it
- * in place when the queue is full, so a sweep never stalls and never blocks the caller).
+ * case is its own pool job; a finished case queues the next as a continuation
+ * (SL_POOL_REQUEUE, not refused by the queue limits; run in place only when out of memory, so a sweep never stalls and never blocks the caller).
  * Returns 0, or SL_EBUSY when not even the first job could be queued (the sweep stays
  * CREATED and may be started again), SL_EPARAM when already started. An empty shard
  * finishes at once. */
