@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# disconnect.sh — a client that leaves is noticed at once, not at the next frame write (issue
+# 15, finding 9): the hang-up watcher (server/hangup.c) polls the sockets of suspended
+# exchanges, so a paced run whose client left a waiting POST, or a stream whose next frame is
+# seconds away, is canceled within a bound, and cancel_latency_s reports the delay from the
+# moment the hang-up was seen (at most 50 ms after the client left) to the run's end.
+. "$(dirname "$0")/common.bash"
+
+start_daemon
+M=$(curl -s --max-time 10 "$URL/v1/models" | jq -r '.models[0].name')
+BOUND=2 # seconds from the client's exit to the run's canceled state (the watcher polls every 50 ms)
+
+# canceled_after ID T0: waits (bounded, 10 s) until the run is canceled; prints seconds since T0.
+canceled_after() {
+  local id=$1 t0=$2 s
+  for _ in $(seq 1 200); do
+    s=$(curl -s --max-time 2 "$URL/v1/runs/$id" | jq -r .state)
+    [ "$s" = canceled ] && { since "$t0"; return 0; }
+    sleep 0.05
+  done
+  echo "never (state $s)"; return 1
+}
+
+# 1. a waiting POST: a paced run of an hour, the client gives up after 1 s. Nothing is ever
+#    written to that connection before the result, so without the watcher the run would go on
+#    for its whole wall limit (20 s here).
+curl -s --max-time 1 -o /dev/null -d "{\"model\":\"$M\",\"output\":{\"duration_s\":3600,\"pace\":1,\"max_wall_s\":20}}" "$URL/v1/runs"
+t0=$(date +%s.%N)
+# Its id is sent only with the answer, so the log's job line names it once it has ended.
+ID=
+for _ in $(seq 1 200); do
+  ID=$(grep -o 'msg=job id=r-[0-9]* .*state=canceled' "$LOG" | head -1 | sed 's/msg=job id=\([^ ]*\).*/\1/')
+  [ -n "$ID" ] && break; sleep 0.05
+done
+took=$( [ -n "$ID" ] && since "$t0" || echo "never")
+check "the waiting POST's run $ID was canceled within ${BOUND} s of its client leaving (after $took s)" less_than "${took%% *}" "$BOUND"
+lat=$(curl -s --max-time 5 "$URL/v1/runs/$ID" | jq -r .cancel_latency_s)
+check "its cancel_latency_s ($lat s) is reported and no longer than the delay the client saw ($took s)" \
+  awk -v l="$lat" -v t="${took%% *}" 'BEGIN { exit !(l != "null" && l >= 0 && l <= t) }'
+
+# 2. a stream whose frames are 5 s apart (sample_rate_hz 0.2 at pace 1): the header is out,
+#    the client leaves after 1 s, the next frame is 4 s away; the run ends within the bound.
+curl -s --max-time 1 -o "$TMP/stream" -D "$TMP/sh" -H 'Accept: application/x-ndjson' \
+  -d "{\"model\":\"$M\",\"output\":{\"duration_s\":3600,\"pace\":1,\"sample_rate_hz\":0.2,\"max_wall_s\":20}}" "$URL/v1/runs"
+t0=$(date +%s.%N)
+SID=$(grep -i '^x-run-id:' "$TMP/sh" | cut -d' ' -f2 | tr -d '\r')
+check "the stream started (header line, id $SID)" bash -c "head -1 '$TMP/stream' | jq -e '.type == \"header\"'"
+took=$(canceled_after "$SID" "$t0")
+check "the stream's run $SID was canceled within ${BOUND} s of its client leaving (after $took s; the next frame was due 4 s later)" less_than "${took%% *}" "$BOUND"
+lat=$(curl -s --max-time 5 "$URL/v1/runs/$SID" | jq -r .cancel_latency_s)
+check "its cancel_latency_s ($lat s) is no longer than the delay the client saw ($took s)" \
+  awk -v l="$lat" -v t="${took%% *}" 'BEGIN { exit !(l != "null" && l >= 0 && l <= t) }'
+
+# 3. a client that stays is not canceled: a waiting POST of a short paced run gets its result.
+code=$(curl -s --max-time 20 -o "$TMP/w.json" -w '%{http_code}' -d "{\"model\":\"$M\",\"output\":{\"duration_s\":0.5,\"pace\":1}}" "$URL/v1/runs")
+check "a client that waits gets its result (200)" test "$code" = 200
+stop_daemon
+finish
