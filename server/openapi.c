@@ -93,12 +93,12 @@ static const oa_route routes[] = {
     {.method = "get", .path = "/v1/runs/{id}", .id = "getRun",
      .summary = "a run's state, timing and (when done) result without series",
      .responses = {{"200", "the run", "application/json", "RunState"}},
-     .errors = "404"},
+     .errors = "404 410"},
     {.method = "delete", .path = "/v1/runs/{id}", .id = "cancelRun",
      .summary = "raise a run's cancel flag",
      .responses = {{"200", "the run had already ended", "application/json", "RunState"},
                    {"202", "canceling", "application/json", "RunState"}},
-     .errors = "404"},
+     .errors = "404 410"},
     {.method = "post", .path = "/v1/sweeps", .id = "startSweep",
      .summary = "start a sweep over a design of experiments",
      .body = "SweepSpec",
@@ -125,7 +125,7 @@ static const oa_route routes[] = {
 static const char error_codes[] =
     "[\"parse_error\",\"invalid_param\",\"not_found\",\"model_failed\",\"canceled\","
     "\"limit_exceeded\",\"out_of_memory\",\"busy\",\"io_error\",\"method_not_allowed\","
-    "\"unavailable\",\"not_implemented\"]";
+    "\"unavailable\",\"not_implemented\",\"evicted\"]";
 
 static const char *error_desc(const char *status)
 {
@@ -133,6 +133,7 @@ static const char *error_desc(const char *status)
         const char *status, *desc;
     } rows[] = {{"400", "malformed JSON, unknown or duplicate keys, wrong types"},
                 {"404", "unknown route, model, channel, run or sweep"},
+                {"410", "a finished run evicted from memory (--keep-jobs, --kept-bytes)"},
                 {"413", "request body too large"},
                 {"422", "a value out of range or inconsistent, or over a limit"},
                 {"429", "queue or streams full (Retry-After)"},
