@@ -4,9 +4,11 @@
  *
  * Scheduling: a sweep keeps at most `concurrency` jobs alive ("chains"). A chain job claims
  * the next pending case under the lock, runs it unlocked, records it, then queues a fresh job
- * for the next case (so other work queued meanwhile — single runs, other sweeps — gets its
- * turn) or, when the queue is full, runs the next case in place, so a sweep never stalls on
- * its own and never has to wait for queue room. The last chain to end finishes the sweep. The
+ * for the next case as a continuation under the sweep's pool client (SL_POOL_REQUEUE: the
+ * queue limits admitted the sweep once and do not refuse it again), so the pool's round-robin
+ * gives other clients' work its turn between cases; only when the pool stops or memory runs
+ * out does it run the next case in place, so a sweep never stalls on its own and never has to
+ * wait for queue room. The last chain to end finishes the sweep. The
  * starter holds the sweep's lock while it queues the first jobs, so no job can end before the
  * chain count is known (a sweep cannot finish twice, nor inside sl_sweep_start). */
 #include <math.h>
