@@ -10,29 +10,30 @@ start_daemon
 M=$(curl -s --max-time 10 "$URL/v1/models" | jq -r '.models[0].name')
 BOUND=2 # seconds from the client's exit to the run's canceled state (the watcher polls every 50 ms)
 
-# canceled_after ID T0: waits (bounded, 10 s) until the run is canceled; prints seconds since T0.
+# canceled_after ID T0: waits (bounded, 10 s) for the daemon's log line of run ID ending
+# canceled (ID "": the first run that did); prints the seconds from T0 (the client's exit) to
+# that line's own timestamp, so the figure does not include this script's polling, after the
+# run's id: "ID SECONDS".
 canceled_after() {
-  local id=$1 t0=$2 s
+  local id=${1:-r-[0-9]*} t0=$2 line
   for _ in $(seq 1 200); do
-    s=$(curl -s --max-time 2 "$URL/v1/runs/$id" | jq -r .state)
-    [ "$s" = canceled ] && { since "$t0"; return 0; }
+    line=$(grep -m1 "msg=job id=$id .*state=canceled" "$LOG") && break
     sleep 0.05
   done
-  echo "never (state $s)"; return 1
+  [ -n "$line" ] || { echo "none never"; return 1; }
+  local ts; ts=$(echo "$line" | sed 's/^ts=\([^ ]*\) .*/\1/')
+  echo "$line" | sed 's/.*msg=job id=\([^ ]*\).*/\1/' | tr '\n' ' '
+  awk -v a="$(date -d "$ts" +%s.%N)" -v b="$t0" 'BEGIN { printf "%.3f\n", a - b }'
 }
 
 # 1. a waiting POST: a paced run of an hour, the client gives up after 1 s. Nothing is ever
 #    written to that connection before the result, so without the watcher the run would go on
 #    for its whole wall limit (20 s here).
+# The client leaves when its --max-time of 1 s is up: t0 = its start + 1 s, which is no later
+# than its real exit, so the delays measured from t0 are upper bounds.
+t0=$(awk -v t="$(date +%s.%N)" 'BEGIN { printf "%.6f", t + 1 }')
 curl -s --max-time 1 -o /dev/null -d "{\"model\":\"$M\",\"output\":{\"duration_s\":3600,\"pace\":1,\"max_wall_s\":20}}" "$URL/v1/runs"
-t0=$(date +%s.%N)
-# Its id is sent only with the answer, so the log's job line names it once it has ended.
-ID=
-for _ in $(seq 1 200); do
-  ID=$(grep -o 'msg=job id=r-[0-9]* .*state=canceled' "$LOG" | head -1 | sed 's/msg=job id=\([^ ]*\).*/\1/')
-  [ -n "$ID" ] && break; sleep 0.05
-done
-took=$( [ -n "$ID" ] && since "$t0" || echo "never")
+read -r ID took < <(canceled_after "" "$t0") # its id is sent only with the answer
 check "the waiting POST's run $ID was canceled within ${BOUND} s of its client leaving (after $took s)" less_than "${took%% *}" "$BOUND"
 lat=$(curl -s --max-time 5 "$URL/v1/runs/$ID" | jq -r .cancel_latency_s)
 check "its cancel_latency_s ($lat s) is reported and no longer than the delay the client saw ($took s)" \
@@ -40,12 +41,12 @@ check "its cancel_latency_s ($lat s) is reported and no longer than the delay th
 
 # 2. a stream whose frames are 5 s apart (sample_rate_hz 0.2 at pace 1): the header is out,
 #    the client leaves after 1 s, the next frame is 4 s away; the run ends within the bound.
+t0=$(awk -v t="$(date +%s.%N)" 'BEGIN { printf "%.6f", t + 1 }')
 curl -s --max-time 1 -o "$TMP/stream" -D "$TMP/sh" -H 'Accept: application/x-ndjson' \
   -d "{\"model\":\"$M\",\"output\":{\"duration_s\":3600,\"pace\":1,\"sample_rate_hz\":0.2,\"max_wall_s\":20}}" "$URL/v1/runs"
-t0=$(date +%s.%N)
 SID=$(grep -i '^x-run-id:' "$TMP/sh" | cut -d' ' -f2 | tr -d '\r')
 check "the stream started (header line, id $SID)" bash -c "head -1 '$TMP/stream' | jq -e '.type == \"header\"'"
-took=$(canceled_after "$SID" "$t0")
+read -r _ took < <(canceled_after "$SID" "$t0")
 check "the stream's run $SID was canceled within ${BOUND} s of its client leaving (after $took s; the next frame was due 4 s later)" less_than "${took%% *}" "$BOUND"
 lat=$(curl -s --max-time 5 "$URL/v1/runs/$SID" | jq -r .cancel_latency_s)
 check "its cancel_latency_s ($lat s) is no longer than the delay the client saw ($took s)" \
