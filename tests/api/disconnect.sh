@@ -55,5 +55,6 @@ check "its cancel_latency_s ($lat s) is no longer than the delay the client saw 
 # 3. a client that stays is not canceled: a waiting POST of a short paced run gets its result.
 code=$(curl -s --max-time 20 -o "$TMP/w.json" -w '%{http_code}' -d "{\"model\":\"$M\",\"output\":{\"duration_s\":0.5,\"pace\":1}}" "$URL/v1/runs")
 check "a client that waits gets its result (200)" test "$code" = 200
-stop_daemon
+stop_daemon; rc=$?
+check "the daemon stops cleanly (exit $rc)" test "$rc" = 0
 finish

@@ -61,5 +61,6 @@ check "its answer says it was evicted and names the budget: $(jq -r .error.messa
   bash -c "jq -e '.error.code == \"evicted\" and (.error.message | test(\"--kept-bytes\"))' '$TMP/body'"
 code=$(http GET "/v1/runs/r-999999")
 check "an id never issued is still 404 ($code)" test "$code" = 404
-stop_daemon
+stop_daemon; rc=$?
+check "the daemon stops cleanly (exit $rc)" test "$rc" = 0
 finish
