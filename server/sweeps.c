@@ -213,6 +213,13 @@ int srv_sweeps_start_for(srv_sweeps *sweeps, const char *body, size_t len, const
     /* The budgets are checked and the sweep registered under one lock, so two sweeps
      * starting at once cannot both pass a budget only one of them fits. Registered before
      * it starts, so a listener that looks the sweep up finds it. */
+    if (total > c->client_pending_cases || total > c->max_pending_cases) { /* never fits */
+        rc = sl_error_set(err, SL_ELIMIT, "design", "%zu cases are more than a client may have "
+                          "pending (--client-pending-cases %zu, --max-pending-cases %zu)",
+                          total, c->client_pending_cases, c->max_pending_cases);
+        entry_free(e);
+        return rc;
+    }
     pthread_mutex_lock(&sweeps->lock);
     pending_locked(sweeps, e->client, &all, &mine);
     if (mine + total > c->client_pending_cases || all + total > c->max_pending_cases) {

@@ -40,6 +40,9 @@ check "with Retry-After" test -n "$(header Retry-After)"
 check "naming the budget (--client-pending-cases): $(jq -r .error.message "$TMP/body" 2>/dev/null | head -c 200)" \
   bash -c "jq -e '.error.message | test(\"--client-pending-cases\")' '$TMP/body'"
 
+code=$(as big POST /v1/sweeps "$(spec 4001)")
+check "a sweep larger than a client's whole budget can never fit: 422, not 429 (got $code)" test "$code" = 422
+
 # 2. the global budget: another client's sweep fits (6000 of 7000), a third one's does not.
 code=$(as other POST /v1/sweeps "$S2000")
 check "client 'other' still starts a sweep (got $code)" test "$code" = 202
