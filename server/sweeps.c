@@ -13,6 +13,7 @@
 #include "metrics.h"
 #include "sweeps.h"
 #include "steerlab/request.h"
+#include "steerlab/calib_study.h"
 
 #define KEEP_SWEEPS_MAX 100
 #define MAX_LISTENERS 4
@@ -157,7 +158,10 @@ int srv_sweeps_start_n(srv_sweeps *sweeps, const char *body, size_t len, const c
         return rc;
     /* The same limits as a run's (no series is ever collected for a case). */
     if ((rc = sl_request_apply_limits(spec->model, &spec->opt, 0,
-                                      srv_jobs_limits(sweeps->app->jobs), err)) != 0) {
+                                      srv_jobs_limits(sweeps->app->jobs), err)) != 0 ||
+        /* a calibration whose start is not identifiable is refused here (422 naming the
+         * parameters), not left to fail later; (nfree + 1) runs per target, within limits */
+        (rc = sl_sweep_spec_calib_check(spec, err)) != 0) {
         sl_sweep_spec_free(spec);
         return rc;
     }

@@ -61,6 +61,19 @@ static const struct {
      "usage: steerlab merge SHARD.json... [--json|--csv|--analyses-csv|--table]\n"
      "Join the --json outputs of `steerlab sweep --shard K/N` into one sweep and print it\n"
      "as a summary (--table, default), result document, case table or analyses table.\n"},
+    {"calibrate", "fit free parameters to target metrics or a measured history",
+     "usage: steerlab calibrate SPEC.json [--measured FILE.csv] [--json] [--progress]\n"
+     "                          [--server URL]\n"
+     "Fit the free parameters of a calibration spec (a sweep spec with \"calibrate\", see\n"
+     "docs/calibration.md) by least squares and print the fitted values with bounds,\n"
+     "standard errors, 95 % intervals, residuals and the Jacobian's condition.\n"
+     "  --measured FILE  a measured time history as CSV (t plus channel columns) to fit\n"
+     "                   the model's channels to, at the measured times\n"
+     "  --json           the result document (the sweep document with \"calibration\")\n"
+     "  --progress       model runs and cost on stderr every half second\n"
+     "  --server URL     send it to a steerlabd (POST /v1/sweeps) and wait for the result\n"
+     "Exit status: 0 converged, 2 refused (bad input, ill-posed: the message names the\n"
+     "parameters), 1 a run failed or no convergence; SIGINT/SIGTERM cancel (1).\n"},
     {"help", "help on a command",
      "usage: steerlab help [COMMAND]   (also: steerlab COMMAND --help)\n"
      "Without COMMAND, the list of commands; steerlab --version prints the version.\n"},

@@ -18,6 +18,7 @@ static const struct {
     {"run", cli_run},
     {"sweep", cli_sweep},
     {"merge", cli_merge},
+    {"calibrate", cli_calibrate},
 };
 
 int cli_fail(const sl_error *err)

@@ -16,6 +16,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "calib_int.h"
 #include "sweep_spec.h"
 #include "steerlab/params.h"
 #include "steerlab/run.h"
@@ -44,6 +45,7 @@ struct sl_sweep {
     int ended;               /* lock: no job touches the sweep any more */
     struct timespec t0;      /* lock: start time (CLOCK_MONOTONIC) */
     double elapsed_final;    /* lock: frozen elapsed time once ended */
+    sl__calib_run *calib;    /* constant pointer (its own lock): a calibration study's fit */
 };
 
 static const char *const status_names[] = {"pending", "running", "ok", "failed", "canceled"};
@@ -113,6 +115,16 @@ int sl_sweep_create(sl_sweep **out, sl_sweep_spec *spec, const sl_shard *shard, 
     if (sw == NULL)
         goto err_nomem;
     sw->spec = spec;
+    if (spec->calib && whole.count > 1) {
+        free(sw);
+        sl_sweep_spec_free(spec);
+        return sl_error_set(err, SL_EPARAM, "shard", "a calibration is one fit: it cannot be "
+                                                     "sharded");
+    }
+    if (spec->calib && (sw->calib = sl__calib_run_create()) == NULL) {
+        free(sw);
+        goto err_nomem;
+    }
     sw->shard = whole;
     sw->total = shard_share(spec->cases.ncases, &whole);
     sw->nm = spec->nmetrics;
@@ -137,6 +149,7 @@ int sl_sweep_create(sl_sweep **out, sl_sweep_spec *spec, const sl_shard *shard, 
     return 0;
 
 err_tables:
+    sl__calib_run_destroy(sw->calib);
     free(sw->status);
     free(sw->metrics);
     free(sw->wall);
@@ -250,6 +263,55 @@ static void chain_job(void *arg, size_t worker)
     }
 }
 
+/* A calibration study's one job: the fit (unlocked, its progress in sw->calib), then the
+ * fitted free values written into every case row (the cases' free-parameter columns) and each
+ * case — one per target — run at them, so the cases report the fitted model. A fit that fails
+ * marks every case failed (or canceled) with its error. */
+static void calib_job(void *arg, size_t worker)
+{
+    sl_sweep *sw = arg;
+    sl_sweep_spec *sp = sw->spec;
+    sl_caseset *cs = &sp->cases;
+    double fitted[SL_MAX_PARAMS];
+    sl_error err;
+    sl_error_clear(&err);
+    int rc = sl__calib_run_fit(sw->calib, sp, &sw->cancel, sl_pool_ws(sw->pool, worker), fitted,
+                               &err);
+    pthread_mutex_lock(&sw->lock);
+    if (rc == 0)
+        for (size_t j = 0; j < cs->nfactors; j++)
+            if (sl__calib_free_slot(sp->calib, cs->param[j]) >= 0)
+                for (size_t k = 0; k < cs->ncases; k++)
+                    cs->values[k * cs->nfactors + j] = fitted[cs->param[j]];
+    pthread_mutex_unlock(&sw->lock);
+    for (size_t k = 0; k < sw->total; k++) {
+        if (rc == 0) {
+            run_case(sw, k, worker);
+            if (sw->obs)
+                sw->obs(sw->obs_ctx, sw, k, 0);
+            continue;
+        }
+        sl_error *saved = rc != SL_ECANCELED ? malloc(sizeof *saved) : NULL;
+        if (saved)
+            *saved = err;
+        pthread_mutex_lock(&sw->lock);
+        sw->n_running--;
+        if (rc == SL_ECANCELED) {
+            sw->status[k] = SL_CASE_CANCELED;
+            sw->n_canceled++;
+        } else {
+            sw->status[k] = SL_CASE_FAILED;
+            sw->errors[k] = saved;
+            sw->n_failed++;
+        }
+        pthread_mutex_unlock(&sw->lock);
+        if (sw->obs)
+            sw->obs(sw->obs_ctx, sw, k, 0);
+    }
+    pthread_mutex_lock(&sw->lock);
+    chain_end_locked(sw);
+}
+
 int sl_sweep_start(sl_sweep *sw, sl_pool *pool, size_t concurrency, sl_error *err)
 {
     if (pool == NULL)
@@ -274,6 +336,18 @@ int sl_sweep_start(sl_sweep *sw, sl_pool *pool, size_t concurrency, sl_error *er
      * call — always happens on a pool thread, never inside this call (sl_pool_submit takes
      * only the pool's lock, and no pool code holds it while running a job). */
     size_t want = concurrency < sw->total ? concurrency : sw->total, queued = 0;
+    if (sw->calib) { /* one fit: every case runs in it */
+        for (size_t k = 0; k < sw->total; k++)
+            sw->status[k] = SL_CASE_RUNNING;
+        sw->n_running = sw->total;
+        if (sl_pool_submit(pool, calib_job, sw) == 0)
+            queued = 1;
+        else
+            for (size_t k = 0; k < sw->total; k++)
+                sw->status[k] = SL_CASE_PENDING;
+        sw->n_running = queued ? sw->total : 0;
+        want = 0;
+    }
     while (queued < want && sl_pool_submit(pool, chain_job, sw) == 0)
         queued++;
     if (sw->total > 0 && queued == 0) {
@@ -377,10 +451,10 @@ int sl_sweep_get_case(sl_sweep *sw, size_t k, sl_sweep_case *out, double *params
     if (k >= sw->total)
         return sl_error_set(err, SL_ENOTFOUND, "case", "case %zu does not exist (the sweep has "
                                                        "%zu)", k, sw->total);
+    pthread_mutex_lock(&sw->lock); /* a calibration writes its fitted values into the rows */
     if (params)
         sl_caseset_apply(&sw->spec->cases, global_index(sw, k), sw->spec->base,
                          sw->spec->model->nparams, params);
-    pthread_mutex_lock(&sw->lock);
     out->index = global_index(sw, k);
     out->status = sw->status[k];
     out->wall_s = sw->wall[k];
@@ -401,7 +475,7 @@ int sl_sweep_get_case(sl_sweep *sw, size_t k, sl_sweep_case *out, double *params
 static int analysable_locked(const sl_sweep *sw)
 {
     /* chains == 0: every case job has ended (the end observer sees it, before `ended`). */
-    return sw->shard.count <= 1 && (sw->ended || sw->chains == 0) &&
+    return sw->shard.count <= 1 && sw->calib == NULL && (sw->ended || sw->chains == 0) &&
            (sw->state == SL_SWEEP_DONE || sw->state == SL_SWEEP_CANCELED);
 }
 
@@ -547,7 +621,7 @@ void sl_sweep_json(sl_buf *b, sl_sweep *sw, int flags)
     sl_buf_json_string(b, m->name);
     sl_buf_printf(b, ",\"design\":\"%s\",\"ncases\":%zu,\"shard\":{\"index\":%zu,\"count\":%zu},"
                      "\"state\":\"%s\"},\n",
-                  sl_design_kind_name(cs->kind), cs->ncases, sw->shard.index, sw->shard.count,
+                  sw->calib ? "calibration" : sl_design_kind_name(cs->kind), cs->ncases, sw->shard.index, sw->shard.count,
                   sl_sweep_state_name(sw->state));
     sl_buf_printf(b, "\"spec\":%s,\n\"factors\":[", sp->text);
     for (size_t j = 0; j < cs->nfactors; j++) {
@@ -572,6 +646,8 @@ void sl_sweep_json(sl_buf *b, sl_sweep *sw, int flags)
     sl_buf_puts(b, ",\"eta_s\":");
     sl_buf_number(b, p.eta_s);
     sl_buf_puts(b, "}");
+    if (sw->calib)
+        sl__calib_run_json(b, sw->calib, sp);
     if (flags & SL_SWEEP_JSON_CASES) {
         sl_buf_puts(b, ",\n\"cases\":[");
         for (size_t k = 0; k < sw->total; k++) {
@@ -823,10 +899,25 @@ void sl_sweep_destroy(sl_sweep *sw)
         free(sw->errors[k]);
     pthread_mutex_destroy(&sw->lock);
     pthread_cond_destroy(&sw->ended_cv);
+    sl__calib_run_destroy(sw->calib);
     free(sw->status);
     free(sw->metrics);
     free(sw->wall);
     free(sw->errors);
     sl_sweep_spec_free(sw->spec);
     free(sw);
+}
+
+int sl_sweep_calib_status(sl_sweep *sw, sl_calib_status *out)
+{
+    if (sw->calib == NULL)
+        return SL_EPARAM;
+    sl__calib_run_status(sw->calib, out);
+    return 0;
+}
+
+void sl_sweep_calib_table(sl_buf *b, sl_sweep *sw)
+{
+    if (sw->calib)
+        sl__calib_run_table(b, sw->calib, sw->spec);
 }

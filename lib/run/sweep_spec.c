@@ -12,6 +12,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "calib_int.h"
 #include "json_util.h"
 #include "request_json.h"
 #include "sweep_spec.h"
@@ -455,7 +456,8 @@ static int read_spec(const cJSON *root, sl_model_lookup find, size_t max_cases,
 {
     if (!cJSON_IsObject(root))
         return sl_error_set(err, SL_EPARSE, "", "a sweep spec must be a JSON object");
-    static const char *const keys[] = {"model", "base", "design", "metrics", "output", NULL};
+    static const char *const keys[] = {"model",   "base",   "design",    "metrics",
+                                       "output",  "calibrate", NULL};
     int rc = sl__json_check_keys(root, "the sweep spec", keys, err);
     if (rc != 0)
         return rc;
@@ -490,7 +492,16 @@ static int read_spec(const cJSON *root, sl_model_lookup find, size_t max_cases,
         return rc;
     if ((rc = read_metrics(m, get(root, "metrics"), spec, err)))
         return rc;
-    if ((rc = read_design(m, spec->base, get(root, "design"), max_cases, &spec->cases, err)))
+    const cJSON *calibrate = get(root, "calibrate");
+    if (calibrate && get(root, "design"))
+        return sl_error_set(err, SL_EPARSE, "calibrate",
+                            "a spec has either \"design\" (a sweep) or \"calibrate\" (a "
+                            "calibration), not both");
+    if (calibrate)
+        rc = sl__calib_spec_read(calibrate, spec, err);
+    else
+        rc = read_design(m, spec->base, get(root, "design"), max_cases, &spec->cases, err);
+    if (rc != 0)
         return rc;
     char *text = cJSON_PrintUnformatted(root);
     if (text == NULL)
@@ -507,6 +518,7 @@ void sl_sweep_spec_free(sl_sweep_spec *spec)
     if (spec == NULL)
         return;
     sl_caseset_free(&spec->cases);
+    sl__calib_spec_free(spec->calib);
     free(spec->text);
     free(spec);
 }

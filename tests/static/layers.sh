@@ -16,7 +16,7 @@ declare -A public=(
   [model.h]=core [params.h]=core [error.h]=core [buf.h]=core [json.h]=core [result.h]=core
   [ode.h]=core [linalg.h]=core [spectrum.h]=core [calibrate.h]=core [run.h]=core
   [registry.h]=models [doe.h]=doe [sensitivity.h]=doe
-  [pool.h]=run [sweep.h]=run [request.h]=run [pace.h]=run [store.h]=store)
+  [pool.h]=run [sweep.h]=run [calib_study.h]=run [request.h]=run [pace.h]=run [store.h]=store)
 
 fails=0
 fail() { echo "FAIL - $*"; fails=$((fails + 1)); }
@@ -65,7 +65,7 @@ done < <(git ls-files 'lib/*.c' 'lib/*.h' 2>/dev/null; git ls-files --others --e
 bad=$(grep -lE '#[[:space:]]*include[[:space:]]*<(microhttpd\.h|dds/|curl/)' $(git ls-files 'lib/*.c' 'lib/*.h'))
 for f in $bad; do fail "$f includes a network or DDS library (lib has no sockets)"; done
 for f in $(grep -lE '#[[:space:]]*include[[:space:]]*<cjson/' $(git ls-files 'lib/*.c' 'lib/*.h')); do
-  case $f in lib/core/json.c|lib/core/json_util.h|lib/run/request.c|lib/run/request_json.h|lib/run/sweep_spec.c) ;;
+  case $f in lib/core/json.c|lib/core/json_util.h|lib/run/request.c|lib/run/request_json.h|lib/run/sweep_spec.c|lib/run/calib_spec.c) ;;
     *) fail "$f includes cJSON (only lib's JSON files may)";;
   esac
 done

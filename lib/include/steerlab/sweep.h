@@ -16,6 +16,7 @@
  *   {"model":"stability",
  *    "base":{"speed_kph":80, …},                       optional: parameters off their defaults
  *    "design":{"type":"grid"|"oat"|"factorial"|"plackett_burman"|"lhs"|"cases", …},
+ *      or "calibrate":{…} for a calibration study (steerlab/calib_study.h),
  *    "metrics":["name", …],                             optional: default every metric
  *    "output":{"duration_s","sample_rate_hz","rtol","atol","max_steps","max_wall_s"}}  optional
  *
@@ -46,6 +47,8 @@ typedef const sl_model *(*sl_model_lookup)(const char *name);
  *   cases      the design's case set (cases.ncases is what a server checks against its limit)
  *   text       the spec as canonical compact JSON (NUL-terminated); echoed in result documents
  *              and compared by sl_sweep_merge
+ *   calib      a calibration study ("calibrate" in place of "design", steerlab/calib_study.h):
+ *              the fit's problem; NULL for a design
  * Owned by the caller until handed to sl_sweep_create. */
 typedef struct sl_sweep_spec {
     const sl_model *model;
@@ -55,6 +58,7 @@ typedef struct sl_sweep_spec {
     size_t nmetrics;
     sl_caseset cases;
     char *text;
+    struct sl_calib_spec *calib;
 } sl_sweep_spec;
 
 /* Parses and validates a spec (lib/run/sweep_spec.c): malformed JSON, depth, duplicate and
