@@ -45,6 +45,7 @@ typedef struct fit_ctx {
     double *frames;   /* nframes × nchannels of the last run */
     long nframes, got;
     sl_run_options opt;
+    double fd_step;  /* relative finite-difference step */
     double work[SL_MAX_PARAMS];
     double metrics[SL_MAX_METRICS];
     double last_metric[SL_CALIB_MAX_TARGETS];
@@ -231,7 +232,7 @@ static int conditioning(fit_ctx *c, const double *x, fit_tables *t, double *f0, 
     for (size_t j = 0; j < n; j++) {
         const sl_param *p = &c->m->params[c->free_ix[j]];
         double s = param_scale(p, x[j]);
-        double h = 1e-6 * s;
+        double h = c->fd_step * s;
         if (x[j] + h > c->hi[j])
             h = -h;
         xs[j] = x[j] + h;
@@ -446,8 +447,10 @@ static int fit(fit_ctx *c, const char *const *free_names, const sl_calib_options
     int ipvt[SL_CALIB_MAX_FREE], nfev = 0;
     for (size_t j = 0; j < nfree; j++)
         diag[j] = 1.0 / param_scale(&m->params[c->free_ix[j]], x[j]);
-    int info = lmdif(lm_fcn, c, m_, n_, x, t.fvec, tol, tol, 0.0, maxeval, 0.0, diag, 2, 100.0,
-                     0, &nfev, t.fjac, m_, ipvt, qtf, wa1, wa2, wa3, t.wa4);
+    /* lmdif's forward-difference step is sqrt(epsfcn)·|x_j|: the same relative step */
+    int info = lmdif(lm_fcn, c, m_, n_, x, t.fvec, tol, tol, 0.0, maxeval,
+                     c->fd_step * c->fd_step, diag, 2, 100.0, 0, &nfev, t.fjac, m_, ipvt, qtf,
+                     wa1, wa2, wa3, t.wa4);
     res->info = info;
     if (c->failed)
         goto err_run;
@@ -539,6 +542,7 @@ static void ctx_init(fit_ctx *c, const sl_model *m, const double *base, const in
         c->opt = *copt->run;
     else
         sl_run_options_init(&c->opt, m);
+    c->fd_step = copt && copt->fd_step > 0 ? copt->fd_step : 1e-6;
     if (copt) {
         c->progress = copt->progress;
         c->progress_ctx = copt->progress_ctx;

@@ -125,6 +125,8 @@ typedef void (*sl_calib_progress_fn)(void *ctx, int runs, int evals, double cost
  *   lower, upper  nfree bounds, inside the table's [min, max] (NULL: the table's)
  *   start      nfree start values inside the bounds (NULL: the base vector's values)
  *   progress, progress_ctx  optional progress callback
+ *   fd_step    relative finite-difference step of the Jacobians, h_j = fd_step · s_j (0: 1e-6);
+ *              models integrated to a tolerance need it well above their rtol (e.g. 1e-4)
  *   check_only  stop after the checks and the identifiability test at the start (no fit;
  *              fitted and res->x are left unset, res->cond is the start's condition) */
 typedef struct sl_calib_options {
@@ -135,6 +137,7 @@ typedef struct sl_calib_options {
     const double *start;
     sl_calib_progress_fn progress;
     void *progress_ctx;
+    double fd_step;
     int check_only;
 } sl_calib_options;
 
