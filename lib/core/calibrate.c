@@ -542,7 +542,7 @@ static void ctx_init(fit_ctx *c, const sl_model *m, const double *base, const in
         c->opt = *copt->run;
     else
         sl_run_options_init(&c->opt, m);
-    c->fd_step = copt && copt->fd_step > 0 ? copt->fd_step : 1e-6;
+    c->fd_step = copt && copt->fd_step > 0 ? copt->fd_step : 1e-4;
     if (copt) {
         c->progress = copt->progress;
         c->progress_ctx = copt->progress_ctx;

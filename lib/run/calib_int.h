@@ -20,6 +20,7 @@ typedef struct sl_calib_spec {
     int has_history;
     sl_calib_history hist;
     double tol;
+    double fd_step;
     int max_evals;
 } sl_calib_spec;
 

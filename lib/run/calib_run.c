@@ -76,6 +76,7 @@ static int do_fit(const sl_sweep_spec *spec, const sl_run_options *opt, int chec
                            .upper = c->upper,
                            .progress = progress,
                            .progress_ctx = pctx,
+                           .fd_step = c->fd_step,
                            .check_only = check_only};
     if (c->has_history)
         return sl_calibrate_history(spec->model, spec->base, c->free_names, c->nfree, &c->hist,

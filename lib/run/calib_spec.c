@@ -320,7 +320,7 @@ int sl__calib_spec_read(const cJSON *obj, sl_sweep_spec *spec, sl_error *err)
     if (!cJSON_IsObject(obj))
         return sl_error_set(err, SL_EPARSE, "calibrate", "calibrate must be an object");
     static const char *const keys[] = {"free",      "targets",   "measured", "channel_scale",
-                                       "max_evals", "tol",       NULL};
+                                       "max_evals", "tol",       "fd_step", NULL};
     int rc = sl__json_check_keys(obj, "calibrate", keys, err);
     if (rc != 0)
         return rc;
@@ -355,6 +355,15 @@ int sl__calib_spec_read(const cJSON *obj, sl_sweep_spec *spec, sl_error *err)
                                 "max_evals = %g must be a whole number of runs in 1 to 100000",
                                 v);
         c->max_evals = (int)v;
+    }
+    const cJSON *fd = get(obj, "fd_step");
+    if (fd) {
+        if ((rc = sl__json_number(fd, "fd_step", &c->fd_step, err)))
+            return rc;
+        if (!(c->fd_step >= 1e-10 && c->fd_step <= 0.1))
+            return sl_error_set(err, SL_EPARAM, "fd_step",
+                                "fd_step = %g must lie in 1e-10 to 0.1 (a relative step)",
+                                c->fd_step);
     }
     if (tol) {
         if ((rc = sl__json_number(tol, "tol", &c->tol, err)))

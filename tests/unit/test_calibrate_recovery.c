@@ -89,7 +89,7 @@ static const problem problems[] = {
      .truth = {170, 36}, .start = {130, 25}, .nfree = 2,
      .metrics = {"remaining_angle_ccw_deg", "restoring_torque_ccw_nm"}, .nmetrics = 2,
      .conds = {{"speed_kph", 10}, {"speed_kph", 24}}, .nconds = 2,
-     .noise_rel = 2e-3, .fd_step = 1e-4},
+     .noise_rel = 2e-3},
     {.model = "nibble",
      .free = {"imbalance_left_g"},
      .truth = {35}, .start = {20}, .nfree = 1,

@@ -125,8 +125,9 @@ typedef void (*sl_calib_progress_fn)(void *ctx, int runs, int evals, double cost
  *   lower, upper  nfree bounds, inside the table's [min, max] (NULL: the table's)
  *   start      nfree start values inside the bounds (NULL: the base vector's values)
  *   progress, progress_ctx  optional progress callback
- *   fd_step    relative finite-difference step of the Jacobians, h_j = fd_step · s_j (0: 1e-6);
- *              models integrated to a tolerance need it well above their rtol (e.g. 1e-4)
+ *   fd_step    relative finite-difference step of the Jacobians, h_j = fd_step · s_j (0: 1e-4,
+ *              well above the integrators' own relative error);
+ *              metrics with coarser noise need more (nibble, eps: 1e-3)
  *   check_only  stop after the checks and the identifiability test at the start (no fit;
  *              fitted and res->x are left unset, res->cond is the start's condition) */
 typedef struct sl_calib_options {
