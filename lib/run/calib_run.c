@@ -4,6 +4,7 @@
  * read while it runs; the "calibration" section of the document reports the outcome. */
 #include <math.h>
 #include <pthread.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -280,6 +281,16 @@ void sl__calib_run_json(sl_buf *b, sl__calib_run *r, const sl_sweep_spec *spec)
     pthread_mutex_unlock(&r->lock);
 }
 
+/* A table cell: the number, or n/a (no interval for an exact fit). */
+static const char *cell(char *out, size_t n, double v)
+{
+    if (isfinite(v))
+        snprintf(out, n, "%.6g", v);
+    else
+        snprintf(out, n, "n/a");
+    return out;
+}
+
 void sl__calib_run_table(sl_buf *b, sl__calib_run *r, const sl_sweep_spec *spec)
 {
     const sl_calib_spec *c = spec->calib;
@@ -297,10 +308,14 @@ void sl__calib_run_table(sl_buf *b, sl__calib_run *r, const sl_sweep_spec *spec)
     const sl_calib_result *x = &r->res;
     sl_buf_printf(b, "  %-32s %12s %12s %12s %12s  %s\n", "free parameter (fitted)", "value",
                   "stderr", "ci95 low", "ci95 high", "bounds");
-    for (size_t j = 0; j < c->nfree; j++)
-        sl_buf_printf(b, "  %-32s %12.6g %12.4g %12.6g %12.6g  [%g, %g] %s\n", c->free_names[j],
-                      x->x[j], x->se[j], x->x[j] - x->ci95[j], x->x[j] + x->ci95[j],
-                      c->lower[j], c->upper[j], m->params[c->free_ix[j]].unit);
+    for (size_t j = 0; j < c->nfree; j++) {
+        char se[32], lo[32], hi[32];
+        sl_buf_printf(b, "  %-32s %12.6g %12s %12s %12s  [%g, %g] %s\n", c->free_names[j],
+                      x->x[j], cell(se, sizeof se, x->se[j]),
+                      cell(lo, sizeof lo, x->x[j] - x->ci95[j]),
+                      cell(hi, sizeof hi, x->x[j] + x->ci95[j]), c->lower[j], c->upper[j],
+                      m->params[c->free_ix[j]].unit);
+    }
     if (c->has_history) {
         for (size_t k = 0; k < c->hist.nchannels; k++)
             sl_buf_printf(b, "  channel %-24s rms residual %.6g %s over %zu samples\n",
@@ -316,9 +331,10 @@ void sl__calib_run_table(sl_buf *b, sl__calib_run *r, const sl_sweep_spec *spec)
             sl_buf_puts(b, "\n");
         }
     }
-    sl_buf_printf(b, "  residuals %zu, dof %d, residual variance %.4g, rms scaled %.4g, "
+    char s2[32];
+    sl_buf_printf(b, "  residuals %zu, dof %d, residual variance %s, rms scaled %.3g, "
                      "Jacobian condition %.4g\n",
-                  x->nres, x->dof, x->sigma2, x->rms_scaled, x->cond);
+                  x->nres, x->dof, cell(s2, sizeof s2, x->sigma2), x->rms_scaled, x->cond);
     if (x->dof == 0)
         sl_buf_puts(b, "  exact fit (as many targets as free parameters): no residual to give "
                        "confidence intervals\n");
