@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include <cmocka.h>
+#include <pthread.h>
 
 #include "steerlab/calib_study.h"
 #include "steerlab/params.h"
@@ -21,8 +22,51 @@
 #include "steerlab/sweep.h"
 #include "toy_model.h"
 
+/* A gated model for watching a fit while it runs, whatever the build's speed: y = a·k, and
+ * the run numbered gate_at waits until the test opens the gate, then honours the cancel flag
+ * (as every model's loop does through sl_should_stop). */
+static pthread_mutex_t gate_lock = PTHREAD_MUTEX_INITIALIZER;
+static pthread_cond_t gate_cv = PTHREAD_COND_INITIALIZER;
+static int gate_calls, gate_at, gate_waiting, gate_open;
+
+static const sl_param gate_params[] = {
+    {"a_1", "1", SL_REAL, 1, 0, 10, NULL, "g", "the fitted gain"},
+    {"k_1", "1", SL_REAL, 1, 0, 10, NULL, "g", "the run condition"},
+};
+static const sl_quantity gate_metrics[] = {{"y_1", "1", "a k"}};
+static const sl_quantity gate_channels[] = {{"c_1", "1", "constant"}};
+
+static int gate_run(const double *p, const sl_run_options *opt, sl_frame_out *out,
+                    double *metrics, sl_error *err)
+{
+    (void)opt;
+    pthread_mutex_lock(&gate_lock);
+    int wait = ++gate_calls == gate_at;
+    if (wait) {
+        gate_waiting = 1;
+        pthread_cond_broadcast(&gate_cv);
+        while (!gate_open)
+            pthread_cond_wait(&gate_cv, &gate_lock);
+    }
+    pthread_mutex_unlock(&gate_lock);
+    if (sl_should_stop(out))
+        return sl_error_set(err, SL_ECANCELED, "", "canceled");
+    double v = 1;
+    int rc = sl_emit(out, 0, &v);
+    metrics[0] = p[0] * p[1];
+    return rc;
+}
+
+static const sl_model gate_model = {
+    .name = "gate", .title = "gated y = a k (tests only)", .doc = "", .source = "",
+    .params = gate_params, .nparams = 2, .channels = gate_channels, .nchannels = 1,
+    .metrics = gate_metrics, .nmetrics = 1, .default_duration_s = 0.001,
+    .default_sample_rate_hz = 1, .run = gate_run};
+
 static const sl_model *find_toy(const char *name)
 {
+    if (strcmp(name, "gate") == 0)
+        return &gate_model;
     return strcmp(name, "toy") == 0 ? &toy_model : sl_model_find(name);
 }
 
@@ -247,6 +291,92 @@ static void measured_history_study(void **state)
     sl_pool_destroy(pool);
 }
 
+/* Progress while the fit runs (runs, evaluations, cost in the status and the document), then
+ * a cancel that ends it: state canceled, cases canceled. */
+static void progress_and_cancel(void **state)
+{
+    (void)state;
+    const char *text = "{\"model\":\"gate\",\"calibrate\":{\"free\":{\"a_1\":[0,10]},"
+                       "\"targets\":[{\"set\":{\"k_1\":1},\"metric\":\"y_1\",\"value\":2},"
+                       "{\"set\":{\"k_1\":2},\"metric\":\"y_1\",\"value\":4.2}]}}";
+    sl_sweep_spec *spec;
+    sl_error err;
+    assert_int_equal(parse(text, &spec, &err), 0);
+    gate_calls = gate_waiting = gate_open = 0;
+    gate_at = 7; /* inside lmdif: 6 runs are the start's identifiability check */
+    sl_sweep *sw;
+    sl_pool *pool;
+    assert_int_equal(sl_sweep_create(&sw, spec, NULL, &err), 0);
+    assert_int_equal(sl_pool_create(&pool, 1, 4, &err), 0);
+    assert_int_equal(sl_sweep_start(sw, pool, 0, &err), 0);
+    pthread_mutex_lock(&gate_lock);
+    while (!gate_waiting)
+        pthread_cond_wait(&gate_cv, &gate_lock);
+    pthread_mutex_unlock(&gate_lock);
+    sl_calib_status st;
+    assert_int_equal(sl_sweep_calib_status(sw, &st), 0);
+    assert_string_equal(st.state, "running");
+    assert_int_equal(st.runs, 6);
+    assert_int_equal(st.evals, 3);
+    /* at the start a = 1: residuals (1 − 2)/2, (2 − 4.2)/4.2 */
+    assert_true(fabs(st.cost - (0.25 + pow(2.2 / 4.2, 2))) < 1e-12);
+    sl_sweep_progress p;
+    sl_sweep_get_progress(sw, &p);
+    assert_int_equal(p.state, SL_SWEEP_RUNNING);
+    assert_int_equal(p.running, 2);
+    sl_buf b = {0};
+    sl_sweep_json(&b, sw, SL_SWEEP_JSON_ALL);
+    assert_non_null(strstr(b.data, "\"calibration\":{\"state\":\"running\",\"kind\":\"targets\","
+                                   "\"runs\":6,\"evaluations\":3,\"cost\":"));
+    sl_buf_free(&b);
+    sl_sweep_cancel(sw);
+    pthread_mutex_lock(&gate_lock);
+    gate_open = 1;
+    pthread_cond_broadcast(&gate_cv);
+    pthread_mutex_unlock(&gate_lock);
+    sl_sweep_wait(sw);
+    sl_sweep_calib_status(sw, &st);
+    assert_string_equal(st.state, "canceled");
+    sl_sweep_get_progress(sw, &p);
+    assert_int_equal(p.state, SL_SWEEP_CANCELED);
+    assert_int_equal(p.canceled, 2);
+    sl_sweep_destroy(sw);
+    sl_pool_destroy(pool);
+
+    /* the same fit left alone: a = least squares of (2, 4.2) on (1, 2) with weights 1/2, 1/4.2 */
+    assert_int_equal(parse(text, &spec, &err), 0);
+    gate_calls = gate_waiting = gate_open = 0;
+    gate_at = -1;
+    assert_int_equal(sl_sweep_create(&sw, spec, NULL, &err), 0);
+    assert_int_equal(sl_pool_create(&pool, 1, 4, &err), 0);
+    assert_int_equal(sl_sweep_start(sw, pool, 0, &err), 0);
+    sl_sweep_wait(sw);
+    sl_sweep_calib_status(sw, &st);
+    assert_string_equal(st.state, "converged");
+    double w1 = 1.0 / 4, w2 = 4.0 / (4.2 * 4.2); /* (k/scale)² */
+    double a = (w1 * 2 / 1 + w2 * 4.2 / 2) / (w1 + w2);
+    double params[2];
+    sl_sweep_case c;
+    assert_int_equal(sl_sweep_get_case(sw, 1, &c, params, &err), 0);
+    assert_true(fabs(params[0] - a) < 1e-8);
+    /* a linear fit with one dof: s² = Σ r², se = sqrt(s² / Σ (k/scale)²), ci95 = t(0.975, 1) se */
+    double r1 = (a * 1 - 2) / 2, r2 = (a * 2 - 4.2) / 4.2;
+    double se = sqrt((r1 * r1 + r2 * r2) / (w1 + w2));
+    sl_buf b2 = {0};
+    sl_sweep_json(&b2, sw, SL_SWEEP_JSON_ALL);
+    const char *q = strstr(b2.data, "\"stderr\":");
+    assert_non_null(q);
+    double got = strtod(q + 9, NULL);
+    assert_true(fabs(got - se) < 1e-5 * se);
+    q = strstr(b2.data, "\"ci95\":[");
+    assert_non_null(q);
+    double lo = strtod(q + 8, NULL);
+    assert_true(fabs((a - lo) - 12.7062 * se) < 1e-4 * se);
+    sl_buf_free(&b2);
+    sl_sweep_destroy(sw);
+    sl_pool_destroy(pool);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -254,6 +384,7 @@ int main(void)
         cmocka_unit_test(ill_posed_refused_before_start),
         cmocka_unit_test(malformed_specs),
         cmocka_unit_test(measured_history_study),
+        cmocka_unit_test(progress_and_cancel),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
