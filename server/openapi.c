@@ -100,7 +100,8 @@ static const oa_route routes[] = {
                    {"202", "canceling", "application/json", "RunState"}},
      .errors = "404"},
     {.method = "post", .path = "/v1/sweeps", .id = "startSweep",
-     .summary = "start a sweep over a design of experiments",
+     .summary = "start a sweep over a design of experiments, or a calibration (422 when "
+                "ill-posed)",
      .body = "SweepSpec",
      .responses = {{"202", "started (Location: /v1/sweeps/{id})", "application/json",
                     "SweepStarted"}},
@@ -304,10 +305,12 @@ static void model_schemas(sl_buf *b, const sl_model *m)
     ref(b, "Series", m->name);
     sl_buf_puts(b, "}},");
     sl_buf_printf(b, "\"SweepSpec_%s\":{\"type\":\"object\",\"additionalProperties\":false,"
-                     "\"required\":[\"model\",\"design\"],\"properties\":{\"model\":"
+                     "\"required\":[\"model\"],\"oneOf\":[{\"required\":[\"design\"]},"
+                     "{\"required\":[\"calibrate\"]}],\"properties\":{\"model\":"
                      "{\"const\":\"%s\"},\"base\":", m->name, m->name);
     ref(b, "Params", m->name);
-    sl_buf_puts(b, ",\"design\":" REF("Design") ",\"metrics\":{\"type\":\"array\",\"items\":");
+    sl_buf_puts(b, ",\"design\":" REF("Design") ",\"calibrate\":" REF("Calibrate")
+                   ",\"metrics\":{\"type\":\"array\",\"items\":");
     names_enum(b, m->metrics, m->nmetrics);
     sl_buf_puts(b, "},\"output\":{\"type\":\"object\",\"additionalProperties\":false,"
                    "\"properties\":{\"duration_s\":{\"type\":\"number\",\"exclusiveMinimum\":0},"
@@ -418,6 +421,26 @@ static const char *const generic_schemas[] = {
     "\"object\"},\"cases\":{\"type\":\"array\",\"items\":{\"type\":\"object\"}},"
     "\"runs\":{\"type\":\"integer\"},\"samples\":{\"type\":\"integer\"},"
     "\"seed\":{\"type\":\"integer\",\"minimum\":0}}},",
+    "\"Calibrate\":{\"type\":\"object\",\"additionalProperties\":false,\"required\":"
+    "[\"free\"],\"description\":\"a calibration study (docs/calibration.md): free parameters "
+    "fitted to targets or to a measured history\",\"properties\":{\"free\":{\"type\":"
+    "\"object\",\"additionalProperties\":{\"type\":[\"array\",\"object\"]}},"
+    "\"targets\":{\"type\":\"array\",\"maxItems\":16,\"items\":{\"type\":\"object\","
+    "\"required\":[\"metric\",\"value\"],\"properties\":{\"metric\":{\"type\":\"string\"},"
+    "\"value\":{\"type\":\"number\"},\"scale\":{\"type\":\"number\"},\"set\":{\"type\":"
+    "\"object\"}}}},\"measured\":{\"type\":[\"string\",\"object\"],\"description\":"
+    "\"CSV text t,<channel>,... or columns {t:[...],<channel>:[...]}\"},\"channel_scale\":"
+    "{\"type\":\"object\"},\"max_evals\":{\"type\":\"integer\",\"minimum\":1},"
+    "\"tol\":{\"type\":\"number\"},\"fd_step\":{\"type\":\"number\"}}},",
+    "\"Calibration\":{\"type\":\"object\",\"required\":[\"state\",\"kind\",\"runs\","
+    "\"evaluations\",\"free\"],\"description\":\"a calibration's progress (runs, evaluations, "
+    "cost) and outcome: fitted values with stderr and ci95, residuals, condition "
+    "(docs/calibration.md)\",\"properties\":{\"state\":{\"type\":\"string\",\"enum\":"
+    "[\"pending\",\"running\",\"converged\",\"refused\",\"failed\",\"canceled\"]},"
+    "\"kind\":{\"type\":\"string\",\"enum\":[\"targets\",\"measured\"]},\"runs\":"
+    "{\"type\":\"integer\"},\"evaluations\":{\"type\":\"integer\"},\"cost\":{\"type\":"
+    "[\"number\",\"null\"]},\"free\":{\"type\":\"array\",\"items\":{\"type\":"
+    "\"object\"}}}},",
     "\"SweepProgress\":{\"type\":\"object\",\"additionalProperties\":false,"
     "\"required\":[\"total\",\"done\",\"failed\",\"canceled\",\"running\",\"pending\","
     "\"elapsed_s\",\"eta_s\"],\"properties\":{\"total\":{\"type\":\"integer\"},"
@@ -448,7 +471,7 @@ static const char *const generic_schemas[] = {
     "\"integer\"}}},\"state\":{\"type\":\"string\",\"enum\":[\"created\",\"running\",\"done\","
     "\"canceled\"]}}},\"spec\":" REF("SweepSpec") ","
     "\"factors\":{\"type\":\"array\",\"items\":" REF("SweepFactor") "},"
-    "\"progress\":" REF("SweepProgress") ","
+    "\"progress\":" REF("SweepProgress") ",\"calibration\":" REF("Calibration") ","
     "\"cases\":{\"type\":\"array\",\"items\":" REF("SweepCase") "},"
     "\"analyses\":{\"type\":[\"object\",\"null\"],\"description\":\"per metric: n, mean, "
     "ss_total, residual_pct and per factor effect, mean_low, mean_high, ss, contribution_pct, "

@@ -98,7 +98,7 @@ static const struct route {
      .doc = "cancel a queued or running run; a stored one is removed from the store",
      .scope = SRV_SCOPE_RUN},
     {.method = "POST", .path = "/v1/sweeps", .handler = post_sweep,
-     .doc = "start a sweep over a design of experiments (202)",
+     .doc = "start a sweep over a design of experiments, or a calibration (202)",
      .scope = SRV_SCOPE_RUN},
     {.method = "GET", .path = "/v1/sweeps/{id}", .handler = get_sweep,
      .doc = "progress, cases, analyses; ?format=csv[&table=analyses]",

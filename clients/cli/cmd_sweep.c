@@ -21,6 +21,7 @@
 
 #include "cli.h"
 #include "mat_out.h"
+#include "steerlab/calib_study.h"
 #include "steerlab/sweep.h"
 
 /* The readable form: one summary line, the failed cases, the analyses per metric. */
@@ -59,6 +60,13 @@ static void print_summary(sl_sweep *sw)
 
 int cli_sweep_output(sl_sweep *sw, int format)
 {
+    if (format == CLI_SWEEP_TABLE && sl_sweep_spec_is_calibration(sl_sweep_spec_of(sw))) {
+        sl_buf t = {0}; /* a calibration's report (steerlab calibrate's) */
+        sl_sweep_calib_table(&t, sw);
+        int rc = t.failed ? 1 : cli_write_stdout(t.data, t.len);
+        sl_buf_free(&t);
+        return rc;
+    }
     if (format == CLI_SWEEP_TABLE) {
         print_summary(sw);
         return fflush(stdout) == 0 ? 0 : 1;

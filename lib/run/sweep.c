@@ -493,6 +493,9 @@ int sl_sweep_analyse(sl_sweep *sw, size_t r, sl_doe_analysis *out, sl_error *err
     if (r >= sw->nm)
         return sl_error_set(err, SL_ENOTFOUND, "metric",
                             "metric %zu is not recorded (the sweep records %zu)", r, sw->nm);
+    if (sw->calib)
+        return sl_error_set(err, SL_EPARAM, "calibrate", "a calibration has no design to "
+                                                         "analyse");
     if (sw->shard.count > 1)
         return sl_error_set(err, SL_EPARAM, "shard",
                             "shard %zu/%zu covers part of the design: merge the shards to "
