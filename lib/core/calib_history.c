@@ -98,8 +98,9 @@ static int blank(const char *s, size_t n)
     return 1;
 }
 
-/* Field f (of the comma-separated line) trimmed, copied into out (NUL-terminated). Returns the
- * number of fields when f is past the end. */
+/* Splits a line at its commas into fields, each trimmed of blanks and copied NUL-terminated
+ * (at most maxf kept, each cut to 95 characters with *too_long set); returns the number of
+ * fields the line has. */
 static size_t split(const char *s, size_t n, char fields[][96], size_t maxf, int *too_long)
 {
     size_t nf = 0, i = 0;

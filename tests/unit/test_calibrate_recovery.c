@@ -53,7 +53,7 @@ typedef struct problem {
     double noise_rel;
     double duration_s;
     double fd_step;
-    struct { const char *param; double value; } base[2];
+    struct { const char *param; double value; } base[3];
 } problem;
 
 static const problem problems[] = {
@@ -96,7 +96,7 @@ static const problem problems[] = {
      .metrics = {"order1_sw_accel_deg_s2"}, .nmetrics = 1,
      .conds = {{"speed_mph", 65}, {"speed_mph", 75}, {"speed_mph", 85}}, .nconds = 3,
      .noise_rel = 2e-3, .fd_step = 1e-3,
-     .base = {{"duration_s", 2.5}, {"warmup_s", 0.5}}},
+     .base = {{"duration_s", 1.0}, {"warmup_s", 0.5}, {"psd_nfft", 256}}},
 };
 
 static void fit_one(const problem *pb, uint64_t seed)
@@ -106,7 +106,7 @@ static void fit_one(const problem *pb, uint64_t seed)
     double truth[SL_MAX_PARAMS], start[SL_MAX_PARAMS], fit[SL_MAX_PARAMS];
     sl_params_defaults(m, truth);
     sl_error err;
-    for (size_t k = 0; k < 2 && pb->base[k].param; k++)
+    for (size_t k = 0; k < 3 && pb->base[k].param; k++)
         assert_int_equal(sl_params_set_value(m, truth, pb->base[k].param, pb->base[k].value,
                                              &err), 0);
     for (size_t j = 0; j < pb->nfree; j++)
@@ -147,7 +147,8 @@ static void fit_one(const problem *pb, uint64_t seed)
             nt++;
         }
     }
-    sl_calib_options co = {.run = &opt, .fd_step = pb->fd_step};
+    /* a tolerance far below the intervals (about 1 % of the values) keeps the run count down */
+    sl_calib_options co = {.run = &opt, .fd_step = pb->fd_step, .tol = 1e-7};
     sl_calib_result res;
     int rc = sl_calibrate(m, start, pb->free, pb->nfree, t, nt, &co, fit, &res, &err);
     if (rc != 0)
