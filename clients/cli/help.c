@@ -56,7 +56,8 @@ static const struct {
      "                   (a column over the cases), and structs units and status\n"
      "  --progress       progress lines on stderr even when it is not a terminal\n"
      "  --quiet          no progress bar (shown by default when stderr is a terminal)\n"
-     "SIGINT/SIGTERM cancel the sweep: finished cases are printed, exit status 1.\n"},
+     "SIGINT/SIGTERM cancel the sweep: finished cases are printed, exit status 1.\n"
+     "A spec with \"calibrate\" is a calibration study: see steerlab calibrate.\n"},
     {"merge", "join shard outputs into the whole sweep",
      "usage: steerlab merge SHARD.json... [--json|--csv|--analyses-csv|--table]\n"
      "Join the --json outputs of `steerlab sweep --shard K/N` into one sweep and print it\n"
