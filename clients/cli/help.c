@@ -58,11 +58,25 @@ static const struct {
      "                   (a column over the cases), and structs units and status\n"
      "  --progress       progress lines on stderr even when it is not a terminal\n"
      "  --quiet          no progress bar (shown by default when stderr is a terminal)\n"
-     "SIGINT/SIGTERM cancel the sweep: finished cases are printed, exit status 1.\n"},
+     "SIGINT/SIGTERM cancel the sweep: finished cases are printed, exit status 1.\n"
+     "A spec with \"calibrate\" is a calibration study: see steerlab calibrate.\n"},
     {"merge", "join shard outputs into the whole sweep",
      "usage: steerlab merge SHARD.json... [--json|--csv|--analyses-csv|--table]\n"
      "Join the --json outputs of `steerlab sweep --shard K/N` into one sweep and print it\n"
      "as a summary (--table, default), result document, case table or analyses table.\n"},
+    {"calibrate", "fit free parameters to target metrics or a measured history",
+     "usage: steerlab calibrate SPEC.json [--measured FILE.csv] [--json] [--progress]\n"
+     "                          [--server URL]\n"
+     "Fit the free parameters of a calibration spec (a sweep spec with \"calibrate\", see\n"
+     "docs/calibration.md) by least squares and print the fitted values with bounds,\n"
+     "standard errors, 95 % intervals, residuals and the Jacobian's condition.\n"
+     "  --measured FILE  a measured time history as CSV (t plus channel columns) to fit\n"
+     "                   the model's channels to, at the measured times\n"
+     "  --json           the result document (the sweep document with \"calibration\")\n"
+     "  --progress       model runs and cost on stderr every half second\n"
+     "  --server URL     send it to a steerlabd (POST /v1/sweeps) and wait for the result\n"
+     "Exit status: 0 converged, 2 refused (bad input, ill-posed: the message names the\n"
+     "parameters), 1 a run failed or no convergence; SIGINT/SIGTERM cancel (1).\n"},
     {"fmu", "the model as an FMI 3.0 co-simulation FMU",
      "usage: steerlab fmu MODEL -o FILE.fmu [--binary PATH]\n"
      "Write MODEL as an FMI 3.0 co-simulation FMU: modelDescription.xml from its tables\n"

@@ -18,6 +18,7 @@ static const struct {
     {"run", cli_run},
     {"sweep", cli_sweep},
     {"merge", cli_merge},
+    {"calibrate", cli_calibrate},
     {"fmu", cli_fmu},
 };
 
