@@ -61,6 +61,7 @@
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 #define KPH (1.0 / 3.6)
+#define N_MODES 4 /* states of the free-control system: β, r, δ, δ' */
 
 enum {
     P_SPEED,
@@ -87,14 +88,18 @@ enum {
     P_WHEEL_STEP,
     P_STEERING_RATIO,
     P_WINDOW,
+    P_COLUMN_MODEL,
+    P_COLUMN_STIFFNESS,
     P_COUNT
 };
 
 enum { VM_LINEAR = 0, VM_CAMBER_ROLL = 1 };
 enum { IN_TORQUE = 0, IN_WHEEL_ANGLE = 1 };
+enum { COL_RIGID = 0, COL_COMPLIANT = 1 };
 
 static const char *const vehicle_models[] = {"linear_2dof", "camber_roll", NULL};
 static const char *const inputs[] = {"kingpin_torque", "wheel_angle", NULL};
+static const char *const column_models[] = {"rigid", "compliant", NULL};
 
 static const sl_param params[] = {
     [P_SPEED] = {"speed_kph", "km/h", SL_REAL, 80, 1, 300, NULL, "vehicle",
@@ -113,7 +118,7 @@ static const sl_param params[] = {
     [P_STEER_INERTIA] = {"steer_inertia_kgm2", "kg·m²", SL_REAL, 30, 0.01, 1000, NULL,
                          "steering", "moment of inertia I_δ of the steering about the kingpin "
                                      "(eq. 4; Table 1: 30 kg·m²)"},
-    [P_STEER_DAMPING] = {"steer_damping_nms_per_rad", "N·m·s/rad", SL_REAL, 0, 0, 10000, NULL,
+    [P_STEER_DAMPING] = {"steer_damping_nms_per_rad", "N·m·s/rad", SL_REAL, 0, 0, 1e6, NULL,
                          "steering", "viscous steering damping c about the kingpin (eq. 4 "
                                      "ignores it: default 0)"},
     [P_MASS] = {"mass_kg", "kg", SL_REAL, 1600, 50, 50000, NULL, "vehicle",
@@ -148,7 +153,8 @@ static const sl_param params[] = {
                  "camber_roll only: track width L of eq. 1 (not given; 1.55 m)"},
     [P_INPUT] = {"input", "", SL_CHOICE, IN_TORQUE, 0, 1, inputs, "input",
                  "kingpin_torque: torque step at t = 0, steering free; wheel_angle: "
-                 "steering-wheel angle step at t = 0, steering held rigidly"},
+                 "steering-wheel angle step at t = 0, the steering held rigidly or driven "
+                 "through the column (column_model)"},
     [P_TORQUE_STEP] = {"torque_step_nm", "N·m", SL_REAL, 20, -1000, 1000, NULL, "input",
                        "kingpin_torque: size of the step of T (eq. 4); the model is linear, "
                        "so only gains scale with it"},
@@ -161,6 +167,17 @@ static const sl_param params[] = {
                   "time after the step over which overshoot, peak and reaction time are "
                   "sought, on the model's own statistics clock (independent of the output "
                   "duration and rate; the model integrates to the longer of the two)"},
+    [P_COLUMN_MODEL] = {"column_model", "", SL_CHOICE, COL_RIGID, 0, 1, column_models, "input",
+                        "wheel_angle only: rigid: the road wheels follow the steering wheel "
+                        "(δ = θ/i_s); compliant: the steering wheel drives the steering through "
+                        "a torsional column stiffness, so the kingpin moment winds the column "
+                        "up (§4–5's ADAMS car has a compliant steering; eq. 4 has none)"},
+    [P_COLUMN_STIFFNESS] = {"column_stiffness_nm_per_deg", "N·m/deg", SL_REAL, 5, 0.01, 1e5,
+                            NULL, "input",
+                            "compliant only: torsional stiffness k_c of the steering between "
+                            "the steering-wheel rim and the pinion, at the steering wheel "
+                            "(k_c·i_s² at the kingpin); not in the paper, 5 N·m/deg chosen (a "
+                            "manual column and rack; an EPS torsion bar is ≈ 2)"},
 };
 
 enum {
@@ -181,7 +198,8 @@ static const sl_quantity channels[] = {
     [C_SIDESLIP] = {"sideslip_deg", "deg", "sideslip angle β at the centre of mass"},
     [C_YAW_RATE] = {"yaw_rate_deg_per_s", "deg/s", "yaw rate r (ω_r of eq. 3)"},
     [C_STEER] = {"steer_angle_deg", "deg", "front wheel steer angle δ about the kingpin"},
-    [C_STEER_RATE] = {"steer_rate_deg_per_s", "deg/s", "steer rate δ' (0 for wheel_angle)"},
+    [C_STEER_RATE] = {"steer_rate_deg_per_s", "deg/s",
+                      "steer rate δ' (0 for wheel_angle with a rigid column)"},
     [C_LAT_ACC] = {"lateral_accel_m_per_s2", "m/s²", "lateral acceleration a_y = v (β' + r)"},
     [C_FRONT_SLIP] = {"front_slip_deg", "deg",
                       "front slip angle α1 = β + a r/v − δ (the paper's sign)"},
@@ -209,8 +227,26 @@ enum {
     M_OVERSHOOT,
     M_PEAK_TIME,
     M_REACTION_TIME,
-    M_COUNT
+    M_MODES,                                   /* free-control eigenvalues 1…4 */
+    M_RESPONSE_MODES = M_MODES + 3 * N_MODES,  /* the integrated system's 1…4 */
+    M_COUNT = M_RESPONSE_MODES + 3 * N_MODES
 };
+
+/* Per eigenvalue k (sorted: largest real part first, of a conjugate pair the positive
+ * imaginary part first), three metrics: real part, damped frequency, damping ratio. */
+enum { MODE_REAL = 0, MODE_FREQ = 1, MODE_ZETA = 2 };
+
+#define MODE_ROWS(pre, k, sys)                                                                 \
+    {pre "mode" #k "_real_per_s", "1/s",                                                       \
+     "real part of eigenvalue " #k " of the " sys " (sorted by real part, largest first; of a " \
+     "conjugate pair the one with Im > 0 first)"},                                             \
+        {pre "mode" #k "_freq_hz", "Hz", "damped frequency |Im λ|/2π of eigenvalue " #k        \
+                                         " of the " sys " (0: real eigenvalue)"},              \
+        {pre "mode" #k "_damping_ratio_1", "1",                                                \
+         "damping ratio −Re λ/|λ| of eigenvalue " #k " of the " sys " (negative: unstable)"}
+#define FREE_SYS "free-control system (eq. 3 + 4)"
+#define RESP_SYS "system integrated for the step (NaN beyond its state count: 2 for a rigid wheel_angle)"
+
 
 static const sl_quantity metrics[] = {
     [M_STABLE] = {"stable", "1",
@@ -238,7 +274,8 @@ static const sl_quantity metrics[] = {
     [M_RESPONSE_MAX_REAL] = {"response_max_real_eig_per_s", "1/s",
                              "largest real part of the system integrated for the step "
                              "(= max_real_eig_per_s for kingpin_torque; fixed-control 2-DOF "
-                             "for wheel_angle)"},
+                             "for wheel_angle with a rigid column; the column-driven steering, "
+                             "4 states, with a compliant one)"},
     [M_YAW_GAIN] = {"yaw_gain_ss", "1/s or rad/(N·m·s)",
                     "closed-form steady-state yaw rate per unit input: per radian of steering-"
                     "wheel angle (wheel_angle) or per N·m of kingpin torque (kingpin_torque); "
@@ -255,6 +292,14 @@ static const sl_quantity metrics[] = {
                          "first time the yaw rate reaches 90 % of its steady state (cubic Hermite "
                          "interpolation on the statistics clock); NaN if never within "
                          "response_window_s or unstable"},
+    MODE_ROWS("", 1, FREE_SYS),
+    MODE_ROWS("", 2, FREE_SYS),
+    MODE_ROWS("", 3, FREE_SYS),
+    MODE_ROWS("", 4, FREE_SYS),
+    MODE_ROWS("response_", 1, RESP_SYS),
+    MODE_ROWS("response_", 2, RESP_SYS),
+    MODE_ROWS("response_", 3, RESP_SYS),
+    MODE_ROWS("response_", 4, RESP_SYS),
 };
 
 /* The vehicle in SI, resolved from the parameter vector. */
@@ -269,7 +314,13 @@ typedef struct veh {
     double idelta, c;  /* steering inertia and damping */
     double max_mod;    /* largest |λ| of the last analysed system (sets the statistics step) */
     double gf, gr;     /* camber thrust "masses": axle camber force = g·a_y (eq. 1–2), kg */
+    double ratio;      /* steering ratio i_s */
+    double kcol;       /* column stiffness at the kingpin k_c·i_s², N·m/rad (0: rigid) */
 } veh;
+
+/* The three linear systems: steering free (eq. 7), steering held (δ imposed: the 2-DOF car),
+ * steering driven through the column (δ a state, kingpin torque k_col (δ_cmd − δ)). */
+enum { SYS_FREE = 0, SYS_FIXED = 1, SYS_COLUMN = 2 };
 
 /* Resolves a parameter vector into SI values. */
 static void veh_from_params(const double *p, veh *w)
@@ -289,6 +340,10 @@ static void veh_from_params(const double *p, veh *w)
     w->idelta = p[P_STEER_INERTIA];
     w->c = p[P_STEER_DAMPING];
     w->gf = w->gr = 0;
+    w->ratio = p[P_STEERING_RATIO];
+    w->kcol = (int)p[P_COLUMN_MODEL] == COL_COMPLIANT
+                  ? p[P_COLUMN_STIFFNESS] / DEG * w->ratio * w->ratio
+                  : 0;
     if ((int)p[P_VEHICLE_MODEL] == VM_CAMBER_ROLL) {
         /* eq. 1: N_outer − N_inner = 2 m_axle a_y H / L; eq. 2: camber thrust k_γ γ ΔN, toward
          * the turn centre for negative camber, so F_γ = −k_γ γ · 2 m_axle H / L · a_y. */
@@ -321,15 +376,16 @@ static void dynamics(const veh *w, const double x[4], double tq, double dx[4], d
         *ay_out = ay;
 }
 
-/* State matrix of the free-control system (4×4, row-major) or, with fixed = 1, of the
- * fixed-control 2-DOF car (2×2, δ held): built column by column from dynamics(). */
-static size_t state_matrix(const veh *w, int fixed, double *a)
+/* State matrix of the free-control system (4×4, row-major), of the fixed-control 2-DOF car
+ * (2×2, δ held) or of the column-driven steering (4×4, the column spring k_col δ restoring):
+ * built column by column from dynamics(). */
+static size_t state_matrix(const veh *w, int sys, double *a)
 {
-    size_t n = fixed ? 2 : 4;
+    size_t n = sys == SYS_FIXED ? 2 : 4;
     for (size_t j = 0; j < n; j++) {
         double x[4] = {0, 0, 0, 0}, dx[4];
         x[j] = 1;
-        dynamics(w, x, 0, dx, NULL, NULL, NULL);
+        dynamics(w, x, sys == SYS_COLUMN ? -w->kcol * x[2] : 0, dx, NULL, NULL, NULL);
         for (size_t i = 0; i < n; i++)
             a[i * n + j] = dx[i];
     }
@@ -339,16 +395,29 @@ static size_t state_matrix(const veh *w, int fixed, double *a)
 typedef struct eig_summary {
     double max_real, min_zeta, min_zeta_hz, max_mod;
     int stable; /* max_real < −1e-9·max|λ|: a root on the axis (e.g. ξ = 0) counts unstable */
+    size_t n;   /* eigenvalues, sorted: largest real part first, Im > 0 first in a pair */
+    double re[N_MODES], im[N_MODES];
 } eig_summary;
 
-/* Eigenvalues of the free (fixed = 0) or fixed-control system, summarised. */
-static int analyse(const veh *w, int fixed, eig_summary *s, sl_error *err)
+/* Eigenvalues of one of the three systems (SYS_…), sorted and summarised. */
+static int analyse(const veh *w, int sys, eig_summary *s, sl_error *err)
 {
-    double a[16], re[4], im[4];
-    size_t n = state_matrix(w, fixed, a);
+    double a[16], *re = s->re, *im = s->im;
+    size_t n = state_matrix(w, sys, a);
     int rc = sl_eigenvalues(n, a, re, im, err);
     if (rc != 0)
         return rc;
+    s->n = n;
+    for (size_t i = 1; i < n; i++) /* insertion sort: n ≤ 4 */
+        for (size_t j = i; j > 0 && (re[j] > re[j - 1] ||
+                                     (re[j] == re[j - 1] && im[j] > im[j - 1]));
+             j--) {
+            double tr = re[j], ti = im[j];
+            re[j] = re[j - 1];
+            im[j] = im[j - 1];
+            re[j - 1] = tr;
+            im[j - 1] = ti;
+        }
     s->max_real = -INFINITY;
     s->min_zeta = INFINITY;
     s->min_zeta_hz = NAN;
@@ -558,20 +627,25 @@ static double min_caster_eq8(const veh *w)
  *   wheel_angle:    r/θ_sw = (v/l) / (1 + K v²) / i_s,
  *                   K = [(b m − l G_f)/C1 − (a m − l G_r)/C2] / l²
  *   kingpin_torque: T = f ξ F1 (eq. 4 at rest), r/T = l / (f ξ v (b m − l G_f)). */
-static double yaw_gain_closed_form(const veh *w, int input, double ratio)
+static double yaw_gain_closed_form(const veh *w, int sys)
 {
     double bf = w->b * w->m - w->l * w->gf, ar = w->a * w->m - w->l * w->gr;
-    if (input == IN_WHEEL_ANGLE) {
-        double k = (bf / w->c1 - ar / w->c2) / (w->l * w->l);
-        return w->v / w->l / (1 + k * w->v * w->v) / ratio;
-    }
-    return w->l / (w->f * w->xi * w->v * bf);
+    if (sys == SYS_FREE)
+        return w->l / (w->f * w->xi * w->v * bf);
+    double k = (bf / w->c1 - ar / w->c2) / (w->l * w->l);
+    double g_delta = w->v / w->l / (1 + k * w->v * w->v); /* r/δ of the 2-DOF car */
+    if (sys == SYS_FIXED)
+        return g_delta / w->ratio;
+    /* column: k_col (θ/i_s − δ) = f ξ F1 = f ξ (b m − l G_f) v r / l and δ = r / g_δ, so
+     * r/θ = (k_col / i_s) / (f ξ (b m − l G_f) v / l + k_col / g_δ) → g_δ / i_s as k_col → ∞ */
+    return w->kcol / w->ratio / (w->f * w->xi * bf * w->v / w->l + w->kcol / g_delta);
 }
 
 /* What the step response needs during the run. */
 typedef struct step_ctx {
     veh w;
     int input;
+    int sys; /* the integrated system: SYS_FREE (kingpin_torque), SYS_FIXED or SYS_COLUMN */
     double tq;        /* kingpin torque, N·m (kingpin_torque) */
     double delta_cmd; /* road-wheel angle, rad (wheel_angle) */
     /* running statistics of q = r / r_ss on the statistics clock */
@@ -582,20 +656,31 @@ typedef struct step_ctx {
     double reaction_t;              /* first time q = 0.9, NaN until then */
 } step_ctx;
 
-/* Right-hand side: the state is [β, r, δ, δ'] for kingpin_torque, [β, r] for wheel_angle. */
+/* The full state x = [β, r, δ, δ'] and the kingpin torque from the integrated state y:
+ * [β, r, δ, δ'] with the torque step (SYS_FREE) or the column torque k_col (δ_cmd − δ)
+ * (SYS_COLUMN); [β, r] with δ = δ_cmd held (SYS_FIXED). Returns the torque. */
+static double full_state(const step_ctx *s, const double y[], double x[4])
+{
+    if (s->sys == SYS_FIXED) {
+        x[0] = y[0];
+        x[1] = y[1];
+        x[2] = s->delta_cmd;
+        x[3] = 0;
+        return 0;
+    }
+    memcpy(x, y, 4 * sizeof *x);
+    return s->sys == SYS_COLUMN ? s->w.kcol * (s->delta_cmd - y[2]) : s->tq;
+}
+
+/* Right-hand side: the state is [β, r, δ, δ'], or [β, r] for the rigid wheel_angle step. */
 static int rhs(double t, const double y[], double dydt[], void *user_data)
 {
     (void)t;
     const step_ctx *s = user_data;
-    double dx[4];
-    if (s->input == IN_WHEEL_ANGLE) {
-        double x[4] = {y[0], y[1], s->delta_cmd, 0};
-        dynamics(&s->w, x, 0, dx, NULL, NULL, NULL);
-        dydt[0] = dx[0];
-        dydt[1] = dx[1];
-    } else {
-        dynamics(&s->w, y, s->tq, dydt, NULL, NULL, NULL);
-    }
+    double x[4], dx[4];
+    double tq = full_state(s, y, x);
+    dynamics(&s->w, x, tq, dx, NULL, NULL, NULL);
+    memcpy(dydt, dx, (s->sys == SYS_FIXED ? 2 : 4) * sizeof *dydt);
     return 0;
 }
 
@@ -604,15 +689,8 @@ static int output(double t, const double y[], double *values, void *user_data)
 {
     step_ctx *s = user_data;
     double x[4], dx[4], f1, f2, ay;
-    if (s->input == IN_WHEEL_ANGLE) {
-        x[0] = y[0];
-        x[1] = y[1];
-        x[2] = s->delta_cmd;
-        x[3] = 0;
-    } else {
-        memcpy(x, y, sizeof x);
-    }
-    dynamics(&s->w, x, s->input == IN_TORQUE ? s->tq : 0, dx, &f1, &f2, &ay);
+    double tq = full_state(s, y, x);
+    dynamics(&s->w, x, tq, dx, &f1, &f2, &ay);
     const veh *w = &s->w;
     double alpha1 = x[0] + w->a * x[1] / w->v - x[2];
     values[C_SIDESLIP] = x[0] / DEG;
@@ -656,15 +734,8 @@ static int stats_push(double t, const double y[], void *user_data)
     if (!(isfinite(s->r_ss) && s->r_ss != 0))
         return 0;
     double x[4], dx[4];
-    if (s->input == IN_WHEEL_ANGLE) {
-        x[0] = y[0];
-        x[1] = y[1];
-        x[2] = s->delta_cmd;
-        x[3] = 0;
-    } else {
-        memcpy(x, y, sizeof x);
-    }
-    dynamics(&s->w, x, s->input == IN_TORQUE ? s->tq : 0, dx, NULL, NULL, NULL);
+    double tq = full_state(s, y, x);
+    dynamics(&s->w, x, tq, dx, NULL, NULL, NULL);
     double q = x[1] / s->r_ss, dq = dx[1] / s->r_ss;
     if (s->n > 0) {
         double h = t - s->prev_t, q0 = s->prev_q, d0 = s->prev_dq;
@@ -727,6 +798,23 @@ static int check(const double *p, sl_error *err)
     return 0;
 }
 
+/* The mode table of one system: real part, damped frequency, damping ratio per eigenvalue, in
+ * the sorted order; NaN beyond the system's state count. */
+static void put_modes(const eig_summary *e, double *m)
+{
+    for (size_t k = 0; k < N_MODES; k++) {
+        double *row = m + 3 * k;
+        if (k >= e->n) {
+            row[MODE_REAL] = row[MODE_FREQ] = row[MODE_ZETA] = NAN;
+            continue;
+        }
+        double mod = hypot(e->re[k], e->im[k]);
+        row[MODE_REAL] = e->re[k];
+        row[MODE_FREQ] = fabs(e->im[k]) / (2 * PI);
+        row[MODE_ZETA] = mod > 0 ? -e->re[k] / mod : 0;
+    }
+}
+
 #define OVERSHOOT_NOISE 1e-5
 #define STATS_DT_MAX 0.05 /* s: coarsest statistics step */
 #define STATS_MAX_SAMPLES 200000.0 /* bounds the statistics step below by window / this */
@@ -756,23 +844,26 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
         return rc;
     m[M_MIN_CASTER_EQ8] = min_caster_eq8(w);
     m[M_TOTAL_TRAIL] = w->xi * 1e3;
-    int fixed = s.input == IN_WHEEL_ANGLE;
-    if (fixed) {
-        if ((rc = analyse(w, 1, &resp_sys, err)) != 0)
+    int wheel = s.input == IN_WHEEL_ANGLE;
+    s.sys = !wheel ? SYS_FREE : w->kcol > 0 ? SYS_COLUMN : SYS_FIXED;
+    if (s.sys != SYS_FREE) {
+        if ((rc = analyse(w, s.sys, &resp_sys, err)) != 0)
             return rc;
     } else {
         resp_sys = free_sys;
     }
     m[M_RESPONSE_MAX_REAL] = resp_sys.max_real;
     int resp_stable = resp_sys.stable;
+    put_modes(&free_sys, m + M_MODES);
+    put_modes(&resp_sys, m + M_RESPONSE_MODES);
 
-    double gain = yaw_gain_closed_form(w, s.input, p[P_STEERING_RATIO]);
-    double u = fixed ? p[P_WHEEL_STEP] * DEG : s.tq;
+    double gain = yaw_gain_closed_form(w, s.sys);
+    double u = wheel ? p[P_WHEEL_STEP] * DEG : s.tq;
     s.r_ss = gain * u;
     s.reaction_t = NAN;
     s.peak_q = -INFINITY;
 
-    size_t n = fixed ? 2 : 4;
+    size_t n = s.sys == SYS_FIXED ? 2 : 4;
     sl_ode *ode = NULL;
     double y[4] = {0, 0, 0, 0}, values[C_COUNT] = {0};
     /* Default tolerances: rtol 1e-6 and an absolute tolerance scaled to the size of the

@@ -619,6 +619,198 @@ static void test_search_ranges(void **state)
 
 /* Contract: a sink that asks to stop ends the run with SL_ECANCELED after exactly the frames
  * it accepted; a channel subset delivers only those channels. */
+/* The characteristic polynomial of the steering-coupled car, by the test's own hand (the
+ * elimination of stability.md, with I_z = m·a·b): (I_δ s² + c s + k) P(s) + D Q(s), D = f ξ C1,
+ * P the fixed-control 2-DOF polynomial, Q the car with a force-free front axle; k = 0 is
+ * the free-control quartic of eq. 7, k the column stiffness at the kingpin otherwise. Complex
+ * arithmetic by hand (re, im); returns |value| / (scale of its largest term). */
+static double char_residual(double kph, double xi, double f, double c, double k, double re,
+                            double im)
+{
+    double v = kph / 3.6, m = T1_M, a = T1_A, b = T1_B, c1 = T1_C1, c2 = T1_C2;
+    double iz = m * a * b, l = T1_L, d = f * xi * c1;
+    double p2 = m * v * iz, p1 = m * (a * a * c1 + b * b * c2) + iz * (c1 + c2),
+           p0 = c1 * c2 * l * l / v - m * v * (a * c1 - b * c2);
+    double q2 = m * v * iz, q1 = c2 * (iz + m * b * b), q0 = m * v * b * c2;
+    double s2r = re * re - im * im, s2i = 2 * re * im; /* s² */
+    double pr = p2 * s2r + p1 * re + p0, pi = p2 * s2i + p1 * im;
+    double qr = q2 * s2r + q1 * re + q0, qi = q2 * s2i + q1 * im;
+    double er = T1_ID * s2r + c * re + k, ei = T1_ID * s2i + c * im; /* I s² + c s + k */
+    double vr = er * pr - ei * pi + d * qr, vi = er * pi + ei * pr + d * qi;
+    double mod = hypot(re, im);
+    double scale = (T1_ID * mod * mod + c * mod + k) * (p2 * mod * mod + p1 * mod + fabs(p0)) +
+                   d * (q2 * mod * mod + q1 * mod + q0);
+    return hypot(vr, vi) / scale;
+}
+
+/* All four free-control eigenvalues as metrics (mode table): each is a root of the test's own
+ * quartic, conjugates come in pairs (equal real part and frequency), the table is sorted by
+ * real part, its first row is max_real_eig_per_s and its least damping ratio is
+ * min_damping_ratio. The response table: the rigid wheel_angle step has the 2-DOF car's two
+ * roots of P(s) and NaN beyond; the compliant column's four are roots of the quartic with the
+ * column spring added. */
+static void test_mode_table(void **state)
+{
+    (void)state;
+    double mt[SL_MAX_METRICS];
+    char name[64];
+    const char *speeds[] = {"speed_kph=40", "speed_kph=80", "speed_kph=120"};
+    for (size_t i = 0; i < SL_COUNT(speeds); i++) {
+        double kph = atof(speeds[i] + 10);
+        run_with(mt, NULL, 0.1, 0, SETS(speeds[i], "caster_deg=6"));
+        double xi = T1_R * sin(6 * DEG), min_zeta = INFINITY, prev = INFINITY;
+        for (int k = 1; k <= 4; k++) {
+            snprintf(name, sizeof name, "mode%d_real_per_s", k);
+            double re = metric(mt, name);
+            snprintf(name, sizeof name, "mode%d_freq_hz", k);
+            double im = 2 * PI * metric(mt, name);
+            snprintf(name, sizeof name, "mode%d_damping_ratio_1", k);
+            double zeta = metric(mt, name);
+            assert_true(re <= prev);
+            prev = re;
+            assert_true(fabs(zeta + re / hypot(re, im)) < 1e-12);
+            min_zeta = fmin(min_zeta, zeta);
+            double res = char_residual(kph, xi, 2, 0, 0, re, im);
+            if (res > 1e-9)
+                fail_msg("%s mode %d: residual %g", speeds[i], k, res);
+        }
+        assert_true(metric(mt, "mode1_real_per_s") == metric(mt, "max_real_eig_per_s"));
+        assert_true(fabs(min_zeta - metric(mt, "min_damping_ratio")) < 1e-12);
+        /* Table 1 at these speeds: two oscillatory pairs (steering and vehicle modes) */
+        assert_true(metric(mt, "mode1_real_per_s") == metric(mt, "mode2_real_per_s"));
+        assert_true(metric(mt, "mode1_freq_hz") == metric(mt, "mode2_freq_hz"));
+        assert_true(metric(mt, "mode1_freq_hz") > 0);
+    }
+
+    run_with(mt, NULL, 0.1, 0, SETS("caster_deg=6", "input=wheel_angle"));
+    for (int k = 1; k <= 4; k++) {
+        snprintf(name, sizeof name, "response_mode%d_real_per_s", k);
+        double re = metric(mt, name);
+        snprintf(name, sizeof name, "response_mode%d_freq_hz", k);
+        double im = 2 * PI * metric(mt, name);
+        if (k > 2) {
+            assert_true(isnan(re) && isnan(im));
+            continue;
+        }
+        /* P(s) = 0 alone: the quartic with an infinite column is k·P */
+        double res = char_residual(80, 0, 0, 0, 1, re, im);
+        if (res > 1e-9)
+            fail_msg("rigid response mode %d: residual %g", k, res);
+    }
+    double kcol = 5 / DEG * 15 * 15; /* default column_stiffness_nm_per_deg, steering_ratio */
+    run_with(mt, NULL, 0.1, 0,
+             SETS("caster_deg=6", "input=wheel_angle", "column_model=compliant",
+                  "steer_damping_nms_per_rad=200"));
+    for (int k = 1; k <= 4; k++) {
+        snprintf(name, sizeof name, "response_mode%d_real_per_s", k);
+        double re = metric(mt, name);
+        snprintf(name, sizeof name, "response_mode%d_freq_hz", k);
+        double im = 2 * PI * metric(mt, name);
+        double res = char_residual(80, T1_R * sin(6 * DEG), 2, 200, kcol, re, im);
+        if (res > 1e-9)
+            fail_msg("column response mode %d: residual %g", k, res);
+    }
+}
+
+static void steering_step(double *mt, double stiffness, double damping, double caster,
+                          double window)
+{
+    char s_k[64], s_c[64], s_a[64], s_w[64];
+    snprintf(s_k, sizeof s_k, "column_stiffness_nm_per_deg=%.17g", stiffness);
+    snprintf(s_c, sizeof s_c, "steer_damping_nms_per_rad=%.17g", damping);
+    snprintf(s_a, sizeof s_a, "caster_deg=%.17g", caster);
+    snprintf(s_w, sizeof s_w, "response_window_s=%.17g", window);
+    run_with(mt, NULL, window, 0,
+             SETS("input=wheel_angle", "column_model=compliant", s_k, s_c, s_a, s_w));
+}
+
+/* Limit case of the column: as its stiffness k grows (damping ratio of the steering mode held
+ * at 0.7, c = 1.4 sqrt(k i_s² I_δ), so the fast mode dies out), the compliant step response
+ * tends to the rigid one (today's model): every difference shrinks with each decade of k, and
+ * at 10⁴ N·m/deg overshoot is within 0.005 percentage points, reaction and peak time within
+ * 1 ms, the steady gain within 1e-4 relative. (The rigid response does not depend on the
+ * caster; the compliant one does, less and less.) */
+static void test_column_limit(void **state)
+{
+    (void)state;
+    double rigid[SL_MAX_METRICS], mt[SL_MAX_METRICS];
+    run_with(rigid, NULL, 3, 0, SETS("input=wheel_angle", "response_window_s=3"));
+    assert_true(isnan(metric(rigid, "response_mode3_real_per_s")));
+    const char *names[] = {"overshoot_pct", "reaction_time_s", "peak_time_s", "yaw_gain_ss"};
+    double prev[4] = {INFINITY, INFINITY, INFINITY, INFINITY}, dev[4];
+    for (double k = 100; k <= 1e4; k *= 10) {
+        double c = 1.4 * sqrt(k / DEG * 15 * 15 * T1_ID);
+        steering_step(mt, k, c, 3.82, 3);
+        for (size_t i = 0; i < 4; i++) {
+            dev[i] = fabs(metric(mt, names[i]) - metric(rigid, names[i]));
+            if (!(dev[i] < prev[i]))
+                fail_msg("k %g: %s deviates %g, at k/10 %g", k, names[i], dev[i], prev[i]);
+            prev[i] = dev[i];
+        }
+    }
+    assert_true(dev[0] < 0.005);
+    assert_true(dev[1] < 1e-3 && dev[2] < 1e-3);
+    assert_true(dev[3] < 1e-4 * metric(rigid, "yaw_gain_ss"));
+}
+
+/* The steady yaw gain through the column, from the test's own closed form: at rest the column
+ * torque at the kingpin k (θ/i_s − δ) balances f ξ F1, F1 = m b v r / l, and δ = r/g_δ with
+ * the 2-DOF gain g_δ = (v/l)/(1 + K v²); so r/θ = (k/i_s) / (f ξ m b v / l + k/g_δ). Checked
+ * against the model's yaw_gain_ss and the last frame of a 40 s run (damped column), at three
+ * casters: more caster, more compliance steer, less gain (5 N·m/deg, 80 km/h). */
+static void test_column_gain(void **state)
+{
+    (void)state;
+    double mt[SL_MAX_METRICS], v = 80 / 3.6, l = T1_L;
+    double kk = 5 / DEG * 15 * 15, prev = INFINITY;
+    double kus = T1_M * (T1_B / T1_C1 - T1_A / T1_C2) / (l * l);
+    double g_delta = v / l / (1 + kus * v * v);
+    const double casters[] = {3.82, 5, 10};
+    for (size_t i = 0; i < SL_COUNT(casters); i++) {
+        double xi = T1_R * sin(casters[i] * DEG);
+        double want = (kk / 15) / (2 * xi * T1_M * T1_B * v / l + kk / g_delta);
+        collect c = {0};
+        char s_a[64];
+        snprintf(s_a, sizeof s_a, "caster_deg=%g", casters[i]);
+        run_with(mt, &c, 40, 0,
+                 SETS("input=wheel_angle", "column_model=compliant", s_a,
+                      "steer_damping_nms_per_rad=500"));
+        assert_true(fabs(metric(mt, "yaw_gain_ss") - want) < 1e-9 * want);
+        double r_end = c.r[c.n - 1] * DEG / (30 * DEG); /* rad/s per rad of wheel angle */
+        if (fabs(r_end - want) > 1e-4 * want)
+            fail_msg("caster %g: last frame %.8g, closed form %.8g", casters[i], r_end, want);
+        assert_true(want < prev);
+        prev = want;
+        collect_free(&c);
+    }
+    assert_true(prev < g_delta / 15);
+}
+
+/* Fig. 8 (seed 004 §5): at 80 km/h the ADAMS car's yaw-rate peak/steady is 127.6 % with
+ * 3.82° caster and 100.6 % with 5° — overshoot falls as caster rises. With the column
+ * compliant (the wheels no longer held), this linear model says the opposite: the overshoot
+ * rises with caster for every column tried (2 and 5 N·m/deg, undamped and damped steering),
+ * while the reaction time falls and the steady gain falls. A prediction, and a disagreement,
+ * reported in stability.md; the values printed are the ones the doc quotes. */
+static void test_fig8_column(void **state)
+{
+    (void)state;
+    double a[SL_MAX_METRICS], b[SL_MAX_METRICS];
+    const double ks[] = {2, 5}, cs[] = {0, 500};
+    for (size_t i = 0; i < SL_COUNT(ks); i++)
+        for (size_t j = 0; j < SL_COUNT(cs); j++) {
+            steering_step(a, ks[i], cs[j], 3.82, 10);
+            steering_step(b, ks[i], cs[j], 5, 10);
+            printf("column %g N·m/deg, damping %g: overshoot %.2f %% (3.82°) %.2f %% (5°), "
+                   "reaction %.4f / %.4f s\n",
+                   ks[i], cs[j], metric(a, "overshoot_pct"), metric(b, "overshoot_pct"),
+                   metric(a, "reaction_time_s"), metric(b, "reaction_time_s"));
+            assert_true(metric(b, "overshoot_pct") > metric(a, "overshoot_pct"));
+            assert_true(metric(b, "reaction_time_s") < metric(a, "reaction_time_s"));
+            assert_true(metric(b, "yaw_gain_ss") < metric(a, "yaw_gain_ss"));
+        }
+}
+
 static int stop_after_5(void *ctx, double t, const double *values, size_t n)
 {
     (void)t;
@@ -664,6 +856,10 @@ int main(void)
         cmocka_unit_test(test_parameter_range_extremes),
         cmocka_unit_test(test_search_ranges),
         cmocka_unit_test(test_sink_stop),
+        cmocka_unit_test(test_mode_table),
+        cmocka_unit_test(test_column_limit),
+        cmocka_unit_test(test_column_gain),
+        cmocka_unit_test(test_fig8_column),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
