@@ -39,13 +39,17 @@
  *     k_γ 0.8 /rad, front/rear camber −1.5°/−1.0°, H 0.5 m, L 1.55 m (a 1600 kg car).
  *   - the step input: either a kingpin torque step T (the "force step input" of §1) with the
  *     steering free, or a steering-wheel angle step through a steering ratio with the steering
- *     held rigidly (δ = θ_sw / i_s, the steering DOF removed: the fixed-control 2-DOF car).
+ *     held rigidly (δ = θ_sw / i_s, the steering DOF removed: the fixed-control 2-DOF car), or
+ *     with column_model = compliant driven through a column stiffness k_c, the kingpin torque
+ *     k_c i_s² (θ_sw/i_s − δ) (the ADAMS car of Fig. 8 has a compliant steering; the rigid
+ *     one cannot feel the caster at all).
  *     Both are ideal steps at t = 0 from straight running; the paper's ADAMS ramp of 0.1 s is
  *     not modelled. Steering ratio 15 (not in the paper), wheel step 30° (§4), torque 20 N·m.
  *
  * The stability metrics (stable, max_real_eig_per_s, damping, critical speed, minimum caster)
  * are always those of the free-control system of eq. 7 (steering free, T the input), the
- * paper's analysis; response_max_real_eig_per_s is that of the system actually integrated
+ * paper's analysis, with all four eigenvalues as a mode table (mode1…4_…);
+ * response_max_real_eig_per_s and response_mode1…4_… are those of the system integrated
  * (the same for the torque input, the fixed-control 2-DOF car for the wheel-angle input).
  * Critical speed and minimum caster are searched along speed / caster with the Routh–Hurwitz
  * conditions of the same state matrix (cheap) and the final bracket is confirmed by the
