@@ -76,6 +76,7 @@ enum {
     P_WC_X, P_WC_Y, P_WC_Z,
     P_STRUT_DX_LH, P_STRUT_DX_RH, P_LCA_DX_LH, P_LCA_DX_RH, P_TRO_DX_LH, P_TRO_DX_RH,
     P_WC_DX_LH, P_WC_DX_RH, P_WC_DY_LH, P_WC_DY_RH, P_WC_DZ_LH, P_WC_DZ_RH,
+    P_BUSH_COMPLIANCE, P_SPRING_LEVER,
     P_COUNT
 };
 
@@ -231,6 +232,20 @@ static const sl_param params[] = {
                     "LH wheel centre height shift, up positive (Table 1 no. 22)"},
     [P_WC_DZ_RH] = {"wheel_dz_rh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                     "RH wheel centre height shift, up positive (Table 1 no. 21)"},
+    [P_BUSH_COMPLIANCE] = {"bush_compliance_steer_deg_per_nm", "deg/(N·m)", SL_REAL, 0, 0, 0.05,
+                           NULL, "compliance",
+                           "steering compliance of the tie-rod and control-arm bushes about "
+                           "each kingpin: the wheel turns by this much per N·m of the moment the "
+                           "tie rod carries, beyond the angle the rack sets (§1: 'bush "
+                           "compliance effects'; not quantified in the paper; 0 = rigid, the "
+                           "default; a production axle ≈ 0.002–0.01)"},
+    [P_SPRING_LEVER] = {"spring_side_load_lever_mm", "mm", SL_REAL, 0, -100, 100, NULL,
+                        "compliance",
+                        "McPherson spring side load (§5.1.3): lever of the spring force about "
+                        "the kingpin axis (skew distance between the spring's line of action "
+                        "and the kingpin axis × sine of the angle between them), positive "
+                        "turning the wheel's front outboard; spring force = wheel load / "
+                        "spring_motion_ratio. Not given in the paper; 0 = none, the default"},
 };
 
 enum {
@@ -337,6 +352,9 @@ typedef struct rt {
     double j_sw, m_rack, j_kp;
     double rack_dir;          /* extra rack friction moving +y, N */
     double rack_c2;           /* s/m */
+    double bush_c;            /* bush steering compliance about the kingpin, rad/(N·m); 0: rigid */
+    double spring_lever;      /* spring side-load lever, m (toe-out positive) */
+    double motion;            /* spring-to-wheel motion ratio */
     sl_friction rack, column;
     int held;                 /* 1: steering wheel held (θ̇ = 0) */
 } rt;
@@ -362,6 +380,90 @@ static double slip_force(const rt *w, double fz, double alpha)
     return d * sin(w->mfc * atan(bb * alpha));
 }
 
+/* The tyre forces of one front corner and their moment about its kingpin axis, with the
+ * knuckle at the angle whose cosine and sine are cphi, sphi (car state v, r; load transfer
+ * dfz to the outer wheel). */
+typedef struct corner_forces {
+    sl_vec3 p, head, lat; /* contact point R, wheel heading and its left normal */
+    double fs, fc, frr;   /* slip force, camber thrust, rolling resistance */
+    double fz;            /* wheel load */
+    double mkp;           /* eq. 1–4 (eq. 5 through R1) + spring side load, about +n_KP */
+} corner_forces;
+
+static void wheel_forces(const rt *w, const corner *c, double cphi, double sphi, double v,
+                         double r, double dfz, corner_forces *o)
+{
+    const sl_kingpin_axis *ax = &c->link.axis;
+    sl_vec3 wc = sl_rm_rotate_point_cs(ax, c->wc0, cphi, sphi);
+    sl_vec3 s = sl_rm_rotate_dir_cs(ax, c->spin0, cphi, sphi);
+    sl_vec3 head = sl_v3_unit(sl_v3_cross(s, sl_v3(0, 0, 1)));  /* forward, horizontal */
+    sl_vec3 lat = sl_v3_cross(sl_v3(0, 0, 1), head);            /* left, horizontal */
+    sl_vec3 upw = sl_v3_cross(head, s);                         /* wheel-plane up */
+    double lean = sl_v3_dot(upw, lat); /* sin of the lean, top to the left */
+    sl_vec3 p = sl_rm_disc_contact(wc, s, w->radius);           /* R */
+    sl_vec3 r1 = sl_v3_sub(p, sl_v3_scale(head, w->ptrail));    /* R1 */
+    double fz = c->fz_static - (double)c->side * dfz;
+    /* slip angle from the wheel's own velocity (contact point, CG at x = −a) */
+    double vx = w->u - r * p.y, vy = v + r * (w->a + p.x);
+    /* α = heading − velocity direction, as one angle between the two vectors */
+    double alpha = atan2(head.y * vx - head.x * vy, head.x * vx + head.y * vy);
+    double fs = slip_force(w, fz, alpha);           /* eq. 10, slip part */
+    double fc = w->kgamma * fz * lean;              /* eq. 10, camber part (sin γ) */
+    double frr = w->rr * fz;
+    /* eq. 1–4 (eq. 5 through R1): moments about +n_KP, left positive */
+    double mkp = sl_kingpin_moment(ax, p, sl_v3(0, 0, fz))                      /* 1 */
+                 + sl_kingpin_moment(ax, r1, sl_v3_scale(lat, fs))              /* 2, 11 */
+                 + sl_kingpin_moment(ax, p, sl_v3_scale(lat, fc))               /* 2, 12 */
+                 + sl_kingpin_moment(ax, wc, sl_v3_scale(head, w->fx_drive))    /* 3 */
+                 + sl_kingpin_moment(ax, p, sl_v3_scale(head, -frr));           /* 4 */
+
+    /* §5.1.3: the spring force (wheel load / motion ratio) on its lever about the kingpin,
+     * toe-out positive: the LH wheel's front outboard is +z (left), the RH wheel's −z */
+    mkp += c->side * fz / w->motion * w->spring_lever;
+    o->p = p;
+    o->head = head;
+    o->lat = lat;
+    o->fs = fs;
+    o->fc = fc;
+    o->frr = frr;
+    o->fz = fz;
+    o->mkp = mkp;
+}
+
+#define BUSH_ITER 30
+#define BUSH_TOL 1e-12 /* rad */
+
+/* Bush compliance: the wheel turns by Δ = c·(M_KP − T_strut) beyond the rack's knuckle angle
+ * (the tie rod and its bushes carry M_KP − T_strut, eq. 7), and M_KP depends on Δ through the
+ * slip angle and the turned geometry. Secant iteration on g(Δ) = Δ − c·(M_KP(φ + Δ) − T_strut)
+ * from Δ = 0; the map contracts by c·|dM/dφ| (≈ 0.02–0.2 for c ≤ 0.05°/(N·m)). cs holds
+ * cos φ, sin φ of the rack's angle; o receives the forces at φ + Δ. Returns 0, or 1 when it
+ * does not converge (CVODE retries with a smaller step). */
+static int bush_deflection(const rt *w, const corner *c, const double cs[2], double v, double r,
+                           double dfz, double tstrut, double *defl, corner_forces *o)
+{
+    double d0 = 0, g0 = -w->bush_c * (o->mkp - tstrut);
+    double d1 = -g0, g1;
+    for (int it = 0; it < BUSH_ITER; it++) {
+        double cd = cos(d1), sd = sin(d1);
+        wheel_forces(w, c, cs[0] * cd - cs[1] * sd, cs[1] * cd + cs[0] * sd, v, r, dfz, o);
+        g1 = d1 - w->bush_c * (o->mkp - tstrut);
+        if (fabs(g1) < BUSH_TOL) {
+            *defl = d1;
+            return 0;
+        }
+        if (!(g1 != g0))
+            return 1;
+        double d2 = d1 - g1 * (d1 - d0) / (g1 - g0);
+        d0 = d1;
+        g0 = g1;
+        d1 = d2;
+        if (!isfinite(d1))
+            return 1;
+    }
+    return 1;
+}
+
 /* Evaluates the whole chain at state y = (θ, ω, v, r) [ISO v, r: left positive; θ, ω:
  * clockwise positive]. Returns 0, or 1 when the linkage cannot close at this rack travel
  * (recoverable: CVODE retries with a smaller step). */
@@ -381,30 +483,15 @@ static int eval(const rt *w, const double y[], eval_out *o)
         double phi, dphi_dx, cs[2];
         if (sl_rm_closure_solve(&c->link, x, &phi, &dphi_dx, cs) != 0)
             return 1;
-        sl_vec3 wc = sl_rm_rotate_point_cs(ax, c->wc0, cs[0], cs[1]);
-        sl_vec3 s = sl_rm_rotate_dir_cs(ax, c->spin0, cs[0], cs[1]);
-        sl_vec3 head = sl_v3_unit(sl_v3_cross(s, sl_v3(0, 0, 1)));  /* forward, horizontal */
-        sl_vec3 lat = sl_v3_cross(sl_v3(0, 0, 1), head);            /* left, horizontal */
-        sl_vec3 upw = sl_v3_cross(head, s);                         /* wheel-plane up */
-        double lean = sl_v3_dot(upw, lat); /* sin of the lean, top to the left */
-        sl_vec3 p = sl_rm_disc_contact(wc, s, w->radius);           /* R */
-        sl_vec3 r1 = sl_v3_sub(p, sl_v3_scale(head, w->ptrail));    /* R1 */
-        double fz = c->fz_static - (double)c->side * dfz;
-        /* slip angle from the wheel's own velocity (contact point, CG at x = −a) */
-        double vx = w->u - r * p.y, vy = v + r * (w->a + p.x);
-        /* α = heading − velocity direction, as one angle between the two vectors */
-        double alpha = atan2(head.y * vx - head.x * vy, head.x * vx + head.y * vy);
-        double fs = slip_force(w, fz, alpha);           /* eq. 10, slip part */
-        double fc = w->kgamma * fz * lean;              /* eq. 10, camber part (sin γ) */
-        double frr = w->rr * fz;
-        /* eq. 1–4 (eq. 5 through R1): moments about +n_KP, left positive */
-        double mkp = sl_kingpin_moment(ax, p, sl_v3(0, 0, fz))                      /* 1 */
-                     + sl_kingpin_moment(ax, r1, sl_v3_scale(lat, fs))              /* 2, 11 */
-                     + sl_kingpin_moment(ax, p, sl_v3_scale(lat, fc))               /* 2, 12 */
-                     + sl_kingpin_moment(ax, wc, sl_v3_scale(head, w->fx_drive))    /* 3 */
-                     + sl_kingpin_moment(ax, p, sl_v3_scale(head, -frr));           /* 4 */
         double phidot = dphi_dx * xdot;
         double tstrut = sl_friction_force(&c->strut, phidot, 0.0);
+        corner_forces cf;
+        double defl = 0;
+        wheel_forces(w, c, cs[0], cs[1], v, r, dfz, &cf);
+        if (w->bush_c > 0 && bush_deflection(w, c, cs, v, r, dfz, tstrut, &defl, &cf) != 0)
+            return 1;
+        sl_vec3 p = cf.p, head = cf.head, lat = cf.lat;
+        double fs = cf.fs, fc = cf.fc, frr = cf.frr, fz = cf.fz, mkp = cf.mkp;
         /* eq. 7: tie-rod force balancing the net kingpin moment; eq. 8: its rack component */
         sl_vec3 tp = sl_rm_closure_outer_cs(&c->link, cs[0], cs[1]);
         sl_vec3 ip = sl_v3_add(c->link.i0, sl_v3_scale(c->link.e, x));
@@ -519,6 +606,9 @@ static int setup(const double *p, rt *w, sl_error *err)
     w->m_rack = p[P_RACK_MASS];
     w->j_kp = p[P_J_KP];
     w->h = p[P_CG_H];
+    w->bush_c = p[P_BUSH_COMPLIANCE] * DEG;
+    w->spring_lever = p[P_SPRING_LEVER] * MM;
+    w->motion = p[P_MOTION];
     w->iz = p[P_IZ];
     w->track = 2 * p[P_WC_Y] * MM;
 

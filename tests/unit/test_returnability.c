@@ -442,6 +442,190 @@ static void remaining_angle_factors(void **state)
     assert_true(metric(m, hi, "remaining_angle_ccw_deg") > metric(m, lo, "remaining_angle_ccw_deg"));
 }
 
+/* ---- options the paper names but does not quantify: bush compliance, spring side load ---- */
+
+/* First frame (t = 0, the wheel held in the CCW test's steady turn) of a run with p. */
+typedef struct first_frame {
+    int got;
+    double v[64];
+} first_frame;
+
+static int keep_first(void *ctx, double t, const double *values, size_t n)
+{
+    (void)t;
+    first_frame *f = ctx;
+    if (!f->got) {
+        assert_true(n <= 64);
+        memcpy(f->v, values, n * sizeof *values);
+        f->got = 1;
+    }
+    return 0;
+}
+
+static void held_frame(const double *p, double *met, first_frame *f)
+{
+    const sl_model *m = model();
+    sl_run_options opt;
+    sl_run_options_init(&opt, m);
+    sl_sink sink = {.frame = keep_first, .ctx = f};
+    sl_error err;
+    memset(f, 0, sizeof *f);
+    if (sl_run(m, p, &opt, &sink, met, &err) != 0)
+        fail_msg("run failed: %s", err.message);
+    assert_true(f->got);
+}
+
+static double chan(const first_frame *f, const char *name)
+{
+    int i = sl_channel_index(model(), name);
+    assert_true(i >= 0);
+    return f->v[i];
+}
+
+/* Spring side load, by hand: with the wheel held, the lever L adds side·F_s·L about each
+ * kingpin (F_s = wheel load / motion ratio, toe-out positive, i.e. +z for LH and −z for RH),
+ * and nothing else changes (the held steering fixes the tyre forces and the steady turn), so
+ * the kingpin-moment channels (right positive) move by −F_z/0.95·L on LH and +F_z/0.95·L on RH
+ * at the frame's own wheel loads. Limit case: L → 0 moves every metric by an amount
+ * proportional to L (halving L halves the change, to 2 %) and L = 0 is the default. */
+static void spring_side_load_by_hand(void **state)
+{
+    (void)state;
+    const sl_model *m = model();
+    double p[SL_MAX_PARAMS], met0[SL_MAX_METRICS], met1[SL_MAX_METRICS];
+    first_frame f0, f1;
+    defaults(p);
+    held_frame(p, met0, &f0);
+    set(m, p, "spring_side_load_lever_mm", 10);
+    held_frame(p, met1, &f1);
+    double fz_l = chan(&f1, "wheel_load_lh_n"), fz_r = chan(&f1, "wheel_load_rh_n");
+    assert_true(fz_l == chan(&f0, "wheel_load_lh_n"));
+    double dl = chan(&f1, "kingpin_moment_lh_nm") - chan(&f0, "kingpin_moment_lh_nm");
+    double dr = chan(&f1, "kingpin_moment_rh_nm") - chan(&f0, "kingpin_moment_rh_nm");
+    print_message("spring lever 10 mm, held: ΔM_KP LH %.4f (by hand %.4f), RH %.4f (%.4f) N·m\n",
+                  dl, -fz_l / 0.95 * 0.010, dr, fz_r / 0.95 * 0.010);
+    assert_true(fabs(dl + fz_l / 0.95 * 0.010) < 1e-9 * fz_l);
+    assert_true(fabs(dr - fz_r / 0.95 * 0.010) < 1e-9 * fz_r);
+
+    double ma[SL_MAX_METRICS], mb[SL_MAX_METRICS];
+    const char *const n[] = {"spring_side_load_lever_mm", "passengers", NULL};
+    const double a[] = {0.2, 0}, b[] = {0.1, 0}, z[] = {0, 0};
+    run_set(p, n, z, met0);
+    run_set(p, n, a, ma);
+    run_set(p, n, b, mb);
+    const char *names[] = {"remaining_angle_ccw_deg", "remaining_angle_cw_deg"};
+    for (size_t i = 0; i < 2; i++) {
+        double d1 = metric(m, ma, names[i]) - metric(m, met0, names[i]);
+        double d2 = metric(m, mb, names[i]) - metric(m, met0, names[i]);
+        assert_true(d1 != 0);
+        if (fabs(d2 / d1 - 0.5) > 0.02)
+            fail_msg("%s: change %g at 0.2 mm, %g at 0.1 mm", names[i], d1, d2);
+    }
+}
+
+/* Bush compliance, by hand: with the wheel held, each knuckle turns about its kingpin beyond
+ * the rack's angle by c·M (M the moment its tie rod carries, here the kingpin moment: the strut
+ * friction is 0 at rest); its heading on the ground turns by n_z·c·M to first order in the
+ * axis tilts, n_z = 1/√(1 + tan²ν + tan²λ) from the model's caster and inclination metrics —
+ * so the road-wheel channel (right positive) moves by n_z·c × the kingpin-moment channel of the
+ * same frame, to 1 % (the 10° steer and camber add 0.2 %). Limit case: c → 0 moves the remaining angles in
+ * proportion to c (halving c halves the change, to 3 %). */
+static void bush_compliance_by_hand(void **state)
+{
+    (void)state;
+    const sl_model *m = model();
+    double p[SL_MAX_PARAMS], met0[SL_MAX_METRICS], met1[SL_MAX_METRICS];
+    first_frame f0, f1;
+    defaults(p);
+    held_frame(p, met0, &f0);
+    double c = 0.01; /* deg/(N·m) */
+    set(m, p, "bush_compliance_steer_deg_per_nm", c);
+    held_frame(p, met1, &f1);
+    const char *rw[] = {"road_wheel_lh_deg", "road_wheel_rh_deg"};
+    const char *kp[] = {"kingpin_moment_lh_nm", "kingpin_moment_rh_nm"};
+    const char *nu[] = {"caster_lh_deg", "caster_rh_deg"};
+    const char *la[] = {"kingpin_inclination_lh_deg", "kingpin_inclination_rh_deg"};
+    for (int k = 0; k < 2; k++) {
+        double tn = tan(metric(m, met1, nu[k]) * DEG), tl = tan(metric(m, met1, la[k]) * DEG);
+        double nz = 1 / sqrt(1 + tn * tn + tl * tl);
+        double d = chan(&f1, rw[k]) - chan(&f0, rw[k]), want = nz * c * chan(&f1, kp[k]);
+        print_message("bush 0.01°/(N·m), held: %s moves %.5f°, n_z·c·M_KP %.5f°\n", rw[k], d,
+                      want);
+        assert_true(fabs(d - want) < 0.01 * fabs(want));
+        assert_true(fabs(d) > 0.05);
+    }
+    double ma[SL_MAX_METRICS], mb[SL_MAX_METRICS];
+    const char *const n[] = {"bush_compliance_steer_deg_per_nm", "passengers", NULL};
+    const double a[] = {0.0004, 0}, b[] = {0.0002, 0}, z[] = {0, 0};
+    run_set(p, n, z, met0);
+    run_set(p, n, a, ma);
+    run_set(p, n, b, mb);
+    const char *names[] = {"remaining_angle_ccw_deg", "remaining_angle_cw_deg"};
+    for (size_t i = 0; i < 2; i++) {
+        double d1 = metric(m, ma, names[i]) - metric(m, met0, names[i]);
+        double d2 = metric(m, mb, names[i]) - metric(m, met0, names[i]);
+        assert_true(d1 > 0);
+        if (fabs(d2 / d1 - 0.5) > 0.03)
+            fail_msg("%s: change %g at 0.0004, %g at 0.0002", names[i], d1, d2);
+    }
+}
+
+/* What the two options do to the §5.1 gaps (camber 4.35° vs 6–7°, caster 2.97° vs 5–6°),
+ * symmetric car. A prediction of the options, not a fit: no value closes both gaps — bush
+ * compliance raises the camber laterality a little and lowers the caster one; the spring lever
+ * moves the two in opposite directions and, at any lever that helps camber, throws the
+ * spring study (about 3°, matched without it) far off. The numbers printed are those of
+ * returnability.md's option table. */
+static void options_against_the_gaps(void **state)
+{
+    (void)state;
+    const char *const cam[] = {"camber_lh_deg", "camber_rh_deg", "", NULL};
+    const char *const cas[] = {"lca_dx_lh_mm", "strut_dx_lh_mm", "", NULL};
+    const char *const spr[] = {"spring_lh_kgf_per_mm", "spring_rh_kgf_per_mm", "", NULL};
+    const char *opts[] = {"bush_compliance_steer_deg_per_nm", "bush_compliance_steer_deg_per_nm",
+                          "spring_side_load_lever_mm", "spring_side_load_lever_mm"};
+    const double vals[] = {0.01, 0.05, -10, 10};
+    double lat[4][3];
+    for (size_t k = 0; k < 4; k++) {
+        const char *n1[] = {cam[0], cam[1], opts[k], NULL}, *n2[] = {cas[0], cas[1], opts[k], NULL},
+                   *n3[] = {spr[0], spr[1], opts[k], NULL};
+        const double v1[] = {-0.75, -0.25, vals[k]}, v2[] = {1, -1, vals[k]},
+                     v3[] = {2.73, 2.47, vals[k]};
+        lat[k][0] = laterality_of(n1, v1);
+        lat[k][1] = laterality_of(n2, v2);
+        lat[k][2] = laterality_of(n3, v3);
+        print_message("%s = %g: laterality camber %+.2f°, caster %+.2f°, spring %+.2f° "
+                      "(options off: +4.35, +2.97, +2.76; paper 6–7, 5–6, about 3)\n",
+                      opts[k], vals[k], lat[k][0], lat[k][1], lat[k][2]);
+    }
+    /* bush compliance: camber up a little, caster down, both short of the paper */
+    assert_true(lat[0][0] > 4.36 && lat[1][0] > lat[0][0] && lat[1][0] < 6);
+    assert_true(lat[0][1] < 2.95 && lat[1][1] < lat[0][1]);
+    /* spring lever: opposite effects on camber and caster; the spring study leaves its band */
+    assert_true(lat[2][0] > 4.36 && lat[2][1] < 2.95);
+    assert_true(lat[3][0] < 4.34 && lat[3][1] > 2.98);
+    assert_true(lat[2][2] > 4.0 && lat[3][2] < 2.0);
+}
+
+/* §5.1.1: "a larger camber angle improves return-ability". Symmetric car: −1.0° both 34.73°,
+ * 0° both 34.57° — 0.16°, and the more negative camber returns worse: NOT REPRODUCED if
+ * "larger" means more negative camber (the usual sense), reproduced in the opposite sense.
+ * A regression check of the model's own values. */
+static void larger_camber_claim(void **state)
+{
+    (void)state;
+    const char *const n[] = {"camber_lh_deg", "camber_rh_deg", "passengers", NULL};
+    const double neg[] = {-1, -1, 0}, zero[] = {0, 0, 0};
+    double p[SL_MAX_PARAMS], mn[SL_MAX_METRICS], mz[SL_MAX_METRICS];
+    defaults(p);
+    run_set(p, n, neg, mn);
+    run_set(p, n, zero, mz);
+    double a = metric(model(), mn, "remaining_angle_ccw_deg");
+    double b = metric(model(), mz, "remaining_angle_ccw_deg");
+    print_message("camber −1.0° both: remaining %.2f°, 0° both: %.2f°\n", a, b);
+    assert_true(fabs(a - 34.73) < 0.01 && fabs(b - 34.57) < 0.01);
+}
+
 /* ---- §4–5: the Plackett–Burman screening ---- */
 
 /* The 24 Table 1 factors and the chosen tolerance limits (returnability.md, "DOE levels"). The
@@ -685,6 +869,10 @@ int main(void)
         cmocka_unit_test(caster_direction_and_size),
         cmocka_unit_test(spring_direction_and_size),
         cmocka_unit_test(remaining_angle_factors),
+        cmocka_unit_test(spring_side_load_by_hand),
+        cmocka_unit_test(bush_compliance_by_hand),
+        cmocka_unit_test(options_against_the_gaps),
+        cmocka_unit_test(larger_camber_claim),
         cmocka_unit_test(fig9_is_not_plackett_burman),
         cmocka_unit_test(doe_spec_parses),
         cmocka_unit_test(doe_contributions),
