@@ -127,10 +127,16 @@ enum {
     P_RATING_A,
     P_RATING_B,
     P_RATING_C,
+    P_IMB_LOCATION,
+    P_FRICTION_LAW,
     P_COUNT
 };
 
 static const char *const boost_signs[] = {"assist", "as_printed", NULL};
+enum { IMB_TREAD_RING = 0, IMB_RIM = 1 };
+static const char *const imbalance_locations[] = {"tread_ring", "rim_weight", NULL};
+enum { FRIC_ELASTO_PLASTIC = 0, FRIC_DAHL = 1 };
+static const char *const friction_laws[] = {"elasto_plastic", "dahl", NULL};
 
 /* Defaults: Table 1 where the paper gives a value; otherwise the values of nibble.md's table
  * (chosen for a mid-size car with hydraulic rack-and-pinion; the steering-wheel bushing and the
@@ -166,7 +172,7 @@ static const sl_param params[] = {
                          "phase ψ₂ of the left run-out at the contact at t = 0"},
     [P_RUNOUT2_R_DEG] = {"runout2_right_deg", "deg", SL_REAL, 90, -360, 360, NULL, "input",
                          "phase ψ₂ of the right run-out"},
-    [P_DURATION] = {"duration_s", "s", SL_REAL, 10, 1, 600, NULL, "input",
+    [P_DURATION] = {"analysis_duration_s", "s", SL_REAL, 10, 1, 600, NULL, "input",
                     "simulated time the statistics run to (from warmup_s); the model "
                     "integrates to the longer of this and the output duration (not the run "
                     "option output.duration_s / --duration, which only sets the frames). At "
@@ -205,10 +211,13 @@ static const sl_param params[] = {
 
     [P_KP_OFFSET] = {"kingpin_offset_mm", "mm", SL_REAL, 30.5, 0, 200, NULL, "suspension",
                      "lever of the fore-aft spindle force about the kingpin (Fig. 5 moment arm; "
-                     "not in the paper; sets the response level, see nibble.md)"},
+                     "not in the paper). FITTED: scaled with kingpin_vertical_lever_mm and "
+                     "column_friction_n_m to put the 400 deg/s² boundary at 26.9 g, 75 mph "
+                     "(Figs. 11–12's 28 g); see nibble.md"},
     [P_KP_VLEVER] = {"kingpin_vertical_lever_mm", "mm", SL_REAL, 5.6, -100, 100, NULL,
                      "suspension", "lever of the vertical spindle force about the kingpin "
-                     "(from caster and offset; not in the paper)"},
+                     "(from caster and offset; not in the paper). FITTED with "
+                     "kingpin_offset_mm (same scale factor)"},
     [P_TRAIL] = {"trail_mm", "mm", SL_REAL, 45, 0, 200, NULL, "suspension",
                  "mechanical + pneumatic trail of the lateral tyre force (not in the paper)"},
     [P_ARM] = {"steering_arm_mm", "mm", SL_REAL, 130, 20, 400, NULL, "suspension",
@@ -269,8 +278,9 @@ static const sl_param params[] = {
                 NULL, "steering", "frictional compliance stiffness shaft/chassis K_c2 "
                 "(Appendix A)"},
     [P_T_COL] = {"column_friction_n_m", "N·m", SL_REAL, 0.141, 0.0001, 100, NULL, "steering",
-                 "slip torque of the column friction f_sc (scaled with the kingpin levers, "
-                 "see nibble.md)"},
+                 "slip torque of the column friction f_sc. FITTED: its ratio to the kingpin "
+                 "levers places the resonance at 13.8 Hz (Fig. 9), the common scale the "
+                 "400 deg/s² boundary (Figs. 11–12); see nibble.md"},
     [P_BA_COL] = {"column_breakaway_ratio_1", "1", SL_REAL, 0.3, 0, 0.99, NULL, "steering",
                   "fraction of column_friction_n_m below which f_sc is elastic"},
 
@@ -286,6 +296,21 @@ static const sl_param params[] = {
                     "eq. 7 coefficient b of the left mass squared (illustrative)"},
     [P_RATING_C] = {"rating_c_per_g2", "1/g²", SL_REAL, -3.3e-3, -1, 1, NULL, "analysis",
                     "eq. 7 coefficient c of the right mass squared (illustrative)"},
+    [P_IMB_LOCATION] = {"imbalance_location", "", SL_CHOICE, IMB_TREAD_RING, 0, 1,
+                        imbalance_locations, "input",
+                        "where the imbalance mass sits (the paper leaves it open: its tyre model "
+                        "carries m_w on the tread ring, its test fits wheel weights): "
+                        "tread_ring: at R on the ring, through the ring dynamics (97.1 N of "
+                        "order-1 TFV at 75 mph/30 g); rim_weight: a wheel weight on the rim at "
+                        "R_H, straight into the spindle (52.9 N)"},
+    [P_FRICTION_LAW] = {"friction_law", "", SL_CHOICE, FRIC_ELASTO_PLASTIC, 0, 1,
+                        friction_laws, "steering",
+                        "the compliant rack and column friction elements (\"a spring in series "
+                        "with a stick/slip element\", the law not named): elasto_plastic: "
+                        "elastic below the breakaway force and while unloading (no loss), "
+                        "yields above it; dahl: Dahl's law (σ = the friction stiffness, "
+                        "exponent 1), yields from the first motion and dissipates while "
+                        "unloading; the breakaway ratios are then unused"},
 };
 
 enum {
@@ -504,7 +529,7 @@ static int check(const double *p, sl_error *err)
     double seg = p[P_NFFT] / p[P_RATE_A];
     if (p[P_WARMUP] + seg > p[P_DURATION])
         return sl_error_set(err, SL_EPARAM, "warmup_s",
-                            "warmup_s = %g leaves %g s of duration_s = %g, less than one PSD "
+                            "warmup_s = %g leaves %g s of analysis_duration_s = %g, less than one PSD "
                             "segment of psd_nfft / analysis_rate_hz = %g s",
                             p[P_WARMUP], p[P_DURATION] - p[P_WARMUP], p[P_DURATION], seg);
     if ((long)p[P_NFFT] % 2 != 0)
@@ -533,6 +558,7 @@ static int setup(nibble *m, const double *p, sl_error *err)
         .contact_stiffness = p[P_K_TZ],
         .contact_damping = p[P_C_TZ],
     };
+    int on_rim = (int)p[P_IMB_LOCATION] == IMB_RIM;
     for (int w = 0; w < 2; w++) {
         sl_ring_excitation e = {
             .imbalance_mass = p[w ? P_IMB_R : P_IMB_L] * 1e-3,
@@ -543,6 +569,18 @@ static int setup(nibble *m, const double *p, sl_error *err)
             .runout2 = p[w ? P_RUNOUT2_R : P_RUNOUT2_L] * 1e-3,
             .runout2_angle = p[w ? P_RUNOUT2_R_DEG : P_RUNOUT2_L_DEG] * DEG,
         };
+        if (on_rim) {
+            /* A wheel weight on the rim at R_H goes straight into the spindle, as the balancing
+             * mass does; both at one radius, they add as one rim mass: m e^{iθ} = m_w e^{iθ_M}
+             * + m_b e^{iθ_b} (the ring orders are linear in the rim force). */
+            double re = e.imbalance_mass * cos(e.imbalance_angle) +
+                        e.balance_mass * cos(e.balance_angle);
+            double im = e.imbalance_mass * sin(e.imbalance_angle) +
+                        e.balance_mass * sin(e.balance_angle);
+            e.balance_mass = hypot(re, im);
+            e.balance_angle = atan2(im, re);
+            e.imbalance_mass = 0;
+        }
         int rc = sl_rigid_ring_orders(&ring, &e, m->omega, &m->ring[w], err);
         if (rc != 0)
             return rc;
@@ -559,8 +597,9 @@ static int setup(nibble *m, const double *p, sl_error *err)
     m->c_d = p[P_C_D];
     m->k_h = p[P_K_H];
     m->c_h = p[P_C_H];
-    m->rack_fr = (sl_ep_friction){p[P_K_C], p[P_F_RACK], p[P_BA_RACK], 0.0};
-    m->col_fr = (sl_ep_friction){p[P_K_C2], p[P_T_COL], p[P_BA_COL], 0.0};
+    int dahl = (int)p[P_FRICTION_LAW] == FRIC_DAHL;
+    m->rack_fr = (sl_ep_friction){p[P_K_C], p[P_F_RACK], p[P_BA_RACK], 0.0, dahl};
+    m->col_fr = (sl_ep_friction){p[P_K_C2], p[P_T_COL], p[P_BA_COL], 0.0, dahl};
     m->d_x = p[P_KP_OFFSET] * 1e-3;
     m->d_z = p[P_KP_VLEVER] * 1e-3;
     m->trail = p[P_TRAIL] * 1e-3;
@@ -634,7 +673,7 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
         goto cleanup;
 
     /* Frames at n / rate up to the output duration, analysis samples at k / fa from warmup_s to
-     * duration_s (sl_ode_stream_with_clock merges the two). */
+     * analysis_duration_s (sl_ode_stream_with_clock merges the two). */
     a.model = &m;
     sl_ode_clock clock = {.rate_hz = fa,
                           .first = (long)ceil(warm * fa - 1e-9),
@@ -697,7 +736,7 @@ const sl_model sl_model_nibble = {
            "a toe mode per wheel about the kingpin; the tie rods drive the hydraulic "
            "rack-and-pinion steering of eq. 1–4 with compliant (elasto-plastic) rack and column "
            "friction. t is time from the start at constant speed; statistics (RMS, Welch PSD, "
-           "wheel orders) are taken from warmup_s to duration_s on their own clock "
+           "wheel orders) are taken from warmup_s to analysis_duration_s on their own clock "
            "(analysis_rate_hz). See lib/models/nibble.md.",
     .source = "Ayglon, Jalili, Haque: Nonlinear modeling and experimental validation of tire "
               "nonuniformity induced tangential steering wheel vibrations (seed 003), eq. 1–7, "

@@ -7,6 +7,8 @@
 
 double sl_ep_friction_alpha(const sl_ep_friction *p, double z, double v)
 {
+    if (p->dahl) /* Dahl: ż = v − |v| z / z_ss everywhere (hysteresis, no elastic range) */
+        return 1.0;
     /* Unloading (sliding against the deflection) is always elastic. */
     if (v * z <= 0)
         return 0.0;

@@ -27,12 +27,18 @@
  *   slip_force       f_slip, the force carried in steady sliding (> 0)
  *   breakaway_ratio  r_ba = z_ba / z_ss in [0, 1): the fraction of f_slip below which the
  *                    element is purely elastic
- *   damping          c, viscous damping of the series spring (>= 0) */
+ *   damping          c, viscous damping of the series spring (>= 0)
+ *   dahl             0: the elasto-plastic law above; 1: α ≡ 1, which is Dahl's model with
+ *                    exponent 1 (dF/dx = σ (1 − F/F_c sgn v), σ = k, F_c = f_slip): the
+ *                    element yields from the first motion and dissipates while unloading
+ *                    (breakaway_ratio unused) — the other reading of "a spring in series with
+ *                    a stick/slip element" */
 typedef struct sl_ep_friction {
     double stiffness;
     double slip_force;
     double breakaway_ratio;
     double damping;
+    int dahl;
 } sl_ep_friction;
 
 /* α(z, v) of the law above, in [0, 1]. */

@@ -106,9 +106,9 @@ int main(void)
         if (w < best)
             best = w;
     }
-    double sim = opt.duration_s > p[sl_param_index(m, "duration_s")]
+    double sim = opt.duration_s > p[sl_param_index(m, "analysis_duration_s")]
                      ? opt.duration_s
-                     : p[sl_param_index(m, "duration_s")];
+                     : p[sl_param_index(m, "analysis_duration_s")];
     printf("nibble default run (75 mph, 30 g, %.0f s simulated, %ld frames at %.0f Hz):\n", sim,
            frames, opt.sample_rate_hz);
     printf("  wall %.4f s (best of 5)  ->  %.1f simulated s per wall s; %.0f steps; "

@@ -29,7 +29,7 @@ check returnability params speed_kph max_steer_deg rack_friction_n gear_ratio_mm
 check returnability metrics remaining_angle_ccw_deg remaining_angle_cw_deg laterality_deg
 check eps params variant speed_kph steer_amplitude_deg steer_frequency_hz rack_friction_n
 check eps metrics pinion_torque_nm table2_torque_nm steering_ratio hysteresis_area_deg_nm
-check nibble params speed_mph imbalance_left_g imbalance_right_g duration_s
+check nibble params speed_mph imbalance_left_g imbalance_right_g analysis_duration_s
 check nibble metrics sw_accel_rms_deg_s2 psd_peak_hz above_threshold
 
 # The headline figure of the pull issue: 1.6° bank gives about 0.96 m (calibrated default car).

@@ -66,7 +66,7 @@ static void names(void **state)
     (void)state;
     const sl_model *m = model();
     const char *params[] = {"speed_mph", "imbalance_left_g", "imbalance_right_g",
-                            "duration_s", "warmup_s"};
+                            "analysis_duration_s", "warmup_s"};
     for (size_t i = 0; i < SL_COUNT(params); i++)
         assert_true(sl_param_index(m, params[i]) >= 0);
     const char *mets[] = {"sw_accel_rms_deg_s2", "psd_peak_hz", "above_threshold",
@@ -84,7 +84,7 @@ static void names(void **state)
 }
 
 /* Frame contract: exactly sl_frame_count frames at t = n/rate, for an output duration shorter
- * and longer than the statistics window duration_s; the consistency check names warmup_s. */
+ * and longer than the statistics window analysis_duration_s; the consistency check names warmup_s. */
 static void frames_and_check(void **state)
 {
     (void)state;
@@ -344,14 +344,14 @@ static void boost_sign(void **state)
  * their defaults) runs without error within the default step limit (max_steps 0 =
  * 10,000,000), 0.2 s of output. A value the consistency check rejects with the default
  * 10 s statistics window (warmup_s, psd_nfft at their maxima) is run again with
- * duration_s at its maximum, which the check then accepts. A wall-time limit of 300 s
+ * analysis_duration_s at its maximum, which the check then accepts. A wall-time limit of 300 s
  * turns a crawl into a failure instead of a hang. Before the range was narrowed,
- * duration_s = 3600 needed ~10 M steps, the default limit. */
+ * analysis_duration_s = 3600 needed ~10 M steps, the default limit. */
 static void parameter_range_extremes(void **state)
 {
     (void)state;
     const sl_model *m = model();
-    int idur = sl_param_index(m, "duration_s");
+    int idur = sl_param_index(m, "analysis_duration_s");
     assert_true(idur >= 0);
     long runs = 0, failed = 0;
     for (size_t i = 0; i < m->nparams; i++) {
@@ -493,6 +493,104 @@ static void elastoplastic_element(void **state)
     }
 }
 
+/* Figs. 11–12 on a 0.5-oz grid (65–80 mph × 0.5, 1, 1.5, 2 oz = 14.2, 28.3, 42.5, 56.7 g): the
+ * paper's statement "> 400 deg/s² iff ≥ 75 mph and ≥ 28 g" against the model. The levers and
+ * the column slip torque were FITTED to place the 75 mph boundary (26.9 g), so agreement at
+ * 75/80 mph is a regression check, not a validation; and 3 of the 16 cells DISAGREE with the
+ * statement — 65 mph/56.7 g (409), 70/42.5 (448), 70/56.7 (569) are above 400 below 75 mph.
+ * The test asserts exactly those three, so a change that moves the map shows. */
+static void threshold_grid_half_ounce(void **state)
+{
+    (void)state;
+    const double speeds[] = {65, 70, 75, 80}, oz = 28.349523125;
+    double mx[SL_MAX_METRICS];
+    int disagree = 0;
+    for (size_t i = 0; i < SL_COUNT(speeds); i++)
+        for (int k = 1; k <= 4; k++) {
+            double g = 0.5 * k * oz;
+            assert_int_equal(run_with(speeds[i], g, NULL, mx), 0);
+            double rms = metric(mx, "sw_accel_rms_deg_s2");
+            int paper = speeds[i] >= 75 && g >= 28, model = rms > 400;
+            if (paper != model) {
+                disagree++;
+                print_message("disagrees: %.0f mph %.1f g: %.1f deg/s²\n", speeds[i], g, rms);
+                int known = (speeds[i] == 65 && k == 4) || (speeds[i] == 70 && k >= 3);
+                assert_true(known);
+            }
+        }
+    assert_int_equal(disagree, 3);
+}
+
+/* The open reading of where the imbalance sits. A wheel weight on the rim at R_H goes straight
+ * into the spindle: order-1 TFV = m_w R_H Ω² exactly (52.86 N at 75 mph/30 g, by hand here),
+ * against 97.1 N on the tread ring at R (the ring's in-phase mode amplifies m_w R Ω² = 88.3 N
+ * by 1.10). With a balancing weight of the same mass opposite it, the rim reading cancels to
+ * zero, the tread-ring reading does not. Under the rim reading the paper's threshold statement
+ * fails at its own corner: 75 mph/28.3 g gives 295 deg/s² (< 400). */
+static void imbalance_location_reading(void **state)
+{
+    (void)state;
+    double mx[SL_MAX_METRICS];
+    const char *const rim[] = {"imbalance_location=rim_weight", NULL};
+    assert_int_equal(run_with(75, 30, rim, mx), 0);
+    double w = 75 * 0.44704 / 0.3819;
+    double by_hand = 0.030 * 0.2286 * w * w;
+    print_message("rim weight 30 g, 75 mph: order-1 TFV %.3f N (by hand %.3f N)\n",
+                  metric(mx, "order1_hub_fx_left_n"), by_hand);
+    assert_true(fabs(metric(mx, "order1_hub_fx_left_n") / by_hand - 1) < 1e-9);
+    const char *const bal_rim[] = {"imbalance_location=rim_weight", "balance_left_g=30", NULL};
+    const char *const bal_ring[] = {"balance_left_g=30", NULL};
+    assert_int_equal(run_with(75, 30, bal_rim, mx), 0);
+    assert_true(metric(mx, "order1_hub_fx_left_n") < 1e-9);
+    assert_int_equal(run_with(75, 30, bal_ring, mx), 0);
+    assert_true(metric(mx, "order1_hub_fx_left_n") > 5);
+    assert_int_equal(run_with(75, 0.5 * 2 * 28.349523125, rim, mx), 0);
+    print_message("rim weight 28.3 g, 75 mph: RMS %.1f deg/s²\n", metric(mx, "sw_accel_rms_deg_s2"));
+    assert_true(metric(mx, "sw_accel_rms_deg_s2") < 400);
+}
+
+/* The open reading of the friction element. Dahl (α ≡ 1): (1) a small back-and-forth motion
+ * below the elasto-plastic breakaway dissipates — the force–displacement loop has area —
+ * where the elasto-plastic element is a pure spring (area 0 to round-off); (2) steady sliding
+ * still carries ±f_slip. In the model the column friction then slips whenever it moves
+ * (slip fraction 1), and at 75 mph/28.3 g the RMS falls below 400 (355 deg/s²). */
+static void dahl_reading(void **state)
+{
+    (void)state;
+    sl_ep_friction ep = {.stiffness = 1e5, .slip_force = 100, .breakaway_ratio = 0.5};
+    sl_ep_friction dahl = ep;
+    dahl.dahl = 1;
+    double area[2];
+    const sl_ep_friction *law[2] = {&ep, &dahl};
+    for (int l = 0; l < 2; l++) {
+        double z = 0, x = 0, a = 0, h = 1e-5;
+        for (int i = 0; i < 200000; i++) { /* 2 s of x = 2e-4 sin(2π t): ±20 N elastic */
+            double t = i * h, v = 2e-4 * TWO_PI * cos(TWO_PI * t);
+            double f = sl_ep_friction_force(law[l], z, 0);
+            z += h * sl_ep_friction_rate(law[l], z, v);
+            a += f * v * h;
+            x += v * h;
+        }
+        area[l] = a; /* work done on the element over two cycles */
+    }
+    print_message("two cycles of ±0.2 mm: dissipated %.3g J (elasto-plastic), %.3g J (Dahl)\n",
+                  area[0], area[1]);
+    assert_true(fabs(area[0]) < 1e-6);
+    assert_true(area[1] > 1e-3);
+    double z = 0;
+    for (int i = 0; i < 300000; i++)
+        z += 1e-5 * sl_ep_friction_rate(&dahl, z, 0.01);
+    assert_true(fabs(sl_ep_friction_force(&dahl, z, 0) - 100) < 1e-3);
+
+    double mx[SL_MAX_METRICS];
+    const char *const d[] = {"friction_law=dahl", NULL};
+    assert_int_equal(run_with(75, 0.5 * 2 * 28.349523125, d, mx), 0);
+    print_message("Dahl, 75 mph 28.3 g: RMS %.1f deg/s², column slip fraction %.3f\n",
+                  metric(mx, "sw_accel_rms_deg_s2"), metric(mx, "column_slip_fraction_1"));
+    assert_true(metric(mx, "column_slip_fraction_1") > 0.99);
+    assert_true(metric(mx, "sw_accel_rms_deg_s2") < 400);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -511,6 +609,9 @@ int main(void)
         cmocka_unit_test(parameter_range_extremes),
         cmocka_unit_test(rigid_ring_phasor_vs_time),
         cmocka_unit_test(elastoplastic_element),
+        cmocka_unit_test(threshold_grid_half_ounce),
+        cmocka_unit_test(imbalance_location_reading),
+        cmocka_unit_test(dahl_reading),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
