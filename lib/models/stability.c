@@ -913,6 +913,56 @@ cleanup:
     return rc;
 }
 
+/* Named parameter sets. Nothing in this model is fitted; the one set is the input of the
+ * paper's Fig. 8 comparison (a steering-wheel step through a compliant column). */
+static const sl_preset_value fig8_column_values[] = {
+    {"input", IN_WHEEL_ANGLE},
+    {"column_model", COL_COMPLIANT},
+};
+
+static const sl_preset presets[] = {
+    {"fig8_column",
+     "§5 / Fig. 8: the 30° steering-wheel step at 80 km/h through a compliant column "
+     "(column_stiffness_nm_per_deg 5, chosen; steer damping 0 as eq. 4), so the caster can act "
+     "on the step response",
+     fig8_column_values, SL_COUNT(fig8_column_values)},
+};
+
+/* The validation register: every comparison with seed 004 in stability.md. The `model` texts
+ * are recomputed by the test named in each row. */
+#define REG_TEST "tests/unit/test_stability.c: test_validation_register"
+static const sl_validation validation[] = {
+    {"minimum caster at 30 km/h", "Table 3", "0.84°", "0.00°", NULL, SL_PREDICTED,
+     "exact eigenvalue boundary, trail factor 2 (eq. 4), ξ1 = 0 (chosen from −5…20 mm); eq. 8 as "
+     "printed gives −2.81°; no ξ1 in the stated range reproduces all rows", "tests/unit/test_stability.c: test_validation_register"},
+    {"minimum caster at 40 km/h", "Table 3", "1.56°", "1.34°", NULL, SL_PREDICTED,
+     "as above; eq. 8 as printed 2.68°", "tests/unit/test_stability.c: test_validation_register"},
+    {"minimum caster at 50 km/h", "Table 3", "2.34°", "2.61°", NULL, SL_PREDICTED,
+     "as above; eq. 8 as printed 5.23°", "tests/unit/test_stability.c: test_validation_register"},
+    {"minimum caster at 60 km/h", "Table 3", "2.91°", "3.30°", NULL, SL_PREDICTED,
+     "as above; eq. 8 as printed 6.61°", "tests/unit/test_stability.c: test_validation_register"},
+    {"minimum caster at 80 km/h", "Table 3", "4.68°", "3.99°", NULL, SL_PREDICTED,
+     "as above; eq. 8 as printed 8.00°", "tests/unit/test_stability.c: test_validation_register"},
+    {"3.82° caster at 80 km/h", "§5", "unstable", "unstable", NULL, SL_PREDICTED,
+     "agrees for ξ1 < 1.09 mm (trail factor 2); largest real part +0.123 1/s at ξ1 = 0", "tests/unit/test_stability.c: test_validation_register"},
+    {"5° caster at 80 km/h", "§5", "stable", "stable", NULL, SL_PREDICTED,
+     "agrees; stable at every speed to 300 km/h", "tests/unit/test_stability.c: test_validation_register"},
+    {"critical speed at 2.0° + 20' caster", "§3", "97.2 km/h", "47.2 km/h", NULL, SL_PREDICTED,
+     "disagrees: 97.2 km/h needs ξ1 = 12.5 mm (trail factor 2)", "tests/unit/test_stability.c: test_validation_register"},
+    {"yaw-rate overshoot, kingpin-torque step, 80 km/h, 5° → 20°", "§1, §5", "falls with caster",
+     "236.6 % → 124.3 %", NULL, SL_PREDICTED,
+     "agrees in direction (steering free, torque step); reaction time falls too", "tests/unit/test_stability.c: test_validation_register"},
+    {"yaw-rate peak/steady, 30° steering-wheel step, 80 km/h, 3.82°", "Fig. 8", "127.6 %",
+     "115.97 %", "fig8_column", SL_PREDICTED,
+     "compliant column 5 N·m/deg (chosen), ideal step; the paper's is ADAMS with a 0.1 s ramp",
+     "tests/unit/test_stability.c: test_validation_register"},
+    {"yaw-rate peak/steady, 30° steering-wheel step, 80 km/h, 5°", "Fig. 8", "100.6 %",
+     "116.60 %", "fig8_column", SL_PREDICTED,
+     "disagrees in direction: overshoot rises with caster through a compliant column (for 2 "
+     "and 5 N·m/deg, with and without steering damping); with the column rigid caster has no "
+     "effect", "tests/unit/test_stability.c: test_validation_register"},
+};
+
 const sl_model sl_model_stability = {
     .name = "stability",
     .title = "Caster angle and straight-running steering stability (2-DOF + steering DOF)",
@@ -935,6 +985,10 @@ const sl_model sl_model_stability = {
     .default_sample_rate_hz = 100,
     .check = check,
     .run = run,
+    .presets = presets,
+    .npresets = SL_COUNT(presets),
+    .validation = validation,
+    .nvalidation = SL_COUNT(validation),
 };
 
 _Static_assert(SL_COUNT(params) == P_COUNT, "parameter table and enum differ");

@@ -811,6 +811,96 @@ static void test_fig8_column(void **state)
         }
 }
 
+/* The validation register (sl_model.validation): every row's `model` text is recomputed here
+ * from a run, with the row's preset applied by name (sl_model.presets). */
+static void run_preset(double *mt, const char *preset, const char *const *sets)
+{
+    const sl_model *m = model();
+    const char *all[8];
+    char buf[4][64];
+    size_t n = 0;
+    if (preset) {
+        const sl_preset *ps = NULL;
+        for (size_t i = 0; i < m->npresets; i++)
+            if (strcmp(m->presets[i].name, preset) == 0)
+                ps = &m->presets[i];
+        assert_non_null(ps);
+        for (size_t i = 0; i < ps->nvalues; i++) {
+            int k = sl_param_index(m, ps->values[i].param);
+            assert_true(k >= 0);
+            if (m->params[k].kind == SL_CHOICE)
+                snprintf(buf[n], sizeof buf[n], "%s=%s", ps->values[i].param,
+                         m->params[k].choices[(int)ps->values[i].value]);
+            else
+                snprintf(buf[n], sizeof buf[n], "%s=%.17g", ps->values[i].param,
+                         ps->values[i].value);
+            all[n] = buf[n];
+            n++;
+        }
+    }
+    for (size_t i = 0; sets && sets[i]; i++)
+        all[n++] = sets[i];
+    all[n] = NULL;
+    run_with(mt, NULL, 0, 0, all);
+}
+
+static const sl_validation *row(const char *quantity)
+{
+    const sl_model *m = model();
+    for (size_t i = 0; i < m->nvalidation; i++)
+        if (strcmp(m->validation[i].quantity, quantity) == 0)
+            return &m->validation[i];
+    fail_msg("no validation row '%s'", quantity);
+    return NULL;
+}
+
+static void check_row(const char *quantity, const char *text)
+{
+    const sl_validation *v = row(quantity);
+    print_message("%-62s paper %-18s model %s\n", quantity, v->paper, text);
+    assert_string_equal(v->model, text);
+    assert_non_null(strstr(v->test, "test_validation_register"));
+}
+
+static void test_validation_register(void **state)
+{
+    (void)state;
+    double mt[SL_MAX_METRICS];
+    char text[64], q[64], sp[32];
+    const int speeds[] = {30, 40, 50, 60, 80};
+    for (size_t i = 0; i < SL_COUNT(speeds); i++) {
+        snprintf(sp, sizeof sp, "speed_kph=%d", speeds[i]);
+        run_preset(mt, NULL, SETS(sp));
+        snprintf(q, sizeof q, "minimum caster at %d km/h", speeds[i]);
+        snprintf(text, sizeof text, "%.2f°", metric(mt, "min_caster_deg") + 0.0);
+        check_row(q, text);
+    }
+    run_preset(mt, NULL, SETS("caster_deg=3.82"));
+    check_row("3.82° caster at 80 km/h", metric(mt, "stable") == 1 ? "stable" : "unstable");
+    run_preset(mt, NULL, SETS("caster_deg=5"));
+    check_row("5° caster at 80 km/h", metric(mt, "stable") == 1 ? "stable" : "unstable");
+    run_preset(mt, NULL, SETS("caster_deg=2.3333333333333333"));
+    snprintf(text, sizeof text, "%.1f km/h", metric(mt, "critical_speed_kph"));
+    check_row("critical speed at 2.0° + 20' caster", text);
+    double a[SL_MAX_METRICS];
+    run_preset(a, NULL, SETS("caster_deg=5"));
+    run_preset(mt, NULL, SETS("caster_deg=20"));
+    snprintf(text, sizeof text, "%.1f %% → %.1f %%", metric(a, "overshoot_pct"),
+             metric(mt, "overshoot_pct"));
+    check_row("yaw-rate overshoot, kingpin-torque step, 80 km/h, 5° → 20°", text);
+    const char *cas[] = {"3.82", "5"};
+    for (size_t i = 0; i < 2; i++) {
+        char s_c[32];
+        snprintf(s_c, sizeof s_c, "caster_deg=%s", cas[i]);
+        snprintf(q, sizeof q, "yaw-rate peak/steady, 30° steering-wheel step, 80 km/h, %s°",
+                 cas[i]);
+        run_preset(mt, row(q)->preset, SETS(s_c));
+        snprintf(text, sizeof text, "%.2f %%", 100 + metric(mt, "overshoot_pct"));
+        check_row(q, text);
+    }
+    assert_int_equal(model()->nvalidation, 11);
+}
+
 static int stop_after_5(void *ctx, double t, const double *values, size_t n)
 {
     (void)t;
@@ -860,6 +950,7 @@ int main(void)
         cmocka_unit_test(test_column_limit),
         cmocka_unit_test(test_column_gain),
         cmocka_unit_test(test_fig8_column),
+        cmocka_unit_test(test_validation_register),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
