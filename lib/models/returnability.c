@@ -953,6 +953,45 @@ cleanup:
     return rc;
 }
 
+/* The validation register: every comparison with seed 001 in returnability.md (§5's
+ * one-factor studies and the DOE shares). Nothing is fitted; the tolerances of the studies
+ * and the DOE are our choices where the paper gives none. The `model` texts are recomputed
+ * by the test named in each row. */
+static const sl_validation validation[] = {
+    {"laterality, cross camber 0.5° (LH -0.75°, RH -0.25°), no occupants", "§5.1.1", "6–7°",
+     "+4.35°", NULL, SL_PREDICTED,
+     "direction reproduced (LH more negative → left turn better); size 0.65 of the paper; the "
+     "bush-compliance and spring-side-load options do not close the gap", "tests/unit/test_returnability.c: validation_register"},
+    {"laterality, toe difference 0.2° (LH 0.2°, RH 0°), no occupants", "§5.1.1", "2–3°",
+     "-3.48°", NULL, SL_PREDICTED,
+     "direction reproduced; = 2·0.1°·overall ratio 17.4 (ratio chosen), 0.5° above the band",
+     "tests/unit/test_returnability.c: validation_register"},
+    {"laterality, caster hard points 1 mm at LH, no occupants", "§5.1.2", "5–6°", "+2.97°",
+     NULL, SL_PREDICTED, "direction reproduced; size 0.55 of the paper", "tests/unit/test_returnability.c: validation_register"},
+    {"laterality, springs ±5 % (LH stiffer), no occupants", "§5.1.3", "about 3°", "+2.76°",
+     NULL, SL_PREDICTED, "reproduced; the ±5 % tolerance is chosen", "tests/unit/test_returnability.c: validation_register"},
+    {"remaining angle change, rack friction 135 → 165 N (CCW / CW), driver aboard", "§5.2.1",
+     "about 5°", "+4.93° / +4.95°", NULL, SL_PREDICTED,
+     "reproduced; the ±15 N deviation is chosen", "tests/unit/test_returnability.c: validation_register"},
+    {"laterality, rack friction 135 → 165 N, driver aboard", "§5.2", "negligible change",
+     "3.181° → 3.200°", NULL, SL_PREDICTED, "reproduced", "tests/unit/test_returnability.c: validation_register"},
+    {"remaining angle CCW, gear ratio 48 → 52 mm/rev, driver aboard", "§5.2.2",
+     "bigger is better", "33.14° → 30.11°", NULL, SL_PREDICTED, "reproduced", "tests/unit/test_returnability.c: validation_register"},
+    {"remaining angle, camber -1.0° both / 0° both, no occupants", "§5.1.1",
+     "larger camber improves", "34.73° / 34.57°", NULL, SL_PREDICTED,
+     "not reproduced: 0.16°, and more negative camber returns worse", "tests/unit/test_returnability.c: validation_register"},
+    {"remaining angle without friction, no occupants", "§3, Fig. 8", "returns to centre",
+     "0.0001°", NULL, SL_PREDICTED, "reproduced", "tests/unit/test_returnability.c: validation_register"},
+    {"DOE laterality share, initial camber", "Fig. 10, §5.1", "38 %", "52.4 %", NULL,
+     SL_CHOSEN,
+     "48-run Plackett–Burman of the 24 Table 1 factors; the share follows the chosen "
+     "tolerances (camber ±0.5°, hard points ±1 mm): 22–68 % over the tolerances tried", "tests/unit/test_returnability.c: doe_contributions"},
+    {"DOE laterality share, caster trail (strut x + LCA x + wheel x)", "Fig. 10, §5.1", "28.6 %",
+     "28.0 %", NULL, SL_CHOSEN,
+     "the ±1 mm hard-point tolerance (chosen) happens to give the paper's share; 9–57 % over "
+     "the tolerances tried", "tests/unit/test_returnability.c: doe_contributions"},
+};
+
 const sl_model sl_model_returnability = {
     .name = "returnability",
     .title = "Low-speed steering return test: remaining angle and laterality with friction",
@@ -980,4 +1019,6 @@ const sl_model sl_model_returnability = {
     .default_sample_rate_hz = 50.0,
     .check = check,
     .run = run,
+    .validation = validation,
+    .nvalidation = SL_COUNT(validation),
 };

@@ -79,6 +79,26 @@ static void run_set(const double *base, const char *const *names, const double *
 
 static void defaults(double *p) { sl_params_defaults(model(), p); }
 
+/* The validation register (sl_model.validation): the row of a quantity, and the check that
+ * its `model` text is the value this test computed. */
+static const sl_validation *row(const char *quantity)
+{
+    const sl_model *m = model();
+    for (size_t i = 0; i < m->nvalidation; i++)
+        if (strcmp(m->validation[i].quantity, quantity) == 0)
+            return &m->validation[i];
+    fail_msg("no validation row '%s'", quantity);
+    return NULL;
+}
+
+static void check_row(const char *quantity, const char *text, const char *test)
+{
+    const sl_validation *v = row(quantity);
+    print_message("register: %s — paper %s, model %s\n", quantity, v->paper, text);
+    assert_string_equal(v->model, text);
+    assert_non_null(strstr(v->test, test));
+}
+
 /* ---- contract ---- */
 
 typedef struct counter {
@@ -583,10 +603,11 @@ static void options_against_the_gaps(void **state)
     const char *const cas[] = {"lca_dx_lh_mm", "strut_dx_lh_mm", "", NULL};
     const char *const spr[] = {"spring_lh_kgf_per_mm", "spring_rh_kgf_per_mm", "", NULL};
     const char *opts[] = {"bush_compliance_steer_deg_per_nm", "bush_compliance_steer_deg_per_nm",
+                          "spring_side_load_lever_mm", "spring_side_load_lever_mm",
                           "spring_side_load_lever_mm", "spring_side_load_lever_mm"};
-    const double vals[] = {0.01, 0.05, -10, 10};
-    double lat[4][3];
-    for (size_t k = 0; k < 4; k++) {
+    const double vals[] = {0.01, 0.05, -10, 10, -20, 20};
+    double lat[6][3];
+    for (size_t k = 0; k < 6; k++) {
         const char *n1[] = {cam[0], cam[1], opts[k], NULL}, *n2[] = {cas[0], cas[1], opts[k], NULL},
                    *n3[] = {spr[0], spr[1], opts[k], NULL};
         const double v1[] = {-0.75, -0.25, vals[k]}, v2[] = {1, -1, vals[k]},
@@ -605,6 +626,9 @@ static void options_against_the_gaps(void **state)
     assert_true(lat[2][0] > 4.36 && lat[2][1] < 2.95);
     assert_true(lat[3][0] < 4.34 && lat[3][1] > 2.98);
     assert_true(lat[2][2] > 4.0 && lat[3][2] < 2.0);
+    /* twice the lever: further the same ways, still short of 6–7° and 5–6° */
+    assert_true(lat[4][0] > lat[2][0] && lat[4][0] < 6 && lat[4][1] < lat[2][1]);
+    assert_true(lat[5][1] > lat[3][1] && lat[5][1] < 5 && lat[5][0] < lat[3][0]);
 }
 
 /* §5.1.1: "a larger camber angle improves return-ability". Symmetric car: −1.0° both 34.73°,
@@ -624,6 +648,67 @@ static void larger_camber_claim(void **state)
     double b = metric(model(), mz, "remaining_angle_ccw_deg");
     print_message("camber −1.0° both: remaining %.2f°, 0° both: %.2f°\n", a, b);
     assert_true(fabs(a - 34.73) < 0.01 && fabs(b - 34.57) < 0.01);
+}
+
+/* Every row of the register whose test is this one, recomputed. */
+static void validation_register(void **state)
+{
+    (void)state;
+    const sl_model *m = model();
+    const char *T = "validation_register";
+    char text[64];
+    const char *const cam[] = {"camber_lh_deg", "camber_rh_deg", NULL};
+    const char *const toe[] = {"toe_lh_deg", "toe_rh_deg", NULL};
+    const char *const cas[] = {"lca_dx_lh_mm", "strut_dx_lh_mm", NULL};
+    const char *const spr[] = {"spring_lh_kgf_per_mm", "spring_rh_kgf_per_mm", NULL};
+    const double v_cam[] = {-0.75, -0.25}, v_toe[] = {0.2, 0}, v_cas[] = {1, -1},
+                 v_spr[] = {2.73, 2.47};
+    snprintf(text, sizeof text, "%+.2f°", laterality_of(cam, v_cam));
+    check_row("laterality, cross camber 0.5° (LH -0.75°, RH -0.25°), no occupants", text, T);
+    snprintf(text, sizeof text, "%+.2f°", laterality_of(toe, v_toe));
+    check_row("laterality, toe difference 0.2° (LH 0.2°, RH 0°), no occupants", text, T);
+    snprintf(text, sizeof text, "%+.2f°", laterality_of(cas, v_cas));
+    check_row("laterality, caster hard points 1 mm at LH, no occupants", text, T);
+    snprintf(text, sizeof text, "%+.2f°", laterality_of(spr, v_spr));
+    check_row("laterality, springs ±5 % (LH stiffer), no occupants", text, T);
+
+    double p[SL_MAX_PARAMS], lo[SL_MAX_METRICS], hi[SL_MAX_METRICS];
+    defaults(p);
+    const char *const nf[] = {"rack_friction_n", NULL};
+    const double f_lo[] = {135}, f_hi[] = {165};
+    run_set(p, nf, f_lo, lo);
+    run_set(p, nf, f_hi, hi);
+    snprintf(text, sizeof text, "%+.2f° / %+.2f°",
+             metric(m, hi, "remaining_angle_ccw_deg") - metric(m, lo, "remaining_angle_ccw_deg"),
+             metric(m, hi, "remaining_angle_cw_deg") - metric(m, lo, "remaining_angle_cw_deg"));
+    check_row("remaining angle change, rack friction 135 → 165 N (CCW / CW), driver aboard",
+              text, T);
+    snprintf(text, sizeof text, "%.3f° → %.3f°", metric(m, lo, "laterality_deg"),
+             metric(m, hi, "laterality_deg"));
+    check_row("laterality, rack friction 135 → 165 N, driver aboard", text, T);
+    const char *const ng[] = {"gear_ratio_mm_per_rev", NULL};
+    const double g_lo[] = {48}, g_hi[] = {52};
+    run_set(p, ng, g_lo, lo);
+    run_set(p, ng, g_hi, hi);
+    snprintf(text, sizeof text, "%.2f° → %.2f°", metric(m, lo, "remaining_angle_ccw_deg"),
+             metric(m, hi, "remaining_angle_ccw_deg"));
+    check_row("remaining angle CCW, gear ratio 48 → 52 mm/rev, driver aboard", text, T);
+    const char *const nc[] = {"camber_lh_deg", "camber_rh_deg", "passengers", NULL};
+    const double neg[] = {-1, -1, 0}, zero[] = {0, 0, 0};
+    run_set(p, nc, neg, lo);
+    run_set(p, nc, zero, hi);
+    snprintf(text, sizeof text, "%.2f° / %.2f°", metric(m, lo, "remaining_angle_ccw_deg"),
+             metric(m, hi, "remaining_angle_ccw_deg"));
+    check_row("remaining angle, camber -1.0° both / 0° both, no occupants", text, T);
+    const char *const nff[] = {"rack_friction_n", "column_friction_nm", "strut_friction_lh_nm",
+                               "strut_friction_rh_nm", "passengers", NULL};
+    const double ff[] = {0, 0, 0, 0, 0};
+    run_set(p, nff, ff, lo);
+    snprintf(text, sizeof text, "%.4f°",
+             fmax(fabs(metric(m, lo, "remaining_angle_ccw_deg")),
+                  fabs(metric(m, lo, "remaining_angle_cw_deg"))));
+    check_row("remaining angle without friction, no occupants", text, T);
+    assert_int_equal(m->nvalidation, 11);
 }
 
 /* ---- §4–5: the Plackett–Burman screening ---- */
@@ -747,6 +832,12 @@ static void doe_contributions(void **state)
     (void)state;
     double lat[12], ccw[12], cw[12], resid;
     run_doe(1.0, 0.5, lat, ccw, cw, &resid, 1);
+    char text[32];
+    snprintf(text, sizeof text, "%.1f %%", lat[0]);
+    check_row("DOE laterality share, initial camber", text, "doe_contributions");
+    snprintf(text, sizeof text, "%.1f %%", lat[1]);
+    check_row("DOE laterality share, caster trail (strut x + LCA x + wheel x)", text,
+              "doe_contributions");
     for (int g = 0; g < 12; g++)
         assert_true(lat[0] >= lat[g]);
     int above = 0;
@@ -873,6 +964,7 @@ int main(void)
         cmocka_unit_test(bush_compliance_by_hand),
         cmocka_unit_test(options_against_the_gaps),
         cmocka_unit_test(larger_camber_claim),
+        cmocka_unit_test(validation_register),
         cmocka_unit_test(fig9_is_not_plackett_burman),
         cmocka_unit_test(doe_spec_parses),
         cmocka_unit_test(doe_contributions),
