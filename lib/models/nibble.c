@@ -729,6 +729,49 @@ cleanup:
     return rc;
 }
 
+/* The validation register: every comparison with seed 003 in nibble.md. Fitted rows are
+ * regression checks of the calibration (kingpin_offset_mm, kingpin_vertical_lever_mm and
+ * column_friction_n_m scaled together; column_friction_stiffness and the steering-wheel bushing
+ * chosen for the resonance; runout2 for the order ratio), not validation. The `model` texts are
+ * recomputed by the test named in each row. No preset: the paper gives no physical values of
+ * the fitted levers to set against the fit, so there is no second set to offer. */
+static const sl_validation validation[] = {
+    {"wheel frequency at 75 mph", "Fig. 9", "≈ 13.8 Hz", "13.973 Hz", NULL, SL_PREDICTED,
+     "V/(2πR) with Table 1's R; the paper's 13.8 Hz is its resonance", "tests/unit/test_nibble.c: validation_register"},
+    {"transmissibility peak at 30 g", "Fig. 6, 9", "75 mph (13.8 Hz)", "74.97 mph", NULL,
+     SL_FITTED,
+     "column_friction_stiffness_n_m_per_rad, sw_bushing_stiffness_n_m_per_rad and the ratio of "
+     "column_friction_n_m to the kingpin levers were chosen to put the resonance here",
+     "tests/unit/test_nibble.c: resonance_near_75_mph"},
+    {"RMS sw acceleration, 75 mph, 28 g", "Figs. 11–12", "> 400 deg/s²", "409.3 deg/s²", NULL,
+     SL_FITTED,
+     "kingpin_offset_mm, kingpin_vertical_lever_mm and column_friction_n_m scaled together to "
+     "put the 75 mph boundary at 26.9 g; margin 2.3 %", "tests/unit/test_nibble.c: validation_register"},
+    {"cells of the 0.5-oz grid (65–80 mph, 14.2–56.7 g) against '> 400 iff ≥ 75 mph and ≥ 28 g'",
+     "Figs. 11–12", "16 of 16", "13 of 16", NULL, SL_FITTED,
+     "with the fitted set; 65/56.7 g (409), 70/42.5 (448), 70/56.7 (569) are above 400 below "
+     "75 mph", "tests/unit/test_nibble.c: threshold_grid_half_ounce"},
+    {"RMS sw acceleration, 65 mph, 10 g", "Figs. 11–12", "< 400 deg/s²", "57.0 deg/s²", NULL,
+     SL_PREDICTED, "far below; the fit concerns the 75 mph boundary", "tests/unit/test_nibble.c: validation_register"},
+    {"order-2 / order-1 spindle TFV, 75 mph, 30 g", "Conclusions", "almost an order of magnitude",
+     "0.108", NULL, SL_FITTED, "runout2_left_mm / runout2_right_mm chosen to give it",
+     "tests/unit/test_nibble.c: validation_register"},
+    {"order-2 / order-1 sw acceleration, 75 mph, 30 g", "Conclusions",
+     "almost an order of magnitude", "0.118", NULL, SL_PREDICTED,
+     "the outcome of the fitted TFV ratio through the steering", "tests/unit/test_nibble.c: validation_register"},
+    {"RMS(60 g) / RMS(30 g) at 75 mph", "Figs. 11–12, abstract", "nonlinear in imbalance",
+     "1.54", NULL, SL_PREDICTED, "a linear system gives 2; the friction yields",
+     "tests/unit/test_nibble.c: validation_register"},
+    {"RMS sw acceleration, 75 mph, 28.3 g, imbalance_location = rim_weight", "Figs. 11–12",
+     "> 400 deg/s²", "295.3 deg/s²", NULL, SL_CHOSEN,
+     "the other reading of where the imbalance sits (a wheel weight at R_H): the threshold "
+     "statement fails at its corner; the fit was made for tread_ring", "tests/unit/test_nibble.c: validation_register"},
+    {"RMS sw acceleration, 75 mph, 28.3 g, friction_law = dahl", "Figs. 11–12", "> 400 deg/s²",
+     "355.5 deg/s²", NULL, SL_CHOSEN,
+     "the other reading of the friction element (Dahl, dissipating while unloading)",
+     "tests/unit/test_nibble.c: validation_register"},
+};
+
 const sl_model sl_model_nibble = {
     .name = "nibble",
     .title = "Tyre-nonuniformity induced steering-wheel nibble (rigid ring + rack-and-pinion)",
@@ -751,4 +794,6 @@ const sl_model sl_model_nibble = {
     .default_sample_rate_hz = 200,
     .check = check,
     .run = run,
+    .validation = validation,
+    .nvalidation = SL_COUNT(validation),
 };

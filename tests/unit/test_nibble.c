@@ -60,6 +60,22 @@ static int run_with(double speed_mph, double imb_left_g, const char *const *extr
     return rc;
 }
 
+/* The validation register (sl_model.validation): the check that a row's `model` text is the
+ * value this test computed, and that the row names this test. */
+static void check_row(const char *quantity, const char *text, const char *test)
+{
+    const sl_model *m = model();
+    for (size_t i = 0; i < m->nvalidation; i++)
+        if (strcmp(m->validation[i].quantity, quantity) == 0) {
+            print_message("register: %s — paper %s, model %s\n", quantity,
+                          m->validation[i].paper, text);
+            assert_string_equal(m->validation[i].model, text);
+            assert_non_null(strstr(m->validation[i].test, test));
+            return;
+        }
+    fail_msg("no validation row '%s'", quantity);
+}
+
 /* The names users, tests and the bars rely on (issue 7). */
 static void names(void **state)
 {
@@ -189,6 +205,9 @@ static void resonance_near_75_mph(void **state)
     print_message("30 g: transmissibility peak at %.2f mph = %.2f Hz (paper: 75 mph, 13.8 Hz)\n",
                   at, at * 0.44704 / (TWO_PI * 0.3819));
     assert_true(fabs(at - 75) < 3);
+    char text[32];
+    snprintf(text, sizeof text, "%.2f mph", at);
+    check_row("transmissibility peak at 30 g", text, "resonance_near_75_mph");
 }
 
 /* §Experimental Results / Fig. 9: the compliant friction makes the resonance drop as the
@@ -519,6 +538,10 @@ static void threshold_grid_half_ounce(void **state)
             }
         }
     assert_int_equal(disagree, 3);
+    char text[32];
+    snprintf(text, sizeof text, "%d of 16", 16 - disagree);
+    check_row("cells of the 0.5-oz grid (65–80 mph, 14.2–56.7 g) against '> 400 iff ≥ 75 mph "
+              "and ≥ 28 g'", text, "threshold_grid_half_ounce");
 }
 
 /* The open reading of where the imbalance sits. A wheel weight on the rim at R_H goes straight
@@ -591,6 +614,43 @@ static void dahl_reading(void **state)
     assert_true(metric(mx, "sw_accel_rms_deg_s2") < 400);
 }
 
+/* Every row of the register whose test is this one, recomputed from runs. */
+static void validation_register(void **state)
+{
+    (void)state;
+    const char *T = "validation_register";
+    double mx[SL_MAX_METRICS], m60[SL_MAX_METRICS];
+    char text[48];
+    assert_int_equal(run_with(75, 30, NULL, mx), 0);
+    snprintf(text, sizeof text, "%.3f Hz", metric(mx, "wheel_freq_hz"));
+    check_row("wheel frequency at 75 mph", text, T);
+    snprintf(text, sizeof text, "%.3f",
+             metric(mx, "order2_hub_fx_left_n") / metric(mx, "order1_hub_fx_left_n"));
+    check_row("order-2 / order-1 spindle TFV, 75 mph, 30 g", text, T);
+    snprintf(text, sizeof text, "%.3f",
+             metric(mx, "order2_sw_accel_deg_s2") / metric(mx, "order1_sw_accel_deg_s2"));
+    check_row("order-2 / order-1 sw acceleration, 75 mph, 30 g", text, T);
+    assert_int_equal(run_with(75, 60, NULL, m60), 0);
+    snprintf(text, sizeof text, "%.2f",
+             metric(m60, "sw_accel_rms_deg_s2") / metric(mx, "sw_accel_rms_deg_s2"));
+    check_row("RMS(60 g) / RMS(30 g) at 75 mph", text, T);
+    assert_int_equal(run_with(75, 28, NULL, mx), 0);
+    snprintf(text, sizeof text, "%.1f deg/s²", metric(mx, "sw_accel_rms_deg_s2"));
+    check_row("RMS sw acceleration, 75 mph, 28 g", text, T);
+    assert_int_equal(run_with(65, 10, NULL, mx), 0);
+    snprintf(text, sizeof text, "%.1f deg/s²", metric(mx, "sw_accel_rms_deg_s2"));
+    check_row("RMS sw acceleration, 65 mph, 10 g", text, T);
+    const char *const rim[] = {"imbalance_location=rim_weight", NULL};
+    assert_int_equal(run_with(75, 28.349523125, rim, mx), 0);
+    snprintf(text, sizeof text, "%.1f deg/s²", metric(mx, "sw_accel_rms_deg_s2"));
+    check_row("RMS sw acceleration, 75 mph, 28.3 g, imbalance_location = rim_weight", text, T);
+    const char *const dahl[] = {"friction_law=dahl", NULL};
+    assert_int_equal(run_with(75, 28.349523125, dahl, mx), 0);
+    snprintf(text, sizeof text, "%.1f deg/s²", metric(mx, "sw_accel_rms_deg_s2"));
+    check_row("RMS sw acceleration, 75 mph, 28.3 g, friction_law = dahl", text, T);
+    assert_int_equal(model()->nvalidation, 10);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -612,6 +672,7 @@ int main(void)
         cmocka_unit_test(threshold_grid_half_ounce),
         cmocka_unit_test(imbalance_location_reading),
         cmocka_unit_test(dahl_reading),
+        cmocka_unit_test(validation_register),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
