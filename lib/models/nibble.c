@@ -425,12 +425,14 @@ typedef struct nibble {
     double d_x, d_z, trail, arm, k_tr, c_tr, j_toe, k_toe, c_toe, k_alpha, relax;
 } nibble;
 
-/* Spindle forces of wheel w (0 left, 1 right) at t from the order phasors. */
-static void hub_forces(const nibble *m, int w, double t, double *fx, double *fz)
+/* Spindle forces of wheel w (0 left, 1 right) from the order phasors, given cos and sin of
+ * Ωt and 2Ωt (one sincos per right-hand side for both wheels and both orders, instead of
+ * eight: the trigonometry was 8 % of a run's profile). Re(P e^{ikΩt}) as sl_phasor_at. */
+static void hub_forces(const nibble *m, int w, const double cs[4], double *fx, double *fz)
 {
     const sl_ring_orders *o = &m->ring[w];
-    *fx = sl_phasor_at(o->fx[0], 1, m->omega, t) + sl_phasor_at(o->fx[1], 2, m->omega, t);
-    *fz = sl_phasor_at(o->fz[0], 1, m->omega, t) + sl_phasor_at(o->fz[1], 2, m->omega, t);
+    *fx = o->fx[0].re * cs[0] - o->fx[0].im * cs[1] + o->fx[1].re * cs[2] - o->fx[1].im * cs[3];
+    *fz = o->fz[0].re * cs[0] - o->fz[0].im * cs[1] + o->fz[1].re * cs[2] - o->fz[1].im * cs[3];
 }
 
 /* The forces of one state, shared by rhs() and output(). */
@@ -456,8 +458,10 @@ static void eval_forces(const nibble *m, double t, const double y[], forces *f)
     f->zc_dot = sl_ep_friction_rate(&m->col_fr, y[ZC], y[WTH]);
     f->f_sc = sl_ep_friction_force(&m->col_fr, y[ZC], f->zc_dot);
     f->boost = m->boost * f->windup;
-    hub_forces(m, 0, t, &f->fx[0], &f->fz[0]);
-    hub_forces(m, 1, t, &f->fx[1], &f->fz[1]);
+    double c1 = cos(m->omega * t), s1 = sin(m->omega * t);
+    const double cs[4] = {c1, s1, c1 * c1 - s1 * s1, 2 * s1 * c1}; /* Ωt and 2Ωt */
+    hub_forces(m, 0, cs, &f->fx[0], &f->fz[0]);
+    hub_forces(m, 1, cs, &f->fx[1], &f->fz[1]);
 }
 
 static int rhs(double t, const double y[], double dydt[], void *user_data)

@@ -23,6 +23,15 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* Process CPU time: on a shared machine the wall figure swings with the other jobs' load; the
+ * single-threaded run's CPU time does not (much). */
+static double cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static int count_frame(void *ctx, double t, const double *v, size_t n)
 {
     (void)t;
@@ -94,17 +103,19 @@ int main(void)
     long frames = 0;
     sl_sink sink = {count_frame, &frames};
     sl_error err;
-    double best = INFINITY;
+    double best = INFINITY, best_cpu = INFINITY;
     for (int r = 0; r < 5; r++) {
         frames = 0;
-        double t0 = now_s();
+        double t0 = now_s(), c0 = cpu_s();
         if (sl_run(m, p, &opt, &sink, mx, &err) != 0) {
             fprintf(stderr, "bench_nibble: %s\n", err.message);
             return 1;
         }
-        double w = now_s() - t0;
+        double w = now_s() - t0, c = cpu_s() - c0;
         if (w < best)
             best = w;
+        if (c < best_cpu)
+            best_cpu = c;
     }
     double sim = opt.duration_s > p[sl_param_index(m, "analysis_duration_s")]
                      ? opt.duration_s
@@ -115,6 +126,8 @@ int main(void)
            "RMS %.1f deg/s^2\n",
            best, sim / best, mx[sl_metric_index(m, "steps_count")],
            mx[sl_metric_index(m, "sw_accel_rms_deg_s2")]);
+    printf("  CPU  %.4f s (best of 5)  ->  %.1f simulated s per CPU s\n", best_cpu,
+           sim / best_cpu);
 
     map_case cases[49], one[49];
     double w2 = run_map(m, 2, cases);
