@@ -94,6 +94,7 @@ enum {
     P_WINDOW,
     P_COLUMN_MODEL,
     P_COLUMN_STIFFNESS,
+    P_WHEEL_RAMP,
     P_COUNT
 };
 
@@ -182,6 +183,10 @@ static const sl_param params[] = {
                             "the steering-wheel rim and the pinion, at the steering wheel "
                             "(k_c·i_s² at the kingpin); not in the paper, 5 N·m/deg chosen (a "
                             "manual column and rack; an EPS torsion bar is ≈ 2)"},
+    [P_WHEEL_RAMP] = {"wheel_angle_ramp_s", "s", SL_REAL, 0, 0, 5, NULL, "input",
+                      "wheel_angle only: the steering-wheel angle rises linearly to its step "
+                      "size over this time from t = 0 (§4's ADAMS step: 0.1 s); 0 (default): "
+                      "an ideal step. Reaction and peak times count from t = 0"},
 };
 
 enum {
@@ -651,7 +656,8 @@ typedef struct step_ctx {
     int input;
     int sys; /* the integrated system: SYS_FREE (kingpin_torque), SYS_FIXED or SYS_COLUMN */
     double tq;        /* kingpin torque, N·m (kingpin_torque) */
-    double delta_cmd; /* road-wheel angle, rad (wheel_angle) */
+    double delta_cmd; /* road-wheel angle, rad (wheel_angle), at the end of the ramp */
+    double ramp_s;    /* duration of the steering-wheel ramp, s (0: ideal step) */
     /* running statistics of q = r / r_ss on the statistics clock */
     double r_ss;
     long n;
@@ -663,26 +669,30 @@ typedef struct step_ctx {
 /* The full state x = [β, r, δ, δ'] and the kingpin torque from the integrated state y:
  * [β, r, δ, δ'] with the torque step (SYS_FREE) or the column torque k_col (δ_cmd − δ)
  * (SYS_COLUMN); [β, r] with δ = δ_cmd held (SYS_FIXED). Returns the torque. */
-static double full_state(const step_ctx *s, const double y[], double x[4])
+static double full_state(const step_ctx *s, double t, const double y[], double x[4])
 {
+    double cmd = s->delta_cmd, cmd_rate = 0;
+    if (s->ramp_s > 0 && t < s->ramp_s) { /* the linear ramp of wheel_angle_ramp_s */
+        cmd = s->delta_cmd * fmax(t, 0) / s->ramp_s;
+        cmd_rate = s->delta_cmd / s->ramp_s;
+    }
     if (s->sys == SYS_FIXED) {
         x[0] = y[0];
         x[1] = y[1];
-        x[2] = s->delta_cmd;
-        x[3] = 0;
+        x[2] = cmd;
+        x[3] = cmd_rate;
         return 0;
     }
     memcpy(x, y, 4 * sizeof *x);
-    return s->sys == SYS_COLUMN ? s->w.kcol * (s->delta_cmd - y[2]) : s->tq;
+    return s->sys == SYS_COLUMN ? s->w.kcol * (cmd - y[2]) : s->tq;
 }
 
 /* Right-hand side: the state is [β, r, δ, δ'], or [β, r] for the rigid wheel_angle step. */
 static int rhs(double t, const double y[], double dydt[], void *user_data)
 {
-    (void)t;
     const step_ctx *s = user_data;
     double x[4], dx[4];
-    double tq = full_state(s, y, x);
+    double tq = full_state(s, t, y, x);
     dynamics(&s->w, x, tq, dx, NULL, NULL, NULL);
     memcpy(dydt, dx, (s->sys == SYS_FIXED ? 2 : 4) * sizeof *dydt);
     return 0;
@@ -693,7 +703,7 @@ static int output(double t, const double y[], double *values, void *user_data)
 {
     step_ctx *s = user_data;
     double x[4], dx[4], f1, f2, ay;
-    double tq = full_state(s, y, x);
+    double tq = full_state(s, t, y, x);
     dynamics(&s->w, x, tq, dx, &f1, &f2, &ay);
     const veh *w = &s->w;
     double alpha1 = x[0] + w->a * x[1] / w->v - x[2];
@@ -707,7 +717,6 @@ static int output(double t, const double y[], double *values, void *user_data)
     values[C_FRONT_FORCE] = f1;
     values[C_REAR_FORCE] = f2;
     values[C_ALIGNING] = -w->f * w->xi * w->c1 * alpha1;
-    (void)t;
     return 0;
 }
 
@@ -738,7 +747,7 @@ static int stats_push(double t, const double y[], void *user_data)
     if (!(isfinite(s->r_ss) && s->r_ss != 0))
         return 0;
     double x[4], dx[4];
-    double tq = full_state(s, y, x);
+    double tq = full_state(s, t, y, x);
     dynamics(&s->w, x, tq, dx, NULL, NULL, NULL);
     double q = x[1] / s->r_ss, dq = dx[1] / s->r_ss;
     if (s->n > 0) {
@@ -832,6 +841,7 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
     s.input = (int)p[P_INPUT];
     s.tq = p[P_TORQUE_STEP];
     s.delta_cmd = p[P_WHEEL_STEP] * DEG / p[P_STEERING_RATIO];
+    s.ramp_s = (int)p[P_INPUT] == IN_WHEEL_ANGLE ? p[P_WHEEL_RAMP] : 0;
     const veh *w = &s.w;
 
     eig_summary free_sys, resp_sys;

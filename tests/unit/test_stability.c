@@ -712,16 +712,23 @@ static void test_mode_table(void **state)
     }
 }
 
-static void steering_step(double *mt, double stiffness, double damping, double caster,
-                          double window)
+static void steering_step_ramp(double *mt, double stiffness, double damping, double caster,
+                               double window, double ramp)
 {
-    char s_k[64], s_c[64], s_a[64], s_w[64];
+    char s_k[64], s_c[64], s_a[64], s_w[64], s_r[64];
+    snprintf(s_r, sizeof s_r, "wheel_angle_ramp_s=%.17g", ramp);
     snprintf(s_k, sizeof s_k, "column_stiffness_nm_per_deg=%.17g", stiffness);
     snprintf(s_c, sizeof s_c, "steer_damping_nms_per_rad=%.17g", damping);
     snprintf(s_a, sizeof s_a, "caster_deg=%.17g", caster);
     snprintf(s_w, sizeof s_w, "response_window_s=%.17g", window);
     run_with(mt, NULL, window, 0,
-             SETS("input=wheel_angle", "column_model=compliant", s_k, s_c, s_a, s_w));
+             SETS("input=wheel_angle", "column_model=compliant", s_k, s_c, s_a, s_w, s_r));
+}
+
+static void steering_step(double *mt, double stiffness, double damping, double caster,
+                          double window)
+{
+    steering_step_ramp(mt, stiffness, damping, caster, window, 0);
 }
 
 /* Limit case of the column: as its stiffness k grows (damping ratio of the steering mode held
@@ -790,21 +797,24 @@ static void test_column_gain(void **state)
  * 3.82° caster and 100.6 % with 5° — overshoot falls as caster rises. With the column
  * compliant (the wheels no longer held), this linear model says the opposite: the overshoot
  * rises with caster for every column tried (2 and 5 N·m/deg, undamped and damped steering),
- * while the reaction time falls and the steady gain falls. A prediction, and a disagreement,
- * reported in stability.md; the values printed are the ones the doc quotes. */
+ * with the ideal step and with §4's 0.1 s ramp, while the reaction time falls and the steady
+ * gain falls. A prediction, and a disagreement, reported in stability.md; the values printed
+ * are the ones the doc quotes. */
 static void test_fig8_column(void **state)
 {
     (void)state;
     double a[SL_MAX_METRICS], b[SL_MAX_METRICS];
-    const double ks[] = {2, 5}, cs[] = {0, 500};
+    const double ks[] = {2, 5}, cs[] = {0, 500}, ramps[] = {0, 0.1};
+    for (size_t r = 0; r < SL_COUNT(ramps); r++)
     for (size_t i = 0; i < SL_COUNT(ks); i++)
         for (size_t j = 0; j < SL_COUNT(cs); j++) {
-            steering_step(a, ks[i], cs[j], 3.82, 10);
-            steering_step(b, ks[i], cs[j], 5, 10);
-            printf("column %g N·m/deg, damping %g: overshoot %.2f %% (3.82°) %.2f %% (5°), "
-                   "reaction %.4f / %.4f s\n",
-                   ks[i], cs[j], metric(a, "overshoot_pct"), metric(b, "overshoot_pct"),
-                   metric(a, "reaction_time_s"), metric(b, "reaction_time_s"));
+            steering_step_ramp(a, ks[i], cs[j], 3.82, 10, ramps[r]);
+            steering_step_ramp(b, ks[i], cs[j], 5, 10, ramps[r]);
+            printf("ramp %g s, column %g N·m/deg, damping %g: overshoot %.2f %% (3.82°) %.2f %% "
+                   "(5°), reaction %.4f / %.4f s\n",
+                   ramps[r], ks[i], cs[j], metric(a, "overshoot_pct"),
+                   metric(b, "overshoot_pct"), metric(a, "reaction_time_s"),
+                   metric(b, "reaction_time_s"));
             assert_true(metric(b, "overshoot_pct") > metric(a, "overshoot_pct"));
             assert_true(metric(b, "reaction_time_s") < metric(a, "reaction_time_s"));
             assert_true(metric(b, "yaw_gain_ss") < metric(a, "yaw_gain_ss"));
@@ -901,6 +911,31 @@ static void test_validation_register(void **state)
     assert_int_equal(model()->nvalidation, 11);
 }
 
+/* The steering-wheel ramp (wheel_angle_ramp_s): its limit 0 is the ideal step — a 1 ms ramp
+ * gives the rigid step's overshoot within 0.01 percentage points and its reaction time within
+ * 1 ms (+ half the ramp) — and a ramp never changes the steady gain; a 0.1 s ramp (§4) lowers
+ * the rigid overshoot and delays the reaction by about half the ramp. */
+static void test_wheel_ramp(void **state)
+{
+    (void)state;
+    double step[SL_MAX_METRICS], r1[SL_MAX_METRICS], r100[SL_MAX_METRICS];
+    run_with(step, NULL, 0, 0, SETS("input=wheel_angle"));
+    run_with(r1, NULL, 0, 0, SETS("input=wheel_angle", "wheel_angle_ramp_s=0.001"));
+    run_with(r100, NULL, 0, 0, SETS("input=wheel_angle", "wheel_angle_ramp_s=0.1"));
+    print_message("rigid step: overshoot %.4f %%, reaction %.4f s; 1 ms ramp %.4f %%, %.4f s; "
+                  "0.1 s ramp %.4f %%, %.4f s\n",
+                  metric(step, "overshoot_pct"), metric(step, "reaction_time_s"),
+                  metric(r1, "overshoot_pct"), metric(r1, "reaction_time_s"),
+                  metric(r100, "overshoot_pct"), metric(r100, "reaction_time_s"));
+    assert_true(fabs(metric(r1, "overshoot_pct") - metric(step, "overshoot_pct")) < 0.01);
+    assert_true(fabs(metric(r1, "reaction_time_s") - metric(step, "reaction_time_s") - 0.0005) <
+                1e-3);
+    assert_true(metric(r100, "yaw_gain_ss") == metric(step, "yaw_gain_ss"));
+    assert_true(metric(r100, "overshoot_pct") < metric(step, "overshoot_pct"));
+    double delay = metric(r100, "reaction_time_s") - metric(step, "reaction_time_s");
+    assert_true(delay > 0.03 && delay < 0.07);
+}
+
 static int stop_after_5(void *ctx, double t, const double *values, size_t n)
 {
     (void)t;
@@ -950,6 +985,7 @@ int main(void)
         cmocka_unit_test(test_column_limit),
         cmocka_unit_test(test_column_gain),
         cmocka_unit_test(test_fig8_column),
+        cmocka_unit_test(test_wheel_ramp),
         cmocka_unit_test(test_validation_register),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
