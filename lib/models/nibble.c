@@ -127,10 +127,16 @@ enum {
     P_RATING_A,
     P_RATING_B,
     P_RATING_C,
+    P_IMB_LOCATION,
+    P_FRICTION_LAW,
     P_COUNT
 };
 
 static const char *const boost_signs[] = {"assist", "as_printed", NULL};
+enum { IMB_TREAD_RING = 0, IMB_RIM = 1 };
+static const char *const imbalance_locations[] = {"tread_ring", "rim_weight", NULL};
+enum { FRIC_ELASTO_PLASTIC = 0, FRIC_DAHL = 1 };
+static const char *const friction_laws[] = {"elasto_plastic", "dahl", NULL};
 
 /* Defaults: Table 1 where the paper gives a value; otherwise the values of nibble.md's table
  * (chosen for a mid-size car with hydraulic rack-and-pinion; the steering-wheel bushing and the
@@ -166,7 +172,7 @@ static const sl_param params[] = {
                          "phase ψ₂ of the left run-out at the contact at t = 0"},
     [P_RUNOUT2_R_DEG] = {"runout2_right_deg", "deg", SL_REAL, 90, -360, 360, NULL, "input",
                          "phase ψ₂ of the right run-out"},
-    [P_DURATION] = {"duration_s", "s", SL_REAL, 10, 1, 600, NULL, "input",
+    [P_DURATION] = {"analysis_duration_s", "s", SL_REAL, 10, 1, 600, NULL, "input",
                     "simulated time the statistics run to (from warmup_s); the model "
                     "integrates to the longer of this and the output duration (not the run "
                     "option output.duration_s / --duration, which only sets the frames). At "
@@ -205,10 +211,13 @@ static const sl_param params[] = {
 
     [P_KP_OFFSET] = {"kingpin_offset_mm", "mm", SL_REAL, 30.5, 0, 200, NULL, "suspension",
                      "lever of the fore-aft spindle force about the kingpin (Fig. 5 moment arm; "
-                     "not in the paper; sets the response level, see nibble.md)"},
+                     "not in the paper). FITTED: scaled with kingpin_vertical_lever_mm and "
+                     "column_friction_n_m to put the 400 deg/s² boundary at 26.9 g, 75 mph "
+                     "(Figs. 11–12's 28 g); see nibble.md"},
     [P_KP_VLEVER] = {"kingpin_vertical_lever_mm", "mm", SL_REAL, 5.6, -100, 100, NULL,
                      "suspension", "lever of the vertical spindle force about the kingpin "
-                     "(from caster and offset; not in the paper)"},
+                     "(from caster and offset; not in the paper). FITTED with "
+                     "kingpin_offset_mm (same scale factor)"},
     [P_TRAIL] = {"trail_mm", "mm", SL_REAL, 45, 0, 200, NULL, "suspension",
                  "mechanical + pneumatic trail of the lateral tyre force (not in the paper)"},
     [P_ARM] = {"steering_arm_mm", "mm", SL_REAL, 130, 20, 400, NULL, "suspension",
@@ -269,8 +278,9 @@ static const sl_param params[] = {
                 NULL, "steering", "frictional compliance stiffness shaft/chassis K_c2 "
                 "(Appendix A)"},
     [P_T_COL] = {"column_friction_n_m", "N·m", SL_REAL, 0.141, 0.0001, 100, NULL, "steering",
-                 "slip torque of the column friction f_sc (scaled with the kingpin levers, "
-                 "see nibble.md)"},
+                 "slip torque of the column friction f_sc. FITTED: its ratio to the kingpin "
+                 "levers places the resonance at 13.8 Hz (Fig. 9), the common scale the "
+                 "400 deg/s² boundary (Figs. 11–12); see nibble.md"},
     [P_BA_COL] = {"column_breakaway_ratio_1", "1", SL_REAL, 0.3, 0, 0.99, NULL, "steering",
                   "fraction of column_friction_n_m below which f_sc is elastic"},
 
@@ -286,6 +296,21 @@ static const sl_param params[] = {
                     "eq. 7 coefficient b of the left mass squared (illustrative)"},
     [P_RATING_C] = {"rating_c_per_g2", "1/g²", SL_REAL, -3.3e-3, -1, 1, NULL, "analysis",
                     "eq. 7 coefficient c of the right mass squared (illustrative)"},
+    [P_IMB_LOCATION] = {"imbalance_location", "", SL_CHOICE, IMB_TREAD_RING, 0, 1,
+                        imbalance_locations, "input",
+                        "where the imbalance mass sits (the paper leaves it open: its tyre model "
+                        "carries m_w on the tread ring, its test fits wheel weights): "
+                        "tread_ring: at R on the ring, through the ring dynamics (97.1 N of "
+                        "order-1 TFV at 75 mph/30 g); rim_weight: a wheel weight on the rim at "
+                        "R_H, straight into the spindle (52.9 N)"},
+    [P_FRICTION_LAW] = {"friction_law", "", SL_CHOICE, FRIC_ELASTO_PLASTIC, 0, 1,
+                        friction_laws, "steering",
+                        "the compliant rack and column friction elements (\"a spring in series "
+                        "with a stick/slip element\", the law not named): elasto_plastic: "
+                        "elastic below the breakaway force and while unloading (no loss), "
+                        "yields above it; dahl: Dahl's law (σ = the friction stiffness, "
+                        "exponent 1), yields from the first motion and dissipates while "
+                        "unloading; the breakaway ratios are then unused"},
 };
 
 enum {
@@ -400,12 +425,14 @@ typedef struct nibble {
     double d_x, d_z, trail, arm, k_tr, c_tr, j_toe, k_toe, c_toe, k_alpha, relax;
 } nibble;
 
-/* Spindle forces of wheel w (0 left, 1 right) at t from the order phasors. */
-static void hub_forces(const nibble *m, int w, double t, double *fx, double *fz)
+/* Spindle forces of wheel w (0 left, 1 right) from the order phasors, given cos and sin of
+ * Ωt and 2Ωt (one sincos per right-hand side for both wheels and both orders, instead of
+ * eight: the trigonometry was 8 % of a run's profile). Re(P e^{ikΩt}) as sl_phasor_at. */
+static void hub_forces(const nibble *m, int w, const double cs[4], double *fx, double *fz)
 {
     const sl_ring_orders *o = &m->ring[w];
-    *fx = sl_phasor_at(o->fx[0], 1, m->omega, t) + sl_phasor_at(o->fx[1], 2, m->omega, t);
-    *fz = sl_phasor_at(o->fz[0], 1, m->omega, t) + sl_phasor_at(o->fz[1], 2, m->omega, t);
+    *fx = o->fx[0].re * cs[0] - o->fx[0].im * cs[1] + o->fx[1].re * cs[2] - o->fx[1].im * cs[3];
+    *fz = o->fz[0].re * cs[0] - o->fz[0].im * cs[1] + o->fz[1].re * cs[2] - o->fz[1].im * cs[3];
 }
 
 /* The forces of one state, shared by rhs() and output(). */
@@ -431,8 +458,10 @@ static void eval_forces(const nibble *m, double t, const double y[], forces *f)
     f->zc_dot = sl_ep_friction_rate(&m->col_fr, y[ZC], y[WTH]);
     f->f_sc = sl_ep_friction_force(&m->col_fr, y[ZC], f->zc_dot);
     f->boost = m->boost * f->windup;
-    hub_forces(m, 0, t, &f->fx[0], &f->fz[0]);
-    hub_forces(m, 1, t, &f->fx[1], &f->fz[1]);
+    double c1 = cos(m->omega * t), s1 = sin(m->omega * t);
+    const double cs[4] = {c1, s1, c1 * c1 - s1 * s1, 2 * s1 * c1}; /* Ωt and 2Ωt */
+    hub_forces(m, 0, cs, &f->fx[0], &f->fz[0]);
+    hub_forces(m, 1, cs, &f->fx[1], &f->fz[1]);
 }
 
 static int rhs(double t, const double y[], double dydt[], void *user_data)
@@ -504,7 +533,7 @@ static int check(const double *p, sl_error *err)
     double seg = p[P_NFFT] / p[P_RATE_A];
     if (p[P_WARMUP] + seg > p[P_DURATION])
         return sl_error_set(err, SL_EPARAM, "warmup_s",
-                            "warmup_s = %g leaves %g s of duration_s = %g, less than one PSD "
+                            "warmup_s = %g leaves %g s of analysis_duration_s = %g, less than one PSD "
                             "segment of psd_nfft / analysis_rate_hz = %g s",
                             p[P_WARMUP], p[P_DURATION] - p[P_WARMUP], p[P_DURATION], seg);
     if ((long)p[P_NFFT] % 2 != 0)
@@ -533,6 +562,7 @@ static int setup(nibble *m, const double *p, sl_error *err)
         .contact_stiffness = p[P_K_TZ],
         .contact_damping = p[P_C_TZ],
     };
+    int on_rim = (int)p[P_IMB_LOCATION] == IMB_RIM;
     for (int w = 0; w < 2; w++) {
         sl_ring_excitation e = {
             .imbalance_mass = p[w ? P_IMB_R : P_IMB_L] * 1e-3,
@@ -543,6 +573,18 @@ static int setup(nibble *m, const double *p, sl_error *err)
             .runout2 = p[w ? P_RUNOUT2_R : P_RUNOUT2_L] * 1e-3,
             .runout2_angle = p[w ? P_RUNOUT2_R_DEG : P_RUNOUT2_L_DEG] * DEG,
         };
+        if (on_rim) {
+            /* A wheel weight on the rim at R_H goes straight into the spindle, as the balancing
+             * mass does; both at one radius, they add as one rim mass: m e^{iθ} = m_w e^{iθ_M}
+             * + m_b e^{iθ_b} (the ring orders are linear in the rim force). */
+            double re = e.imbalance_mass * cos(e.imbalance_angle) +
+                        e.balance_mass * cos(e.balance_angle);
+            double im = e.imbalance_mass * sin(e.imbalance_angle) +
+                        e.balance_mass * sin(e.balance_angle);
+            e.balance_mass = hypot(re, im);
+            e.balance_angle = atan2(im, re);
+            e.imbalance_mass = 0;
+        }
         int rc = sl_rigid_ring_orders(&ring, &e, m->omega, &m->ring[w], err);
         if (rc != 0)
             return rc;
@@ -559,8 +601,9 @@ static int setup(nibble *m, const double *p, sl_error *err)
     m->c_d = p[P_C_D];
     m->k_h = p[P_K_H];
     m->c_h = p[P_C_H];
-    m->rack_fr = (sl_ep_friction){p[P_K_C], p[P_F_RACK], p[P_BA_RACK], 0.0};
-    m->col_fr = (sl_ep_friction){p[P_K_C2], p[P_T_COL], p[P_BA_COL], 0.0};
+    int dahl = (int)p[P_FRICTION_LAW] == FRIC_DAHL;
+    m->rack_fr = (sl_ep_friction){p[P_K_C], p[P_F_RACK], p[P_BA_RACK], 0.0, dahl};
+    m->col_fr = (sl_ep_friction){p[P_K_C2], p[P_T_COL], p[P_BA_COL], 0.0, dahl};
     m->d_x = p[P_KP_OFFSET] * 1e-3;
     m->d_z = p[P_KP_VLEVER] * 1e-3;
     m->trail = p[P_TRAIL] * 1e-3;
@@ -634,7 +677,7 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
         goto cleanup;
 
     /* Frames at n / rate up to the output duration, analysis samples at k / fa from warmup_s to
-     * duration_s (sl_ode_stream_with_clock merges the two). */
+     * analysis_duration_s (sl_ode_stream_with_clock merges the two). */
     a.model = &m;
     sl_ode_clock clock = {.rate_hz = fa,
                           .first = (long)ceil(warm * fa - 1e-9),
@@ -690,6 +733,49 @@ cleanup:
     return rc;
 }
 
+/* The validation register: every comparison with seed 003 in nibble.md. Fitted rows are
+ * regression checks of the calibration (kingpin_offset_mm, kingpin_vertical_lever_mm and
+ * column_friction_n_m scaled together; column_friction_stiffness and the steering-wheel bushing
+ * chosen for the resonance; runout2 for the order ratio), not validation. The `model` texts are
+ * recomputed by the test named in each row. No preset: the paper gives no physical values of
+ * the fitted levers to set against the fit, so there is no second set to offer. */
+static const sl_validation validation[] = {
+    {"wheel frequency at 75 mph", "Fig. 9", "≈ 13.8 Hz", "13.973 Hz", NULL, SL_PREDICTED,
+     "V/(2πR) with Table 1's R; the paper's 13.8 Hz is its resonance", "tests/unit/test_nibble.c: validation_register"},
+    {"transmissibility peak at 30 g", "Fig. 6, 9", "75 mph (13.8 Hz)", "74.97 mph", NULL,
+     SL_FITTED,
+     "column_friction_stiffness_n_m_per_rad, sw_bushing_stiffness_n_m_per_rad and the ratio of "
+     "column_friction_n_m to the kingpin levers were chosen to put the resonance here",
+     "tests/unit/test_nibble.c: resonance_near_75_mph"},
+    {"RMS sw acceleration, 75 mph, 28 g", "Figs. 11–12", "> 400 deg/s²", "409.3 deg/s²", NULL,
+     SL_FITTED,
+     "kingpin_offset_mm, kingpin_vertical_lever_mm and column_friction_n_m scaled together to "
+     "put the 75 mph boundary at 26.9 g; margin 2.3 %", "tests/unit/test_nibble.c: validation_register"},
+    {"cells of the 0.5-oz grid (65–80 mph, 14.2–56.7 g) against '> 400 iff ≥ 75 mph and ≥ 28 g'",
+     "Figs. 11–12", "16 of 16", "13 of 16", NULL, SL_FITTED,
+     "with the fitted set; 65/56.7 g (409), 70/42.5 (448), 70/56.7 (569) are above 400 below "
+     "75 mph", "tests/unit/test_nibble.c: threshold_grid_half_ounce"},
+    {"RMS sw acceleration, 65 mph, 10 g", "Figs. 11–12", "< 400 deg/s²", "57.0 deg/s²", NULL,
+     SL_PREDICTED, "far below; the fit concerns the 75 mph boundary", "tests/unit/test_nibble.c: validation_register"},
+    {"order-2 / order-1 spindle TFV, 75 mph, 30 g", "Conclusions", "almost an order of magnitude",
+     "0.108", NULL, SL_FITTED, "runout2_left_mm / runout2_right_mm chosen to give it",
+     "tests/unit/test_nibble.c: validation_register"},
+    {"order-2 / order-1 sw acceleration, 75 mph, 30 g", "Conclusions",
+     "almost an order of magnitude", "0.118", NULL, SL_PREDICTED,
+     "the outcome of the fitted TFV ratio through the steering", "tests/unit/test_nibble.c: validation_register"},
+    {"RMS(60 g) / RMS(30 g) at 75 mph", "Figs. 11–12, abstract", "nonlinear in imbalance",
+     "1.54", NULL, SL_PREDICTED, "a linear system gives 2; the friction yields",
+     "tests/unit/test_nibble.c: validation_register"},
+    {"RMS sw acceleration, 75 mph, 28.3 g, imbalance_location = rim_weight", "Figs. 11–12",
+     "> 400 deg/s²", "295.3 deg/s²", NULL, SL_CHOSEN,
+     "the other reading of where the imbalance sits (a wheel weight at R_H): the threshold "
+     "statement fails at its corner; the fit was made for tread_ring", "tests/unit/test_nibble.c: validation_register"},
+    {"RMS sw acceleration, 75 mph, 28.3 g, friction_law = dahl", "Figs. 11–12", "> 400 deg/s²",
+     "355.5 deg/s²", NULL, SL_CHOSEN,
+     "the other reading of the friction element (Dahl, dissipating while unloading)",
+     "tests/unit/test_nibble.c: validation_register"},
+};
+
 const sl_model sl_model_nibble = {
     .name = "nibble",
     .title = "Tyre-nonuniformity induced steering-wheel nibble (rigid ring + rack-and-pinion)",
@@ -697,7 +783,7 @@ const sl_model sl_model_nibble = {
            "a toe mode per wheel about the kingpin; the tie rods drive the hydraulic "
            "rack-and-pinion steering of eq. 1–4 with compliant (elasto-plastic) rack and column "
            "friction. t is time from the start at constant speed; statistics (RMS, Welch PSD, "
-           "wheel orders) are taken from warmup_s to duration_s on their own clock "
+           "wheel orders) are taken from warmup_s to analysis_duration_s on their own clock "
            "(analysis_rate_hz). See lib/models/nibble.md.",
     .source = "Ayglon, Jalili, Haque: Nonlinear modeling and experimental validation of tire "
               "nonuniformity induced tangential steering wheel vibrations (seed 003), eq. 1–7, "
@@ -712,4 +798,6 @@ const sl_model sl_model_nibble = {
     .default_sample_rate_hz = 200,
     .check = check,
     .run = run,
+    .validation = validation,
+    .nvalidation = SL_COUNT(validation),
 };
