@@ -96,7 +96,7 @@ static const problem problems[] = {
      .metrics = {"order1_sw_accel_deg_s2"}, .nmetrics = 1,
      .conds = {{"speed_mph", 65}, {"speed_mph", 75}, {"speed_mph", 85}}, .nconds = 3,
      .noise_rel = 2e-3, .fd_step = 1e-3,
-     .base = {{"duration_s", 1.0}, {"warmup_s", 0.5}, {"psd_nfft", 256}}},
+     .base = {{"analysis_duration_s", 1.0}, {"warmup_s", 0.5}, {"psd_nfft", 256}}},
 };
 
 static void fit_one(const problem *pb, uint64_t seed)

@@ -323,10 +323,10 @@ static const ws_case ws_cases[] = {
     {"returnability", {"speed_kph=10", NULL}, 0},
     {"stability", {"caster_deg=7", "mass_kg=1800"}, 2},
     {"eps", {"speed_kph=140", "variant=simplified"}, 0.5},
-    {"nibble", {"speed_mph=70", "duration_s=2.3"}, 1},
+    {"nibble", {"speed_mph=70", "analysis_duration_s=2.3"}, 1},
     {"stability", {"input=wheel_angle", "speed_kph=60"}, 3},
     {"returnability", {"speed_kph=20", NULL}, 0},
-    {"nibble", {"speed_mph=80", "duration_s=2.3"}, 1},
+    {"nibble", {"speed_mph=80", "analysis_duration_s=2.3"}, 1},
 };
 
 static int run_ws_case(const ws_case *c, sl_ode_ws *ws, double *metrics)
