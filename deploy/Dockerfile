@@ -23,7 +23,7 @@ RUN echo force-unsafe-io >/etc/dpkg/dpkg.cfg.d/02-unsafe-io \
     && apt-get update \
     && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake pkg-config libcjson-dev libmicrohttpd-dev liblapacke-dev \
-      libfftw3-dev libcminpack-dev libcmocka-dev cyclonedds-dev cyclonedds-tools \
+      libfftw3-dev libcminpack-dev libgsl-dev libcmocka-dev cyclonedds-dev cyclonedds-tools \
       libcurl4-openssl-dev libsundials-cvode6 libsundials-nvecserial6 libsundials-sunmatrix4 \
       libdouble-conversion-dev libmatio-dev libsqlite3-dev nettle-dev zlib1g-dev \
     && rm -rf /var/lib/apt/lists/*
@@ -48,7 +48,7 @@ RUN printf 'path-exclude /usr/share/doc/*\npath-exclude /usr/share/man/*\npath-e
     && apt-get update \
     && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libcjson1 libmicrohttpd12 libsundials-cvode6 libsundials-nvecserial6 \
-      libsundials-sunmatrix4 liblapacke libfftw3-double3 libcminpack1 \
+      libsundials-sunmatrix4 liblapacke libfftw3-double3 libcminpack1 libgsl27 \
       libddsc0debian libcurl4 curl libdouble-conversion3 libmatio11 libsqlite3-0 libnettle8 \
     && rm -rf /var/lib/apt/lists/* /var/cache/apt/* /var/log/apt /var/log/dpkg.log \
       /etc/dpkg/dpkg.cfg.d/02-unsafe-io \

@@ -18,7 +18,7 @@ cd "$here"
 packages=(
   build-essential cmake pkg-config
   libcjson-dev libmicrohttpd-dev libsundials-dev liblapacke-dev libfftw3-dev
-  libcminpack-dev libcmocka-dev libdouble-conversion-dev cyclonedds-dev cyclonedds-tools
+  libcminpack-dev libgsl-dev libcmocka-dev libdouble-conversion-dev cyclonedds-dev cyclonedds-tools
   libcurl4-openssl-dev curl jq bc wrk procps openssl
   libfastrtps-dev fastddsgen
   chromium fonts-dejavu-core

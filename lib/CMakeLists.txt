@@ -21,7 +21,7 @@ set_target_properties(steerlab_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(steerlab_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
 target_link_libraries(steerlab_objects
-  PRIVATE PkgConfig::CJSON PkgConfig::LAPACKE PkgConfig::FFTW PkgConfig::CMINPACK
+  PRIVATE PkgConfig::CJSON PkgConfig::LAPACKE PkgConfig::FFTW PkgConfig::CMINPACK PkgConfig::GSL
           PkgConfig::DCONV PkgConfig::SQLITE3 PkgConfig::NETTLE PkgConfig::ZLIB)
 
 add_library(steerlab STATIC $<TARGET_OBJECTS:steerlab_objects>)
@@ -29,7 +29,7 @@ target_include_directories(steerlab PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(steerlab
-  PRIVATE PkgConfig::CJSON PkgConfig::LAPACKE lapack PkgConfig::FFTW PkgConfig::CMINPACK
+  PRIVATE PkgConfig::CJSON PkgConfig::LAPACKE lapack PkgConfig::FFTW PkgConfig::CMINPACK PkgConfig::GSL
           PkgConfig::DCONV PkgConfig::SQLITE3 PkgConfig::NETTLE PkgConfig::ZLIB
   PUBLIC ${SL_SUNDIALS_LIBS} Threads::Threads m)
 
@@ -40,7 +40,7 @@ target_include_directories(steerlab_shared PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(steerlab_shared
-  PRIVATE PkgConfig::CJSON PkgConfig::LAPACKE lapack PkgConfig::FFTW PkgConfig::CMINPACK
+  PRIVATE PkgConfig::CJSON PkgConfig::LAPACKE lapack PkgConfig::FFTW PkgConfig::CMINPACK PkgConfig::GSL
           PkgConfig::DCONV PkgConfig::SQLITE3 PkgConfig::NETTLE PkgConfig::ZLIB
           ${SL_SUNDIALS_LIBS} Threads::Threads m)
 

@@ -9,10 +9,13 @@
 
 #include "steerlab/doe.h"
 #include "steerlab/params.h"
+#include "steerlab/study.h"
 
 static const char *const kind_names[] = {
     [SL_DESIGN_GRID] = "grid",      [SL_DESIGN_OAT] = "oat", [SL_DESIGN_FACTORIAL] = "factorial",
     [SL_DESIGN_PB] = "plackett_burman", [SL_DESIGN_LHS] = "lhs", [SL_DESIGN_CASES] = "cases",
+    [SL_DESIGN_MONTECARLO] = "montecarlo", [SL_DESIGN_MORRIS] = "morris",
+    [SL_DESIGN_SOBOL] = "sobol",
 };
 
 const char *sl_design_kind_name(sl_design_kind kind)
@@ -35,6 +38,9 @@ void sl_caseset_free(sl_caseset *cs)
     free(cs->values);
     free(cs->coded);
     free(cs->varied);
+    if (cs->study)
+        free(cs->study->unit);
+    free(cs->study);
     memset(cs, 0, sizeof *cs);
 }
 

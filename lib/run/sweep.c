@@ -19,6 +19,7 @@
 #include "sweep_spec.h"
 #include "steerlab/params.h"
 #include "steerlab/run.h"
+#include "steerlab/study.h"
 #include "steerlab/sweep.h"
 
 struct sl_sweep {
@@ -409,6 +410,11 @@ static int analysable_locked(const sl_sweep *sw)
 static int analyse_locked(sl_sweep *sw, size_t r, double *y, sl_doe_analysis *out,
                           sl_error *err)
 {
+    if (sl_design_is_study(sw->spec->cases.kind))
+        return sl_error_set(err, SL_EPARAM, "design",
+                            "a %s study has its own analysis (the result document's "
+                            "\"analyses\", sl_sweep_study_json)",
+                            sl_design_kind_name(sw->spec->cases.kind));
     for (size_t k = 0; k < sw->total; k++)
         y[k] = sw->status[k] == SL_CASE_OK ? sw->metrics[k * sw->nm + r] : NAN;
     return sl_doe_analyse(&sw->spec->cases, y, out, err);
@@ -580,9 +586,12 @@ void sl_sweep_json(sl_buf *b, sl_sweep *sw, int flags)
         }
         sl_buf_puts(b, "\n]");
     }
+    int study = 0;
     if (flags & SL_SWEEP_JSON_ANALYSES) {
         sl_buf_puts(b, ",\n\"analyses\":");
-        if (!analysable_locked(sw) || a == NULL || y == NULL) {
+        if (sl_design_is_study(cs->kind)) {
+            study = 1; /* written below, outside the lock */
+        } else if (!analysable_locked(sw) || a == NULL || y == NULL) {
             sl_buf_puts(b, "null");
         } else {
             sl_buf_puts(b, "{");
@@ -598,10 +607,56 @@ void sl_sweep_json(sl_buf *b, sl_sweep *sw, int flags)
             sl_buf_puts(b, "\n}");
         }
     }
-    sl_buf_puts(b, "}");
+    if (!study)
+        sl_buf_puts(b, "}");
     pthread_mutex_unlock(&sw->lock);
     free(a);
     free(y);
+    if (study) {
+        if (sl_sweep_study_json(b, sw) != 0)
+            sl_buf_puts(b, "null");
+        sl_buf_puts(b, "}");
+    }
+}
+
+/* A copy of the outcomes and metrics of every case (for a study's analysis, computed outside
+ * the lock: a Sobol' bootstrap must not hold up the workers). *partial = 1 while cases may
+ * still change. */
+static int snapshot(sl_sweep *sw, double **y, unsigned char **outcome, int *partial)
+{
+    size_t n = sw->total ? sw->total : 1;
+    *y = malloc(n * (sw->nm ? sw->nm : 1) * sizeof **y);
+    *outcome = malloc(n);
+    if (*y == NULL || *outcome == NULL) {
+        free(*y), free(*outcome);
+        *y = NULL, *outcome = NULL;
+        return SL_ENOMEM;
+    }
+    pthread_mutex_lock(&sw->lock);
+    memcpy(*y, sw->metrics, sw->total * sw->nm * sizeof **y);
+    for (size_t k = 0; k < sw->total; k++)
+        (*outcome)[k] = sw->status[k] == SL_CASE_OK       ? SL_STUDY_OK
+                        : sw->status[k] == SL_CASE_FAILED ? SL_STUDY_FAILED
+                                                          : SL_STUDY_NONE;
+    *partial = !analysable_locked(sw);
+    pthread_mutex_unlock(&sw->lock);
+    return 0;
+}
+
+int sl_sweep_study_json(sl_buf *b, sl_sweep *sw)
+{
+    const sl_sweep_spec *sp = sw->spec;
+    if (!sl_design_is_study(sp->cases.kind) || sw->shard.count > 1)
+        return SL_EPARAM;
+    double *y;
+    unsigned char *outcome;
+    int partial, rc = snapshot(sw, &y, &outcome, &partial);
+    if (rc == 0)
+        rc = sl_study_json(b, &sp->cases, sp->model, sp->metrics, sp->nmetrics, y, outcome,
+                           partial);
+    free(y);
+    free(outcome);
+    return rc;
 }
 
 /* A CSV field: the number, or empty for NaN. */

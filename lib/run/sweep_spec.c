@@ -14,6 +14,7 @@
 
 #include "json_util.h"
 #include "request_json.h"
+#include "study_spec.h"
 #include "sweep_spec.h"
 #include "steerlab/params.h"
 #include "steerlab/registry.h"
@@ -337,8 +338,9 @@ static int read_cases(const sl_model *m, const double *base, const cJSON *design
     return rc;
 }
 
-static int read_design(const sl_model *m, const double *base, const cJSON *design,
-                       size_t max_cases, sl_caseset *cs, sl_error *err)
+static int read_design(const sl_model *m, const double *base, const size_t *metrics,
+                       size_t nmetrics, const cJSON *design, size_t max_cases, sl_caseset *cs,
+                       sl_error *err)
 {
     if (design == NULL)
         return sl_error_set(err, SL_EPARSE, "design", "missing \"design\"");
@@ -348,13 +350,16 @@ static int read_design(const sl_model *m, const double *base, const cJSON *desig
     if (type == NULL || !cJSON_IsString(type))
         return sl_error_set(err, SL_EPARSE, "type",
                             "design.type must be one of grid, oat, factorial, plackett_burman, "
-                            "lhs, cases");
+                            "lhs, cases, montecarlo, morris, sobol");
     int kind = sl_design_kind_find(type->valuestring);
     if (kind < 0)
         return sl_error_set(err, SL_EPARSE, "type",
                             "unknown design type '%s'; one of grid, oat, factorial, "
-                            "plackett_burman, lhs, cases",
+                            "plackett_burman, lhs, cases, montecarlo, morris, sobol",
                             type->valuestring);
+    if (sl_design_is_study((sl_design_kind)kind)) /* lib/run/study_spec.c */
+        return sl__study_read_design(m, base, metrics, nmetrics, design, (sl_design_kind)kind,
+                                     max_cases, cs, err);
     static const char *const k_plain[] = {"type", "factors", NULL};
     static const char *const k_pb[] = {"type", "factors", "runs", NULL};
     static const char *const k_lhs[] = {"type", "factors", "samples", "seed", NULL};
@@ -490,7 +495,8 @@ static int read_spec(const cJSON *root, sl_model_lookup find, size_t max_cases,
         return rc;
     if ((rc = read_metrics(m, get(root, "metrics"), spec, err)))
         return rc;
-    if ((rc = read_design(m, spec->base, get(root, "design"), max_cases, &spec->cases, err)))
+    if ((rc = read_design(m, spec->base, spec->metrics, spec->nmetrics, get(root, "design"),
+                          max_cases, &spec->cases, err)))
         return rc;
     char *text = cJSON_PrintUnformatted(root);
     if (text == NULL)

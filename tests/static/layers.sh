@@ -15,7 +15,7 @@ declare -A rank=([core]=0 [parts]=1 [models]=2 [doe]=3 [run]=4 [store]=5 [unknow
 declare -A public=(
   [model.h]=core [params.h]=core [error.h]=core [buf.h]=core [json.h]=core [result.h]=core
   [ode.h]=core [linalg.h]=core [spectrum.h]=core [calibrate.h]=core [run.h]=core
-  [registry.h]=models [doe.h]=doe [sensitivity.h]=doe
+  [registry.h]=models [doe.h]=doe [study.h]=doe [sensitivity.h]=doe
   [pool.h]=run [sweep.h]=run [request.h]=run [pace.h]=run [store.h]=store)
 
 fails=0

@@ -79,10 +79,16 @@ typedef enum sl_design_kind {
     SL_DESIGN_FACTORIAL = 2,
     SL_DESIGN_PB = 3,
     SL_DESIGN_LHS = 4,
-    SL_DESIGN_CASES = 5
+    SL_DESIGN_CASES = 5,
+    SL_DESIGN_MONTECARLO = 6, /* the study kinds: steerlab/study.h */
+    SL_DESIGN_MORRIS = 7,
+    SL_DESIGN_SOBOL = 8
 } sl_design_kind;
 
-/* "grid", "oat", "factorial", "plackett_burman", "lhs", "cases"; NULL for an unknown kind. */
+struct sl_study;
+
+/* "grid", "oat", "factorial", "plackett_burman", "lhs", "cases", "montecarlo", "morris",
+ * "sobol"; NULL for an unknown kind. */
 const char *sl_design_kind_name(sl_design_kind kind);
 /* The kind called `name` (the names above), or -1. */
 int sl_design_kind_find(const char *name);
@@ -107,7 +113,8 @@ typedef struct sl_caseset {
     double *values;
     signed char *coded;
     long *varied;
-    uint64_t seed; /* lhs: the seed used; 0 otherwise */
+    uint64_t seed; /* lhs and studies: the seed used; 0 otherwise */
+    struct sl_study *study; /* studies: distributions, limits, … (steerlab/study.h); else NULL */
 } sl_caseset;
 
 /* The factors of every constructor below: nfactors distinct parameter indices of model m

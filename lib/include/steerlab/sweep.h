@@ -191,6 +191,13 @@ int sl_sweep_analyse(sl_sweep *sw, size_t r, sl_doe_analysis *out, sl_error *err
 #define SL_SWEEP_JSON_ALL 3
 void sl_sweep_json(sl_buf *b, sl_sweep *sw, int flags);
 
+/* The analysis of a study (design montecarlo, morris or sobol; steerlab/study.h), appended
+ * to b: the same object as the result document's "analyses", computed from the cases finished
+ * so far ("partial": true while the study runs). Callable while running, from any thread.
+ * SL_EPARAM (nothing appended) for other designs and for a shard. Study sweeps' "analyses" is
+ * this object (null for a shard) and sl_sweep_analyse refuses them. */
+int sl_sweep_study_json(sl_buf *b, sl_sweep *sw);
+
 /* CSV of the cases: "case,status,<factor>…,<metric>…,error" then one line per case. */
 void sl_sweep_csv(sl_buf *b, sl_sweep *sw);
 

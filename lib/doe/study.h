@@ -1,0 +1,19 @@
+/* study.h — private to lib/doe: what the study designs share. */
+#ifndef SL_DOE_STUDY_H
+#define SL_DOE_STUDY_H
+
+#include "steerlab/study.h"
+
+/* Checks the factors of a study (real parameters only) and the case count against max_cases
+ * before anything is allocated. */
+int sl__study_check(const sl_model *m, size_t nfactors, const size_t *params, double ncases,
+                    size_t max_cases, sl_design_kind kind, sl_error *err);
+
+/* Turns values[ncases × nfactors] (still the caller's) into cs, range-checked like every
+ * design, and attaches a copy of st holding `unit` (may be NULL; taken also on failure). */
+int sl__study_caseset(sl_caseset *cs, sl_design_kind kind, const sl_model *m,
+                      const double *base, size_t nfactors, const size_t *params,
+                      const double *values, size_t ncases, const sl_study *st, double *unit,
+                      size_t max_cases, sl_error *err);
+
+#endif

@@ -1,0 +1,352 @@
+/* study_json.c — a study's analysis as JSON: the value of a sweep's "analyses" for the kinds
+ * montecarlo, morris and sobol (layout in lib/doe/README.md). Everything is computed from the
+ * case table and the metrics each time it is asked for, so a running study reports partial
+ * estimates and a merged one equals the unsharded one byte for byte. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "study.h"
+
+#define HIST_BINS 20
+#define OUTSIDE_LISTED 1000 /* case numbers listed outside spec; the count is always exact */
+
+static const double quantile_at[] = {0.001, 0.01, 0.05, 0.25, 0.5, 0.75, 0.95, 0.99, 0.999};
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static void key_number(sl_buf *b, const char *key, double v)
+{
+    sl_buf_json_string(b, key);
+    sl_buf_puts(b, ":");
+    sl_buf_number(b, v);
+}
+
+/* n, mean, sd, min, max, quantiles and a histogram of the finite values of col[0 … n-1]
+ * (sorted in place). */
+static void put_summary(sl_buf *b, double *col, size_t n)
+{
+    size_t c = 0;
+    for (size_t i = 0; i < n; i++)
+        if (isfinite(col[i]))
+            col[c++] = col[i];
+    qsort(col, c, sizeof *col, cmp_double);
+    double mean = 0, ss = 0;
+    for (size_t i = 0; i < c; i++)
+        mean += col[i];
+    mean = c ? mean / (double)c : NAN;
+    for (size_t i = 0; i < c; i++)
+        ss += (col[i] - mean) * (col[i] - mean);
+    sl_buf_printf(b, "{\"n\":%zu,", c);
+    key_number(b, "mean", mean);
+    sl_buf_puts(b, ",");
+    key_number(b, "sd", c > 1 ? sqrt(ss / (double)(c - 1)) : NAN);
+    sl_buf_puts(b, ",");
+    key_number(b, "min", c ? col[0] : NAN);
+    sl_buf_puts(b, ",");
+    key_number(b, "max", c ? col[c - 1] : NAN);
+    sl_buf_puts(b, ",\"quantiles\":{");
+    for (size_t q = 0; q < SL_COUNT(quantile_at); q++) {
+        char key[16];
+        snprintf(key, sizeof key, "%g", quantile_at[q]);
+        sl_buf_puts(b, q ? "," : "");
+        key_number(b, key, sl_quantile_sorted(col, c, quantile_at[q]));
+    }
+    sl_buf_puts(b, "},\"histogram\":{\"edges\":[");
+    double lo = c ? col[0] : 0, hi = c ? col[c - 1] : 0;
+    size_t counts[HIST_BINS] = {0};
+    for (size_t i = 0; i < c && hi > lo; i++) {
+        size_t k = (size_t)((col[i] - lo) / (hi - lo) * HIST_BINS);
+        counts[k >= HIST_BINS ? HIST_BINS - 1 : k]++;
+    }
+    if (c && !(hi > lo))
+        counts[0] = c;
+    for (size_t k = 0; k <= HIST_BINS; k++) {
+        sl_buf_puts(b, k ? "," : "");
+        sl_buf_number(b, c ? lo + (hi - lo) * (double)k / HIST_BINS : NAN);
+    }
+    sl_buf_puts(b, "],\"counts\":[");
+    for (size_t k = 0; k < HIST_BINS; k++)
+        sl_buf_printf(b, "%s%zu", k ? "," : "", counts[k]);
+    sl_buf_puts(b, "]}}");
+}
+
+/* The recorded position of model metric `metric`, or nm when it is not recorded. */
+static size_t recorded(const size_t *metric, size_t nm, size_t want)
+{
+    size_t r = 0;
+    while (r < nm && metric[r] != want)
+        r++;
+    return r;
+}
+
+/* Failure mode code of case i: 0 in spec, 1 + 2 l (+1) below (above) limit l, or the run
+ * failed (mode = 1 + 2 nlimits); limits are checked in order, the first violated one names
+ * the mode. */
+static size_t mode_of(const sl_study *st, const size_t *metric, size_t nm, const double *y,
+                      const unsigned char *outcome, size_t i)
+{
+    if (outcome[i] == SL_STUDY_FAILED)
+        return 1 + 2 * st->nlimits;
+    for (size_t l = 0; l < st->nlimits; l++) {
+        double v = y[i * nm + recorded(metric, nm, st->limit[l].metric)];
+        if (!(v >= st->limit[l].lower)) /* NaN counts as below: no value is out of spec */
+            return 1 + 2 * l;
+        if (v > st->limit[l].upper)
+            return 2 + 2 * l;
+    }
+    return 0;
+}
+
+static int put_montecarlo(sl_buf *b, const sl_caseset *cs, const sl_model *m,
+                          const size_t *metric, size_t nm, const double *y,
+                          const unsigned char *outcome)
+{
+    const sl_study *st = cs->study;
+    size_t n = cs->ncases, k = cs->nfactors, nmodes = 2 + 2 * st->nlimits;
+    double *col = malloc((n ? n : 1) * sizeof *col);
+    double *fsum = calloc(nmodes * k, sizeof *fsum);
+    size_t *mcount = calloc(nmodes, sizeof *mcount), *mode = malloc((n ? n : 1) * sizeof *mode);
+    if (col == NULL || fsum == NULL || mcount == NULL || mode == NULL) {
+        free(col), free(fsum), free(mcount), free(mode);
+        return SL_ENOMEM;
+    }
+    /* Per mode (0 = in spec) the count and each factor's sum; all cases: mean and sd. */
+    size_t ran = 0;
+    double mean[SL_DOE_MAX_FACTORS] = {0}, sd[SL_DOE_MAX_FACTORS] = {0};
+    for (size_t i = 0; i < n; i++) {
+        if (outcome[i] == SL_STUDY_NONE)
+            continue;
+        mode[i] = mode_of(st, metric, nm, y, outcome, i);
+        ran++;
+        mcount[mode[i]]++;
+        for (size_t j = 0; j < k; j++) {
+            fsum[mode[i] * k + j] += cs->values[i * k + j];
+            mean[j] += cs->values[i * k + j];
+        }
+    }
+    for (size_t j = 0; j < k && ran; j++)
+        mean[j] /= (double)ran;
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; outcome[i] != SL_STUDY_NONE && j < k; j++)
+            sd[j] += (cs->values[i * k + j] - mean[j]) * (cs->values[i * k + j] - mean[j]);
+    for (size_t j = 0; j < k; j++)
+        sd[j] = ran > 1 ? sqrt(sd[j] / (double)(ran - 1)) : NAN;
+
+    sl_buf_printf(b, "\"sampling\":\"%s\",\"samples\":%zu,\"ran\":%zu,\"yield\":",
+                  sl_sampling_name(st->sampling), st->samples, ran);
+    if (st->nlimits == 0) {
+        sl_buf_puts(b, "null");
+    } else {
+        double lo, hi;
+        sl_wilson_interval(mcount[0], ran, st->conf, &lo, &hi);
+        sl_buf_printf(b, "{\"pass\":%zu,\"n\":%zu,", mcount[0], ran);
+        key_number(b, "value", ran ? (double)mcount[0] / (double)ran : NAN);
+        sl_buf_puts(b, ",");
+        key_number(b, "lower", lo);
+        sl_buf_puts(b, ",");
+        key_number(b, "upper", hi);
+        sl_buf_puts(b, ",");
+        key_number(b, "conf", st->conf);
+        sl_buf_puts(b, ",\"interval\":\"wilson\"}");
+    }
+    sl_buf_puts(b, ",\n\"limits\":{");
+    for (size_t l = 0; l < st->nlimits; l++) {
+        sl_buf_puts(b, l ? "," : "");
+        sl_buf_json_string(b, m->metrics[st->limit[l].metric].name);
+        sl_buf_puts(b, ":{");
+        key_number(b, "lower", isfinite(st->limit[l].lower) ? st->limit[l].lower : NAN);
+        sl_buf_puts(b, ",");
+        key_number(b, "upper", isfinite(st->limit[l].upper) ? st->limit[l].upper : NAN);
+        sl_buf_puts(b, "}");
+    }
+    sl_buf_puts(b, "},\n\"metrics\":{");
+    for (size_t r = 0; r < nm; r++) {
+        size_t c = 0;
+        for (size_t i = 0; i < n; i++)
+            if (outcome[i] == SL_STUDY_OK)
+                col[c++] = y[i * nm + r];
+        sl_buf_puts(b, r ? ",\n" : "\n");
+        sl_buf_json_string(b, m->metrics[metric[r]].name);
+        sl_buf_puts(b, ":");
+        put_summary(b, col, c);
+    }
+    /* A failure mode's contributor: the factor whose mean over the failing cases lies furthest
+     * from its mean over every case, in standard deviations of that factor — the tolerance
+     * that pushes the cases out of spec. */
+    sl_buf_puts(b, "\n},\n\"failure_modes\":[");
+    size_t listed = 0;
+    for (size_t md = 1; md < nmodes; md++) {
+        if (mcount[md] == 0)
+            continue;
+        int failed = md == nmodes - 1;
+        size_t l = (md - 1) / 2;
+        sl_buf_puts(b, listed++ ? ",\n" : "\n");
+        sl_buf_puts(b, "{\"metric\":");
+        if (failed)
+            sl_buf_puts(b, "null,\"side\":\"run_failed\"");
+        else {
+            sl_buf_json_string(b, m->metrics[st->limit[l].metric].name);
+            sl_buf_printf(b, ",\"side\":\"%s\"", md % 2 ? "below" : "above");
+        }
+        sl_buf_printf(b, ",\"count\":%zu,", mcount[md]);
+        key_number(b, "share", (double)mcount[md] / (double)ran);
+        size_t best = 0;
+        double shift[SL_DOE_MAX_FACTORS], top = -1;
+        for (size_t j = 0; j < k; j++) {
+            double fm = fsum[md * k + j] / (double)mcount[md];
+            shift[j] = sd[j] > 0 ? (fm - mean[j]) / sd[j] : NAN;
+            if (fabs(shift[j]) > top)
+                top = fabs(shift[j]), best = j;
+        }
+        sl_buf_puts(b, ",\"contributor\":");
+        sl_buf_json_string(b, top >= 0 ? m->params[cs->param[best]].name : "");
+        sl_buf_puts(b, ",\"shift_sd\":{");
+        for (size_t j = 0; j < k; j++) {
+            sl_buf_puts(b, j ? "," : "");
+            key_number(b, m->params[cs->param[j]].name, shift[j]);
+        }
+        sl_buf_puts(b, "}}");
+    }
+    sl_buf_puts(b, listed ? "\n],\n\"outside\":{" : "],\n\"outside\":{");
+    size_t out = ran - mcount[0], shown = 0;
+    sl_buf_printf(b, "\"count\":%zu,\"cases\":[", out);
+    for (size_t i = 0; i < n && shown < OUTSIDE_LISTED; i++)
+        if (outcome[i] != SL_STUDY_NONE && mode[i] != 0)
+            sl_buf_printf(b, "%s%zu", shown++ ? "," : "", i);
+    sl_buf_puts(b, "]}");
+    free(col), free(fsum), free(mcount), free(mode);
+    return 0;
+}
+
+static int put_sobol(sl_buf *b, const sl_caseset *cs, const sl_model *m, const size_t *metric,
+                     size_t nm, const double *y, const unsigned char *outcome)
+{
+    const sl_study *st = cs->study;
+    size_t n = cs->ncases, k = cs->nfactors;
+    double *col = malloc((n ? n : 1) * sizeof *col);
+    sl_sobol_result *res = malloc(sizeof *res);
+    if (col == NULL || res == NULL) {
+        free(col), free(res);
+        return SL_ENOMEM;
+    }
+    sl_buf_printf(b, "\"sampling\":\"%s\",\"samples\":%zu,\"bootstrap\":%zu,",
+                  sl_sampling_name(st->sampling), st->samples, st->bootstrap);
+    key_number(b, "conf", st->conf);
+    sl_buf_puts(b, ",\n\"metrics\":{");
+    for (size_t r = 0; r < nm; r++) {
+        for (size_t i = 0; i < n; i++)
+            col[i] = outcome[i] == SL_STUDY_OK ? y[i * nm + r] : NAN;
+        sl_error err;
+        sl_sobol_indices(st->samples, k, col, st->bootstrap, st->conf, st->seed + 1, res, &err);
+        sl_buf_puts(b, r ? ",\n" : "\n");
+        sl_buf_json_string(b, m->metrics[metric[r]].name);
+        sl_buf_printf(b, ":{\"n\":%zu,", res->n);
+        key_number(b, "mean", res->mean);
+        sl_buf_puts(b, ",");
+        key_number(b, "variance", res->variance);
+        double sum = 0;
+        for (size_t j = 0; j < k; j++)
+            sum += res->s1[j];
+        sl_buf_puts(b, ",");
+        key_number(b, "sum_S1", sum);
+        sl_buf_puts(b, ",\"factors\":{");
+        for (size_t j = 0; j < k; j++) {
+            sl_buf_puts(b, j ? "," : "");
+            sl_buf_json_string(b, m->params[cs->param[j]].name);
+            sl_buf_puts(b, ":{");
+            const char *keys[] = {"S1", "S1_lower", "S1_upper", "ST", "ST_lower", "ST_upper"};
+            const double v[] = {res->s1[j], res->s1_lo[j], res->s1_hi[j],
+                                res->st[j], res->st_lo[j], res->st_hi[j]};
+            for (size_t q = 0; q < SL_COUNT(v); q++) {
+                sl_buf_puts(b, q ? "," : "");
+                key_number(b, keys[q], v[q]);
+            }
+            sl_buf_puts(b, "}");
+        }
+        sl_buf_puts(b, "}}");
+    }
+    sl_buf_puts(b, "\n}");
+    free(col), free(res);
+    return 0;
+}
+
+static int put_morris(sl_buf *b, const sl_caseset *cs, const sl_model *m, const size_t *metric,
+                      size_t nm, const double *y, const unsigned char *outcome)
+{
+    const sl_study *st = cs->study;
+    size_t n = cs->ncases, k = cs->nfactors;
+    double *col = malloc((n ? n : 1) * sizeof *col);
+    sl_morris_result *res = malloc(sizeof *res);
+    if (col == NULL || res == NULL) {
+        free(col), free(res);
+        return SL_ENOMEM;
+    }
+    sl_buf_printf(b, "\"trajectories\":%zu,\"levels\":%zu,", st->samples, st->levels);
+    key_number(b, "delta", st->delta);
+    sl_buf_puts(b, ",\n\"metrics\":{");
+    for (size_t r = 0; r < nm; r++) {
+        for (size_t i = 0; i < n; i++)
+            col[i] = outcome[i] == SL_STUDY_OK ? y[i * nm + r] : NAN;
+        sl_error err;
+        sl_morris_effects(st->samples, k, st->unit, col, res, &err);
+        sl_buf_puts(b, r ? ",\n" : "\n");
+        sl_buf_json_string(b, m->metrics[metric[r]].name);
+        sl_buf_printf(b, ":{\"trajectories\":%zu,\"factors\":{", res->r);
+        for (size_t j = 0; j < k; j++) {
+            sl_buf_puts(b, j ? "," : "");
+            sl_buf_json_string(b, m->params[cs->param[j]].name);
+            sl_buf_puts(b, ":{");
+            key_number(b, "mu", res->mu[j]);
+            sl_buf_puts(b, ",");
+            key_number(b, "mu_star", res->mu_star[j]);
+            sl_buf_puts(b, ",");
+            key_number(b, "sigma", res->sigma[j]);
+            sl_buf_printf(b, ",\"n\":%zu}", res->n[j]);
+        }
+        /* factors by μ* from the largest (ties keep table order) */
+        size_t ord[SL_DOE_MAX_FACTORS];
+        for (size_t j = 0; j < k; j++)
+            ord[j] = j;
+        for (size_t a = 1; a < k; a++)
+            for (size_t c = a; c > 0 && !(res->mu_star[ord[c - 1]] >= res->mu_star[ord[c]]) &&
+                               isfinite(res->mu_star[ord[c]]);
+                 c--) {
+                size_t t = ord[c];
+                ord[c] = ord[c - 1];
+                ord[c - 1] = t;
+            }
+        sl_buf_puts(b, "},\"ranking\":[");
+        for (size_t j = 0; j < k; j++) {
+            sl_buf_puts(b, j ? "," : "");
+            sl_buf_json_string(b, m->params[cs->param[ord[j]]].name);
+        }
+        sl_buf_puts(b, "]}");
+    }
+    sl_buf_puts(b, "\n}");
+    free(col), free(res);
+    return 0;
+}
+
+int sl_study_json(sl_buf *b, const sl_caseset *cs, const sl_model *m, const size_t *metric,
+                  size_t nm, const double *y, const unsigned char *outcome, int partial)
+{
+    if (cs->study == NULL || !sl_design_is_study(cs->kind))
+        return SL_EPARAM;
+    sl_buf tmp = {0};
+    sl_buf_printf(&tmp, "{\"kind\":\"%s\",\"partial\":%s,", sl_design_kind_name(cs->kind),
+                  partial ? "true" : "false");
+    int rc = cs->kind == SL_DESIGN_MONTECARLO ? put_montecarlo(&tmp, cs, m, metric, nm, y, outcome)
+             : cs->kind == SL_DESIGN_SOBOL    ? put_sobol(&tmp, cs, m, metric, nm, y, outcome)
+                                              : put_morris(&tmp, cs, m, metric, nm, y, outcome);
+    sl_buf_puts(&tmp, "}");
+    if (rc == 0)
+        sl_buf_append(b, tmp.data, tmp.len);
+    sl_buf_free(&tmp);
+    return rc;
+}
