@@ -78,8 +78,13 @@ static int sobol_points(size_t n, size_t k, uint64_t seed, double *out, sl_error
     for (size_t j = 0; j < k; j++)
         key[j] = sl_rng_next(&r);
     double scale = ldexp(1.0, SOBOL_BITS), x[SL_SOBOL_MAX_DIM];
+    /* GSL's first point is its sequence's point 1: point 0 (the origin) comes first here, so
+     * the first 2^m points form the whole (t, m, s)-net. */
+    for (size_t j = 0; j < k; j++)
+        x[j] = 0;
     for (size_t i = 0; i < n; i++) {
-        gsl_qrng_get(q, x);
+        if (i > 0)
+            gsl_qrng_get(q, x);
         for (size_t j = 0; j < k; j++) {
             uint32_t v = (uint32_t)(x[j] * scale); /* exact: GSL's points are m / 2^30 */
             out[i * k + j] = ((double)owen(v, key[j]) + sl_rng_uniform(&r)) / scale;
