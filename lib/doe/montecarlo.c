@@ -50,8 +50,8 @@ int sl_caseset_montecarlo(sl_caseset *cs, const sl_model *m, const double *base,
         return sl_error_set(err, SL_EPARAM, "samples",
                             "samples = %zu: a Monte Carlo study needs at least 2", n);
     int rc = sl__study_check(m, k, params, (double)n, max_cases, SL_DESIGN_MONTECARLO, err);
-    for (size_t j = 0; rc == 0 && j < k; j++)
-        rc = sl_dist_check(&st->dist[j], m->params[params[j]].name, err);
+    if (rc == 0)
+        rc = sl__study_check_dists(m, k, params, st->dist, err);
     if (rc != 0)
         return rc;
     double *corr = NULL, *u = malloc(n * k * sizeof *u);

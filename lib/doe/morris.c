@@ -31,8 +31,8 @@ int sl_caseset_morris(sl_caseset *cs, const sl_model *m, const double *base, siz
             rc = sl_error_set(err, SL_EPARAM, m->params[params[j]].name,
                               "%s: a Morris factor is a range [low, high]",
                               m->params[params[j]].name);
-        else
-            rc = sl_dist_check(&st->dist[j], m->params[params[j]].name, err);
+    if (rc == 0)
+        rc = sl__study_check_dists(m, k, params, st->dist, err);
     if (rc != 0)
         return rc;
     double *unit = malloc(r * rows * k * sizeof *unit), *v = malloc(r * rows * k * sizeof *v);

@@ -23,8 +23,8 @@ int sl_caseset_sobol(sl_caseset *cs, const sl_model *m, const double *base, size
                             "samples = %zu: a Sobol' study needs at least 2 base samples", n);
     int rc = sl__study_check(m, k, params, (double)n * (double)rows, max_cases,
                              SL_DESIGN_SOBOL, err);
-    for (size_t j = 0; rc == 0 && j < k; j++)
-        rc = sl_dist_check(&st->dist[j], m->params[params[j]].name, err);
+    if (rc == 0)
+        rc = sl__study_check_dists(m, k, params, st->dist, err);
     if (rc == 0 && st->ncorr)
         rc = sl_error_set(err, SL_EPARAM, "correlations",
                           "Sobol' indices need independent factors: correlations are for "

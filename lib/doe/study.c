@@ -31,6 +31,23 @@ int sl__study_check(const sl_model *m, size_t nfactors, const size_t *params, do
     return 0;
 }
 
+int sl__study_check_dists(const sl_model *m, size_t nfactors, const size_t *params,
+                          const sl_dist *dist, sl_error *err)
+{
+    for (size_t j = 0; j < nfactors; j++) {
+        const sl_param *p = &m->params[params[j]];
+        int rc = sl_dist_check(&dist[j], p->name, err);
+        if (rc != 0)
+            return rc;
+        if (dist[j].lower < p->min || dist[j].upper > p->max)
+            return sl_error_set(err, SL_EPARAM, p->name,
+                                "%s: the distribution's range [%g, %g] leaves the parameter's "
+                                "range [%g, %g]",
+                                p->name, dist[j].lower, dist[j].upper, p->min, p->max);
+    }
+    return 0;
+}
+
 int sl__study_caseset(sl_caseset *cs, sl_design_kind kind, const sl_model *m,
                       const double *base, size_t nfactors, const size_t *params,
                       const double *values, size_t ncases, const sl_study *st, double *unit,

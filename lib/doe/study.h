@@ -9,6 +9,11 @@
 int sl__study_check(const sl_model *m, size_t nfactors, const size_t *params, double ncases,
                     size_t max_cases, sl_design_kind kind, sl_error *err);
 
+/* sl_dist_check of each factor's distribution, and its support inside the parameter's
+ * [min, max] (a normal is truncated there by the spec reader; any other is refused). */
+int sl__study_check_dists(const sl_model *m, size_t nfactors, const size_t *params,
+                          const sl_dist *dist, sl_error *err);
+
 /* Turns values[ncases × nfactors] (still the caller's) into cs, range-checked like every
  * design, and attaches a copy of st holding `unit` (may be NULL; taken also on failure). */
 int sl__study_caseset(sl_caseset *cs, sl_design_kind kind, const sl_model *m,
