@@ -21,6 +21,7 @@
 
 #include "cli.h"
 #include "mat_out.h"
+#include "steerlab/study.h"
 #include "steerlab/sweep.h"
 
 /* The readable form: one summary line, the failed cases, the analyses per metric. */
@@ -37,6 +38,13 @@ static void print_summary(sl_sweep *sw)
         sl_sweep_case c;
         if (sl_sweep_get_case(sw, k, &c, NULL, NULL) == 0 && c.status == SL_CASE_FAILED)
             printf("  case %zu failed: %s\n", c.index, c.error.message);
+    }
+    if (sl_design_is_study(sp->cases.kind)) { /* its own analysis (steerlab/study.h) */
+        sl_buf b = {0};
+        if (sl_sweep_study_text(&b, sw, 0) == 0 && !b.failed)
+            printf("\n%s", b.data);
+        sl_buf_free(&b);
+        return;
     }
     sl_doe_analysis *a = malloc(sizeof *a);
     if (a == NULL)
@@ -196,8 +204,14 @@ int cli_sweep(int argc, char **argv)
         if (!progress || quiet || ticks % 5 != 0)
             continue;
         sl_sweep_get_progress(sw, &p);
-        fprintf(stderr, "steerlab: %zu/%zu done, %zu failed, %.1f s, eta %.1f s\n",
-                p.done + p.failed, p.total, p.failed, p.elapsed_s, isnan(p.eta_s) ? 0 : p.eta_s);
+        /* a study's line carries its current estimates */
+        sl_buf est = {0};
+        if (sl_sweep_study_text(&est, sw, 1) != 0 || est.failed)
+            sl_buf_reset(&est);
+        fprintf(stderr, "steerlab: %zu/%zu done, %zu failed, %.1f s, eta %.1f s%s%s\n",
+                p.done + p.failed, p.total, p.failed, p.elapsed_s, isnan(p.eta_s) ? 0 : p.eta_s,
+                est.len ? "; " : "", est.len ? est.data : "");
+        sl_buf_free(&est);
     }
     if (bar) { /* the final state, then leave the line for the output */
         sl_sweep_get_progress(sw, &p);

@@ -4,7 +4,10 @@
  * output", Comput. Phys. Commun. 181): N points of a 2k-dimensional sequence give the matrices
  * A (first k columns) and B (last k); AB_j is A with column j taken from B. Block n of the case
  * set holds [A_n, B_n, AB_1,n … AB_k,n], N (k+2) cases in all. Estimators (Saltelli 2010,
- * table 2): first order S_j = mean(f(B) (f(AB_j) - f(A))) / V (their (b)); total
+ * table 2): first order S_j = mean((f(B) - f0) (f(AB_j) - f(A))) / V (their (b), with the
+ * mean f0 taken off f(B): the same expectation, since E f(AB_j) = E f(A), but a variance that
+ * no longer grows with the metric's offset — a pull distance of 0.58 ± 0.07 m otherwise
+ * widens the S1 intervals tenfold); total
  * ST_j = mean((f(A) - f(AB_j))²) / (2V) (Jansen 1999, their (f)). V is the variance of all
  * f(A) and f(B). Intervals: percentile bootstrap over blocks (Archer, Saltelli & Sobol' 1997). */
 #include <math.h>
@@ -78,7 +81,7 @@ static double estimate(size_t k, const double *y, const size_t *use, size_t nu, 
         for (size_t t = 0; t < nu; t++) {
             const double *blk = &y[use[t] * rows];
             double fa = blk[0], fb = blk[1], fab = blk[2 + j];
-            a1 += fb * (fab - fa);
+            a1 += (fb - mean) * (fab - fa);
             at += (fa - fab) * (fa - fab);
         }
         s1[j] = a1 / (double)nu / var;

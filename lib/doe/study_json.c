@@ -103,6 +103,17 @@ static size_t mode_of(const sl_study *st, const size_t *metric, size_t nm, const
     return 0;
 }
 
+void sl_study_yield(const sl_caseset *cs, const size_t *metric, size_t nm, const double *y,
+                    const unsigned char *outcome, size_t *pass, size_t *ran)
+{
+    *pass = *ran = 0;
+    for (size_t i = 0; i < cs->ncases; i++)
+        if (outcome[i] != SL_STUDY_NONE) {
+            (*ran)++;
+            *pass += mode_of(cs->study, metric, nm, y, outcome, i) == 0;
+        }
+}
+
 static int put_montecarlo(sl_buf *b, const sl_caseset *cs, const sl_model *m,
                           const size_t *metric, size_t nm, const double *y,
                           const unsigned char *outcome)

@@ -643,7 +643,8 @@ static int snapshot(sl_sweep *sw, double **y, unsigned char **outcome, int *part
     return 0;
 }
 
-int sl_sweep_study_json(sl_buf *b, sl_sweep *sw)
+/* The study analysis as JSON (text < 0) or text (text = 0 table, 1 one line). */
+static int study_out(sl_buf *b, sl_sweep *sw, int text)
 {
     const sl_sweep_spec *sp = sw->spec;
     if (!sl_design_is_study(sp->cases.kind) || sw->shard.count > 1)
@@ -651,12 +652,22 @@ int sl_sweep_study_json(sl_buf *b, sl_sweep *sw)
     double *y;
     unsigned char *outcome;
     int partial, rc = snapshot(sw, &y, &outcome, &partial);
-    if (rc == 0)
+    if (rc == 0 && text < 0)
         rc = sl_study_json(b, &sp->cases, sp->model, sp->metrics, sp->nmetrics, y, outcome,
                            partial);
+    else if (rc == 0)
+        rc = sl_study_text(b, &sp->cases, sp->model, sp->metrics, sp->nmetrics, y, outcome,
+                           partial, text);
     free(y);
     free(outcome);
     return rc;
+}
+
+int sl_sweep_study_json(sl_buf *b, sl_sweep *sw) { return study_out(b, sw, -1); }
+
+int sl_sweep_study_text(sl_buf *b, sl_sweep *sw, int oneline)
+{
+    return study_out(b, sw, oneline ? 1 : 0);
 }
 
 /* A CSV field: the number, or empty for NaN. */

@@ -152,7 +152,8 @@ void sl_wilson_interval(size_t pass, size_t n, double conf, double *lower, doubl
 
 /* Sobol' indices from Saltelli blocks. y holds n blocks of k+2 values in case order
  * [f(A), f(B), f(AB_1) … f(AB_k)]; blocks with a NaN are left out. Per factor j:
- *   s1[j] = mean(f(B) (f(AB_j) - f(A))) / V            (Saltelli et al. 2010, eq. (b))
+ *   s1[j] = mean((f(B) - f0) (f(AB_j) - f(A))) / V     (Saltelli et al. 2010, eq. (b);
+ *                                                       f0 the mean, see lib/doe/sobol.c)
  *   st[j] = mean((f(A) - f(AB_j))²) / (2 V)             (Jansen 1999)
  * V = the variance of every f(A) and f(B) of the blocks used. With nboot > 0, the _lo / _hi fields are
  * the percentile bootstrap interval at conf over nboot resamples of the blocks (seeded). */
@@ -195,5 +196,17 @@ double sl_quantile_sorted(const double *sorted, size_t n, double q);
  * scratch memory runs out. */
 int sl_study_json(sl_buf *b, const sl_caseset *cs, const sl_model *m, const size_t *metric,
                   size_t nm, const double *y, const unsigned char *outcome, int partial);
+
+/* Pass and ran counts of a montecarlo study (ran = ok + failed cases; pass = ok cases with
+ * every limited metric inside its limits). */
+void sl_study_yield(const sl_caseset *cs, const size_t *metric, size_t nm, const double *y,
+                    const unsigned char *outcome, size_t *pass, size_t *ran);
+
+/* The same analysis as readable text (lib/doe/study_text.c): oneline = 1 gives one line of
+ * headline estimates (yield; largest total indices; μ* ranking) for progress lines, 0 a
+ * table per metric. Same arguments as sl_study_json. */
+int sl_study_text(sl_buf *b, const sl_caseset *cs, const sl_model *m, const size_t *metric,
+                  size_t nm, const double *y, const unsigned char *outcome, int partial,
+                  int oneline);
 
 #endif

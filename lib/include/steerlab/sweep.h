@@ -198,6 +198,9 @@ void sl_sweep_json(sl_buf *b, sl_sweep *sw, int flags);
  * this object (null for a shard) and sl_sweep_analyse refuses them. */
 int sl_sweep_study_json(sl_buf *b, sl_sweep *sw);
 
+/* The same as readable text (sl_study_text): oneline for progress lines, else a table. */
+int sl_sweep_study_text(sl_buf *b, sl_sweep *sw, int oneline);
+
 /* CSV of the cases: "case,status,<factor>…,<metric>…,error" then one line per case. */
 void sl_sweep_csv(sl_buf *b, sl_sweep *sw);
 

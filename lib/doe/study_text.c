@@ -1,0 +1,151 @@
+/* study_text.c — a study's analysis as readable text: the CLI's table and its progress lines
+ * (partial estimates while the study runs). The numbers are those of study_json.c. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "study.h"
+
+/* Factor indices ordered by v (largest first; NaN last). */
+static void order_by(const double *v, size_t k, size_t *ord)
+{
+    for (size_t j = 0; j < k; j++)
+        ord[j] = j;
+    for (size_t a = 1; a < k; a++)
+        for (size_t c = a; c > 0; c--) {
+            double x = v[ord[c - 1]], y = v[ord[c]];
+            if (!(isnan(x) || (!isnan(y) && y > x)))
+                break;
+            size_t t = ord[c];
+            ord[c] = ord[c - 1];
+            ord[c - 1] = t;
+        }
+}
+
+static void text_montecarlo(sl_buf *b, const sl_caseset *cs, const sl_model *m,
+                            const size_t *metric, size_t nm, const double *y,
+                            const unsigned char *outcome, int oneline, double *col)
+{
+    const sl_study *st = cs->study;
+    size_t pass, ran;
+    sl_study_yield(cs, metric, nm, y, outcome, &pass, &ran);
+    if (st->nlimits) {
+        double lo, hi;
+        sl_wilson_interval(pass, ran, st->conf, &lo, &hi);
+        sl_buf_printf(b, "yield %.4g [%.4g, %.4g] (%zu of %zu in spec, %g %% Wilson)",
+                      ran ? (double)pass / (double)ran : NAN, lo, hi, pass, ran,
+                      100 * st->conf);
+    } else {
+        sl_buf_printf(b, "%zu cases", ran);
+    }
+    for (size_t r = 0; r < nm && (!oneline || r < 1); r++) {
+        size_t c = 0;
+        for (size_t i = 0; i < cs->ncases; i++)
+            if (outcome[i] == SL_STUDY_OK && isfinite(y[i * nm + r]))
+                col[c++] = y[i * nm + r];
+        double mean = 0, ss = 0;
+        for (size_t i = 0; i < c; i++)
+            mean += col[i] / (double)c;
+        for (size_t i = 0; i < c; i++)
+            ss += (col[i] - mean) * (col[i] - mean);
+        sl_buf_printf(b, oneline ? "; %s mean %.6g sd %.4g" : "\n  %-36s mean %.6g  sd %.4g",
+                      m->metrics[metric[r]].name, mean, c > 1 ? sqrt(ss / (double)(c - 1)) : NAN);
+    }
+}
+
+static void text_sobol(sl_buf *b, const sl_caseset *cs, const sl_model *m, const size_t *metric,
+                       size_t nm, const double *y, const unsigned char *outcome, int oneline,
+                       double *col, sl_sobol_result *res)
+{
+    const sl_study *st = cs->study;
+    size_t k = cs->nfactors, ord[SL_DOE_MAX_FACTORS];
+    for (size_t r = 0; r < nm && (!oneline || r < 1); r++) {
+        for (size_t i = 0; i < cs->ncases; i++)
+            col[i] = outcome[i] == SL_STUDY_OK ? y[i * nm + r] : NAN;
+        sl_error err;
+        /* the one-liner skips the bootstrap: progress lines come often */
+        sl_sobol_indices(st->samples, k, col, oneline ? 0 : st->bootstrap, st->conf,
+                         st->seed + 1, res, &err);
+        order_by(res->st, k, ord);
+        if (oneline) {
+            sl_buf_printf(b, "%s (%zu of %zu blocks): ST", m->metrics[metric[r]].name, res->n,
+                          st->samples);
+            for (size_t j = 0; j < k && j < 4; j++)
+                sl_buf_printf(b, " %s %.3f", m->params[cs->param[ord[j]]].name, res->st[ord[j]]);
+            continue;
+        }
+        sl_buf_printf(b, "%s%s: %zu blocks, variance %.6g\n", r ? "\n\n" : "",
+                      m->metrics[metric[r]].name, res->n, res->variance);
+        sl_buf_printf(b, "  %-32s %8s %19s %8s %19s", "factor", "S1", "interval", "ST",
+                      "interval");
+        for (size_t t = 0; t < k; t++) {
+            size_t j = ord[t];
+            sl_buf_printf(b, "\n  %-32s %8.4f [%7.4f, %7.4f] %8.4f [%7.4f, %7.4f]",
+                          m->params[cs->param[j]].name, res->s1[j], res->s1_lo[j],
+                          res->s1_hi[j], res->st[j], res->st_lo[j], res->st_hi[j]);
+        }
+    }
+}
+
+static void text_morris(sl_buf *b, const sl_caseset *cs, const sl_model *m,
+                        const size_t *metric, size_t nm, const double *y,
+                        const unsigned char *outcome, int oneline, double *col,
+                        sl_morris_result *res)
+{
+    const sl_study *st = cs->study;
+    size_t k = cs->nfactors, ord[SL_DOE_MAX_FACTORS];
+    for (size_t r = 0; r < nm && (!oneline || r < 1); r++) {
+        for (size_t i = 0; i < cs->ncases; i++)
+            col[i] = outcome[i] == SL_STUDY_OK ? y[i * nm + r] : NAN;
+        sl_error err;
+        sl_morris_effects(st->samples, k, st->unit, col, res, &err);
+        order_by(res->mu_star, k, ord);
+        if (oneline) {
+            sl_buf_printf(b, "%s (%zu of %zu trajectories): mu*", m->metrics[metric[r]].name,
+                          res->r, st->samples);
+            for (size_t j = 0; j < k && j < 4; j++)
+                sl_buf_printf(b, " %s %.4g", m->params[cs->param[ord[j]]].name,
+                              res->mu_star[ord[j]]);
+            continue;
+        }
+        sl_buf_printf(b, "%s%s: %zu trajectories\n", r ? "\n\n" : "", m->metrics[metric[r]].name,
+                      res->r);
+        sl_buf_printf(b, "  %-32s %14s %14s %14s", "factor", "mu*", "mu", "sigma");
+        for (size_t t = 0; t < k; t++) {
+            size_t j = ord[t];
+            sl_buf_printf(b, "\n  %-32s %14.6g %14.6g %14.6g", m->params[cs->param[j]].name,
+                          res->mu_star[j], res->mu[j], res->sigma[j]);
+        }
+    }
+}
+
+int sl_study_text(sl_buf *b, const sl_caseset *cs, const sl_model *m, const size_t *metric,
+                  size_t nm, const double *y, const unsigned char *outcome, int partial,
+                  int oneline)
+{
+    if (cs->study == NULL || !sl_design_is_study(cs->kind))
+        return SL_EPARAM;
+    double *col = malloc((cs->ncases ? cs->ncases : 1) * sizeof *col);
+    sl_sobol_result *sr = malloc(sizeof *sr);
+    sl_morris_result *mr = malloc(sizeof *mr);
+    int rc = 0;
+    if (col == NULL || sr == NULL || mr == NULL) {
+        rc = SL_ENOMEM;
+        goto cleanup;
+    }
+    if (partial && !oneline)
+        sl_buf_puts(b, "(partial: the cases finished so far)\n");
+    if (cs->kind == SL_DESIGN_MONTECARLO)
+        text_montecarlo(b, cs, m, metric, nm, y, outcome, oneline, col);
+    else if (cs->kind == SL_DESIGN_SOBOL)
+        text_sobol(b, cs, m, metric, nm, y, outcome, oneline, col, sr);
+    else
+        text_morris(b, cs, m, metric, nm, y, outcome, oneline, col, mr);
+    if (!oneline)
+        sl_buf_puts(b, "\n");
+cleanup:
+    free(col);
+    free(sr);
+    free(mr);
+    return rc;
+}
