@@ -249,6 +249,20 @@ static int put_sobol(sl_buf *b, const sl_caseset *cs, const sl_model *m, const s
     sl_buf_printf(b, "\"sampling\":\"%s\",\"samples\":%zu,\"bootstrap\":%zu,",
                   sl_sampling_name(st->sampling), st->samples, st->bootstrap);
     key_number(b, "conf", st->conf);
+    if (st->nscreened) { /* a staged study: what the screen kept and dropped */
+        sl_buf_puts(b, ",\n\"screening\":{\"design\":");
+        sl_buf_json_string(b, st->screen_design);
+        sl_buf_printf(b, ",\"cases\":%zu,\"factors\":[", st->screen_cases);
+        for (size_t j = 0; j < st->nscreened; j++) {
+            sl_buf_puts(b, j ? "," : "");
+            sl_buf_puts(b, "{\"name\":");
+            sl_buf_json_string(b, m->params[st->screened[j].param].name);
+            sl_buf_puts(b, ",");
+            key_number(b, "share_pct", st->screened[j].share_pct);
+            sl_buf_printf(b, ",\"kept\":%s}", st->screened[j].kept ? "true" : "false");
+        }
+        sl_buf_puts(b, "]}");
+    }
     sl_buf_puts(b, ",\n\"metrics\":{");
     for (size_t r = 0; r < nm; r++) {
         for (size_t i = 0; i < n; i++)

@@ -59,6 +59,15 @@ static void text_sobol(sl_buf *b, const sl_caseset *cs, const sl_model *m, const
 {
     const sl_study *st = cs->study;
     size_t k = cs->nfactors, ord[SL_DOE_MAX_FACTORS];
+    if (st->nscreened && !oneline) {
+        sl_buf_printf(b, "screen: %s, %zu cases; %zu of %zu factors kept (share %%, reasons in "
+                         "the spec's design.screening)\n",
+                      st->screen_design, st->screen_cases, k, st->nscreened);
+        for (size_t j = 0; j < st->nscreened; j++)
+            sl_buf_printf(b, "  %-32s %8.3f  %s\n", m->params[st->screened[j].param].name,
+                          st->screened[j].share_pct, st->screened[j].kept ? "kept" : "dropped");
+        sl_buf_puts(b, "\n");
+    }
     for (size_t r = 0; r < nm && (!oneline || r < 1); r++) {
         for (size_t i = 0; i < cs->ncases; i++)
             col[i] = outcome[i] == SL_STUDY_OK ? y[i * nm + r] : NAN;

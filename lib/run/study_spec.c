@@ -12,6 +12,7 @@
  *        | {"dist":"triangular","lower":a,"mode":c,"upper":b}         mode defaults to the base
  * Unknown keys are refused with the allowed names, like every spec key. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -217,6 +218,30 @@ static int read_limits(const sl_model *m, const cJSON *obj, const size_t *metric
     return 0;
 }
 
+/* The record of a staged spec's screen (staged.c writes it) into st, for the analysis; what
+ * it does not hold is left out (it is echoed with the spec in any case). */
+static void read_screening(const sl_model *m, const cJSON *rec, sl_study *st)
+{
+    if (!cJSON_IsObject(rec))
+        return;
+    const cJSON *d = get(rec, "design"), *n = get(rec, "cases"), *fs = get(rec, "factors");
+    if (cJSON_IsString(d))
+        snprintf(st->screen_design, sizeof st->screen_design, "%s", d->valuestring);
+    if (cJSON_IsNumber(n) && n->valuedouble >= 0)
+        st->screen_cases = (size_t)n->valuedouble;
+    for (const cJSON *f = cJSON_IsArray(fs) ? fs->child : NULL;
+         f && st->nscreened < SL_DOE_MAX_FACTORS; f = f->next) {
+        const cJSON *name = get(f, "name"), *share = get(f, "share_pct"), *kept = get(f, "kept");
+        int p = cJSON_IsString(name) ? sl_param_index(m, name->valuestring) : -1;
+        if (p < 0 || !cJSON_IsNumber(share))
+            continue;
+        sl_study_screened *s = &st->screened[st->nscreened++];
+        s->param = (size_t)p;
+        s->share_pct = share->valuedouble;
+        s->kept = cJSON_IsTrue(kept);
+    }
+}
+
 int sl__study_read_design(const sl_model *m, const double *base, const size_t *metrics,
                           size_t nmetrics, const cJSON *design, sl_design_kind kind,
                           size_t max_cases, sl_caseset *cs, sl_error *err)
@@ -224,7 +249,7 @@ int sl__study_read_design(const sl_model *m, const double *base, const size_t *m
     static const char *const k_mc[] = {"type", "factors", "samples", "sampling", "seed",
                                        "correlations", "limits", "conf", NULL};
     static const char *const k_sobol[] = {"type", "factors", "samples", "sampling", "seed",
-                                          "bootstrap", "conf", NULL};
+                                          "bootstrap", "conf", "screening", NULL};
     static const char *const k_morris[] = {"type", "factors", "trajectories", "levels", "seed",
                                            NULL};
     const char *const *allowed = kind == SL_DESIGN_MONTECARLO ? k_mc
@@ -233,9 +258,14 @@ int sl__study_read_design(const sl_model *m, const double *base, const size_t *m
     int rc = sl__json_check_keys(design, "design", allowed, err);
     if (rc != 0)
         return rc;
+    /* "screening": the record a staged spec leaves in its derived sobol design (staged.c);
+     * echoed with the spec, not read. */
+    if (get(design, "screening") && !cJSON_IsObject(get(design, "screening")))
+        return sl_error_set(err, SL_EPARSE, "screening", "design.screening must be an object");
     sl_study *st = calloc(1, sizeof *st);
     if (st == NULL)
         return sl_error_set(err, SL_ENOMEM, "design", "out of memory for a study");
+    read_screening(m, get(design, "screening"), st);
     size_t nf = 0, param[SL_DOE_MAX_FACTORS];
     double v = 0;
     st->sampling = kind == SL_DESIGN_SOBOL ? SL_SAMPLING_SOBOL : SL_SAMPLING_MC;

@@ -14,6 +14,7 @@
 
 #include "json_util.h"
 #include "request_json.h"
+#include "staged.h"
 #include "study_spec.h"
 #include "sweep_spec.h"
 #include "steerlab/params.h"
@@ -350,12 +351,12 @@ static int read_design(const sl_model *m, const double *base, const size_t *metr
     if (type == NULL || !cJSON_IsString(type))
         return sl_error_set(err, SL_EPARSE, "type",
                             "design.type must be one of grid, oat, factorial, plackett_burman, "
-                            "lhs, cases, montecarlo, morris, sobol");
+                            "lhs, cases, montecarlo, morris, sobol, staged");
     int kind = sl_design_kind_find(type->valuestring);
     if (kind < 0)
         return sl_error_set(err, SL_EPARSE, "type",
                             "unknown design type '%s'; one of grid, oat, factorial, "
-                            "plackett_burman, lhs, cases, montecarlo, morris, sobol",
+                            "plackett_burman, lhs, cases, montecarlo, morris, sobol, staged",
                             type->valuestring);
     if (sl_design_is_study((sl_design_kind)kind)) /* lib/run/study_spec.c */
         return sl__study_read_design(m, base, metrics, nmetrics, design, (sl_design_kind)kind,
@@ -495,6 +496,15 @@ static int read_spec(const cJSON *root, sl_model_lookup find, size_t max_cases,
         return rc;
     if ((rc = read_metrics(m, get(root, "metrics"), spec, err)))
         return rc;
+    if (sl__staged_is(root)) { /* lib/run/staged.c: screen now, then read the derived spec */
+        cJSON *derived = NULL;
+        if ((rc = sl__staged_derive(root, find, max_cases, &derived, err)))
+            return rc;
+        memset(spec, 0, sizeof *spec);
+        rc = read_spec(derived, find, max_cases, spec, err);
+        cJSON_Delete(derived);
+        return rc;
+    }
     if ((rc = read_design(m, spec->base, spec->metrics, spec->nmetrics, get(root, "design"),
                           max_cases, &spec->cases, err)))
         return rc;

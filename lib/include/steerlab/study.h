@@ -113,6 +113,13 @@ typedef struct sl_study_corr {
  *   bootstrap  sobol: bootstrap resamples (0: no intervals)
  *   conf       confidence level of every interval (yield, bootstrap)
  *   limits / ncorr  montecarlo's spec limits and correlated pairs */
+/* One factor of the screen that preceded a staged study (its derived spec's "screening"). */
+typedef struct sl_study_screened {
+    size_t param;     /* index into the model's parameter table */
+    double share_pct; /* its share in the screen */
+    int kept;         /* 1 when it is a factor of this study */
+} sl_study_screened;
+
 typedef struct sl_study {
     sl_sampling sampling;
     sl_dist dist[SL_DOE_MAX_FACTORS];
@@ -127,6 +134,10 @@ typedef struct sl_study {
     sl_study_limit limit[SL_MAX_METRICS];
     size_t ncorr;
     sl_study_corr corr[SL_DOE_MAX_FACTORS];
+    char screen_design[24];  /* staged: the screen's design kind ("" otherwise) */
+    size_t screen_cases;     /* staged: its cases */
+    size_t nscreened;        /* staged: every screened factor, by rank */
+    sl_study_screened screened[SL_DOE_MAX_FACTORS];
 } sl_study;
 
 /* Non-zero for the study kinds (montecarlo, morris, sobol). */
