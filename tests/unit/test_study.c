@@ -202,12 +202,84 @@ static void reproducible_from_the_seed(void **state)
     }
 }
 
+/* Staged: a 12-run Plackett–Burman screen of x1 … x5 on the linear metric x1 + 2 x2 - 3 x3 +
+ * 0.5 x4 (x5 unused) over [0, 1] each; on an orthogonal 2-level design the contributions are
+ * exactly c_j² / Σ c² (9, 4, 1, 0.25 and 0 of 14.25), so keep = 2 keeps x3 and x2, drops x1
+ * and x4 by share and x5 for having none; the Sobol' stage then gives S_x3 = 9/13 and
+ * S_x2 = 4/13 (additive). The derived spec shards and merges like any study. */
+static void staged_screen_then_sobol(void **state)
+{
+    (void)state;
+    const char *text =
+        "{\"model\":\"fns\",\"metrics\":[\"linear\"],\"design\":{\"type\":\"staged\","
+        "\"keep\":2,\"screen\":{\"type\":\"plackett_burman\",\"runs\":12,\"factors\":{"
+        "\"x1\":[0,1],\"x2\":[0,1],\"x3\":[0,1],\"x4\":[0,1],\"x5\":[0,1]}},"
+        "\"study\":{\"samples\":2048,\"seed\":6,\"bootstrap\":100}}}";
+    sl_sweep *whole = run_spec(text, NULL, 2);
+    const sl_sweep_spec *sp = sl_sweep_spec_of(whole);
+    assert_int_equal(sp->cases.kind, SL_DESIGN_SOBOL);
+    assert_int_equal(sp->cases.nfactors, 2);
+    assert_string_equal(fn_model.params[sp->cases.param[0]].name, "x3");
+    assert_string_equal(fn_model.params[sp->cases.param[1]].name, "x2");
+    const sl_study *st = sp->cases.study;
+    assert_int_equal(st->nscreened, 5);
+    const char *order[] = {"x3", "x2", "x1", "x4", "x5"};
+    const double share[] = {900 / 14.25, 400 / 14.25, 100 / 14.25, 25 / 14.25, 0};
+    for (int j = 0; j < 5; j++) {
+        assert_string_equal(fn_model.params[st->screened[j].param].name, order[j]);
+        assert_true(fabs(st->screened[j].share_pct - share[j]) < 1e-9);
+        assert_int_equal(st->screened[j].kept, j < 2);
+    }
+    assert_non_null(strstr(sp->text, "\"reason\":\"share 7.02 % below the 2 kept"));
+    assert_non_null(strstr(sp->text, "\"reason\":\"no measurable share"));
+    char *whole_doc = doc_of(whole);
+    cJSON *root = cJSON_Parse(whole_doc);
+    const cJSON *lin = cJSON_GetObjectItemCaseSensitive(
+        cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(root, "analyses"),
+                                         "metrics"),
+        "linear");
+    const cJSON *fs = cJSON_GetObjectItemCaseSensitive(lin, "factors");
+    const char *kept[] = {"x3", "x2"};
+    const double s1[] = {9.0 / 13, 4.0 / 13};
+    for (int j = 0; j < 2; j++) {
+        const cJSON *f = cJSON_GetObjectItemCaseSensitive(fs, kept[j]);
+        double lo = cJSON_GetObjectItemCaseSensitive(f, "S1_lower")->valuedouble;
+        double hi = cJSON_GetObjectItemCaseSensitive(f, "S1_upper")->valuedouble;
+        printf("staged: %s S1 [%.4f, %.4f], exact %.4f\n", kept[j], lo, hi, s1[j]);
+        assert_true(lo <= s1[j] && s1[j] <= hi);
+    }
+    assert_non_null(strstr(whole_doc, "\"screening\":{\"design\":\"plackett_burman\""));
+    cJSON_Delete(root);
+    char *docs[3];
+    size_t lens[3];
+    for (size_t k = 1; k <= 3; k++) {
+        sl_shard sh = {k, 3};
+        sl_sweep *part = run_spec(text, &sh, 1);
+        docs[k - 1] = doc_of(part);
+        lens[k - 1] = strlen(docs[k - 1]);
+        sl_sweep_destroy(part);
+    }
+    sl_sweep *merged = NULL;
+    sl_error err = {0};
+    if (sl_sweep_merge(&merged, (const char *const *)docs, lens, 3, fn_find, &err) != 0)
+        fail_msg("merge failed: %s", err.message);
+    char *merged_doc = doc_of(merged);
+    assert_string_equal(tail_of(merged_doc), tail_of(whole_doc));
+    free(merged_doc);
+    sl_sweep_destroy(merged);
+    for (int k = 0; k < 3; k++)
+        free(docs[k]);
+    free(whole_doc);
+    sl_sweep_destroy(whole);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(shards_merge_to_the_whole),
         cmocka_unit_test(partial_estimates_while_running),
         cmocka_unit_test(reproducible_from_the_seed),
+        cmocka_unit_test(staged_screen_then_sobol),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
