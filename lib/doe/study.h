@@ -21,4 +21,20 @@ int sl__study_caseset(sl_caseset *cs, sl_design_kind kind, const sl_model *m,
                       const double *values, size_t ncases, const sl_study *st, double *unit,
                       size_t max_cases, sl_error *err);
 
+/* The failure modes of a montecarlo study (study_json.c): mode 0 is in spec, 1 + 2l (2 + 2l)
+ * below (above) limit l, nmodes-1 a failed run. count[c] cases each; shift[c*k + j] how far
+ * factor j's mean over those cases lies from its mean over every case that ran, in sd of
+ * factor j; contributor[c] the factor of the largest |shift|; mode[i] each case's mode. */
+typedef struct sl__study_modes {
+    size_t nmodes, ran;
+    size_t *count;
+    double *shift;
+    size_t *mode;
+    size_t contributor[2 + 2 * SL_MAX_METRICS];
+} sl__study_modes;
+
+int sl__study_failure_modes(const sl_caseset *cs, const size_t *metric, size_t nm, const double *y,
+                    const unsigned char *outcome, sl__study_modes *md);
+void sl__study_modes_free(sl__study_modes *md);
+
 #endif

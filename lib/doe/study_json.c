@@ -114,50 +114,85 @@ void sl_study_yield(const sl_caseset *cs, const size_t *metric, size_t nm, const
         }
 }
 
+void sl__study_modes_free(sl__study_modes *md)
+{
+    free(md->count);
+    free(md->shift);
+    free(md->mode);
+    memset(md, 0, sizeof *md);
+}
+
+/* A failure mode's contributor: the factor whose mean over the failing cases lies furthest
+ * from its mean over every case, in standard deviations of that factor — the tolerance that
+ * pushes the cases out of spec. */
+int sl__study_failure_modes(const sl_caseset *cs, const size_t *metric, size_t nm, const double *y,
+                    const unsigned char *outcome, sl__study_modes *md)
+{
+    const sl_study *st = cs->study;
+    size_t n = cs->ncases, k = cs->nfactors;
+    memset(md, 0, sizeof *md);
+    md->nmodes = 2 + 2 * st->nlimits;
+    md->count = calloc(md->nmodes, sizeof *md->count);
+    md->shift = calloc(md->nmodes * k, sizeof *md->shift);
+    md->mode = calloc(n ? n : 1, sizeof *md->mode);
+    if (md->count == NULL || md->shift == NULL || md->mode == NULL) {
+        sl__study_modes_free(md);
+        return SL_ENOMEM;
+    }
+    double mean[SL_DOE_MAX_FACTORS] = {0}, sd[SL_DOE_MAX_FACTORS] = {0};
+    for (size_t i = 0; i < n; i++) {
+        if (outcome[i] == SL_STUDY_NONE)
+            continue;
+        size_t c = md->mode[i] = mode_of(st, metric, nm, y, outcome, i);
+        md->ran++;
+        md->count[c]++;
+        for (size_t j = 0; j < k; j++) {
+            md->shift[c * k + j] += cs->values[i * k + j]; /* sums for now */
+            mean[j] += cs->values[i * k + j];
+        }
+    }
+    for (size_t j = 0; j < k && md->ran; j++)
+        mean[j] /= (double)md->ran;
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; outcome[i] != SL_STUDY_NONE && j < k; j++)
+            sd[j] += (cs->values[i * k + j] - mean[j]) * (cs->values[i * k + j] - mean[j]);
+    for (size_t j = 0; j < k; j++)
+        sd[j] = md->ran > 1 ? sqrt(sd[j] / (double)(md->ran - 1)) : NAN;
+    for (size_t c = 0; c < md->nmodes; c++) {
+        double top = -1;
+        md->contributor[c] = 0;
+        for (size_t j = 0; j < k; j++) {
+            double *v = &md->shift[c * k + j];
+            *v = md->count[c] && sd[j] > 0 ? (*v / (double)md->count[c] - mean[j]) / sd[j] : NAN;
+            if (fabs(*v) > top)
+                top = fabs(*v), md->contributor[c] = j;
+        }
+    }
+    return 0;
+}
+
 static int put_montecarlo(sl_buf *b, const sl_caseset *cs, const sl_model *m,
                           const size_t *metric, size_t nm, const double *y,
                           const unsigned char *outcome)
 {
     const sl_study *st = cs->study;
-    size_t n = cs->ncases, k = cs->nfactors, nmodes = 2 + 2 * st->nlimits;
+    size_t n = cs->ncases, k = cs->nfactors;
     double *col = malloc((n ? n : 1) * sizeof *col);
-    double *fsum = calloc(nmodes * k, sizeof *fsum);
-    size_t *mcount = calloc(nmodes, sizeof *mcount), *mode = malloc((n ? n : 1) * sizeof *mode);
-    if (col == NULL || fsum == NULL || mcount == NULL || mode == NULL) {
-        free(col), free(fsum), free(mcount), free(mode);
+    sl__study_modes md;
+    if (col == NULL || sl__study_failure_modes(cs, metric, nm, y, outcome, &md) != 0) {
+        free(col);
         return SL_ENOMEM;
     }
-    /* Per mode (0 = in spec) the count and each factor's sum; all cases: mean and sd. */
-    size_t ran = 0;
-    double mean[SL_DOE_MAX_FACTORS] = {0}, sd[SL_DOE_MAX_FACTORS] = {0};
-    for (size_t i = 0; i < n; i++) {
-        if (outcome[i] == SL_STUDY_NONE)
-            continue;
-        mode[i] = mode_of(st, metric, nm, y, outcome, i);
-        ran++;
-        mcount[mode[i]]++;
-        for (size_t j = 0; j < k; j++) {
-            fsum[mode[i] * k + j] += cs->values[i * k + j];
-            mean[j] += cs->values[i * k + j];
-        }
-    }
-    for (size_t j = 0; j < k && ran; j++)
-        mean[j] /= (double)ran;
-    for (size_t i = 0; i < n; i++)
-        for (size_t j = 0; outcome[i] != SL_STUDY_NONE && j < k; j++)
-            sd[j] += (cs->values[i * k + j] - mean[j]) * (cs->values[i * k + j] - mean[j]);
-    for (size_t j = 0; j < k; j++)
-        sd[j] = ran > 1 ? sqrt(sd[j] / (double)(ran - 1)) : NAN;
-
+    size_t ran = md.ran;
     sl_buf_printf(b, "\"sampling\":\"%s\",\"samples\":%zu,\"ran\":%zu,\"yield\":",
                   sl_sampling_name(st->sampling), st->samples, ran);
     if (st->nlimits == 0) {
         sl_buf_puts(b, "null");
     } else {
         double lo, hi;
-        sl_wilson_interval(mcount[0], ran, st->conf, &lo, &hi);
-        sl_buf_printf(b, "{\"pass\":%zu,\"n\":%zu,", mcount[0], ran);
-        key_number(b, "value", ran ? (double)mcount[0] / (double)ran : NAN);
+        sl_wilson_interval(md.count[0], ran, st->conf, &lo, &hi);
+        sl_buf_printf(b, "{\"pass\":%zu,\"n\":%zu,", md.count[0], ran);
+        key_number(b, "value", ran ? (double)md.count[0] / (double)ran : NAN);
         sl_buf_puts(b, ",");
         key_number(b, "lower", lo);
         sl_buf_puts(b, ",");
@@ -187,51 +222,39 @@ static int put_montecarlo(sl_buf *b, const sl_caseset *cs, const sl_model *m,
         sl_buf_puts(b, ":");
         put_summary(b, col, c);
     }
-    /* A failure mode's contributor: the factor whose mean over the failing cases lies furthest
-     * from its mean over every case, in standard deviations of that factor — the tolerance
-     * that pushes the cases out of spec. */
     sl_buf_puts(b, "\n},\n\"failure_modes\":[");
     size_t listed = 0;
-    for (size_t md = 1; md < nmodes; md++) {
-        if (mcount[md] == 0)
+    for (size_t c = 1; c < md.nmodes; c++) {
+        if (md.count[c] == 0)
             continue;
-        int failed = md == nmodes - 1;
-        size_t l = (md - 1) / 2;
         sl_buf_puts(b, listed++ ? ",\n" : "\n");
         sl_buf_puts(b, "{\"metric\":");
-        if (failed)
+        if (c == md.nmodes - 1)
             sl_buf_puts(b, "null,\"side\":\"run_failed\"");
         else {
-            sl_buf_json_string(b, m->metrics[st->limit[l].metric].name);
-            sl_buf_printf(b, ",\"side\":\"%s\"", md % 2 ? "below" : "above");
+            sl_buf_json_string(b, m->metrics[st->limit[(c - 1) / 2].metric].name);
+            sl_buf_printf(b, ",\"side\":\"%s\"", c % 2 ? "below" : "above");
         }
-        sl_buf_printf(b, ",\"count\":%zu,", mcount[md]);
-        key_number(b, "share", (double)mcount[md] / (double)ran);
-        size_t best = 0;
-        double shift[SL_DOE_MAX_FACTORS], top = -1;
-        for (size_t j = 0; j < k; j++) {
-            double fm = fsum[md * k + j] / (double)mcount[md];
-            shift[j] = sd[j] > 0 ? (fm - mean[j]) / sd[j] : NAN;
-            if (fabs(shift[j]) > top)
-                top = fabs(shift[j]), best = j;
-        }
+        sl_buf_printf(b, ",\"count\":%zu,", md.count[c]);
+        key_number(b, "share", (double)md.count[c] / (double)ran);
         sl_buf_puts(b, ",\"contributor\":");
-        sl_buf_json_string(b, top >= 0 ? m->params[cs->param[best]].name : "");
+        sl_buf_json_string(b, m->params[cs->param[md.contributor[c]]].name);
         sl_buf_puts(b, ",\"shift_sd\":{");
         for (size_t j = 0; j < k; j++) {
             sl_buf_puts(b, j ? "," : "");
-            key_number(b, m->params[cs->param[j]].name, shift[j]);
+            key_number(b, m->params[cs->param[j]].name, md.shift[c * k + j]);
         }
         sl_buf_puts(b, "}}");
     }
     sl_buf_puts(b, listed ? "\n],\n\"outside\":{" : "],\n\"outside\":{");
-    size_t out = ran - mcount[0], shown = 0;
+    size_t out = ran - md.count[0], shown = 0;
     sl_buf_printf(b, "\"count\":%zu,\"cases\":[", out);
     for (size_t i = 0; i < n && shown < OUTSIDE_LISTED; i++)
-        if (outcome[i] != SL_STUDY_NONE && mode[i] != 0)
+        if (outcome[i] != SL_STUDY_NONE && md.mode[i] != 0)
             sl_buf_printf(b, "%s%zu", shown++ ? "," : "", i);
     sl_buf_puts(b, "]}");
-    free(col), free(fsum), free(mcount), free(mode);
+    free(col);
+    sl__study_modes_free(&md);
     return 0;
 }
 

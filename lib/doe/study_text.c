@@ -38,6 +38,23 @@ static void text_montecarlo(sl_buf *b, const sl_caseset *cs, const sl_model *m,
     } else {
         sl_buf_printf(b, "%zu cases", ran);
     }
+    sl__study_modes md;
+    if (!oneline && st->nlimits && sl__study_failure_modes(cs, metric, nm, y, outcome, &md) == 0) {
+        for (size_t c = 1; c < md.nmodes; c++) {
+            if (md.count[c] == 0)
+                continue;
+            size_t j = md.contributor[c];
+            if (c == md.nmodes - 1)
+                sl_buf_printf(b, "\n  runs failed: %zu cases", md.count[c]);
+            else
+                sl_buf_printf(b, "\n  %s %s its limit: %zu cases",
+                              m->metrics[st->limit[(c - 1) / 2].metric].name,
+                              c % 2 ? "below" : "above", md.count[c]);
+            sl_buf_printf(b, "; most from %s (%+.2f sd)", m->params[cs->param[j]].name,
+                          md.shift[c * cs->nfactors + j]);
+        }
+        sl__study_modes_free(&md);
+    }
     for (size_t r = 0; r < nm && (!oneline || r < 1); r++) {
         size_t c = 0;
         for (size_t i = 0; i < cs->ncases; i++)

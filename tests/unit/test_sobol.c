@@ -47,7 +47,8 @@ static void points_are_scrambled_nets(void **state)
     for (int a = 0; a <= 10; a++) { /* 2^a × 2^(10-a) boxes of the first two coordinates */
         unsigned char seen[N] = {0};
         for (size_t i = 0; i < N; i++) {
-            size_t bx = (size_t)(u[i * K] * (1 << a)), by = (size_t)(u[i * K + 1] * (1 << (10 - a)));
+            size_t bx = (size_t)(u[i * K] * (1 << a));
+            size_t by = (size_t)(u[i * K + 1] * (1 << (10 - a)));
             size_t cell = bx * (1u << (10 - a)) + by;
             assert_int_equal(seen[cell], 0);
             seen[cell] = 1;

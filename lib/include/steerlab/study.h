@@ -166,7 +166,8 @@ void sl_wilson_interval(size_t pass, size_t n, double conf, double *lower, doubl
  *   s1[j] = mean((f(B) - f0) (f(AB_j) - f(A))) / V     (Saltelli et al. 2010, eq. (b);
  *                                                       f0 the mean, see lib/doe/sobol.c)
  *   st[j] = mean((f(A) - f(AB_j))²) / (2 V)             (Jansen 1999)
- * V = the variance of every f(A) and f(B) of the blocks used. With nboot > 0, the _lo / _hi fields are
+ * V = the variance of every f(A) and f(B) of the blocks used. With nboot > 0, the _lo and
+ * _hi fields are
  * the percentile bootstrap interval at conf over nboot resamples of the blocks (seeded). */
 typedef struct sl_sobol_result {
     size_t n;          /* blocks used */
