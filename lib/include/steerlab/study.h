@@ -167,8 +167,8 @@ void sl_wilson_interval(size_t pass, size_t n, double conf, double *lower, doubl
  *                                                       f0 the mean, see lib/doe/sobol.c)
  *   st[j] = mean((f(A) - f(AB_j))²) / (2 V)             (Jansen 1999)
  * V = the variance of every f(A) and f(B) of the blocks used. With nboot > 0, the _lo and
- * _hi fields are
- * the percentile bootstrap interval at conf over nboot resamples of the blocks (seeded). */
+ * _hi fields are the percentile bootstrap interval at conf over nboot resamples of the blocks
+ * (seeded). */
 typedef struct sl_sobol_result {
     size_t n;          /* blocks used */
     double mean, variance;
