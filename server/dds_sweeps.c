@@ -21,9 +21,10 @@
 
 static char *or_empty(const char *s) { return (char *)(s ? s : ""); }
 
-/* Writes one SweepProgress of key (lock held): from the sweep, or "rejected" with err. */
+/* Writes one SweepProgress of key (lock held): from the sweep, or "rejected" with err. note
+ * (may be NULL): a study's current estimate, sent as the message. */
 static void write_progress_locked(srv_dds *d, const char *key, const char *sid, sl_sweep *sw,
-                                  const sl_error *err)
+                                  const sl_error *err, const char *note)
 {
     steerlab_SweepProgress p;
     memset(&p, 0, sizeof p);
@@ -52,7 +53,7 @@ static void write_progress_locked(srv_dds *d, const char *key, const char *sid, 
     p.error_code = err ? err->code : 0;
     p.error_name = (char *)(err ? sl_strerror(err->code) : "");
     p.error_param = or_empty(err ? err->param : "");
-    p.message = or_empty(err ? err->message : "");
+    p.message = or_empty(err ? err->message : note);
     dds_write(d->wr_sprog, &p);
 }
 
@@ -137,6 +138,12 @@ void srv__dds_sweep_listener(void *ctx, srv_sweep *s, size_t k, int last)
     sl_sweep *sw = srv_sweep_exec(s);
     if (!last)
         write_case(d, key, sw, k);
+    /* A study's progress carries its current estimate (issue 19) as the message: computed
+     * before the lock, about 100 times per study at most. */
+    sl_buf note = {0};
+    size_t total = sl_sweep_case_count(sw), every = total / 100 ? total / 100 : 1;
+    if ((last || (k + 1) % every == 0) && sl_sweep_study_text(&note, sw, 1) != 0)
+        sl_buf_reset(&note);
     pthread_mutex_lock(&d->lock);
     dsweep *x = find_running_locked(d, key);
     if (x == NULL && (x = calloc(1, sizeof *x)) != NULL) { /* started elsewhere */
@@ -147,7 +154,8 @@ void srv__dds_sweep_listener(void *ctx, srv_sweep *s, size_t k, int last)
     }
     if (x && x->sid[0] == '\0')
         snprintf(x->sid, sizeof x->sid, "%s", srv_sweep_id(s));
-    write_progress_locked(d, key, srv_sweep_id(s), sw, NULL);
+    write_progress_locked(d, key, srv_sweep_id(s), sw, NULL, note.failed ? NULL : note.data);
+    sl_buf_free(&note);
     if (x && last) {
         unlink_running_locked(d, x);
         record_cases(x, sw);
@@ -161,7 +169,7 @@ void srv__dds_sweep_listener(void *ctx, srv_sweep *s, size_t k, int last)
 static void reject_locked(srv_dds *d, const char *key, const sl_error *err)
 {
     srv__dds_reuse_sweep_locked(d, key);
-    write_progress_locked(d, key, "", NULL, err);
+    write_progress_locked(d, key, "", NULL, err, NULL);
     dsweep *x = calloc(1, sizeof *x); /* kept, so its instance is unregistered in turn */
     if (x) {
         snprintf(x->key, sizeof x->key, "%s", key);
@@ -225,7 +233,7 @@ static void on_sweep_request(srv_dds *d, const steerlab_SweepRequest *s)
         snprintf(x->sid, sizeof x->sid, "%s", srv_sweep_id(sw));
         cancel = x->cancel_pending;
     }
-    write_progress_locked(d, key, srv_sweep_id(sw), srv_sweep_exec(sw), NULL);
+    write_progress_locked(d, key, srv_sweep_id(sw), srv_sweep_exec(sw), NULL, NULL);
     pthread_mutex_unlock(&d->lock);
     if (cancel)
         srv_sweep_cancel(sw);

@@ -452,8 +452,9 @@ static const char *const generic_schemas[] = {
     "\"cases\":{\"type\":\"array\",\"items\":" REF("SweepCase") "},"
     "\"analyses\":{\"type\":[\"object\",\"null\"],\"description\":\"per metric: n, mean, "
     "ss_total, residual_pct and per factor effect, mean_low, mean_high, ss, contribution_pct, "
-    "sensitivity, nlevels; null until the sweep is done\",\"additionalProperties\":"
-    "{\"type\":[\"object\",\"null\"]}}}},",
+    "sensitivity, nlevels; null until the sweep is done. A study (design montecarlo, morris, "
+    "sobol, staged) has one object instead: kind, partial (true while it runs: estimates from "
+    "the cases finished so far) and the study's figures (lib/doe/README.md)\"}}},",
     "\"Health\":{\"type\":\"object\",\"required\":[\"status\"],\"properties\":{"
     "\"status\":{\"type\":\"string\"},\"models\":{\"type\":\"integer\"},"
     "\"workers\":{\"type\":\"integer\"},\"busy\":{\"type\":\"integer\"},"
