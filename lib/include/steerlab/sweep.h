@@ -15,7 +15,8 @@
  * Spec document (lib/doe/README.md has every design with examples):
  *   {"model":"stability",
  *    "base":{"speed_kph":80, …},                       optional: parameters off their defaults
- *    "design":{"type":"grid"|"oat"|"factorial"|"plackett_burman"|"lhs"|"cases", …},
+ *    "design":{"type":"grid"|"oat"|"factorial"|"plackett_burman"|"lhs"|"cases"
+ *              |"montecarlo"|"morris"|"sobol"|"staged", …},  (studies: steerlab/study.h)
  *    "metrics":["name", …],                             optional: default every metric
  *    "output":{"duration_s","sample_rate_hz","rtol","atol","max_steps","max_wall_s"}}  optional
  *
@@ -184,7 +185,8 @@ int sl_sweep_analyse(sl_sweep *sw, size_t r, sl_doe_analysis *out, sl_error *err
  *                "factors":{"<param>":{"effect","mean_low","mean_high","ss",
  *                                      "contribution_pct","sensitivity"}}},…} | null}
  * One case per line and one analysis per line. "analyses" is null while running and for
- * shards. flags: SL_SWEEP_JSON_CASES includes "cases", SL_SWEEP_JSON_ANALYSES "analyses"
+ * shards; a study's (steerlab/study.h) is one object, sl_sweep_study_json's, partial while it
+ * runs. flags: SL_SWEEP_JSON_CASES includes "cases", SL_SWEEP_JSON_ANALYSES "analyses"
  * (left out entirely when the flag is clear). Choice levels print as their option names. */
 #define SL_SWEEP_JSON_CASES 1
 #define SL_SWEEP_JSON_ANALYSES 2
