@@ -239,9 +239,10 @@ int sl__staged_derive(const cJSON *root, sl_model_lookup find, size_t max_cases,
     rc = sl_sweep_spec_parse(text, strlen(text), find, max_cases, &spec, err);
     cJSON_free(text);
     if (rc != 0) {
-        char msg[SL_ERROR_MESSAGE_LEN];
+        char msg[SL_ERROR_MESSAGE_LEN], param[SL_ERROR_PARAM_LEN];
         snprintf(msg, sizeof msg, "%s", err ? err->message : "");
-        return sl_error_set(err, rc, err ? err->param : "screen", "screen: %.360s", msg);
+        snprintf(param, sizeof param, "%s", err ? err->param : "screen");
+        return sl_error_set(err, rc, param, "screen: %.360s", msg);
     }
     double *y = malloc((spec->cases.ncases ? spec->cases.ncases : 1) *
                        (spec->nmetrics ? spec->nmetrics : 1) * sizeof *y);
