@@ -15,6 +15,8 @@
 #include "calib_int.h"
 #include "json_util.h"
 #include "request_json.h"
+#include "staged.h"
+#include "study_spec.h"
 #include "sweep_spec.h"
 #include "steerlab/params.h"
 #include "steerlab/registry.h"
@@ -338,8 +340,9 @@ static int read_cases(const sl_model *m, const double *base, const cJSON *design
     return rc;
 }
 
-static int read_design(const sl_model *m, const double *base, const cJSON *design,
-                       size_t max_cases, sl_caseset *cs, sl_error *err)
+static int read_design(const sl_model *m, const double *base, const size_t *metrics,
+                       size_t nmetrics, const cJSON *design, size_t max_cases, sl_caseset *cs,
+                       sl_error *err)
 {
     if (design == NULL)
         return sl_error_set(err, SL_EPARSE, "design", "missing \"design\"");
@@ -349,13 +352,16 @@ static int read_design(const sl_model *m, const double *base, const cJSON *desig
     if (type == NULL || !cJSON_IsString(type))
         return sl_error_set(err, SL_EPARSE, "type",
                             "design.type must be one of grid, oat, factorial, plackett_burman, "
-                            "lhs, cases");
+                            "lhs, cases, montecarlo, morris, sobol, staged");
     int kind = sl_design_kind_find(type->valuestring);
     if (kind < 0)
         return sl_error_set(err, SL_EPARSE, "type",
                             "unknown design type '%s'; one of grid, oat, factorial, "
-                            "plackett_burman, lhs, cases",
+                            "plackett_burman, lhs, cases, montecarlo, morris, sobol, staged",
                             type->valuestring);
+    if (sl_design_is_study((sl_design_kind)kind)) /* lib/run/study_spec.c */
+        return sl__study_read_design(m, base, metrics, nmetrics, design, (sl_design_kind)kind,
+                                     max_cases, cs, err);
     static const char *const k_plain[] = {"type", "factors", NULL};
     static const char *const k_pb[] = {"type", "factors", "runs", NULL};
     static const char *const k_lhs[] = {"type", "factors", "samples", "seed", NULL};
@@ -492,6 +498,15 @@ static int read_spec(const cJSON *root, sl_model_lookup find, size_t max_cases,
         return rc;
     if ((rc = read_metrics(m, get(root, "metrics"), spec, err)))
         return rc;
+    if (sl__staged_is(root)) { /* lib/run/staged.c: screen now, then read the derived spec */
+        cJSON *derived = NULL;
+        if ((rc = sl__staged_derive(root, find, max_cases, &derived, err)))
+            return rc;
+        memset(spec, 0, sizeof *spec);
+        rc = read_spec(derived, find, max_cases, spec, err);
+        cJSON_Delete(derived);
+        return rc;
+    }
     const cJSON *calibrate = get(root, "calibrate");
     if (calibrate && get(root, "design"))
         return sl_error_set(err, SL_EPARSE, "calibrate",
@@ -500,7 +515,8 @@ static int read_spec(const cJSON *root, sl_model_lookup find, size_t max_cases,
     if (calibrate)
         rc = sl__calib_spec_read(calibrate, spec, err);
     else
-        rc = read_design(m, spec->base, get(root, "design"), max_cases, &spec->cases, err);
+        rc = read_design(m, spec->base, spec->metrics, spec->nmetrics, get(root, "design"),
+                         max_cases, &spec->cases, err);
     if (rc != 0)
         return rc;
     char *text = cJSON_PrintUnformatted(root);
