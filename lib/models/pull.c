@@ -66,7 +66,7 @@ enum {
     P_SPEED, P_BANK, P_DIST, P_PASS,
     P_CURB, P_WB, P_CGF, P_CGH, P_TRACK,
     P_TYRE_R, P_PLY_CW, P_PLY_CCW, P_CONICITY, P_TP, P_CALPHA, P_CC,
-    P_CASTER, P_KINGPIN, P_CAMBER, P_KPO, P_DELTA,
+    P_CASTER, P_KINGPIN, P_CAMBER, P_KPO, P_DELTA, P_TRAIL,
     P_RACKF, P_ARS, P_COULC, P_RPN, P_EFF, P_UJ_CA, P_UJ_BU, P_UJ_PH,
     P_TRO_X, P_TRO_Y, P_TRO_Z, P_TRI_X, P_TRI_Y, P_TRI_Z,
     P_LBJ_X, P_LBJ_Y, P_LBJ_Z, P_TOP_X, P_TOP_Y, P_TOP_Z,
@@ -74,8 +74,9 @@ enum {
 };
 
 /* Calibrated values (see pull.md "Calibration"); printed by tests/unit/test_pull.c. */
-#define PLY_CW_FIT 306.428
-#define CALPHA_FIT 3939.03
+#define PLY_CW_FIT 297.754
+#define CALPHA_FIT 3759.73
+#define DELTA_KIN 0.0299
 
 static const sl_param params[] = {
     [P_SPEED] = {"speed_kph", "km/h", SL_REAL, 80, 5, 250, NULL, "input",
@@ -118,9 +119,14 @@ static const sl_param params[] = {
                   "camber γ (Table 1: −0.5°; §6 says −2.0° as reference, Table 1 is used)"},
     [P_KPO] = {"kingpin_offset_mm", "mm", SL_REAL, 25, -50, 150, NULL, "alignment",
                "kingpin offset at the ground d (d_kp and d of eq. 5; not in the paper)"},
-    [P_DELTA] = {"tyre_turn_angle_deg", "deg", SL_REAL, 0.25, -5, 5, NULL, "alignment",
-                 "hands-off tyre turning angle δ of eq. 5 in the drift, towards the pull "
-                 "(not in the paper)"},
+    [P_DELTA] = {"tyre_turn_angle_deg", "deg", SL_REAL, DELTA_KIN, -5, 5, NULL, "alignment",
+                 "hands-off tyre turning angle δ of eq. 5 in the drift, towards the pull (not "
+                 "in the paper; default the drift's kinematic angle (b+c)/r at 0.7°; preset "
+                 "paper_fit: 0.25°, fitted to §6's kingpin sensitivity)"},
+    [P_TRAIL] = {"caster_trail_mm", "mm", SL_REAL, 0, 0, 100, NULL, "alignment",
+                 "caster trail ξ of the trail terms of the vertical-load moment that eq. 5 "
+                 "leaves out, (F_zl − F_zr) ξ sin λ cos δ + (F_zl + F_zr) ξ sin ν sin δ (001 "
+                 "eq. 1 projected); 0 = eq. 5 as printed; the default hard points have 25.2 mm"},
     [P_RACKF] = {"rack_friction_n", "N", SL_REAL, 160, 0, 2000, NULL, "steering",
                  "rack (yoke plunger) Coulomb friction F_F (§6 reference 160 N)"},
     [P_ARS] = {"ars_stiffness_n_per_mm", "N/mm", SL_REAL, 30, 0, 200, NULL, "steering",
@@ -213,6 +219,88 @@ static const sl_quantity metrics[] = {
     [M_KP_RH] = {"kingpin_moment_rh_nm", "N·m", "fixed control: RH kingpin moment (001 eq. 6)"},
 };
 
+/* Named parameter sets. Both keep the two-parameter fit of the distances (plysteer_cw_n and
+ * cornering_stiffness_n_per_deg to 0.58 m at 0.7° and 0.96 m at 1.6°, §5.1); they differ in
+ * the tyre turning angle δ of eq. 5, which only the kingpin term sees. */
+static const sl_preset_value physical_values[] = {
+    {"tyre_turn_angle_deg", DELTA_KIN},
+    {"plysteer_cw_n", PLY_CW_FIT},
+    {"cornering_stiffness_n_per_deg", CALPHA_FIT},
+};
+static const sl_preset_value paper_fit_values[] = {
+    {"tyre_turn_angle_deg", 0.25},
+    {"plysteer_cw_n", 301.172},
+    {"cornering_stiffness_n_per_deg", 3759.75},
+};
+static const sl_preset presets[] = {
+    {"physical",
+     "the defaults: δ = the drift's kinematic angle (b+c)/r = 0.0299° of the paper's 0.58 m "
+     "path at 0.7°; plysteer_cw_n and cornering_stiffness_n_per_deg fitted to 0.58 m / 0.96 m "
+     "(§5.1); the kingpin sensitivity is then a prediction (-0.0012 against the paper's -0.01)",
+     physical_values, SL_COUNT(physical_values)},
+    {"paper_fit",
+     "δ = 0.25° (fitted so that the kingpin sensitivity is the paper's -0.01, §6) and "
+     "plysteer_cw_n, cornering_stiffness_n_per_deg refitted to 0.58 m / 0.96 m (§5.1): "
+     "reproduces the paper's numbers, none of them a prediction",
+     paper_fit_values, SL_COUNT(paper_fit_values)},
+};
+
+/* Validation register: every comparison with seed 000 that pull.md and the README make. The
+ * `model` column is recomputed by tests/unit/test_pull.c (the case named in `test`), which
+ * reads each row and compares its number with the run. */
+static const sl_validation validation[] = {
+    {"pull distance, 0.7° bank, 100 m", "§5.1, Fig. 10", "0.58 m", "0.5800 m", NULL, SL_FITTED,
+     "plysteer_cw_n and cornering_stiffness_n_per_deg fitted to this point and the next (two "
+     "parameters, two points): a regression check, not a validation",
+     "test_pull.c: fitted_distances_regression"},
+    {"pull distance, 1.6° bank, 100 m", "§5.1, Fig. 10", "0.96 m", "0.9600 m", NULL, SL_FITTED,
+     "fitted with the previous row (same two parameters)",
+     "test_pull.c: fitted_distances_regression"},
+    {"pull distance, 0.7° bank, 100 m", "§5.1, Fig. 10", "0.58 m", "0.5800 m", "paper_fit",
+     SL_FITTED, "plysteer_cw_n and cornering_stiffness_n_per_deg refitted at δ = 0.25°",
+     "test_pull.c: fitted_distances_regression"},
+    {"pull distance, 1.6° bank, 100 m", "§5.1, Fig. 10", "0.96 m", "0.9600 m", "paper_fit",
+     SL_FITTED, "refitted with the previous row", "test_pull.c: fitted_distances_regression"},
+    {"pull distance, flat road (0° bank), 100 m", "§6, Fig. 13a", "proportional to the bank: 0 m",
+     "0.2844 m", NULL, SL_PREDICTED,
+     "disagrees: the two-point fit needs a plysteer beyond the steering friction, which pulls "
+     "on a flat road too (r ≈ 10.5 km)",
+     "test_pull.c: predictions_register"},
+    {"sensitivity to the bank angle (0.5…2.5°)", "§6, Fig. 13a", "proportional (no value)",
+     "+0.510", NULL, SL_PREDICTED,
+     "grows with the bank, as the paper says; not proportional (the constant plysteer term)",
+     "test_pull.c: predictions_register"},
+    {"sensitivity to the caster angle (2…7°)", "§6, Fig. 13b", "≈ 0, the smallest",
+     "-0.0071", NULL, SL_PREDICTED,
+     "small, of the physical sign (the heavier downhill wheel's toe-in moment hinders the "
+     "pull); larger than the predicted kingpin sensitivity, so not the smallest",
+     "test_pull.c: predictions_register"},
+    {"sensitivity to the kingpin angle (5.5…20.5°)", "§6, Fig. 13c", "-0.01", "-0.0012", NULL,
+     SL_PREDICTED,
+     "disagrees by 8×: with δ = the drift's kinematic angle the kingpin lift is small; the "
+     "paper's value needs δ ≈ 0.25° (preset paper_fit)",
+     "test_pull.c: predictions_register"},
+    {"sensitivity to the kingpin angle (5.5…20.5°)", "§6, Fig. 13c", "-0.01", "-0.0100",
+     "paper_fit", SL_FITTED, "tyre_turn_angle_deg = 0.25° fitted to this value (the "
+     "sensitivity is linear in δ)",
+     "test_pull.c: predictions_register"},
+    {"sensitivity to the camber angle (-3.5…1.5°)", "§6, Fig. 13d", "-0.071", "-0.0886", NULL,
+     SL_PREDICTED, "+25 %: camber_coeff_per_rad is chosen (0.4 /rad), not fitted",
+     "test_pull.c: predictions_register"},
+    {"sensitivity to the rack friction (60…260 N)", "§6, Fig. 13e", "-0.271", "-0.399", NULL,
+     SL_PREDICTED,
+     "1.5×: eq. 16's friction is 39 % of the driving force at 0.7° in this fit",
+     "test_pull.c: predictions_register"},
+    {"sensitivity to the ARS stiffness (0…30 N/mm)", "§6, Fig. 13f", "-0.177", "-0.238", NULL,
+     SL_PREDICTED,
+     "1.3×; the ratio ARS/rack 0.60 against the paper's 0.65 (column_coulomb_coeff chosen)",
+     "test_pull.c: predictions_register"},
+    {"rank of the sensitivities by magnitude", "§6, §7", "rack > ARS > camber > kingpin > caster",
+     "rack > ARS > camber > caster > kingpin", NULL, SL_PREDICTED,
+     "the first three as the paper; kingpin and caster swap (both < 0.01)",
+     "test_pull.c: predictions_register"},
+};
+
 /* One side of the pull car's steering chain from its hard points (LH as given, RH mirrored):
  * kingpin axis through the lower ball joint and the strut top, wheel points, linkage. As in the
  * paper, the alignment angles of eq. 5 (caster_deg, kingpin_deg) are design parameters of the
@@ -261,8 +349,12 @@ static int evaluate(const double *p, double *m, double *kappa_out, double *front
     double f_bank = sl_bank_force(M, th);                                       /* eq. 1 */
     double f_ply = 2.0 * sl_plysteer_force(p[P_PLY_CW], p[P_PLY_CCW]) + p[P_CONICITY]; /* eq. 4 */
     double f_cam = sl_camber_force(p[P_CC], fzl, fzr, gam);                     /* eq. 8 */
-    double delta = p[P_DELTA] * DEG;
-    double f_lift = sl_lift_force(sl_lift_moment(fzl, fzr, d, d, nu, lam, -delta), tp); /* eq. 5–6 */
+    /* Eq. 5–6 in SAE signs (tyre_pull.h): δ is towards the pull, i.e. to the right when the
+     * forces before the lift term drive the car to the right (the bank falling right). */
+    double pre_lift = f_bank + f_ply - f_cam;
+    double delta = (pre_lift < 0 ? -1.0 : 1.0) * p[P_DELTA] * DEG;
+    double f_lift =
+        sl_lift_force(sl_lift_moment(fzl, fzr, d, d, p[P_TRAIL] * MM, nu, lam, delta), tp);
 
     /* Eq. 14–16: friction at the tyres, straight ahead, quasi-static (θ̇_S = 0: T_VF = 0). */
     sl_ujoint_pair uj = {p[P_UJ_CA] * DEG, p[P_UJ_BU] * DEG, p[P_UJ_PH] * DEG};
@@ -276,7 +368,7 @@ static int evaluate(const double *p, double *m, double *kappa_out, double *front
                                            fabs(lh.link.cos_theta1), fabs(lh.link.cos_theta2)); /* eq. 16 */
 
     /* Eq. 19 with quasi-static friction and F_y = 2 C_α (b+c) κ: linear in κ. */
-    double drive = f_bank + f_ply - f_cam - f_lift;
+    double drive = pre_lift - f_lift;
     double after_fric = sl_stick_residual(drive, f_fric);
     double c_front = 2.0 * p[P_CALPHA] / DEG; /* N/rad, front pair */
     double kappa = after_fric / (M * V * V * cos(th) + c_front * wb);  /* eq. 19–20 */
@@ -388,4 +480,8 @@ const sl_model sl_model_pull = {
     .frame_cost_s = 1e-6,
     .check = check,
     .run = run,
+    .presets = presets,
+    .npresets = SL_COUNT(presets),
+    .validation = validation,
+    .nvalidation = SL_COUNT(validation),
 };

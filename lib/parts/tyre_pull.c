@@ -27,16 +27,19 @@ double sl_plysteer_force(double f_cw_n, double f_ccw_n)
     return 0.5 * (f_cw_n - f_ccw_n); /* eq. 4 */
 }
 
-double sl_lift_moment(double fzl_n, double fzr_n, double d_kp_m, double d_m, double caster_rad,
-                      double kingpin_rad, double delta_rad)
+double sl_lift_moment(double fzl_n, double fzr_n, double d_kp_m, double d_m, double trail_m,
+                      double caster_rad, double kingpin_rad, double delta_rad)
 {
-    return (fzl_n - fzr_n) * d_kp_m * sin(caster_rad) * cos(delta_rad) -
-           (fzl_n + fzr_n) * d_m * sin(kingpin_rad) * sin(delta_rad); /* eq. 5 */
+    return (fzl_n - fzr_n) * (d_kp_m * sin(caster_rad) + trail_m * sin(kingpin_rad)) *
+               cos(delta_rad) -
+           (fzl_n + fzr_n) * (d_m * sin(kingpin_rad) - trail_m * sin(caster_rad)) *
+               sin(delta_rad); /* eq. 5 (SAE signs; trail terms of 001 eq. 1 when ξ > 0) */
 }
 
 double sl_lift_force(double lift_moment_nm, double pneumatic_trail_m)
 {
-    return lift_moment_nm / (2.0 * pneumatic_trail_m); /* eq. 6 */
+    /* eq. 6, with the sign of eq. 19: positive hinders a pull to the right */
+    return -lift_moment_nm / (2.0 * pneumatic_trail_m);
 }
 
 double sl_brush_lateral_force(double c_alpha_n_per_rad, double mu, double fz_n, double alpha_rad)

@@ -23,12 +23,22 @@ double sl_pull_distance(double distance_m, double kappa_per_m);
 /* Eq. 4: plysteer force of one tyre from the two rolling directions, (F_cw − F_ccw) / 2. */
 double sl_plysteer_force(double f_cw_n, double f_ccw_n);
 
-/* Eq. 5: lifting moment of caster and kingpin,
- *   M_lift = (F_zl − F_zr) d_kp sin ν cos δ − (F_zl + F_zr) d sin λ sin δ. */
-double sl_lift_moment(double fzl_n, double fzr_n, double d_kp_m, double d_m, double caster_rad,
-                      double kingpin_rad, double delta_rad);
+/* Eq. 5: lifting moment of caster and kingpin of the front pair, read in SAE signs (the sign
+ * seed 001 eq. 13 has, derived in lib/models/returnability.md): moments about the kingpin axes
+ * and the tyre turning angle δ both positive to the right (clockwise seen from above),
+ *   M_lift = (F_zl − F_zr)(d_kp sin ν + ξ sin λ) cos δ − (F_zl + F_zr)(d sin λ − ξ sin ν) sin δ.
+ * Each wheel's vertical load turns it toward toe-in (the left wheel to the right, the right
+ * wheel to the left), so the first term is a right-steer moment when the left wheel is the
+ * heavier and a left-steer one when the right wheel is; the second is the kingpin lift that
+ * turns a steered pair back. ξ is the caster trail (contact point behind the axis' ground
+ * point): ξ = 0 gives eq. 5 exactly as printed; ξ > 0 adds the trail terms of the exact
+ * projection (001 eq. 1), ξ sin λ beside d_kp sin ν and ξ sin ν beside d sin λ. */
+double sl_lift_moment(double fzl_n, double fzr_n, double d_kp_m, double d_m, double trail_m,
+                      double caster_rad, double kingpin_rad, double delta_rad);
 
-/* Eq. 6: lifting force M_lift / (2 t_p); t_p the pneumatic trail (> 0). */
+/* Eq. 6: the lifting force of eq. 19, which eq. 19 subtracts from the forces towards a pull to
+ * the right: −M_lift / (2 t_p). A moment to the right (positive M_lift) steers with the pull,
+ * so it enters eq. 19 as a negative hindering force; t_p the pneumatic trail (> 0). */
 double sl_lift_force(double lift_moment_nm, double pneumatic_trail_m);
 
 /* Eq. 7 (Rajamani's brush tyre with a parabolic pressure distribution): lateral force at slip
