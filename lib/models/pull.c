@@ -23,9 +23,18 @@
  *     path when a car follows curvature κ = 1/r with the wheels not steered, so that
  *     F_y = 2 C_α (b + c) κ and eq. 19 is linear in κ:
  *     κ = F_drive / (M V² cos θ + 2 C_α (b + c)) — closed form, no iteration.
- *   - the tyre turning angle δ of eq. 5 is the hands-off steer of the drift, a parameter
- *     (default 0.25° towards the pull, ≈ 4° at the steering wheel); eq. 5's δ is measured
- *     positive against the pull, so it enters as −δ (the kingpin lifting moment restores).
+ *   - eq. 5 is read in SAE signs, as seed 001's eq. 13 (same structure; returnability.md
+ *     derives its sign): each wheel's vertical load turns it toward toe-in, so on the bank the
+ *     heavier downhill wheel's caster moment steers the pair uphill and hinders the pull; eq. 6's
+ *     F_lift enters eq. 19 as −M_lift/(2 t_p) (tyre_pull.h). The kingpin term restores a pair
+ *     steered towards the pull.
+ *   - the tyre turning angle δ of eq. 5 is the hands-off steer of the drift, a parameter:
+ *     default the drift's kinematic angle (b+c)/r = 2.7 m / 5172 m = 0.0299° of the paper's
+ *     0.58 m path at 0.7°; preset paper_fit keeps the old 0.25°, which was fitted so that the
+ *     kingpin sensitivity is §6's −0.01 (the sensitivity is linear in δ).
+ *   - caster_trail_mm (default 0 = eq. 5 as printed) adds the trail terms of the exact
+ *     projection of the vertical load (001 eq. 1): ξ sin λ beside d_kp sin ν, ξ sin ν beside
+ *     d sin λ.
  *   - friction is quasi-static (§3.5): it takes up to the eq. 16 force and never pushes back, so
  *     a driving force below it gives exactly zero pull (sl_stick_residual), never a sign flip.
  *   - eq. 16 subtracts a rack-level force from a tyre-level balance; it is used as printed.
@@ -43,9 +52,11 @@
  *     behind the front axle (60 % front), CG height 0.55 m, track 1.56 m, loaded radius 0.32 m,
  *     pneumatic trail 30 mm, kingpin offset 25 mm, camber coefficient 0.4 /rad, column Coulomb
  *     coefficient 0.025 N·m per N/mm, pinion radius 7.5 mm, UJ tilts 25°/18° phase 90°.
- *   - calibrated (lib/core/calibrate.c, tests/unit/test_pull.c re-runs it): plysteer_cw_n and
- *     cornering_stiffness_n_per_deg so that 0.7° → 0.58 m and 1.6° → 0.96 m (§5.1, Fig. 10):
- *     306.428 N (plysteer 203 N per tyre) and 3939.03 N/deg per tyre, residuals < 1e-15 m. The
+ *   - FITTED (lib/core/calibrate.c, tests/unit/test_pull.c re-runs it): plysteer_cw_n and
+ *     cornering_stiffness_n_per_deg, two parameters to the paper's two points 0.7° → 0.58 m and
+ *     1.6° → 0.96 m (§5.1, Fig. 10): 297.754 N (plysteer 198.9 N per tyre) and 3759.73 N/deg
+ *     per tyre (paper_fit: 301.172 N, 3759.75 N/deg). Those two distances are therefore
+ *     regression checks, not validation (the register below says which numbers are). The
  *     cornering stiffness is 2–3× a real 215/55 R17's: the paper's two distances need the
  *     bank's effect cut to 0.41 of what M V² alone gives (pull.md, "Calibration"). */
 #include <math.h>
@@ -73,7 +84,8 @@ enum {
     P_COUNT
 };
 
-/* Calibrated values (see pull.md "Calibration"); printed by tests/unit/test_pull.c. */
+/* Fitted values (pull.md "Calibration"; printed by tests/unit/test_pull.c) and the kinematic
+ * turning angle of the paper's 0.7° drift (b+c)/r. */
 #define PLY_CW_FIT 297.754
 #define CALPHA_FIT 3759.73
 #define DELTA_KIN 0.0299
@@ -100,7 +112,8 @@ static const sl_param params[] = {
     [P_TYRE_R] = {"tyre_radius_mm", "mm", SL_REAL, 320, 200, 600, NULL, "tyre",
                   "loaded radius of the 215/55 R17 (unloaded 334 mm); sets the caster trail"},
     [P_PLY_CW] = {"plysteer_cw_n", "N", SL_REAL, PLY_CW_FIT, -2000, 2000, NULL, "tyre",
-                  "plysteer force measured rolling clockwise, per tyre (eq. 4; CALIBRATED)"},
+                  "plysteer force measured rolling clockwise, per tyre (eq. 4; FITTED with "
+                  "the cornering stiffness to 0.58 m at 0.7° and 0.96 m at 1.6°)"},
     [P_PLY_CCW] = {"plysteer_ccw_n", "N", SL_REAL, -100, -2000, 2000, NULL, "tyre",
                    "plysteer force measured rolling counter-clockwise, per tyre (eq. 4)"},
     [P_CONICITY] = {"conicity_n", "N", SL_REAL, 0, -1000, 1000, NULL, "tyre",
@@ -108,7 +121,8 @@ static const sl_param params[] = {
     [P_TP] = {"pneumatic_trail_mm", "mm", SL_REAL, 30, 5, 100, NULL, "tyre",
               "pneumatic trail t_p of eq. 6 (not in the paper)"},
     [P_CALPHA] = {"cornering_stiffness_n_per_deg", "N/deg", SL_REAL, CALPHA_FIT, 0, 20000, NULL,
-                  "tyre", "cornering stiffness per front tyre, eq. 7 small-slip slope (CALIBRATED)"},
+                  "tyre", "cornering stiffness per front tyre, eq. 7 small-slip slope (FITTED with "
+                  "plysteer_cw_n to 0.58 m at 0.7° and 0.96 m at 1.6°)"},
     [P_CC] = {"camber_coeff_per_rad", "1/rad", SL_REAL, 0.4, 0, 5, NULL, "tyre",
               "camber stiffness coefficient C_C of eq. 8 (not in the paper; ~30 N/deg per tyre)"},
     [P_CASTER] = {"caster_deg", "deg", SL_REAL, 4.5, 0, 12, NULL, "alignment",

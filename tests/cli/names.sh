@@ -32,10 +32,12 @@ check eps metrics pinion_torque_nm table2_torque_nm steering_ratio hysteresis_ar
 check nibble params speed_mph imbalance_left_g imbalance_right_g duration_s
 check nibble metrics sw_accel_rms_deg_s2 psd_peak_hz above_threshold
 
-# The headline figure of the pull issue: 1.6° bank gives about 0.96 m (calibrated default car).
+# REGRESSION, not validation: 0.96 m at 1.6° is one of the two points the default car's
+# plysteer_cw_n and cornering_stiffness_n_per_deg were fitted to (paper 000 §5.1; pull's
+# validation register, kind "fitted"). This only checks that the CLI runs the shipped fit.
 d=$("$bin" run pull --set bank_angle_deg=1.6 --json | jq '.metrics.pull_distance_m')
 if awk -v d="$d" 'BEGIN { exit !(d > 0.955 && d < 0.965) }'; then passes=$((passes + 1)); else
-  echo "FAIL: pull at 1.6 deg bank gives $d m, expected 0.96 (calibration, paper 000 §5.1)"; failures=$((failures + 1)); fi
+  echo "FAIL (regression of the fitted default): pull at 1.6 deg bank gives $d m, the fit to paper 000 §5.1 gives 0.96"; failures=$((failures + 1)); fi
 
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]
