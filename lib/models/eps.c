@@ -26,12 +26,15 @@
  *  (7)     worm gear          motor side: T_g = Kwg (θm − G θa) + Cwg (ωm − G ωa), T_w = G T_g
  *                             wheel side: T_g = Kwg (θm/G − θa) + Cwg (ωm/G − ωa), T_w = T_g
  *                             simplified: T_w = G Kt I_cmd
+ *  (7a)    worm efficiency    T_w ← T_w − (1 − η)|T_w| tanh(ωa / v_reg)   (η = 1: none)
  *  (8)     motor              Im ω̇m = Kt i − F_m(ωm, z_m) − T_g (motor side) or − T_g/G
  *  (9)     armature           L di/dt = u − R i − Kt ωm, u = sat(Kp (I_cmd − i) + Ki q)
  *  (10)    PI integrator      dq/dt = I_cmd − i (frozen while u is saturated the same way)
- *  (11)    rack               Mr v̇r = T_lc/Rp − F_r(vr, z_r) − F_tr,l − F_tr,r
+ *  (11)    rack               Mr v̇r = T_lc/Rp − F_r(vr, z_r) − F_tr,l − F_tr,r, F_r's dry
+ *                             level rFdry + (T_is + T_uj + T_ps)/Rp (Table 1 items 4, 5, 7)
  *  (12)    tie rod            F_tr = Ktr (xr − xw) + Ctr (vr − vw)
- *  (13)    road wheel         Mw v̇w = F_tr − Ktire xw − F_t(vw, z_w),  δ = xw / Larm
+ *  (13)    road wheel         Mw v̇w = F_tr − Ktire xw − F_t(vw, z_w),  δ = xw / Larm, F_t's
+ *                             dry level tFdry + the tie-rod joints' friction (Table 1 item 6)
  *  (14)    friction states    ż = rate of the chosen law (lib/parts/friction.h)
  *  (15)    input work         Ẇ = T_drv ωh   (for the energy check)
  *
@@ -89,10 +92,11 @@ enum {
     P_SPEED_PROFILE, P_SPEED_END, P_SPEED_RAMP,
     P_ASSIST_LAW, P_K, P_EPS, P_IMAX, P_T0, P_T1, P_G1, P_G2, P_VREF,
     P_IM, P_MFVISC, P_MFDRY, P_KT, P_R, P_GI, P_GP, P_L, P_VSUP, P_G, P_KWG, P_KWG_SIDE, P_CWG,
+    P_WEFF,
     P_JH, P_HFVISC, P_HFDRY, P_TB_MODEL, P_KTS, P_CTS, P_SHEAR, P_TB_LEN, P_TB_RO, P_TB_RI,
     P_KLC, P_CLC, P_JC,
-    P_RFDRY, P_MR, P_RFVISC, P_RP,
-    P_LARM, P_KTIRE, P_CTR, P_TFDRY, P_TFVISC, P_KTR, P_MW,
+    P_RFDRY, P_MR, P_RFVISC, P_RP, P_ISFDRY, P_UJFDRY, P_PSFDRY,
+    P_LARM, P_KTIRE, P_CTR, P_TFDRY, P_TFVISC, P_KTR, P_MW, P_TRFDRY,
     P_LAW, P_STATIC_RATIO, P_PRE_M, P_PRE_RAD, P_VS_M, P_VS_RAD, P_VREG_M, P_VREG_RAD, P_ZETA,
     P_SETTLE, P_STATS_DUR, P_STATS_RATE,
     P_COUNT
@@ -127,8 +131,9 @@ static const sl_param params[] = {
     [P_AMP_DEG] = {"steer_amplitude_deg", "deg", SL_REAL, 50, -720, 720, NULL, "input",
                    "handwheel angle amplitude for angle input (paper §4: 50°)"},
     [P_FREQ] = {"steer_frequency_hz", "Hz", SL_REAL, 0.5, 0.01, 20, NULL, "input",
-                "sine frequency; not given by the paper, 0.5 Hz chosen (with it the electric "
-                "model meets Table 2 within 1 %; eps.md gives the sensitivity)"},
+                "sine frequency; not given by the paper: 0.5 Hz FITTED, picked from a 0.1–2 Hz "
+                "scan because the electric column of Table 2 is met there (within 1 %; eps.md "
+                "gives the sensitivity)"},
     [P_TORQUE_AMP] = {"steer_torque_amplitude_nm", "N·m", SL_REAL, 5, -100, 100, NULL, "input",
                       "driver torque amplitude for torque input"},
     [P_INPUT_DELAY] = {"input_delay_s", "s", SL_REAL, 0.2, 0, 1e4, NULL, "input",
@@ -204,6 +209,12 @@ static const sl_param params[] = {
     [P_CWG] = {"worm_damping_nm_s_per_rad", "N·m/(rad/s)", SL_REAL, 0.03, 0, 1e6, NULL, "motor",
                "tooth damping on the same shaft as the stiffness (not given; 0.03, a damping ratio of "
                "≈ 0.05 on the motor-on-teeth mode, which otherwise rings undamped at 384 Hz)"},
+    [P_WEFF] = {"worm_efficiency_1", "1", SL_REAL, 1, 0.3, 1, NULL, "motor",
+                "worm-gear efficiency η (Table 1 lists the worm gear; the paper gives no "
+                "value): a mesh friction (1 − η)·|T_w| against the worm wheel's rotation "
+                "(tanh over regularisation_rad_per_s), so the gear loses the share 1 − η of "
+                "the torque it carries in either direction; 1 = a lossless gear (the model "
+                "before this option)"},
     [P_JH] = {"handwheel_inertia_kgm2", "kg·m²", SL_REAL, 0.04, 1e-5, 10, NULL, "column",
               "handwheel inertia (not in Table 2; 0.04 kg·m², a typical handwheel)"},
     [P_HFVISC] = {"handwheel_viscous_nm_per_rad_s", "N·m/(rad/s)", SL_REAL, 0.02, 0, 100, NULL,
@@ -243,6 +254,16 @@ static const sl_param params[] = {
                   "rFvisc, viscous friction on the rack (Table 2)"},
     [P_RP] = {"pinion_radius_mm", "mm", SL_REAL, 7, 0.5, 100, NULL, "rack",
               "Rp, pinion radius (Table 2)"},
+    [P_ISFDRY] = {"intermediate_shaft_friction_nm", "N·m", SL_REAL, 0, 0, 100, NULL, "rack",
+                  "dry friction of the intermediate shaft (Table 1 item 4; no value given), "
+                  "lumped at the pinion end of the massless lower column: it adds "
+                  "T/Rp to the rack's dry friction; 0 = the model before this option"},
+    [P_UJFDRY] = {"universal_joint_friction_nm", "N·m", SL_REAL, 0, 0, 100, NULL, "rack",
+                  "dry friction of the universal joints together (Table 1 item 7; no value), "
+                  "lumped like the intermediate shaft's; 0 = the model before this option"},
+    [P_PSFDRY] = {"pinion_shaft_friction_nm", "N·m", SL_REAL, 0, 0, 100, NULL, "rack",
+                  "dry friction of the pinion shaft bearings (Table 1 item 5; no value), at "
+                  "the pinion: adds T/Rp to the rack's dry friction; 0 = the model before"},
     [P_LARM] = {"lever_arm_m", "m", SL_REAL, 0.12, 0.01, 1, NULL, "wheels",
                 "Larm, steering-arm length: road-wheel angle = wheel displacement / Larm"},
     [P_KTIRE] = {"tyre_stiffness_n_per_mm", "N/mm", SL_REAL, 200, 0, 1e5, NULL, "wheels",
@@ -257,6 +278,10 @@ static const sl_param params[] = {
                "Ktr, tie-rod equivalent stiffness (Table 2)"},
     [P_MW] = {"wheel_mass_kg", "kg", SL_REAL, 60, 0.01, 1e4, NULL, "wheels",
               "Mw, equivalent wheel mass at the lever arm (Table 2)"},
+    [P_TRFDRY] = {"tie_rod_friction_n", "N", SL_REAL, 0, 0, 1e5, NULL, "wheels",
+                  "dry friction of each tie rod's joints at the lever arm (Table 1 item 6; no "
+                  "value): they turn with the road wheel, so it adds to the tyre's dry "
+                  "friction; 0 = the model before this option"},
     [P_LAW] = {"friction_law", "", SL_CHOICE, SL_FRICTION_LUGRE, 0, 3, law_choices, "friction",
                "law of every dry friction (handwheel, motor, rack, tyres): lugre and dahl stick "
                "(velocity dwells at 0 below breakaway); coulomb (linear ramp) and tanh are "
@@ -385,7 +410,7 @@ typedef struct eps_ctx {
     double amp, freq, tamp, delay, rise, tab_t[NTABLE], tab_v[NTABLE];
     double v0_kph, v1_kph, v_ramp;
     sl_assist assist;
-    double im, kt, r, ki, kp, l, vsup, g, kwg, cwg;
+    double im, kt, r, ki, kp, l, vsup, g, kwg, cwg, weff, wreg;
     double jh, kts, cts, klc, clc, jc;
     double mr, rp, larm, ktire, ctr, ktr, mw;
     sl_friction f_hw, f_m, f_r, f_t;
@@ -507,6 +532,11 @@ static void evaluate(const eps_ctx *c, double t, const double y[], eps_aux *a)
     a->tg = 0;
     if (c->variant == V_SIMPLIFIED) {
         a->tw = c->g * c->kt * a->icmd; /* (7), simplified */
+        if (c->weff < 1.0) {            /* (7a), the same mesh loss on the ideal motor's torque */
+            double tha, wa;
+            assist_shaft(c, y, &tha, &wa);
+            a->tw -= (1.0 - c->weff) * fabs(a->tw) * tanh(wa / c->wreg);
+        }
     } else {
         double tha, wa;
         assist_shaft(c, y, &tha, &wa);
@@ -518,6 +548,9 @@ static void evaluate(const eps_ctx *c, double t, const double y[], eps_aux *a)
             a->tw = a->tg;
         }
         a->fm = sl_friction_force(&c->f_m, y[Y_WM], y[Y_ZM]);
+        /* (7a) worm efficiency: mesh friction (1 − η)|T_w| against the wheel's rotation; it
+         * dissipates whichever way the power flows (1 − η = 0 leaves T_w as it is) */
+        a->tw -= (1.0 - c->weff) * fabs(a->tw) * tanh(wa / c->wreg);
         double u = c->kp * (a->icmd - y[Y_I]) + c->ki * y[Y_Q]; /* (9) */
         a->u = u > c->vsup ? c->vsup : (u < -c->vsup ? -c->vsup : u);
     }
@@ -781,6 +814,8 @@ static void setup(eps_ctx *c, const double *p)
     c->g = p[P_G];
     c->kwg = p[P_KWG];
     c->cwg = p[P_CWG];
+    c->weff = p[P_WEFF];
+    c->wreg = p[P_VREG_RAD];
     c->jh = p[P_JH];
     c->kts = torsion_bar_stiffness(p);
     c->cts = p[P_CTS] / RPM;
@@ -796,9 +831,59 @@ static void setup(eps_ctx *c, const double *p)
     c->mw = p[P_MW];
     c->f_hw = make_friction(p, p[P_HFDRY], p[P_HFVISC], c->jh, 1);
     c->f_m = make_friction(p, p[P_MFDRY], p[P_MFVISC], c->im, 1);
-    c->f_r = make_friction(p, p[P_RFDRY], p[P_RFVISC], c->mr, 0);
-    c->f_t = make_friction(p, p[P_TFDRY], p[P_TFVISC], c->mw, 0);
+    /* Table 1's unlisted frictions, folded into the elements that move with them (eps.md):
+     * intermediate shaft, universal joints and pinion shaft at the pinion (rack rate v/Rp, so
+     * a torque T is a rack force T/Rp), the tie-rod joints at the road wheel. Each 0 leaves the
+     * element exactly as it was. */
+    double rack_dry = p[P_RFDRY] + (p[P_ISFDRY] + p[P_UJFDRY] + p[P_PSFDRY]) / (p[P_RP] * 1e-3);
+    c->f_r = make_friction(p, rack_dry, p[P_RFVISC], c->mr, 0);
+    c->f_t = make_friction(p, p[P_TFDRY] + p[P_TRFDRY], p[P_TFVISC], c->mw, 0);
 }
+
+/* Validation register: every comparison with seed 002 that eps.md and the README make. The
+ * `model` column is recomputed by tests/unit/test_eps.c (validation_register), which runs the
+ * case each row describes and compares its number with the text. Fitted: the assist gain k
+ * (simplified, 160 km/h) and the input frequency, which the paper does not give and which was
+ * picked from a 0.1–2 Hz scan where the electric column is met — one parameter, five points. */
+#define T2_NOTE_E "fitted: steer_frequency_hz = 0.5 Hz picked from a 0.1–2 Hz scan to meet this column"
+static const sl_validation validation[] = {
+    {"Table 2 torque, simplified, 0 km/h", "§5.1 Table 2", "1.78553 N·m", "1.6270", NULL,
+     SL_PREDICTED,
+     "-8.9 %: the motor carries ~97 % of the load, bounded by pinion torque/G ≈ 1.67 N·m; the "
+     "paper's value needs more pinion torque than Table 2's loads give",
+     "test_eps.c: validation_register"},
+    {"Table 2 torque, simplified, 75 km/h", "§5.1 Table 2", "1.57493 N·m", "1.4694", NULL,
+     SL_PREDICTED, "-6.7 %", "test_eps.c: validation_register"},
+    {"Table 2 torque, simplified, 100 km/h", "§5.1 Table 2", "1.52488 N·m", "1.4497", NULL,
+     SL_PREDICTED, "-4.9 %", "test_eps.c: validation_register"},
+    {"Table 2 torque, simplified, 125 km/h", "§5.1 Table 2", "1.47183 N·m", "1.4332", NULL,
+     SL_PREDICTED, "-2.6 %", "test_eps.c: validation_register"},
+    {"Table 2 torque, simplified, 160 km/h", "§5.1 Table 2", "1.41354 N·m", "1.4135", NULL,
+     SL_FITTED, "fitted: assist_gain_a_kph_per_nm3 = 19.1 chosen so the model meets this point",
+     "test_eps.c: validation_register"},
+    {"Table 2 torque, electric, 0 km/h", "§5.1 Table 2", "1.96849 N·m", "1.9857", NULL,
+     SL_FITTED, T2_NOTE_E " (+0.9 %)", "test_eps.c: validation_register"},
+    {"Table 2 torque, electric, 75 km/h", "§5.1 Table 2", "1.80816 N·m", "1.8156", NULL,
+     SL_FITTED, T2_NOTE_E " (+0.4 %)", "test_eps.c: validation_register"},
+    {"Table 2 torque, electric, 100 km/h", "§5.1 Table 2", "1.79233 N·m", "1.7942", NULL,
+     SL_FITTED, T2_NOTE_E " (+0.1 %)", "test_eps.c: validation_register"},
+    {"Table 2 torque, electric, 125 km/h", "§5.1 Table 2", "1.77146 N·m", "1.7763", NULL,
+     SL_FITTED, T2_NOTE_E " (+0.3 %)", "test_eps.c: validation_register"},
+    {"Table 2 torque, electric, 160 km/h", "§5.1 Table 2", "1.75173 N·m", "1.7549", NULL,
+     SL_FITTED, T2_NOTE_E " (+0.2 %)", "test_eps.c: validation_register"},
+    {"pinion torque, simplified, 100 km/h", "§5.1 Table 2 ('total torque required at pinion')",
+     "1.52488 N·m", "43.09 N·m", NULL, SL_CHOSEN,
+     "Table 2's loads need 29–46 N·m at the pinion, so its 1.4–2.0 N·m is read as the motor "
+     "torque before the worm gear (table2_torque_nm, the rows above)",
+     "test_eps.c: validation_register"},
+    {"steering ratio, simplified, 0 km/h", "§5 Chart 4", "≈ 20", "20.19", NULL, SL_PREDICTED,
+     "kinematic Larm/Rp = 17.1, the rest is compliance", "test_eps.c: validation_register"},
+    {"steering ratio, electric, 160 km/h", "§5 Chart 4", "≈ 20", "20.97", NULL, SL_PREDICTED,
+     "+4.9 %", "test_eps.c: validation_register"},
+    {"hysteresis area electric / simplified, 100 km/h", "§5.1 Chart 7",
+     "electric larger (no number)", "1.23", NULL, SL_PREDICTED,
+     "larger at every Table 2 speed (hysteresis_chart7)", "test_eps.c: validation_register"},
+};
 
 /* Runs one case: builds the context, integrates with BDF (the motor electrics and the tie rods
  * are stiff), streams the frames and writes the metrics. */
@@ -911,4 +996,6 @@ const sl_model sl_model_eps = {
     .default_sample_rate_hz = 200.0,
     .check = check,
     .run = run,
+    .validation = validation,
+    .nvalidation = SL_COUNT(validation),
 };

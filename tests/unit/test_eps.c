@@ -1,16 +1,21 @@
 /* test_eps.c — the `eps` model against its paper (seed 002: Mohsina, Dubal, Salunkhe, Lanka,
  * "Effect of rack friction, column friction and vehicle speed on EPS — a methodology").
  *
- * Golden comparisons name the paper's table or chart and the tolerance with its reason. The
- * unspecified choices (lib/models/eps.md): k fitted so that the simplified model meets Table 2
- * at 160 km/h (one number); ε = 1 km/h; input 50°, 0.5 Hz; "total torque at pinion" read as
- * the peak motor torque (table2_torque_nm). Everything else in Table 2 is predicted. */
+ * Golden comparisons name the paper's table or chart and the tolerance with its reason. Two
+ * numbers are FITTED (lib/models/eps.md, the model's validation register): k, so that the
+ * simplified model meets Table 2 at 160 km/h, and the input frequency 0.5 Hz, picked from a
+ * 0.1–2 Hz scan because the electric column is met there — so the electric column and the
+ * 160 km/h simplified point are regression checks. Chosen: ε = 1 km/h, input 50°, "total
+ * torque at pinion" read as the peak motor torque (table2_torque_nm). Predicted (validation):
+ * the other four simplified values, the trend with speed, Chart 4's ratio and Chart 7's
+ * ordering. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -74,11 +79,12 @@ static const double speeds[5] = {0, 75, 100, 125, 160};
 static const double paper_simplified[5] = {1.78553, 1.57493, 1.52488, 1.47183, 1.41354};
 static const double paper_electric[5] = {1.96849, 1.80816, 1.79233, 1.77146, 1.75173};
 
-/* Table 2 (results): the trend — decreasing with speed in both models, electric above
- * simplified at every speed — and the magnitudes. Tolerances: the electric column, which was
- * not fitted, within 2 % (measured ≤ 0.9 %; 2 % covers the integrator and the choice of the
- * frequency, which was picked from a 0.1–2 Hz scan); the simplified column within the issue's
- * 10 % (measured −8.9 % at 0 km/h falling to 0 at 160 km/h, the fitted point): at low speed
+/* Table 2 (results). VALIDATION (predicted): the trend — decreasing with speed in both
+ * models, electric above simplified at every speed — and the simplified column at 0–125 km/h
+ * within the issue's 10 % (measured −8.9 % at 0 km/h falling to −2.6 % at 125). REGRESSION
+ * (fitted, not validation): the electric column within 2 % (measured ≤ 0.9 %) — the input
+ * frequency, which the paper does not give, was picked from a 0.1–2 Hz scan because this
+ * column is met there — and the simplified 160 km/h point, the one k was fitted to. At low speed
  * the motor carries almost all the load and our simplified model cannot exceed
  * pinion torque / G ≈ 43.5/26 = 1.67 N·m, below the paper's 1.79 — the paper's simplified
  * model must load the pinion more than Table 2's loads allow (eps.md). */
@@ -476,6 +482,118 @@ static void parameter_range_extremes(void **state)
     assert_int_equal(failed, 0);
 }
 
+/* The validation register (the model's sl_validation table): every row is recomputed here
+ * from the case it names and its `model` number compared with the run to the digits it
+ * prints (half a unit of the last digit). A row without a recipe below fails, so a register
+ * row cannot go unchecked. */
+static void validation_register(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *quantity;
+        const char *set[3];
+        const char *metric;    /* NULL: the hysteresis ratio electric / simplified */
+    } recipes[] = {
+        {"Table 2 torque, simplified, 0 km/h", {"variant=simplified", "speed_kph=0"}, "table2_torque_nm"},
+        {"Table 2 torque, simplified, 75 km/h", {"variant=simplified", "speed_kph=75"}, "table2_torque_nm"},
+        {"Table 2 torque, simplified, 100 km/h", {"variant=simplified", "speed_kph=100"}, "table2_torque_nm"},
+        {"Table 2 torque, simplified, 125 km/h", {"variant=simplified", "speed_kph=125"}, "table2_torque_nm"},
+        {"Table 2 torque, simplified, 160 km/h", {"variant=simplified", "speed_kph=160"}, "table2_torque_nm"},
+        {"Table 2 torque, electric, 0 km/h", {"variant=electric", "speed_kph=0"}, "table2_torque_nm"},
+        {"Table 2 torque, electric, 75 km/h", {"variant=electric", "speed_kph=75"}, "table2_torque_nm"},
+        {"Table 2 torque, electric, 100 km/h", {"variant=electric", "speed_kph=100"}, "table2_torque_nm"},
+        {"Table 2 torque, electric, 125 km/h", {"variant=electric", "speed_kph=125"}, "table2_torque_nm"},
+        {"Table 2 torque, electric, 160 km/h", {"variant=electric", "speed_kph=160"}, "table2_torque_nm"},
+        {"pinion torque, simplified, 100 km/h", {"variant=simplified", "speed_kph=100"}, "pinion_torque_nm"},
+        {"steering ratio, simplified, 0 km/h", {"variant=simplified", "speed_kph=0"}, "steering_ratio"},
+        {"steering ratio, electric, 160 km/h", {"variant=electric", "speed_kph=160"}, "steering_ratio"},
+        {"hysteresis area electric / simplified, 100 km/h", {"speed_kph=100"}, NULL},
+    };
+    const sl_model *m = eps();
+    assert_true(m->nvalidation > 0);
+    for (size_t i = 0; i < m->nvalidation; i++) {
+        const sl_validation *v = &m->validation[i];
+        size_t k = 0;
+        while (k < SL_COUNT(recipes) && strcmp(recipes[k].quantity, v->quantity) != 0)
+            k++;
+        if (k == SL_COUNT(recipes))
+            fail_msg("register row '%s' has no recipe in validation_register", v->quantity);
+        double met[SL_MAX_METRICS], computed;
+        if (recipes[k].metric != NULL) {
+            run_eps(recipes[k].set, NULL, met, NULL);
+            computed = metric(met, recipes[k].metric);
+        } else {
+            const char *se[] = {"variant=electric", recipes[k].set[0], NULL};
+            const char *ss[] = {"variant=simplified", recipes[k].set[0], NULL};
+            run_eps(se, NULL, met, NULL);
+            double e = metric(met, "hysteresis_area_deg_nm");
+            run_eps(ss, NULL, met, NULL);
+            computed = e / metric(met, "hysteresis_area_deg_nm");
+        }
+        char *end;
+        double printed = strtod(v->model, &end);
+        assert_true(end != v->model);
+        const char *dot = strchr(v->model, '.');
+        int decimals = dot != NULL && dot < end ? (int)(end - dot - 1) : 0;
+        print_message("register %-48s %-8s paper %-14s model %-10s computed %.6g\n",
+                      v->quantity, v->kind == SL_FITTED ? "fitted" : v->kind == SL_CHOSEN ? "chosen" : "predicted",
+                      v->paper, v->model, computed);
+        if (!(fabs(computed - printed) <= 0.5 * pow(10, -decimals) + 1e-12))
+            fail_msg("register row '%s' says %s, the model computes %.8g", v->quantity, v->model,
+                     computed);
+        assert_non_null(strstr(v->test, "test_eps.c"));
+    }
+}
+
+/* Table 1's frictions the paper lists without values (intermediate shaft, universal joints,
+ * pinion shaft, tie rods) and the worm-gear efficiency, as options. Limit case: each at 0 (the
+ * frictions) or 1 (the efficiency) gives the model without it — bit for bit, since each folds
+ * into an existing element (eps.md) or multiplies by 1 − η = 0. Effect: each loss raises the
+ * torque the motor must give (Table 2's quantity) and widens the loop, never the reverse;
+ * the three shaft frictions, lumped at the pinion, act exactly as that much more rack
+ * friction (T/Rp). */
+static void table1_options_limit_cases(void **state)
+{
+    (void)state;
+    double base[SL_MAX_METRICS], off[SL_MAX_METRICS], on[SL_MAX_METRICS];
+    const char *b[] = {"variant=electric", "speed_kph=100", NULL};
+    run_eps(b, NULL, base, NULL);
+    static const struct {
+        const char *zero, *some;
+    } opts[] = {
+        {"intermediate_shaft_friction_nm=0", "intermediate_shaft_friction_nm=0.3"},
+        {"universal_joint_friction_nm=0", "universal_joint_friction_nm=0.2"},
+        {"pinion_shaft_friction_nm=0", "pinion_shaft_friction_nm=0.3"},
+        {"tie_rod_friction_n=0", "tie_rod_friction_n=100"},
+        {"worm_efficiency_1=1", "worm_efficiency_1=0.9"},
+    };
+    const char *names[] = {"table2_torque_nm", "pinion_torque_nm", "hysteresis_area_deg_nm",
+                           "peak_driver_torque_nm", "steps_count"};
+    for (size_t i = 0; i < SL_COUNT(opts); i++) {
+        const char *z[] = {"variant=electric", "speed_kph=100", opts[i].zero, NULL};
+        run_eps(z, NULL, off, NULL);
+        for (size_t k = 0; k < SL_COUNT(names); k++)
+            assert_true(metric(off, names[k]) == metric(base, names[k]));
+        const char *o[] = {"variant=electric", "speed_kph=100", opts[i].some, NULL};
+        run_eps(o, NULL, on, NULL);
+        print_message("%-36s table2 %.4f -> %.4f N·m, pinion %.2f -> %.2f N·m, hysteresis "
+                      "%.1f -> %.1f deg·N·m\n",
+                      opts[i].some, metric(base, "table2_torque_nm"), metric(on, "table2_torque_nm"),
+                      metric(base, "pinion_torque_nm"), metric(on, "pinion_torque_nm"),
+                      metric(base, "hysteresis_area_deg_nm"), metric(on, "hysteresis_area_deg_nm"));
+        assert_true(metric(on, "table2_torque_nm") > metric(base, "table2_torque_nm"));
+        assert_true(metric(on, "hysteresis_area_deg_nm") > metric(base, "hysteresis_area_deg_nm"));
+    }
+    /* 0.3 N·m on the intermediate shaft is 0.3/0.007 = 42.857 N more rack friction */
+    const char *is[] = {"variant=electric", "speed_kph=100", "intermediate_shaft_friction_nm=0.3",
+                        NULL};
+    const char *rk[] = {"variant=electric", "speed_kph=100", "rack_friction_n=192.857142857142857",
+                        NULL};
+    run_eps(is, NULL, on, NULL);
+    run_eps(rk, NULL, off, NULL);
+    assert_true(fabs(metric(on, "table2_torque_nm") - metric(off, "table2_torque_nm")) < 1e-9);
+}
+
 /* The contract: N + 1 frames at t = n/rate, metrics NaN where they do not exist (no loop for a
  * step input), and the consistency check names the parameter. */
 static void contract(void **state)
@@ -538,6 +656,8 @@ int main(void)
         cmocka_unit_test(metrics_independent_of_frames),
         cmocka_unit_test(parameter_range_extremes),
         cmocka_unit_test(torsion_bar_geometry),
+        cmocka_unit_test(validation_register),
+        cmocka_unit_test(table1_options_limit_cases),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
