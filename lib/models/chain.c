@@ -257,6 +257,19 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
     return 0;
 }
 
+/* Validation register. Seed 000 §3 and seed 001 §2.1 give the chain's equations but no numbers
+ * for it, so the chain has no fitted or predicted paper value; what it has is a reading where
+ * the two papers' formulas differ, with both values on the default loads. The `model` text is
+ * recomputed by tests/unit/test_chain.c (register_tie_rod_reading). */
+static const sl_validation validation[] = {
+    {"LH tie-rod force from the LH kingpin moment, default loads",
+     "000 eq. 10–11 (projection |F1| cos θ1) vs 001 eq. 7",
+     "-342.0 N (000 eq. 10–11 as printed)", "-372.9 N", NULL, SL_CHOSEN,
+     "001 eq. 7, M/(|r_KP| cos θ1), is used: it satisfies virtual work through the linkage "
+     "(linkage_virtual_work); 000's printed projection is smaller by cos²θ1 = 0.917",
+     "test_chain.c: register_tie_rod_reading"},
+};
+
 const sl_model sl_model_chain = {
     .name = "chain",
     .title = "Steering chain: contact-patch loads to steering-wheel torque, UJ fluctuation",
@@ -278,4 +291,6 @@ const sl_model sl_model_chain = {
     .default_sample_rate_hz = 360,
     .check = NULL,
     .run = run,
+    .validation = validation,
+    .nvalidation = SL_COUNT(validation),
 };

@@ -6,6 +6,8 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -208,6 +210,37 @@ static void chain_model_balance(void **state)
 #undef MET
 }
 
+/* The register's one row (a reading, kind CHOSEN): on the default loads, the LH tie-rod force
+ * of 001 eq. 7, M/(|r_KP| cos θ1), and the value 000 eq. 10–11 print, M/|r_KP| · cos θ1, both
+ * recomputed from the run's kingpin moment, arm and θ1 and compared with the row's texts to
+ * the digits they print. */
+static void register_tie_rod_reading(void **state)
+{
+    (void)state;
+    const sl_model *m = sl_model_find("chain");
+    assert_non_null(m);
+    assert_int_equal(m->nvalidation, 1);
+    const sl_validation *v = &m->validation[0];
+    assert_int_equal(v->kind, SL_CHOSEN);
+    assert_non_null(strstr(v->test, "test_chain.c"));
+    double p[SL_MAX_PARAMS], met[SL_MAX_METRICS];
+    sl_params_defaults(m, p);
+    sl_run_options opt;
+    sl_run_options_init(&opt, m);
+    sl_error err;
+    assert_int_equal(sl_run(m, p, &opt, NULL, met, &err), 0);
+#define MET(name) met[sl_metric_index(m, name)]
+    double mk = MET("kingpin_moment_lh_nm"), arm = MET("knuckle_arm_lh_mm") * 1e-3;
+    double c1 = cos(MET("theta1_lh_deg") * 3.14159265358979323846 / 180);
+    double eq7 = mk / (arm * c1), printed = mk / arm * c1;
+    assert_near(MET("tierod_force_lh_n"), eq7, 1e-9 * fabs(eq7)); /* the model uses eq. 7 */
+#undef MET
+    printf("register %s: paper %s (recomputed %.2f), model %s (computed %.2f)\n", v->quantity,
+           v->paper, printed, v->model, eq7);
+    assert_near(eq7, strtod(v->model, NULL), 0.05);
+    assert_near(printed, strtod(v->paper, NULL), 0.05);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -216,6 +249,7 @@ int main(void)
         cmocka_unit_test(mirror_side),
         cmocka_unit_test(ujoint_pair),
         cmocka_unit_test(chain_model_balance),
+        cmocka_unit_test(register_tie_rod_reading),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
