@@ -29,13 +29,16 @@ static double now_s(void) { return clock_s(CLOCK_MONOTONIC); }
  * core costs. */
 static double cpu_s(void) { return clock_s(CLOCK_THREAD_CPUTIME_ID); }
 
-/* Runs the model once with `variant` and `speed`; metrics into m. Returns sl_run's code. */
-static int run_case(const sl_model *model, const char *variant, double speed, double *m,
-                    sl_error *err)
+/* Runs the model once with `variant`, `shape` (input_shape: sine or step) and `speed`; metrics
+ * into m. Returns sl_run's code. */
+static int run_shape(const sl_model *model, const char *variant, const char *shape, double speed,
+                     double *m, sl_error *err)
 {
     double p[SL_MAX_PARAMS];
     sl_params_defaults(model, p);
     int rc = sl_params_set_text(model, p, "variant", variant, err);
+    if (rc == 0)
+        rc = sl_params_set_text(model, p, "input_shape", shape, err);
     if (rc == 0)
         rc = sl_params_set_value(model, p, "speed_kph", speed, err);
     if (rc != 0)
@@ -45,8 +48,16 @@ static int run_case(const sl_model *model, const char *variant, double speed, do
     return sl_run(model, p, &opt, NULL, m, err);
 }
 
-/* Real-time factor of one variant: repeats the default run for at least 2 s of wall time. */
-static int bench_variant(const sl_model *model, const char *variant)
+static int run_case(const sl_model *model, const char *variant, double speed, double *m,
+                    sl_error *err)
+{
+    return run_shape(model, variant, "sine", speed, m, err);
+}
+
+/* Real-time factor of one variant and input shape: repeats the run for at least 2 s of wall
+ * time. The step response (50° handwheel step, 0.1 s raised-cosine rise at 0.2 s, 4 s, frames
+ * at the default 200 Hz) is the case tests/bench/scipy/eps_scipy.py integrates too. */
+static int bench_variant(const sl_model *model, const char *variant, const char *shape)
 {
     double m[SL_MAX_METRICS];
     sl_error err;
@@ -54,7 +65,7 @@ static int bench_variant(const sl_model *model, const char *variant)
     double t0 = now_s(), c0 = cpu_s(), t1;
     int n = 0;
     do {
-        if (run_case(model, variant, 100, m, &err) != 0) {
+        if (run_shape(model, variant, shape, 100, m, &err) != 0) {
             fprintf(stderr, "bench_eps: %s run failed: %s\n", variant, err.message);
             return 1;
         }
@@ -62,10 +73,10 @@ static int bench_variant(const sl_model *model, const char *variant)
         t1 = now_s();
     } while (t1 - t0 < 2.0);
     double wall = (t1 - t0) / n, cpu = (cpu_s() - c0) / n, sim = model->default_duration_s;
-    printf("eps %-10s default run (%.0f s simulated, 100 km/h, %.0f steps): %.2f ms wall, "
+    printf("eps %-10s %-4s run (%.0f s simulated, 100 km/h, %.0f steps): %.2f ms wall, "
            "%.2f ms CPU; real-time factor %.0fx wall, %.0fx CPU; %.1f runs/s (%d runs)\n",
-           variant, sim, m[steps_i], 1e3 * wall, 1e3 * cpu, sim / wall, sim / cpu, 1.0 / wall,
-           n);
+           variant, shape, sim, m[steps_i], 1e3 * wall, 1e3 * cpu, sim / wall, sim / cpu,
+           1.0 / wall, n);
     return 0;
 }
 
@@ -104,7 +115,8 @@ int main(void)
         fprintf(stderr, "bench_eps: model eps is not registered\n");
         return 1;
     }
-    if (bench_variant(model, "electric") || bench_variant(model, "simplified"))
+    if (bench_variant(model, "electric", "step") || bench_variant(model, "simplified", "step") ||
+        bench_variant(model, "electric", "sine") || bench_variant(model, "simplified", "sine"))
         return 1;
 
     sweep s = {.model = model};
