@@ -429,6 +429,7 @@ typedef struct eps_ctx {
 typedef struct eps_aux {
     double th, wh, ah, tin, ts, tb, tlc, tw, tg, icmd, u, speed, fhw, fm, fr, ftl, ftr, trl, trr;
     double tdrv, tpin;
+    double zh_dot, zm_dot, zr_dot, zwl_dot, zwr_dot; /* friction state rates (14) */
 } eps_aux;
 
 /* The input signal s(t) and its first two derivatives (in rad or N·m). */
@@ -525,9 +526,10 @@ static void evaluate(const eps_ctx *c, double t, const double y[], eps_aux *a)
     a->ts = c->kts * (a->th - y[Y_TC]);                                        /* (1) */
     a->tb = a->ts + c->cts * (a->wh - y[Y_WC]);
     a->icmd = sl_assist_current(&c->assist, a->ts, a->speed);                 /* (3) */
-    a->fhw = sl_friction_force(&c->f_hw, a->wh, y[Y_ZH]);
+    a->fhw = sl_friction_eval(&c->f_hw, a->wh, y[Y_ZH], &a->zh_dot);
     a->tlc = c->klc * (y[Y_TC] - y[Y_XR] / c->rp) + c->clc * (y[Y_WC] - y[Y_VR] / c->rp); /* (5) */
     a->fm = 0;
+    a->zm_dot = 0;
     a->u = 0;
     a->tg = 0;
     if (c->variant == V_SIMPLIFIED) {
@@ -547,16 +549,16 @@ static void evaluate(const eps_ctx *c, double t, const double y[], eps_aux *a)
             a->tg = c->kwg * (y[Y_TM] / c->g - tha) + c->cwg * (y[Y_WM] / c->g - wa);  /* (7) */
             a->tw = a->tg;
         }
-        a->fm = sl_friction_force(&c->f_m, y[Y_WM], y[Y_ZM]);
+        a->fm = sl_friction_eval(&c->f_m, y[Y_WM], y[Y_ZM], &a->zm_dot);
         /* (7a) worm efficiency: mesh friction (1 − η)|T_w| against the wheel's rotation; it
          * dissipates whichever way the power flows (1 − η = 0 leaves T_w as it is) */
         a->tw -= (1.0 - c->weff) * fabs(a->tw) * tanh(wa / c->wreg);
         double u = c->kp * (a->icmd - y[Y_I]) + c->ki * y[Y_Q]; /* (9) */
         a->u = u > c->vsup ? c->vsup : (u < -c->vsup ? -c->vsup : u);
     }
-    a->fr = sl_friction_force(&c->f_r, y[Y_VR], y[Y_ZR]);
-    a->ftl = sl_friction_force(&c->f_t, y[Y_VWL], y[Y_ZWL]);
-    a->ftr = sl_friction_force(&c->f_t, y[Y_VWR], y[Y_ZWR]);
+    a->fr = sl_friction_eval(&c->f_r, y[Y_VR], y[Y_ZR], &a->zr_dot);
+    a->ftl = sl_friction_eval(&c->f_t, y[Y_VWL], y[Y_ZWL], &a->zwl_dot);
+    a->ftr = sl_friction_eval(&c->f_t, y[Y_VWR], y[Y_ZWR], &a->zwr_dot);
     a->trl = c->ktr * (y[Y_XR] - y[Y_XWL]) + c->ctr * (y[Y_VR] - y[Y_VWL]); /* (12) */
     a->trr = c->ktr * (y[Y_XR] - y[Y_XWR]) + c->ctr * (y[Y_VR] - y[Y_VWR]);
     a->tdrv = c->kind == IN_ANGLE ? c->jh * a->ah + a->fhw + a->tb : a->tin; /* (4) */
@@ -594,12 +596,12 @@ static int rhs(double t, const double y[], double dydt[], void *user_data)
         double e = a.icmd - y[Y_I];
         int wind = (a.u >= c->vsup && e > 0) || (a.u <= -c->vsup && e < 0);
         dydt[Y_Q] = wind ? 0 : e;                                          /* (10) */
-        dydt[Y_ZM] = sl_friction_state_rate(&c->f_m, y[Y_WM], y[Y_ZM]);   /* (14) */
+        dydt[Y_ZM] = a.zm_dot;                                             /* (14) */
     }
-    dydt[Y_ZH] = sl_friction_state_rate(&c->f_hw, a.wh, y[Y_ZH]); /* (14) */
-    dydt[Y_ZR] = sl_friction_state_rate(&c->f_r, y[Y_VR], y[Y_ZR]);
-    dydt[Y_ZWL] = sl_friction_state_rate(&c->f_t, y[Y_VWL], y[Y_ZWL]);
-    dydt[Y_ZWR] = sl_friction_state_rate(&c->f_t, y[Y_VWR], y[Y_ZWR]);
+    dydt[Y_ZH] = a.zh_dot; /* (14), computed with the forces in evaluate() */
+    dydt[Y_ZR] = a.zr_dot;
+    dydt[Y_ZWL] = a.zwl_dot;
+    dydt[Y_ZWR] = a.zwr_dot;
     dydt[Y_WIN] = a.tdrv * a.wh; /* (15) */
     for (int i = 0; i < Y_COUNT; i++)
         if (!isfinite(dydt[i]))

@@ -124,6 +124,24 @@ double sl_friction_dry_force(const sl_friction *f, double v, double z)
     return 0.0;
 }
 
+double sl_friction_eval(const sl_friction *f, double v, double z, double *zdot)
+{
+    if (f->law != SL_FRICTION_LUGRE) {
+        *zdot = sl_friction_state_rate(f, v, z);
+        return sl_friction_dry_force(f, v, z) + f->fv * v;
+    }
+    double r = v / f->vs, e = exp(-r * r);
+    double g = f->fc + (f->fs - f->fc) * e; /* lugre_g */
+    if (g <= 0) {
+        *zdot = 0.0;
+        return 0.0 + f->fv * v;
+    }
+    double dz = v - f->sigma0 * fabs(v) * z / g; /* CdW 1995 eq. (2) */
+    double s1 = f->sigma1 * e;
+    *zdot = dz;
+    return f->sigma0 * z + s1 * dz + f->fv * v; /* eq. (3) */
+}
+
 double sl_friction_force(const sl_friction *f, double v, double z)
 {
     return sl_friction_dry_force(f, v, z) + f->fv * v;

@@ -75,6 +75,11 @@ double sl_friction_force(const sl_friction *f, double v, double z);
 /* Dry part only (the force minus fv·v): what a "dry friction" channel shows. */
 double sl_friction_dry_force(const sl_friction *f, double v, double z);
 
+/* The total force (as sl_friction_force) and the state rate (as sl_friction_state_rate, into
+ * *zdot) in one call: LuGre's Stribeck exponential and its state rate are computed once, not
+ * three times. The same arithmetic in the same order, so the same doubles as the two calls. */
+double sl_friction_eval(const sl_friction *f, double v, double z, double *zdot);
+
 /* The largest dry force the element can transmit without sliding (its breakaway level):
  * fs for LuGre, fc for Coulomb and Dahl, c1 for tanh. */
 double sl_friction_breakaway(const sl_friction *f);
