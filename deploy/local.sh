@@ -110,6 +110,9 @@ case "${1:-}" in
     npm_ci
     build build/release -DCMAKE_BUILD_TYPE=Release
     cmake --build build/release --target bench
+    # the same eps equations in SciPy beside the C model (python3-scipy is in packages above,
+    # which the test step's tests/python/mat.sh needs as well)
+    /usr/bin/python3 tests/bench/scipy/eps_scipy.py build/release/lib/libsteerlab.so
     ;;
   *)
     echo "usage: deploy/local.sh run|test|bench|build|fuzz [HOURS]" >&2

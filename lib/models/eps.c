@@ -552,7 +552,8 @@ static void evaluate(const eps_ctx *c, double t, const double y[], eps_aux *a)
         a->fm = sl_friction_eval(&c->f_m, y[Y_WM], y[Y_ZM], &a->zm_dot);
         /* (7a) worm efficiency: mesh friction (1 − η)|T_w| against the wheel's rotation; it
          * dissipates whichever way the power flows (1 − η = 0 leaves T_w as it is) */
-        a->tw -= (1.0 - c->weff) * fabs(a->tw) * tanh(wa / c->wreg);
+        if (c->weff < 1.0)
+            a->tw -= (1.0 - c->weff) * fabs(a->tw) * tanh(wa / c->wreg);
         double u = c->kp * (a->icmd - y[Y_I]) + c->ki * y[Y_Q]; /* (9) */
         a->u = u > c->vsup ? c->vsup : (u < -c->vsup ? -c->vsup : u);
     }
