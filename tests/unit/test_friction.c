@@ -221,6 +221,35 @@ static void dahl_presliding_and_coulomb_creep(void **state)
     assert_true(x20 > 10 * expect);            /* and keeps going: no sticking */
 }
 
+/* sl_friction_eval (one call for the force and the state rate, used by eps's right-hand side)
+ * gives exactly the doubles of sl_friction_force and sl_friction_state_rate, for every law,
+ * at velocities through zero and past the Stribeck velocity, stuck and sliding states, and
+ * for the degenerate element with no dry level (g = 0). */
+static void eval_equals_the_two_calls(void **state)
+{
+    (void)state;
+    const sl_friction laws[] = {
+        {.law = SL_FRICTION_LUGRE, .fc = 150, .fs = 150, .vs = 1e-3, .fv = 200, .sigma0 = 1.5e7,
+         .sigma1 = 5000},
+        {.law = SL_FRICTION_LUGRE, .fc = 1, .fs = 1.5, .vs = 1e-3, .fv = 0.4, .sigma0 = 1e5,
+         .sigma1 = 316},
+        {.law = SL_FRICTION_LUGRE, .fc = 0, .fs = 0, .vs = 1e-3, .fv = 3, .sigma0 = 1, .sigma1 = 1},
+        {.law = SL_FRICTION_DAHL, .fc = 2, .sigma0 = 2e3, .fv = 0.1},
+        {.law = SL_FRICTION_COULOMB, .fc = 150, .v_reg = 1e-3, .fv = 200},
+        {.law = SL_FRICTION_TANH, .c1 = 2, .c2 = 50, .fv = 0.5},
+    };
+    const double v[] = {-0.3, -2e-3, -1e-4, 0.0, 3e-5, 1e-3, 0.7};
+    const double z[] = {-1e-5, 0.0, 4e-6, 1e-5};
+    for (size_t l = 0; l < sizeof laws / sizeof laws[0]; l++)
+        for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
+            for (size_t k = 0; k < sizeof z / sizeof z[0]; k++) {
+                double zdot = NAN;
+                double f = sl_friction_eval(&laws[l], v[i], z[k], &zdot);
+                assert_true(f == sl_friction_force(&laws[l], v[i], z[k]));
+                assert_true(zdot == sl_friction_state_rate(&laws[l], v[i], z[k]));
+            }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -230,6 +259,7 @@ int main(void)
         cmocka_unit_test(lugre_sticks_and_slips),
         cmocka_unit_test(regularised_law_does_not_stick),
         cmocka_unit_test(dahl_presliding_and_coulomb_creep),
+        cmocka_unit_test(eval_equals_the_two_calls),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
