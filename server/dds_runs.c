@@ -137,7 +137,8 @@ static void write_result(srv_dds *d, drun *r, srv_job *job, const double *metric
     memset(&res, 0, sizeof res);
     steerlab_Metric mb[SL_MAX_METRICS];
     sl_buf doc = {0};
-    sl_json_result(&doc, m, r->req.params, metrics, &r->req.opt, NULL);
+    sl_json_result_preset(&doc, m, r->req.preset ? r->req.preset->name : NULL, r->req.params,
+                          metrics, &r->req.opt, NULL);
     res.request_id = r->id;
     res.job_id = (char *)srv_job_id(job);
     res.model = (char *)m->name;
@@ -253,6 +254,8 @@ static int build_request(srv_dds *d, const steerlab_RunRequest *s, sl_request *r
                          sl_error *err)
 {
     int rc = sl_request_begin(req, s->model, NULL, err);
+    if (rc == 0 && s->preset && s->preset[0]) /* under the params, whatever the order */
+        rc = sl_request_preset(req, s->preset, err);
     for (uint32_t i = 0; rc == 0 && i < s->params._length; i++) {
         const steerlab_Param *p = &s->params._buffer[i];
         const char *name = or_empty(p->name);

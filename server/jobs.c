@@ -520,7 +520,8 @@ void srv_job_json(srv_job *job, sl_buf *b)
     }
     if (job->state == SRV_JOB_DONE) {
         sl_buf_puts(b, ",\"result\":");
-        sl_json_result(b, m, job->req.params, job->metrics, &job->req.opt, NULL);
+        sl_json_result_preset(b, m, job->req.preset ? job->req.preset->name : NULL,
+                              job->req.params, job->metrics, &job->req.opt, NULL);
     }
     sl_buf_puts(b, "}");
     pthread_mutex_unlock(&jobs->lock);

@@ -5,7 +5,8 @@
  *
  * Schemas are JSON Schema 2020-12 (OpenAPI 3.1's dialect). Per model M: Params_M (every
  * parameter: type, unit as "x-unit", range, default, choices as an enum of option names;
- * unknown names refused), Output_M (run options, channel names as an enum), RunRequest_M,
+ * unknown names refused; Base_M the same plus "preset" for a sweep's base), Output_M (run
+ * options, channel names as an enum), RunRequest_M (with "preset", an enum of the presets),
  * Metrics_M (every metric, number or null), Series_M, Result_M and SweepSpec_M. RunRequest,
  * Result and SweepSpec are their oneOf, discriminated by "model". The generic documents
  * (stream lines, run state, sweep document, errors, health, route index, model tables) are
@@ -190,18 +191,45 @@ static void param_schema(sl_buf *b, const sl_param *p)
     sl_buf_puts(b, "}");
 }
 
+/* A "preset" property: one of the model's preset names (a model without presets: any string,
+ * which the server refuses naming that there are none). */
+static void preset_schema(sl_buf *b, const sl_model *m)
+{
+    sl_buf_puts(b, "{\"type\":\"string\"");
+    if (m->npresets) {
+        sl_buf_puts(b, ",\"enum\":[");
+        for (size_t i = 0; i < m->npresets; i++) {
+            sl_buf_puts(b, i ? "," : "");
+            sl_buf_json_string(b, m->presets[i].name);
+        }
+        sl_buf_puts(b, "]");
+    }
+    sl_buf_puts(b, ",\"description\":\"a named parameter set of the model, applied over the "
+                   "defaults and under the given params (GET /v1/models/{name} lists them)\"}");
+}
+
 static void params_schema(sl_buf *b, const sl_model *m)
 {
-    sl_buf_printf(b, "\"Params_%s\":{\"type\":\"object\",\"additionalProperties\":false,"
-                     "\"description\":\"parameters of %s; any not given keep their default\","
-                     "\"properties\":{", m->name, m->name);
-    for (size_t i = 0; i < m->nparams; i++) {
-        sl_buf_puts(b, i ? "," : "");
-        sl_buf_json_string(b, m->params[i].name);
-        sl_buf_puts(b, ":");
-        param_schema(b, &m->params[i]);
+    /* Params_M (a run request's params) and Base_M (a sweep spec's base: the same, plus the
+     * key "preset"). */
+    for (int base = 0; base < 2; base++) {
+        sl_buf_printf(b, "\"%s_%s\":{\"type\":\"object\",\"additionalProperties\":false,"
+                         "\"description\":\"parameters of %s; any not given keep their "
+                         "default%s\",\"properties\":{",
+                      base ? "Base" : "Params", m->name, m->name,
+                      base ? " (or the preset's value)" : "");
+        for (size_t i = 0; i < m->nparams; i++) {
+            sl_buf_puts(b, i ? "," : "");
+            sl_buf_json_string(b, m->params[i].name);
+            sl_buf_puts(b, ":");
+            param_schema(b, &m->params[i]);
+        }
+        if (base) {
+            sl_buf_puts(b, ",\"preset\":");
+            preset_schema(b, m);
+        }
+        sl_buf_puts(b, "}},");
     }
-    sl_buf_puts(b, "}},");
     /* The full vector as result documents carry it: every parameter present. */
     sl_buf_printf(b, "\"ParamsFull_%s\":{\"allOf\":[", m->name);
     ref(b, "Params", m->name);
@@ -289,14 +317,18 @@ static void model_schemas(sl_buf *b, const sl_model *m)
     sl_buf_printf(b, "\"RunRequest_%s\":{\"type\":\"object\",\"additionalProperties\":false,"
                      "\"required\":[\"model\"],\"description\":", m->name);
     sl_buf_json_string(b, m->title);
-    sl_buf_printf(b, ",\"properties\":{\"model\":{\"const\":\"%s\"},\"params\":", m->name);
+    sl_buf_printf(b, ",\"properties\":{\"model\":{\"const\":\"%s\"},\"preset\":", m->name);
+    preset_schema(b, m);
+    sl_buf_puts(b, ",\"params\":");
     ref(b, "Params", m->name);
     sl_buf_puts(b, ",\"output\":");
     ref(b, "Output", m->name);
     sl_buf_puts(b, "}},");
     sl_buf_printf(b, "\"Result_%s\":{\"type\":\"object\",\"additionalProperties\":false,"
                      "\"required\":[\"model\",\"params\",\"metrics\",\"channels\"],"
-                     "\"properties\":{\"model\":{\"const\":\"%s\"},\"params\":", m->name, m->name);
+                     "\"properties\":{\"model\":{\"const\":\"%s\"},\"preset\":", m->name, m->name);
+    preset_schema(b, m);
+    sl_buf_puts(b, ",\"params\":");
     ref(b, "ParamsFull", m->name);
     sl_buf_puts(b, ",\"metrics\":");
     ref(b, "Metrics", m->name);
@@ -306,7 +338,7 @@ static void model_schemas(sl_buf *b, const sl_model *m)
     sl_buf_printf(b, "\"SweepSpec_%s\":{\"type\":\"object\",\"additionalProperties\":false,"
                      "\"required\":[\"model\",\"design\"],\"properties\":{\"model\":"
                      "{\"const\":\"%s\"},\"base\":", m->name, m->name);
-    ref(b, "Params", m->name);
+    ref(b, "Base", m->name);
     sl_buf_puts(b, ",\"design\":" REF("Design") ",\"metrics\":{\"type\":\"array\",\"items\":");
     names_enum(b, m->metrics, m->nmetrics);
     sl_buf_puts(b, "},\"output\":{\"type\":\"object\",\"additionalProperties\":false,"
@@ -360,13 +392,32 @@ static const char *const generic_schemas[] = {
     "\"group\":{\"type\":\"string\"},\"doc\":{\"type\":\"string\"}}},",
     "\"ModelDescription\":{\"type\":\"object\",\"additionalProperties\":false,"
     "\"required\":[\"name\",\"title\",\"doc\",\"source\",\"default_duration_s\","
-    "\"default_sample_rate_hz\",\"params\",\"channels\",\"metrics\"],\"properties\":{"
+    "\"default_sample_rate_hz\",\"params\",\"channels\",\"metrics\",\"presets\",\"validation\"],"
+    "\"properties\":{"
     "\"name\":{\"type\":\"string\"},\"title\":{\"type\":\"string\"},\"doc\":{\"type\":\"string\"},"
     "\"source\":{\"type\":\"string\"},\"default_duration_s\":{\"type\":\"number\"},"
     "\"default_sample_rate_hz\":{\"type\":\"number\"},"
     "\"params\":{\"type\":\"array\",\"items\":" REF("ParamRow") "},"
     "\"channels\":{\"type\":\"array\",\"items\":" REF("Quantity") "},"
-    "\"metrics\":{\"type\":\"array\",\"items\":" REF("Quantity") "}}},",
+    "\"metrics\":{\"type\":\"array\",\"items\":" REF("Quantity") "},"
+    "\"presets\":{\"type\":\"array\",\"items\":" REF("Preset") "},"
+    "\"validation\":{\"type\":\"array\",\"description\":\"the validation register: each "
+    "comparison with the model's paper; only predicted values count as validation\","
+    "\"items\":" REF("ValidationRow") "}}},",
+    "\"Preset\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"name\",\"doc\",\"values\"],\"properties\":{"
+    "\"name\":{\"type\":\"string\",\"description\":\"what a request's \\\"preset\\\" names\"},"
+    "\"doc\":{\"type\":\"string\"},\"values\":{\"type\":\"object\",\"description\":"
+    "\"the parameters it sets (a choice by option name); the rest keep their defaults\","
+    "\"additionalProperties\":{\"type\":[\"number\",\"string\"]}}}},",
+    "\"ValidationRow\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"quantity\",\"source\",\"paper\",\"model\",\"preset\",\"kind\",\"note\","
+    "\"test\"],\"properties\":{\"quantity\":{\"type\":\"string\"},"
+    "\"source\":{\"type\":\"string\",\"description\":\"where the paper gives it\"},"
+    "\"paper\":{\"type\":\"string\"},\"model\":{\"type\":\"string\"},"
+    "\"preset\":{\"type\":[\"string\",\"null\"],\"description\":\"null: the defaults\"},"
+    "\"kind\":{\"type\":\"string\",\"enum\":[\"predicted\",\"fitted\",\"chosen\"]},"
+    "\"note\":{\"type\":\"string\"},\"test\":{\"type\":\"string\"}}},",
     "\"ModelList\":{\"type\":\"object\",\"required\":[\"models\"],\"properties\":{"
     "\"models\":{\"type\":\"array\",\"items\":" REF("ModelDescription") "}}},",
     "\"StreamHeader\":{\"type\":\"object\",\"additionalProperties\":false,"

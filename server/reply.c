@@ -22,8 +22,8 @@ static void out_end(void *ctx, srv_job *job, srv_job_state state, const double *
     const sl_request *r = srv_job_request(job);
     sl_buf doc = {0};
     if (state == SRV_JOB_DONE)
-        sl_json_result(&doc, r->model, r->params, metrics, &r->opt,
-                       ro->collect ? &ro->series : NULL);
+        sl_json_result_preset(&doc, r->model, r->preset ? r->preset->name : NULL, r->params,
+                              metrics, &r->opt, ro->collect ? &ro->series : NULL);
     else
         sl_json_error(&doc, err);
     if (doc.failed) {

@@ -102,8 +102,92 @@ static void md_quantities(const char *heading, const sl_quantity *q, size_t n)
     }
 }
 
-/* The parameter, channel and metric tables as Markdown, nothing else: the block between the
- * markers of lib/models/<name>.md. A choice's bounds are its option names. */
+/* "a = 1, b = name" of a preset's values (choices by option name) into out. */
+static void preset_values(const sl_model *m, const sl_preset *p, const char *quote, char *out,
+                          size_t len)
+{
+    size_t used = 0;
+    out[0] = '\0';
+    for (size_t k = 0; k < p->nvalues && used < len; k++) {
+        const sl_preset_value *v = &p->values[k];
+        int i = sl_param_index(m, v->param);
+        int n;
+        if (i >= 0 && m->params[i].kind == SL_CHOICE)
+            n = snprintf(out + used, len - used, "%s%s%s%s = %s", k ? ", " : "", quote, v->param,
+                         quote, sl_param_choice_name(&m->params[i], v->value));
+        else
+            n = snprintf(out + used, len - used, "%s%s%s%s = %.10g", k ? ", " : "", quote,
+                         v->param, quote, v->value);
+        if (n < 0)
+            break;
+        used += (size_t)n;
+    }
+}
+
+/* The presets and the validation register as Markdown tables (part of the generated block). */
+static void md_presets_validation(const sl_model *m)
+{
+    char values[2048];
+    printf("\n### Presets\n\n");
+    if (m->npresets == 0) {
+        printf("None: every run starts from the defaults above.\n");
+    } else {
+        printf("| name | values (the rest: defaults) | meaning |\n|---|---|---|\n");
+        for (size_t i = 0; i < m->npresets; i++) {
+            const sl_preset *p = &m->presets[i];
+            preset_values(m, p, "`", values, sizeof values);
+            md_name(p->name);
+            md_cell(values);
+            md_cell(p->doc);
+            puts("|");
+        }
+    }
+    printf("\n### Validation register\n\n");
+    if (m->nvalidation == 0) {
+        printf("No comparison with the paper registered yet.\n");
+        return;
+    }
+    printf("| quantity | source | paper | model | preset | kind | note | test |\n"
+           "|---|---|---|---|---|---|---|---|\n");
+    for (size_t i = 0; i < m->nvalidation; i++) {
+        const sl_validation *v = &m->validation[i];
+        md_cell(v->quantity);
+        md_cell(v->source);
+        md_cell(v->paper);
+        md_cell(v->model);
+        md_cell(v->preset ? v->preset : "defaults");
+        md_cell(sl_validation_kind_name(v->kind));
+        md_cell(v->note);
+        md_cell(v->test);
+        puts("|");
+    }
+}
+
+/* The presets and the validation register as text (steerlab describe MODEL). */
+static void text_presets_validation(const sl_model *m)
+{
+    char values[2048];
+    printf("\nPresets%s\n", m->npresets ? " (--preset NAME; the rest keep their defaults)"
+                                         : ": none (every run starts from the defaults)");
+    for (size_t i = 0; i < m->npresets; i++) {
+        const sl_preset *p = &m->presets[i];
+        preset_values(m, p, "", values, sizeof values);
+        printf("  %-32s %s\n      %s\n", p->name, values, p->doc);
+    }
+    printf("\nValidation register%s\n",
+           m->nvalidation ? " (only predicted values count as validation)"
+                          : ": no comparison with the paper registered yet");
+    for (size_t i = 0; i < m->nvalidation; i++) {
+        const sl_validation *v = &m->validation[i];
+        printf("  %-9s %s (%s): paper %s, model %s%s%s\n      %s\n      test: %s\n",
+               sl_validation_kind_name(v->kind), v->quantity, v->source, v->paper, v->model,
+               v->preset ? ", preset " : "", v->preset ? v->preset : "", v->note, v->test);
+    }
+}
+
+/* The parameter, channel and metric tables as Markdown, then the presets and the validation
+ * register: the block between the markers of lib/models/<name>.md. A choice's bounds are its
+ * option names. */
 static int describe_markdown(const sl_model *m)
 {
     printf("### Parameters\n\n"
@@ -135,6 +219,7 @@ static int describe_markdown(const sl_model *m)
     }
     md_quantities("Channels", m->channels, m->nchannels);
     md_quantities("Metrics", m->metrics, m->nmetrics);
+    md_presets_validation(m);
     return fflush(stdout) == 0 && !ferror(stdout) ? 0 : 1;
 }
 
@@ -193,5 +278,6 @@ int cli_describe(int argc, char **argv)
     }
     print_quantities("Channels", m->channels, m->nchannels);
     print_quantities("Metrics", m->metrics, m->nmetrics);
+    text_presets_validation(m);
     return 0;
 }

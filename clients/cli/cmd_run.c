@@ -1,7 +1,9 @@
 /* cmd_run.c — `steerlab run MODEL …`: one run in-process, no daemon needed.
  *
  * Parameters come from the model's defaults, then --params FILE.json (a run request document
- * {"model":..,"params":{..},"output":{..}}), then each --set NAME=VALUE in order. The result is
+ * {"model":..,"params":{..},"output":{..}}), then each --set NAME=VALUE in order; --preset NAME
+ * lies under all of those (a preset value only where neither the file nor --set gave one). The
+ * result is
  * a readable table, or with --json the result document. --csv streams every frame to a file as
  * it is computed; --series adds the whole series to the output. */
 #include <stdio.h>
@@ -157,13 +159,18 @@ int cli_run(int argc, char **argv)
                           strcmp(a, "--csv") == 0 || strcmp(a, "--duration") == 0 ||
                           strcmp(a, "--rate") == 0 || strcmp(a, "--channels") == 0 ||
                           strcmp(a, "--server") == 0 || strcmp(a, "--pace") == 0 ||
-                          strcmp(a, "--mat") == 0;
+                          strcmp(a, "--mat") == 0 || strcmp(a, "--preset") == 0;
         if (takes_value && next == NULL) {
             rc = cli_usage("%s needs a value", a);
             goto done;
         }
         if (strcmp(a, "--set") == 0) {
             if (sl_request_assign(req, next, &err) != 0) {
+                rc = cli_fail(&err);
+                goto done;
+            }
+        } else if (strcmp(a, "--preset") == 0) {
+            if (sl_request_preset(req, next, &err) != 0) {
                 rc = cli_fail(&err);
                 goto done;
             }
@@ -271,7 +278,8 @@ int cli_run(int argc, char **argv)
     }
     if (json) {
         sl_buf b = {0};
-        sl_json_result(&b, m, req->params, metrics, &req->opt, want_series ? &series : NULL);
+        sl_json_result_preset(&b, m, req->preset ? req->preset->name : NULL, req->params,
+                              metrics, &req->opt, want_series ? &series : NULL);
         sl_buf_puts(&b, "\n");
         rc = b.failed ? 1 : cli_write_stdout(b.data, b.len);
         sl_buf_free(&b);

@@ -77,6 +77,7 @@ int cli_run_dds(const sl_request *req, const char *csv_path, int json)
         .batch_frames = (uint32_t)req->batch_frames,
         .pace = req->pace,
         .client = "steerlab-cli",
+        .preset = req->preset ? (char *)req->preset->name : "",
     };
     const char *dom = getenv("STEERLAB_DDS_DOMAIN");
     sl_ddsc_options o = {.domain = dom ? atoi(dom) : 0};

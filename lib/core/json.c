@@ -264,6 +264,74 @@ static void quantity_table(sl_buf *b, const sl_quantity *q, size_t n)
     sl_buf_puts(b, "]");
 }
 
+const char *sl_validation_kind_name(sl_validation_kind k)
+{
+    return k == SL_FITTED ? "fitted" : k == SL_CHOSEN ? "chosen" : "predicted";
+}
+
+static void string_or_null(sl_buf *b, const char *s)
+{
+    if (s)
+        sl_buf_json_string(b, s);
+    else
+        sl_buf_puts(b, "null");
+}
+
+/* ,"presets":[{"name","doc","values":{"param":value,..}},..] — a choice's value by name. */
+static void presets_table(sl_buf *b, const sl_model *m)
+{
+    sl_buf_puts(b, ",\"presets\":[");
+    for (size_t i = 0; m->presets && i < m->npresets; i++) {
+        const sl_preset *p = &m->presets[i];
+        sl_buf_puts(b, i ? ",{\"name\":" : "{\"name\":");
+        sl_buf_json_string(b, p->name);
+        sl_buf_puts(b, ",\"doc\":");
+        sl_buf_json_string(b, p->doc ? p->doc : "");
+        sl_buf_puts(b, ",\"values\":{");
+        for (size_t k = 0; k < p->nvalues; k++) {
+            const sl_preset_value *v = &p->values[k];
+            int pi = sl_param_index(m, v->param);
+            if (k)
+                sl_buf_puts(b, ",");
+            sl_buf_json_string(b, v->param);
+            sl_buf_puts(b, ":");
+            if (pi >= 0 && m->params[pi].kind == SL_CHOICE)
+                sl_buf_json_string(b, sl_param_choice_name(&m->params[pi], v->value));
+            else
+                sl_buf_number(b, v->value);
+        }
+        sl_buf_puts(b, "}}");
+    }
+    sl_buf_puts(b, "]");
+}
+
+/* ,"validation":[{"quantity","source","paper","model","preset","kind","note","test"},..] */
+static void validation_table(sl_buf *b, const sl_model *m)
+{
+    sl_buf_puts(b, ",\"validation\":[");
+    for (size_t i = 0; m->validation && i < m->nvalidation; i++) {
+        const sl_validation *v = &m->validation[i];
+        sl_buf_puts(b, i ? ",{\"quantity\":" : "{\"quantity\":");
+        sl_buf_json_string(b, v->quantity ? v->quantity : "");
+        sl_buf_puts(b, ",\"source\":");
+        sl_buf_json_string(b, v->source ? v->source : "");
+        sl_buf_puts(b, ",\"paper\":");
+        sl_buf_json_string(b, v->paper ? v->paper : "");
+        sl_buf_puts(b, ",\"model\":");
+        sl_buf_json_string(b, v->model ? v->model : "");
+        sl_buf_puts(b, ",\"preset\":");
+        string_or_null(b, v->preset);
+        sl_buf_puts(b, ",\"kind\":");
+        sl_buf_json_string(b, sl_validation_kind_name(v->kind));
+        sl_buf_puts(b, ",\"note\":");
+        sl_buf_json_string(b, v->note ? v->note : "");
+        sl_buf_puts(b, ",\"test\":");
+        sl_buf_json_string(b, v->test ? v->test : "");
+        sl_buf_puts(b, "}");
+    }
+    sl_buf_puts(b, "]");
+}
+
 static const char *kind_name(sl_param_kind k)
 {
     return k == SL_INTEGER ? "integer" : k == SL_CHOICE ? "choice" : "real";
@@ -319,6 +387,8 @@ void sl_json_model(sl_buf *b, const sl_model *m)
     quantity_table(b, m->channels, m->nchannels);
     sl_buf_puts(b, ",\"metrics\":");
     quantity_table(b, m->metrics, m->nmetrics);
+    presets_table(b, m);
+    validation_table(b, m);
     sl_buf_puts(b, "}");
 }
 
@@ -380,8 +450,19 @@ void sl_json_channels(sl_buf *b, const sl_model *m, const sl_run_options *opt)
 void sl_json_result(sl_buf *b, const sl_model *m, const double *params, const double *metrics,
                     const sl_run_options *opt, const sl_series *series)
 {
+    sl_json_result_preset(b, m, NULL, params, metrics, opt, series);
+}
+
+void sl_json_result_preset(sl_buf *b, const sl_model *m, const char *preset,
+                           const double *params, const double *metrics,
+                           const sl_run_options *opt, const sl_series *series)
+{
     sl_buf_puts(b, "{\"model\":");
     sl_buf_json_string(b, m->name);
+    if (preset) {
+        sl_buf_puts(b, ",\"preset\":");
+        sl_buf_json_string(b, preset);
+    }
     sl_buf_puts(b, ",\"params\":");
     sl_json_params(b, m, params);
     sl_buf_puts(b, ",\"metrics\":");

@@ -162,8 +162,45 @@ size_t sl_params_closest(const sl_model *m, const char *name, char *out, size_t 
     return nbest;
 }
 
-static int unknown_param(const sl_model *m, const char *name, sl_error *err)
+/* True when m's `kind` table holds `name`. */
+static int has_name(const sl_model *m, sl_name_kind kind, const char *name)
 {
+    switch (kind) {
+    case SL_NAME_PARAM:
+        return sl_param_index(m, name) >= 0;
+    case SL_NAME_CHANNEL:
+        return sl_channel_index(m, name) >= 0;
+    case SL_NAME_METRIC:
+        return sl_metric_index(m, name) >= 0;
+    }
+    return 0;
+}
+
+const char *sl_name_renamed(const sl_model *m, sl_name_kind kind, const char *name)
+{
+    if (has_name(m, kind, name))
+        return NULL;
+    for (size_t i = 0; i < sl_nrenames; i++) {
+        const sl_rename *r = &sl_renames[i];
+        if (r->kind == kind && strcmp(r->old, name) == 0 && strcmp(r->model, m->name) == 0)
+            return r->now;
+    }
+    return NULL;
+}
+
+static const char *const kind_words[] = {"parameter", "channel", "metric"};
+
+int sl_name_unknown(const sl_model *m, sl_name_kind kind, const char *name, sl_error *err)
+{
+    int code = kind == SL_NAME_PARAM ? SL_EPARSE : SL_ENOTFOUND;
+    const char *now = sl_name_renamed(m, kind, name);
+    if (now)
+        return sl_error_set(err, code, name,
+                            "`%s` was renamed `%s` (a %s of model %s; docs/names.md)", name,
+                            now, kind_words[kind], m->name);
+    if (kind != SL_NAME_PARAM)
+        return sl_error_set(err, code, name, "unknown %s '%s' for model %s", kind_words[kind],
+                            name, m->name);
     char near[200];
     if (sl_params_closest(m, name, near, sizeof near, 3) == 0)
         return sl_error_set(err, SL_EPARSE, name,
@@ -179,7 +216,7 @@ int sl_params_set_value(const sl_model *m, double *values, const char *name, dou
 {
     int i = sl_param_index(m, name);
     if (i < 0)
-        return unknown_param(m, name, err);
+        return sl_name_unknown(m, SL_NAME_PARAM, name, err);
     int rc = sl_param_check(&m->params[i], value, err);
     if (rc == 0)
         values[i] = value;
@@ -191,7 +228,7 @@ int sl_params_set_text(const sl_model *m, double *values, const char *name, cons
 {
     int i = sl_param_index(m, name);
     if (i < 0)
-        return unknown_param(m, name, err);
+        return sl_name_unknown(m, SL_NAME_PARAM, name, err);
     const sl_param *p = &m->params[i];
     if (p->kind == SL_CHOICE) {
         for (size_t k = 0; p->choices && p->choices[k]; k++)
@@ -271,4 +308,59 @@ int sl_metric_index(const sl_model *m, const char *name)
         if (strcmp(m->metrics[i].name, name) == 0)
             return (int)i;
     return -1;
+}
+
+const sl_preset *sl_preset_find(const sl_model *m, const char *name)
+{
+    for (size_t i = 0; m->presets && i < m->npresets; i++)
+        if (strcmp(m->presets[i].name, name) == 0)
+            return &m->presets[i];
+    return NULL;
+}
+
+int sl_params_preset(const sl_model *m, const char *name, double *values, const uint64_t *skip,
+                     const sl_preset **out, sl_error *err)
+{
+    const sl_preset *p = sl_preset_find(m, name);
+    if (p == NULL) {
+        if (m->npresets == 0)
+            return sl_error_set(err, SL_ENOTFOUND, "preset",
+                                "unknown preset '%s': model %s has no presets", name, m->name);
+        char list[256] = "";
+        size_t used = 0;
+        for (size_t i = 0; i < m->npresets && used < sizeof list; i++) {
+            int n = snprintf(list + used, sizeof list - used, "%s%s", i ? ", " : "",
+                             m->presets[i].name);
+            if (n < 0)
+                break;
+            used += (size_t)n;
+        }
+        return sl_error_set(err, SL_ENOTFOUND, "preset",
+                            "unknown preset '%s' for model %s; presets: %s", name, m->name, list);
+    }
+    /* Checked in full before anything is written, so an error leaves values as they were. */
+    int index[SL_MAX_PARAMS];
+    if (p->nvalues > SL_MAX_PARAMS)
+        return sl_error_set(err, SL_EPARAM, "preset", "preset %s of model %s has %zu values",
+                            p->name, m->name, p->nvalues);
+    for (size_t k = 0; k < p->nvalues; k++) {
+        const sl_preset_value *v = &p->values[k];
+        index[k] = sl_param_index(m, v->param);
+        if (index[k] < 0)
+            return sl_error_set(err, SL_EPARAM, "preset",
+                                "preset %s of model %s sets '%s', which is not a parameter",
+                                p->name, m->name, v->param);
+        int rc = sl_param_check(&m->params[index[k]], v->value, err);
+        if (rc != 0)
+            return rc;
+    }
+    for (size_t k = 0; k < p->nvalues; k++) {
+        int i = index[k];
+        if (skip && (skip[i / 64] >> (i % 64) & 1))
+            continue;
+        values[i] = p->values[k].value;
+    }
+    if (out)
+        *out = p;
+    return 0;
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# gen_docs.sh — writes the parameter, channel and metric tables of every model's
-# lib/models/<name>.md between its GENERATED TABLES markers, from the model tables in the code
-# (`steerlab describe <name> --markdown`); everything outside the markers is left as it is.
+# gen_docs.sh — writes the parameter, channel and metric tables, the presets and the
+# validation register of every model's lib/models/<name>.md between its GENERATED TABLES
+# markers, from the model's tables in the code (`steerlab describe <name> --markdown`);
+# everything outside the markers is left as it is.
 # Usage: lib/models/gen_docs.sh [--check] [STEERLAB]
 #   STEERLAB  the CLI binary (default: $STEERLAB, else build/release/clients/cli/steerlab)
 #   --check   change nothing: print the difference and exit 1 when a file is not up to date

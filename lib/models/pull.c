@@ -363,6 +363,17 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
     return 0;
 }
 
+/* Named parameter sets (model.h sl_preset). paper_fit: the free tyre turn angle at the value
+ * that makes the kingpin sensitivity match the paper's −0.01 (issue 18 finding 2). */
+static const sl_preset_value paper_fit_values[] = {
+    {"tyre_turn_angle_deg", 0.25},
+};
+static const sl_preset presets[] = {
+    {"paper_fit", "tyre_turn_angle_deg = 0.25°, fitted so the kingpin sensitivity meets the "
+                  "paper's −0.01 (not in the paper)",
+     paper_fit_values, SL_COUNT(paper_fit_values)},
+};
+
 const sl_model sl_model_pull = {
     .name = "pull",
     .title = "Steering pull on a banked road: free-control pull distance, fixed-control torque",
@@ -388,4 +399,6 @@ const sl_model sl_model_pull = {
     .frame_cost_s = 1e-6,
     .check = check,
     .run = run,
+    .presets = presets,
+    .npresets = SL_COUNT(presets),
 };

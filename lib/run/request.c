@@ -64,7 +64,27 @@ int sl_request_param_text(sl_request *r, const char *name, const char *text, sl_
 
 int sl_request_assign(sl_request *r, const char *assignment, sl_error *err)
 {
-    return sl_params_set_assignment(r->model, r->params, assignment, err);
+    int rc = sl_params_set_assignment(r->model, r->params, assignment, err);
+    if (rc == 0) { /* marked as given (a later preset leaves it), never a duplicate */
+        char name[SL_ERROR_PARAM_LEN];
+        size_t n = strcspn(assignment, "=");
+        if (n < sizeof name) {
+            memcpy(name, assignment, n);
+            name[n] = '\0';
+            int i = sl_param_index(r->model, name);
+            if (i >= 0)
+                r->given[i / 64] |= (uint64_t)1 << (i % 64);
+        }
+    }
+    return rc;
+}
+
+int sl_request_preset(sl_request *r, const char *name, sl_error *err)
+{
+    if (r->preset)
+        return sl_error_set(err, SL_EPARSE, "preset", "preset given twice ('%s', then '%s')",
+                            r->preset->name, name);
+    return sl_params_preset(r->model, name, r->params, r->given, &r->preset, err);
 }
 
 /* The numeric output keys, in the order messages list them. */
@@ -119,8 +139,7 @@ int sl_request_channel(sl_request *r, const char *name, sl_error *err)
     const sl_model *m = r->model;
     int ci = sl_channel_index(m, name);
     if (ci < 0)
-        return sl_error_set(err, SL_ENOTFOUND, name, "unknown channel '%s' for model %s", name,
-                            m->name);
+        return sl_name_unknown(m, SL_NAME_CHANNEL, name, err);
     if (r->opt.nchannels >= SL_MAX_CHANNELS)
         return sl_error_set(err, SL_EPARAM, "channels", "too many channels (at most %d)",
                             SL_MAX_CHANNELS);
@@ -176,18 +195,33 @@ int sl_request_finish(sl_request *r, const sl_request_limits *limits, sl_error *
 
 /* ---- JSON ---- */
 
-static const char *const request_keys[] = {"model", "params", "output", NULL};
+static const char *const request_keys[] = {"model", "preset", "params", "output", NULL};
 static const char *const output_keys[] = {"duration_s", "sample_rate_hz", "channels", "series",
                                           "rtol", "atol", "max_steps", "max_wall_s", "pace",
                                           "batch_frames", NULL};
 
+int sl__request_preset_item(sl_request *r, const cJSON *item, const char *where, sl_error *err)
+{
+    if (!cJSON_IsString(item))
+        return sl_error_set(err, SL_EPARSE, "preset",
+                            "%s must be a preset name (a string; steerlab describe %s lists "
+                            "them)", where, r->model->name);
+    return sl_request_preset(r, item->valuestring, err);
+}
+
 int sl__request_params_object(sl_request *r, const cJSON *obj, const char *where,
-                              sl_error *err)
+                              int preset_key, sl_error *err)
 {
     if (!cJSON_IsObject(obj))
         return sl_error_set(err, SL_EPARSE, where, "%s must be an object", where);
     for (const cJSON *c = obj->child; c; c = c->next) {
         const char *name = c->string;
+        if (preset_key && strcmp(name, "preset") == 0) {
+            int rc = sl__request_preset_item(r, c, "base.preset", err);
+            if (rc != 0)
+                return rc;
+            continue;
+        }
         int i = sl_param_index(r->model, name);
         int rc;
         if (cJSON_IsString(c)) {
@@ -272,7 +306,12 @@ int sl_request_parse_json(const char *buf, size_t len, const sl_model *default_m
     if ((rc = sl_request_begin(r, model ? model->valuestring : NULL, default_model, err)))
         goto done;
     const cJSON *params = cJSON_GetObjectItemCaseSensitive(root, "params");
-    if (params && (rc = sl__request_params_object(r, params, "params", err)))
+    if (params && (rc = sl__request_params_object(r, params, "params", 0, err)))
+        goto done;
+    /* After the request's own params, which it then leaves alone: the preset lies over the
+     * defaults and under the params, whatever the key order. */
+    const cJSON *preset = cJSON_GetObjectItemCaseSensitive(root, "preset");
+    if (preset && (rc = sl__request_preset_item(r, preset, "preset", err)))
         goto done;
     const cJSON *output = cJSON_GetObjectItemCaseSensitive(root, "output");
     if (output && (rc = sl__request_output_object(r, output, output_keys, err)))
@@ -289,6 +328,10 @@ void sl_request_json(sl_buf *b, const sl_request *r)
     const sl_run_options *o = &r->opt;
     sl_buf_puts(b, "{\"model\":");
     sl_buf_json_string(b, m->name);
+    if (r->preset) { /* the values are in params; the name goes into the result document */
+        sl_buf_puts(b, ",\"preset\":");
+        sl_buf_json_string(b, r->preset->name);
+    }
     sl_buf_puts(b, ",\"params\":");
     sl_json_params(b, m, r->params);
     sl_buf_puts(b, ",\"output\":{\"duration_s\":");

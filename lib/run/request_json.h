@@ -9,9 +9,13 @@
 #include "steerlab/request.h"
 
 /* Applies {"name": value, ...} (numbers; choices by option name) to r. `where` names the
- * object in messages ("params", "base"). */
+ * object in messages ("params", "base"). preset_key: the key "preset" names a preset
+ * (sl_request_preset) instead of a parameter (a sweep spec's "base"). */
 int sl__request_params_object(sl_request *r, const cJSON *obj, const char *where,
-                              sl_error *err);
+                              int preset_key, sl_error *err);
+
+/* A "preset" member (a string) applied with sl_request_preset; `where` names it in messages. */
+int sl__request_preset_item(sl_request *r, const cJSON *item, const char *where, sl_error *err);
 
 /* Applies an "output" object whose keys must be in the NULL-terminated `allowed`. */
 int sl__request_output_object(sl_request *r, const cJSON *out, const char *const *allowed,

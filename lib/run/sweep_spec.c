@@ -63,13 +63,8 @@ static int level_value(const sl_model *m, size_t p, const cJSON *item, double *o
 static int factor_param(const sl_model *m, const char *name, size_t *out, sl_error *err)
 {
     int i = sl_param_index(m, name);
-    if (i < 0) {
-        char near[160];
-        sl_params_closest(m, name, near, sizeof near, 3);
-        return sl_error_set(err, SL_EPARSE, name,
-                            "unknown parameter '%s' for model %s; closest: %s", name, m->name,
-                            near);
-    }
+    if (i < 0)
+        return sl_name_unknown(m, SL_NAME_PARAM, name, err);
     *out = (size_t)i;
     return 0;
 }
@@ -438,8 +433,7 @@ static int read_metrics(const sl_model *m, const cJSON *list, sl_sweep_spec *spe
             return sl_error_set(err, SL_EPARSE, "metrics", "metrics must hold names (strings)");
         int r = sl_metric_index(m, c->valuestring);
         if (r < 0)
-            return sl_error_set(err, SL_ENOTFOUND, c->valuestring,
-                                "unknown metric '%s' for model %s", c->valuestring, m->name);
+            return sl_name_unknown(m, SL_NAME_METRIC, c->valuestring, err);
         for (size_t k = 0; k < spec->nmetrics; k++)
             if (spec->metrics[k] == (size_t)r)
                 return sl_error_set(err, SL_EPARSE, c->valuestring,
@@ -476,7 +470,7 @@ static int read_spec(const cJSON *root, sl_model_lookup find, size_t max_cases,
     const cJSON *base = get(root, "base"), *output = get(root, "output");
     rc = sl_request_begin(r, NULL, m, err);
     if (rc == 0 && base)
-        rc = sl__request_params_object(r, base, "base", err);
+        rc = sl__request_params_object(r, base, "base", 1, err);
     if (rc == 0 && output)
         rc = sl__request_output_object(r, output, output_keys, err);
     if (rc == 0)

@@ -35,6 +35,14 @@ void sl_json_metrics(sl_buf *b, const sl_model *m, const double *metrics); /* {"
 void sl_json_channels(sl_buf *b, const sl_model *m, const sl_run_options *opt); /* [..] */
 void sl_json_result(sl_buf *b, const sl_model *m, const double *params, const double *metrics,
                     const sl_run_options *opt, const sl_series *series);
+/* The result document naming the preset the params came from (`"preset":NAME` after
+ * "model"; preset NULL: no key, as sl_json_result). */
+void sl_json_result_preset(sl_buf *b, const sl_model *m, const char *preset,
+                           const double *params, const double *metrics,
+                           const sl_run_options *opt, const sl_series *series);
+/* The "presets" and "validation" members of a model document (sl_json_model writes them;
+ * also the list of validation kinds' names, "predicted", "fitted", "chosen"). */
+const char *sl_validation_kind_name(sl_validation_kind k);
 void sl_json_error(sl_buf *b, const sl_error *err); /* {"error":{"code","message","param"}} */
 
 /* Stream lines. */

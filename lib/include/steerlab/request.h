@@ -1,7 +1,7 @@
 /* steerlab/request.h — the run request: one type and one parser for every interface.
  *
  * HTTP bodies and `steerlab run --params` files are JSON documents
- *   {"model":..,"params":{..},"output":{"duration_s","sample_rate_hz","channels":[..],
+ *   {"model":..,"preset":"NAME","params":{..},"output":{"duration_s","sample_rate_hz","channels":[..],
  *    "series":bool,"rtol","atol","max_steps","max_wall_s","pace","batch_frames"}}
  * parsed by sl_request_parse_json. DDS samples and CLI flags carry the same fields in their
  * own shapes and feed them through the same builder calls (sl_request_begin, _param_…,
@@ -36,6 +36,8 @@
  *   series     "output.series": collect the whole time history into the answer
  *   pace       real-time factor of a paced run (frames wait for wall time), 0 = free running
  *   batch_frames  frames per output batch, 0 = the interface's default
+ *   preset     the named parameter set applied under the request's params (NULL: none); it
+ *              points into the model's constant table
  *   client     who asked (peer address, DDS writer), for logs and ownership; may be empty
  *   given      internal: bit i set once parameter i was given (duplicate detection) */
 typedef struct sl_request {
@@ -46,6 +48,7 @@ typedef struct sl_request {
     int series;
     double pace;
     size_t batch_frames;
+    const sl_preset *preset;
     char client[SL_REQUEST_CLIENT_LEN];
     uint64_t given[(SL_MAX_PARAMS + 63) / 64];
 } sl_request;
@@ -76,6 +79,13 @@ int sl_request_param_text(sl_request *r, const char *name, const char *text, sl_
 /* "NAME=VALUE" (CLI --set): like _param_text but a later assignment of the same name
  * overrides an earlier one (command lines apply in order). */
 int sl_request_assign(sl_request *r, const char *assignment, sl_error *err);
+
+/* Applies preset `name` of the request's model (steerlab/params.h sl_params_preset) to
+ * every parameter not given yet, and records it (r->preset). Parameters given later override
+ * it, so call order does not matter: the preset lies over the defaults and under the request's
+ * own values. Unknown preset → SL_ENOTFOUND listing the model's presets; a second preset →
+ * SL_EPARSE. */
+int sl_request_preset(sl_request *r, const char *name, sl_error *err);
 
 /* Sets one numeric output option by its key: duration_s, sample_rate_hz, rtol, atol,
  * max_steps (whole, >= 0), max_wall_s, pace (0 … SL_REQUEST_MAX_PACE), batch_frames (whole,
