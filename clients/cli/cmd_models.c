@@ -190,7 +190,8 @@ static void text_presets_validation(const sl_model *m)
  * option names. */
 static int describe_markdown(const sl_model *m)
 {
-    printf("### Parameters\n\n"
+    printf("Names follow [docs/names.md](../../docs/names.md).\n\n"
+           "### Parameters\n\n"
            "| name | unit | kind | default | min | max | group | meaning |\n"
            "|---|---|---|---|---|---|---|---|\n");
     for (size_t i = 0; i < m->nparams; i++) {
