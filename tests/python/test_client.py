@@ -70,6 +70,23 @@ class Runs(unittest.TestCase):
         self.assertEqual(r.params, want["params"])
         self.assertIsNone(r.series)
 
+    def test_preset(self):
+        m = self.c.model("pull")
+        fit = {p["name"]: p for p in m["presets"]}["paper_fit"]
+        self.assertIsInstance(m["validation"], list)
+        r = self.c.run("pull", preset="paper_fit")
+        self.assertEqual(r.preset, "paper_fit")
+        for name, value in fit["values"].items():
+            self.assertEqual(r.params[name], value)
+        want = cli_json("run", "pull", "--preset", "paper_fit")
+        self.assertEqual((r.params, r.metrics), (want["params"], want["metrics"]))
+        r2 = self.c.run("pull", {"tyre_turn_angle_deg": 0.1}, preset="paper_fit")
+        self.assertEqual(r2.params["tyre_turn_angle_deg"], 0.1)  # the request's own value wins
+        self.assertIsNone(self.c.run("pull").preset)
+        with self.assertRaises(steerlab.NotFound) as cm:
+            self.c.run("pull", preset="no_such")
+        self.assertIn("paper_fit", cm.exception.message)
+
     def test_series_lists(self):
         r = self.c.run("stability", duration_s=1, sample_rate_hz=20, series=True)
         self.assertEqual(len(r.series["t"]), 21)  # floor(1 * 20) + 1 frames

@@ -26,7 +26,7 @@ _OUTPUT_KEYS = ("duration_s", "sample_rate_hz", "channels", "series", "rtol", "a
                 "max_steps", "max_wall_s")
 
 
-def _run_request(model, params, output, series, kw):
+def _run_request(model, params, output, series, kw, preset=None):
     """The POST /v1/runs body from the arguments of run/stream/submit."""
     out = dict(output or {})
     for k in list(kw):
@@ -36,6 +36,8 @@ def _run_request(model, params, output, series, kw):
     if series is not None:
         out["series"] = bool(series)
     body = {"model": model}
+    if preset is not None:
+        body["preset"] = preset
     if params:
         body["params"] = dict(params)
     if out:
@@ -116,26 +118,28 @@ class Client:
 
     # -- runs --------------------------------------------------------------------------------
 
-    def run(self, model, params=None, output=None, series=None, **output_kw):
+    def run(self, model, params=None, output=None, series=None, preset=None, **output_kw):
         """Runs a model and waits for its result document (RunResult).
 
-        ``params`` a dict of parameter values (the rest keep their defaults); output options
-        either as ``output={...}`` or as keywords: duration_s, sample_rate_hz, channels,
-        series, rtol, atol, max_steps, max_wall_s."""
-        doc, _ = self._json("POST", "/v1/runs", _run_request(model, params, output, series, output_kw))
+        ``params`` a dict of parameter values (the rest keep their defaults, or the values of
+        ``preset``, one of the model's named parameter sets: ``model(name)["presets"]``);
+        output options either as ``output={...}`` or as keywords: duration_s,
+        sample_rate_hz, channels, series, rtol, atol, max_steps, max_wall_s."""
+        doc, _ = self._json("POST", "/v1/runs",
+                            _run_request(model, params, output, series, output_kw, preset))
         return RunResult(doc)
 
-    def stream(self, model, params=None, output=None, **output_kw):
+    def stream(self, model, params=None, output=None, preset=None, **output_kw):
         """Runs a model and streams its frames: a Stream, iterable over FrameBatch objects
         as the daemon computes them; ``stream.header`` is known at once, ``stream.result``
         (a RunResult without series) once the iteration ends. An error line raises."""
-        body = _run_request(model, params, output, None, output_kw)
+        body = _run_request(model, params, output, None, output_kw, preset)
         return Stream(self._open("POST", "/v1/runs", body, accept="application/x-ndjson"))
 
-    def submit(self, model, params=None, output=None, **output_kw):
+    def submit(self, model, params=None, output=None, preset=None, **output_kw):
         """Queues a run without waiting (POST /v1/runs?wait=false): a Run handle."""
         doc, _ = self._json("POST", "/v1/runs?wait=false",
-                            _run_request(model, params, output, None, output_kw))
+                            _run_request(model, params, output, None, output_kw, preset))
         return Run(self, doc["id"], doc)
 
     def get_run(self, run_id):
@@ -145,17 +149,21 @@ class Client:
 
     # -- sweeps ------------------------------------------------------------------------------
 
-    def sweep(self, model=None, design=None, base=None, metrics=None, output=None, spec=None):
+    def sweep(self, model=None, design=None, base=None, metrics=None, output=None, spec=None,
+              preset=None):
         """Starts a sweep (POST /v1/sweeps) and returns a Sweep handle at once.
 
         Either the whole spec document as ``spec`` (what ``steerlab sweep SPEC.json`` reads),
-        or its parts: model, design ({"type":..., ...}), base, metrics, output."""
+        or its parts: model, design ({"type":..., ...}), base, metrics, output; ``preset``
+        names a parameter set under the base (``base["preset"]``)."""
         if spec is None:
             if model is None or design is None:
                 raise TypeError("sweep needs spec=..., or model and design")
             spec = {"model": model, "design": design}
-            if base:
-                spec["base"] = base
+            if base or preset is not None:
+                spec["base"] = dict(base or {})
+                if preset is not None:
+                    spec["base"]["preset"] = preset
             if metrics:
                 spec["metrics"] = list(metrics)
             if output:

@@ -25,13 +25,15 @@ def _num(v):
 
 
 class RunResult:
-    """A run's result document: ``model``, ``params``, ``metrics`` (dict name → value, None
+    """A run's result document: ``model``, ``preset`` (the named parameter set the params
+    came from, or None), ``params``, ``metrics`` (dict name → value, None
     where the model says the metric does not exist), ``channels`` (list of {name, unit}),
     ``series`` (dict ``t`` and channel → list) or None, and ``doc`` the document itself."""
 
     def __init__(self, doc):
         self.doc = doc
         self.model = doc.get("model")
+        self.preset = doc.get("preset")
         self.params = doc.get("params", {})
         self.metrics = doc.get("metrics", {})
         self.channels = doc.get("channels", [])
