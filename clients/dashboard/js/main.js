@@ -36,6 +36,7 @@ async function loadModels() {
 }
 
 $("form").addEventListener("submit", run);
+$("preset").addEventListener("change", presetChanged);
 $("cancel").onclick = () => { if (controller) controller.abort(); };
 $("tab-run").onclick = () => showTab("run");
 $("tab-sweep").onclick = () => showTab("sweep");

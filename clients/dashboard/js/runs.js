@@ -27,7 +27,37 @@ function field(id, fieldId, p, value) {
   return el("div", { class: "field", id: fieldId, title: p.doc }, label, input, el("small", { class: "hint", text: hint }));
 }
 
-// Fills the form for model `name`; q (URLSearchParams or a Map-like) overrides defaults.
+// The preset selector, from the model description's "presets": "defaults" and each named
+// set; choosing one puts its values (over the defaults) into the form, and a run names it
+// ("preset" in the request), so its result document says which set it started from.
+function presetOf(m, name) { return (m.presets || []).find((p) => p.name === name) || null; }
+function fillPresets(q) {
+  const list = model.presets || [];
+  $("preset").replaceChildren(el("option", { value: "", text: "defaults" }),
+    ...list.map((p) => el("option", { value: p.name, text: p.name, title: p.doc })));
+  $("preset").disabled = list.length === 0;
+  const want = q && q.has("preset") ? String(q.get("preset")) : "";
+  $("preset").value = presetOf(model, want) ? want : "";
+  showPresetDoc();
+}
+function showPresetDoc() {
+  const p = presetOf(model, $("preset").value);
+  const h = $("preset-doc");
+  h.textContent = p ? p.doc : (model.presets || []).length ? "the model's defaults" : "this model has no presets";
+  h.dataset.doc = h.textContent;
+}
+// The value of parameter p before the user's own: the preset's if it sets p, else the default.
+function baseValue(p) {
+  const set = presetOf(model, $("preset").value);
+  return set && p.name in set.values ? set.values[p.name] : p.default;
+}
+function presetChanged() {
+  for (const p of model.params) $("p-" + p.name).value = baseValue(p);
+  showPresetDoc();
+}
+
+// Fills the form for model `name`; q (URLSearchParams or a Map-like) overrides defaults (or
+// the values of the preset q names).
 function selectModel(name, q) {
   if (controller) controller.abort();
   const changed = !model || model.name !== name;
@@ -35,10 +65,11 @@ function selectModel(name, q) {
   document.querySelectorAll("nav button").forEach((b) => b.classList.toggle("on", b.id === "model-" + name));
   $("title").textContent = model.name + " — " + model.title;
   $("doc").textContent = model.doc;
+  fillPresets(q);
   const groups = new Map();
   for (const p of model.params) {
     if (!groups.has(p.group)) groups.set(p.group, el("fieldset", {}, el("legend", { text: p.group })));
-    const v = q && q.has(p.name) ? q.get(p.name) : p.default;
+    const v = q && q.has(p.name) ? q.get(p.name) : baseValue(p);
     groups.get(p.group).append(field("p-" + p.name, "f-" + p.name, p, v));
   }
   $("groups").replaceChildren(...groups.values());
@@ -106,13 +137,16 @@ function readForm() {
     channels: [...$("chans").querySelectorAll("input:checked")].map((c) => c.value),
   };
   if (output.channels.length === 0) { ok = false; showError("channels", "choose at least one channel"); }
-  return ok ? { model: model.name, params, output } : null;
+  const req = { model: model.name, params, output };
+  if ($("preset").value) req.preset = $("preset").value;
+  return ok ? req : null;
 }
 
 // The link that reproduces a run: the model and every value that differs from its default.
 function runLink(req) {
   const m = models.find((x) => x.name === req.model);
   const q = new URLSearchParams({ model: req.model });
+  if (req.preset) q.set("preset", req.preset);
   for (const p of m.params) if (String(req.params[p.name]) !== String(p.default)) q.set(p.name, req.params[p.name]);
   if (req.output.duration_s !== m.default_duration_s) q.set("duration_s", req.output.duration_s);
   if (req.output.sample_rate_hz !== m.default_sample_rate_hz) q.set("sample_rate_hz", req.output.sample_rate_hz);
@@ -136,7 +170,7 @@ async function run(ev) {
   $("metrics").hidden = true;
   $("run-id").textContent = "";
   setState($("state"), "running");
-  const r = { n: runs.reduce((a, x) => Math.max(a, x.n), 0) + 1, id: "", model: req.model, params: req.params,
+  const r = { n: runs.reduce((a, x) => Math.max(a, x.n), 0) + 1, id: "", model: req.model, preset: req.preset || "", params: req.params,
               output: req.output, channels: [], t: [], ys: [], metrics: null, state: "running", got: 0, frames: 0, every: 1 };
   try {
     const res = await fetch("/v1/runs", {
@@ -253,7 +287,8 @@ function runLabel(r, names) {
 }
 function fromDefaults(r) {
   const m = models.find((x) => x.name === r.model);
-  return m.params.filter((p) => String(r.params[p.name]) !== String(p.default)).map((p) => `${p.name}=${fmt(r.params[p.name])}`).join(", ") || "defaults";
+  const diff = m.params.filter((p) => String(r.params[p.name]) !== String(p.default)).map((p) => `${p.name}=${fmt(r.params[p.name])}`).join(", ") || "defaults";
+  return r.preset ? `preset ${r.preset}: ${diff}` : diff;
 }
 
 function renderHistory() {
@@ -270,6 +305,7 @@ function renderHistory() {
 }
 function toForm(r) {
   const q = new Map(Object.entries(r.params));
+  if (r.preset) q.set("preset", r.preset);
   q.set("duration_s", r.output.duration_s); q.set("sample_rate_hz", r.output.sample_rate_hz); q.set("channels", r.output.channels.join(","));
   const keep = shown;
   selectModel(r.model, q);
