@@ -10,6 +10,11 @@ for m in pull eps; do
   [ $rc = 0 ] && cmp -s "$TMP/dds.json" "$TMP/local.json" && ok "$m --dds --json equals the local run" ||
     bad "$m --dds: exit $rc $(head -c 300 "$TMP/err")"
 done
+timeout 60 "$STEERLAB" run pull --dds --preset paper_fit --json >"$TMP/dds.json" 2>"$TMP/err"; rc=$?
+"$STEERLAB" run pull --preset paper_fit --json >"$TMP/local.json"
+[ $rc = 0 ] && cmp -s "$TMP/dds.json" "$TMP/local.json" && jq -e '.preset == "paper_fit"' "$TMP/dds.json" >/dev/null &&
+  ok "pull --dds --preset paper_fit (RunRequest.preset) equals the local run and names the preset" ||
+  bad "--dds --preset: exit $rc $(head -c 300 "$TMP/err")"
 timeout 60 "$STEERLAB" run eps --dds --duration 2 --csv "$TMP/dds.csv" >/dev/null 2>"$TMP/err"
 "$STEERLAB" run eps --duration 2 --csv "$TMP/local.csv" >/dev/null
 cmp -s "$TMP/dds.csv" "$TMP/local.csv" && ok "eps --dds --csv equals the local CSV ($(wc -l <"$TMP/dds.csv") lines)" || bad "CSV differs: $(head -c 300 "$TMP/err")"
