@@ -69,8 +69,11 @@ sub code_edits {
     return $s unless $file eq "lib/models/chain.c";
     # HP(side, blk, "part_x_mm", ...) with "lh_" nm  ->  HP(side, blk, "part", "x", ...) with
     # nm "_left_" ax "_mm": the side goes before the axis (docs/names.md rule 2).
-    if ($s =~ s/#define HP\(side, blk, nm, def, lo, hi, doc\)/#define HP(side, blk, nm, ax, def, lo, hi, doc)/) {
-        $s =~ s/side == P_LH \? "lh_" nm : "rh_" nm/side == P_LH ? nm "_left_" ax "_mm" : nm "_right_" ax "_mm"/;
+    # (Both parts or neither: a chain.c whose macro no longer reads so is left for a hand edit,
+    # and the report at the end names it.)
+    if ($s =~ /side == P_LH \? "lh_" nm : "rh_" nm, "mm", SL_REAL, def, lo, hi, NULL, \\\n\s+"geometry", doc\}/ &&
+        $s =~ s/#define HP\(side, blk, nm, def, lo, hi, doc\)/#define HP(side, blk, nm, ax, def, lo, hi, doc)/) {
+        $s =~ s/side == P_LH \? "lh_" nm : "rh_" nm, "mm", SL_REAL, def, lo, hi, NULL, \\\n(\s+)"geometry", doc\}/side == P_LH ? nm "_left_" ax "_mm" : nm "_right_" ax "_mm", \\\n$1"mm", SL_REAL, def, lo, hi, NULL, "geometry", doc}/;
         $s =~ s/HP\(side, (H_\w+), "(\w+?)_([xyz])_mm"/my ($h, $p, $a) = ($1, $2, $3); $p =~ s{^tierod}{tie_rod}; "HP(side, $h, \"$p\", \"$a\""/ge;
     }
     # LOADS(base, "lh_", ...) with pre "fy_n"  ->  LOADS(base, "left", ...) with "fy_" side "_n".
@@ -118,6 +121,8 @@ while (my $file = <STDIN>) {
     my $after = $new;
     $after =~ s/<!-- BEGIN RENAMES.*?<!-- END RENAMES -->//s if $file eq "README.md";
     push @left, "$file: $1" while $alt ne "" && $after =~ /$re/g;
+    push @left, "$file: a per-side macro still builds \"lh_\"/\"rh_\" names"
+        if $file eq "lib/models/chain.c" && $after =~ /"(lh|rh)_"/;
 }
 print "apply_renames: " . ($check ? "$changed file(s) would change" : "$changed file(s) changed") . "\n";
 if (!$check && @left) {
