@@ -21,7 +21,7 @@ data:
                 "factors": {"caster_deg": [2, 3, 4, 5, 6, 7],
                             "speed_kph": [40, 60, 80, 100, 120],
                             "mass_kg": [1200, 1500, 1800]}},
-     "metrics": ["max_real_eig_per_s", "min_damping_ratio"]}
+     "metrics": ["max_real_eig_per_s", "min_damping_ratio_1"]}
 ---
 # The shards and the merged result. ReadWriteMany: shard pods may run on different nodes.
 apiVersion: v1

@@ -50,39 +50,39 @@ enum {
     P_COUNT
 };
 
-#define HP(side, blk, nm, def, lo, hi, doc) \
-    [side + blk] = {side == P_LH ? "lh_" nm : "rh_" nm, "mm", SL_REAL, def, lo, hi, NULL, \
-                    "geometry", doc}
+#define HP(side, blk, nm, ax, def, lo, hi, doc) \
+    [side + blk] = {side == P_LH ? nm "_left_" ax "_mm" : nm "_right_" ax "_mm", \
+                    "mm", SL_REAL, def, lo, hi, NULL, "geometry", doc}
 #define SIDE(side, s)                                                                       \
-    HP(side, H_LBJ_X, "lower_ball_joint_x_mm", 15.0, -400, 400, "lower ball joint B, x"),  \
-    HP(side, H_LBJ_Y, "lower_ball_joint_y_mm", s * 725.7, -1200, 1200, "lower ball joint B, y"), \
-    HP(side, H_LBJ_Z, "lower_ball_joint_z_mm", 130, 0, 800, "lower ball joint B, z"),       \
-    HP(side, H_TOP_X, "strut_top_x_mm", -28.3, -400, 400, "strut top mount, x"),            \
-    HP(side, H_TOP_Y, "strut_top_y_mm", s * 601.7, -1200, 1200, "strut top mount, y"),      \
-    HP(side, H_TOP_Z, "strut_top_z_mm", 680, 100, 1500, "strut top mount, z"),              \
-    HP(side, H_TRO_X, "tierod_outer_x_mm", -140, -400, 400, "outer tie-rod joint P3, x"),   \
-    HP(side, H_TRO_Y, "tierod_outer_y_mm", s * 690, -1200, 1200, "outer tie-rod joint P3, y"), \
-    HP(side, H_TRO_Z, "tierod_outer_z_mm", 250, 0, 800, "outer tie-rod joint P3, z"),       \
-    HP(side, H_TRI_X, "tierod_inner_x_mm", -160, -400, 400, "inner tie-rod joint P4, x"),   \
-    HP(side, H_TRI_Y, "tierod_inner_y_mm", s * 380, -1000, 1000, "inner tie-rod joint P4, y"), \
-    HP(side, H_TRI_Z, "tierod_inner_z_mm", 265, 0, 800, "inner tie-rod joint P4, z")
-#define LOADS(base, pre, fz, fy)                                                              \
-    [base + W_FXD] = {pre "fx_drive_n", "N", SL_REAL, 0, -20000, 20000, NULL, "loads",       \
+    HP(side, H_LBJ_X, "lower_ball_joint", "x", 15.0, -400, 400, "lower ball joint B, x"),  \
+    HP(side, H_LBJ_Y, "lower_ball_joint", "y", s * 725.7, -1200, 1200, "lower ball joint B, y"), \
+    HP(side, H_LBJ_Z, "lower_ball_joint", "z", 130, 0, 800, "lower ball joint B, z"),       \
+    HP(side, H_TOP_X, "strut_top", "x", -28.3, -400, 400, "strut top mount, x"),            \
+    HP(side, H_TOP_Y, "strut_top", "y", s * 601.7, -1200, 1200, "strut top mount, y"),      \
+    HP(side, H_TOP_Z, "strut_top", "z", 680, 100, 1500, "strut top mount, z"),              \
+    HP(side, H_TRO_X, "tie_rod_outer", "x", -140, -400, 400, "outer tie-rod joint P3, x"),   \
+    HP(side, H_TRO_Y, "tie_rod_outer", "y", s * 690, -1200, 1200, "outer tie-rod joint P3, y"), \
+    HP(side, H_TRO_Z, "tie_rod_outer", "z", 250, 0, 800, "outer tie-rod joint P3, z"),       \
+    HP(side, H_TRI_X, "tie_rod_inner", "x", -160, -400, 400, "inner tie-rod joint P4, x"),   \
+    HP(side, H_TRI_Y, "tie_rod_inner", "y", s * 380, -1000, 1000, "inner tie-rod joint P4, y"), \
+    HP(side, H_TRI_Z, "tie_rod_inner", "z", 265, 0, 800, "inner tie-rod joint P4, z")
+#define LOADS(base, side, fz, fy)                                                              \
+    [base + W_FXD] = {"fx_drive_" side "_n", "N", SL_REAL, 0, -20000, 20000, NULL, "loads",       \
                       "forward tractive force at the wheel centre (001 eq. 3)"},             \
-    [base + W_FXB] = {pre "fx_contact_n", "N", SL_REAL, 0, -20000, 20000, NULL, "loads",     \
+    [base + W_FXB] = {"fx_contact_" side "_n", "N", SL_REAL, 0, -20000, 20000, NULL, "loads",     \
                       "longitudinal force at the contact centre, braking < 0 (001 eq. 4)"},  \
-    [base + W_FY] = {pre "fy_n", "N", SL_REAL, fy, -20000, 20000, NULL, "loads",             \
+    [base + W_FY] = {"fy_" side "_n", "N", SL_REAL, fy, -20000, 20000, NULL, "loads",             \
                      "lateral force (+ left) at the centre of lateral force (001 eq. 2)"},   \
-    [base + W_FZ] = {pre "fz_n", "N", SL_REAL, fz, 0, 40000, NULL, "loads",                  \
+    [base + W_FZ] = {"fz_" side "_n", "N", SL_REAL, fz, 0, 40000, NULL, "loads",                  \
                      "vertical load at the contact centre (001 eq. 1)"},                     \
-    [base + W_MZ] = {pre "mz_nm", "N·m", SL_REAL, 0, -2000, 2000, NULL, "loads",             \
+    [base + W_MZ] = {"mz_" side "_nm", "N·m", SL_REAL, 0, -2000, 2000, NULL, "loads",             \
                      "aligning moment about +z (001 eq. 5)"}
 
 static const sl_param params[] = {
     SIDE(P_LH, 1),
     SIDE(P_RH, -1),
-    LOADS(P_WL, "lh_", 4800, 300),
-    LOADS(P_WR, "rh_", 4800, 300),
+    LOADS(P_WL, "left", 4800, 300),
+    LOADS(P_WR, "right", 4800, 300),
     [P_TRACK] = {"track_mm", "mm", SL_REAL, 1560, 1000, 2500, NULL, "geometry",
                  "front track; contact centres at y = ±track/2"},
     [P_TYRE_R] = {"tyre_radius_mm", "mm", SL_REAL, 320, 200, 600, NULL, "geometry",
@@ -109,7 +109,7 @@ static const sl_param params[] = {
                  "phase φ_AB of the intermediate bar (90° cancels equal tilts)"},
     [P_ARS] = {"ars_stiffness_n_per_mm", "N/mm", SL_REAL, 30, 0, 200, NULL, "steering",
                "anti-rattle spring stiffness K_ARS (000 §6: 30 N/mm)"},
-    [P_COULC] = {"column_coulomb_coeff_nm_per_n_per_mm", "N·m/(N/mm)", SL_REAL, 0.025, 0, 1,
+    [P_COULC] = {"column_coulomb_coeff_nm_mm_per_n", "N·m/(N/mm)", SL_REAL, 0.025, 0, 1,
                  NULL, "steering", "C of 000 eq. 15, T_CF = C K_ARS"},
     [P_VISCA] = {"column_visc_a_nm", "N·m/(rad/s)^b", SL_REAL, 0.05, 0, 10, NULL, "steering",
                  "a of T_VF = a |θ̇|^b (000 eq. 15)"},
@@ -133,10 +133,10 @@ enum {
     M_TH2_RH, M_COUNT
 };
 static const sl_quantity metrics[] = {
-    [M_KP_LH] = {"kingpin_moment_lh_nm", "N·m", "LH kingpin moment M_KP (001 eq. 6)"},
-    [M_KP_RH] = {"kingpin_moment_rh_nm", "N·m", "RH kingpin moment M_KP (001 eq. 6)"},
-    [M_TR_LH] = {"tierod_force_lh_n", "N", "LH tie-rod force, + pushing inboard (001 eq. 7)"},
-    [M_TR_RH] = {"tierod_force_rh_n", "N", "RH tie-rod force (001 eq. 7)"},
+    [M_KP_LH] = {"kingpin_moment_left_nm", "N·m", "LH kingpin moment M_KP (001 eq. 6)"},
+    [M_KP_RH] = {"kingpin_moment_right_nm", "N·m", "RH kingpin moment M_KP (001 eq. 6)"},
+    [M_TR_LH] = {"tie_rod_force_left_n", "N", "LH tie-rod force, + pushing inboard (001 eq. 7)"},
+    [M_TR_RH] = {"tie_rod_force_right_n", "N", "RH tie-rod force (001 eq. 7)"},
     [M_RACK] = {"rack_force_n", "N", "rack force along +y after rack friction (001 eq. 8)"},
     [M_RACK_NF] = {"rack_force_no_friction_n", "N", "rack force without friction (001 eq. 8)"},
     [M_PINION] = {"pinion_torque_nm", "N·m", "pinion torque F_rack R_pn η (001 eq. 9)"},
@@ -147,12 +147,12 @@ static const sl_quantity metrics[] = {
     [M_UJ_MIN] = {"uj_ratio_min_1", "1", "smallest UJ ratio over a revolution"},
     [M_UJ_MAX] = {"uj_ratio_max_1", "1", "largest UJ ratio over a revolution"},
     [M_FRIC_TYRE] = {"tyre_friction_force_n", "N", "friction carried to the tyres (000 eq. 16)"},
-    [M_RKP_LH] = {"knuckle_arm_lh_mm", "mm", "LH effective knuckle arm |r_KP| (000 eq. 10)"},
-    [M_TH1_LH] = {"theta1_lh_deg", "deg", "LH acting angle knuckle arm / tie rod (000 eq. 11)"},
-    [M_TH2_LH] = {"theta2_lh_deg", "deg", "LH acting angle tie rod / rack (000 eq. 12)"},
-    [M_RKP_RH] = {"knuckle_arm_rh_mm", "mm", "RH effective knuckle arm"},
-    [M_TH1_RH] = {"theta1_rh_deg", "deg", "RH acting angle θ1"},
-    [M_TH2_RH] = {"theta2_rh_deg", "deg", "RH acting angle θ2"},
+    [M_RKP_LH] = {"knuckle_arm_left_mm", "mm", "LH effective knuckle arm |r_KP| (000 eq. 10)"},
+    [M_TH1_LH] = {"theta1_left_deg", "deg", "LH acting angle knuckle arm / tie rod (000 eq. 11)"},
+    [M_TH2_LH] = {"theta2_left_deg", "deg", "LH acting angle tie rod / rack (000 eq. 12)"},
+    [M_RKP_RH] = {"knuckle_arm_right_mm", "mm", "RH effective knuckle arm"},
+    [M_TH1_RH] = {"theta1_right_deg", "deg", "RH acting angle θ1"},
+    [M_TH2_RH] = {"theta2_right_deg", "deg", "RH acting angle θ2"},
 };
 
 static sl_vec3 point(const double *p, int base, int ix)

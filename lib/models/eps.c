@@ -172,9 +172,9 @@ static const sl_param params[] = {
               "broken_line: second slope at V = 0"},
     [P_VREF] = {"assist_speed_ref_kph", "km/h", SL_REAL, 50, 1e-3, 1e4, NULL, "assist",
                 "linear/broken_line: speed at which the slopes have halved"},
-    [P_IM] = {"motor_inertia_kgm2", "kg·m²", SL_REAL, 0.00012, 1e-7, 1, NULL, "motor",
+    [P_IM] = {"motor_inertia_kg_m2", "kg·m²", SL_REAL, 0.00012, 1e-7, 1, NULL, "motor",
               "Im, motor inertia (Table 2)"},
-    [P_MFVISC] = {"motor_viscous_nm_per_rad_s", "N·m/(rad/s)", SL_REAL, 0.01, 0, 10, NULL,
+    [P_MFVISC] = {"motor_viscous_nm_s_per_rad", "N·m/(rad/s)", SL_REAL, 0.01, 0, 10, NULL,
                   "motor", "mFvisc, viscous friction on the motor shaft (Table 2)"},
     [P_MFDRY] = {"motor_friction_nm", "N·m", SL_REAL, 0.04, 0, 10, NULL, "motor",
                  "mFdry, dry friction on the motor shaft (Table 2)"},
@@ -182,7 +182,7 @@ static const sl_param params[] = {
               "K, torque constant (Table 2); also the back-EMF constant in V/(rad/s)"},
     [P_R] = {"armature_resistance_ohm", "Ω", SL_REAL, 0.1, 1e-4, 100, NULL, "motor",
              "R, armature resistance (Table 2)"},
-    [P_GI] = {"current_ki_v_per_as", "V/(A·s)", SL_REAL, 1, 0, 1e6, NULL, "motor",
+    [P_GI] = {"current_ki_v_per_a_s", "V/(A·s)", SL_REAL, 1, 0, 1e6, NULL, "motor",
               "mGi, integral gain of the current controller (Table 2)"},
     [P_GP] = {"current_kp_v_per_a", "V/A", SL_REAL, 10, 0, 100, NULL, "motor",
               "mGp, proportional gain of the current controller (Table 2); at most 100 "
@@ -194,7 +194,7 @@ static const sl_param params[] = {
              "(Kp/L = 1e8 1/s) makes CVODE fail (eps.md)"},
     [P_VSUP] = {"supply_voltage_v", "V", SL_REAL, 12, 0.1, 1000, NULL, "motor",
                 "limit of the controller's output voltage (not given; 12 V vehicle supply)"},
-    [P_G] = {"worm_ratio", "1", SL_REAL, 26, 1, 200, NULL, "motor",
+    [P_G] = {"worm_ratio_1", "1", SL_REAL, 26, 1, 200, NULL, "motor",
              "G, worm gear ratio (§4 and Table 2)"},
     [P_KWG] = {"worm_stiffness_nm_per_rad", "N·m/rad", SL_REAL, 700, 1e-3, 1e5, NULL, "motor",
                "Kwg, worm tooth stiffness; Table 2 prints 700·π/180 N·m/deg, which is "
@@ -215,9 +215,9 @@ static const sl_param params[] = {
                 "(tanh over regularisation_rad_per_s), so the gear loses the share 1 − η of "
                 "the torque it carries in either direction; 1 = a lossless gear (the model "
                 "before this option)"},
-    [P_JH] = {"handwheel_inertia_kgm2", "kg·m²", SL_REAL, 0.04, 1e-5, 10, NULL, "column",
+    [P_JH] = {"sw_inertia_kg_m2", "kg·m²", SL_REAL, 0.04, 1e-5, 10, NULL, "column",
               "handwheel inertia (not in Table 2; 0.04 kg·m², a typical handwheel)"},
-    [P_HFVISC] = {"handwheel_viscous_nm_per_rad_s", "N·m/(rad/s)", SL_REAL, 0.02, 0, 100, NULL,
+    [P_HFVISC] = {"sw_viscous_nm_s_per_rad", "N·m/(rad/s)", SL_REAL, 0.02, 0, 100, NULL,
                   "column", "hFvisc, viscous friction on the handwheel (Table 2)"},
     [P_HFDRY] = {"column_friction_nm", "N·m", SL_REAL, 0.15, 0, 100, NULL, "column",
                  "hFdry, dry friction on the handwheel/upper column (Table 2; §5.4's column "
@@ -244,13 +244,13 @@ static const sl_param params[] = {
                          "1e5 took 1.54 M steps for 4 s, 1e4 takes 40,000"},
     [P_CLC] = {"lower_column_damping_nm_per_rpm", "N·m/(rev/min)", SL_REAL, 0.04, 0, 100, NULL,
                "column", "Clc, lower column damping (Table 2)"},
-    [P_JC] = {"column_inertia_kgm2", "kg·m²", SL_REAL, 0.005, 1e-6, 10, NULL, "column",
+    [P_JC] = {"column_inertia_kg_m2", "kg·m²", SL_REAL, 0.005, 1e-6, 10, NULL, "column",
               "inertia of the worm-wheel node (column below the torsion bar; not in Table 2)"},
     [P_RFDRY] = {"rack_friction_n", "N", SL_REAL, 150, 0, 1e5, NULL, "rack",
                  "rFdry, dry friction on the rack (Table 2)"},
     [P_MR] = {"rack_mass_kg", "kg", SL_REAL, 2, 1e-3, 100, NULL, "rack",
               "Mr, rack mass (pinion inertia included) (Table 2)"},
-    [P_RFVISC] = {"rack_viscous_n_per_m_s", "N/(m/s)", SL_REAL, 200, 0, 1e6, NULL, "rack",
+    [P_RFVISC] = {"rack_viscous_n_s_per_m", "N/(m/s)", SL_REAL, 200, 0, 1e6, NULL, "rack",
                   "rFvisc, viscous friction on the rack (Table 2)"},
     [P_RP] = {"pinion_radius_mm", "mm", SL_REAL, 7, 0.5, 100, NULL, "rack",
               "Rp, pinion radius (Table 2)"},
@@ -268,11 +268,11 @@ static const sl_param params[] = {
                 "Larm, steering-arm length: road-wheel angle = wheel displacement / Larm"},
     [P_KTIRE] = {"tyre_stiffness_n_per_mm", "N/mm", SL_REAL, 200, 0, 1e5, NULL, "wheels",
                  "Ktire, tyre stiffness at the lever arm, per wheel (Table 2)"},
-    [P_CTR] = {"tie_rod_damping_n_per_m_s", "N/(m/s)", SL_REAL, 2000, 0, 1e6, NULL, "wheels",
+    [P_CTR] = {"tie_rod_damping_n_s_per_m", "N/(m/s)", SL_REAL, 2000, 0, 1e6, NULL, "wheels",
                "Ctr, tie-rod equivalent damping (Table 2)"},
     [P_TFDRY] = {"tyre_friction_n", "N", SL_REAL, 2000, 0, 1e5, NULL, "wheels",
                  "tFdry, dry friction on the tyre, per wheel, at the lever arm (Table 2)"},
-    [P_TFVISC] = {"tyre_viscous_n_per_m_s", "N/(m/s)", SL_REAL, 2000, 0, 1e6, NULL, "wheels",
+    [P_TFVISC] = {"tyre_viscous_n_s_per_m", "N/(m/s)", SL_REAL, 2000, 0, 1e6, NULL, "wheels",
                   "tFvisc, viscous friction on the tyre, per wheel (Table 2)"},
     [P_KTR] = {"tie_rod_stiffness_n_per_m", "N/m", SL_REAL, 5e6, 1, 1e10, NULL, "wheels",
                "Ktr, tie-rod equivalent stiffness (Table 2)"},
@@ -286,7 +286,7 @@ static const sl_param params[] = {
                "law of every dry friction (handwheel, motor, rack, tyres): lugre and dahl stick "
                "(velocity dwells at 0 below breakaway); coulomb (linear ramp) and tanh are "
                "regularised and creep instead"},
-    [P_STATIC_RATIO] = {"static_friction_ratio", "1", SL_REAL, 1.0, 1, 5, NULL, "friction",
+    [P_STATIC_RATIO] = {"static_friction_ratio_1", "1", SL_REAL, 1.0, 1, 5, NULL, "friction",
                         "LuGre: breakaway/kinetic level Fs/Fc (the paper gives one dry level; "
                         "1 keeps it)"},
     [P_PRE_M] = {"presliding_m", "m", SL_REAL, 1e-5, 1e-8, 1e-1, NULL, "friction",
@@ -304,7 +304,7 @@ static const sl_param params[] = {
     [P_VREG_RAD] = {"regularisation_rad_per_s", "rad/s", SL_REAL, 1e-3, 1e-6, 100, NULL,
                     "friction", "coulomb/tanh: the same for the handwheel and the motor (at "
                     "least 1e-6, for the same reason)"},
-    [P_ZETA] = {"bristle_damping_ratio", "1", SL_REAL, 0.5, 0, 10, NULL, "friction",
+    [P_ZETA] = {"bristle_damping_ratio_1", "1", SL_REAL, 0.5, 0, 10, NULL, "friction",
                 "LuGre σ1 = 2ζ·sqrt(σ0·m) with m the element's own mass or inertia"},
     [P_SETTLE] = {"stats_settle_periods", "1", SL_INTEGER, 1, 0, 20, NULL, "analysis",
                   "sine input: the metrics are taken over input period n + 1, i.e. from n/f to "
@@ -329,8 +329,8 @@ enum {
 };
 
 static const sl_quantity channels[] = {
-    [C_HW_ANGLE] = {"handwheel_angle_deg", "deg", "steering-wheel angle θh"},
-    [C_HW_TORQUE] = {"handwheel_torque_nm", "N·m",
+    [C_HW_ANGLE] = {"sw_angle_deg", "deg", "steering-wheel angle θh"},
+    [C_HW_TORQUE] = {"sw_torque_nm", "N·m",
                      "driver torque at the steering wheel (torsion bar + column friction + "
                      "handwheel inertia; §5.4's 'total steering force')"},
     [C_TB_TORQUE] = {"torsion_bar_torque_nm", "N·m",
@@ -381,7 +381,7 @@ static const sl_quantity metrics[] = {
     [M_SHARE] = {"assist_share_1", "1",
                  "peak |worm torque| / peak |pinion torque|: the share of the load the motor "
                  "carries"},
-    [M_RATIO] = {"steering_ratio", "1",
+    [M_RATIO] = {"steering_ratio_1", "1",
                  "peak |handwheel angle| / peak |mean road-wheel angle| (Chart 4: ≈ 20)"},
     [M_HYST] = {"hysteresis_area_deg_nm", "deg·N·m",
                 "area of the loop of handwheel angle vs torsion-bar torque over one period "

@@ -202,9 +202,9 @@ static const sl_param params[] = {
                       "vertical mode ~75 Hz)"},
     [P_C_SIDEWALL] = {"sidewall_damping_n_s_per_m", "N·s/m", SL_REAL, 320, 0, 1e5, NULL, "tyre",
                       "sidewall damping c_T (not in the paper; ~5 % of critical)"},
-    [P_K_RINGROT] = {"ring_rot_stiffness_n_m_per_rad", "N·m/rad", SL_REAL, 3e4, 1e2, 1e7, NULL,
+    [P_K_RINGROT] = {"ring_rot_stiffness_nm_per_rad", "N·m/rad", SL_REAL, 3e4, 1e2, 1e7, NULL,
                      "tyre", "rotational ring–hub stiffness k_φ (not in the paper)"},
-    [P_C_RINGROT] = {"ring_rot_damping_n_m_s_per_rad", "N·m·s/rad", SL_REAL, 12, 0, 1e4, NULL,
+    [P_C_RINGROT] = {"ring_rot_damping_nm_s_per_rad", "N·m·s/rad", SL_REAL, 12, 0, 1e4, NULL,
                      "tyre", "rotational ring–hub damping c_φ (not in the paper; ~5 %)"},
     [P_RELAX] = {"relaxation_length_m", "m", SL_REAL, 0.45, 0.01, 5, NULL, "tyre",
                  "lateral relaxation length σ of the slip angle (not in the paper)"},
@@ -212,7 +212,7 @@ static const sl_param params[] = {
     [P_KP_OFFSET] = {"kingpin_offset_mm", "mm", SL_REAL, 30.5, 0, 200, NULL, "suspension",
                      "lever of the fore-aft spindle force about the kingpin (Fig. 5 moment arm; "
                      "not in the paper). FITTED: scaled with kingpin_vertical_lever_mm and "
-                     "column_friction_n_m to put the 400 deg/s² boundary at 26.9 g, 75 mph "
+                     "column_friction_nm to put the 400 deg/s² boundary at 26.9 g, 75 mph "
                      "(Figs. 11–12's 28 g); see nibble.md"},
     [P_KP_VLEVER] = {"kingpin_vertical_lever_mm", "mm", SL_REAL, 5.6, -100, 100, NULL,
                      "suspension", "lever of the vertical spindle force about the kingpin "
@@ -230,10 +230,10 @@ static const sl_param params[] = {
     [P_J_TOE] = {"toe_inertia_kg_m2", "kg·m²", SL_REAL, 0.8, 0.05, 20, NULL, "suspension",
                  "inertia of wheel, tyre and knuckle about the kingpin (reduced 7-DOF "
                  "suspension; see nibble.md)"},
-    [P_K_TOE] = {"toe_stiffness_n_m_per_rad", "N·m/rad", SL_REAL, 2000, 0, 1e6, NULL,
+    [P_K_TOE] = {"toe_stiffness_nm_per_rad", "N·m/rad", SL_REAL, 2000, 0, 1e6, NULL,
                  "suspension", "toe stiffness of the control-arm bushings about the kingpin, "
                  "tie rod excluded (reduced suspension)"},
-    [P_C_TOE] = {"toe_damping_n_m_s_per_rad", "N·m·s/rad", SL_REAL, 10, 0, 1e4, NULL,
+    [P_C_TOE] = {"toe_damping_nm_s_per_rad", "N·m·s/rad", SL_REAL, 10, 0, 1e4, NULL,
                  "suspension", "toe damping of the bushings and ball joints (reduced "
                  "suspension)"},
 
@@ -247,14 +247,14 @@ static const sl_param params[] = {
                     "pinion pitch radius r_p (θ_p = x / r_p)"},
     [P_I_SW] = {"sw_inertia_kg_m2", "kg·m²", SL_REAL, 0.035, 0.005, 0.5, NULL, "steering",
                 "steering-wheel inertia I_sw (eq. 4)"},
-    [P_K_SC] = {"column_stiffness_n_m_per_rad", "N·m/rad", SL_REAL, 230, 1, 1e5, NULL,
+    [P_K_SC] = {"column_stiffness_nm_per_rad", "N·m/rad", SL_REAL, 230, 1, 1e5, NULL,
                 "steering", "column + torsion bar stiffness K_sc (not in the paper)"},
-    [P_C_SC] = {"column_damping_n_m_s_per_rad", "N·m·s/rad", SL_REAL, 0.25, 0, 100, NULL,
+    [P_C_SC] = {"column_damping_nm_s_per_rad", "N·m·s/rad", SL_REAL, 0.25, 0, 100, NULL,
                 "steering", "column + torsion bar damping C_sc"},
-    [P_K_B] = {"sw_bushing_stiffness_n_m_per_rad", "N·m/rad", SL_REAL, 147, 0, 1e4, NULL,
+    [P_K_B] = {"sw_bushing_stiffness_nm_per_rad", "N·m/rad", SL_REAL, 147, 0, 1e4, NULL,
                "steering", "torsional bushing of the steering wheel K_b (eq. 4; with K_c2 "
                "sets the 13.8 Hz resonance)"},
-    [P_C_B] = {"sw_bushing_damping_n_m_s_per_rad", "N·m·s/rad", SL_REAL, 0.3, 0, 100, NULL,
+    [P_C_B] = {"sw_bushing_damping_nm_s_per_rad", "N·m·s/rad", SL_REAL, 0.3, 0, 100, NULL,
                "steering", "torsional bushing damping C_b (eq. 4)"},
     [P_BOOST] = {"boost_rate_n_per_rad", "N/rad", SL_REAL, 3.0e4, 0, 1e7, NULL, "steering",
                  "hydraulic boost force per radian of torsion-bar wind-up B (eq. 1–2; "
@@ -274,21 +274,21 @@ static const sl_param params[] = {
                   "slip force of the rack friction f_r"},
     [P_BA_RACK] = {"rack_breakaway_ratio_1", "1", SL_REAL, 0.5, 0, 0.99, NULL, "steering",
                    "fraction of rack_friction_n below which the rack friction is elastic"},
-    [P_K_C2] = {"column_friction_stiffness_n_m_per_rad", "N·m/rad", SL_REAL, 160, 0.01, 1e6,
+    [P_K_C2] = {"column_friction_stiffness_nm_per_rad", "N·m/rad", SL_REAL, 160, 0.01, 1e6,
                 NULL, "steering", "frictional compliance stiffness shaft/chassis K_c2 "
                 "(Appendix A)"},
-    [P_T_COL] = {"column_friction_n_m", "N·m", SL_REAL, 0.141, 0.0001, 100, NULL, "steering",
+    [P_T_COL] = {"column_friction_nm", "N·m", SL_REAL, 0.141, 0.0001, 100, NULL, "steering",
                  "slip torque of the column friction f_sc. FITTED: its ratio to the kingpin "
                  "levers places the resonance at 13.8 Hz (Fig. 9), the common scale the "
                  "400 deg/s² boundary (Figs. 11–12); see nibble.md"},
     [P_BA_COL] = {"column_breakaway_ratio_1", "1", SL_REAL, 0.3, 0, 0.99, NULL, "steering",
-                  "fraction of column_friction_n_m below which f_sc is elastic"},
+                  "fraction of column_friction_nm below which f_sc is elastic"},
 
     [P_RATE_A] = {"analysis_rate_hz", "Hz", SL_REAL, 512, 128, 8192, NULL, "analysis",
                   "sample rate of the statistics and the PSD (independent of the frame rate)"},
     [P_NFFT] = {"psd_nfft", "1", SL_INTEGER, 1024, 64, 65536, NULL, "analysis",
                 "Welch segment length (Hann window, 50 % overlap); resolution = rate / nfft"},
-    [P_THRESHOLD] = {"threshold_deg_s2", "deg/s²", SL_REAL, 400, 1, 1e5, NULL, "analysis",
+    [P_THRESHOLD] = {"threshold_deg_per_s2", "deg/s²", SL_REAL, 400, 1, 1e5, NULL, "analysis",
                      "perception threshold of the RMS steering-wheel acceleration (Fig. 10)"},
     [P_RATING_A] = {"rating_a_1", "1", SL_REAL, 10, -100, 100, NULL, "analysis",
                     "eq. 7 constant a (the paper prints no coefficients; illustrative)"},
@@ -336,16 +336,16 @@ enum {
 
 static const sl_quantity channels[] = {
     [C_SW_ANGLE] = {"sw_angle_deg", "deg", "steering-wheel angle θ_sw"},
-    [C_SW_RATE] = {"sw_rate_deg_s", "deg/s", "steering-wheel angular rate"},
-    [C_SW_ACCEL] = {"sw_accel_deg_s2", "deg/s²", "steering-wheel angular acceleration (eq. 4)"},
-    [C_TIE_L] = {"tie_rod_left_n", "N", "left tie-rod force (pulls the rack to −x when > 0)"},
-    [C_TIE_R] = {"tie_rod_right_n", "N", "right tie-rod force"},
-    [C_RACK] = {"rack_mm", "mm", "rack displacement x (> 0 steers left)"},
-    [C_HOUSING] = {"housing_mm", "mm", "rack housing displacement y"},
+    [C_SW_RATE] = {"sw_rate_deg_per_s", "deg/s", "steering-wheel angular rate"},
+    [C_SW_ACCEL] = {"sw_accel_deg_per_s2", "deg/s²", "steering-wheel angular acceleration (eq. 4)"},
+    [C_TIE_L] = {"tie_rod_force_left_n", "N", "left tie-rod force (pulls the rack to −x when > 0)"},
+    [C_TIE_R] = {"tie_rod_force_right_n", "N", "right tie-rod force"},
+    [C_RACK] = {"rack_position_mm", "mm", "rack displacement x (> 0 steers left)"},
+    [C_HOUSING] = {"housing_position_mm", "mm", "rack housing displacement y"},
     [C_WINDUP] = {"windup_deg", "deg", "torsion-bar wind-up θ_sw − θ_p"},
     [C_BOOST] = {"boost_force_n", "N", "hydraulic boost force on the rack"},
     [C_F_RACK] = {"rack_friction_force_n", "N", "compliant rack friction f_r"},
-    [C_F_COL] = {"column_friction_torque_n_m", "N·m", "compliant column friction f_sc"},
+    [C_F_COL] = {"column_friction_torque_nm", "N·m", "compliant column friction f_sc"},
     [C_TOE_L] = {"toe_left_deg", "deg", "left wheel steer about its kingpin δ_L"},
     [C_TOE_R] = {"toe_right_deg", "deg", "right wheel steer δ_R"},
     [C_FX_L] = {"hub_fx_left_n", "N", "left spindle fore-aft (tangential) force variation"},
@@ -380,20 +380,20 @@ enum {
 };
 
 static const sl_quantity metrics[] = {
-    [M_RMS] = {"sw_accel_rms_deg_s2", "deg/s²",
+    [M_RMS] = {"sw_accel_rms_deg_per_s2", "deg/s²",
                "RMS steering-wheel angular acceleration after the warm-up (Fig. 12)"},
-    [M_PEAK] = {"sw_accel_peak_deg_s2", "deg/s²", "peak |steering-wheel acceleration| after "
+    [M_PEAK] = {"sw_accel_peak_deg_per_s2", "deg/s²", "peak |steering-wheel acceleration| after "
                                                   "the warm-up"},
-    [M_ABOVE] = {"above_threshold", "1", "1 when sw_accel_rms_deg_s2 exceeds threshold_deg_s2"},
-    [M_TIE_RMS_L] = {"tie_rod_left_rms_n", "N", "RMS left tie-rod force after the warm-up "
+    [M_ABOVE] = {"above_threshold", "1", "1 when sw_accel_rms_deg_per_s2 exceeds threshold_deg_per_s2"},
+    [M_TIE_RMS_L] = {"tie_rod_force_rms_left_n", "N", "RMS left tie-rod force after the warm-up "
                                                 "(Fig. 11)"},
-    [M_TIE_RMS_R] = {"tie_rod_right_rms_n", "N", "RMS right tie-rod force after the warm-up"},
+    [M_TIE_RMS_R] = {"tie_rod_force_rms_right_n", "N", "RMS right tie-rod force after the warm-up"},
     [M_PSD_HZ] = {"psd_peak_hz", "Hz", "frequency of the PSD peak of the steering-wheel "
                                        "acceleration (Welch, Fig. 7)"},
-    [M_PSD_PEAK] = {"psd_peak_deg2_s4_per_hz", "(deg/s²)²/Hz", "PSD value at the peak bin"},
-    [M_ORDER1] = {"order1_sw_accel_deg_s2", "deg/s²",
+    [M_PSD_PEAK] = {"psd_peak_deg2_per_s4_hz", "(deg/s²)²/Hz", "PSD value at the peak bin"},
+    [M_ORDER1] = {"order1_sw_accel_deg_per_s2", "deg/s²",
                   "amplitude of the first wheel order of the steering-wheel acceleration"},
-    [M_ORDER2] = {"order2_sw_accel_deg_s2", "deg/s²",
+    [M_ORDER2] = {"order2_sw_accel_deg_per_s2", "deg/s²",
                   "amplitude of the second wheel order of the steering-wheel acceleration"},
     [M_WHEEL_HZ] = {"wheel_freq_hz", "Hz", "wheel rotation frequency V / (2π R)"},
     [M_FX1_L] = {"order1_hub_fx_left_n", "N", "first-order fore-aft spindle force, left"},
@@ -735,7 +735,7 @@ cleanup:
 
 /* The validation register: every comparison with seed 003 in nibble.md. Fitted rows are
  * regression checks of the calibration (kingpin_offset_mm, kingpin_vertical_lever_mm and
- * column_friction_n_m scaled together; column_friction_stiffness and the steering-wheel bushing
+ * column_friction_nm scaled together; column_friction_stiffness and the steering-wheel bushing
  * chosen for the resonance; runout2 for the order ratio), not validation. The `model` texts are
  * recomputed by the test named in each row. No preset: the paper gives no physical values of
  * the fitted levers to set against the fit, so there is no second set to offer. */
@@ -744,12 +744,12 @@ static const sl_validation validation[] = {
      "V/(2πR) with Table 1's R; the paper's 13.8 Hz is its resonance", "tests/unit/test_nibble.c: validation_register"},
     {"transmissibility peak at 30 g", "Fig. 6, 9", "75 mph (13.8 Hz)", "74.97 mph", NULL,
      SL_FITTED,
-     "column_friction_stiffness_n_m_per_rad, sw_bushing_stiffness_n_m_per_rad and the ratio of "
-     "column_friction_n_m to the kingpin levers were chosen to put the resonance here",
+     "column_friction_stiffness_nm_per_rad, sw_bushing_stiffness_nm_per_rad and the ratio of "
+     "column_friction_nm to the kingpin levers were chosen to put the resonance here",
      "tests/unit/test_nibble.c: resonance_near_75_mph"},
     {"RMS sw acceleration, 75 mph, 28 g", "Figs. 11–12", "> 400 deg/s²", "409.3 deg/s²", NULL,
      SL_FITTED,
-     "kingpin_offset_mm, kingpin_vertical_lever_mm and column_friction_n_m scaled together to "
+     "kingpin_offset_mm, kingpin_vertical_lever_mm and column_friction_nm scaled together to "
      "put the 75 mph boundary at 26.9 g; margin 2.3 %", "tests/unit/test_nibble.c: validation_register"},
     {"cells of the 0.5-oz grid (65–80 mph, 14.2–56.7 g) against '> 400 iff ≥ 75 mph and ≥ 28 g'",
      "Figs. 11–12", "16 of 16", "13 of 16", NULL, SL_FITTED,

@@ -38,7 +38,7 @@
  * 15 mm), the tyre (cornering stiffness 17 /rad × load, camber stiffness 1 /rad × load,
  * pneumatic trail 30 mm), the vehicle (a two-track yaw/sideslip model at constant speed with
  * the load transfer of its lateral acceleration), the inertias and dampings, the tanh slopes
- * (one regularising rate friction_reg_rate_deg_s at the wheel for all elements), how a spring
+ * (one regularising rate friction_reg_rate_deg_per_s at the wheel for all elements), how a spring
  * rate changes the wheel loads (same free length: the preload difference warps the car and
  * shifts load diagonally), where the occupants sit (left-hand drive), column friction in N·m
  * (Table 1 prints "N"), and the time frame of a run (t: both tests back to back, the first
@@ -88,7 +88,7 @@ static const sl_param params[] = {
     [P_HOLD] = {"hold_s", "s", SL_REAL, 1.5, 0.1, 30, NULL, "input",
                 "time the wheel is held at max_steer_deg before release (the paper: 'until "
                 "steady'; the car is put in its steady turn, solved directly)"},
-    [P_SETTLE] = {"settle_rate_deg_s", "deg/s", SL_REAL, 1.0, 0.01, 100, NULL, "input",
+    [P_SETTLE] = {"settle_rate_deg_per_s", "deg/s", SL_REAL, 1.0, 0.01, 100, NULL, "input",
                   "steering-wheel rate below which the wheel counts as settled (time to "
                   "settle; not in the paper)"},
     [P_RATIO] = {"gear_ratio_mm_per_rev", "mm/rev", SL_REAL, 50, 20, 100, NULL, "steering",
@@ -108,22 +108,22 @@ static const sl_param params[] = {
                     "no. 6 prints the unit N; a torque is meant; 0.3 N·m chosen)"},
     [P_COL_DAMP] = {"column_damping_nm_s_per_rad", "N·m·s/rad", SL_REAL, 0.02, 0, 10, NULL,
                     "steering", "viscous column friction (chosen)"},
-    [P_STRUT_LH] = {"strut_friction_lh_nm", "N·m", SL_REAL, 1.0, 0, 50, NULL, "steering",
+    [P_STRUT_LH] = {"strut_friction_left_nm", "N·m", SL_REAL, 1.0, 0, 50, NULL, "steering",
                     "LH strut (top-mount bearing + lower ball joint) friction about the "
                     "kingpin axis, tanh C1 (Table 1 no. 23; 1 N·m chosen)"},
-    [P_STRUT_RH] = {"strut_friction_rh_nm", "N·m", SL_REAL, 1.0, 0, 50, NULL, "steering",
+    [P_STRUT_RH] = {"strut_friction_right_nm", "N·m", SL_REAL, 1.0, 0, 50, NULL, "steering",
                     "RH strut friction about the kingpin axis (Table 1 no. 24)"},
-    [P_FRIC_REG] = {"friction_reg_rate_deg_s", "deg/s", SL_REAL, 0.02, 1e-4, 100, NULL,
+    [P_FRIC_REG] = {"friction_reg_rate_deg_per_s", "deg/s", SL_REAL, 0.02, 1e-4, 100, NULL,
                     "steering",
                     "tanh slope of every friction element: each reaches tanh(1) = 76 % of its "
                     "C1 when the steering wheel turns at this rate (C2 = 1/that element "
                     "speed; Fig. 7 gives no C2; a small value keeps the creep after stopping "
                     "below 0.1° over the test)"},
-    [P_J_SW] = {"sw_inertia_kgm2", "kg·m²", SL_REAL, 0.04, 1e-4, 2, NULL, "steering",
+    [P_J_SW] = {"sw_inertia_kg_m2", "kg·m²", SL_REAL, 0.04, 1e-4, 2, NULL, "steering",
                 "steering wheel + column inertia (chosen)"},
     [P_RACK_MASS] = {"rack_mass_kg", "kg", SL_REAL, 2.5, 0, 50, NULL, "steering",
                      "rack + tie-rod mass (chosen)"},
-    [P_J_KP] = {"kingpin_inertia_kgm2", "kg·m²", SL_REAL, 1.0, 0, 20, NULL, "steering",
+    [P_J_KP] = {"kingpin_inertia_kg_m2", "kg·m²", SL_REAL, 1.0, 0, 20, NULL, "steering",
                 "wheel + knuckle inertia about each kingpin axis (chosen)"},
     [P_MASS] = {"mass_kg", "kg", SL_REAL, 1500, 500, 5000, NULL, "vehicle",
                 "vehicle mass without occupants (mid-size sedan; chosen)"},
@@ -137,14 +137,14 @@ static const sl_param params[] = {
                 "CG of the empty car behind the front axle (1.1 of 2.8 m: 61 % front)"},
     [P_CG_H] = {"cg_height_m", "m", SL_REAL, 0.55, 0.2, 2, NULL, "vehicle",
                 "CG height, for lateral load transfer (chosen)"},
-    [P_IZ] = {"yaw_inertia_kgm2", "kg·m²", SL_REAL, 2500, 200, 20000, NULL, "vehicle",
+    [P_IZ] = {"yaw_inertia_kg_m2", "kg·m²", SL_REAL, 2500, 200, 20000, NULL, "vehicle",
               "yaw moment of inertia (chosen)"},
-    [P_SPRING_LH] = {"spring_lh_kgf_per_mm", "kgf/mm", SL_REAL, 2.6, 0.5, 20, NULL, "vehicle",
+    [P_SPRING_LH] = {"spring_rate_left_kgf_per_mm", "kgf/mm", SL_REAL, 2.6, 0.5, 20, NULL, "vehicle",
                      "LH front spring constant (Table 1 no. 9; 2.6 kgf/mm chosen). Springs "
                      "share one free length, so a stiffer spring carries more preload"},
-    [P_SPRING_RH] = {"spring_rh_kgf_per_mm", "kgf/mm", SL_REAL, 2.6, 0.5, 20, NULL, "vehicle",
+    [P_SPRING_RH] = {"spring_rate_right_kgf_per_mm", "kgf/mm", SL_REAL, 2.6, 0.5, 20, NULL, "vehicle",
                      "RH front spring constant (Table 1 no. 10)"},
-    [P_MOTION] = {"spring_motion_ratio", "1", SL_REAL, 0.95, 0.3, 1.5, NULL, "vehicle",
+    [P_MOTION] = {"spring_motion_ratio_1", "1", SL_REAL, 0.95, 0.3, 1.5, NULL, "vehicle",
                   "spring-to-wheel motion ratio; wheel rate = k·ratio² (McPherson ≈ 0.95)"},
     [P_ARB_F] = {"arb_front_n_per_mm", "N/mm", SL_REAL, 12, 0, 200, NULL, "vehicle",
                  "front anti-roll bar as a wheel rate per side in roll (chosen)"},
@@ -157,80 +157,80 @@ static const sl_param params[] = {
                   "tyre", "C_α / F_z of eq. 10 (≈ 1400 N/deg at 4.7 kN; chosen)"},
     [P_KGAMMA] = {"camber_stiffness_per_load_1_per_rad", "1/rad", SL_REAL, 1.0, 0, 10, NULL,
                   "tyre", "C_γ / F_z of eq. 10 (≈ 80 N/deg at 4.7 kN; chosen)"},
-    [P_MU] = {"tyre_mu", "1", SL_REAL, 0.9, 0.1, 2, NULL, "tyre",
+    [P_MU] = {"tyre_mu_1", "1", SL_REAL, 0.9, 0.1, 2, NULL, "tyre",
               "peak friction D/F_z of the simplified magic formula (§3; chosen)"},
-    [P_MF_C] = {"tyre_shape_c", "1", SL_REAL, 1.3, 1, 2, NULL, "tyre",
+    [P_MF_C] = {"tyre_shape_c_1", "1", SL_REAL, 1.3, 1, 2, NULL, "tyre",
                 "shape factor C of the simplified magic formula (B = C_α/(C D))"},
     [P_PTRAIL] = {"pneumatic_trail_mm", "mm", SL_REAL, 30, 0, 100, NULL, "tyre",
                   "pneumatic trail ξ_p of eq. 11 (R1 behind R; chosen)"},
     [P_RR] = {"rolling_resistance_1", "1", SL_REAL, 0.012, 0, 0.1, NULL, "tyre",
               "rolling-resistance coefficient: backward force at R (eq. 4) and, the car "
               "being front-wheel drive, the tractive force at WC (eq. 3) that drives it"},
-    [P_CAMBER_LH] = {"camber_lh_deg", "deg", SL_REAL, -0.5, -5, 5, NULL, "alignment",
+    [P_CAMBER_LH] = {"camber_left_deg", "deg", SL_REAL, -0.5, -5, 5, NULL, "alignment",
                      "LH initial camber, positive top outward (Table 1 no. 3; tolerance "
                      "±0.5° §5.1.1; nominal −0.5° chosen). Set by turning the wheel about its "
                      "centre, so the contact point moves"},
-    [P_CAMBER_RH] = {"camber_rh_deg", "deg", SL_REAL, -0.5, -5, 5, NULL, "alignment",
+    [P_CAMBER_RH] = {"camber_right_deg", "deg", SL_REAL, -0.5, -5, 5, NULL, "alignment",
                      "RH initial camber (Table 1 no. 4)"},
-    [P_TOE_LH] = {"toe_lh_deg", "deg", SL_REAL, 0.1, -2, 2, NULL, "alignment",
+    [P_TOE_LH] = {"toe_left_deg", "deg", SL_REAL, 0.1, -2, 2, NULL, "alignment",
                   "LH initial toe, positive toe-in (Table 1 no. 1; tolerance ±0.1° §5.1.1; "
                   "0.1° chosen): the knuckle angle at rack centre, set by the tie-rod length"},
-    [P_TOE_RH] = {"toe_rh_deg", "deg", SL_REAL, 0.1, -2, 2, NULL, "alignment",
+    [P_TOE_RH] = {"toe_right_deg", "deg", SL_REAL, 0.1, -2, 2, NULL, "alignment",
                   "RH initial toe (Table 1 no. 2)"},
-    [P_LCA_X] = {"lca_x_mm", "mm", SL_REAL, 13.8, -300, 300, NULL, "hardpoints",
+    [P_LCA_X] = {"lower_ball_joint_x_mm", "mm", SL_REAL, 13.8, -300, 300, NULL, "hardpoints",
                  "lower ball joint B, x forward of the axle line (LH; RH mirrored)"},
-    [P_LCA_Y] = {"lca_y_mm", "mm", SL_REAL, 748, 200, 1200, NULL, "hardpoints",
+    [P_LCA_Y] = {"lower_ball_joint_y_mm", "mm", SL_REAL, 748, 200, 1200, NULL, "hardpoints",
                  "lower ball joint B, distance outboard of the centre line"},
-    [P_LCA_Z] = {"lca_z_mm", "mm", SL_REAL, 130, 0, 600, NULL, "hardpoints",
+    [P_LCA_Z] = {"lower_ball_joint_z_mm", "mm", SL_REAL, 130, 0, 600, NULL, "hardpoints",
                  "lower ball joint B, height above the ground"},
-    [P_STRUT_X] = {"strut_x_mm", "mm", SL_REAL, -34.2, -300, 300, NULL, "hardpoints",
+    [P_STRUT_X] = {"strut_top_x_mm", "mm", SL_REAL, -34.2, -300, 300, NULL, "hardpoints",
                    "strut top mount, x (with B: caster 4.5°)"},
-    [P_STRUT_Y] = {"strut_y_mm", "mm", SL_REAL, 607.1, 200, 1200, NULL, "hardpoints",
+    [P_STRUT_Y] = {"strut_top_y_mm", "mm", SL_REAL, 607.1, 200, 1200, NULL, "hardpoints",
                    "strut top mount, outboard distance (with B: kingpin inclination 13°)"},
-    [P_STRUT_Z] = {"strut_z_mm", "mm", SL_REAL, 740, 300, 1500, NULL, "hardpoints",
+    [P_STRUT_Z] = {"strut_top_z_mm", "mm", SL_REAL, 740, 300, 1500, NULL, "hardpoints",
                    "strut top mount, height"},
-    [P_TRO_X] = {"tierod_x_mm", "mm", SL_REAL, -135, -400, 400, NULL, "hardpoints",
+    [P_TRO_X] = {"tie_rod_outer_x_mm", "mm", SL_REAL, -135, -400, 400, NULL, "hardpoints",
                  "outer tie-rod joint T, x (rear-mounted steering arm, ≈ 145 mm)"},
-    [P_TRO_Y] = {"tierod_y_mm", "mm", SL_REAL, 700, 200, 1200, NULL, "hardpoints",
+    [P_TRO_Y] = {"tie_rod_outer_y_mm", "mm", SL_REAL, 700, 200, 1200, NULL, "hardpoints",
                  "outer tie-rod joint, outboard distance"},
-    [P_TRO_Z] = {"tierod_z_mm", "mm", SL_REAL, 200, 0, 800, NULL, "hardpoints",
+    [P_TRO_Z] = {"tie_rod_outer_z_mm", "mm", SL_REAL, 200, 0, 800, NULL, "hardpoints",
                  "outer tie-rod joint, height"},
-    [P_TRI_X] = {"rack_joint_x_mm", "mm", SL_REAL, -140, -400, 400, NULL, "hardpoints",
+    [P_TRI_X] = {"tie_rod_inner_x_mm", "mm", SL_REAL, -140, -400, 400, NULL, "hardpoints",
                  "inner tie-rod joint (rack end) at rack centre, x"},
-    [P_TRI_Y] = {"rack_joint_y_mm", "mm", SL_REAL, 370, 0, 1000, NULL, "hardpoints",
+    [P_TRI_Y] = {"tie_rod_inner_y_mm", "mm", SL_REAL, 370, 0, 1000, NULL, "hardpoints",
                  "inner tie-rod joint, outboard distance"},
-    [P_TRI_Z] = {"rack_joint_z_mm", "mm", SL_REAL, 205, 0, 800, NULL, "hardpoints",
+    [P_TRI_Z] = {"tie_rod_inner_z_mm", "mm", SL_REAL, 205, 0, 800, NULL, "hardpoints",
                  "inner tie-rod joint, height"},
-    [P_WC_X] = {"wheel_x_mm", "mm", SL_REAL, 0, -300, 300, NULL, "hardpoints",
+    [P_WC_X] = {"wheel_centre_x_mm", "mm", SL_REAL, 0, -300, 300, NULL, "hardpoints",
                 "wheel centre WC, x (the axle line)"},
-    [P_WC_Y] = {"wheel_y_mm", "mm", SL_REAL, 790, 300, 1300, NULL, "hardpoints",
+    [P_WC_Y] = {"wheel_centre_y_mm", "mm", SL_REAL, 790, 300, 1300, NULL, "hardpoints",
                 "wheel centre, outboard distance (half track)"},
-    [P_WC_Z] = {"wheel_z_mm", "mm", SL_REAL, 310, 100, 700, NULL, "hardpoints",
+    [P_WC_Z] = {"wheel_centre_z_mm", "mm", SL_REAL, 310, 100, 700, NULL, "hardpoints",
                 "wheel centre, height (= loaded radius, so the ground is at 0)"},
-    [P_STRUT_DX_LH] = {"strut_dx_lh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_STRUT_DX_LH] = {"strut_top_left_dx_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                        "LH strut top mount x shift, forward positive (Table 1 no. 11; "
                        "ADAMS/Car's x points rearward, so its sign is the opposite)"},
-    [P_STRUT_DX_RH] = {"strut_dx_rh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_STRUT_DX_RH] = {"strut_top_right_dx_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                        "RH strut top mount x shift, forward positive (Table 1 no. 12)"},
-    [P_LCA_DX_LH] = {"lca_dx_lh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_LCA_DX_LH] = {"lower_ball_joint_left_dx_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                      "LH lower ball joint x shift, forward positive (Table 1 no. 13)"},
-    [P_LCA_DX_RH] = {"lca_dx_rh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_LCA_DX_RH] = {"lower_ball_joint_right_dx_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                      "RH lower ball joint x shift, forward positive (Table 1 no. 14)"},
-    [P_TRO_DX_LH] = {"tierod_dx_lh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_TRO_DX_LH] = {"tie_rod_outer_left_dx_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                      "LH outer tie-rod joint x shift, forward positive (Table 1 no. 15)"},
-    [P_TRO_DX_RH] = {"tierod_dx_rh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_TRO_DX_RH] = {"tie_rod_outer_right_dx_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                      "RH outer tie-rod joint x shift, forward positive (Table 1 no. 16)"},
-    [P_WC_DX_LH] = {"wheel_dx_lh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_WC_DX_LH] = {"wheel_centre_left_dx_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                     "LH wheel centre x shift, forward positive (Table 1 no. 17)"},
-    [P_WC_DX_RH] = {"wheel_dx_rh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_WC_DX_RH] = {"wheel_centre_right_dx_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                     "RH wheel centre x shift, forward positive (Table 1 no. 18)"},
-    [P_WC_DY_LH] = {"wheel_dy_lh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_WC_DY_LH] = {"wheel_centre_left_dy_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                     "LH wheel centre lateral shift, outboard positive (Table 1 no. 19)"},
-    [P_WC_DY_RH] = {"wheel_dy_rh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_WC_DY_RH] = {"wheel_centre_right_dy_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                     "RH wheel centre lateral shift, outboard positive (Table 1 no. 20)"},
-    [P_WC_DZ_LH] = {"wheel_dz_lh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_WC_DZ_LH] = {"wheel_centre_left_dz_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                     "LH wheel centre height shift, up positive (Table 1 no. 22)"},
-    [P_WC_DZ_RH] = {"wheel_dz_rh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_WC_DZ_RH] = {"wheel_centre_right_dz_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                     "RH wheel centre height shift, up positive (Table 1 no. 21)"},
     [P_BUSH_COMPLIANCE] = {"bush_compliance_steer_deg_per_nm", "deg/(N·m)", SL_REAL, 0, 0, 0.05,
                            NULL, "compliance",
@@ -245,7 +245,7 @@ static const sl_param params[] = {
                         "the kingpin axis (skew distance between the spring's line of action "
                         "and the kingpin axis × sine of the angle between them), positive "
                         "turning the wheel's front outboard; spring force = wheel load / "
-                        "spring_motion_ratio. Not given in the paper; 0 = none, the default"},
+                        "spring_motion_ratio_1. Not given in the paper; 0 = none, the default"},
 };
 
 enum {
@@ -259,10 +259,10 @@ static const sl_quantity channels[] = {
                                "CW steer (second half)"},
     [C_RELEASED] = {"released_1", "1", "0 while the wheel is held, 1 after release"},
     [C_SW] = {"sw_angle_deg", "deg", "steering-wheel angle, positive clockwise (right)"},
-    [C_SW_RATE] = {"sw_rate_deg_s", "deg/s", "steering-wheel angular velocity"},
-    [C_RW_LH] = {"road_wheel_lh_deg", "deg",
+    [C_SW_RATE] = {"sw_rate_deg_per_s", "deg/s", "steering-wheel angular velocity"},
+    [C_RW_LH] = {"road_wheel_angle_left_deg", "deg",
                  "LH road-wheel heading on the ground, positive right (toe included)"},
-    [C_RW_RH] = {"road_wheel_rh_deg", "deg", "RH road-wheel heading, positive right"},
+    [C_RW_RH] = {"road_wheel_angle_right_deg", "deg", "RH road-wheel heading, positive right"},
     [C_RACK] = {"rack_force_n", "N",
                 "Σ tie-rod forces along the rack (eq. 7–8 before rack friction), positive "
                 "pushing the wheel clockwise"},
@@ -274,15 +274,15 @@ static const sl_quantity channels[] = {
                      "included), positive clockwise; 0 while held"},
     [C_FRIC_RACK] = {"rack_friction_n", "N", "rack friction force (tanh + direction + viscous)"},
     [C_FRIC_COL] = {"column_friction_nm", "N·m", "column friction torque (tanh + viscous)"},
-    [C_FRIC_STRUT_LH] = {"strut_friction_lh_nm", "N·m", "LH strut friction about the kingpin"},
-    [C_FRIC_STRUT_RH] = {"strut_friction_rh_nm", "N·m", "RH strut friction about the kingpin"},
-    [C_KP_LH] = {"kingpin_moment_lh_nm", "N·m",
+    [C_FRIC_STRUT_LH] = {"strut_friction_left_nm", "N·m", "LH strut friction about the kingpin"},
+    [C_FRIC_STRUT_RH] = {"strut_friction_right_nm", "N·m", "RH strut friction about the kingpin"},
+    [C_KP_LH] = {"kingpin_moment_left_nm", "N·m",
                  "LH kingpin moment of the tyre forces (eq. 6), positive turning the wheel right"},
-    [C_KP_RH] = {"kingpin_moment_rh_nm", "N·m", "RH kingpin moment (eq. 6), positive right"},
-    [C_AY] = {"lateral_accel_mps2", "m/s²", "lateral acceleration u·r, positive right"},
-    [C_YAW] = {"yaw_rate_deg_s", "deg/s", "yaw rate, positive right"},
-    [C_FZ_LH] = {"wheel_load_lh_n", "N", "LH front wheel load (static + load transfer)"},
-    [C_FZ_RH] = {"wheel_load_rh_n", "N", "RH front wheel load"},
+    [C_KP_RH] = {"kingpin_moment_right_nm", "N·m", "RH kingpin moment (eq. 6), positive right"},
+    [C_AY] = {"lateral_accel_m_per_s2", "m/s²", "lateral acceleration u·r, positive right"},
+    [C_YAW] = {"yaw_rate_deg_per_s", "deg/s", "yaw rate, positive right"},
+    [C_FZ_LH] = {"wheel_load_left_n", "N", "LH front wheel load (static + load transfer)"},
+    [C_FZ_RH] = {"wheel_load_right_n", "N", "RH front wheel load"},
 };
 
 enum {
@@ -300,11 +300,11 @@ static const sl_quantity metrics[] = {
     [M_LAT] = {"laterality_deg", "deg",
                "Fig. 4: (b) − (a); positive: the CW (right-turn) steer returns worse, i.e. "
                "the left turn is the well-restored direction"},
-    [M_PEAK_CCW] = {"peak_rate_ccw_deg_s", "deg/s",
+    [M_PEAK_CCW] = {"peak_rate_ccw_deg_per_s", "deg/s",
                     "peak restoring angular velocity after the CCW steer (towards centre)"},
-    [M_PEAK_CW] = {"peak_rate_cw_deg_s", "deg/s", "peak restoring angular velocity after CW"},
+    [M_PEAK_CW] = {"peak_rate_cw_deg_per_s", "deg/s", "peak restoring angular velocity after CW"},
     [M_SETTLE_CCW] = {"settle_time_ccw_s", "s",
-                      "time from release until the wheel rate stays below settle_rate_deg_s "
+                      "time from release until the wheel rate stays below settle_rate_deg_per_s "
                       "(CCW test; NaN if it never does within the test)"},
     [M_SETTLE_CW] = {"settle_time_cw_s", "s", "time to settle after the CW steer"},
     [M_TQ_CCW] = {"restoring_torque_ccw_nm", "N·m",
@@ -314,19 +314,19 @@ static const sl_quantity metrics[] = {
     [M_RW_MAX] = {"road_wheel_at_max_deg", "deg",
                   "mean road-wheel angle at the held clockwise max_steer_deg"},
     [M_RATIO] = {"overall_ratio_1", "1", "steering-wheel angle per road-wheel angle at centre"},
-    [M_TRAIL_LH] = {"caster_trail_lh_mm", "mm",
+    [M_TRAIL_LH] = {"caster_trail_left_mm", "mm",
                     "LH caster trail: kingpin ground point ahead of the contact point"},
-    [M_TRAIL_RH] = {"caster_trail_rh_mm", "mm", "RH caster trail"},
-    [M_SCRUB_LH] = {"scrub_radius_lh_mm", "mm",
+    [M_TRAIL_RH] = {"caster_trail_right_mm", "mm", "RH caster trail"},
+    [M_SCRUB_LH] = {"scrub_radius_left_mm", "mm",
                     "LH kingpin offset at the ground d: contact point outboard of the "
                     "kingpin's ground point"},
-    [M_SCRUB_RH] = {"scrub_radius_rh_mm", "mm", "RH kingpin offset at the ground"},
-    [M_CASTER_LH] = {"caster_lh_deg", "deg", "LH caster angle ν"},
-    [M_CASTER_RH] = {"caster_rh_deg", "deg", "RH caster angle"},
-    [M_KPI_LH] = {"kingpin_inclination_lh_deg", "deg", "LH kingpin inclination λ"},
-    [M_KPI_RH] = {"kingpin_inclination_rh_deg", "deg", "RH kingpin inclination"},
-    [M_FZ_LH] = {"static_load_lh_n", "N", "LH front wheel load standing still"},
-    [M_FZ_RH] = {"static_load_rh_n", "N", "RH front wheel load standing still"},
+    [M_SCRUB_RH] = {"scrub_radius_right_mm", "mm", "RH kingpin offset at the ground"},
+    [M_CASTER_LH] = {"caster_left_deg", "deg", "LH caster angle ν"},
+    [M_CASTER_RH] = {"caster_right_deg", "deg", "RH caster angle"},
+    [M_KPI_LH] = {"kingpin_inclination_left_deg", "deg", "LH kingpin inclination λ"},
+    [M_KPI_RH] = {"kingpin_inclination_right_deg", "deg", "RH kingpin inclination"},
+    [M_FZ_LH] = {"static_load_left_n", "N", "LH front wheel load standing still"},
+    [M_FZ_RH] = {"static_load_right_n", "N", "RH front wheel load standing still"},
 };
 
 /* One front corner, constant during a run. index 0 = LH (side +1), 1 = RH (side −1). */
@@ -696,7 +696,7 @@ static int setup(const double *p, rt *w, sl_error *err)
     for (int k = 0; k < 2; k++) {
         double phi, dphi_dx;
         if (sl_rm_closure_solve(&w->c[k].link, 0.0, &phi, &dphi_dx, NULL) != 0)
-            return sl_error_set(err, SL_EPARAM, "rack_joint_y_mm",
+            return sl_error_set(err, SL_EPARAM, "tie_rod_inner_y_mm",
                                 "the tie rod does not close at rack centre");
         w->c[k].strut.c2 = 1.0 / (wreg * fabs(dphi_dx) * w->lead);
     }
@@ -741,8 +741,8 @@ static int check(const double *p, sl_error *err)
                             "cg_to_front_axle_m = %g must be less than wheelbase_m = %g",
                             p[P_CG_A], p[P_WB]);
     if (!(p[P_STRUT_Z] > p[P_LCA_Z] + 50))
-        return sl_error_set(err, SL_EPARAM, "strut_z_mm",
-                            "strut_z_mm = %g must be at least 50 mm above lca_z_mm = %g",
+        return sl_error_set(err, SL_EPARAM, "strut_top_z_mm",
+                            "strut_top_z_mm = %g must be at least 50 mm above lower_ball_joint_z_mm = %g",
                             p[P_STRUT_Z], p[P_LCA_Z]);
     return 0;
 }

@@ -26,12 +26,12 @@
  * What the paper leaves open, and the values chosen:
  *   - eq. 4 carries a factor 2 on ξ·k1 (two front tyres) while k1 in eq. 3 is the axle
  *     stiffness; eq. 8 follows from eq. 7 only with that factor equal to 1. The factor is the
- *     parameter trail_factor (default 2, as eq. 4 writes it); with f = 1 eq. 8 is the exact
+ *     parameter trail_factor_1 (default 2, as eq. 4 writes it); with f = 1 eq. 8 is the exact
  *     boundary of the quartic (Hurwitz Δ3 = 0), with f = 2 the exact minimum trail is half of
  *     eq. 8's. Both are reported (min_caster_deg exact, min_caster_eq8_deg as printed).
- *   - I_z: eq. 3 writes m·a·b; yaw_inertia_kgm2 = 0 (default) means m·a·b.
+ *   - I_z: eq. 3 writes m·a·b; yaw_inertia_kg_m2 = 0 (default) means m·a·b.
  *   - the pneumatic trail ξ1 is given only as a range −5…20 mm; default 0 mm.
- *   - eq. 4 ignores friction and damping; steer_damping_nms_per_rad adds c δ' (default 0).
+ *   - eq. 4 ignores friction and damping; steer_damping_nm_s_per_rad adds c δ' (default 0).
  *   - eq. 2 leaves the camber-thrust coefficient, the camber angles, the CG height and the
  *     track open (and mixes γ with γ_f, γ_r); with vehicle_model = camber_roll the axle camber
  *     thrust is k_γ·|γ|·(N_outer − N_inner) toward the turn centre for negative camber, the
@@ -117,13 +117,13 @@ static const sl_param params[] = {
                            "0 chosen"},
     [P_WHEEL_RADIUS] = {"wheel_radius_m", "m", SL_REAL, 0.37, 0.05, 2, NULL, "steering",
                         "wheel radius R, caster trail R·sin α (eq. 5; Table 1: 370 mm)"},
-    [P_TRAIL_FACTOR] = {"trail_factor", "1", SL_REAL, 2, 0.1, 4, NULL, "steering",
+    [P_TRAIL_FACTOR] = {"trail_factor_1", "1", SL_REAL, 2, 0.1, 4, NULL, "steering",
                         "factor f on ξ·k1 in the kingpin moment (eq. 4 writes 2, two tyres; "
                         "eq. 8 is exact only for 1)"},
-    [P_STEER_INERTIA] = {"steer_inertia_kgm2", "kg·m²", SL_REAL, 30, 0.01, 1000, NULL,
+    [P_STEER_INERTIA] = {"steer_inertia_kg_m2", "kg·m²", SL_REAL, 30, 0.01, 1000, NULL,
                          "steering", "moment of inertia I_δ of the steering about the kingpin "
                                      "(eq. 4; Table 1: 30 kg·m²)"},
-    [P_STEER_DAMPING] = {"steer_damping_nms_per_rad", "N·m·s/rad", SL_REAL, 0, 0, 1e6, NULL,
+    [P_STEER_DAMPING] = {"steer_damping_nm_s_per_rad", "N·m·s/rad", SL_REAL, 0, 0, 1e6, NULL,
                          "steering", "viscous steering damping c about the kingpin (eq. 4 "
                                      "ignores it: default 0)"},
     [P_MASS] = {"mass_kg", "kg", SL_REAL, 1600, 50, 50000, NULL, "vehicle",
@@ -133,7 +133,7 @@ static const sl_param params[] = {
     [P_B] = {"cg_to_rear_m", "m", SL_REAL, 1.30, 0.05, 10, NULL, "vehicle",
              "distance b from the centre of mass to the rear axle (Table 1: 1300 mm); the "
              "wheelbase is l = a + b"},
-    [P_YAW_INERTIA] = {"yaw_inertia_kgm2", "kg·m²", SL_REAL, 0, 0, 1e6, NULL, "vehicle",
+    [P_YAW_INERTIA] = {"yaw_inertia_kg_m2", "kg·m²", SL_REAL, 0, 0, 1e6, NULL, "vehicle",
                        "yaw moment of inertia I_z; 0 (default) means m·a·b as eq. 3 writes it "
                        "(2808 kg·m² for Table 1)"},
     [P_C1] = {"front_cornering_stiffness_n_per_rad", "N/rad", SL_REAL, 44950, 100, 1e7, NULL,
@@ -165,7 +165,7 @@ static const sl_param params[] = {
                        "so only gains scale with it"},
     [P_WHEEL_STEP] = {"wheel_angle_step_deg", "deg", SL_REAL, 30, -720, 720, NULL, "input",
                       "wheel_angle: size of the steering-wheel angle step (§4: 30°)"},
-    [P_STEERING_RATIO] = {"steering_ratio", "1", SL_REAL, 15, 1, 100, NULL, "input",
+    [P_STEERING_RATIO] = {"steering_ratio_1", "1", SL_REAL, 15, 1, 100, NULL, "input",
                           "wheel_angle: steering-wheel angle / road-wheel angle δ (not in the "
                           "paper; 15 chosen)"},
     [P_WINDOW] = {"response_window_s", "s", SL_REAL, 10, 0.01, 1000, NULL, "input",
@@ -263,7 +263,7 @@ static const sl_quantity metrics[] = {
                   "negative real part, else 0"},
     [M_MAX_REAL] = {"max_real_eig_per_s", "1/s",
                     "largest real part of the free-control eigenvalues (> 0: unstable)"},
-    [M_MIN_DAMPING] = {"min_damping_ratio", "1",
+    [M_MIN_DAMPING] = {"min_damping_ratio_1", "1",
                        "least damping ratio −Re λ/|λ| over the free-control eigenvalues"},
     [M_MIN_DAMPING_FREQ] = {"min_damping_freq_hz", "Hz",
                             "damped frequency |Im λ|/2π of the least damped eigenvalue"},
@@ -276,7 +276,7 @@ static const sl_quantity metrics[] = {
                       "0.001°; NaN: no caster in −90…90° is stable; −90 (the lower end of "
                       "the search): every caster in −90…90° is stable"},
     [M_MIN_CASTER_EQ8] = {"min_caster_eq8_deg", "deg",
-                          "minimum caster by eq. 8 as printed (exact only for trail_factor 1, "
+                          "minimum caster by eq. 8 as printed (exact only for trail_factor_1 1, "
                           "I_z = m·a·b, no damping, linear_2dof, above the speed where it turns "
                           "positive); NaN when the arcsine has no value"},
     [M_TOTAL_TRAIL] = {"total_trail_mm", "mm", "total trail ξ = ξ1 + R sin α (eq. 5)"},
@@ -285,7 +285,7 @@ static const sl_quantity metrics[] = {
                              "(= max_real_eig_per_s for kingpin_torque; fixed-control 2-DOF "
                              "for wheel_angle with a rigid column; the column-driven steering, "
                              "4 states, with a compliant one)"},
-    [M_YAW_GAIN] = {"yaw_gain_ss", "1/s or rad/(N·m·s)",
+    [M_YAW_GAIN] = {"yaw_gain_ss_per_s", "1/s or rad/(N·m·s)",
                     "closed-form steady-state yaw rate per unit input: per radian of steering-"
                     "wheel angle (wheel_angle) or per N·m of kingpin torque (kingpin_torque); "
                     "NaN when the integrated system is unstable"},

@@ -52,7 +52,7 @@ int sl_rm_closure_init(sl_rm_closure *cl, const sl_kingpin_axis *axis, sl_vec3 t
     cl->a = sl_v3_sub(r, cl->c);
     cl->b = sl_v3_cross(axis->unit, r);
     if (!(sl_v3_norm(cl->a) >= 1e-3))
-        return sl_error_set(err, SL_EPARAM, "tierod_x_mm",
+        return sl_error_set(err, SL_EPARAM, "tie_rod_outer_x_mm",
                             "outer tie-rod joint is %g mm from the kingpin axis; it must be at "
                             "least 1 mm",
                             sl_v3_norm(cl->a) * 1e3);
@@ -61,7 +61,7 @@ int sl_rm_closure_init(sl_rm_closure *cl, const sl_kingpin_axis *axis, sl_vec3 t
     cl->phi0 = phi0;
     cl->length = sl_v3_norm(sl_v3_sub(sl_rm_closure_outer(cl, phi0), i0));
     if (!(cl->length >= 1e-3))
-        return sl_error_set(err, SL_EPARAM, "rack_joint_y_mm",
+        return sl_error_set(err, SL_EPARAM, "tie_rod_inner_y_mm",
                             "tie rod is %g mm long; it must be at least 1 mm", cl->length * 1e3);
     return 0;
 }

@@ -54,7 +54,7 @@ expect_status "more free parameters than targets" 422 POST /v1/sweeps '{"model":
 expect_status "a calibration cannot have bounds beyond the table" 422 POST /v1/sweeps '{"model":"pull","calibrate":{"free":{"caster_deg":[-100,8]},"targets":[{"metric":"pull_distance_m","value":0.5}]}}'
 
 # 4. a measured history inside the JSON: CSV text and columns
-"$STEERLAB" run stability --set caster_deg=4.5 --set steer_damping_nms_per_rad=8 --duration 3 --rate 20 \
+"$STEERLAB" run stability --set caster_deg=4.5 --set steer_damping_nm_s_per_rad=8 --duration 3 --rate 20 \
   --channels yaw_rate_deg_per_s,steer_angle_deg --csv "$TMP/m.csv" >/dev/null
 as_text=$(jq -c --rawfile csv "$TMP/m.csv" '.calibrate.measured = $csv' "$SRC/docs/examples/calibrate_stability_measured.json")
 as_cols=$(jq -c --rawfile csv "$TMP/m.csv" '
@@ -71,7 +71,7 @@ for form in text cols; do
   check "... fitted back to caster 4.5 and damping 8" jq -e '
     .calibration.kind == "measured" and .calibration.measured.samples == 61
     and (.calibration.fitted.caster_deg - 4.5 | fabs) < 1e-6
-    and (.calibration.fitted.steer_damping_nms_per_rad - 8 | fabs) < 1e-5
+    and (.calibration.fitted.steer_damping_nm_s_per_rad - 8 | fabs) < 1e-5
     and (.calibration.measured.channels | length) == 2' "$TMP/m.json"
 done
 bad_csv=$(jq -c '.calibrate.measured = "t,yaw_rate_deg_per_s\n0,1\n0,2\n"' "$SRC/docs/examples/calibrate_stability_measured.json")

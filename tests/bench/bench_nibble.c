@@ -63,8 +63,8 @@ static void run_case(void *arg, size_t worker)
     sl_run_options_init(&opt, c->m);
     sl_error err;
     c->rc = sl_run(c->m, p, &opt, NULL, mx, &err);
-    c->rms = mx[sl_metric_index(c->m, "sw_accel_rms_deg_s2")];
-    c->tie = mx[sl_metric_index(c->m, "tie_rod_left_rms_n")];
+    c->rms = mx[sl_metric_index(c->m, "sw_accel_rms_deg_per_s2")];
+    c->tie = mx[sl_metric_index(c->m, "tie_rod_force_rms_left_n")];
     c->above = mx[sl_metric_index(c->m, "above_threshold")];
 }
 
@@ -125,7 +125,7 @@ int main(void)
     printf("  wall %.4f s (best of 5)  ->  %.1f simulated s per wall s; %.0f steps; "
            "RMS %.1f deg/s^2\n",
            best, sim / best, mx[sl_metric_index(m, "steps_count")],
-           mx[sl_metric_index(m, "sw_accel_rms_deg_s2")]);
+           mx[sl_metric_index(m, "sw_accel_rms_deg_per_s2")]);
     printf("  CPU  %.4f s (best of 5)  ->  %.1f simulated s per CPU s\n", best_cpu,
            sim / best_cpu);
 

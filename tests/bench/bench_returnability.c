@@ -38,15 +38,15 @@ static int count(void *ctx, double t, const double *v, size_t n)
 /* The study of returnability.md "DOE by one command". */
 static const char *const spec_text =
     "{\"model\":\"returnability\",\"design\":{\"type\":\"plackett_burman\",\"runs\":48,"
-    "\"factors\":{\"toe_lh_deg\":[0,0.2],\"toe_rh_deg\":[0,0.2],"
-    "\"camber_lh_deg\":[-1,0],\"camber_rh_deg\":[-1,0],\"rack_friction_n\":[135,165],"
+    "\"factors\":{\"toe_left_deg\":[0,0.2],\"toe_right_deg\":[0,0.2],"
+    "\"camber_left_deg\":[-1,0],\"camber_right_deg\":[-1,0],\"rack_friction_n\":[135,165],"
     "\"column_friction_nm\":[0.25,0.35],\"gear_ratio_mm_per_rev\":[49,51],\"passengers\":[1,2],"
-    "\"spring_lh_kgf_per_mm\":[2.47,2.73],\"spring_rh_kgf_per_mm\":[2.47,2.73],"
-    "\"strut_dx_lh_mm\":[-1,1],\"strut_dx_rh_mm\":[-1,1],\"lca_dx_lh_mm\":[-1,1],"
-    "\"lca_dx_rh_mm\":[-1,1],\"tierod_dx_lh_mm\":[-1,1],\"tierod_dx_rh_mm\":[-1,1],"
-    "\"wheel_dx_lh_mm\":[-1,1],\"wheel_dx_rh_mm\":[-1,1],\"wheel_dy_lh_mm\":[-1,1],"
-    "\"wheel_dy_rh_mm\":[-1,1],\"wheel_dz_rh_mm\":[-1,1],\"wheel_dz_lh_mm\":[-1,1],"
-    "\"strut_friction_lh_nm\":[0.7,1.3],\"strut_friction_rh_nm\":[0.7,1.3]}},"
+    "\"spring_rate_left_kgf_per_mm\":[2.47,2.73],\"spring_rate_right_kgf_per_mm\":[2.47,2.73],"
+    "\"strut_top_left_dx_mm\":[-1,1],\"strut_top_right_dx_mm\":[-1,1],\"lower_ball_joint_left_dx_mm\":[-1,1],"
+    "\"lower_ball_joint_right_dx_mm\":[-1,1],\"tie_rod_outer_left_dx_mm\":[-1,1],\"tie_rod_outer_right_dx_mm\":[-1,1],"
+    "\"wheel_centre_left_dx_mm\":[-1,1],\"wheel_centre_right_dx_mm\":[-1,1],\"wheel_centre_left_dy_mm\":[-1,1],"
+    "\"wheel_centre_right_dy_mm\":[-1,1],\"wheel_centre_right_dz_mm\":[-1,1],\"wheel_centre_left_dz_mm\":[-1,1],"
+    "\"strut_friction_left_nm\":[0.7,1.3],\"strut_friction_right_nm\":[0.7,1.3]}},"
     "\"metrics\":[\"laterality_deg\",\"remaining_angle_ccw_deg\",\"remaining_angle_cw_deg\"]}";
 
 int main(void)

@@ -63,7 +63,7 @@ static void spec_of(char *out, size_t len, const char *model, size_t cases)
     else
         snprintf(out, len,
                  "{\"model\":\"stability\",\"metrics\":[\"max_real_eig_per_s\","
-                 "\"min_damping_ratio\"],\"design\":{\"type\":\"sobol\",\"samples\":%zu,"
+                 "\"min_damping_ratio_1\"],\"design\":{\"type\":\"sobol\",\"samples\":%zu,"
                  "\"seed\":1,\"factors\":{\"speed_kph\":[60,120],\"caster_deg\":[3,6],"
                  "\"pneumatic_trail_mm\":[0,10]}}}",
                  cases / 5);

@@ -25,9 +25,9 @@ const runsAt = async (model, channels, param, values) => {
 
 // 1. EPS hysteresis at 20 and 100 km/h.
 {
-  await runsAt("eps", ["handwheel_angle_deg", "torsion_bar_torque_nm"], "speed_kph", [20, 100]);
+  await runsAt("eps", ["sw_angle_deg", "torsion_bar_torque_nm"], "speed_kph", [20, 100]);
   await page.click("#v-xy");
-  await page.selectOption("#xch", "handwheel_angle_deg");
+  await page.selectOption("#xch", "sw_angle_deg");
   await page.selectOption("#ych", "torsion_bar_torque_nm");
   const legend = (await page.locator("#plot .u-legend .u-label").allTextContents()).join(" | ");
   check(`EPS loops overlaid, legend names the speeds (${legend})`, legend.includes("speed_kph=20") && legend.includes("speed_kph=100"));
@@ -45,9 +45,9 @@ const runsAt = async (model, channels, param, values) => {
 
 // 2. Nibble PSD at 65 and 75 mph (Fig. 7: the peak follows the wheel frequency).
 {
-  const ns = await runsAt("nibble", ["sw_accel_deg_s2"], "speed_mph", [65, 75]);
+  const ns = await runsAt("nibble", ["sw_accel_deg_per_s2"], "speed_mph", [65, 75]);
   await page.click("#v-psd");
-  await page.selectOption("#ych", "sw_accel_deg_s2");
+  await page.selectOption("#ych", "sw_accel_deg_per_s2");
   check("the PSD starts at the model's warmup_s (2 s)", (await page.inputValue("#psd-from")) === "2");
   await page.selectOption("#nseg", "512");
   await shot(page, "study-nibble-psd", page.locator("#plotcard"));

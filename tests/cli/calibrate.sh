@@ -52,7 +52,7 @@ grep -q "ill-posed" "$T/ill.err" && grep -q "plysteer_cw_n" "$T/ill.err" &&
   grep -q "plysteer_ccw_n" "$T/ill.err" || fail "ill-posed message: $(cat "$T/ill.err")"
 
 # 3. a measured history, the doc's two commands verbatim
-run1='steerlab run stability --set caster_deg=4.5 --set steer_damping_nms_per_rad=8 --duration 3 --rate 20 --channels yaw_rate_deg_per_s,steer_angle_deg --csv measured.csv'
+run1='steerlab run stability --set caster_deg=4.5 --set steer_damping_nm_s_per_rad=8 --duration 3 --rate 20 --channels yaw_rate_deg_per_s,steer_angle_deg --csv measured.csv'
 run2='steerlab calibrate docs/examples/calibrate_stability_measured.json --measured measured.csv'
 doc_has "$run1"
 doc_has "$run2"
@@ -60,7 +60,7 @@ $run1 >/dev/null || fail "$run1 exited $?"
 $run2 --json >"$T/m.json" || fail "$run2 exited $?"
 jq -e '.calibration.kind == "measured" and .calibration.measured.samples == 61
        and (.calibration.fitted.caster_deg - 4.5 | fabs) < 1e-6
-       and (.calibration.fitted.steer_damping_nms_per_rad - 8 | fabs) < 1e-5' "$T/m.json" >/dev/null ||
+       and (.calibration.fitted.steer_damping_nm_s_per_rad - 8 | fabs) < 1e-5' "$T/m.json" >/dev/null ||
   fail "measured fit: $(jq -c .calibration.fitted "$T/m.json")"
 # seeded Gaussian noise of 0.01 (the spec's channel_scale) on every measured value
 for seed in 11 12 13; do
@@ -73,7 +73,7 @@ for seed in 11 12 13; do
     >"$T/n.json" || { fail "noisy fit (seed $seed) exited $?"; continue; }
   jq -e '.calibration.free | map({(.name): .}) | add |
          (.caster_deg.ci95[0] <= 4.5 and 4.5 <= .caster_deg.ci95[1]
-          and .steer_damping_nms_per_rad.ci95[0] <= 8 and 8 <= .steer_damping_nms_per_rad.ci95[1]
+          and .steer_damping_nm_s_per_rad.ci95[0] <= 8 and 8 <= .steer_damping_nm_s_per_rad.ci95[1]
           and (.caster_deg.ci95[1] - .caster_deg.ci95[0]) < 0.01)' "$T/n.json" >/dev/null ||
     fail "seed $seed: the known values are not in the intervals: $(jq -c '[.calibration.free[] | {name, value, ci95}]' "$T/n.json")"
   jq -e '.calibration.residual_variance > 0.6 and .calibration.residual_variance < 1.5' "$T/n.json" >/dev/null ||

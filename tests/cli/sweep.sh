@@ -22,8 +22,8 @@ cat >"$T/pb.json" <<'EOF'
 {"model":"stability","base":{"speed_kph":80},
  "design":{"type":"plackett_burman","runs":12,
            "factors":{"caster_deg":[3,6],"speed_kph":{"delta":20},"mass_kg":{"rel":0.1},
-                      "pneumatic_trail_mm":[0,10],"steer_damping_nms_per_rad":[0,20]}},
- "metrics":["max_real_eig_per_s","min_damping_ratio","total_trail_mm"]}
+                      "pneumatic_trail_mm":[0,10],"steer_damping_nm_s_per_rad":[0,20]}},
+ "metrics":["max_real_eig_per_s","min_damping_ratio_1","total_trail_mm"]}
 EOF
 
 # 1. the whole design, 1 and 2 workers

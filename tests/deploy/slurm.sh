@@ -124,7 +124,7 @@ f = {"caster_deg": [round(1 + 0.35 * i, 2) for i in range(20)],
      "speed_kph": [40 + 10 * i for i in range(10)],
      "mass_kg": [1200 + 80 * i for i in range(10)]}
 json.dump({"model": "stability", "design": {"type": "grid", "factors": f},
-           "metrics": ["max_real_eig_per_s", "min_damping_ratio"]}, open(sys.argv[1], "w"))
+           "metrics": ["max_real_eig_per_s", "min_damping_ratio_1"]}, open(sys.argv[1], "w"))
 EOF
 t0=$(now)
 timeout 300 "$STEERLAB" sweep "$T/spec.json" --workers 1 --json >"$T/whole.json" || bad "unsharded sweep exit $?"

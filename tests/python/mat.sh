@@ -20,7 +20,7 @@ run_case() {
   $check run "$tmp/$name.mat" "$tmp/$name.json" || fail "$name: MAT differs from --json"
 }
 run_case stability stability --duration 2 --rate 50
-run_case eps eps --duration 0.5 --rate 100 --channels handwheel_torque_nm,rack_force_n --set variant=simplified
+run_case eps eps --duration 0.5 --rate 100 --channels sw_torque_nm,rack_force_n --set variant=simplified
 run_case pull pull --set speed_kph=100
 
 sweep_case() {

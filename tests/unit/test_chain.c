@@ -176,8 +176,8 @@ static void chain_model_balance(void **state)
     double p[SL_MAX_PARAMS], met[SL_MAX_METRICS];
     sl_params_defaults(m, p);
     sl_error err;
-    sl_params_set_value(m, p, "lh_fy_n", 2000, &err);
-    sl_params_set_value(m, p, "rh_fy_n", 2000, &err);
+    sl_params_set_value(m, p, "fy_left_n", 2000, &err);
+    sl_params_set_value(m, p, "fy_right_n", 2000, &err);
     sl_series s;
     sl_series_init(&s, m->nchannels);
     sl_sink sink = sl_series_sink(&s);
@@ -230,10 +230,10 @@ static void register_tie_rod_reading(void **state)
     sl_error err;
     assert_int_equal(sl_run(m, p, &opt, NULL, met, &err), 0);
 #define MET(name) met[sl_metric_index(m, name)]
-    double mk = MET("kingpin_moment_lh_nm"), arm = MET("knuckle_arm_lh_mm") * 1e-3;
-    double c1 = cos(MET("theta1_lh_deg") * 3.14159265358979323846 / 180);
+    double mk = MET("kingpin_moment_left_nm"), arm = MET("knuckle_arm_left_mm") * 1e-3;
+    double c1 = cos(MET("theta1_left_deg") * 3.14159265358979323846 / 180);
     double eq7 = mk / (arm * c1), printed = mk / arm * c1;
-    assert_near(MET("tierod_force_lh_n"), eq7, 1e-9 * fabs(eq7)); /* the model uses eq. 7 */
+    assert_near(MET("tie_rod_force_left_n"), eq7, 1e-9 * fabs(eq7)); /* the model uses eq. 7 */
 #undef MET
     printf("register %s: paper %s (recomputed %.2f), model %s (computed %.2f)\n", v->quantity,
            v->paper, printed, v->model, eq7);

@@ -147,7 +147,7 @@ static void steering_ratio_chart4(void **state)
     for (int k = 0; k < 4; k++) {
         double met[SL_MAX_METRICS];
         run_eps(cases[k], NULL, met, NULL);
-        double r = metric(met, "steering_ratio");
+        double r = metric(met, "steering_ratio_1");
         print_message("steering ratio (%s, %s): %.2f\n", cases[k][0], cases[k][1], r);
         assert_true(fabs(r / 20 - 1) < 0.10);
     }
@@ -203,11 +203,11 @@ static void energy_is_conserved(void **state)
     (void)state;
     const char *s[] = {"variant=simplified", "assist_law=none", "input_kind=torque",
                        "steer_torque_amplitude_nm=5", "steer_frequency_hz=0.5",
-                       "handwheel_viscous_nm_per_rad_s=0", "column_friction_nm=0",
+                       "sw_viscous_nm_s_per_rad=0", "column_friction_nm=0",
                        "torsion_bar_damping_nm_per_rpm=0", "lower_column_damping_nm_per_rpm=0",
-                       "rack_friction_n=0", "rack_viscous_n_per_m_s=0",
-                       "tie_rod_damping_n_per_m_s=0", "tyre_friction_n=0",
-                       "tyre_viscous_n_per_m_s=0", NULL};
+                       "rack_friction_n=0", "rack_viscous_n_s_per_m=0",
+                       "tie_rod_damping_n_s_per_m=0", "tyre_friction_n=0",
+                       "tyre_viscous_n_s_per_m=0", NULL};
     sl_run_options opt;
     sl_run_options_init(&opt, eps());
     opt.duration_s = 10;
@@ -505,8 +505,8 @@ static void validation_register(void **state)
         {"Table 2 torque, electric, 125 km/h", {"variant=electric", "speed_kph=125"}, "table2_torque_nm"},
         {"Table 2 torque, electric, 160 km/h", {"variant=electric", "speed_kph=160"}, "table2_torque_nm"},
         {"pinion torque, simplified, 100 km/h", {"variant=simplified", "speed_kph=100"}, "pinion_torque_nm"},
-        {"steering ratio, simplified, 0 km/h", {"variant=simplified", "speed_kph=0"}, "steering_ratio"},
-        {"steering ratio, electric, 160 km/h", {"variant=electric", "speed_kph=160"}, "steering_ratio"},
+        {"steering ratio, simplified, 0 km/h", {"variant=simplified", "speed_kph=0"}, "steering_ratio_1"},
+        {"steering ratio, electric, 160 km/h", {"variant=electric", "speed_kph=160"}, "steering_ratio_1"},
         {"hysteresis area electric / simplified, 100 km/h", {"speed_kph=100"}, NULL},
     };
     const sl_model *m = eps();
@@ -612,7 +612,7 @@ static void contract(void **state)
     for (size_t k = 0; k < ser.len; k++)
         assert_true(ser.t[k] == (double)k / 100.0);
     assert_true(isnan(metric(met, "hysteresis_area_deg_nm")));
-    assert_true(isfinite(metric(met, "steering_ratio")));
+    assert_true(isfinite(metric(met, "steering_ratio_1")));
     sl_series_free(&ser);
 
     double p[SL_MAX_PARAMS];

@@ -85,12 +85,12 @@ static void names(void **state)
                             "analysis_duration_s", "warmup_s"};
     for (size_t i = 0; i < SL_COUNT(params); i++)
         assert_true(sl_param_index(m, params[i]) >= 0);
-    const char *mets[] = {"sw_accel_rms_deg_s2", "psd_peak_hz", "above_threshold",
-                          "order1_sw_accel_deg_s2", "order2_sw_accel_deg_s2",
-                          "tie_rod_left_rms_n", "nibble_rating_1"};
+    const char *mets[] = {"sw_accel_rms_deg_per_s2", "psd_peak_hz", "above_threshold",
+                          "order1_sw_accel_deg_per_s2", "order2_sw_accel_deg_per_s2",
+                          "tie_rod_force_rms_left_n", "nibble_rating_1"};
     for (size_t i = 0; i < SL_COUNT(mets); i++)
         assert_true(sl_metric_index(m, mets[i]) >= 0);
-    assert_true(sl_channel_index(m, "sw_accel_deg_s2") >= 0);
+    assert_true(sl_channel_index(m, "sw_accel_deg_per_s2") >= 0);
     /* Table 1 defaults. */
     double p[SL_MAX_PARAMS];
     sl_params_defaults(m, p);
@@ -125,7 +125,7 @@ static void frames_and_check(void **state)
         sl_run_options o2;
         sl_run_options_init(&o2, m);
         assert_int_equal(sl_run(m, p, &o2, NULL, ref, &err), 0);
-        assert_true(fabs(metric(mx, "sw_accel_rms_deg_s2") / metric(ref, "sw_accel_rms_deg_s2") -
+        assert_true(fabs(metric(mx, "sw_accel_rms_deg_per_s2") / metric(ref, "sw_accel_rms_deg_per_s2") -
                          1) < 1e-6);
         sl_series_free(&s);
     }
@@ -169,7 +169,7 @@ static double transmissibility(double speed, double imb)
     double mx[SL_MAX_METRICS];
     const char *const extra[] = {"runout2_left_mm=0", "runout2_right_mm=0", NULL};
     assert_int_equal(run_with(speed, imb, extra, mx), 0);
-    return metric(mx, "order1_sw_accel_deg_s2") / metric(mx, "order1_hub_fx_left_n");
+    return metric(mx, "order1_sw_accel_deg_per_s2") / metric(mx, "order1_hub_fx_left_n");
 }
 
 static double peak_speed(double imb, double lo, double hi, double step)
@@ -236,13 +236,13 @@ static void threshold_map_corners(void **state)
     for (size_t i = 0; i < SL_COUNT(above); i++) {
         assert_int_equal(run_with(above[i][0], above[i][1], NULL, mx), 0);
         print_message("%.0f mph %.0f g: RMS %.1f deg/s²\n", above[i][0], above[i][1],
-                      metric(mx, "sw_accel_rms_deg_s2"));
-        assert_true(metric(mx, "sw_accel_rms_deg_s2") > 400);
+                      metric(mx, "sw_accel_rms_deg_per_s2"));
+        assert_true(metric(mx, "sw_accel_rms_deg_per_s2") > 400);
         assert_true(metric(mx, "above_threshold") == 1);
     }
     assert_int_equal(run_with(65, 10, NULL, mx), 0);
-    print_message("65 mph 10 g: RMS %.1f deg/s²\n", metric(mx, "sw_accel_rms_deg_s2"));
-    assert_true(metric(mx, "sw_accel_rms_deg_s2") < 400);
+    print_message("65 mph 10 g: RMS %.1f deg/s²\n", metric(mx, "sw_accel_rms_deg_per_s2"));
+    assert_true(metric(mx, "sw_accel_rms_deg_per_s2") < 400);
     assert_true(metric(mx, "above_threshold") == 0);
 }
 
@@ -257,7 +257,7 @@ static void growth_with_imbalance_and_speed(void **state)
     double prev = 0, r30 = 0, r60 = 0, mx[SL_MAX_METRICS];
     for (size_t i = 0; i < SL_COUNT(g); i++) {
         assert_int_equal(run_with(75, g[i], NULL, mx), 0);
-        double r = metric(mx, "sw_accel_rms_deg_s2");
+        double r = metric(mx, "sw_accel_rms_deg_per_s2");
         assert_true(r > prev);
         prev = r;
         if (g[i] == 30)
@@ -267,7 +267,7 @@ static void growth_with_imbalance_and_speed(void **state)
     }
     assert_true(r60 / r30 < 1.9);
     assert_int_equal(run_with(65, 30, NULL, mx), 0);
-    double r65 = metric(mx, "sw_accel_rms_deg_s2");
+    double r65 = metric(mx, "sw_accel_rms_deg_per_s2");
     print_message("RMS(60 g)/RMS(30 g) = %.3f; RMS(75)/RMS(65) = %.3f\n", r60 / r30, r30 / r65);
     assert_true(r30 / r65 > 1.5 * (75.0 / 65) * (75.0 / 65));
 }
@@ -281,7 +281,7 @@ static void second_order_below_first(void **state)
     double mx[SL_MAX_METRICS];
     assert_int_equal(run_with(75, 30, NULL, mx), 0);
     double hub = metric(mx, "order2_hub_fx_left_n") / metric(mx, "order1_hub_fx_left_n");
-    double sw = metric(mx, "order2_sw_accel_deg_s2") / metric(mx, "order1_sw_accel_deg_s2");
+    double sw = metric(mx, "order2_sw_accel_deg_per_s2") / metric(mx, "order1_sw_accel_deg_per_s2");
     print_message("order 2 / order 1: spindle TFV %.3f, steering-wheel acceleration %.3f\n", hub,
                   sw);
     assert_true(hub > 0.07 && hub < 0.15);
@@ -305,7 +305,7 @@ static void elastic_below_breakaway(void **state)
     assert_true(metric(a, "rack_slip_fraction_1") == 0);
     assert_true(metric(a, "column_slip_fraction_1") == 0);
     assert_true(metric(b, "column_slip_fraction_1") == 0);
-    double ratio = metric(b, "sw_accel_rms_deg_s2") / metric(a, "sw_accel_rms_deg_s2");
+    double ratio = metric(b, "sw_accel_rms_deg_per_s2") / metric(a, "sw_accel_rms_deg_per_s2");
     assert_true(fabs(ratio - 2) < 0.01);
     /* and above it the column friction does yield (30 g, 75 mph) */
     assert_int_equal(run_with(75, 30, NULL, a), 0);
@@ -320,7 +320,7 @@ static void no_excitation(void **state)
     const char *const extra[] = {"runout2_left_mm=0", "runout2_right_mm=0", NULL};
     double mx[SL_MAX_METRICS];
     assert_int_equal(run_with(75, 0, extra, mx), 0);
-    assert_true(metric(mx, "sw_accel_rms_deg_s2") == 0);
+    assert_true(metric(mx, "sw_accel_rms_deg_per_s2") == 0);
     assert_true(isnan(metric(mx, "psd_peak_hz")));
     assert_true(metric(mx, "above_threshold") == 0);
 }
@@ -349,10 +349,10 @@ static void boost_sign(void **state)
     assert_int_equal(run_with(75, 30, NULL, a), 0);
     const char *const printed[] = {"boost_sign=as_printed", NULL};
     assert_int_equal(run_with(75, 30, printed, b), 0);
-    assert_true(metric(b, "sw_accel_rms_deg_s2") > metric(a, "sw_accel_rms_deg_s2"));
+    assert_true(metric(b, "sw_accel_rms_deg_per_s2") > metric(a, "sw_accel_rms_deg_per_s2"));
     const char *const strong[] = {"boost_rate_n_per_rad=1e5", NULL};
     assert_int_equal(run_with(75, 30, strong, c), 0);
-    assert_true(metric(c, "sw_accel_rms_deg_s2") < metric(a, "sw_accel_rms_deg_s2"));
+    assert_true(metric(c, "sw_accel_rms_deg_per_s2") < metric(a, "sw_accel_rms_deg_per_s2"));
     const char *const strong_printed[] = {"boost_rate_n_per_rad=1e5", "boost_sign=as_printed",
                                           NULL};
     int rc = run_with(75, 30, strong_printed, c);
@@ -528,7 +528,7 @@ static void threshold_grid_half_ounce(void **state)
         for (int k = 1; k <= 4; k++) {
             double g = 0.5 * k * oz;
             assert_int_equal(run_with(speeds[i], g, NULL, mx), 0);
-            double rms = metric(mx, "sw_accel_rms_deg_s2");
+            double rms = metric(mx, "sw_accel_rms_deg_per_s2");
             int paper = speeds[i] >= 75 && g >= 28, model = rms > 400;
             if (paper != model) {
                 disagree++;
@@ -568,8 +568,8 @@ static void imbalance_location_reading(void **state)
     assert_int_equal(run_with(75, 30, bal_ring, mx), 0);
     assert_true(metric(mx, "order1_hub_fx_left_n") > 5);
     assert_int_equal(run_with(75, 0.5 * 2 * 28.349523125, rim, mx), 0);
-    print_message("rim weight 28.3 g, 75 mph: RMS %.1f deg/s²\n", metric(mx, "sw_accel_rms_deg_s2"));
-    assert_true(metric(mx, "sw_accel_rms_deg_s2") < 400);
+    print_message("rim weight 28.3 g, 75 mph: RMS %.1f deg/s²\n", metric(mx, "sw_accel_rms_deg_per_s2"));
+    assert_true(metric(mx, "sw_accel_rms_deg_per_s2") < 400);
 }
 
 /* The open reading of the friction element. Dahl (α ≡ 1): (1) a small back-and-forth motion
@@ -609,9 +609,9 @@ static void dahl_reading(void **state)
     const char *const d[] = {"friction_law=dahl", NULL};
     assert_int_equal(run_with(75, 0.5 * 2 * 28.349523125, d, mx), 0);
     print_message("Dahl, 75 mph 28.3 g: RMS %.1f deg/s², column slip fraction %.3f\n",
-                  metric(mx, "sw_accel_rms_deg_s2"), metric(mx, "column_slip_fraction_1"));
+                  metric(mx, "sw_accel_rms_deg_per_s2"), metric(mx, "column_slip_fraction_1"));
     assert_true(metric(mx, "column_slip_fraction_1") > 0.99);
-    assert_true(metric(mx, "sw_accel_rms_deg_s2") < 400);
+    assert_true(metric(mx, "sw_accel_rms_deg_per_s2") < 400);
 }
 
 /* Every row of the register whose test is this one, recomputed from runs. */
@@ -628,25 +628,25 @@ static void validation_register(void **state)
              metric(mx, "order2_hub_fx_left_n") / metric(mx, "order1_hub_fx_left_n"));
     check_row("order-2 / order-1 spindle TFV, 75 mph, 30 g", text, T);
     snprintf(text, sizeof text, "%.3f",
-             metric(mx, "order2_sw_accel_deg_s2") / metric(mx, "order1_sw_accel_deg_s2"));
+             metric(mx, "order2_sw_accel_deg_per_s2") / metric(mx, "order1_sw_accel_deg_per_s2"));
     check_row("order-2 / order-1 sw acceleration, 75 mph, 30 g", text, T);
     assert_int_equal(run_with(75, 60, NULL, m60), 0);
     snprintf(text, sizeof text, "%.2f",
-             metric(m60, "sw_accel_rms_deg_s2") / metric(mx, "sw_accel_rms_deg_s2"));
+             metric(m60, "sw_accel_rms_deg_per_s2") / metric(mx, "sw_accel_rms_deg_per_s2"));
     check_row("RMS(60 g) / RMS(30 g) at 75 mph", text, T);
     assert_int_equal(run_with(75, 28, NULL, mx), 0);
-    snprintf(text, sizeof text, "%.1f deg/s²", metric(mx, "sw_accel_rms_deg_s2"));
+    snprintf(text, sizeof text, "%.1f deg/s²", metric(mx, "sw_accel_rms_deg_per_s2"));
     check_row("RMS sw acceleration, 75 mph, 28 g", text, T);
     assert_int_equal(run_with(65, 10, NULL, mx), 0);
-    snprintf(text, sizeof text, "%.1f deg/s²", metric(mx, "sw_accel_rms_deg_s2"));
+    snprintf(text, sizeof text, "%.1f deg/s²", metric(mx, "sw_accel_rms_deg_per_s2"));
     check_row("RMS sw acceleration, 65 mph, 10 g", text, T);
     const char *const rim[] = {"imbalance_location=rim_weight", NULL};
     assert_int_equal(run_with(75, 28.349523125, rim, mx), 0);
-    snprintf(text, sizeof text, "%.1f deg/s²", metric(mx, "sw_accel_rms_deg_s2"));
+    snprintf(text, sizeof text, "%.1f deg/s²", metric(mx, "sw_accel_rms_deg_per_s2"));
     check_row("RMS sw acceleration, 75 mph, 28.3 g, imbalance_location = rim_weight", text, T);
     const char *const dahl[] = {"friction_law=dahl", NULL};
     assert_int_equal(run_with(75, 28.349523125, dahl, mx), 0);
-    snprintf(text, sizeof text, "%.1f deg/s²", metric(mx, "sw_accel_rms_deg_s2"));
+    snprintf(text, sizeof text, "%.1f deg/s²", metric(mx, "sw_accel_rms_deg_per_s2"));
     check_row("RMS sw acceleration, 75 mph, 28.3 g, friction_law = dahl", text, T);
     assert_int_equal(model()->nvalidation, 10);
 }

@@ -292,7 +292,7 @@ static void eq7_is_virtual_work(void **state)
 /* ---- §3, Fig. 8: friction-free return ---- */
 
 static const char *const no_friction[] = {"rack_friction_n", "column_friction_nm",
-                                          "strut_friction_lh_nm", "strut_friction_rh_nm", NULL};
+                                          "strut_friction_left_nm", "strut_friction_right_nm", NULL};
 
 static void friction_free_returns_to_centre(void **state)
 {
@@ -312,7 +312,7 @@ static void friction_free_returns_to_centre(void **state)
     assert_true(fabs(a) < 0.05 && fabs(b) < 0.05);
     /* Fig. 8: friction leaves a remaining angle and slows the return */
     assert_true(metric(m, met_f, "remaining_angle_ccw_deg") > 10);
-    assert_true(metric(m, met_f, "peak_rate_ccw_deg_s") < metric(m, met, "peak_rate_ccw_deg_s"));
+    assert_true(metric(m, met_f, "peak_rate_ccw_deg_per_s") < metric(m, met, "peak_rate_ccw_deg_per_s"));
     /* with the driver aboard, both tests end at the same (off-centre) equilibrium */
     defaults(p);
     run_set(p, no_friction, zero, met);
@@ -339,7 +339,7 @@ static double laterality_of(const char *const *names, const double *vals)
 static void camber_direction_and_size(void **state)
 {
     (void)state;
-    const char *const n[] = {"camber_lh_deg", "camber_rh_deg", NULL};
+    const char *const n[] = {"camber_left_deg", "camber_right_deg", NULL};
     const double lh[] = {-0.75, -0.25}, rh[] = {-0.25, -0.75};
     double l1 = laterality_of(n, lh), l2 = laterality_of(n, rh);
     print_message("cross camber 0.5°: laterality %+.2f° (LH more negative), %+.2f° (RH); "
@@ -363,7 +363,7 @@ static void toe_direction_and_size(void **state)
     defaults(p);
     run_set(p, NULL, NULL, met);
     double ratio = metric(m, met, "overall_ratio_1");
-    const char *const n[] = {"toe_lh_deg", "toe_rh_deg", NULL};
+    const char *const n[] = {"toe_left_deg", "toe_right_deg", NULL};
     const double lh[] = {0.2, 0.0}, rh[] = {0.0, 0.2};
     double l1 = laterality_of(n, lh), l2 = laterality_of(n, rh);
     double predicted = 2 * 0.1 * ratio;
@@ -394,8 +394,8 @@ static void toe_direction_and_size(void **state)
 static void caster_direction_and_size(void **state)
 {
     (void)state;
-    const char *const nl[] = {"lca_dx_lh_mm", "strut_dx_lh_mm", NULL};
-    const char *const nr[] = {"lca_dx_rh_mm", "strut_dx_rh_mm", NULL};
+    const char *const nl[] = {"lower_ball_joint_left_dx_mm", "strut_top_left_dx_mm", NULL};
+    const char *const nr[] = {"lower_ball_joint_right_dx_mm", "strut_top_right_dx_mm", NULL};
     const double v[] = {1.0, -1.0};
     double l1 = laterality_of(nl, v), l2 = laterality_of(nr, v);
     print_message("caster hard points 1 mm: laterality %+.2f° (LH), %+.2f° (RH); paper §5.1.2 "
@@ -405,7 +405,7 @@ static void caster_direction_and_size(void **state)
     assert_true(fabs(l1 + l2) < 0.05);
     assert_true(l1 > 2.4 && l1 < 3.6); /* regression band, paper's 5–6° not reached */
     /* wheel centre 1 mm back on the LH side: also more LH trail, same direction */
-    const char *const nw[] = {"wheel_dx_lh_mm", NULL};
+    const char *const nw[] = {"wheel_centre_left_dx_mm", NULL};
     const double back[] = {-1.0};
     assert_true(laterality_of(nw, back) > 0);
 }
@@ -416,7 +416,7 @@ static void caster_direction_and_size(void **state)
 static void spring_direction_and_size(void **state)
 {
     (void)state;
-    const char *const n[] = {"spring_lh_kgf_per_mm", "spring_rh_kgf_per_mm", NULL};
+    const char *const n[] = {"spring_rate_left_kgf_per_mm", "spring_rate_right_kgf_per_mm", NULL};
     const double lh[] = {2.73, 2.47}, rh[] = {2.47, 2.73};
     double l1 = laterality_of(n, lh), l2 = laterality_of(n, rh);
     print_message("springs ±5 %%: laterality %+.2f° (LH stiffer), %+.2f° (RH); paper §5.1.3 "
@@ -518,10 +518,10 @@ static void spring_side_load_by_hand(void **state)
     held_frame(p, met0, &f0);
     set(m, p, "spring_side_load_lever_mm", 10);
     held_frame(p, met1, &f1);
-    double fz_l = chan(&f1, "wheel_load_lh_n"), fz_r = chan(&f1, "wheel_load_rh_n");
-    assert_true(fz_l == chan(&f0, "wheel_load_lh_n"));
-    double dl = chan(&f1, "kingpin_moment_lh_nm") - chan(&f0, "kingpin_moment_lh_nm");
-    double dr = chan(&f1, "kingpin_moment_rh_nm") - chan(&f0, "kingpin_moment_rh_nm");
+    double fz_l = chan(&f1, "wheel_load_left_n"), fz_r = chan(&f1, "wheel_load_right_n");
+    assert_true(fz_l == chan(&f0, "wheel_load_left_n"));
+    double dl = chan(&f1, "kingpin_moment_left_nm") - chan(&f0, "kingpin_moment_left_nm");
+    double dr = chan(&f1, "kingpin_moment_right_nm") - chan(&f0, "kingpin_moment_right_nm");
     print_message("spring lever 10 mm, held: ΔM_KP LH %.4f (by hand %.4f), RH %.4f (%.4f) N·m\n",
                   dl, -fz_l / 0.95 * 0.010, dr, fz_r / 0.95 * 0.010);
     assert_true(fabs(dl + fz_l / 0.95 * 0.010) < 1e-9 * fz_l);
@@ -561,10 +561,10 @@ static void bush_compliance_by_hand(void **state)
     double c = 0.01; /* deg/(N·m) */
     set(m, p, "bush_compliance_steer_deg_per_nm", c);
     held_frame(p, met1, &f1);
-    const char *rw[] = {"road_wheel_lh_deg", "road_wheel_rh_deg"};
-    const char *kp[] = {"kingpin_moment_lh_nm", "kingpin_moment_rh_nm"};
-    const char *nu[] = {"caster_lh_deg", "caster_rh_deg"};
-    const char *la[] = {"kingpin_inclination_lh_deg", "kingpin_inclination_rh_deg"};
+    const char *rw[] = {"road_wheel_angle_left_deg", "road_wheel_angle_right_deg"};
+    const char *kp[] = {"kingpin_moment_left_nm", "kingpin_moment_right_nm"};
+    const char *nu[] = {"caster_left_deg", "caster_right_deg"};
+    const char *la[] = {"kingpin_inclination_left_deg", "kingpin_inclination_right_deg"};
     for (int k = 0; k < 2; k++) {
         double tn = tan(metric(m, met1, nu[k]) * DEG), tl = tan(metric(m, met1, la[k]) * DEG);
         double nz = 1 / sqrt(1 + tn * tn + tl * tl);
@@ -599,9 +599,9 @@ static void bush_compliance_by_hand(void **state)
 static void options_against_the_gaps(void **state)
 {
     (void)state;
-    const char *const cam[] = {"camber_lh_deg", "camber_rh_deg", "", NULL};
-    const char *const cas[] = {"lca_dx_lh_mm", "strut_dx_lh_mm", "", NULL};
-    const char *const spr[] = {"spring_lh_kgf_per_mm", "spring_rh_kgf_per_mm", "", NULL};
+    const char *const cam[] = {"camber_left_deg", "camber_right_deg", "", NULL};
+    const char *const cas[] = {"lower_ball_joint_left_dx_mm", "strut_top_left_dx_mm", "", NULL};
+    const char *const spr[] = {"spring_rate_left_kgf_per_mm", "spring_rate_right_kgf_per_mm", "", NULL};
     const char *opts[] = {"bush_compliance_steer_deg_per_nm", "bush_compliance_steer_deg_per_nm",
                           "spring_side_load_lever_mm", "spring_side_load_lever_mm",
                           "spring_side_load_lever_mm", "spring_side_load_lever_mm"};
@@ -638,7 +638,7 @@ static void options_against_the_gaps(void **state)
 static void larger_camber_claim(void **state)
 {
     (void)state;
-    const char *const n[] = {"camber_lh_deg", "camber_rh_deg", "passengers", NULL};
+    const char *const n[] = {"camber_left_deg", "camber_right_deg", "passengers", NULL};
     const double neg[] = {-1, -1, 0}, zero[] = {0, 0, 0};
     double p[SL_MAX_PARAMS], mn[SL_MAX_METRICS], mz[SL_MAX_METRICS];
     defaults(p);
@@ -657,10 +657,10 @@ static void validation_register(void **state)
     const sl_model *m = model();
     const char *T = "validation_register";
     char text[64];
-    const char *const cam[] = {"camber_lh_deg", "camber_rh_deg", NULL};
-    const char *const toe[] = {"toe_lh_deg", "toe_rh_deg", NULL};
-    const char *const cas[] = {"lca_dx_lh_mm", "strut_dx_lh_mm", NULL};
-    const char *const spr[] = {"spring_lh_kgf_per_mm", "spring_rh_kgf_per_mm", NULL};
+    const char *const cam[] = {"camber_left_deg", "camber_right_deg", NULL};
+    const char *const toe[] = {"toe_left_deg", "toe_right_deg", NULL};
+    const char *const cas[] = {"lower_ball_joint_left_dx_mm", "strut_top_left_dx_mm", NULL};
+    const char *const spr[] = {"spring_rate_left_kgf_per_mm", "spring_rate_right_kgf_per_mm", NULL};
     const double v_cam[] = {-0.75, -0.25}, v_toe[] = {0.2, 0}, v_cas[] = {1, -1},
                  v_spr[] = {2.73, 2.47};
     snprintf(text, sizeof text, "%+.2f°", laterality_of(cam, v_cam));
@@ -693,15 +693,15 @@ static void validation_register(void **state)
     snprintf(text, sizeof text, "%.2f° → %.2f°", metric(m, lo, "remaining_angle_ccw_deg"),
              metric(m, hi, "remaining_angle_ccw_deg"));
     check_row("remaining angle CCW, gear ratio 48 → 52 mm/rev, driver aboard", text, T);
-    const char *const nc[] = {"camber_lh_deg", "camber_rh_deg", "passengers", NULL};
+    const char *const nc[] = {"camber_left_deg", "camber_right_deg", "passengers", NULL};
     const double neg[] = {-1, -1, 0}, zero[] = {0, 0, 0};
     run_set(p, nc, neg, lo);
     run_set(p, nc, zero, hi);
     snprintf(text, sizeof text, "%.2f° / %.2f°", metric(m, lo, "remaining_angle_ccw_deg"),
              metric(m, hi, "remaining_angle_ccw_deg"));
     check_row("remaining angle, camber -1.0° both / 0° both, no occupants", text, T);
-    const char *const nff[] = {"rack_friction_n", "column_friction_nm", "strut_friction_lh_nm",
-                               "strut_friction_rh_nm", "passengers", NULL};
+    const char *const nff[] = {"rack_friction_n", "column_friction_nm", "strut_friction_left_nm",
+                               "strut_friction_right_nm", "passengers", NULL};
     const double ff[] = {0, 0, 0, 0, 0};
     run_set(p, nff, ff, lo);
     snprintf(text, sizeof text, "%.4f°",
@@ -731,19 +731,19 @@ static const char *const group_names[] = {
 static void fill_factors(factor *f, double hp_tol_mm, double camber_tol)
 {
     const factor base[24] = {
-        {"toe_lh_deg", 0.0, 0.2, 3},          {"toe_rh_deg", 0.0, 0.2, 3},
-        {"camber_lh_deg", -0.5 - camber_tol, -0.5 + camber_tol, 0},
-        {"camber_rh_deg", -0.5 - camber_tol, -0.5 + camber_tol, 0},
+        {"toe_left_deg", 0.0, 0.2, 3},          {"toe_right_deg", 0.0, 0.2, 3},
+        {"camber_left_deg", -0.5 - camber_tol, -0.5 + camber_tol, 0},
+        {"camber_right_deg", -0.5 - camber_tol, -0.5 + camber_tol, 0},
         {"rack_friction_n", 135, 165, 4},     {"column_friction_nm", 0.25, 0.35, 5},
         {"gear_ratio_mm_per_rev", 49, 51, 6}, {"passengers", 1, 2, 7},
-        {"spring_lh_kgf_per_mm", 2.47, 2.73, 2}, {"spring_rh_kgf_per_mm", 2.47, 2.73, 2},
-        {"strut_dx_lh_mm", -hp_tol_mm, hp_tol_mm, 1}, {"strut_dx_rh_mm", -hp_tol_mm, hp_tol_mm, 1},
-        {"lca_dx_lh_mm", -hp_tol_mm, hp_tol_mm, 1},   {"lca_dx_rh_mm", -hp_tol_mm, hp_tol_mm, 1},
-        {"tierod_dx_lh_mm", -hp_tol_mm, hp_tol_mm, 8}, {"tierod_dx_rh_mm", -hp_tol_mm, hp_tol_mm, 8},
-        {"wheel_dx_lh_mm", -hp_tol_mm, hp_tol_mm, 1}, {"wheel_dx_rh_mm", -hp_tol_mm, hp_tol_mm, 1},
-        {"wheel_dy_lh_mm", -hp_tol_mm, hp_tol_mm, 9}, {"wheel_dy_rh_mm", -hp_tol_mm, hp_tol_mm, 9},
-        {"wheel_dz_rh_mm", -hp_tol_mm, hp_tol_mm, 10}, {"wheel_dz_lh_mm", -hp_tol_mm, hp_tol_mm, 10},
-        {"strut_friction_lh_nm", 0.7, 1.3, 11}, {"strut_friction_rh_nm", 0.7, 1.3, 11},
+        {"spring_rate_left_kgf_per_mm", 2.47, 2.73, 2}, {"spring_rate_right_kgf_per_mm", 2.47, 2.73, 2},
+        {"strut_top_left_dx_mm", -hp_tol_mm, hp_tol_mm, 1}, {"strut_top_right_dx_mm", -hp_tol_mm, hp_tol_mm, 1},
+        {"lower_ball_joint_left_dx_mm", -hp_tol_mm, hp_tol_mm, 1},   {"lower_ball_joint_right_dx_mm", -hp_tol_mm, hp_tol_mm, 1},
+        {"tie_rod_outer_left_dx_mm", -hp_tol_mm, hp_tol_mm, 8}, {"tie_rod_outer_right_dx_mm", -hp_tol_mm, hp_tol_mm, 8},
+        {"wheel_centre_left_dx_mm", -hp_tol_mm, hp_tol_mm, 1}, {"wheel_centre_right_dx_mm", -hp_tol_mm, hp_tol_mm, 1},
+        {"wheel_centre_left_dy_mm", -hp_tol_mm, hp_tol_mm, 9}, {"wheel_centre_right_dy_mm", -hp_tol_mm, hp_tol_mm, 9},
+        {"wheel_centre_right_dz_mm", -hp_tol_mm, hp_tol_mm, 10}, {"wheel_centre_left_dz_mm", -hp_tol_mm, hp_tol_mm, 10},
+        {"strut_friction_left_nm", 0.7, 1.3, 11}, {"strut_friction_right_nm", 0.7, 1.3, 11},
     };
     memcpy(f, base, sizeof base);
 }
@@ -923,15 +923,15 @@ static void fig9_is_not_plackett_burman(void **state)
 /* The shipped study (returnability.md "DOE by one command") parses as a sweep spec. */
 static const char *const doe_spec =
     "{\"model\":\"returnability\",\"design\":{\"type\":\"plackett_burman\",\"runs\":48,"
-    "\"factors\":{\"toe_lh_deg\":[0,0.2],\"toe_rh_deg\":[0,0.2],"
-    "\"camber_lh_deg\":[-1,0],\"camber_rh_deg\":[-1,0],\"rack_friction_n\":[135,165],"
+    "\"factors\":{\"toe_left_deg\":[0,0.2],\"toe_right_deg\":[0,0.2],"
+    "\"camber_left_deg\":[-1,0],\"camber_right_deg\":[-1,0],\"rack_friction_n\":[135,165],"
     "\"column_friction_nm\":[0.25,0.35],\"gear_ratio_mm_per_rev\":[49,51],\"passengers\":[1,2],"
-    "\"spring_lh_kgf_per_mm\":[2.47,2.73],\"spring_rh_kgf_per_mm\":[2.47,2.73],"
-    "\"strut_dx_lh_mm\":[-1,1],\"strut_dx_rh_mm\":[-1,1],\"lca_dx_lh_mm\":[-1,1],"
-    "\"lca_dx_rh_mm\":[-1,1],\"tierod_dx_lh_mm\":[-1,1],\"tierod_dx_rh_mm\":[-1,1],"
-    "\"wheel_dx_lh_mm\":[-1,1],\"wheel_dx_rh_mm\":[-1,1],\"wheel_dy_lh_mm\":[-1,1],"
-    "\"wheel_dy_rh_mm\":[-1,1],\"wheel_dz_rh_mm\":[-1,1],\"wheel_dz_lh_mm\":[-1,1],"
-    "\"strut_friction_lh_nm\":[0.7,1.3],\"strut_friction_rh_nm\":[0.7,1.3]}},"
+    "\"spring_rate_left_kgf_per_mm\":[2.47,2.73],\"spring_rate_right_kgf_per_mm\":[2.47,2.73],"
+    "\"strut_top_left_dx_mm\":[-1,1],\"strut_top_right_dx_mm\":[-1,1],\"lower_ball_joint_left_dx_mm\":[-1,1],"
+    "\"lower_ball_joint_right_dx_mm\":[-1,1],\"tie_rod_outer_left_dx_mm\":[-1,1],\"tie_rod_outer_right_dx_mm\":[-1,1],"
+    "\"wheel_centre_left_dx_mm\":[-1,1],\"wheel_centre_right_dx_mm\":[-1,1],\"wheel_centre_left_dy_mm\":[-1,1],"
+    "\"wheel_centre_right_dy_mm\":[-1,1],\"wheel_centre_right_dz_mm\":[-1,1],\"wheel_centre_left_dz_mm\":[-1,1],"
+    "\"strut_friction_left_nm\":[0.7,1.3],\"strut_friction_right_nm\":[0.7,1.3]}},"
     "\"metrics\":[\"laterality_deg\",\"remaining_angle_ccw_deg\",\"remaining_angle_cw_deg\"]}";
 
 static void doe_spec_parses(void **state)

@@ -135,10 +135,10 @@ static void test_names(void **state)
 {
     (void)state;
     const sl_model *m = model();
-    const char *params[] = {"speed_kph", "caster_deg", "pneumatic_trail_mm", "trail_factor",
-                            "steer_damping_nms_per_rad", "input"};
+    const char *params[] = {"speed_kph", "caster_deg", "pneumatic_trail_mm", "trail_factor_1",
+                            "steer_damping_nm_s_per_rad", "input"};
     const char *metrics[] = {"stable", "max_real_eig_per_s", "critical_speed_kph",
-                             "min_caster_deg", "min_caster_eq8_deg", "yaw_gain_ss",
+                             "min_caster_deg", "min_caster_eq8_deg", "yaw_gain_ss_per_s",
                              "overshoot_pct", "peak_time_s", "reaction_time_s"};
     for (size_t i = 0; i < SL_COUNT(params); i++)
         assert_true(sl_param_index(m, params[i]) >= 0);
@@ -183,14 +183,14 @@ static void test_stable_at_moderate_speed(void **state)
         run_with(mt, NULL, 0, 0, SETS(speeds[i]));
         assert_true(metric(mt, "stable") == 1);
         assert_true(metric(mt, "max_real_eig_per_s") < 0);
-        assert_true(metric(mt, "min_damping_ratio") > 0);
+        assert_true(metric(mt, "min_damping_ratio_1") > 0);
     }
     run_with(mt, NULL, 0, 0, SETS("speed_kph=40", "caster_deg=0", "pneumatic_trail_mm=-5"));
     assert_true(metric(mt, "stable") == 0);
     assert_true(metric(mt, "max_real_eig_per_s") > 0);
 }
 
-/* Eq. 8 against the exact boundary (eigenvalues). With trail_factor 1 (and eq. 3's I_z =
+/* Eq. 8 against the exact boundary (eigenvalues). With trail_factor_1 1 (and eq. 3's I_z =
  * m·a·b, no damping) eq. 8 is exactly the Hurwitz boundary of eq. 7: the two minimum casters
  * agree to the bisection tolerance (0.001°; 0.002° allowed for the midpoint). With eq. 4's
  * factor 2 the exact minimum trail is half of eq. 8's: R sin α_exact + ξ1 = (R sin α_eq8 +
@@ -205,7 +205,7 @@ static void test_eq8_vs_exact(void **state)
     for (size_t i = 0; i < SL_COUNT(speeds); i++)
         for (size_t j = 0; j < SL_COUNT(trails); j++) {
             double xi1 = atof(strchr(trails[j], '=') + 1) * 1e-3;
-            run_with(mt, NULL, 0.01, 0, SETS(speeds[i], trails[j], "trail_factor=1"));
+            run_with(mt, NULL, 0.01, 0, SETS(speeds[i], trails[j], "trail_factor_1=1"));
             double exact = metric(mt, "min_caster_deg"), eq8 = metric(mt, "min_caster_eq8_deg");
             assert_true(fabs(exact - eq8) < 0.002);
             /* eq. 8 evaluated here from Table 1 */
@@ -248,7 +248,7 @@ static void test_critical_speed(void **state)
     run_with(mt, NULL, 0.01, 0, SETS("caster_deg=-2"));
     assert_true(isnan(metric(mt, "critical_speed_kph")));
     /* steering damping raises the critical speed (eq. 4 without damping is the worst case) */
-    run_with(mt, NULL, 0.01, 0, SETS("steer_damping_nms_per_rad=20"));
+    run_with(mt, NULL, 0.01, 0, SETS("steer_damping_nm_s_per_rad=20"));
     assert_true(metric(mt, "critical_speed_kph") > got + 1);
 }
 
@@ -326,7 +326,7 @@ static void test_yaw_gain(void **state)
 
     /* wheel angle: 30° through ratio 15 at 80 km/h, caster irrelevant (steering held) */
     run_with(mt, &c, 60, 1e-10, SETS("input=wheel_angle", "caster_deg=5"));
-    double gain = metric(mt, "yaw_gain_ss");
+    double gain = metric(mt, "yaw_gain_ss_per_s");
     double r_sim = c.r[c.n - 1] * DEG / (30 * DEG);
     assert_true(fabs(r_sim - gain) < 1e-6 * fabs(gain));
     double v = 80 / 3.6, k = T1_M * (T1_B / T1_C1 - T1_A / T1_C2) / (T1_L * T1_L);
@@ -335,7 +335,7 @@ static void test_yaw_gain(void **state)
 
     /* kingpin torque: 20 N·m at 80 km/h, caster 5° */
     run_with(mt, &c, 60, 1e-10, SETS("caster_deg=5"));
-    gain = metric(mt, "yaw_gain_ss");
+    gain = metric(mt, "yaw_gain_ss_per_s");
     r_sim = c.r[c.n - 1] * DEG / 20;
     assert_true(fabs(r_sim - gain) < 1e-6 * fabs(gain));
     double xi = T1_R * sin(5 * DEG);
@@ -350,12 +350,12 @@ static void test_yaw_gain(void **state)
     double gf = -0.8 * (-1.5 * DEG) * 2 * (T1_M * T1_B / T1_L) * 0.5 / 1.55;
     double gr = -0.8 * (-1.0 * DEG) * 2 * (T1_M * T1_A / T1_L) * 0.5 / 1.55;
     run_with(mt, &c, 60, 1e-10, SETS("caster_deg=5", "vehicle_model=camber_roll"));
-    gain = metric(mt, "yaw_gain_ss");
+    gain = metric(mt, "yaw_gain_ss_per_s");
     assert_true(fabs(c.r[c.n - 1] * DEG / 20 - gain) < 1e-6 * fabs(gain));
     assert_true(fabs(gain - T1_L / (2 * xi * v * (T1_B * T1_M - T1_L * gf))) < 1e-12 * gain);
     collect_free(&c);
     run_with(mt, &c, 60, 1e-10, SETS("input=wheel_angle", "vehicle_model=camber_roll"));
-    gain = metric(mt, "yaw_gain_ss");
+    gain = metric(mt, "yaw_gain_ss_per_s");
     assert_true(fabs(c.r[c.n - 1] / 30 - gain) < 1e-6 * fabs(gain));
     double kp = ((T1_B * T1_M - T1_L * gf) / T1_C1 - (T1_A * T1_M - T1_L * gr) / T1_C2) /
                 (T1_L * T1_L);
@@ -384,7 +384,7 @@ static void test_history_matches_eigenvalues(void **state)
     run_with(mt, &c, 20, 0, NULL);
     double lambda = metric(mt, "max_real_eig_per_s");
     assert_true(lambda > 0.05);
-    assert_true(isnan(metric(mt, "yaw_gain_ss")));
+    assert_true(isnan(metric(mt, "yaw_gain_ss_per_s")));
     /* r_ss of the closed form r/T = l/(f ξ m v b), in deg/s */
     double r_ss = T1_L / (2 * T1_R * sin(3.82 * DEG) * T1_M * (80 / 3.6) * T1_B) * 20 / DEG;
     double early = window_max_dev(&c, 5, 10, r_ss), late = window_max_dev(&c, 15, 20, r_ss);
@@ -394,7 +394,7 @@ static void test_history_matches_eigenvalues(void **state)
 
     run_with(mt, &c, 20, 0, SETS("caster_deg=5"));
     assert_true(metric(mt, "stable") == 1);
-    double ss = metric(mt, "yaw_gain_ss") * 20 / DEG;
+    double ss = metric(mt, "yaw_gain_ss_per_s") * 20 / DEG;
     assert_true(window_max_dev(&c, 19, 20, ss) < 1e-4 * fabs(ss));
     collect_free(&c);
 
@@ -403,7 +403,7 @@ static void test_history_matches_eigenvalues(void **state)
     run_with(mt, &c, 20, 0, SETS("input=wheel_angle"));
     assert_true(metric(mt, "stable") == 0);
     assert_true(metric(mt, "response_max_real_eig_per_s") < 0);
-    ss = metric(mt, "yaw_gain_ss") * 30;
+    ss = metric(mt, "yaw_gain_ss_per_s") * 30;
     assert_true(window_max_dev(&c, 19, 20, ss) < 1e-4 * fabs(ss));
     collect_free(&c);
 }
@@ -475,7 +475,7 @@ static void test_response_metrics(void **state)
         sl_sink sink = {.frame = collect_frame, .ctx = &c};
         assert_int_equal(sl_run(m, p, &opt, &sink, fine, &err), 0);
         double u = i == 0 ? 20 : 30 * DEG;
-        double r_ss = metric(mt, "yaw_gain_ss") * u / DEG;
+        double r_ss = metric(mt, "yaw_gain_ss_per_s") * u / DEG;
         long kmax = 0, k90 = -1;
         for (long k = 0; k < c.n; k++) {
             if (c.r[k] / r_ss > c.r[kmax] / r_ss)
@@ -505,7 +505,7 @@ static void test_variants_and_validation(void **state)
     for (size_t i = 0; i < m->nmetrics; i++)
         assert_true((isnan(a[i]) && isnan(b[i])) || a[i] == b[i]);
     run_with(b, NULL, 0, 0, SETS("caster_deg=6", "vehicle_model=camber_roll"));
-    assert_true(metric(b, "yaw_gain_ss") != metric(a, "yaw_gain_ss"));
+    assert_true(metric(b, "yaw_gain_ss_per_s") != metric(a, "yaw_gain_ss_per_s"));
 
     double p[SL_MAX_PARAMS];
     sl_error err;
@@ -646,7 +646,7 @@ static double char_residual(double kph, double xi, double f, double c, double k,
 /* All four free-control eigenvalues as metrics (mode table): each is a root of the test's own
  * quartic, conjugates come in pairs (equal real part and frequency), the table is sorted by
  * real part, its first row is max_real_eig_per_s and its least damping ratio is
- * min_damping_ratio. The response table: the rigid wheel_angle step has the 2-DOF car's two
+ * min_damping_ratio_1. The response table: the rigid wheel_angle step has the 2-DOF car's two
  * roots of P(s) and NaN beyond; the compliant column's four are roots of the quartic with the
  * column spring added. */
 static void test_mode_table(void **state)
@@ -675,7 +675,7 @@ static void test_mode_table(void **state)
                 fail_msg("%s mode %d: residual %g", speeds[i], k, res);
         }
         assert_true(metric(mt, "mode1_real_per_s") == metric(mt, "max_real_eig_per_s"));
-        assert_true(fabs(min_zeta - metric(mt, "min_damping_ratio")) < 1e-12);
+        assert_true(fabs(min_zeta - metric(mt, "min_damping_ratio_1")) < 1e-12);
         /* Table 1 at these speeds: two oscillatory pairs (steering and vehicle modes) */
         assert_true(metric(mt, "mode1_real_per_s") == metric(mt, "mode2_real_per_s"));
         assert_true(metric(mt, "mode1_freq_hz") == metric(mt, "mode2_freq_hz"));
@@ -697,10 +697,10 @@ static void test_mode_table(void **state)
         if (res > 1e-9)
             fail_msg("rigid response mode %d: residual %g", k, res);
     }
-    double kcol = 5 / DEG * 15 * 15; /* default column_stiffness_nm_per_deg, steering_ratio */
+    double kcol = 5 / DEG * 15 * 15; /* default column_stiffness_nm_per_deg, steering_ratio_1 */
     run_with(mt, NULL, 0.1, 0,
              SETS("caster_deg=6", "input=wheel_angle", "column_model=compliant",
-                  "steer_damping_nms_per_rad=200"));
+                  "steer_damping_nm_s_per_rad=200"));
     for (int k = 1; k <= 4; k++) {
         snprintf(name, sizeof name, "response_mode%d_real_per_s", k);
         double re = metric(mt, name);
@@ -718,7 +718,7 @@ static void steering_step_ramp(double *mt, double stiffness, double damping, dou
     char s_k[64], s_c[64], s_a[64], s_w[64], s_r[64];
     snprintf(s_r, sizeof s_r, "wheel_angle_ramp_s=%.17g", ramp);
     snprintf(s_k, sizeof s_k, "column_stiffness_nm_per_deg=%.17g", stiffness);
-    snprintf(s_c, sizeof s_c, "steer_damping_nms_per_rad=%.17g", damping);
+    snprintf(s_c, sizeof s_c, "steer_damping_nm_s_per_rad=%.17g", damping);
     snprintf(s_a, sizeof s_a, "caster_deg=%.17g", caster);
     snprintf(s_w, sizeof s_w, "response_window_s=%.17g", window);
     run_with(mt, NULL, window, 0,
@@ -743,7 +743,7 @@ static void test_column_limit(void **state)
     double rigid[SL_MAX_METRICS], mt[SL_MAX_METRICS];
     run_with(rigid, NULL, 3, 0, SETS("input=wheel_angle", "response_window_s=3"));
     assert_true(isnan(metric(rigid, "response_mode3_real_per_s")));
-    const char *names[] = {"overshoot_pct", "reaction_time_s", "peak_time_s", "yaw_gain_ss"};
+    const char *names[] = {"overshoot_pct", "reaction_time_s", "peak_time_s", "yaw_gain_ss_per_s"};
     double prev[4] = {INFINITY, INFINITY, INFINITY, INFINITY}, dev[4];
     for (double k = 100; k <= 1e4; k *= 10) {
         double c = 1.4 * sqrt(k / DEG * 15 * 15 * T1_ID);
@@ -757,13 +757,13 @@ static void test_column_limit(void **state)
     }
     assert_true(dev[0] < 0.005);
     assert_true(dev[1] < 1e-3 && dev[2] < 1e-3);
-    assert_true(dev[3] < 1e-4 * metric(rigid, "yaw_gain_ss"));
+    assert_true(dev[3] < 1e-4 * metric(rigid, "yaw_gain_ss_per_s"));
 }
 
 /* The steady yaw gain through the column, from the test's own closed form: at rest the column
  * torque at the kingpin k (θ/i_s − δ) balances f ξ F1, F1 = m b v r / l, and δ = r/g_δ with
  * the 2-DOF gain g_δ = (v/l)/(1 + K v²); so r/θ = (k/i_s) / (f ξ m b v / l + k/g_δ). Checked
- * against the model's yaw_gain_ss and the last frame of a 40 s run (damped column), at three
+ * against the model's yaw_gain_ss_per_s and the last frame of a 40 s run (damped column), at three
  * casters: more caster, more compliance steer, less gain (5 N·m/deg, 80 km/h). */
 static void test_column_gain(void **state)
 {
@@ -781,8 +781,8 @@ static void test_column_gain(void **state)
         snprintf(s_a, sizeof s_a, "caster_deg=%g", casters[i]);
         run_with(mt, &c, 40, 0,
                  SETS("input=wheel_angle", "column_model=compliant", s_a,
-                      "steer_damping_nms_per_rad=500"));
-        assert_true(fabs(metric(mt, "yaw_gain_ss") - want) < 1e-9 * want);
+                      "steer_damping_nm_s_per_rad=500"));
+        assert_true(fabs(metric(mt, "yaw_gain_ss_per_s") - want) < 1e-9 * want);
         double r_end = c.r[c.n - 1] * DEG / (30 * DEG); /* rad/s per rad of wheel angle */
         if (fabs(r_end - want) > 1e-4 * want)
             fail_msg("caster %g: last frame %.8g, closed form %.8g", casters[i], r_end, want);
@@ -817,7 +817,7 @@ static void test_fig8_column(void **state)
                    metric(b, "reaction_time_s"));
             assert_true(metric(b, "overshoot_pct") > metric(a, "overshoot_pct"));
             assert_true(metric(b, "reaction_time_s") < metric(a, "reaction_time_s"));
-            assert_true(metric(b, "yaw_gain_ss") < metric(a, "yaw_gain_ss"));
+            assert_true(metric(b, "yaw_gain_ss_per_s") < metric(a, "yaw_gain_ss_per_s"));
         }
 }
 
@@ -930,7 +930,7 @@ static void test_wheel_ramp(void **state)
     assert_true(fabs(metric(r1, "overshoot_pct") - metric(step, "overshoot_pct")) < 0.01);
     assert_true(fabs(metric(r1, "reaction_time_s") - metric(step, "reaction_time_s") - 0.0005) <
                 1e-3);
-    assert_true(metric(r100, "yaw_gain_ss") == metric(step, "yaw_gain_ss"));
+    assert_true(metric(r100, "yaw_gain_ss_per_s") == metric(step, "yaw_gain_ss_per_s"));
     assert_true(metric(r100, "overshoot_pct") < metric(step, "overshoot_pct"));
     double delay = metric(r100, "reaction_time_s") - metric(step, "reaction_time_s");
     assert_true(delay > 0.03 && delay < 0.07);

@@ -6,12 +6,12 @@ from _common import setup
 
 url, fast = setup()
 c = steerlab.Client(url)
-factors = {"toe_lh_deg": {"delta": 0.1}, "toe_rh_deg": {"delta": 0.1},
-           "camber_lh_deg": {"delta": 0.5}, "camber_rh_deg": {"delta": 0.5},
+factors = {"toe_left_deg": {"delta": 0.1}, "toe_right_deg": {"delta": 0.1},
+           "camber_left_deg": {"delta": 0.5}, "camber_right_deg": {"delta": 0.5},
            "rack_friction_n": {"delta": 30}, "column_friction_nm": {"delta": 0.1},
            "gear_ratio_mm_per_rev": {"delta": 2}, "passengers": [1, 2],
-           "strut_friction_lh_nm": {"delta": 0.5}, "strut_friction_rh_nm": {"delta": 0.5},
-           "wheel_dx_lh_mm": {"delta": 1}, "wheel_dx_rh_mm": {"delta": 1}}
+           "strut_friction_left_nm": {"delta": 0.5}, "strut_friction_right_nm": {"delta": 0.5},
+           "wheel_centre_left_dx_mm": {"delta": 1}, "wheel_centre_right_dx_mm": {"delta": 1}}
 runs = 16 if fast else 48
 sw = c.sweep("returnability", design={"type": "plackett_burman", "runs": runs, "factors": factors},
              metrics=["laterality_deg", "remaining_angle_ccw_deg", "remaining_angle_cw_deg"])

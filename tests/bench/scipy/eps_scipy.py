@@ -122,7 +122,7 @@ def outputs(ts_, Y):
     tlc = KLC * (Y[TC] - Y[XR] / RP) + CLC * (Y[WC] - Y[VR] / RP)
     motor = KT * Y[I]
     tg = KWG * (Y[TM] - G * Y[TC]) + CWG * (Y[WM] - G * Y[WC])
-    channels = {"handwheel_angle_deg": th / DEG, "torsion_bar_torque_nm": sens,
+    channels = {"sw_angle_deg": th / DEG, "torsion_bar_torque_nm": sens,
                 "assist_current_a": Y[I], "motor_torque_nm": motor, "worm_torque_nm": G * tg,
                 "pinion_torque_nm": tlc, "rack_position_mm": Y[XR] * 1e3,
                 "rack_force_n": tlc / RP, "road_wheel_angle_left_deg": Y[XWL] / LARM / DEG,

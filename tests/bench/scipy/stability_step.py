@@ -59,7 +59,7 @@ def channels(sol):
 
 
 def main():
-    r_ss = L / (F * XI * V * B * M) * TQ  # closed form, as the model's yaw_gain_ss
+    r_ss = L / (F * XI * V * B * M) * TQ  # closed form, as the model's yaw_gain_ss_per_s
     t_eval = np.arange(1001) / 100.0
     J = jac(0, None)
     for method in ("Radau", "LSODA"):
