@@ -1,6 +1,6 @@
 # steerlabd — the daemon: HTTP/JSON on libmicrohttpd and, with SL_DDS, DDS on Cyclone DDS,
 # both on one job and one sweep registry.
-add_executable(steerlabd main.c config.c auth.c openapi.c http.c routes.c jobs.c sweeps.c reply.c stream.c
+add_executable(steerlabd main.c config.c auth.c openapi.c http.c conns.c routes.c jobs.c sweeps.c reply.c stream.c
                          stream_output.c metrics.c cpu_quota.c store_glue.c store_routes.c)
 if(SL_DDS)
   target_sources(steerlabd PRIVATE dds.c dds_runs.c dds_frames.c dds_sweeps.c)

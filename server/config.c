@@ -63,9 +63,13 @@ static const row rows[] = {
     {"--max-connections", "STEERLABD_MAX_CONNECTIONS", K_SIZE, F(max_connections), "1024", 1,
      1000000, "open connections in total"},
     {"--max-conn-per-client", "STEERLABD_MAX_CONN_PER_CLIENT", K_SIZE, F(max_conn_per_client),
-     "128", 1, 1000000, "open connections per client address (further ones are closed)"},
+     "128", 1, 1000000, "open connections per remote client address (further ones are "
+     "refused; loopback clients share one address, so there each connection counts alone)"},
     {"--timeout", "STEERLABD_TIMEOUT", K_UINT, F(timeout_s), "30", 1, 86400,
      "seconds an idle connection (slow request, keep-alive) stays open"},
+    {"--request-timeout", "STEERLABD_REQUEST_TIMEOUT", K_REAL, F(request_timeout_s), "10", 0.1,
+     86400, "seconds within which a request's headers and body must arrive whole (from the "
+     "connection's start or its previous response); a slower connection is closed"},
     {"--max-cases", "STEERLABD_MAX_CASES", K_SIZE, F(max_cases), "10000", 1, 10000000,
      "cases per sweep; above: 422 limit_exceeded"},
     {"--stream-buffer", "STEERLABD_STREAM_BUFFER", K_SIZE, F(stream_buffer), "262144", 4096,

@@ -4,8 +4,9 @@
  * log line and counter.
  *
  * libmicrohttpd pitfalls handled here: no default body cap (we count bytes and answer 413,
- * early when Content-Length says so); no default timeout or per-IP limit (set from the
- * config); a content reader must not return 0 in internal-polling mode unless it suspended
+ * early when Content-Length says so); no default timeout, an idle timeout only and a
+ * per-IP limit that locks out every loopback client at once (the connection table of
+ * conns.c replaces the per-IP limit and adds a whole-request deadline); a content reader must not return 0 in internal-polling mode unless it suspended
  * its connection first (srv_stream_read returns 0 only after our suspend callback ran), and
  * suspended connections neither time out nor may outlive MHD_stop_daemon (every stream is
  * aborted, which resumes it, before the daemon stops). No PostProcessor: bodies are JSON. */
@@ -23,6 +24,7 @@
 
 #include <microhttpd.h>
 
+#include "conns.h"
 #include "http.h"
 #include "metrics.h"
 #include "routes.h"
@@ -51,6 +53,7 @@ struct srv_http {
     atomic_long nsuspended;        /* connections suspended and not yet run again by MHD:
                                       MHD_stop_daemon must not see one (it aborts) */
     char *tls_cert, *tls_key;      /* constant: PEM texts, kept while the daemon runs */
+    srv_conns *conns;              /* constant: the connection table (conns.h) */
 };
 
 struct srv_ex {
@@ -77,6 +80,8 @@ struct srv_ex {
     int counted;                   /* HTTP thread: counted in srv_http.ndeferred */
     int was_suspended;             /* HTTP thread: counted in srv_http.nsuspended */
     char user[64];                 /* HTTP thread: the token's name, "" without tokens */
+    srv_conn *guard;               /* constant: the connection's record in conns.h's table */
+    int received;                  /* HTTP thread: told the table the request is in */
     srv_resume_fn resume;
     void *resume_arg;
 };
@@ -389,6 +394,16 @@ static const char *const_method(const char *m)
     return "OTHER";
 }
 
+/* Tells the connection table once that the request has arrived whole (its deadline is
+ * off while it is answered). */
+static void mark_received(srv_app *app, srv_ex *ex)
+{
+    if (!ex->received) {
+        ex->received = 1;
+        srv_conns_received(app->http->conns, ex->guard);
+    }
+}
+
 static enum MHD_Result on_access(void *cls, struct MHD_Connection *conn, const char *url,
                                  const char *method, const char *version,
                                  const char *upload, size_t *upload_size, void **con_cls)
@@ -409,9 +424,23 @@ static enum MHD_Result on_access(void *cls, struct MHD_Connection *conn, const c
         ex->t0 = srv_now();
         pthread_mutex_init(&ex->lock, NULL);
         *con_cls = ex;
+        const union MHD_ConnectionInfo *ci =
+            MHD_get_connection_info(conn, MHD_CONNECTION_INFO_SOCKET_CONTEXT);
+        ex->guard = ci ? ci->socket_context : NULL;
+        if (srv_conns_reserved(app->http->conns, ex->guard) &&
+            !(strcmp(ex->method, "GET") == 0 && strcmp(url, "/healthz") == 0)) {
+            /* Accepted beyond --max-connections: the reserve is for health probes. */
+            mark_received(app, ex);
+            srv_ex_reply_status(ex, 503, "unavailable", NULL, "the connection table is full "
+                                "(%zu connections); only GET /healthz is served on this "
+                                "connection", app->cfg->max_connections);
+            MHD_add_response_header(ex->resp, MHD_HTTP_HEADER_CONNECTION, "close");
+            return queue_reply(ex);
+        }
         const char *cl = MHD_lookup_connection_value(conn, MHD_HEADER_KIND,
                                                      MHD_HTTP_HEADER_CONTENT_LENGTH);
         if (cl && strtoull(cl, NULL, 10) > max_body) {
+            mark_received(app, ex);
             ex->too_large = 1;
             srv_ex_reply_status(ex, 413, "limit_exceeded", "body",
                                 "request body of %s bytes is above the limit of %zu bytes", cl,
@@ -445,6 +474,7 @@ static enum MHD_Result on_access(void *cls, struct MHD_Connection *conn, const c
         *upload_size = 0;
         return MHD_YES;
     }
+    mark_received(app, ex); /* the last call of a request: headers and body are in */
     if (ex->deferred) {
         pthread_mutex_lock(&ex->lock);
         int woken = ex->woken;
@@ -498,6 +528,8 @@ static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
         app->http->ndeferred--;
         pthread_mutex_unlock(&app->http->lock);
     }
+    if (ex->received) /* the next request on this connection gets its own deadline */
+        srv_conns_answered(app->http->conns, ex->guard);
     int status = ex->status ? ex->status : 0;
     srv_metrics_request(app->metrics, ex->route, ex->method, status); /* constant strings */
     if (srv_log_enabled(SRV_LOG_INFO)) {
@@ -515,6 +547,40 @@ static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
     pthread_mutex_destroy(&ex->lock);
     free(ex->body);
     free(ex);
+}
+
+/* Accept policy: the connection table's per-address and total limits. */
+static enum MHD_Result on_accept(void *cls, const struct sockaddr *addr, socklen_t addrlen)
+{
+    srv_http *h = cls;
+    return srv_conns_admit(h->conns, addr, addrlen) == 0 ? MHD_YES : MHD_NO;
+}
+
+static socklen_t addr_len(const struct sockaddr *a)
+{
+    return a == NULL                  ? 0
+           : a->sa_family == AF_INET  ? (socklen_t)sizeof(struct sockaddr_in)
+           : a->sa_family == AF_INET6 ? (socklen_t)sizeof(struct sockaddr_in6)
+                                      : 0;
+}
+
+/* A TCP connection opens or closes: its record in the connection table (the socket context,
+ * which every request on the connection finds through MHD_CONNECTION_INFO_SOCKET_CONTEXT). */
+static void on_connection(void *cls, struct MHD_Connection *conn, void **socket_context,
+                          enum MHD_ConnectionNotificationCode toe)
+{
+    srv_http *h = cls;
+    if (toe == MHD_CONNECTION_NOTIFY_STARTED) {
+        const union MHD_ConnectionInfo *fd =
+            MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CONNECTION_FD);
+        const union MHD_ConnectionInfo *ad =
+            MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CLIENT_ADDRESS);
+        const struct sockaddr *a = ad ? ad->client_addr : NULL;
+        *socket_context = fd ? srv_conns_open(h->conns, fd->connect_fd, a, addr_len(a)) : NULL;
+    } else {
+        srv_conns_close(h->conns, *socket_context);
+        *socket_context = NULL;
+    }
 }
 
 static void mhd_logger(void *cls, const char *fmt, va_list ap)
@@ -574,6 +640,12 @@ int srv_http_start(srv_app *app)
                 "IPv4 address\"", c->listen_host);
         return -1;
     }
+    h->conns = srv_conns_create(c->max_connections, c->max_conn_per_client,
+                                c->request_timeout_s);
+    if (h->conns == NULL) {
+        srv_log(SRV_LOG_ERROR, "startup_failed", "what=connection_table");
+        return -1;
+    }
     unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL |
                      MHD_ALLOW_SUSPEND_RESUME | MHD_USE_ERROR_LOG;
     /* HTTPS: libmicrohttpd's GnuTLS support, the key and certificate from PEM files. */
@@ -596,14 +668,16 @@ int srv_http_start(srv_app *app)
         tls[1] = (struct MHD_OptionItem){MHD_OPTION_HTTPS_MEM_KEY, 0, h->tls_key};
     }
     h->daemon = MHD_start_daemon(
-        flags, (uint16_t)c->port, NULL, NULL, on_access, app,
+        flags, (uint16_t)c->port, on_accept, h, on_access, app,
         MHD_OPTION_ARRAY, tls,
         MHD_OPTION_EXTERNAL_LOGGER, mhd_logger, NULL, /* first, so every message goes there */
         MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&sa,
         MHD_OPTION_THREAD_POOL_SIZE, (unsigned)c->http_threads,
         MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)c->timeout_s,
-        MHD_OPTION_CONNECTION_LIMIT, (unsigned)c->max_connections,
-        MHD_OPTION_PER_IP_CONNECTION_LIMIT, (unsigned)c->max_conn_per_client,
+        /* Limits per address and in total are conns.c's (loopback-aware, with a reserve
+         * for /healthz); MHD's own total limit is the last resort above them. */
+        MHD_OPTION_CONNECTION_LIMIT, (unsigned)(c->max_connections + SRV_CONNS_RESERVE),
+        MHD_OPTION_NOTIFY_CONNECTION, on_connection, h,
         MHD_OPTION_NOTIFY_COMPLETED, on_completed, app,
         MHD_OPTION_LISTEN_BACKLOG_SIZE, 1024u,
         MHD_OPTION_END);
@@ -641,6 +715,7 @@ void srv_http_stop(srv_app *app)
                     (long)atomic_load(&h->nsuspended));
         MHD_stop_daemon(h->daemon);
     }
+    srv_conns_destroy(h->conns);
     pthread_mutex_destroy(&h->lock);
     free(h->tls_cert);
     free(h->tls_key);

@@ -26,8 +26,9 @@ typedef struct srv_config {
     double max_wall_s;         /* wall-clock seconds per run (server default and cap) */
     size_t max_streams;        /* concurrent streaming responses (429 above) */
     size_t max_connections;    /* open connections in total */
-    size_t max_conn_per_client;/* open connections per client IP address */
+    size_t max_conn_per_client;/* open connections per remote IP address (not loopback) */
     unsigned timeout_s;        /* idle connection timeout (request read, keep-alive) */
+    double request_timeout_s;  /* a request's headers and body must arrive within this */
     size_t max_cases;          /* cases per sweep (422 above) */
     size_t stream_buffer;      /* bytes queued per stream before the model waits */
     double stream_stall_s;     /* longest wait of a model on a full stream buffer */
