@@ -248,9 +248,11 @@ static const char *make_entities(srv_dds *d)
         return "writers";
     l = dds_create_listener(d);
     dds_lset_data_available(l, srv__dds_run_request_listener);
+    dds_lset_subscription_matched(l, srv__dds_run_writer_matched);
     dds_qos_t *q = sl_dds_qos_request(0);
     d->rd_run = dds_create_reader(d->participant, t_req, q, l);
     dds_lset_data_available(l, srv__dds_sweep_request_listener);
+    dds_lset_subscription_matched(l, NULL);
     d->rd_sweep = dds_create_reader(d->participant, t_sreq, q, l);
     dds_delete_qos(q);
     dds_delete_listener(l);

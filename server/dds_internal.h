@@ -54,6 +54,8 @@ struct dpart {
 struct drun {
     srv_dds *dds;                 /* constant */
     char id[SRV_DDS_MAX_ID + 1];  /* constant: RunRequest.request_id */
+    dds_instance_handle_t owner;  /* constant: the writer of the request (sample info
+                                     publication_handle); only it may replace or dispose it */
     sl_request req;               /* constant after start (the job has its own copy) */
     size_t batch;                 /* constant: frames per batch at most */
     srv_job *job;                 /* lock: set by attach; valid until the final listener call */
@@ -141,6 +143,9 @@ void srv__dds_reuse_sweep_locked(srv_dds *d, const char *key);
 
 /* ---- dds_runs.c ---- */
 void srv__dds_run_request_listener(dds_entity_t reader, void *arg);
+/* Subscription-matched listener of the RunRequest reader: a writer that left loses its runs. */
+void srv__dds_run_writer_matched(dds_entity_t reader, const dds_subscription_matched_status_t st,
+                                 void *arg);
 void srv__dds_job_listener(void *ctx, srv_job *job, srv_job_state state);
 /* Writes one RunStatus of a DDS run (lock held). err: of a failed/canceled/rejected run. */
 void srv__dds_write_status_locked(srv_dds *d, drun *r, const sl_error *err);

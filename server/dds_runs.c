@@ -13,7 +13,20 @@
  * is freed when its job reaches its final state; a job started elsewhere (HTTP) gets a
  * RunStatus keyed by its job id "r-N" when it starts running and when it ends (not while
  * queued: a queued job may still be refused with 429 and never exist). A client disposing a
- * RunRequest instance "r-N" cancels that job whichever interface started it. */
+ * RunRequest instance "r-N" cancels that job whichever interface started it (unless the
+ * daemon has bearer tokens: an HTTP run then belongs to a token, which no DDS participant
+ * can show, so such a disposal is ignored).
+ *
+ * Ownership: a request's owner is the DataWriter that wrote it (the sample info's
+ * publication_handle, a local handle of the writer's GUID). While its run is queued or
+ * running, a sample with the same request_id from another writer is dropped without a
+ * RunStatus (a "rejected" status under that key would overwrite the owner's), and a dispose
+ * from another writer is ignored; both are logged with the writer's GUID. The owner's writer
+ * going away cancels its runs (srv__dds_run_writer_matched). A limit of DDS instances: once
+ * another writer has disposed the instance, the owner's own dispose changes no instance
+ * state and so never reaches us; the owner then cancels by leaving, or over HTTP. This binds a run
+ * to a writer, not to a person: any participant can still choose an unused id, and without
+ * DDS Security nothing proves who a writer is (docs/security.md, "DDS"). */
 #include "dds_internal.h"
 
 #include <math.h>
@@ -303,7 +316,41 @@ static int check_id(const char *id, sl_error *err)
     return 0;
 }
 
-static void on_run_request(srv_dds *d, const steerlab_RunRequest *s)
+/* The GUID of a matched writer as 32 hex digits (its participant's prefix first), or
+ * "unknown" once it has gone. */
+static void writer_guid(srv_dds *d, dds_instance_handle_t ih, char *buf, size_t n)
+{
+    dds_builtintopic_endpoint_t *ep = dds_get_matched_publication_data(d->rd_run, ih);
+    if (ep == NULL) {
+        snprintf(buf, n, "unknown");
+        return;
+    }
+    size_t used = 0;
+    for (size_t i = 0; i < sizeof ep->key.v && used + 3 <= n; i++)
+        used += (size_t)snprintf(buf + used, n - used, "%02x", ep->key.v[i]);
+    dds_builtintopic_free_endpoint(ep);
+}
+
+/* A sample or dispose for a run another writer owns: logged, nothing else. */
+static void log_not_owner(srv_dds *d, const char *id, dds_instance_handle_t writer,
+                          const char *what)
+{
+    char guid[40];
+    writer_guid(d, writer, guid, sizeof guid);
+    srv_log(SRV_LOG_WARN, "dds_not_owner", "request=%s what=%s writer=%s", id, what, guid);
+}
+
+/* 1 when request id has a queued or running run owned by another writer than `writer`. */
+static int owned_by_other(srv_dds *d, const char *id, dds_instance_handle_t writer)
+{
+    pthread_mutex_lock(&d->lock);
+    drun *r = find_active_locked(d, id);
+    int other = r != NULL && r->owner != writer;
+    pthread_mutex_unlock(&d->lock);
+    return other;
+}
+
+static void on_run_request(srv_dds *d, const steerlab_RunRequest *s, dds_instance_handle_t writer)
 {
     sl_error err;
     sl_error_clear(&err);
@@ -314,6 +361,11 @@ static void on_run_request(srv_dds *d, const steerlab_RunRequest *s)
     memset(&req, 0, sizeof req);
     const char *part = or_empty(s->partition);
     int rc = check_id(id, &err);
+    /* Before anything is published under this key: another writer's run keeps it. */
+    if (rc == 0 && owned_by_other(d, idbuf, writer)) {
+        log_not_owner(d, idbuf, writer, "request");
+        return;
+    }
     if (rc == 0 && (atomic_load(&d->app->stopping) || atomic_load(&d->closing)))
         rc = sl_error_set(&err, SL_EUNAVAILABLE, "", "steerlabd is shutting down");
     if (rc == 0)
@@ -324,7 +376,13 @@ static void on_run_request(srv_dds *d, const steerlab_RunRequest *s)
                           "%zu characters)", SRV_DDS_MAX_PART, strlen(part));
     drun *r = NULL;
     pthread_mutex_lock(&d->lock);
-    if (rc == 0 && find_active_locked(d, idbuf))
+    drun *cur = find_active_locked(d, idbuf);
+    if (cur && cur->owner != writer) { /* taken by another writer since the check above */
+        pthread_mutex_unlock(&d->lock);
+        log_not_owner(d, idbuf, writer, "request");
+        return;
+    }
+    if (rc == 0 && cur)
         rc = sl_error_set(&err, SL_EPARAM, "request_id",
                           "request_id '%s' is already queued or running", idbuf);
     if (rc == 0 && (r = calloc(1, sizeof *r)) == NULL)
@@ -338,6 +396,7 @@ static void on_run_request(srv_dds *d, const steerlab_RunRequest *s)
         return;
     }
     r->dds = d;
+    r->owner = writer;
     snprintf(r->id, sizeof r->id, "%s", idbuf);
     r->req = req;
     sl_request_fix(&r->req);
@@ -380,18 +439,30 @@ static void on_run_request(srv_dds *d, const steerlab_RunRequest *s)
 
 /* A disposed request, or one whose writers are all gone: cancel its run. A key of the form
  * "r-N" that no DDS run has names a job of the registry (a run started over HTTP). */
-static void on_run_gone(srv_dds *d, const steerlab_RunRequest *key, int disposed)
+static void on_run_gone(srv_dds *d, const steerlab_RunRequest *key, int disposed,
+                        dds_instance_handle_t writer)
 {
     if (key->request_id == NULL)
         return;
     pthread_mutex_lock(&d->lock);
     drun *r = find_active_locked(d, key->request_id);
+    if (r && disposed && r->owner != writer) { /* only the owner's dispose cancels */
+        pthread_mutex_unlock(&d->lock);
+        log_not_owner(d, key->request_id, writer, "dispose");
+        return;
+    }
     if (r && r->job) {
         srv_job_cancel(r->job);
         srv_log(SRV_LOG_INFO, "dds_cancel", "request=%s job=%s why=%s", r->id,
                 srv_job_id(r->job), disposed ? "disposed" : "no_writers");
     }
     pthread_mutex_unlock(&d->lock);
+    if (r == NULL && disposed && srv__dds_is_registry_id(key->request_id, 'r') &&
+        d->app->auth != NULL) {
+        srv_log(SRV_LOG_WARN, "dds_not_owner", "request=%s what=dispose reason=\"runs "
+                "started over HTTP belong to a bearer token\"", key->request_id);
+        return;
+    }
     if (r == NULL && disposed && srv__dds_is_registry_id(key->request_id, 'r')) {
         srv_job *job = srv_jobs_find(d->app->jobs, key->request_id);
         if (job) {
@@ -401,6 +472,28 @@ static void on_run_gone(srv_dds *d, const steerlab_RunRequest *key, int disposed
             srv_job_unref(job);
         }
     }
+}
+
+/* A writer of RunRequest went away (its participant left or deleted it): its runs are
+ * canceled. This does not rely on the instance becoming "no writers": another writer that
+ * wrote or disposed the same request_id keeps the instance registered or disposed, and then
+ * the owner's leaving (or its own later dispose) would change no instance state. One call
+ * per unmatched writer (Cyclone calls the listener for each change). */
+void srv__dds_run_writer_matched(dds_entity_t reader, const dds_subscription_matched_status_t st,
+                                 void *arg)
+{
+    (void)reader;
+    srv_dds *d = arg;
+    if (st.current_count_change >= 0)
+        return;
+    pthread_mutex_lock(&d->lock);
+    for (drun *r = d->active; r; r = r->next)
+        if (!r->ended && r->job && r->owner == st.last_publication_handle) {
+            srv_job_cancel(r->job);
+            srv_log(SRV_LOG_INFO, "dds_cancel", "request=%s job=%s why=owner_left", r->id,
+                    srv_job_id(r->job));
+        }
+    pthread_mutex_unlock(&d->lock);
 }
 
 void srv__dds_run_request_listener(dds_entity_t reader, void *arg)
@@ -413,9 +506,10 @@ void srv__dds_run_request_listener(dds_entity_t reader, void *arg)
         for (int i = 0; i < n; i++) {
             const steerlab_RunRequest *s = samples[i];
             if (infos[i].valid_data)
-                on_run_request(d, s);
+                on_run_request(d, s, infos[i].publication_handle);
             else if (infos[i].instance_state != DDS_IST_ALIVE)
-                on_run_gone(d, s, infos[i].instance_state == DDS_IST_NOT_ALIVE_DISPOSED);
+                on_run_gone(d, s, infos[i].instance_state == DDS_IST_NOT_ALIVE_DISPOSED,
+                            infos[i].publication_handle);
         }
         dds_return_loan(reader, samples, n);
     }

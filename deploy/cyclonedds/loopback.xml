@@ -9,6 +9,12 @@
         <NetworkInterface name="lo"/>
       </Interfaces>
       <AllowMulticast>false</AllowMulticast>
+      <!-- SO_DONTROUTE: what we send goes to directly reachable hosts only (lo), never through
+           a gateway. Receiving is another matter: Cyclone 0.10 binds its unicast receive
+           sockets to INADDR_ANY whatever the configuration (ddsi_udp_create_conn:
+           bind_to_any for RECV_UC/RECV_MC, no option changes it), so `ss -lunp` shows
+           0.0.0.0:port for two of them; docs/security.md ("DDS") says what confines them. -->
+      <DontRoute>true</DontRoute>
     </General>
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
