@@ -57,6 +57,7 @@ include(GNUInstallDirs)
 
 add_subdirectory(lib)
 if(SL_FUZZ)
+  add_subdirectory(idl) # the DDS types, for fuzz_dds_request
   add_subdirectory(tests/fuzz)
   return()
 endif()

@@ -28,6 +28,7 @@
  * to a writer, not to a person: any participant can still choose an unused id, and without
  * DDS Security nothing proves who a writer is (docs/security.md, "DDS"). */
 #include "dds_internal.h"
+#include "dds_request.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -260,35 +261,6 @@ void srv__dds_job_listener(void *ctx, srv_job *job, srv_job_state state)
 
 /* ---- requests (listener thread) ---- */
 
-/* The sl_request of a RunRequest sample, through the one builder. Zero output fields are
- * the defaults (the IDL has no optional members). Returns 0 or SL_E… with err. */
-static int build_request(srv_dds *d, const steerlab_RunRequest *s, sl_request *req,
-                         sl_error *err)
-{
-    int rc = sl_request_begin(req, s->model, NULL, err);
-    for (uint32_t i = 0; rc == 0 && i < s->params._length; i++) {
-        const steerlab_Param *p = &s->params._buffer[i];
-        const char *name = or_empty(p->name);
-        rc = p->text && p->text[0] ? sl_request_param_text(req, name, p->text, err)
-                                   : sl_request_param_number(req, name, p->value, err);
-    }
-    const struct {
-        const char *key;
-        double v;
-    } out[] = {{"duration_s", s->duration_s}, {"sample_rate_hz", s->sample_rate_hz},
-               {"rtol", s->rtol}, {"atol", s->atol}, {"max_steps", (double)s->max_steps},
-               {"max_wall_s", s->max_wall_s}, {"pace", s->pace},
-               {"batch_frames", (double)s->batch_frames}};
-    for (size_t i = 0; rc == 0 && i < SL_COUNT(out); i++)
-        if (out[i].v != 0) /* NaN too: the builder refuses it */
-            rc = sl_request_output_number(req, out[i].key, out[i].v, err);
-    for (uint32_t i = 0; rc == 0 && i < s->channels._length; i++)
-        rc = sl_request_channel(req, or_empty(s->channels._buffer[i]), err);
-    if (rc == 0)
-        rc = sl_request_finish(req, srv_jobs_limits(d->app->jobs), err);
-    return rc;
-}
-
 /* A rejected request: a RunStatus "rejected" with the message (lock held), kept like a
  * finished run's so the instance is unregistered in turn. */
 static void reject_locked(srv_dds *d, const char *id, const sl_request *req,
@@ -369,7 +341,7 @@ static void on_run_request(srv_dds *d, const steerlab_RunRequest *s, dds_instanc
     if (rc == 0 && (atomic_load(&d->app->stopping) || atomic_load(&d->closing)))
         rc = sl_error_set(&err, SL_EUNAVAILABLE, "", "steerlabd is shutting down");
     if (rc == 0)
-        rc = build_request(d, s, &req, &err);
+        rc = srv_dds_build_request(s, srv_jobs_limits(d->app->jobs), &req, &err);
     if (rc == 0 && (strlen(part) > SRV_DDS_MAX_PART || strpbrk(part, "*?")))
         rc = sl_error_set(&err, SL_EPARAM, "partition",
                           "partition must be at most %d characters without '*' or '?' (got "

@@ -12,6 +12,7 @@
 #include "cli_dds.h" /* DDS hook */
 #include "http_client.h"
 #include "mat_out.h" /* --mat */
+#include "run_args.h"
 #include "steerlab/json.h"
 #include "steerlab/pace.h"
 #include "steerlab/params.h"
@@ -19,32 +20,6 @@
 #include "steerlab/request.h"
 #include "steerlab/result.h"
 #include "steerlab/run.h"
-
-/* Replaces the request's channel subset with "a,b,c". */
-static int set_channels(sl_request *req, const char *list, sl_error *err)
-{
-    char copy[1024];
-    snprintf(copy, sizeof copy, "%s", list);
-    req->opt.nchannels = 0;
-    for (char *save = NULL, *tok = strtok_r(copy, ",", &save); tok;
-         tok = strtok_r(NULL, ",", &save)) {
-        int rc = sl_request_channel(req, tok, err);
-        if (rc != 0)
-            return rc;
-    }
-    sl_request_fix(req);
-    return 0;
-}
-
-static int parse_number_option(const char *opt, const char *text, double *out)
-{
-    char *end = NULL;
-    double v = strtod(text, &end);
-    if (end == text || *end != '\0')
-        return cli_usage("%s '%s' is not a number", opt, text);
-    *out = v;
-    return 0;
-}
 
 /* CSV sink: one line per frame, written as the frame arrives. */
 typedef struct csv_out {
@@ -116,102 +91,22 @@ static int run_remote(const char *server, const sl_request *req)
 
 int cli_run(int argc, char **argv)
 {
-    if (argc < 2 || argv[1][0] == '-')
-        return cli_usage("run: which model? (steerlab models lists them)");
-    const sl_model *m = sl_model_find(argv[1]);
-    if (m == NULL)
-        return cli_usage("unknown model '%s' (steerlab models lists them)", argv[1]);
-
     sl_request *req = calloc(1, sizeof *req);
     if (req == NULL)
         return 1;
     sl_error err = {0};
-    int json = 0, want_series = 0, rc = 0;
-    int dds = 0;      /* DDS hook: --dds (cmd_run_dds.c) */
-    const char *csv_path = NULL;
-    const char *mat_path = NULL; /* --mat FILE (mat_out.c) */
-    const char *server = NULL;
-    sl_request_begin(req, NULL, m, &err);
-
-    /* --params first, whatever its position, so --set always overrides the file. */
-    for (int i = 2; i < argc; i++)
-        if (strcmp(argv[i], "--params") == 0) {
-            if (i + 1 >= argc) {
-                rc = cli_usage("--params needs a file");
-                goto done;
-            }
-            size_t len = 0;
-            char *text = cli_read_file(argv[i + 1], &len, &err);
-            if (text == NULL || sl_request_parse_json(text, len, m, NULL, req, &err) != 0) {
-                free(text);
-                rc = cli_fail(&err);
-                goto done;
-            }
-            free(text);
-            want_series = req->series;
-        }
-    for (int i = 2; i < argc; i++) {
-        const char *a = argv[i];
-        const char *next = i + 1 < argc ? argv[i + 1] : NULL;
-        int takes_value = strcmp(a, "--set") == 0 || strcmp(a, "--params") == 0 ||
-                          strcmp(a, "--csv") == 0 || strcmp(a, "--duration") == 0 ||
-                          strcmp(a, "--rate") == 0 || strcmp(a, "--channels") == 0 ||
-                          strcmp(a, "--server") == 0 || strcmp(a, "--pace") == 0 ||
-                          strcmp(a, "--mat") == 0;
-        if (takes_value && next == NULL) {
-            rc = cli_usage("%s needs a value", a);
-            goto done;
-        }
-        if (strcmp(a, "--set") == 0) {
-            if (sl_request_assign(req, next, &err) != 0) {
-                rc = cli_fail(&err);
-                goto done;
-            }
-        } else if (strcmp(a, "--csv") == 0) {
-            csv_path = next;
-        } else if (strcmp(a, "--mat") == 0) {
-            mat_path = next;
-        } else if (strcmp(a, "--server") == 0) {
-            server = next;
-        } else if (strcmp(a, "--duration") == 0 || strcmp(a, "--rate") == 0 ||
-                   strcmp(a, "--pace") == 0) {
-            double v = 0;
-            const char *key = a[2] == 'd' ? "duration_s" : a[2] == 'r' ? "sample_rate_hz"
-                                                                       : "pace";
-            if ((rc = parse_number_option(a, next, &v)))
-                goto done;
-            if (sl_request_output_number(req, key, v, &err) != 0) {
-                rc = cli_fail(&err);
-                goto done;
-            }
-        } else if (strcmp(a, "--channels") == 0) {
-            if (set_channels(req, next, &err) != 0) {
-                rc = cli_fail(&err);
-                goto done;
-            }
-        } else if (strcmp(a, "--dds") == 0) { /* DDS hook */
-            dds = 1;
-        } else if (strcmp(a, "--json") == 0) {
-            json = 1;
-        } else if (strcmp(a, "--series") == 0) {
-            want_series = 1;
-        } else if (strcmp(a, "--params") != 0) {
-            rc = cli_usage("run: unknown option '%s'", a);
-            goto done;
-        }
-        if (takes_value)
-            i++;
+    int rc = 0;
+    cli_run_args args;
+    if (cli_run_parse(argc, argv, cli_read_file, req, &args, &err) != 0) {
+        free(req);
+        return cli_fail(&err);
     }
-
-    if (mat_path && (dds || server)) {
-        rc = cli_usage("--mat is not available with --server or --dds");
-        goto done;
-    }
-    req->series = want_series;
-    if (sl_request_finish(req, NULL, &err) != 0) {
-        rc = cli_fail(&err);
-        goto done;
-    }
+    const sl_model *m = req->model;
+    int json = args.json, want_series = args.series;
+    int dds = args.dds; /* DDS hook: --dds (cmd_run_dds.c) */
+    const char *csv_path = args.csv_path;
+    const char *mat_path = args.mat_path; /* --mat FILE (mat_out.c) */
+    const char *server = args.server;
     if (dds) { /* DDS hook */
 #ifdef SL_HAVE_DDS
         rc = cli_run_dds(req, csv_path, json);
@@ -221,11 +116,6 @@ int cli_run(int argc, char **argv)
         goto done;
     }
     if (server) {
-        if (csv_path) {
-            rc = cli_usage("--csv is not available with --server (stream NDJSON from the "
-                           "daemon instead)");
-            goto done;
-        }
         rc = run_remote(server, req);
         goto done;
     }

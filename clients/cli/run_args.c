@@ -1,0 +1,118 @@
+/* run_args.c — `steerlab run`'s argument parsing (run_args.h). */
+#include "run_args.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "steerlab/registry.h"
+
+/* Replaces the request's channel subset with "a,b,c". */
+static int set_channels(sl_request *req, const char *list, sl_error *err)
+{
+    char copy[1024];
+    snprintf(copy, sizeof copy, "%s", list);
+    req->opt.nchannels = 0;
+    for (char *save = NULL, *tok = strtok_r(copy, ",", &save); tok;
+         tok = strtok_r(NULL, ",", &save)) {
+        int rc = sl_request_channel(req, tok, err);
+        if (rc != 0)
+            return rc;
+    }
+    sl_request_fix(req);
+    return 0;
+}
+
+static int parse_number_option(const char *opt, const char *text, double *out, sl_error *err)
+{
+    char *end = NULL;
+    double v = strtod(text, &end);
+    if (end == text || *end != '\0')
+        return sl_error_set(err, SL_EPARSE, "", "%s '%s' is not a number", opt, text);
+    *out = v;
+    return 0;
+}
+
+static int takes_value(const char *a)
+{
+    static const char *const opts[] = {"--set", "--params", "--csv", "--duration", "--rate",
+                                       "--channels", "--server", "--pace", "--mat", NULL};
+    for (size_t i = 0; opts[i]; i++)
+        if (strcmp(a, opts[i]) == 0)
+            return 1;
+    return 0;
+}
+
+int cli_run_parse(int argc, char **argv, cli_read_file_fn read_file, sl_request *req,
+                  cli_run_args *a, sl_error *err)
+{
+    memset(a, 0, sizeof *a);
+    if (argc < 2 || argv[1][0] == '-')
+        return sl_error_set(err, SL_EPARSE, "", "run: which model? (steerlab models lists them)");
+    const sl_model *m = sl_model_find(argv[1]);
+    if (m == NULL)
+        return sl_error_set(err, SL_EPARSE, "", "unknown model '%s' (steerlab models lists "
+                            "them)", argv[1]);
+    sl_request_begin(req, NULL, m, err);
+
+    /* --params first, whatever its position, so --set always overrides the file. */
+    for (int i = 2; i < argc; i++)
+        if (strcmp(argv[i], "--params") == 0) {
+            if (i + 1 >= argc)
+                return sl_error_set(err, SL_EPARSE, "", "--params needs a file");
+            if (read_file == NULL)
+                return sl_error_set(err, SL_EPARSE, "", "--params: files are not read here");
+            size_t len = 0;
+            char *text = read_file(argv[i + 1], &len, err);
+            int rc = text == NULL ? err->code : sl_request_parse_json(text, len, m, NULL, req, err);
+            free(text);
+            if (rc != 0)
+                return rc;
+            a->series = req->series;
+        }
+    for (int i = 2; i < argc; i++) {
+        const char *o = argv[i];
+        const char *next = i + 1 < argc ? argv[i + 1] : NULL;
+        int rc = 0, tv = takes_value(o);
+        if (tv && next == NULL)
+            return sl_error_set(err, SL_EPARSE, "", "%s needs a value", o);
+        if (strcmp(o, "--set") == 0) {
+            rc = sl_request_assign(req, next, err);
+        } else if (strcmp(o, "--csv") == 0) {
+            a->csv_path = next;
+        } else if (strcmp(o, "--mat") == 0) {
+            a->mat_path = next;
+        } else if (strcmp(o, "--server") == 0) {
+            a->server = next;
+        } else if (strcmp(o, "--duration") == 0 || strcmp(o, "--rate") == 0 ||
+                   strcmp(o, "--pace") == 0) {
+            double v = 0;
+            const char *key = o[2] == 'd' ? "duration_s" : o[2] == 'r' ? "sample_rate_hz" : "pace";
+            rc = parse_number_option(o, next, &v, err);
+            if (rc == 0)
+                rc = sl_request_output_number(req, key, v, err);
+        } else if (strcmp(o, "--channels") == 0) {
+            rc = set_channels(req, next, err);
+        } else if (strcmp(o, "--dds") == 0) {
+            a->dds = 1;
+        } else if (strcmp(o, "--json") == 0) {
+            a->json = 1;
+        } else if (strcmp(o, "--series") == 0) {
+            a->series = 1;
+        } else if (strcmp(o, "--params") != 0) {
+            rc = sl_error_set(err, SL_EPARSE, "", "run: unknown option '%s'", o);
+        }
+        if (rc != 0)
+            return rc;
+        if (tv)
+            i++;
+    }
+    if (a->mat_path && (a->dds || a->server))
+        return sl_error_set(err, SL_EPARSE, "", "--mat is not available with --server or --dds");
+    req->series = a->series;
+    int rc = sl_request_finish(req, NULL, err);
+    if (rc == 0 && !a->dds && a->server && a->csv_path)
+        rc = sl_error_set(err, SL_EPARSE, "", "--csv is not available with --server (stream "
+                          "NDJSON from the daemon instead)");
+    return rc;
+}

@@ -1,0 +1,26 @@
+/* run_args.h — `steerlab run`'s arguments → a finished sl_request and the output choices,
+ * with no running, no networking and no printing (tests/fuzz/fuzz_cli_args.c drives it). */
+#ifndef SL_CLI_RUN_ARGS_H
+#define SL_CLI_RUN_ARGS_H
+
+#include "steerlab/request.h"
+
+typedef struct cli_run_args {
+    int json;                 /* --json */
+    int series;               /* --series, or "series" in the --params file */
+    int dds;                  /* --dds */
+    const char *csv_path;     /* --csv FILE (points into argv), NULL: none */
+    const char *mat_path;     /* --mat FILE */
+    const char *server;       /* --server URL */
+} cli_run_args;
+
+/* Parses argv = {"run", MODEL, options…}: the model's defaults, then --params FILE (read
+ * with read_file, which may be NULL to refuse files), then every --set, --duration, --rate,
+ * --pace and --channels in order; checks option combinations and finishes req (validation,
+ * no server limits). Returns 0, or SL_E… with err (usage errors are SL_EPARSE; every code
+ * maps to exit status 2). */
+typedef char *(*cli_read_file_fn)(const char *path, size_t *len, sl_error *err);
+int cli_run_parse(int argc, char **argv, cli_read_file_fn read_file, sl_request *req,
+                  cli_run_args *a, sl_error *err);
+
+#endif
