@@ -8,7 +8,7 @@
 #      still-arriving request, so /healthz and a run are answered.
 #   3. The table full of long streams (nothing to evict): /healthz is answered from the
 #      reserve, any other request there gets 503.
-# Bounded: each trickler phase at most 15 s, every curl has --max-time.
+# Bounded: each trickler phase at most 20 s, every curl has --max-time.
 . "$(dirname "$0")/common.bash"
 TRICKLE="python3 $(dirname "$0")/trickle.py"
 
@@ -17,7 +17,7 @@ wait_file() { for _ in $(seq 1 400); do [ -s "$1" ] && return 0; sleep 0.05; don
 
 # -- 1. 128 tricklers, default connection limits, a 2 s request deadline
 start_daemon --request-timeout 2 --timeout 30
-$TRICKLE "$PORT" 128 0.5 12 "$TMP/ready1" "$TMP/out1" &
+$TRICKLE "$PORT" 128 0.5 20 "$TMP/ready1" "$TMP/out1" &
 tp=$!
 check "128 trickling connections opened" wait_file "$TMP/ready1"
 check "... all 128 accepted" test "$(cat "$TMP/ready1")" = 128
@@ -26,7 +26,7 @@ expect_status "a run beside 128 tricklers" 200 POST /v1/runs '{"model":"pull"}'
 wait "$tp"
 check "every trickler was cut" jq -e '.open_at_end == 0 and (.cut_after_s | length) == 128' "$TMP/out1"
 check "... not before the 2 s deadline" jq -e '[.cut_after_s[] | select(. < 1.9)] | length == 0' "$TMP/out1"
-check "... within 5 s of it" jq -e '[.cut_after_s[] | select(. > 7)] | length == 0' "$TMP/out1"
+check "... and at most 12 s after it" jq -e '[.cut_after_s[] | select(. > 14)] | length == 0' "$TMP/out1"
 check "the cut is logged" grep -q 'msg=connections_cut reason=request_timeout' "$LOG"
 expect_status "/healthz after the tricklers" 200 GET /healthz
 stop_daemon

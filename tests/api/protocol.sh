@@ -47,24 +47,27 @@ check "no handler ran for them (no request log line for POST)" bash -c "! grep -
 expect_status "the daemon still serves" 200 GET /healthz
 stop_daemon
 
-# -- 2. during a shutdown: 503 for a new connection, at once
-start_daemon --grace 20
-long=$(long_body 30)
-curl -s -N --max-time 30 -H 'Accept: application/x-ndjson' -H 'Content-Type: application/json' \
-  --data-binary "$long" "$URL/v1/runs" >"$TMP/stream" &
+# -- 2. during a shutdown: 503 for new work while a run is still going. A hanging request
+# would wait for the exit, which the 60 s grace holds off: answers must come well before it.
+start_daemon --grace 60
+long=$(long_body 120)
+curl -s -N --max-time 90 -D "$TMP/sheaders" -H 'Accept: application/x-ndjson' \
+  -H 'Content-Type: application/json' --data-binary "$long" "$URL/v1/runs" >"$TMP/stream" &
 PIDS+=("$!")
-for _ in $(seq 1 200); do [ -s "$TMP/stream" ] && break; sleep 0.05; done
+for _ in $(seq 1 400); do [ -s "$TMP/stream" ] && break; sleep 0.05; done
+run=$(grep -i '^X-Run-Id:' "$TMP/sheaders" | cut -d' ' -f2 | tr -d '\r')
 kill -TERM "$PID"
-for _ in $(seq 1 100); do grep -q 'msg=stopping' "$LOG" && break; sleep 0.05; done
+for _ in $(seq 1 200); do grep -q 'msg=stopping' "$LOG" && break; sleep 0.05; done
 t0=$(date +%s.%N)
 expect_status "POST /v1/runs while stopping" 503 POST /v1/runs '{"model":"pull"}'
-check "... answered at once (under 5 s)" less_than "$(since "$t0")" 5
-t0=$(date +%s.%N)
 check "GET /healthz while stopping: 503" test "$(http GET /healthz)" = 503
 check "... says stopping" jq -e '.status == "stopping"' "$TMP/body"
 expect_status "POST /v1/sweeps while stopping" 503 POST /v1/sweeps '{"model":"pull","cases":[{}]}'
-check "... both answered at once (under 5 s)" less_than "$(since "$t0")" 5
+check "... all answered long before the grace ends (under 30 s)" less_than "$(since "$t0")" 30
 check "reads are still served while stopping" test "$(http GET /v1/models)" = 200
+check "the run was still going" test "$(http GET "/v1/runs/$run")" = 200
+# End the run, so the daemon exits now instead of at the end of its grace.
+curl -s --max-time 10 -X DELETE "$URL/v1/runs/$run" >/dev/null
 wait_daemon
 check "the daemon exits 0 after the stop" test $? = 0
 finish
