@@ -57,6 +57,9 @@ npm_ci() {
 }
 
 jobs=$(nproc 2>/dev/null || echo 2)
+# The ThreadSanitizer job (test step): its targets and its ctest selection.
+tsan_targets="test_pool test_sweep steerlabd steerlab_cli steerlab_api_client"
+tsan_tests='^(unit\.test_pool|unit\.test_sweep|api\.(stream|cancel|sigterm|sweeps|connections))$'
 
 build() { # build DIR [cmake args...]
   local dir=$1; shift
@@ -90,7 +93,15 @@ case "${1:-}" in
     # passed (a failure in one does not hide the others' results).
     fail=0
     ctest --test-dir build/asan --output-on-failure -j"$jobs" --timeout 600 || fail=1
-    # libFuzzer on the request and sweep-spec parsers, bounded (SL_FUZZ_SECONDS per harness)
+    # ThreadSanitizer on the tests that exercise threads (the worker pool, sweeps, the
+    # daemon's streams, cancellation, SIGTERM, connections), in build/tsan with only the
+    # targets they need (docs/security.md); tests/tsan.supp holds the reasoned suppressions.
+    cmake -S . -B build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSL_TSAN=ON >/dev/null &&
+      cmake --build build/tsan -j"$jobs" --target $tsan_targets || fail=1
+    TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$here/tests/tsan.supp" \
+      ctest --test-dir build/tsan --output-on-failure -j"$jobs" --timeout 600 -R "$tsan_tests" || fail=1
+    # libFuzzer on the request and sweep-spec parsers, the DDS request path and the CLI
+    # arguments, bounded (SL_FUZZ_SECONDS per harness)
     tests/fuzz/run.sh "${SL_FUZZ_SECONDS:-60}" build/fuzz || fail=1
     # Deployment (docs/deploy.md), after ctest and one at a time: the Kubernetes manifests
     # offline, the Slurm array sweep on a one-node cluster, the image built and run with

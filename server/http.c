@@ -45,7 +45,9 @@ typedef struct sresp {
 
 struct srv_http {
     struct MHD_Daemon *daemon;     /* constant while running */
-    unsigned port;                 /* constant */
+    atomic_uint port;              /* the bound port: set before MHD starts (the configured
+                                      one) and once more after (the kernel's, for port 0),
+                                      while request threads may read it already */
     pthread_mutex_t lock;
     sresp *streams;                /* lock: open streaming responses */
     size_t nstreams;               /* lock */
@@ -646,6 +648,7 @@ int srv_http_start(srv_app *app)
         srv_log(SRV_LOG_ERROR, "startup_failed", "what=connection_table");
         return -1;
     }
+    atomic_init(&h->port, c->port);
     unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL |
                      MHD_ALLOW_SUSPEND_RESUME | MHD_USE_ERROR_LOG;
     /* HTTPS: libmicrohttpd's GnuTLS support, the key and certificate from PEM files. */
@@ -687,11 +690,14 @@ int srv_http_start(srv_app *app)
         return -1;
     }
     const union MHD_DaemonInfo *info = MHD_get_daemon_info(h->daemon, MHD_DAEMON_INFO_BIND_PORT);
-    h->port = info ? info->port : c->port;
+    atomic_store(&h->port, info ? info->port : c->port);
     return 0;
 }
 
-unsigned srv_http_port(const srv_app *app) { return app->http ? app->http->port : 0; }
+unsigned srv_http_port(const srv_app *app)
+{
+    return app->http ? atomic_load(&app->http->port) : 0;
+}
 
 void srv_http_stop(srv_app *app)
 {
