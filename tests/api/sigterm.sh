@@ -36,7 +36,11 @@ A=$(jq -r .id "$TMP/body")
 wait_state "$A" running >/dev/null
 "$CLIENT" -p "$PORT" -m "$M" -d 40000 -r 100 -P 1 -t 30 >"$TMP/l.out" 2>&1 &
 CL=$!
-sleep 0.3
+# The stream must be open before the SIGTERM (a fixed sleep is too short in a slow build).
+for _ in $(seq 1 200); do
+  [ "$(curl -s --max-time 2 "$URL/healthz" | jq -r .streams)" -ge 1 ] 2>/dev/null && break
+  sleep 0.05
+done
 t0=$(date +%s.%N)
 kill -TERM "$PID"
 sleep 0.2
