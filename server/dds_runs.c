@@ -333,6 +333,16 @@ static void on_run_request(srv_dds *d, const steerlab_RunRequest *s, dds_instanc
     memset(&req, 0, sizeof req);
     const char *part = or_empty(s->partition);
     int rc = check_id(id, &err);
+    /* A job id "r-N" of a job that exists: a rejection under that key would overwrite the
+     * job's own RunStatus (its owner is on another interface), so nothing is published. */
+    if (rc != 0 && srv__dds_is_registry_id(idbuf, 'r')) {
+        srv_job *job = srv_jobs_find(d->app->jobs, idbuf);
+        if (job) {
+            srv_job_unref(job);
+            log_not_owner(d, idbuf, writer, "request");
+            return;
+        }
+    }
     /* Before anything is published under this key: another writer's run keeps it. */
     if (rc == 0 && owned_by_other(d, idbuf, writer)) {
         log_not_owner(d, idbuf, writer, "request");

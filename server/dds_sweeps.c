@@ -184,9 +184,19 @@ static void on_sweep_request(srv_dds *d, const steerlab_SweepRequest *s)
     if (id[0] == '\0' || strlen(id) > SRV_DDS_MAX_ID)
         rc = sl_error_set(&err, SL_EPARSE, "sweep_id", "sweep_id must be 1 to %d characters "
                           "(got %zu)", SRV_DDS_MAX_ID, strlen(id));
-    else if (srv__dds_is_registry_id(id, 's'))
+    else if (srv__dds_is_registry_id(id, 's')) {
+        /* The id of a sweep that exists: a rejection under that key would overwrite its own
+         * SweepProgress (its owner is on another interface), so nothing is published. */
+        srv_sweep *other = d->app->sweeps ? srv_sweeps_find(d->app->sweeps, id) : NULL;
+        if (other) {
+            srv_sweep_unref(other);
+            srv_log(SRV_LOG_WARN, "dds_not_owner", "sweep=%s what=request reason=\"the id of a "
+                    "sweep started over HTTP\"", key);
+            return;
+        }
         rc = sl_error_set(&err, SL_EPARAM, "sweep_id", "sweep_id '%s' has the form of a sweep "
                           "id (s-N), which keys sweeps started over HTTP; choose another", id);
+    }
     else if (atomic_load(&d->app->stopping) || atomic_load(&d->closing))
         rc = sl_error_set(&err, SL_EUNAVAILABLE, "", "steerlabd is shutting down");
     else if (d->app->sweeps == NULL)

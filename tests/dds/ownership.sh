@@ -3,7 +3,8 @@
 # While the owner's run is going, a second participant writing a RunRequest with the same
 # request_id (even an invalid one, which would be "rejected") is ignored without touching the
 # owner's run or its RunStatus, and a dispose from a third participant does not cancel it;
-# the owner leaving (its writer gone) cancels it. (The owner's own dispose also cancels, see
+# the owner leaving (its writer gone) cancels it. A sample keyed by an HTTP job's id "r-N"
+# leaves that job's RunStatus alone. (The owner's own dispose also cancels, see
 # late_status.sh; after a foreign dispose it cannot: the instance is already disposed, so the
 # owner's dispose changes no instance state — docs/security.md, "DDS".)
 source "$(dirname "$0")/common.bash"
@@ -35,6 +36,24 @@ bench status --timeout 3
 grep -q 'request=own-0 .*state=running' "$TMP/out" && ok "... and its RunStatus still says running" ||
   bad "owner's RunStatus after the takeover: $(grep own-0 "$TMP/out" | head -c 300)"
 grep -q 'request=own-0 .*state=rejected' "$TMP/out" && bad "the owner's RunStatus was flipped to rejected"
+
+# A run started over HTTP is keyed by its job id on DDS: a sample with that id (the bench's
+# ids are PREFIX-0, -1, -2, so prefix "r" writes r-0, r-1, r-2) must not overwrite the
+# RunStatus of an existing job with "rejected"; an id naming no job is still rejected.
+code=$(curl -s --max-time 10 -o "$TMP/h.json" -w '%{http_code}' -H 'Content-Type: application/json' \
+  -d '{"model":"stability","output":{"duration_s":600,"pace":1,"max_wall_s":60}}' "$URL/v1/runs?wait=false")
+hid=$(jq -r .id "$TMP/h.json")
+[ "$code" = 202 ] && ok "an HTTP run $hid" || bad "HTTP run: $code $(cat "$TMP/h.json")"
+for _ in $(seq 1 200); do [ "$(curl -s "$URL/v1/runs/$hid" | jq -r .state)" = running ] && break; sleep 0.05; done
+bench run pull --id r --count 3 --timeout 3
+grep -q "msg=dds_not_owner request=$hid what=request" "$LOG" && ok "a DDS sample keyed $hid (an HTTP job) is dropped" ||
+  bad "no dds_not_owner line for $hid"
+bench status --timeout 3
+grep -q "request=$hid .*state=running" "$TMP/out" && ok "... $hid's RunStatus still says running" ||
+  bad "$hid's RunStatus: $(grep "request=$hid " "$TMP/out" | head -c 300)"
+grep -q 'request=r-0 .*state=rejected' "$TMP/out" && ok "... r-0 (no such job) is rejected as before" ||
+  bad "r-0: $(grep 'request=r-0 ' "$TMP/out" | head -c 300)"
+curl -s --max-time 10 -X DELETE "$URL/v1/runs/$hid" >/dev/null
 
 # A third participant disposes the owner's request.
 bench cancel own-0
