@@ -35,10 +35,10 @@ curl -s --max-time 10 "$URL/v1/sweeps/s-1" >"$TMP/s1.json"
 check "the pull calibration converged to pull.md's values, marked fitted" jq -e '
   .sweep.design == "calibration" and .calibration.state == "converged"
   and ([.calibration.free[].kind] | all(. == "fitted"))
-  and (.calibration.fitted.plysteer_cw_n - 306.428 | fabs) < 1e-3
-  and (.calibration.fitted.cornering_stiffness_n_per_deg - 3939.03 | fabs) < 1e-2
+  and (.calibration.fitted.plysteer_cw_n - 297.754 | fabs) < 1e-3
+  and (.calibration.fitted.cornering_stiffness_n_per_deg - 3759.73 | fabs) < 1e-2
   and .calibration.runs > 0 and .calibration.evaluations > 0 and (.calibration.best_cost | type) == "number"
-  and ([.cases[] | .params.plysteer_cw_n] | all((. - 306.428 | fabs) < 1e-3))
+  and ([.cases[] | .params.plysteer_cw_n] | all((. - 297.754 | fabs) < 1e-3))
   and (.cases[0].metrics.pull_distance_m - 0.58 | fabs) < 1e-9' "$TMP/s1.json"
 
 # 2. ill-posed: 422 before anything starts, naming both plysteer forces

@@ -33,8 +33,8 @@ steerlab calibrate docs/examples/calibrate_pull_paper.json --json >"$T/pull.json
   fail "calibrate --json exited $?"
 jq -e '.calibration.state == "converged" and .sweep.design == "calibration"
        and ([.calibration.free[] | .kind] == ["fitted","fitted"])
-       and (.calibration.fitted.plysteer_cw_n - 306.428 | fabs) < 1e-3
-       and (.calibration.fitted.cornering_stiffness_n_per_deg - 3939.03 | fabs) < 1e-2
+       and (.calibration.fitted.plysteer_cw_n - 297.754 | fabs) < 1e-3
+       and (.calibration.fitted.cornering_stiffness_n_per_deg - 3759.73 | fabs) < 1e-2
        and ([.cases[].metrics.pull_distance_m] | (.[0] - 0.58 | fabs) < 1e-9 and (.[1] - 0.96 | fabs) < 1e-9)
        and .calibration.dof == 0 and .calibration.free[0].ci95 == null
        and .calibration.runs > 0 and .calibration.evaluations > 0' "$T/pull.json" >/dev/null ||

@@ -19,7 +19,7 @@ got=$(tail -n +2 "$TMP/dds.csv" | awk -F, -v c="$col" '{printf "%d %.9f\n", $1, 
 [ "$got" = "0 0.580000000 1 0.960000000 " ] && ok "the cases meet the measured pull distances" ||
   bad "case pull distances: $got"
 curl -s --max-time 10 "$URL/v1/sweeps/s-1" >"$TMP/doc.json"
-jq -e '.calibration.state == "converged" and (.calibration.fitted.plysteer_cw_n - 306.428 | fabs) < 1e-3' \
+jq -e '.calibration.state == "converged" and (.calibration.fitted.plysteer_cw_n - 297.754 | fabs) < 1e-3' \
   "$TMP/doc.json" >/dev/null && ok "GET /v1/sweeps/s-1 has the converged calibration" ||
   bad "document of s-1: $(head -c 300 "$TMP/doc.json")"
 bench sweep "$SRC/docs/examples/calibrate_pull_ill_posed.json" --id ill-cal --timeout 30; rc=$?

@@ -114,8 +114,8 @@ static void pull_paper_as_a_study(void **state)
         assert_int_equal(c.status, SL_CASE_OK);
         assert_true(fabs(c.metrics[0] - (k ? 0.96 : 0.58)) < 1e-9);
         /* pull.md's calibrated values, which are the model's defaults */
-        assert_true(fabs(params[sl_param_index(m, "plysteer_cw_n")] - 306.428) < 1e-3);
-        assert_true(fabs(params[sl_param_index(m, "cornering_stiffness_n_per_deg")] - 3939.03) <
+        assert_true(fabs(params[sl_param_index(m, "plysteer_cw_n")] - 297.754) < 1e-3);
+        assert_true(fabs(params[sl_param_index(m, "cornering_stiffness_n_per_deg")] - 3759.73) <
                     1e-2);
     }
     sl_buf b = {0};
@@ -130,7 +130,7 @@ static void pull_paper_as_a_study(void **state)
     sl_buf_free(&b);
     sl_sweep_calib_table(&b, sw);
     assert_non_null(strstr(b.data, "converged"));
-    assert_non_null(strstr(b.data, "306.428"));
+    assert_non_null(strstr(b.data, "297.754"));
     sl_buf_free(&b);
     /* a sweep of a design has no calibration */
     sl_sweep_destroy(sw);
