@@ -11,6 +11,7 @@
 #include "steerlab/json.h"
 #include "steerlab/params.h"
 #include "steerlab/registry.h"
+#include "steerlab/result_doc.h"
 
 static int print_buf(sl_buf *b)
 {
@@ -253,6 +254,56 @@ static int describe_markdown(const sl_model *m)
     return fflush(stdout) == 0 && !ferror(stdout) ? 0 : 1;
 }
 
+/* The text of `steerlab describe MODEL`, the same for a local model and a daemon's. */
+static int describe_text(const sl_model *m)
+{
+    printf("%s — %s\n\n%s\n\nSource: %s\n", m->name, m->title, m->doc, m->source);
+    printf("\nParameters\n");
+    for (size_t i = 0; i < m->nparams; i++) {
+        const sl_param *p = &m->params[i];
+        if (p->kind == SL_CHOICE) {
+            char opts[256] = "";
+            size_t used = 0;
+            for (size_t k = 0; p->choices[k] && used < sizeof opts; k++)
+                used += (size_t)snprintf(opts + used, sizeof opts - used, "%s%s", k ? "|" : "",
+                                         p->choices[k]);
+            printf("  %-32s %-10s default %-10s {%s}\n      %s\n", p->name, "",
+                   sl_param_choice_name(p, p->def), opts, p->doc);
+        } else {
+            printf("  %-32s %-10s default %-10g [%g, %g]\n      %s\n", p->name, p->unit, p->def,
+                   p->min, p->max, p->doc);
+        }
+    }
+    print_quantities("Channels", m->channels, m->nchannels);
+    print_quantities("Metrics", m->metrics, m->nmetrics);
+    text_presets_validation(m);
+    return 0;
+}
+
+/* `describe MODEL --server URL` without --json: the daemon's description read back
+ * (sl_model_doc_read) and printed as the local one. */
+static int remote_describe_text(const char *server, const char *path)
+{
+    sl_buf response = {0};
+    long status = 0;
+    int rc = cli_http("GET", server, path, NULL, &response, &status);
+    if (rc == 0 && (status < 200 || status >= 300)) {
+        rc = cli_http_finish(&response, status);
+    } else if (rc == 0) {
+        sl_model_doc *d = NULL;
+        sl_error err = {0};
+        if (sl_model_doc_read(response.data, response.len, &d, &err) != 0) {
+            fprintf(stderr, "steerlab: %s answered %s\n", server, err.message);
+            rc = 1;
+        } else {
+            rc = describe_text(sl_model_doc_model(d));
+            sl_model_doc_free(d);
+        }
+    }
+    sl_buf_free(&response);
+    return rc;
+}
+
 int cli_describe(int argc, char **argv)
 {
     int json = 0, markdown = 0;
@@ -277,7 +328,7 @@ int cli_describe(int argc, char **argv)
     if (server) {
         char path[256];
         snprintf(path, sizeof path, "/v1/models/%s", name);
-        return remote_get(server, path);
+        return json ? remote_get(server, path) : remote_describe_text(server, path);
     }
     const sl_model *m = sl_model_find(name);
     if (m == NULL)
@@ -289,25 +340,5 @@ int cli_describe(int argc, char **argv)
     }
     if (markdown)
         return describe_markdown(m);
-    printf("%s — %s\n\n%s\n\nSource: %s\n", m->name, m->title, m->doc, m->source);
-    printf("\nParameters\n");
-    for (size_t i = 0; i < m->nparams; i++) {
-        const sl_param *p = &m->params[i];
-        if (p->kind == SL_CHOICE) {
-            char opts[256] = "";
-            size_t used = 0;
-            for (size_t k = 0; p->choices[k] && used < sizeof opts; k++)
-                used += (size_t)snprintf(opts + used, sizeof opts - used, "%s%s", k ? "|" : "",
-                                         p->choices[k]);
-            printf("  %-32s %-10s default %-10s {%s}\n      %s\n", p->name, "",
-                   sl_param_choice_name(p, p->def), opts, p->doc);
-        } else {
-            printf("  %-32s %-10s default %-10g [%g, %g]\n      %s\n", p->name, p->unit, p->def,
-                   p->min, p->max, p->doc);
-        }
-    }
-    print_quantities("Channels", m->channels, m->nchannels);
-    print_quantities("Metrics", m->metrics, m->nmetrics);
-    text_presets_validation(m);
-    return 0;
+    return describe_text(m);
 }

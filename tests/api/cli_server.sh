@@ -15,6 +15,9 @@ cmp_out() { # cmp_out DESCRIPTION ARGS...: the command with and without --server
 cmp_out "models" models
 cmp_out "models --json" models --json
 cmp_out "describe --json" describe pull --json
+for m in $("$STEERLAB" models | awk '{print $1}'); do
+  cmp_out "describe $m" describe "$m"
+done
 cmp_out "run table" run stability --duration 1 --rate 20
 cmp_out "run table with series" run stability --duration 1 --rate 20 --series --channels yaw_rate_deg_per_s
 cmp_out "run --json --series" run pull --json --series

@@ -65,7 +65,7 @@ done < <(git ls-files 'lib/*.c' 'lib/*.h' 2>/dev/null; git ls-files --others --e
 bad=$(grep -lE '#[[:space:]]*include[[:space:]]*<(microhttpd\.h|dds/|curl/)' $(git ls-files 'lib/*.c' 'lib/*.h'))
 for f in $bad; do fail "$f includes a network or DDS library (lib has no sockets)"; done
 for f in $(grep -lE '#[[:space:]]*include[[:space:]]*<cjson/' $(git ls-files 'lib/*.c' 'lib/*.h')); do
-  case $f in lib/core/json.c|lib/core/json_util.h|lib/run/request.c|lib/run/request_json.h|lib/run/sweep_spec.c|lib/run/result_doc.c|lib/run/calib_spec.c) ;;
+  case $f in lib/core/json.c|lib/core/json_util.h|lib/run/request.c|lib/run/request_json.h|lib/run/sweep_spec.c|lib/run/result_doc.c|lib/run/model_doc.c|lib/run/calib_spec.c) ;;
     *) fail "$f includes cJSON (only lib's JSON files may)";;
   esac
 done

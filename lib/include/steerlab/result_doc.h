@@ -30,4 +30,13 @@ typedef struct sl_result_doc {
 int sl_result_doc_read(const char *json, size_t len, sl_result_doc *doc, sl_error *err);
 void sl_result_doc_free(sl_result_doc *doc);
 
+/* A model description document (GET /v1/models/{name}, `steerlab describe --json`) read back
+ * into a model descriptor with its tables, presets and validation register, so a daemon's
+ * model prints as a local one. The descriptor describes only: its check and run are NULL.
+ * Free with sl_model_doc_free. */
+typedef struct sl_model_doc sl_model_doc;
+int sl_model_doc_read(const char *json, size_t len, sl_model_doc **out, sl_error *err);
+const sl_model *sl_model_doc_model(const sl_model_doc *d);
+void sl_model_doc_free(sl_model_doc *d);
+
 #endif
