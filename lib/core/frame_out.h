@@ -18,7 +18,10 @@ struct sl_frame_out {
     double selected[SL_MAX_CHANNELS];
 };
 
-/* Non-zero once the wall-clock deadline has passed. */
+/* Sets the wall-clock deadline max_wall_s from now (none when max_wall_s is 0). */
+void sl__deadline_start(sl_frame_out *out, double max_wall_s);
+
+/* Non-zero once the wall-clock deadline has passed (cheap: a coarse monotonic clock). */
 int sl__deadline_passed(const sl_frame_out *out);
 
 #endif

@@ -4,8 +4,13 @@
  * (ode_lapack.c; Newton iteration for both BDF and Adams), on a SUNContext that is its own (sl_ode_create) or its
  * workspace's (sl_ode_acquire). sl_ode_reset uses CVodeReInit, so a worker that runs many
  * cases of a sweep creates each integrator once. Cancellation and the wall-time limit are
- * checked inside the right-hand side wrapper: a raised flag makes the RHS fail fatally, CVODE
- * returns at once, and the failure is reported as SL_ECANCELED / SL_ELIMIT. */
+ * checked inside the right-hand side wrapper on every call (a raised flag makes the RHS fail
+ * fatally, CVODE returns at once, and the failure is reported as SL_ECANCELED / SL_ELIMIT), and
+ * again on every sl_ode_advance and every point of sl_ode_stream: once CVODE's steps grow long,
+ * a model's loop over many output points is served by interpolation alone and calls no RHS.
+ * A minimum step (min_step below) keeps a run from crawling: where CVODE would need a smaller
+ * step it fails, and the failure on valid input is reported as a 422, never as a 500. */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -25,6 +30,15 @@
  * takes exactly the same steps. */
 #define MAX_ERR_TEST_FAILS 20
 #define WS_SLOTS 8 /* integrators kept per workspace: more (n, method) kinds than any worker mixes */
+/* The smallest step CVODE may take: MIN_STEP_ULPS units of the last place of the current time
+ * t, below which t + h == t (or nearly) and a step makes no progress at all — CVODE would only
+ * warn and go on until mxstep, a run crawling in place. It is updated as the run advances
+ * (set_min_step). Near t = 0 the absolute floor MIN_STEP_S applies. A physical floor (the
+ * fastest dynamics here are microseconds) does not work: a step input or a sharp friction
+ * switch drives CVODE's error test well below 1e-13 s for a few steps (eps with
+ * input_rise_s = 1e-3 fails at a 1e-13 s floor), and those runs are correct. */
+#define MIN_STEP_S 1e-18
+#define MIN_STEP_ULPS 16.0
 
 struct sl_ode {
     SUNContext ctx;         /* own (ws NULL) or the workspace's */
@@ -46,7 +60,8 @@ struct sl_ode {
     long max_steps;         /* for the whole run, from the options */
     sl_frame_out *out;      /* for cancel/deadline; may be NULL */
     int stop_code;          /* set by the RHS wrapper when it stopped the solver */
-    unsigned calls;
+    double min_step;        /* CVodeSetMinStep now (set_min_step) */
+    double max_step;        /* CVodeSetMaxStep now, 0: none */
 };
 
 /* A thread's integrators. Every field is touched only by the owning thread. */
@@ -61,15 +76,10 @@ struct sl_ode_ws {
 static int rhs_wrapper(sunrealtype t, N_Vector y, N_Vector ydot, void *data)
 {
     sl_ode *ode = data;
-    if (ode->out) {
-        if (ode->out->opt->cancel && atomic_load(ode->out->opt->cancel)) {
-            ode->stop_code = SL_ECANCELED;
-            return -1;
-        }
-        if ((++ode->calls & 255u) == 0 && sl__deadline_passed(ode->out)) {
-            ode->stop_code = SL_ELIMIT;
-            return -1;
-        }
+    int stop = sl_should_stop(ode->out); /* an atomic load and a coarse-clock read */
+    if (stop) {
+        ode->stop_code = stop;
+        return -1;
     }
     return ode->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), ode->user_data);
 }
@@ -233,6 +243,7 @@ int sl_ode_acquire(sl_ode **out, sl_ode_ws *ws, size_t n, sl_rhs_fn rhs, void *u
         /* The one option a model changes: back to CVODE's default (no maximum step). */
         if (CVodeSetMaxStep(ode->cvode, 0.0) != CV_SUCCESS)
             return sl_error_set(err, SL_ESOLVER, "", "could not reuse the CVODE integrator");
+        ode->max_step = 0;
         ws->reused++;
     } else {
         for (size_t i = 0; i < WS_SLOTS && pick == WS_SLOTS; i++)
@@ -278,6 +289,21 @@ void sl_ode_release(sl_ode *ode)
 
 void sl_ode_destroy(sl_ode *ode) { sl_ode_release(ode); }
 
+/* Sets CVODE's minimum step for time t (see MIN_STEP_S), when it changed by more than half,
+ * kept below the maximum step. Returns CVODE's flag. */
+static int set_min_step(sl_ode *ode, double t)
+{
+    double h = fmax(MIN_STEP_S, MIN_STEP_ULPS * DBL_EPSILON * fabs(t));
+    if (ode->max_step > 0 && h > 0.5 * ode->max_step)
+        h = 0.5 * ode->max_step;
+    if (ode->min_step > 0 && h < 1.5 * ode->min_step && h > ode->min_step / 1.5)
+        return CV_SUCCESS;
+    int flag = CVodeSetMinStep(ode->cvode, h);
+    if (flag == CV_SUCCESS)
+        ode->min_step = h;
+    return flag;
+}
+
 int sl_ode_reset(sl_ode *ode, double t0, const double *y0, const sl_run_options *opt,
                  sl_frame_out *out, sl_error *err)
 {
@@ -289,20 +315,26 @@ int sl_ode_reset(sl_ode *ode, double t0, const double *y0, const sl_run_options 
     ode->stepped = 0;
     ode->out = out;
     ode->stop_code = 0;
-    ode->calls = 0;
     ode->max_steps = opt && opt->max_steps > 0 ? opt->max_steps : 10000000L;
     double rtol = opt && opt->rtol > 0 ? opt->rtol : ode->rtol;
     double atol = opt && opt->atol > 0 ? opt->atol : ode->atol;
+    ode->min_step = 0;
     if (CVodeReInit(ode->cvode, t0, ode->y) != CV_SUCCESS ||
-        CVodeSStolerances(ode->cvode, rtol, atol) != CV_SUCCESS)
+        CVodeSStolerances(ode->cvode, rtol, atol) != CV_SUCCESS || set_min_step(ode, t0) != 0)
         return sl_error_set(err, SL_ESOLVER, "", "CVODE re-initialisation failed at t = %g", t0);
     return 0;
 }
 
 int sl_ode_set_max_step(sl_ode *ode, double hmax, sl_error *err)
 {
+    if (hmax > 0 && ode->min_step > 0.5 * hmax) { /* the minimum stays below it */
+        if (CVodeSetMinStep(ode->cvode, 0.5 * hmax) != CV_SUCCESS)
+            return sl_error_set(err, SL_EPARAM, "", "invalid maximum step %g s", hmax);
+        ode->min_step = 0.5 * hmax;
+    }
     if (CVodeSetMaxStep(ode->cvode, hmax > 0 ? hmax : 0.0) != CV_SUCCESS)
         return sl_error_set(err, SL_EPARAM, "", "invalid maximum step %g s", hmax);
+    ode->max_step = hmax > 0 ? hmax : 0.0;
     return 0;
 }
 
@@ -314,7 +346,12 @@ long sl_ode_steps(const sl_ode *ode)
 }
 
 /* Turns a failed CVode call into the run's error: cancel and wall-time limit (raised in the
- * RHS wrapper), the step limit, or CVODE's own flag. */
+ * RHS wrapper), the step limit, or CVODE's own flag. A failure of the method itself on a
+ * valid input — more accuracy asked than doubles carry, error-test or Newton failures with the
+ * step at its minimum, a state where the model's RHS keeps refusing (a linkage that cannot
+ * close) — says that this point cannot be integrated, not that the service broke: it is a
+ * 422 naming t and the tolerances. Only a fatal RHS failure (the model's own error) and
+ * CVODE's internal errors stay SL_ESOLVER (500). */
 static int solver_error(sl_ode *ode, int flag, double tret, sl_error *err)
 {
     if (ode->stop_code == SL_ECANCELED)
@@ -327,14 +364,53 @@ static int solver_error(sl_ode *ode, int flag, double tret, sl_error *err)
                             "integrator step limit max_steps = %ld reached at t = %g s",
                             ode->max_steps, tret);
     char *name = CVodeGetReturnFlagName(flag); /* malloc'd by CVODE */
-    sl_error_set(err, SL_ESOLVER, "", "CVODE failed at t = %g s (flag %d: %s)", tret, flag,
-                 name ? name : "?");
+    const char *nm = name ? name : "?";
+    double rtol = ode->rtol, atol = ode->atol;
+    if (ode->out && ode->out->opt->rtol > 0)
+        rtol = ode->out->opt->rtol;
+    if (ode->out && ode->out->opt->atol > 0)
+        atol = ode->out->opt->atol;
+    int code = SL_ESOLVER;
+    if (flag == CV_TOO_MUCH_ACC) {
+        code = sl_error_set(err, SL_EPARAM, "rtol",
+                            "rtol = %g, atol = %g ask for more accuracy than double precision "
+                            "carries at t = %g s (%s): loosen the tolerances",
+                            rtol, atol, tret, nm);
+    } else if (flag == CV_ERR_FAILURE || flag == CV_CONV_FAILURE ||
+               flag == CV_REPTD_RHSFUNC_ERR || flag == CV_UNREC_RHSFUNC_ERR ||
+               flag == CV_FIRST_RHSFUNC_ERR || flag == CV_TOO_CLOSE) {
+        code = sl_error_set(err, SL_ELIMIT, "",
+                            "the integrator cannot continue at t = %g s with these parameters "
+                            "(%s; tolerances rtol = %g, atol = %g; minimum step %g s): no "
+                            "solution is computed at this point",
+                            tret, nm, rtol, atol, ode->min_step);
+    } else {
+        sl_error_set(err, SL_ESOLVER, "", "CVODE failed at t = %g s (flag %d: %s)", tret, flag,
+                     nm);
+    }
     free(name);
-    return SL_ESOLVER;
+    return code;
+}
+
+/* The run's stop conditions as the run's error (0 when it may go on). */
+static int check_stop(const sl_ode *ode, double t, sl_error *err)
+{
+    int stop = sl_should_stop(ode->out);
+    if (stop == SL_ECANCELED)
+        return sl_error_set(err, SL_ECANCELED, "", "run canceled at t = %g s", t);
+    if (stop == SL_ELIMIT)
+        return sl_error_set(err, SL_ELIMIT, "max_wall_s", "wall-time limit reached at t = %g s",
+                            t);
+    return 0;
 }
 
 int sl_ode_advance(sl_ode *ode, double tout, double *y, sl_error *err)
 {
+    /* Here and not only in the RHS: a call served by interpolation inside CVODE's last step
+     * calls no RHS, and a model's loop over a fine grid can make billions of them. */
+    int rc = check_stop(ode, ode->t, err);
+    if (rc != 0)
+        return rc;
     if (tout > ode->t) {
         long left = ode->max_steps - sl_ode_steps(ode);
         if (left <= 0)
@@ -342,6 +418,7 @@ int sl_ode_advance(sl_ode *ode, double tout, double *y, sl_error *err)
                                 "integrator step limit max_steps = %ld reached at t = %g s",
                                 ode->max_steps, ode->t);
         CVodeSetMaxNumSteps(ode->cvode, left);
+        set_min_step(ode, ode->t);
         sunrealtype tret = ode->t, tcur = ode->tn;
         int flag = CVode(ode->cvode, tout, ode->y, &tret, CV_NORMAL);
         ode->t = tret;
@@ -364,10 +441,14 @@ int sl_ode_advance(sl_ode *ode, double tout, double *y, sl_error *err)
 static int step_past(sl_ode *ode, double t, double hint, sl_error *err)
 {
     while (ode->tn < t) {
+        int rc = check_stop(ode, ode->tn, err);
+        if (rc != 0)
+            return rc;
         if (sl_ode_steps(ode) >= ode->max_steps)
             return sl_error_set(err, SL_ELIMIT, "max_steps",
                                 "integrator step limit max_steps = %ld reached at t = %g s",
                                 ode->max_steps, ode->tn);
+        set_min_step(ode, ode->tn);
         sunrealtype tret = ode->tn;
         int flag = CVode(ode->cvode, ode->stepped ? t : hint, ode->y, &tret, CV_ONE_STEP);
         if (flag < 0)
@@ -427,7 +508,11 @@ int sl_ode_stream_with_clock(sl_ode *ode, const sl_run_options *opt, sl_output_f
         int on_clock = fabs(ta - t) <= 1e-12 * (1 + fabs(t));
         int on_frame = fabs(tf - t) <= 1e-12 * (1 + fabs(t));
         int last = n + on_frame >= nframes && k + on_clock > k1;
-        int rc = step_past(ode, t, hint, err);
+        /* every point: samples of a statistics clock between frames call no RHS once the
+         * steps are longer than the clock's spacing */
+        int rc = check_stop(ode, t, err);
+        if (rc == 0)
+            rc = step_past(ode, t, hint, err);
         if (rc == 0 && (on_clock || (on_frame && want) || last))
             rc = state_at(ode, t, y, err);
         if (rc == 0 && on_clock) {

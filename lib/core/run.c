@@ -69,19 +69,46 @@ int sl_run_options_check(const sl_model *m, const sl_run_options *opt, sl_error 
     return 0;
 }
 
+/* The clock of the wall-time limit. CLOCK_MONOTONIC_COARSE is read from the vDSO without a
+ * syscall in a few nanoseconds (its resolution, one tick of a few milliseconds, is far below any
+ * limit worth setting), so the limit is checked on every call, not every 256th. */
+#ifdef CLOCK_MONOTONIC_COARSE
+#define SL_WALL_CLOCK CLOCK_MONOTONIC_COARSE
+#else
+#define SL_WALL_CLOCK CLOCK_MONOTONIC
+#endif
+
+void sl__deadline_start(sl_frame_out *out, double max_wall_s)
+{
+    out->has_deadline = 0;
+    if (!(max_wall_s > 0))
+        return;
+    clock_gettime(SL_WALL_CLOCK, &out->deadline);
+    double whole = floor(max_wall_s);
+    out->deadline.tv_sec += (time_t)whole;
+    out->deadline.tv_nsec += (long)((max_wall_s - whole) * 1e9);
+    if (out->deadline.tv_nsec >= 1000000000L) {
+        out->deadline.tv_sec++;
+        out->deadline.tv_nsec -= 1000000000L;
+    }
+    out->has_deadline = 1;
+}
+
 int sl__deadline_passed(const sl_frame_out *out)
 {
     if (!out->has_deadline)
         return 0;
     struct timespec now;
-    clock_gettime(CLOCK_MONOTONIC, &now);
+    clock_gettime(SL_WALL_CLOCK, &now);
     return now.tv_sec > out->deadline.tv_sec ||
            (now.tv_sec == out->deadline.tv_sec && now.tv_nsec >= out->deadline.tv_nsec);
 }
 
 int sl_should_stop(const sl_frame_out *out)
 {
-    if (out->opt->cancel && atomic_load(out->opt->cancel))
+    if (out == NULL)
+        return 0;
+    if (out->opt->cancel && atomic_load_explicit(out->opt->cancel, memory_order_relaxed))
         return SL_ECANCELED;
     if (sl__deadline_passed(out))
         return SL_ELIMIT;
@@ -139,17 +166,7 @@ int sl_run(const sl_model *m, const double *params, const sl_run_options *opt_in
 
     sl_frame_out out = {.model = m, .opt = &opt, .sink = sink, .err = err};
     out.max_frames = sl_frame_count(opt.duration_s, opt.sample_rate_hz);
-    if (opt.max_wall_s > 0) {
-        clock_gettime(CLOCK_MONOTONIC, &out.deadline);
-        double whole = floor(opt.max_wall_s);
-        out.deadline.tv_sec += (time_t)whole;
-        out.deadline.tv_nsec += (long)((opt.max_wall_s - whole) * 1e9);
-        if (out.deadline.tv_nsec >= 1000000000L) {
-            out.deadline.tv_sec++;
-            out.deadline.tv_nsec -= 1000000000L;
-        }
-        out.has_deadline = 1;
-    }
+    sl__deadline_start(&out, opt.max_wall_s);
     for (size_t i = 0; i < m->nmetrics; i++)
         metrics[i] = NAN;
     rc = m->run(params, &opt, &out, metrics, err);
