@@ -131,8 +131,8 @@ static const char *error_desc(const char *status)
 {
     static const struct {
         const char *status, *desc;
-    } rows[] = {{"400", "malformed JSON, unknown or duplicate keys, wrong types"},
-                {"404", "unknown route, model, channel, run or sweep"},
+    } rows[] = {{"400", "malformed JSON, unknown or duplicate keys, wrong types, unknown channel"},
+                {"404", "unknown route, model, run or sweep"},
                 {"413", "request body too large"},
                 {"422", "a value out of range or inconsistent, or over a limit"},
                 {"429", "queue or streams full (Retry-After)"},

@@ -172,7 +172,16 @@ static int side_init(const double *p, int base, int side, sl_chain_side *s, sl_e
         .tierod_outer = point(p, base, H_TRO_X),
         .tierod_inner = point(p, base, H_TRI_X),
     };
-    return sl_chain_side_init(s, side, &hp, sl_v3(0, 1, 0), err);
+    int rc = sl_chain_side_init(s, side, &hp, sl_v3(0, 1, 0), err);
+    /* the axis part names no parameter: name the two heights that set its direction */
+    if (rc == SL_EPARAM && err && strcmp(err->param, "kingpin") == 0) {
+        const char *top = params[base + H_TOP_Z].name, *lbj = params[base + H_LBJ_Z].name;
+        sl_error_set(err, SL_EPARAM, top,
+                     "%s = %g and %s = %g give no upward kingpin axis (its direction must "
+                     "climb at least 0.1 per unit length)",
+                     top, p[base + H_TOP_Z], lbj, p[base + H_LBJ_Z]);
+    }
+    return rc;
 }
 
 static sl_wheel_loads loads(const double *p, int base)

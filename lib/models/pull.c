@@ -231,7 +231,14 @@ static int side_geometry(const double *p, int side, sl_chain_side *s, sl_error *
         .tierod_outer = sl_v3(p[P_TRO_X] * MM, side * p[P_TRO_Y] * MM, p[P_TRO_Z] * MM),
         .tierod_inner = sl_v3(p[P_TRI_X] * MM, side * p[P_TRI_Y] * MM, p[P_TRI_Z] * MM),
     };
-    return sl_chain_side_init(s, side, &hp, sl_v3(0, 1, 0), err);
+    int rc = sl_chain_side_init(s, side, &hp, sl_v3(0, 1, 0), err);
+    /* the axis part names no parameter: name the two heights that set its direction */
+    if (rc == SL_EPARAM && err && strcmp(err->param, "kingpin") == 0)
+        sl_error_set(err, SL_EPARAM, "strut_top_z_mm",
+                     "strut_top_z_mm = %g and lower_ball_joint_z_mm = %g give no upward kingpin "
+                     "axis (its direction must climb at least 0.1 per unit length)",
+                     p[P_TOP_Z], p[P_LBJ_Z]);
+    return rc;
 }
 
 /* The whole algebraic evaluation: fills metrics[] (table order) and the curvature of the free

@@ -619,8 +619,10 @@ static int setup(const double *p, rt *w, sl_error *err)
                 !(fabs(phi) < 60 * DEG))
                 return sl_error_set(err, SL_EPARAM, "max_steer_deg",
                                     "max_steer_deg = %g needs %g mm of rack travel, beyond "
-                                    "the reach of the %s tie rod",
-                                    p[P_MAX_STEER], xmax / MM, k == 0 ? "LH" : "RH");
+                                    "the reach of the %s tie rod (set by the hard points: "
+                                    "lca_y_mm = %g, tierod_y_mm = %g, rack_joint_y_mm = %g)",
+                                    p[P_MAX_STEER], xmax / MM, k == 0 ? "LH" : "RH",
+                                    p[P_LCA_Y], p[P_TRO_Y], p[P_TRI_Y]);
         }
     return 0;
 }

@@ -118,9 +118,13 @@ int sl_request_channel(sl_request *r, const char *name, sl_error *err)
 {
     const sl_model *m = r->model;
     int ci = sl_channel_index(m, name);
+    /* A bad value of a request field, so 400 naming the field and the value — not 404, which
+     * is for routes and resources (finding 10 of issue 15). */
     if (ci < 0)
-        return sl_error_set(err, SL_ENOTFOUND, name, "unknown channel '%s' for model %s", name,
-                            m->name);
+        return sl_error_set(err, SL_EPARSE, "channels",
+                            "unknown channel '%s' in output.channels for model %s (steerlab "
+                            "describe %s lists them)",
+                            name, m->name, m->name);
     if (r->opt.nchannels >= SL_MAX_CHANNELS)
         return sl_error_set(err, SL_EPARAM, "channels", "too many channels (at most %d)",
                             SL_MAX_CHANNELS);

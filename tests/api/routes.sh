@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # routes.sh — every route and every error class of steerlabd's HTTP API (black box):
 # 200/202/204 answers, 400 parse errors (malformed JSON, unknown and duplicate keys, wrong
-# types, nesting depth), 404 (route, model, run, sweep, channel), 405 with Allow, 413 (by
+# types, nesting depth, an unknown channel), 404 (route, model, run, sweep), 405 with Allow, 413 (by
 # Content-Length and by counting a chunked body), 422 (range, consistency, limits), 499,
 # 501/503 where they apply, CORS, HEAD, /metrics and /healthz contents.
 . "$(dirname "$0")/common.bash"
@@ -93,7 +93,7 @@ deep=$(printf '{"a":%.0s' $(seq 1 40))1$(printf '}%.0s' $(seq 1 40))
 expect_status "nesting deeper than the limit" 400 POST /v1/runs "$deep"
 expect_status "missing model" 400 POST /v1/runs '{"params":{}}'
 expect_status "unknown model in a run" 404 POST /v1/runs '{"model":"no_such_model"}'
-expect_status "unknown channel" 404 POST /v1/runs "{\"model\":\"$M\",\"output\":{\"channels\":[\"nope\"]}}"
+expect_status "unknown channel" 400 POST /v1/runs "{\"model\":\"$M\",\"output\":{\"channels\":[\"nope\"]}}"
 
 # 422: values and limits
 big=$(jq -n --argjson m "$PMAX" '$m * 10 + 1000')

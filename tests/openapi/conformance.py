@@ -138,7 +138,7 @@ check("POST", "/v1/runs", "/v1/runs", b"{not json", want=400)
 check("POST", "/v1/runs", "/v1/runs", {"model": "pull", "nope": 1}, want=400)
 check("POST", "/v1/runs", "/v1/runs", {"model": "no_such_model"}, want=404)
 check("POST", "/v1/runs", "/v1/runs", {"model": "pull", "params": {"speed_kph": 1000}}, want=422)
-check("POST", "/v1/runs", "/v1/runs", {"model": "pull", "output": {"channels": ["nope"]}}, want=404)
+check("POST", "/v1/runs", "/v1/runs", {"model": "pull", "output": {"channels": ["nope"]}}, want=400)
 # A run that fails inside its limits: the stream's error line.
 check("POST", "/v1/runs", "/v1/runs", {"model": "stability", "output": {"duration_s": 100, "max_steps": 50}},
       accept="application/x-ndjson", want=200)

@@ -95,7 +95,7 @@ static const struct {
     {"{\"params\":[]}", SL_EPARSE, "params", "object"},
     {"{\"output\":{\"duration_s\":-1}}", SL_EPARAM, "duration_s", "positive"},
     {"{\"output\":{\"sample_rate_hz\":0}}", SL_EPARAM, "sample_rate_hz", "positive"},
-    {"{\"output\":{\"channels\":[\"nope\"]}}", SL_ENOTFOUND, "nope", "unknown channel"},
+    {"{\"output\":{\"channels\":[\"nope\"]}}", SL_EPARSE, "channels", "unknown channel 'nope'"},
     {"{\"output\":{\"channels\":\"x_m\"}}", SL_EPARSE, "channels", "array"},
     {"{\"output\":{\"series\":1}}", SL_EPARSE, "series", "true or false"},
     {"{\"output\":{\"speed\":1}}", SL_EPARSE, "speed", "unknown key"},

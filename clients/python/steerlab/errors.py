@@ -22,11 +22,11 @@ class SteerlabError(Exception):
 
 
 class ParseError(SteerlabError):
-    """400: malformed JSON, unknown or duplicate keys, wrong types."""
+    """400: malformed JSON, unknown or duplicate keys, wrong types, unknown channel."""
 
 
 class NotFound(SteerlabError):
-    """404: unknown route, model, channel, run or sweep."""
+    """404: unknown route, model, run or sweep (or a stored series' channel)."""
 
 
 class MethodNotAllowed(SteerlabError):
