@@ -14,9 +14,10 @@ enum {
     SL_EPARSE = -1,     /* malformed document, wrong JSON type, unknown or duplicate key (400) */
     SL_EPARAM = -2,     /* a value is NaN/Inf, out of [min,max], or inconsistent (422) */
     SL_ENOTFOUND = -3,  /* unknown model, channel, metric, job (404) */
-    SL_ESOLVER = -4,    /* the model failed numerically (500, CLI exit 1) */
+    SL_ESOLVER = -4,    /* the model failed: its own fatal error, a bug (500, CLI exit 1) */
     SL_ECANCELED = -5,  /* the cancel flag was raised or the output asked to stop */
-    SL_ELIMIT = -6,     /* a per-run limit (samples, steps, wall time) was exceeded (422) */
+    SL_ELIMIT = -6,     /* a per-run limit (samples, steps, wall time, the integrator's minimum
+                           step: a point it cannot continue from) was exceeded (422) */
     SL_ENOMEM = -7,     /* allocation failed (503) */
     SL_EBUSY = -8,      /* queue full (429) */
     SL_EIO = -9,        /* an output or file could not be written (500) */

@@ -6,8 +6,11 @@
  * function that maps the state to the model's channel vector. sl_ode_stream() integrates from
  * t0 and emits one frame at each t_n = n / rate (never accumulated); sl_ode_stream_with_clock()
  * adds the model's own statistics clock. Both honour the run's step limit, wall-time limit and
- * cancel flag, and report a solver failure as SL_ESOLVER — never as a silently truncated
- * series.
+ * cancel flag (checked on every RHS call and every output point), keep CVODE's step above a
+ * minimum that follows t, and report a failure — never a silently truncated series — as
+ * SL_EPARAM (rtol: more accuracy than doubles carry), SL_ELIMIT (a point the method cannot
+ * continue from: error-test or Newton failures at the minimum step, an RHS that keeps refusing)
+ * or SL_ESOLVER (a fatal RHS failure, CVODE's internal errors).
  *
  * Reuse. An integrator workspace (sl_ode_ws) belongs to one thread — the worker pool keeps one
  * per worker (sl_pool_ws in steerlab/pool.h) and hands it to models in sl_run_options.ws. It
@@ -77,8 +80,9 @@ void sl_ode_destroy(sl_ode *ode);
 int sl_ode_reset(sl_ode *ode, double t0, const double *y0, const sl_run_options *opt,
                  sl_frame_out *out, sl_error *err);
 
-/* Integrates to tout and copies the state into y. Returns 0, SL_ECANCELED, SL_ELIMIT or
- * SL_ESOLVER (with CVODE's flag and t in the message). */
+/* Integrates to tout and copies the state into y; checks the stop conditions first, even when
+ * tout lies inside the last step (no RHS call). Returns 0, SL_ECANCELED, SL_ELIMIT, SL_EPARAM
+ * or SL_ESOLVER (with CVODE's flag and t in the message). */
 int sl_ode_advance(sl_ode *ode, double tout, double *y, sl_error *err);
 
 /* Limits the step size (e.g. to resolve a forcing period); 0 removes the limit. */
