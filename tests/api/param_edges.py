@@ -49,9 +49,7 @@ def names(doc, name):
 
 
 def base_output(m):
-    d = min(SHORT.get(m["name"], 1.0), m["default_duration_s"])
-    if m["name"] in SHORT:
-        d = SHORT[m["name"]]
+    d = SHORT.get(m["name"], min(0.5, m["default_duration_s"]))
     return {"duration_s": d, "sample_rate_hz": 10, "max_wall_s": WALL}
 
 
