@@ -1,5 +1,6 @@
 /* run.c — one run of one model: options, validation, the frame output with channel subset,
  * limits and cancellation, and the call into the model. */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -44,6 +45,13 @@ int sl_run_options_check(const sl_model *m, const sl_run_options *opt, sl_error 
         return sl_error_set(err, SL_EPARAM, "rtol",
                             "tolerances rtol = %g, atol = %g must be >= 0 (rtol < 1)",
                             opt->rtol, opt->atol);
+    /* A relative tolerance below the unit roundoff of a double asks for digits no double
+     * carries (CVODE then fails to converge at t = 0): a meaningless value, refused. */
+    if (opt->rtol > 0 && opt->rtol < DBL_EPSILON)
+        return sl_error_set(err, SL_EPARAM, "rtol",
+                            "rtol = %g is below the double precision unit roundoff %g: use 0 "
+                            "(the model's default) or at least %g",
+                            opt->rtol, DBL_EPSILON, DBL_EPSILON);
     if (opt->max_steps < 0 || opt->max_samples < 0)
         return sl_error_set(err, SL_EPARAM, "max_steps", "limits must not be negative");
     /* Bounded so the deadline arithmetic cannot overflow time_t. */

@@ -89,8 +89,9 @@ for m in models:
         ("sample_rate_hz", {"sample_rate_hz": 1e-3}),
         ("sample_rate_hz", {"sample_rate_hz": 1e7, "duration_s": SHORT.get(m["name"], 1e-3)}),
         ("rtol", {"rtol": 0}),
-        ("rtol", {"rtol": tiny}),
         ("rtol", {"rtol": 1e-15}),
+        ("rtol", {"rtol": 2.220446049250313e-16}),  # DBL_EPSILON, the smallest accepted
+        ("rtol", {"rtol": 1e-15, "atol": tiny}),  # finer than doubles carry: 422, not 500
         ("rtol", {"rtol": math.nextafter(1.0, 0)}),
         ("atol", {"atol": 0}),
         ("atol", {"atol": tiny}),
@@ -106,6 +107,7 @@ for m in models:
         ("sample_rate_hz", {"sample_rate_hz": math.nextafter(1e7, math.inf)}),
         ("rtol", {"rtol": 1.0}),
         ("rtol", {"rtol": -tiny}),
+        ("rtol", {"rtol": tiny}),  # below DBL_EPSILON: refused
         ("atol", {"atol": -tiny}),
         ("max_wall_s", {"max_wall_s": -tiny}),
         ("max_steps", {"max_steps": -1}),

@@ -238,9 +238,39 @@ static void every_model_every_limit(void **state)
     assert_true(ended_by_limit > 0);
 }
 
+/* Finding 6: tolerances finer than doubles carry were a 500 (CVODE's CV_CONV_FAILURE as
+ * SL_ESOLVER). Now an rtol below DBL_EPSILON is refused naming rtol, and a convergence failure
+ * on a valid input (rtol 1e-15 with a subnormal atol) is SL_ELIMIT (422) with its t — for every
+ * integrating model; the algebraic ones ignore tolerances and succeed. */
+static void tolerances_are_never_500(void **state)
+{
+    (void)state;
+    for (size_t k = 0; sl_models[k]; k++) {
+        const sl_model *m = sl_models[k];
+        double p[SL_MAX_PARAMS], mx[SL_MAX_METRICS];
+        sl_params_defaults(m, p);
+        sl_run_options opt;
+        sl_run_options_init(&opt, m);
+        opt.max_wall_s = 30;
+        sl_error err;
+        opt.rtol = 1e-17;
+        assert_int_equal(sl_run(m, p, &opt, NULL, mx, &err), SL_EPARAM);
+        assert_string_equal(err.param, "rtol");
+        opt.rtol = 1e-15;
+        opt.atol = 5e-324;
+        int rc = sl_run(m, p, &opt, NULL, mx, &err);
+        print_message("%s, rtol 1e-15, atol 5e-324: %s%s%s\n", m->name, sl_strerror(rc),
+                      rc ? ": " : "", rc ? err.message : "");
+        assert_true(rc == 0 || rc == SL_ELIMIT || rc == SL_EPARAM);
+        if (rc == SL_ELIMIT)
+            assert_non_null(strstr(err.message, "t = "));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(tolerances_are_never_500),
         cmocka_unit_test(every_model_every_limit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

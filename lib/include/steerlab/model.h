@@ -77,7 +77,8 @@ typedef struct sl_sink {
 /* Options of one run. Zero means "model default" for the numeric tolerances and limits.
  *   duration_s, sample_rate_hz  frame clock (see above); must be > 0
  *   channels, nchannels         subset of channel indices to deliver, in that order; 0 = all
- *   rtol, atol                  integrator tolerances (0: the model's own defaults)
+ *   rtol, atol                  integrator tolerances (0: the model's own defaults; rtol
+ *                               otherwise at least DBL_EPSILON, below 1)
  *   max_steps                   integrator step limit over the whole run (0: 10,000,000)
  *   max_samples                 limit on frames (0: 10,000,000) — checked before the run
  *   max_wall_s                  wall-clock limit in seconds (0: none; at most SL_MAX_WALL_S)
