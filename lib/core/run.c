@@ -64,7 +64,7 @@ int sl_run_options_check(const sl_model *m, const sl_run_options *opt, sl_error 
                             SL_MAX_CHANNELS);
     for (size_t i = 0; i < opt->nchannels; i++)
         if (opt->channels[i] >= m->nchannels)
-            return sl_error_set(err, SL_EPARAM, "channels",
+            return sl_error_set(err, SL_ENOTFOUND, "channels",
                                 "channel index %zu does not exist (model %s has %zu)",
                                 opt->channels[i], m->name, m->nchannels);
     long limit = opt->max_samples ? opt->max_samples : DEFAULT_MAX_SAMPLES;
