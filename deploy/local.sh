@@ -18,7 +18,7 @@ cd "$here"
 packages=(
   build-essential cmake pkg-config
   libcjson-dev libmicrohttpd-dev libsundials-dev liblapacke-dev libfftw3-dev
-  libcminpack-dev libcmocka-dev libdouble-conversion-dev cyclonedds-dev cyclonedds-tools
+  libcminpack-dev libgsl-dev libcmocka-dev libdouble-conversion-dev cyclonedds-dev cyclonedds-tools
   libcurl4-openssl-dev curl jq bc wrk procps openssl
   libfastrtps-dev fastddsgen
   chromium fonts-dejavu-core
@@ -27,7 +27,7 @@ packages=(
   python3 python3-numpy python3-pandas python3-scipy python3-jsonschema
   python3-pip python3-setuptools python3-wheel
   podman runc debootstrap podman-compose munge slurmctld slurmd slurm-client iproute2
-  libsqlite3-dev nettle-dev zlib1g-dev
+  libsqlite3-dev nettle-dev zlib1g-dev libzip-dev libxml2-dev libxml2-utils unzip time
 )
 # Node.js and npm for the dashboard (uPlot, inlined into the page at build time) and its
 # browser tests (playwright-core driving Debian's chromium). A machine that already has node
@@ -57,6 +57,9 @@ npm_ci() {
 }
 
 jobs=$(nproc 2>/dev/null || echo 2)
+# The ThreadSanitizer job (test step): its targets and its ctest selection.
+tsan_targets="test_pool test_sweep steerlabd steerlab_cli steerlab_api_client"
+tsan_tests='^(unit\.test_pool|unit\.test_sweep|api\.(stream|cancel|sigterm|sweeps|connections))$'
 
 build() { # build DIR [cmake args...]
   local dir=$1; shift
@@ -90,12 +93,21 @@ case "${1:-}" in
     # passed (a failure in one does not hide the others' results).
     fail=0
     ctest --test-dir build/asan --output-on-failure -j"$jobs" --timeout 600 || fail=1
-    # libFuzzer on the request and sweep-spec parsers, bounded (SL_FUZZ_SECONDS per harness)
+    # ThreadSanitizer on the tests that exercise threads (the worker pool, sweeps, the
+    # daemon's streams, cancellation, SIGTERM, connections), in build/tsan with only the
+    # targets they need (docs/security.md); tests/tsan.supp holds the reasoned suppressions.
+    cmake -S . -B build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSL_TSAN=ON >/dev/null &&
+      cmake --build build/tsan -j"$jobs" --target $tsan_targets || fail=1
+    TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$here/tests/tsan.supp" \
+      ctest --test-dir build/tsan --output-on-failure -j"$jobs" --timeout 600 -R "$tsan_tests" || fail=1
+    # libFuzzer on the request and sweep-spec parsers, the DDS request path and the CLI
+    # arguments, bounded (SL_FUZZ_SECONDS per harness)
     tests/fuzz/run.sh "${SL_FUZZ_SECONDS:-60}" build/fuzz || fail=1
-    # Deployment (docs/deploy.md), after ctest and one at a time: the Kubernetes manifests
-    # offline, the Slurm array sweep on a one-node cluster, the image built and run with
-    # podman (minutes from a cold cache, so not ctest entries under its 300 s timeout).
-    for t in k8s slurm container; do
+    # Deployment (docs/deploy.md), after ctest and one at a time: the README's
+    # `deploy/local.sh run` (a Release build), the Kubernetes manifests offline, the Slurm
+    # array sweep on a one-node cluster, the image built and run with podman (minutes from a
+    # cold cache, so not ctest entries under their 300 s timeout).
+    for t in local_run k8s slurm container; do
       echo "local.sh: tests/deploy/$t.sh"
       SOURCE_DIR=$here BUILD_DIR=$here/build/asan bash "tests/deploy/$t.sh" || fail=1
     done
@@ -110,6 +122,9 @@ case "${1:-}" in
     npm_ci
     build build/release -DCMAKE_BUILD_TYPE=Release
     cmake --build build/release --target bench
+    # the same eps equations in SciPy beside the C model (python3-scipy is in packages above,
+    # which the test step's tests/python/mat.sh needs as well)
+    /usr/bin/python3 tests/bench/scipy/eps_scipy.py build/release/lib/libsteerlab.so
     ;;
   *)
     echo "usage: deploy/local.sh run|test|bench|build|fuzz [HOURS]" >&2

@@ -63,9 +63,13 @@ static const row rows[] = {
     {"--max-connections", "STEERLABD_MAX_CONNECTIONS", K_SIZE, F(max_connections), "1024", 1,
      1000000, "open connections in total"},
     {"--max-conn-per-client", "STEERLABD_MAX_CONN_PER_CLIENT", K_SIZE, F(max_conn_per_client),
-     "128", 1, 1000000, "open connections per client address (further ones are closed)"},
+     "128", 1, 1000000, "open connections per remote client address (further ones are "
+     "refused; loopback clients share one address, so there each connection counts alone)"},
     {"--timeout", "STEERLABD_TIMEOUT", K_UINT, F(timeout_s), "30", 1, 86400,
      "seconds an idle connection (slow request, keep-alive) stays open"},
+    {"--request-timeout", "STEERLABD_REQUEST_TIMEOUT", K_REAL, F(request_timeout_s), "10", 0.1,
+     86400, "seconds within which a request's headers and body must arrive whole (from the "
+     "connection's start or its previous response); a slower connection is closed"},
     {"--max-cases", "STEERLABD_MAX_CASES", K_SIZE, F(max_cases), "10000", 1, 10000000,
      "cases per sweep; above: 422 limit_exceeded"},
     {"--stream-buffer", "STEERLABD_STREAM_BUFFER", K_SIZE, F(stream_buffer), "262144", 4096,
@@ -79,6 +83,17 @@ static const row rows[] = {
      "exits at once)"},
     {"--keep-jobs", "STEERLABD_KEEP_JOBS", K_SIZE, F(keep_jobs), "1000", 1, 10000000,
      "finished runs kept for GET /v1/runs/{id} (sweeps: at most 100)"},
+    {"--kept-bytes", "STEERLABD_KEPT_BYTES", K_SIZE, F(kept_bytes), "268435456", 65536, 1e15,
+     "bytes of memory the kept runs may hold (documents, replies); above it the oldest "
+     "finished runs are evicted first and their ids answer 410"},
+    {"--client-queue", "STEERLABD_CLIENT_QUEUE", K_SIZE, F(client_queue), "48", 1, 1000000,
+     "jobs (runs, sweep cases) one client may have waiting; beyond: 429 (at most --queue)"},
+    {"--max-pending-cases", "STEERLABD_MAX_PENDING_CASES", K_SIZE, F(max_pending_cases),
+     "100000", 1, 1e9, "sweep cases accepted and not finished yet, all clients; a sweep above "
+     "it answers 429"},
+    {"--client-pending-cases", "STEERLABD_CLIENT_PENDING_CASES", K_SIZE,
+     F(client_pending_cases), "20000", 1, 1e9,
+     "sweep cases accepted and not finished yet, per client; a sweep above it answers 429"},
     {"--inline-budget", "STEERLABD_INLINE_BUDGET", K_REAL, F(inline_budget_s), "0.002", 0, 0.1,
      "seconds of declared cost (frames x the model's frame_cost_s) up to which a run of a "
      "bounded-cost model is done on the HTTP thread, without the worker hand-off (0: never)"},

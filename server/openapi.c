@@ -5,7 +5,8 @@
  *
  * Schemas are JSON Schema 2020-12 (OpenAPI 3.1's dialect). Per model M: Params_M (every
  * parameter: type, unit as "x-unit", range, default, choices as an enum of option names;
- * unknown names refused), Output_M (run options, channel names as an enum), RunRequest_M,
+ * unknown names refused; Base_M the same plus "preset" for a sweep's base), Output_M (run
+ * options, channel names as an enum), RunRequest_M (with "preset", an enum of the presets),
  * Metrics_M (every metric, number or null), Series_M, Result_M and SweepSpec_M. RunRequest,
  * Result and SweepSpec are their oneOf, discriminated by "model". The generic documents
  * (stream lines, run state, sweep document, errors, health, route index, model tables) are
@@ -55,11 +56,12 @@ static const oa_route routes[] = {
      .responses = {{"200", "a page of runs and the next cursor", "application/json", NULL}},
      .errors = "400 503"},
     {.method = "get", .path = "/v1/runs/{id}/series", .id = "getRunSeries",
-     .summary = "a stored run's time history: ?format=json|ndjson|csv, ?channels, ?from, ?to, "
-                "?every",
+     .summary = "a stored run's time history: ?format=json|ndjson|csv|mat, ?channels, ?from, "
+                "?to, ?every",
      .responses = {{"200", "the history", "application/json", NULL},
                    {"200", "", "application/x-ndjson", NULL},
-                   {"200", "", "text/csv", NULL}},
+                   {"200", "", "text/csv", NULL},
+                   {"200", "", "application/x-matlab-data", NULL}},
      .errors = "400 404 503"},
     {.method = "get", .path = "/v1/sweeps", .id = "listSweeps",
      .summary = "stored and kept sweeps, newest first, with the same filters and cursor",
@@ -79,28 +81,33 @@ static const oa_route routes[] = {
      .errors = "404"},
     {.method = "post", .path = "/v1/runs", .id = "run",
      .summary = "run a model: the result document when it has finished, a stream of lines with "
-                "Accept: application/x-ndjson or text/event-stream, or 202 at once with "
-                "?wait=false",
+                "Accept: application/x-ndjson or text/event-stream, a MATLAB MAT file with the "
+                "history with ?format=mat, or 202 at once with ?wait=false",
      .body = "RunRequest",
      .query = "[{\"name\":\"wait\",\"in\":\"query\",\"required\":false,\"description\":\"false "
               "or 0: queue the run and answer 202 with its state at once\",\"schema\":"
-              "{\"type\":\"string\",\"enum\":[\"true\",\"false\",\"1\",\"0\"]}}]",
+              "{\"type\":\"string\",\"enum\":[\"true\",\"false\",\"1\",\"0\"]}},"
+              "{\"name\":\"format\",\"in\":\"query\",\"required\":false,\"description\":"
+              "\"mat: the finished run as a MAT file (v5) with its history\",\"schema\":"
+              "{\"type\":\"string\",\"enum\":[\"json\",\"mat\"]}}]",
      .responses = {{"200", "the result document (or the stream)", "application/json", "Result"},
                    {"200", "", "application/x-ndjson", "StreamLine"},
                    {"200", "", "text/event-stream", NULL},
+                   {"200", "", "application/x-matlab-data", NULL},
                    {"202", "queued (?wait=false)", "application/json", "RunState"}},
      .errors = "400 404 413 422 429 500 503"},
     {.method = "get", .path = "/v1/runs/{id}", .id = "getRun",
      .summary = "a run's state, timing and (when done) result without series",
      .responses = {{"200", "the run", "application/json", "RunState"}},
-     .errors = "404"},
+     .errors = "404 410"},
     {.method = "delete", .path = "/v1/runs/{id}", .id = "cancelRun",
      .summary = "raise a run's cancel flag",
      .responses = {{"200", "the run had already ended", "application/json", "RunState"},
                    {"202", "canceling", "application/json", "RunState"}},
-     .errors = "404"},
+     .errors = "404 410"},
     {.method = "post", .path = "/v1/sweeps", .id = "startSweep",
-     .summary = "start a sweep over a design of experiments",
+     .summary = "start a sweep over a design of experiments, or a calibration (422 when "
+                "ill-posed)",
      .body = "SweepSpec",
      .responses = {{"202", "started (Location: /v1/sweeps/{id})", "application/json",
                     "SweepStarted"}},
@@ -108,11 +115,13 @@ static const oa_route routes[] = {
     {.method = "get", .path = "/v1/sweeps/{id}", .id = "getSweep",
      .summary = "a sweep's progress, cases and (when done) analyses",
      .query = "[{\"name\":\"format\",\"in\":\"query\",\"required\":false,\"schema\":{\"type\":"
-              "\"string\",\"enum\":[\"json\",\"csv\"]}},{\"name\":\"table\",\"in\":\"query\","
+              "\"string\",\"enum\":[\"json\",\"csv\",\"mat\"]}},{\"name\":\"table\",\"in\":\"query\","
               "\"required\":false,\"description\":\"with format=csv: the cases (default) or the "
               "analyses\",\"schema\":{\"type\":\"string\",\"enum\":[\"cases\",\"analyses\"]}}]",
-     .responses = {{"200", "the sweep document (or CSV)", "application/json", "SweepDocument"},
-                   {"200", "", "text/csv", NULL}},
+     .responses = {{"200", "the sweep document (or CSV, or a MAT file)", "application/json",
+                    "SweepDocument"},
+                   {"200", "", "text/csv", NULL},
+                   {"200", "", "application/x-matlab-data", NULL}},
      .errors = "400 404 501"},
     {.method = "delete", .path = "/v1/sweeps/{id}", .id = "cancelSweep",
      .summary = "cancel a sweep (finished cases keep their results)",
@@ -125,7 +134,7 @@ static const oa_route routes[] = {
 static const char error_codes[] =
     "[\"parse_error\",\"invalid_param\",\"not_found\",\"model_failed\",\"canceled\","
     "\"limit_exceeded\",\"out_of_memory\",\"busy\",\"io_error\",\"method_not_allowed\","
-    "\"unavailable\",\"not_implemented\"]";
+    "\"unavailable\",\"not_implemented\",\"evicted\"]";
 
 static const char *error_desc(const char *status)
 {
@@ -133,6 +142,7 @@ static const char *error_desc(const char *status)
         const char *status, *desc;
     } rows[] = {{"400", "malformed JSON, unknown or duplicate keys, wrong types, unknown channel"},
                 {"404", "unknown route, model, run or sweep"},
+                {"410", "a finished run evicted from memory (--keep-jobs, --kept-bytes)"},
                 {"413", "request body too large"},
                 {"422", "a value out of range or inconsistent, or over a limit"},
                 {"429", "queue or streams full (Retry-After)"},
@@ -190,18 +200,45 @@ static void param_schema(sl_buf *b, const sl_param *p)
     sl_buf_puts(b, "}");
 }
 
+/* A "preset" property: one of the model's preset names (a model without presets: any string,
+ * which the server refuses naming that there are none). */
+static void preset_schema(sl_buf *b, const sl_model *m)
+{
+    sl_buf_puts(b, "{\"type\":\"string\"");
+    if (m->npresets) {
+        sl_buf_puts(b, ",\"enum\":[");
+        for (size_t i = 0; i < m->npresets; i++) {
+            sl_buf_puts(b, i ? "," : "");
+            sl_buf_json_string(b, m->presets[i].name);
+        }
+        sl_buf_puts(b, "]");
+    }
+    sl_buf_puts(b, ",\"description\":\"a named parameter set of the model, applied over the "
+                   "defaults and under the given params (GET /v1/models/{name} lists them)\"}");
+}
+
 static void params_schema(sl_buf *b, const sl_model *m)
 {
-    sl_buf_printf(b, "\"Params_%s\":{\"type\":\"object\",\"additionalProperties\":false,"
-                     "\"description\":\"parameters of %s; any not given keep their default\","
-                     "\"properties\":{", m->name, m->name);
-    for (size_t i = 0; i < m->nparams; i++) {
-        sl_buf_puts(b, i ? "," : "");
-        sl_buf_json_string(b, m->params[i].name);
-        sl_buf_puts(b, ":");
-        param_schema(b, &m->params[i]);
+    /* Params_M (a run request's params) and Base_M (a sweep spec's base: the same, plus the
+     * key "preset"). */
+    for (int base = 0; base < 2; base++) {
+        sl_buf_printf(b, "\"%s_%s\":{\"type\":\"object\",\"additionalProperties\":false,"
+                         "\"description\":\"parameters of %s; any not given keep their "
+                         "default%s\",\"properties\":{",
+                      base ? "Base" : "Params", m->name, m->name,
+                      base ? " (or the preset's value)" : "");
+        for (size_t i = 0; i < m->nparams; i++) {
+            sl_buf_puts(b, i ? "," : "");
+            sl_buf_json_string(b, m->params[i].name);
+            sl_buf_puts(b, ":");
+            param_schema(b, &m->params[i]);
+        }
+        if (base) {
+            sl_buf_puts(b, ",\"preset\":");
+            preset_schema(b, m);
+        }
+        sl_buf_puts(b, "}},");
     }
-    sl_buf_puts(b, "}},");
     /* The full vector as result documents carry it: every parameter present. */
     sl_buf_printf(b, "\"ParamsFull_%s\":{\"allOf\":[", m->name);
     ref(b, "Params", m->name);
@@ -289,14 +326,18 @@ static void model_schemas(sl_buf *b, const sl_model *m)
     sl_buf_printf(b, "\"RunRequest_%s\":{\"type\":\"object\",\"additionalProperties\":false,"
                      "\"required\":[\"model\"],\"description\":", m->name);
     sl_buf_json_string(b, m->title);
-    sl_buf_printf(b, ",\"properties\":{\"model\":{\"const\":\"%s\"},\"params\":", m->name);
+    sl_buf_printf(b, ",\"properties\":{\"model\":{\"const\":\"%s\"},\"preset\":", m->name);
+    preset_schema(b, m);
+    sl_buf_puts(b, ",\"params\":");
     ref(b, "Params", m->name);
     sl_buf_puts(b, ",\"output\":");
     ref(b, "Output", m->name);
     sl_buf_puts(b, "}},");
     sl_buf_printf(b, "\"Result_%s\":{\"type\":\"object\",\"additionalProperties\":false,"
                      "\"required\":[\"model\",\"params\",\"metrics\",\"channels\"],"
-                     "\"properties\":{\"model\":{\"const\":\"%s\"},\"params\":", m->name, m->name);
+                     "\"properties\":{\"model\":{\"const\":\"%s\"},\"preset\":", m->name, m->name);
+    preset_schema(b, m);
+    sl_buf_puts(b, ",\"params\":");
     ref(b, "ParamsFull", m->name);
     sl_buf_puts(b, ",\"metrics\":");
     ref(b, "Metrics", m->name);
@@ -304,10 +345,12 @@ static void model_schemas(sl_buf *b, const sl_model *m)
     ref(b, "Series", m->name);
     sl_buf_puts(b, "}},");
     sl_buf_printf(b, "\"SweepSpec_%s\":{\"type\":\"object\",\"additionalProperties\":false,"
-                     "\"required\":[\"model\",\"design\"],\"properties\":{\"model\":"
+                     "\"required\":[\"model\"],\"oneOf\":[{\"required\":[\"design\"]},"
+                     "{\"required\":[\"calibrate\"]}],\"properties\":{\"model\":"
                      "{\"const\":\"%s\"},\"base\":", m->name, m->name);
-    ref(b, "Params", m->name);
-    sl_buf_puts(b, ",\"design\":" REF("Design") ",\"metrics\":{\"type\":\"array\",\"items\":");
+    ref(b, "Base", m->name);
+    sl_buf_puts(b, ",\"design\":" REF("Design") ",\"calibrate\":" REF("Calibrate")
+                   ",\"metrics\":{\"type\":\"array\",\"items\":");
     names_enum(b, m->metrics, m->nmetrics);
     sl_buf_puts(b, "},\"output\":{\"type\":\"object\",\"additionalProperties\":false,"
                    "\"properties\":{\"duration_s\":{\"type\":\"number\",\"exclusiveMinimum\":0},"
@@ -360,13 +403,32 @@ static const char *const generic_schemas[] = {
     "\"group\":{\"type\":\"string\"},\"doc\":{\"type\":\"string\"}}},",
     "\"ModelDescription\":{\"type\":\"object\",\"additionalProperties\":false,"
     "\"required\":[\"name\",\"title\",\"doc\",\"source\",\"default_duration_s\","
-    "\"default_sample_rate_hz\",\"params\",\"channels\",\"metrics\"],\"properties\":{"
+    "\"default_sample_rate_hz\",\"params\",\"channels\",\"metrics\",\"presets\",\"validation\"],"
+    "\"properties\":{"
     "\"name\":{\"type\":\"string\"},\"title\":{\"type\":\"string\"},\"doc\":{\"type\":\"string\"},"
     "\"source\":{\"type\":\"string\"},\"default_duration_s\":{\"type\":\"number\"},"
     "\"default_sample_rate_hz\":{\"type\":\"number\"},"
     "\"params\":{\"type\":\"array\",\"items\":" REF("ParamRow") "},"
     "\"channels\":{\"type\":\"array\",\"items\":" REF("Quantity") "},"
-    "\"metrics\":{\"type\":\"array\",\"items\":" REF("Quantity") "}}},",
+    "\"metrics\":{\"type\":\"array\",\"items\":" REF("Quantity") "},"
+    "\"presets\":{\"type\":\"array\",\"items\":" REF("Preset") "},"
+    "\"validation\":{\"type\":\"array\",\"description\":\"the validation register: each "
+    "comparison with the model's paper; only predicted values count as validation\","
+    "\"items\":" REF("ValidationRow") "}}},",
+    "\"Preset\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"name\",\"doc\",\"values\"],\"properties\":{"
+    "\"name\":{\"type\":\"string\",\"description\":\"what a request's \\\"preset\\\" names\"},"
+    "\"doc\":{\"type\":\"string\"},\"values\":{\"type\":\"object\",\"description\":"
+    "\"the parameters it sets (a choice by option name); the rest keep their defaults\","
+    "\"additionalProperties\":{\"type\":[\"number\",\"string\"]}}}},",
+    "\"ValidationRow\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"quantity\",\"source\",\"paper\",\"model\",\"preset\",\"kind\",\"note\","
+    "\"test\"],\"properties\":{\"quantity\":{\"type\":\"string\"},"
+    "\"source\":{\"type\":\"string\",\"description\":\"where the paper gives it\"},"
+    "\"paper\":{\"type\":\"string\"},\"model\":{\"type\":\"string\"},"
+    "\"preset\":{\"type\":[\"string\",\"null\"],\"description\":\"null: the defaults\"},"
+    "\"kind\":{\"type\":\"string\",\"enum\":[\"predicted\",\"fitted\",\"chosen\"]},"
+    "\"note\":{\"type\":\"string\"},\"test\":{\"type\":\"string\"}}},",
     "\"ModelList\":{\"type\":\"object\",\"required\":[\"models\"],\"properties\":{"
     "\"models\":{\"type\":\"array\",\"items\":" REF("ModelDescription") "}}},",
     "\"StreamHeader\":{\"type\":\"object\",\"additionalProperties\":false,"
@@ -418,6 +480,26 @@ static const char *const generic_schemas[] = {
     "\"object\"},\"cases\":{\"type\":\"array\",\"items\":{\"type\":\"object\"}},"
     "\"runs\":{\"type\":\"integer\"},\"samples\":{\"type\":\"integer\"},"
     "\"seed\":{\"type\":\"integer\",\"minimum\":0}}},",
+    "\"Calibrate\":{\"type\":\"object\",\"additionalProperties\":false,\"required\":"
+    "[\"free\"],\"description\":\"a calibration study (docs/calibration.md): free parameters "
+    "fitted to targets or to a measured history\",\"properties\":{\"free\":{\"type\":"
+    "\"object\",\"additionalProperties\":{\"type\":[\"array\",\"object\"]}},"
+    "\"targets\":{\"type\":\"array\",\"maxItems\":16,\"items\":{\"type\":\"object\","
+    "\"required\":[\"metric\",\"value\"],\"properties\":{\"metric\":{\"type\":\"string\"},"
+    "\"value\":{\"type\":\"number\"},\"scale\":{\"type\":\"number\"},\"set\":{\"type\":"
+    "\"object\"}}}},\"measured\":{\"type\":[\"string\",\"object\"],\"description\":"
+    "\"CSV text t,<channel>,... or columns {t:[...],<channel>:[...]}\"},\"channel_scale\":"
+    "{\"type\":\"object\"},\"max_evals\":{\"type\":\"integer\",\"minimum\":1},"
+    "\"tol\":{\"type\":\"number\"},\"fd_step\":{\"type\":\"number\"}}},",
+    "\"Calibration\":{\"type\":\"object\",\"required\":[\"state\",\"kind\",\"runs\","
+    "\"evaluations\",\"free\"],\"description\":\"a calibration's progress (runs, evaluations, "
+    "cost) and outcome: fitted values with stderr and ci95, residuals, condition "
+    "(docs/calibration.md)\",\"properties\":{\"state\":{\"type\":\"string\",\"enum\":"
+    "[\"pending\",\"running\",\"converged\",\"refused\",\"failed\",\"canceled\"]},"
+    "\"kind\":{\"type\":\"string\",\"enum\":[\"targets\",\"measured\"]},\"runs\":"
+    "{\"type\":\"integer\"},\"evaluations\":{\"type\":\"integer\"},\"cost\":{\"type\":"
+    "[\"number\",\"null\"]},\"free\":{\"type\":\"array\",\"items\":{\"type\":"
+    "\"object\"}}}},",
     "\"SweepProgress\":{\"type\":\"object\",\"additionalProperties\":false,"
     "\"required\":[\"total\",\"done\",\"failed\",\"canceled\",\"running\",\"pending\","
     "\"elapsed_s\",\"eta_s\"],\"properties\":{\"total\":{\"type\":\"integer\"},"
@@ -448,12 +530,13 @@ static const char *const generic_schemas[] = {
     "\"integer\"}}},\"state\":{\"type\":\"string\",\"enum\":[\"created\",\"running\",\"done\","
     "\"canceled\"]}}},\"spec\":" REF("SweepSpec") ","
     "\"factors\":{\"type\":\"array\",\"items\":" REF("SweepFactor") "},"
-    "\"progress\":" REF("SweepProgress") ","
+    "\"progress\":" REF("SweepProgress") ",\"calibration\":" REF("Calibration") ","
     "\"cases\":{\"type\":\"array\",\"items\":" REF("SweepCase") "},"
     "\"analyses\":{\"type\":[\"object\",\"null\"],\"description\":\"per metric: n, mean, "
     "ss_total, residual_pct and per factor effect, mean_low, mean_high, ss, contribution_pct, "
-    "sensitivity, nlevels; null until the sweep is done\",\"additionalProperties\":"
-    "{\"type\":[\"object\",\"null\"]}}}},",
+    "sensitivity, nlevels; null until the sweep is done. A study (design montecarlo, morris, "
+    "sobol, staged) has one object instead: kind, partial (true while it runs: estimates from "
+    "the cases finished so far) and the study's figures (lib/doe/README.md)\"}}},",
     "\"Health\":{\"type\":\"object\",\"required\":[\"status\"],\"properties\":{"
     "\"status\":{\"type\":\"string\"},\"models\":{\"type\":\"integer\"},"
     "\"workers\":{\"type\":\"integer\"},\"busy\":{\"type\":\"integer\"},"

@@ -26,14 +26,19 @@ typedef struct srv_config {
     double max_wall_s;         /* wall-clock seconds per run (server default and cap) */
     size_t max_streams;        /* concurrent streaming responses (429 above) */
     size_t max_connections;    /* open connections in total */
-    size_t max_conn_per_client;/* open connections per client IP address */
+    size_t max_conn_per_client;/* open connections per remote IP address (not loopback) */
     unsigned timeout_s;        /* idle connection timeout (request read, keep-alive) */
+    double request_timeout_s;  /* a request's headers and body must arrive within this */
     size_t max_cases;          /* cases per sweep (422 above) */
     size_t stream_buffer;      /* bytes queued per stream before the model waits */
     double stream_stall_s;     /* longest wait of a model on a full stream buffer */
     size_t stream_batch;       /* frames per NDJSON `frames` line at most */
     double grace_s;            /* on SIGTERM: time running jobs get before they are canceled */
     size_t keep_jobs;          /* finished runs kept for GET /v1/runs/{id} */
+    size_t kept_bytes;         /* bytes the kept runs may hold in memory (oldest evicted) */
+    size_t client_queue;       /* jobs one client may have waiting for a worker */
+    size_t max_pending_cases;  /* sweep cases not finished yet, every client */
+    size_t client_pending_cases; /* sweep cases not finished yet, per client */
     double inline_budget_s;    /* bounded-cost runs up to this cost run on the HTTP thread */
     char tls_cert[256];        /* PEM certificate (chain) file: serve HTTPS; "" for HTTP */
     char tls_key[256];         /* PEM private key file of tls_cert */

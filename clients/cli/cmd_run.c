@@ -1,50 +1,31 @@
 /* cmd_run.c — `steerlab run MODEL …`: one run in-process, no daemon needed.
  *
  * Parameters come from the model's defaults, then --params FILE.json (a run request document
- * {"model":..,"params":{..},"output":{..}}), then each --set NAME=VALUE in order. The result is
+ * {"model":..,"params":{..},"output":{..}}), then each --set NAME=VALUE in order; --preset NAME
+ * lies under all of those (a preset value only where neither the file nor --set gave one). The
+ * result is
  * a readable table, or with --json the result document. --csv streams every frame to a file as
- * it is computed; --series adds the whole series to the output. */
+ * it is computed; --series adds the whole series to the output. With --server URL the run goes
+ * to a daemon and comes back as the same table, CSV, MAT file or document. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "cli_dds.h" /* DDS hook */
 #include "http_client.h"
-#include "mat_out.h" /* --mat */
+#include "mat_file.h" /* --mat */
+#include "progress_bar.h"
+#include "run_args.h"
 #include "steerlab/json.h"
 #include "steerlab/pace.h"
 #include "steerlab/params.h"
 #include "steerlab/registry.h"
 #include "steerlab/request.h"
 #include "steerlab/result.h"
+#include "steerlab/result_doc.h" /* --server */
 #include "steerlab/run.h"
-
-/* Replaces the request's channel subset with "a,b,c". */
-static int set_channels(sl_request *req, const char *list, sl_error *err)
-{
-    char copy[1024];
-    snprintf(copy, sizeof copy, "%s", list);
-    req->opt.nchannels = 0;
-    for (char *save = NULL, *tok = strtok_r(copy, ",", &save); tok;
-         tok = strtok_r(NULL, ",", &save)) {
-        int rc = sl_request_channel(req, tok, err);
-        if (rc != 0)
-            return rc;
-    }
-    sl_request_fix(req);
-    return 0;
-}
-
-static int parse_number_option(const char *opt, const char *text, double *out)
-{
-    char *end = NULL;
-    double v = strtod(text, &end);
-    if (end == text || *end != '\0')
-        return cli_usage("%s '%s' is not a number", opt, text);
-    *out = v;
-    return 0;
-}
 
 /* CSV sink: one line per frame, written as the frame arrives. */
 typedef struct csv_out {
@@ -97,18 +78,75 @@ static void print_table(const sl_model *m, const double *metrics, const sl_run_o
     }
 }
 
+/* --csv after a remote run: the document's series, written like a local run's frames. */
+static int write_csv(const char *path, const sl_model *m, const sl_run_options *opt,
+                     const sl_series *series, sl_error *err)
+{
+    FILE *f = fopen(path, "w");
+    if (f == NULL)
+        return sl_error_set(err, SL_EIO, "", "cannot write %s", path);
+    sl_buf line = {0};
+    sl_csv_header(&line, m, opt);
+    int rc = line.failed || fwrite(line.data, 1, line.len, f) != line.len;
+    for (size_t k = 0; k < series->len && rc == 0; k++) {
+        sl_buf_reset(&line);
+        sl_csv_frame(&line, series->t[k], series->values + k * series->nch, series->nch);
+        rc = line.failed || fwrite(line.data, 1, line.len, f) != line.len;
+    }
+    sl_buf_free(&line);
+    if (fclose(f) != 0)
+        rc = 1;
+    return rc ? sl_error_set(err, SL_EIO, "", "error writing %s", path) : 0;
+}
+
+/* What a run prints and writes, the same for a local run and a remote one. */
+typedef struct run_outputs {
+    int json, want_series;
+    const char *csv_path, *mat_path;
+} run_outputs;
+
 /* --server: the same request (validated locally first, so bad input exits 2 without a round
- * trip) as its canonical document, sent to POST /v1/runs; the daemon's result document is
- * printed as it comes. Tolerances, limits and pacing are sent only when set, so the daemon's
- * own defaults and caps apply. */
-static int run_remote(const char *server, const sl_request *req)
+ * trip) as its canonical document, sent to POST /v1/runs. With --json alone the daemon's
+ * result document is printed as it comes; otherwise it is read back (sl_result_doc_read) and
+ * printed as a table, and written to --csv / --mat, by the code a local run uses. Tolerances,
+ * limits and pacing are sent only when set, so the daemon's own defaults and caps apply. */
+static int run_remote(const char *server, sl_request *req, const run_outputs *out)
 {
     sl_buf body = {0}, response = {0};
+    if (out->csv_path || out->mat_path)
+        req->series = 1;
     sl_request_json(&body, req);
     long status = 0;
     int rc = body.failed ? 1 : cli_http("POST", server, "/v1/runs", body.data, &response, &status);
-    if (rc == 0)
+    int plain = out->json && !out->csv_path && !out->mat_path;
+    if (rc == 0 && (plain || status < 200 || status >= 300)) {
         rc = cli_http_finish(&response, status);
+        goto done;
+    }
+    if (rc != 0)
+        goto done;
+    sl_result_doc *doc = malloc(sizeof *doc);
+    sl_error err = {0};
+    if (doc == NULL || sl_result_doc_read(response.data, response.len, doc, &err) != 0) {
+        fprintf(stderr, "steerlab: %s\n", doc ? err.message : "out of memory");
+        free(doc);
+        rc = 1;
+        goto done;
+    }
+    const sl_series *series = doc->has_series ? &doc->series : NULL;
+    if (out->csv_path && series && write_csv(out->csv_path, doc->model, &doc->opt, series, &err))
+        rc = cli_fail(&err);
+    if (rc == 0 && out->mat_path &&
+        sl_mat_write_run(out->mat_path, doc->model, doc->params, doc->metrics, &doc->opt, series,
+                         &err) != 0)
+        rc = cli_fail(&err);
+    if (rc == 0 && out->json)
+        rc = cli_write_stdout(response.data, response.len);
+    else if (rc == 0)
+        print_table(doc->model, doc->metrics, &doc->opt, out->want_series ? series : NULL);
+    sl_result_doc_free(doc);
+    free(doc);
+done:
     sl_buf_free(&body);
     sl_buf_free(&response);
     return rc;
@@ -116,102 +154,23 @@ static int run_remote(const char *server, const sl_request *req)
 
 int cli_run(int argc, char **argv)
 {
-    if (argc < 2 || argv[1][0] == '-')
-        return cli_usage("run: which model? (steerlab models lists them)");
-    const sl_model *m = sl_model_find(argv[1]);
-    if (m == NULL)
-        return cli_usage("unknown model '%s' (steerlab models lists them)", argv[1]);
-
     sl_request *req = calloc(1, sizeof *req);
     if (req == NULL)
         return 1;
     sl_error err = {0};
-    int json = 0, want_series = 0, rc = 0;
-    int dds = 0;      /* DDS hook: --dds (cmd_run_dds.c) */
-    const char *csv_path = NULL;
-    const char *mat_path = NULL; /* --mat FILE (mat_out.c) */
-    const char *server = NULL;
-    sl_request_begin(req, NULL, m, &err);
-
-    /* --params first, whatever its position, so --set always overrides the file. */
-    for (int i = 2; i < argc; i++)
-        if (strcmp(argv[i], "--params") == 0) {
-            if (i + 1 >= argc) {
-                rc = cli_usage("--params needs a file");
-                goto done;
-            }
-            size_t len = 0;
-            char *text = cli_read_file(argv[i + 1], &len, &err);
-            if (text == NULL || sl_request_parse_json(text, len, m, NULL, req, &err) != 0) {
-                free(text);
-                rc = cli_fail(&err);
-                goto done;
-            }
-            free(text);
-            want_series = req->series;
-        }
-    for (int i = 2; i < argc; i++) {
-        const char *a = argv[i];
-        const char *next = i + 1 < argc ? argv[i + 1] : NULL;
-        int takes_value = strcmp(a, "--set") == 0 || strcmp(a, "--params") == 0 ||
-                          strcmp(a, "--csv") == 0 || strcmp(a, "--duration") == 0 ||
-                          strcmp(a, "--rate") == 0 || strcmp(a, "--channels") == 0 ||
-                          strcmp(a, "--server") == 0 || strcmp(a, "--pace") == 0 ||
-                          strcmp(a, "--mat") == 0;
-        if (takes_value && next == NULL) {
-            rc = cli_usage("%s needs a value", a);
-            goto done;
-        }
-        if (strcmp(a, "--set") == 0) {
-            if (sl_request_assign(req, next, &err) != 0) {
-                rc = cli_fail(&err);
-                goto done;
-            }
-        } else if (strcmp(a, "--csv") == 0) {
-            csv_path = next;
-        } else if (strcmp(a, "--mat") == 0) {
-            mat_path = next;
-        } else if (strcmp(a, "--server") == 0) {
-            server = next;
-        } else if (strcmp(a, "--duration") == 0 || strcmp(a, "--rate") == 0 ||
-                   strcmp(a, "--pace") == 0) {
-            double v = 0;
-            const char *key = a[2] == 'd' ? "duration_s" : a[2] == 'r' ? "sample_rate_hz"
-                                                                       : "pace";
-            if ((rc = parse_number_option(a, next, &v)))
-                goto done;
-            if (sl_request_output_number(req, key, v, &err) != 0) {
-                rc = cli_fail(&err);
-                goto done;
-            }
-        } else if (strcmp(a, "--channels") == 0) {
-            if (set_channels(req, next, &err) != 0) {
-                rc = cli_fail(&err);
-                goto done;
-            }
-        } else if (strcmp(a, "--dds") == 0) { /* DDS hook */
-            dds = 1;
-        } else if (strcmp(a, "--json") == 0) {
-            json = 1;
-        } else if (strcmp(a, "--series") == 0) {
-            want_series = 1;
-        } else if (strcmp(a, "--params") != 0) {
-            rc = cli_usage("run: unknown option '%s'", a);
-            goto done;
-        }
-        if (takes_value)
-            i++;
+    int rc = 0;
+    cli_run_args args;
+    if (cli_run_parse(argc, argv, cli_read_file, req, &args, &err) != 0) {
+        free(req);
+        return cli_fail(&err);
     }
-
-    if (mat_path && (dds || server)) {
-        rc = cli_usage("--mat is not available with --server or --dds");
-        goto done;
-    }
-    req->series = want_series;
-    if (sl_request_finish(req, NULL, &err) != 0) {
-        rc = cli_fail(&err);
-        goto done;
-    }
+    const sl_model *m = req->model;
+    int json = args.json, want_series = args.series;
+    int dds = args.dds; /* DDS hook: --dds (cmd_run_dds.c) */
+    const char *csv_path = args.csv_path;
+    const char *mat_path = args.mat_path; /* --mat FILE (lib/mat/mat_file.c) */
+    const char *server = args.server;
+    int quiet = args.quiet;
     if (dds) { /* DDS hook */
 #ifdef SL_HAVE_DDS
         rc = cli_run_dds(req, csv_path, json);
@@ -221,12 +180,9 @@ int cli_run(int argc, char **argv)
         goto done;
     }
     if (server) {
-        if (csv_path) {
-            rc = cli_usage("--csv is not available with --server (stream NDJSON from the "
-                           "daemon instead)");
-            goto done;
-        }
-        rc = run_remote(server, req);
+        run_outputs out = {.json = json, .want_series = want_series, .csv_path = csv_path,
+                           .mat_path = mat_path};
+        rc = run_remote(server, req, &out);
         goto done;
     }
 
@@ -249,12 +205,22 @@ int cli_run(int argc, char **argv)
         .b = want_series || mat_path ? sl_series_sink(&series) : (sl_sink){0},
     };
     sl_sink sink = {.frame = tee_frame, .ctx = &tee};
+    cli_bar_sink bar; /* a progress bar on a terminal, drawn as frames are delivered */
+    int show_bar = !quiet && isatty(STDERR_FILENO);
+    if (show_bar) { /* progress = the time of the frame delivered against the last frame's */
+        double d = req->opt.duration_s > 0 ? req->opt.duration_s : m->default_duration_s;
+        double r = req->opt.sample_rate_hz > 0 ? req->opt.sample_rate_hz
+                                                : m->default_sample_rate_hz;
+        sink = cli_bar_sink_wrap(&bar, sink, sl_frame_time(sl_frame_count(d, r) - 1, r));
+    }
+    sl_sink inner = sink;
     sl_pacer pacer; /* --pace R: frames at R x wall-clock rate, as over HTTP and DDS */
     if (req->pace > 0)
-        sink = sl_pacer_sink(&pacer, &(sl_sink){.frame = tee_frame, .ctx = &tee}, req->pace,
-                             req->opt.max_wall_s, NULL);
+        sink = sl_pacer_sink(&pacer, &inner, req->pace, req->opt.max_wall_s, NULL);
     double metrics[SL_MAX_METRICS];
     int run_rc = sl_run(m, req->params, &req->opt, &sink, metrics, &err);
+    if (show_bar)
+        cli_bar_sink_end(&bar);
     if (csv.f && fclose(csv.f) != 0 && run_rc == 0)
         run_rc = sl_error_set(&err, SL_EIO, "", "error writing %s", csv_path);
     sl_buf_free(&csv.line);
@@ -263,7 +229,7 @@ int cli_run(int argc, char **argv)
         sl_series_free(&series);
         goto done;
     }
-    if (mat_path && cli_mat_write_run(mat_path, m, req->params, metrics, &req->opt, &series,
+    if (mat_path && sl_mat_write_run(mat_path, m, req->params, metrics, &req->opt, &series,
                                       &err) != 0) {
         rc = cli_fail(&err);
         sl_series_free(&series);
@@ -271,7 +237,8 @@ int cli_run(int argc, char **argv)
     }
     if (json) {
         sl_buf b = {0};
-        sl_json_result(&b, m, req->params, metrics, &req->opt, want_series ? &series : NULL);
+        sl_json_result_preset(&b, m, req->preset ? req->preset->name : NULL, req->params,
+                              metrics, &req->opt, want_series ? &series : NULL);
         sl_buf_puts(&b, "\n");
         rc = b.failed ? 1 : cli_write_stdout(b.data, b.len);
         sl_buf_free(&b);

@@ -11,7 +11,7 @@
  *
  * Progress: when stderr is a terminal, a bar with the ETA redrawn in place (off with --quiet);
  * --progress prints a line every half second instead, terminal or not (logs, CI). --mat FILE
- * writes the cases as a MAT file too (mat_out.c). */
+ * writes the cases as a MAT file too (lib/mat/mat_file.c). */
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -20,7 +20,10 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "mat_out.h"
+#include "mat_file.h"
+#include "progress_bar.h"
+#include "steerlab/calib_study.h"
+#include "steerlab/study.h"
 #include "steerlab/sweep.h"
 
 /* The readable form: one summary line, the failed cases, the analyses per metric. */
@@ -37,6 +40,13 @@ static void print_summary(sl_sweep *sw)
         sl_sweep_case c;
         if (sl_sweep_get_case(sw, k, &c, NULL, NULL) == 0 && c.status == SL_CASE_FAILED)
             printf("  case %zu failed: %s\n", c.index, c.error.message);
+    }
+    if (sl_design_is_study(sp->cases.kind)) { /* its own analysis (steerlab/study.h) */
+        sl_buf b = {0};
+        if (sl_sweep_study_text(&b, sw, 0) == 0 && !b.failed)
+            printf("\n%s", b.data);
+        sl_buf_free(&b);
+        return;
     }
     sl_doe_analysis *a = malloc(sizeof *a);
     if (a == NULL)
@@ -59,6 +69,13 @@ static void print_summary(sl_sweep *sw)
 
 int cli_sweep_output(sl_sweep *sw, int format)
 {
+    if (format == CLI_SWEEP_TABLE && sl_sweep_spec_is_calibration(sl_sweep_spec_of(sw))) {
+        sl_buf t = {0}; /* a calibration's report (steerlab calibrate's) */
+        sl_sweep_calib_table(&t, sw);
+        int rc = t.failed ? 1 : cli_write_stdout(t.data, t.len);
+        sl_buf_free(&t);
+        return rc;
+    }
     if (format == CLI_SWEEP_TABLE) {
         print_summary(sw);
         return fflush(stdout) == 0 ? 0 : 1;
@@ -90,25 +107,15 @@ int cli_sweep_format_option(const char *arg, int *format)
     return 1;
 }
 
-/* One redraw of the terminal progress bar: "[####......]  12/40  30 %  1.2 s  eta 3.4 s". */
+/* One redraw of the terminal progress bar: "[####......] 12/40  30 %  1.2 s  eta 3.4 s". */
 static void draw_bar(const sl_sweep_progress *p)
 {
-    enum { WIDTH = 30 };
     size_t finished = p->done + p->failed + p->canceled;
-    size_t fill = p->total ? finished * WIDTH / p->total : WIDTH;
-    char bar[WIDTH + 1];
-    for (size_t i = 0; i < WIDTH; i++)
-        bar[i] = i < fill ? '#' : '.';
-    bar[WIDTH] = '\0';
-    fprintf(stderr, "\r[%s] %zu/%zu %3.0f %%  %.1f s", bar, finished, p->total,
-            p->total ? 100.0 * (double)finished / (double)p->total : 100.0, p->elapsed_s);
-    if (p->failed)
-        fprintf(stderr, "  %zu failed", p->failed);
-    if (isnan(p->eta_s))
-        fputs("  eta ?\033[K", stderr);
-    else
-        fprintf(stderr, "  eta %.1f s\033[K", p->eta_s);
-    fflush(stderr);
+    char count[64], failed[32];
+    snprintf(count, sizeof count, "%zu/%zu", finished, p->total);
+    snprintf(failed, sizeof failed, "%zu failed", p->failed);
+    cli_bar_draw(p->total ? (double)finished / (double)p->total : 1.0, count, p->elapsed_s,
+                 p->eta_s, p->failed ? failed : NULL);
 }
 
 static volatile sig_atomic_t interrupted;
@@ -196,8 +203,14 @@ int cli_sweep(int argc, char **argv)
         if (!progress || quiet || ticks % 5 != 0)
             continue;
         sl_sweep_get_progress(sw, &p);
-        fprintf(stderr, "steerlab: %zu/%zu done, %zu failed, %.1f s, eta %.1f s\n",
-                p.done + p.failed, p.total, p.failed, p.elapsed_s, isnan(p.eta_s) ? 0 : p.eta_s);
+        /* a study's line carries its current estimates */
+        sl_buf est = {0};
+        if (sl_sweep_study_text(&est, sw, 1) != 0 || est.failed)
+            sl_buf_reset(&est);
+        fprintf(stderr, "steerlab: %zu/%zu done, %zu failed, %.1f s, eta %.1f s%s%s\n",
+                p.done + p.failed, p.total, p.failed, p.elapsed_s, isnan(p.eta_s) ? 0 : p.eta_s,
+                est.len ? "; " : "", est.len ? est.data : "");
+        sl_buf_free(&est);
     }
     if (bar) { /* the final state, then leave the line for the output */
         sl_sweep_get_progress(sw, &p);
@@ -206,7 +219,7 @@ int cli_sweep(int argc, char **argv)
     }
     sigaction(SIGINT, &old_int, NULL);
     sigaction(SIGTERM, &old_term, NULL);
-    if (mat_path && cli_mat_write_sweep(mat_path, sw, &err) != 0) {
+    if (mat_path && sl_mat_write_sweep(mat_path, sw, &err) != 0) {
         rc = cli_fail(&err);
         goto done;
     }

@@ -25,9 +25,13 @@ static const struct {
     {"run", "run a model in-process and print its result",
      "usage: steerlab run MODEL [--set NAME=VALUE]... [--params FILE.json] [--json]\n"
      "                  [--series] [--csv FILE] [--mat FILE] [--duration S] [--rate HZ]\n"
-     "                  [--channels a,b,...] [--pace R] [--server URL | --dds]\n"
+     "                  [--channels a,b,...] [--pace R] [--preset NAME] [--quiet]\n"
+     "                  [--server URL | --dds]\n"
      "Run MODEL once, in this process (no daemon needed), and print its metrics.\n"
      "  --set NAME=VALUE    set a parameter (repeatable; applied after --params)\n"
+     "  --preset NAME       start from the model's named parameter set NAME instead of the\n"
+     "                      defaults (steerlab describe MODEL lists them); --set and --params\n"
+     "                      values still win\n"
      "  --params FILE.json  a run request {\"model\":..,\"params\":{..},\"output\":{..}}\n"
      "  --json              print the result document instead of a table\n"
      "  --series            include every frame (t and each channel) in the output\n"
@@ -37,10 +41,12 @@ static const struct {
      "  --duration S        simulated seconds (default: the model's)\n"
      "  --rate HZ           output frames per second (default: the model's)\n"
      "  --channels a,b      only these channels\n"
-     "  --server URL        send the request to a steerlabd (POST /v1/runs)\n"
+     "  --server URL        send the request to a steerlabd (POST /v1/runs); table, --csv\n"
+     "                      and --mat are written from its answer as for a local run\n"
      "  --dds               run it on a steerlabd over DDS\n"
      "  --pace R            a paced run: frames at R x wall-clock rate (here, over HTTP and\n"
      "                      over DDS alike)\n"
+     "  --quiet             no progress bar (shown on a terminal for a run of over 0.1 s)\n"
      "Exit status: 0 success, 2 bad input (message on stderr), 1 model failure.\n"},
     {"sweep", "run a sweep spec in-process on N workers",
      "usage: steerlab sweep SPEC.json [--workers N] [--shard K/N]\n"
@@ -56,11 +62,32 @@ static const struct {
      "                   (a column over the cases), and structs units and status\n"
      "  --progress       progress lines on stderr even when it is not a terminal\n"
      "  --quiet          no progress bar (shown by default when stderr is a terminal)\n"
-     "SIGINT/SIGTERM cancel the sweep: finished cases are printed, exit status 1.\n"},
+     "SIGINT/SIGTERM cancel the sweep: finished cases are printed, exit status 1.\n"
+     "A spec with \"calibrate\" is a calibration study: see steerlab calibrate.\n"},
     {"merge", "join shard outputs into the whole sweep",
      "usage: steerlab merge SHARD.json... [--json|--csv|--analyses-csv|--table]\n"
      "Join the --json outputs of `steerlab sweep --shard K/N` into one sweep and print it\n"
      "as a summary (--table, default), result document, case table or analyses table.\n"},
+    {"calibrate", "fit free parameters to target metrics or a measured history",
+     "usage: steerlab calibrate SPEC.json [--measured FILE.csv] [--json] [--progress]\n"
+     "                          [--server URL]\n"
+     "Fit the free parameters of a calibration spec (a sweep spec with \"calibrate\", see\n"
+     "docs/calibration.md) by least squares and print the fitted values with bounds,\n"
+     "standard errors, 95 % intervals, residuals and the Jacobian's condition.\n"
+     "  --measured FILE  a measured time history as CSV (t plus channel columns) to fit\n"
+     "                   the model's channels to, at the measured times\n"
+     "  --json           the result document (the sweep document with \"calibration\")\n"
+     "  --progress       model runs and cost on stderr every half second\n"
+     "  --server URL     send it to a steerlabd (POST /v1/sweeps) and wait for the result\n"
+     "Exit status: 0 converged, 2 refused (bad input, ill-posed: the message names the\n"
+     "parameters), 1 a run failed or no convergence; SIGINT/SIGTERM cancel (1).\n"},
+    {"fmu", "the model as an FMI 3.0 co-simulation FMU",
+     "usage: steerlab fmu MODEL -o FILE.fmu [--binary PATH]\n"
+     "Write MODEL as an FMI 3.0 co-simulation FMU: modelDescription.xml from its tables\n"
+     "(parameters, channels as outputs, units) and the FMU binary for x86_64-linux.\n"
+     "  -o FILE.fmu    the FMU to write\n"
+     "  --binary PATH  the FMU binary (default: $STEERLAB_FMU_BINARY, the build's, the\n"
+     "                 installed <libdir>/steerlab/steerlab_fmu.so)\n"},
     {"help", "help on a command",
      "usage: steerlab help [COMMAND]   (also: steerlab COMMAND --help)\n"
      "Without COMMAND, the list of commands; steerlab --version prints the version.\n"},

@@ -38,7 +38,7 @@
  * 15 mm), the tyre (cornering stiffness 17 /rad × load, camber stiffness 1 /rad × load,
  * pneumatic trail 30 mm), the vehicle (a two-track yaw/sideslip model at constant speed with
  * the load transfer of its lateral acceleration), the inertias and dampings, the tanh slopes
- * (one regularising rate friction_reg_rate_deg_s at the wheel for all elements), how a spring
+ * (one regularising rate friction_reg_rate_deg_per_s at the wheel for all elements), how a spring
  * rate changes the wheel loads (same free length: the preload difference warps the car and
  * shifts load diagonally), where the occupants sit (left-hand drive), column friction in N·m
  * (Table 1 prints "N"), and the time frame of a run (t: both tests back to back, the first
@@ -76,6 +76,7 @@ enum {
     P_WC_X, P_WC_Y, P_WC_Z,
     P_STRUT_DX_LH, P_STRUT_DX_RH, P_LCA_DX_LH, P_LCA_DX_RH, P_TRO_DX_LH, P_TRO_DX_RH,
     P_WC_DX_LH, P_WC_DX_RH, P_WC_DY_LH, P_WC_DY_RH, P_WC_DZ_LH, P_WC_DZ_RH,
+    P_BUSH_COMPLIANCE, P_SPRING_LEVER,
     P_COUNT
 };
 
@@ -87,7 +88,7 @@ static const sl_param params[] = {
     [P_HOLD] = {"hold_s", "s", SL_REAL, 1.5, 0.1, 30, NULL, "input",
                 "time the wheel is held at max_steer_deg before release (the paper: 'until "
                 "steady'; the car is put in its steady turn, solved directly)"},
-    [P_SETTLE] = {"settle_rate_deg_s", "deg/s", SL_REAL, 1.0, 0.01, 100, NULL, "input",
+    [P_SETTLE] = {"settle_rate_deg_per_s", "deg/s", SL_REAL, 1.0, 0.01, 100, NULL, "input",
                   "steering-wheel rate below which the wheel counts as settled (time to "
                   "settle; not in the paper)"},
     [P_RATIO] = {"gear_ratio_mm_per_rev", "mm/rev", SL_REAL, 50, 20, 100, NULL, "steering",
@@ -107,22 +108,22 @@ static const sl_param params[] = {
                     "no. 6 prints the unit N; a torque is meant; 0.3 N·m chosen)"},
     [P_COL_DAMP] = {"column_damping_nm_s_per_rad", "N·m·s/rad", SL_REAL, 0.02, 0, 10, NULL,
                     "steering", "viscous column friction (chosen)"},
-    [P_STRUT_LH] = {"strut_friction_lh_nm", "N·m", SL_REAL, 1.0, 0, 50, NULL, "steering",
+    [P_STRUT_LH] = {"strut_friction_left_nm", "N·m", SL_REAL, 1.0, 0, 50, NULL, "steering",
                     "LH strut (top-mount bearing + lower ball joint) friction about the "
                     "kingpin axis, tanh C1 (Table 1 no. 23; 1 N·m chosen)"},
-    [P_STRUT_RH] = {"strut_friction_rh_nm", "N·m", SL_REAL, 1.0, 0, 50, NULL, "steering",
+    [P_STRUT_RH] = {"strut_friction_right_nm", "N·m", SL_REAL, 1.0, 0, 50, NULL, "steering",
                     "RH strut friction about the kingpin axis (Table 1 no. 24)"},
-    [P_FRIC_REG] = {"friction_reg_rate_deg_s", "deg/s", SL_REAL, 0.02, 1e-4, 100, NULL,
+    [P_FRIC_REG] = {"friction_reg_rate_deg_per_s", "deg/s", SL_REAL, 0.02, 1e-4, 100, NULL,
                     "steering",
                     "tanh slope of every friction element: each reaches tanh(1) = 76 % of its "
                     "C1 when the steering wheel turns at this rate (C2 = 1/that element "
                     "speed; Fig. 7 gives no C2; a small value keeps the creep after stopping "
                     "below 0.1° over the test)"},
-    [P_J_SW] = {"sw_inertia_kgm2", "kg·m²", SL_REAL, 0.04, 1e-4, 2, NULL, "steering",
+    [P_J_SW] = {"sw_inertia_kg_m2", "kg·m²", SL_REAL, 0.04, 1e-4, 2, NULL, "steering",
                 "steering wheel + column inertia (chosen)"},
     [P_RACK_MASS] = {"rack_mass_kg", "kg", SL_REAL, 2.5, 0, 50, NULL, "steering",
                      "rack + tie-rod mass (chosen)"},
-    [P_J_KP] = {"kingpin_inertia_kgm2", "kg·m²", SL_REAL, 1.0, 0, 20, NULL, "steering",
+    [P_J_KP] = {"kingpin_inertia_kg_m2", "kg·m²", SL_REAL, 1.0, 0, 20, NULL, "steering",
                 "wheel + knuckle inertia about each kingpin axis (chosen)"},
     [P_MASS] = {"mass_kg", "kg", SL_REAL, 1500, 500, 5000, NULL, "vehicle",
                 "vehicle mass without occupants (mid-size sedan; chosen)"},
@@ -136,14 +137,14 @@ static const sl_param params[] = {
                 "CG of the empty car behind the front axle (1.1 of 2.8 m: 61 % front)"},
     [P_CG_H] = {"cg_height_m", "m", SL_REAL, 0.55, 0.2, 2, NULL, "vehicle",
                 "CG height, for lateral load transfer (chosen)"},
-    [P_IZ] = {"yaw_inertia_kgm2", "kg·m²", SL_REAL, 2500, 200, 20000, NULL, "vehicle",
+    [P_IZ] = {"yaw_inertia_kg_m2", "kg·m²", SL_REAL, 2500, 200, 20000, NULL, "vehicle",
               "yaw moment of inertia (chosen)"},
-    [P_SPRING_LH] = {"spring_lh_kgf_per_mm", "kgf/mm", SL_REAL, 2.6, 0.5, 20, NULL, "vehicle",
+    [P_SPRING_LH] = {"spring_rate_left_kgf_per_mm", "kgf/mm", SL_REAL, 2.6, 0.5, 20, NULL, "vehicle",
                      "LH front spring constant (Table 1 no. 9; 2.6 kgf/mm chosen). Springs "
                      "share one free length, so a stiffer spring carries more preload"},
-    [P_SPRING_RH] = {"spring_rh_kgf_per_mm", "kgf/mm", SL_REAL, 2.6, 0.5, 20, NULL, "vehicle",
+    [P_SPRING_RH] = {"spring_rate_right_kgf_per_mm", "kgf/mm", SL_REAL, 2.6, 0.5, 20, NULL, "vehicle",
                      "RH front spring constant (Table 1 no. 10)"},
-    [P_MOTION] = {"spring_motion_ratio", "1", SL_REAL, 0.95, 0.3, 1.5, NULL, "vehicle",
+    [P_MOTION] = {"spring_motion_ratio_1", "1", SL_REAL, 0.95, 0.3, 1.5, NULL, "vehicle",
                   "spring-to-wheel motion ratio; wheel rate = k·ratio² (McPherson ≈ 0.95)"},
     [P_ARB_F] = {"arb_front_n_per_mm", "N/mm", SL_REAL, 12, 0, 200, NULL, "vehicle",
                  "front anti-roll bar as a wheel rate per side in roll (chosen)"},
@@ -156,81 +157,95 @@ static const sl_param params[] = {
                   "tyre", "C_α / F_z of eq. 10 (≈ 1400 N/deg at 4.7 kN; chosen)"},
     [P_KGAMMA] = {"camber_stiffness_per_load_1_per_rad", "1/rad", SL_REAL, 1.0, 0, 10, NULL,
                   "tyre", "C_γ / F_z of eq. 10 (≈ 80 N/deg at 4.7 kN; chosen)"},
-    [P_MU] = {"tyre_mu", "1", SL_REAL, 0.9, 0.1, 2, NULL, "tyre",
+    [P_MU] = {"tyre_mu_1", "1", SL_REAL, 0.9, 0.1, 2, NULL, "tyre",
               "peak friction D/F_z of the simplified magic formula (§3; chosen)"},
-    [P_MF_C] = {"tyre_shape_c", "1", SL_REAL, 1.3, 1, 2, NULL, "tyre",
+    [P_MF_C] = {"tyre_shape_c_1", "1", SL_REAL, 1.3, 1, 2, NULL, "tyre",
                 "shape factor C of the simplified magic formula (B = C_α/(C D))"},
     [P_PTRAIL] = {"pneumatic_trail_mm", "mm", SL_REAL, 30, 0, 100, NULL, "tyre",
                   "pneumatic trail ξ_p of eq. 11 (R1 behind R; chosen)"},
     [P_RR] = {"rolling_resistance_1", "1", SL_REAL, 0.012, 0, 0.1, NULL, "tyre",
               "rolling-resistance coefficient: backward force at R (eq. 4) and, the car "
               "being front-wheel drive, the tractive force at WC (eq. 3) that drives it"},
-    [P_CAMBER_LH] = {"camber_lh_deg", "deg", SL_REAL, -0.5, -5, 5, NULL, "alignment",
+    [P_CAMBER_LH] = {"camber_left_deg", "deg", SL_REAL, -0.5, -5, 5, NULL, "alignment",
                      "LH initial camber, positive top outward (Table 1 no. 3; tolerance "
                      "±0.5° §5.1.1; nominal −0.5° chosen). Set by turning the wheel about its "
                      "centre, so the contact point moves"},
-    [P_CAMBER_RH] = {"camber_rh_deg", "deg", SL_REAL, -0.5, -5, 5, NULL, "alignment",
+    [P_CAMBER_RH] = {"camber_right_deg", "deg", SL_REAL, -0.5, -5, 5, NULL, "alignment",
                      "RH initial camber (Table 1 no. 4)"},
-    [P_TOE_LH] = {"toe_lh_deg", "deg", SL_REAL, 0.1, -2, 2, NULL, "alignment",
+    [P_TOE_LH] = {"toe_left_deg", "deg", SL_REAL, 0.1, -2, 2, NULL, "alignment",
                   "LH initial toe, positive toe-in (Table 1 no. 1; tolerance ±0.1° §5.1.1; "
                   "0.1° chosen): the knuckle angle at rack centre, set by the tie-rod length"},
-    [P_TOE_RH] = {"toe_rh_deg", "deg", SL_REAL, 0.1, -2, 2, NULL, "alignment",
+    [P_TOE_RH] = {"toe_right_deg", "deg", SL_REAL, 0.1, -2, 2, NULL, "alignment",
                   "RH initial toe (Table 1 no. 2)"},
-    [P_LCA_X] = {"lca_x_mm", "mm", SL_REAL, 13.8, -300, 300, NULL, "hardpoints",
+    [P_LCA_X] = {"lower_ball_joint_x_mm", "mm", SL_REAL, 13.8, -300, 300, NULL, "hardpoints",
                  "lower ball joint B, x forward of the axle line (LH; RH mirrored)"},
-    [P_LCA_Y] = {"lca_y_mm", "mm", SL_REAL, 748, 200, 1200, NULL, "hardpoints",
+    [P_LCA_Y] = {"lower_ball_joint_y_mm", "mm", SL_REAL, 748, 200, 1200, NULL, "hardpoints",
                  "lower ball joint B, distance outboard of the centre line"},
-    [P_LCA_Z] = {"lca_z_mm", "mm", SL_REAL, 130, 0, 600, NULL, "hardpoints",
+    [P_LCA_Z] = {"lower_ball_joint_z_mm", "mm", SL_REAL, 130, 0, 600, NULL, "hardpoints",
                  "lower ball joint B, height above the ground"},
-    [P_STRUT_X] = {"strut_x_mm", "mm", SL_REAL, -34.2, -300, 300, NULL, "hardpoints",
+    [P_STRUT_X] = {"strut_top_x_mm", "mm", SL_REAL, -34.2, -300, 300, NULL, "hardpoints",
                    "strut top mount, x (with B: caster 4.5°)"},
-    [P_STRUT_Y] = {"strut_y_mm", "mm", SL_REAL, 607.1, 200, 1200, NULL, "hardpoints",
+    [P_STRUT_Y] = {"strut_top_y_mm", "mm", SL_REAL, 607.1, 200, 1200, NULL, "hardpoints",
                    "strut top mount, outboard distance (with B: kingpin inclination 13°)"},
-    [P_STRUT_Z] = {"strut_z_mm", "mm", SL_REAL, 740, 300, 1500, NULL, "hardpoints",
+    [P_STRUT_Z] = {"strut_top_z_mm", "mm", SL_REAL, 740, 300, 1500, NULL, "hardpoints",
                    "strut top mount, height"},
-    [P_TRO_X] = {"tierod_x_mm", "mm", SL_REAL, -135, -400, 400, NULL, "hardpoints",
+    [P_TRO_X] = {"tie_rod_outer_x_mm", "mm", SL_REAL, -135, -400, 400, NULL, "hardpoints",
                  "outer tie-rod joint T, x (rear-mounted steering arm, ≈ 145 mm)"},
-    [P_TRO_Y] = {"tierod_y_mm", "mm", SL_REAL, 700, 200, 1200, NULL, "hardpoints",
+    [P_TRO_Y] = {"tie_rod_outer_y_mm", "mm", SL_REAL, 700, 200, 1200, NULL, "hardpoints",
                  "outer tie-rod joint, outboard distance"},
-    [P_TRO_Z] = {"tierod_z_mm", "mm", SL_REAL, 200, 0, 800, NULL, "hardpoints",
+    [P_TRO_Z] = {"tie_rod_outer_z_mm", "mm", SL_REAL, 200, 0, 800, NULL, "hardpoints",
                  "outer tie-rod joint, height"},
-    [P_TRI_X] = {"rack_joint_x_mm", "mm", SL_REAL, -140, -400, 400, NULL, "hardpoints",
+    [P_TRI_X] = {"tie_rod_inner_x_mm", "mm", SL_REAL, -140, -400, 400, NULL, "hardpoints",
                  "inner tie-rod joint (rack end) at rack centre, x"},
-    [P_TRI_Y] = {"rack_joint_y_mm", "mm", SL_REAL, 370, 0, 1000, NULL, "hardpoints",
+    [P_TRI_Y] = {"tie_rod_inner_y_mm", "mm", SL_REAL, 370, 0, 1000, NULL, "hardpoints",
                  "inner tie-rod joint, outboard distance"},
-    [P_TRI_Z] = {"rack_joint_z_mm", "mm", SL_REAL, 205, 0, 800, NULL, "hardpoints",
+    [P_TRI_Z] = {"tie_rod_inner_z_mm", "mm", SL_REAL, 205, 0, 800, NULL, "hardpoints",
                  "inner tie-rod joint, height"},
-    [P_WC_X] = {"wheel_x_mm", "mm", SL_REAL, 0, -300, 300, NULL, "hardpoints",
+    [P_WC_X] = {"wheel_centre_x_mm", "mm", SL_REAL, 0, -300, 300, NULL, "hardpoints",
                 "wheel centre WC, x (the axle line)"},
-    [P_WC_Y] = {"wheel_y_mm", "mm", SL_REAL, 790, 300, 1300, NULL, "hardpoints",
+    [P_WC_Y] = {"wheel_centre_y_mm", "mm", SL_REAL, 790, 300, 1300, NULL, "hardpoints",
                 "wheel centre, outboard distance (half track)"},
-    [P_WC_Z] = {"wheel_z_mm", "mm", SL_REAL, 310, 100, 700, NULL, "hardpoints",
+    [P_WC_Z] = {"wheel_centre_z_mm", "mm", SL_REAL, 310, 100, 700, NULL, "hardpoints",
                 "wheel centre, height (= loaded radius, so the ground is at 0)"},
-    [P_STRUT_DX_LH] = {"strut_dx_lh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_STRUT_DX_LH] = {"strut_top_left_dx_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                        "LH strut top mount x shift, forward positive (Table 1 no. 11; "
                        "ADAMS/Car's x points rearward, so its sign is the opposite)"},
-    [P_STRUT_DX_RH] = {"strut_dx_rh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_STRUT_DX_RH] = {"strut_top_right_dx_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                        "RH strut top mount x shift, forward positive (Table 1 no. 12)"},
-    [P_LCA_DX_LH] = {"lca_dx_lh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_LCA_DX_LH] = {"lower_ball_joint_left_dx_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                      "LH lower ball joint x shift, forward positive (Table 1 no. 13)"},
-    [P_LCA_DX_RH] = {"lca_dx_rh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_LCA_DX_RH] = {"lower_ball_joint_right_dx_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                      "RH lower ball joint x shift, forward positive (Table 1 no. 14)"},
-    [P_TRO_DX_LH] = {"tierod_dx_lh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_TRO_DX_LH] = {"tie_rod_outer_left_dx_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                      "LH outer tie-rod joint x shift, forward positive (Table 1 no. 15)"},
-    [P_TRO_DX_RH] = {"tierod_dx_rh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_TRO_DX_RH] = {"tie_rod_outer_right_dx_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                      "RH outer tie-rod joint x shift, forward positive (Table 1 no. 16)"},
-    [P_WC_DX_LH] = {"wheel_dx_lh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_WC_DX_LH] = {"wheel_centre_left_dx_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                     "LH wheel centre x shift, forward positive (Table 1 no. 17)"},
-    [P_WC_DX_RH] = {"wheel_dx_rh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_WC_DX_RH] = {"wheel_centre_right_dx_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                     "RH wheel centre x shift, forward positive (Table 1 no. 18)"},
-    [P_WC_DY_LH] = {"wheel_dy_lh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_WC_DY_LH] = {"wheel_centre_left_dy_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                     "LH wheel centre lateral shift, outboard positive (Table 1 no. 19)"},
-    [P_WC_DY_RH] = {"wheel_dy_rh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_WC_DY_RH] = {"wheel_centre_right_dy_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                     "RH wheel centre lateral shift, outboard positive (Table 1 no. 20)"},
-    [P_WC_DZ_LH] = {"wheel_dz_lh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_WC_DZ_LH] = {"wheel_centre_left_dz_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                     "LH wheel centre height shift, up positive (Table 1 no. 22)"},
-    [P_WC_DZ_RH] = {"wheel_dz_rh_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
+    [P_WC_DZ_RH] = {"wheel_centre_right_dz_mm", "mm", SL_REAL, 0, -30, 30, NULL, "tolerances",
                     "RH wheel centre height shift, up positive (Table 1 no. 21)"},
+    [P_BUSH_COMPLIANCE] = {"bush_compliance_steer_deg_per_nm", "deg/(N·m)", SL_REAL, 0, 0, 0.05,
+                           NULL, "compliance",
+                           "steering compliance of the tie-rod and control-arm bushes about "
+                           "each kingpin: the wheel turns by this much per N·m of the moment the "
+                           "tie rod carries, beyond the angle the rack sets (§1: 'bush "
+                           "compliance effects'; not quantified in the paper; 0 = rigid, the "
+                           "default; a production axle ≈ 0.002–0.01)"},
+    [P_SPRING_LEVER] = {"spring_side_load_lever_mm", "mm", SL_REAL, 0, -100, 100, NULL,
+                        "compliance",
+                        "McPherson spring side load (§5.1.3): lever of the spring force about "
+                        "the kingpin axis (skew distance between the spring's line of action "
+                        "and the kingpin axis × sine of the angle between them), positive "
+                        "turning the wheel's front outboard; spring force = wheel load / "
+                        "spring_motion_ratio_1. Not given in the paper; 0 = none, the default"},
 };
 
 enum {
@@ -244,10 +259,10 @@ static const sl_quantity channels[] = {
                                "CW steer (second half)"},
     [C_RELEASED] = {"released_1", "1", "0 while the wheel is held, 1 after release"},
     [C_SW] = {"sw_angle_deg", "deg", "steering-wheel angle, positive clockwise (right)"},
-    [C_SW_RATE] = {"sw_rate_deg_s", "deg/s", "steering-wheel angular velocity"},
-    [C_RW_LH] = {"road_wheel_lh_deg", "deg",
+    [C_SW_RATE] = {"sw_rate_deg_per_s", "deg/s", "steering-wheel angular velocity"},
+    [C_RW_LH] = {"road_wheel_angle_left_deg", "deg",
                  "LH road-wheel heading on the ground, positive right (toe included)"},
-    [C_RW_RH] = {"road_wheel_rh_deg", "deg", "RH road-wheel heading, positive right"},
+    [C_RW_RH] = {"road_wheel_angle_right_deg", "deg", "RH road-wheel heading, positive right"},
     [C_RACK] = {"rack_force_n", "N",
                 "Σ tie-rod forces along the rack (eq. 7–8 before rack friction), positive "
                 "pushing the wheel clockwise"},
@@ -259,15 +274,15 @@ static const sl_quantity channels[] = {
                      "included), positive clockwise; 0 while held"},
     [C_FRIC_RACK] = {"rack_friction_n", "N", "rack friction force (tanh + direction + viscous)"},
     [C_FRIC_COL] = {"column_friction_nm", "N·m", "column friction torque (tanh + viscous)"},
-    [C_FRIC_STRUT_LH] = {"strut_friction_lh_nm", "N·m", "LH strut friction about the kingpin"},
-    [C_FRIC_STRUT_RH] = {"strut_friction_rh_nm", "N·m", "RH strut friction about the kingpin"},
-    [C_KP_LH] = {"kingpin_moment_lh_nm", "N·m",
+    [C_FRIC_STRUT_LH] = {"strut_friction_left_nm", "N·m", "LH strut friction about the kingpin"},
+    [C_FRIC_STRUT_RH] = {"strut_friction_right_nm", "N·m", "RH strut friction about the kingpin"},
+    [C_KP_LH] = {"kingpin_moment_left_nm", "N·m",
                  "LH kingpin moment of the tyre forces (eq. 6), positive turning the wheel right"},
-    [C_KP_RH] = {"kingpin_moment_rh_nm", "N·m", "RH kingpin moment (eq. 6), positive right"},
-    [C_AY] = {"lateral_accel_mps2", "m/s²", "lateral acceleration u·r, positive right"},
-    [C_YAW] = {"yaw_rate_deg_s", "deg/s", "yaw rate, positive right"},
-    [C_FZ_LH] = {"wheel_load_lh_n", "N", "LH front wheel load (static + load transfer)"},
-    [C_FZ_RH] = {"wheel_load_rh_n", "N", "RH front wheel load"},
+    [C_KP_RH] = {"kingpin_moment_right_nm", "N·m", "RH kingpin moment (eq. 6), positive right"},
+    [C_AY] = {"lateral_accel_m_per_s2", "m/s²", "lateral acceleration u·r, positive right"},
+    [C_YAW] = {"yaw_rate_deg_per_s", "deg/s", "yaw rate, positive right"},
+    [C_FZ_LH] = {"wheel_load_left_n", "N", "LH front wheel load (static + load transfer)"},
+    [C_FZ_RH] = {"wheel_load_right_n", "N", "RH front wheel load"},
 };
 
 enum {
@@ -285,11 +300,11 @@ static const sl_quantity metrics[] = {
     [M_LAT] = {"laterality_deg", "deg",
                "Fig. 4: (b) − (a); positive: the CW (right-turn) steer returns worse, i.e. "
                "the left turn is the well-restored direction"},
-    [M_PEAK_CCW] = {"peak_rate_ccw_deg_s", "deg/s",
+    [M_PEAK_CCW] = {"peak_rate_ccw_deg_per_s", "deg/s",
                     "peak restoring angular velocity after the CCW steer (towards centre)"},
-    [M_PEAK_CW] = {"peak_rate_cw_deg_s", "deg/s", "peak restoring angular velocity after CW"},
+    [M_PEAK_CW] = {"peak_rate_cw_deg_per_s", "deg/s", "peak restoring angular velocity after CW"},
     [M_SETTLE_CCW] = {"settle_time_ccw_s", "s",
-                      "time from release until the wheel rate stays below settle_rate_deg_s "
+                      "time from release until the wheel rate stays below settle_rate_deg_per_s "
                       "(CCW test; NaN if it never does within the test)"},
     [M_SETTLE_CW] = {"settle_time_cw_s", "s", "time to settle after the CW steer"},
     [M_TQ_CCW] = {"restoring_torque_ccw_nm", "N·m",
@@ -299,19 +314,19 @@ static const sl_quantity metrics[] = {
     [M_RW_MAX] = {"road_wheel_at_max_deg", "deg",
                   "mean road-wheel angle at the held clockwise max_steer_deg"},
     [M_RATIO] = {"overall_ratio_1", "1", "steering-wheel angle per road-wheel angle at centre"},
-    [M_TRAIL_LH] = {"caster_trail_lh_mm", "mm",
+    [M_TRAIL_LH] = {"caster_trail_left_mm", "mm",
                     "LH caster trail: kingpin ground point ahead of the contact point"},
-    [M_TRAIL_RH] = {"caster_trail_rh_mm", "mm", "RH caster trail"},
-    [M_SCRUB_LH] = {"scrub_radius_lh_mm", "mm",
+    [M_TRAIL_RH] = {"caster_trail_right_mm", "mm", "RH caster trail"},
+    [M_SCRUB_LH] = {"scrub_radius_left_mm", "mm",
                     "LH kingpin offset at the ground d: contact point outboard of the "
                     "kingpin's ground point"},
-    [M_SCRUB_RH] = {"scrub_radius_rh_mm", "mm", "RH kingpin offset at the ground"},
-    [M_CASTER_LH] = {"caster_lh_deg", "deg", "LH caster angle ν"},
-    [M_CASTER_RH] = {"caster_rh_deg", "deg", "RH caster angle"},
-    [M_KPI_LH] = {"kingpin_inclination_lh_deg", "deg", "LH kingpin inclination λ"},
-    [M_KPI_RH] = {"kingpin_inclination_rh_deg", "deg", "RH kingpin inclination"},
-    [M_FZ_LH] = {"static_load_lh_n", "N", "LH front wheel load standing still"},
-    [M_FZ_RH] = {"static_load_rh_n", "N", "RH front wheel load standing still"},
+    [M_SCRUB_RH] = {"scrub_radius_right_mm", "mm", "RH kingpin offset at the ground"},
+    [M_CASTER_LH] = {"caster_left_deg", "deg", "LH caster angle ν"},
+    [M_CASTER_RH] = {"caster_right_deg", "deg", "RH caster angle"},
+    [M_KPI_LH] = {"kingpin_inclination_left_deg", "deg", "LH kingpin inclination λ"},
+    [M_KPI_RH] = {"kingpin_inclination_right_deg", "deg", "RH kingpin inclination"},
+    [M_FZ_LH] = {"static_load_left_n", "N", "LH front wheel load standing still"},
+    [M_FZ_RH] = {"static_load_right_n", "N", "RH front wheel load standing still"},
 };
 
 /* One front corner, constant during a run. index 0 = LH (side +1), 1 = RH (side −1). */
@@ -337,6 +352,9 @@ typedef struct rt {
     double j_sw, m_rack, j_kp;
     double rack_dir;          /* extra rack friction moving +y, N */
     double rack_c2;           /* s/m */
+    double bush_c;            /* bush steering compliance about the kingpin, rad/(N·m); 0: rigid */
+    double spring_lever;      /* spring side-load lever, m (toe-out positive) */
+    double motion;            /* spring-to-wheel motion ratio */
     sl_friction rack, column;
     int held;                 /* 1: steering wheel held (θ̇ = 0) */
 } rt;
@@ -362,6 +380,90 @@ static double slip_force(const rt *w, double fz, double alpha)
     return d * sin(w->mfc * atan(bb * alpha));
 }
 
+/* The tyre forces of one front corner and their moment about its kingpin axis, with the
+ * knuckle at the angle whose cosine and sine are cphi, sphi (car state v, r; load transfer
+ * dfz to the outer wheel). */
+typedef struct corner_forces {
+    sl_vec3 p, head, lat; /* contact point R, wheel heading and its left normal */
+    double fs, fc, frr;   /* slip force, camber thrust, rolling resistance */
+    double fz;            /* wheel load */
+    double mkp;           /* eq. 1–4 (eq. 5 through R1) + spring side load, about +n_KP */
+} corner_forces;
+
+static void wheel_forces(const rt *w, const corner *c, double cphi, double sphi, double v,
+                         double r, double dfz, corner_forces *o)
+{
+    const sl_kingpin_axis *ax = &c->link.axis;
+    sl_vec3 wc = sl_rm_rotate_point_cs(ax, c->wc0, cphi, sphi);
+    sl_vec3 s = sl_rm_rotate_dir_cs(ax, c->spin0, cphi, sphi);
+    sl_vec3 head = sl_v3_unit(sl_v3_cross(s, sl_v3(0, 0, 1)));  /* forward, horizontal */
+    sl_vec3 lat = sl_v3_cross(sl_v3(0, 0, 1), head);            /* left, horizontal */
+    sl_vec3 upw = sl_v3_cross(head, s);                         /* wheel-plane up */
+    double lean = sl_v3_dot(upw, lat); /* sin of the lean, top to the left */
+    sl_vec3 p = sl_rm_disc_contact(wc, s, w->radius);           /* R */
+    sl_vec3 r1 = sl_v3_sub(p, sl_v3_scale(head, w->ptrail));    /* R1 */
+    double fz = c->fz_static - (double)c->side * dfz;
+    /* slip angle from the wheel's own velocity (contact point, CG at x = −a) */
+    double vx = w->u - r * p.y, vy = v + r * (w->a + p.x);
+    /* α = heading − velocity direction, as one angle between the two vectors */
+    double alpha = atan2(head.y * vx - head.x * vy, head.x * vx + head.y * vy);
+    double fs = slip_force(w, fz, alpha);           /* eq. 10, slip part */
+    double fc = w->kgamma * fz * lean;              /* eq. 10, camber part (sin γ) */
+    double frr = w->rr * fz;
+    /* eq. 1–4 (eq. 5 through R1): moments about +n_KP, left positive */
+    double mkp = sl_kingpin_moment(ax, p, sl_v3(0, 0, fz))                      /* 1 */
+                 + sl_kingpin_moment(ax, r1, sl_v3_scale(lat, fs))              /* 2, 11 */
+                 + sl_kingpin_moment(ax, p, sl_v3_scale(lat, fc))               /* 2, 12 */
+                 + sl_kingpin_moment(ax, wc, sl_v3_scale(head, w->fx_drive))    /* 3 */
+                 + sl_kingpin_moment(ax, p, sl_v3_scale(head, -frr));           /* 4 */
+
+    /* §5.1.3: the spring force (wheel load / motion ratio) on its lever about the kingpin,
+     * toe-out positive: the LH wheel's front outboard is +z (left), the RH wheel's −z */
+    mkp += c->side * fz / w->motion * w->spring_lever;
+    o->p = p;
+    o->head = head;
+    o->lat = lat;
+    o->fs = fs;
+    o->fc = fc;
+    o->frr = frr;
+    o->fz = fz;
+    o->mkp = mkp;
+}
+
+#define BUSH_ITER 30
+#define BUSH_TOL 1e-12 /* rad */
+
+/* Bush compliance: the wheel turns by Δ = c·(M_KP − T_strut) beyond the rack's knuckle angle
+ * (the tie rod and its bushes carry M_KP − T_strut, eq. 7), and M_KP depends on Δ through the
+ * slip angle and the turned geometry. Secant iteration on g(Δ) = Δ − c·(M_KP(φ + Δ) − T_strut)
+ * from Δ = 0; the map contracts by c·|dM/dφ| (≈ 0.02–0.2 for c ≤ 0.05°/(N·m)). cs holds
+ * cos φ, sin φ of the rack's angle; o receives the forces at φ + Δ. Returns 0, or 1 when it
+ * does not converge (CVODE retries with a smaller step). */
+static int bush_deflection(const rt *w, const corner *c, const double cs[2], double v, double r,
+                           double dfz, double tstrut, double *defl, corner_forces *o)
+{
+    double d0 = 0, g0 = -w->bush_c * (o->mkp - tstrut);
+    double d1 = -g0, g1;
+    for (int it = 0; it < BUSH_ITER; it++) {
+        double cd = cos(d1), sd = sin(d1);
+        wheel_forces(w, c, cs[0] * cd - cs[1] * sd, cs[1] * cd + cs[0] * sd, v, r, dfz, o);
+        g1 = d1 - w->bush_c * (o->mkp - tstrut);
+        if (fabs(g1) < BUSH_TOL) {
+            *defl = d1;
+            return 0;
+        }
+        if (!(g1 != g0))
+            return 1;
+        double d2 = d1 - g1 * (d1 - d0) / (g1 - g0);
+        d0 = d1;
+        g0 = g1;
+        d1 = d2;
+        if (!isfinite(d1))
+            return 1;
+    }
+    return 1;
+}
+
 /* Evaluates the whole chain at state y = (θ, ω, v, r) [ISO v, r: left positive; θ, ω:
  * clockwise positive]. Returns 0, or 1 when the linkage cannot close at this rack travel
  * (recoverable: CVODE retries with a smaller step). */
@@ -381,30 +483,15 @@ static int eval(const rt *w, const double y[], eval_out *o)
         double phi, dphi_dx, cs[2];
         if (sl_rm_closure_solve(&c->link, x, &phi, &dphi_dx, cs) != 0)
             return 1;
-        sl_vec3 wc = sl_rm_rotate_point_cs(ax, c->wc0, cs[0], cs[1]);
-        sl_vec3 s = sl_rm_rotate_dir_cs(ax, c->spin0, cs[0], cs[1]);
-        sl_vec3 head = sl_v3_unit(sl_v3_cross(s, sl_v3(0, 0, 1)));  /* forward, horizontal */
-        sl_vec3 lat = sl_v3_cross(sl_v3(0, 0, 1), head);            /* left, horizontal */
-        sl_vec3 upw = sl_v3_cross(head, s);                         /* wheel-plane up */
-        double lean = sl_v3_dot(upw, lat); /* sin of the lean, top to the left */
-        sl_vec3 p = sl_rm_disc_contact(wc, s, w->radius);           /* R */
-        sl_vec3 r1 = sl_v3_sub(p, sl_v3_scale(head, w->ptrail));    /* R1 */
-        double fz = c->fz_static - (double)c->side * dfz;
-        /* slip angle from the wheel's own velocity (contact point, CG at x = −a) */
-        double vx = w->u - r * p.y, vy = v + r * (w->a + p.x);
-        /* α = heading − velocity direction, as one angle between the two vectors */
-        double alpha = atan2(head.y * vx - head.x * vy, head.x * vx + head.y * vy);
-        double fs = slip_force(w, fz, alpha);           /* eq. 10, slip part */
-        double fc = w->kgamma * fz * lean;              /* eq. 10, camber part (sin γ) */
-        double frr = w->rr * fz;
-        /* eq. 1–4 (eq. 5 through R1): moments about +n_KP, left positive */
-        double mkp = sl_kingpin_moment(ax, p, sl_v3(0, 0, fz))                      /* 1 */
-                     + sl_kingpin_moment(ax, r1, sl_v3_scale(lat, fs))              /* 2, 11 */
-                     + sl_kingpin_moment(ax, p, sl_v3_scale(lat, fc))               /* 2, 12 */
-                     + sl_kingpin_moment(ax, wc, sl_v3_scale(head, w->fx_drive))    /* 3 */
-                     + sl_kingpin_moment(ax, p, sl_v3_scale(head, -frr));           /* 4 */
         double phidot = dphi_dx * xdot;
         double tstrut = sl_friction_force(&c->strut, phidot, 0.0);
+        corner_forces cf;
+        double defl = 0;
+        wheel_forces(w, c, cs[0], cs[1], v, r, dfz, &cf);
+        if (w->bush_c > 0 && bush_deflection(w, c, cs, v, r, dfz, tstrut, &defl, &cf) != 0)
+            return 1;
+        sl_vec3 p = cf.p, head = cf.head, lat = cf.lat;
+        double fs = cf.fs, fc = cf.fc, frr = cf.frr, fz = cf.fz, mkp = cf.mkp;
         /* eq. 7: tie-rod force balancing the net kingpin moment; eq. 8: its rack component */
         sl_vec3 tp = sl_rm_closure_outer_cs(&c->link, cs[0], cs[1]);
         sl_vec3 ip = sl_v3_add(c->link.i0, sl_v3_scale(c->link.e, x));
@@ -519,6 +606,9 @@ static int setup(const double *p, rt *w, sl_error *err)
     w->m_rack = p[P_RACK_MASS];
     w->j_kp = p[P_J_KP];
     w->h = p[P_CG_H];
+    w->bush_c = p[P_BUSH_COMPLIANCE] * DEG;
+    w->spring_lever = p[P_SPRING_LEVER] * MM;
+    w->motion = p[P_MOTION];
     w->iz = p[P_IZ];
     w->track = 2 * p[P_WC_Y] * MM;
 
@@ -606,7 +696,7 @@ static int setup(const double *p, rt *w, sl_error *err)
     for (int k = 0; k < 2; k++) {
         double phi, dphi_dx;
         if (sl_rm_closure_solve(&w->c[k].link, 0.0, &phi, &dphi_dx, NULL) != 0)
-            return sl_error_set(err, SL_EPARAM, "rack_joint_y_mm",
+            return sl_error_set(err, SL_EPARAM, "tie_rod_inner_y_mm",
                                 "the tie rod does not close at rack centre");
         w->c[k].strut.c2 = 1.0 / (wreg * fabs(dphi_dx) * w->lead);
     }
@@ -653,8 +743,8 @@ static int check(const double *p, sl_error *err)
                             "cg_to_front_axle_m = %g must be less than wheelbase_m = %g",
                             p[P_CG_A], p[P_WB]);
     if (!(p[P_STRUT_Z] > p[P_LCA_Z] + 50))
-        return sl_error_set(err, SL_EPARAM, "strut_z_mm",
-                            "strut_z_mm = %g must be at least 50 mm above lca_z_mm = %g",
+        return sl_error_set(err, SL_EPARAM, "strut_top_z_mm",
+                            "strut_top_z_mm = %g must be at least 50 mm above lower_ball_joint_z_mm = %g",
                             p[P_STRUT_Z], p[P_LCA_Z]);
     return 0;
 }
@@ -865,6 +955,45 @@ cleanup:
     return rc;
 }
 
+/* The validation register: every comparison with seed 001 in returnability.md (§5's
+ * one-factor studies and the DOE shares). Nothing is fitted; the tolerances of the studies
+ * and the DOE are our choices where the paper gives none. The `model` texts are recomputed
+ * by the test named in each row. */
+static const sl_validation validation[] = {
+    {"laterality, cross camber 0.5° (LH -0.75°, RH -0.25°), no occupants", "§5.1.1", "6–7°",
+     "+4.35°", NULL, SL_PREDICTED,
+     "direction reproduced (LH more negative → left turn better); size 0.65 of the paper; the "
+     "bush-compliance and spring-side-load options do not close the gap", "tests/unit/test_returnability.c: validation_register"},
+    {"laterality, toe difference 0.2° (LH 0.2°, RH 0°), no occupants", "§5.1.1", "2–3°",
+     "-3.48°", NULL, SL_PREDICTED,
+     "direction reproduced; = 2·0.1°·overall ratio 17.4 (ratio chosen), 0.5° above the band",
+     "tests/unit/test_returnability.c: validation_register"},
+    {"laterality, caster hard points 1 mm at LH, no occupants", "§5.1.2", "5–6°", "+2.97°",
+     NULL, SL_PREDICTED, "direction reproduced; size 0.55 of the paper", "tests/unit/test_returnability.c: validation_register"},
+    {"laterality, springs ±5 % (LH stiffer), no occupants", "§5.1.3", "about 3°", "+2.76°",
+     NULL, SL_PREDICTED, "reproduced; the ±5 % tolerance is chosen", "tests/unit/test_returnability.c: validation_register"},
+    {"remaining angle change, rack friction 135 → 165 N (CCW / CW), driver aboard", "§5.2.1",
+     "about 5°", "+4.93° / +4.95°", NULL, SL_PREDICTED,
+     "reproduced; the ±15 N deviation is chosen", "tests/unit/test_returnability.c: validation_register"},
+    {"laterality, rack friction 135 → 165 N, driver aboard", "§5.2", "negligible change",
+     "3.181° → 3.200°", NULL, SL_PREDICTED, "reproduced", "tests/unit/test_returnability.c: validation_register"},
+    {"remaining angle CCW, gear ratio 48 → 52 mm/rev, driver aboard", "§5.2.2",
+     "bigger is better", "33.14° → 30.11°", NULL, SL_PREDICTED, "reproduced", "tests/unit/test_returnability.c: validation_register"},
+    {"remaining angle, camber -1.0° both / 0° both, no occupants", "§5.1.1",
+     "larger camber improves", "34.73° / 34.57°", NULL, SL_PREDICTED,
+     "not reproduced: 0.16°, and more negative camber returns worse", "tests/unit/test_returnability.c: validation_register"},
+    {"remaining angle without friction, no occupants", "§3, Fig. 8", "returns to centre",
+     "0.0001°", NULL, SL_PREDICTED, "reproduced", "tests/unit/test_returnability.c: validation_register"},
+    {"DOE laterality share, initial camber", "Fig. 10, §5.1", "38 %", "52.4 %", NULL,
+     SL_CHOSEN,
+     "48-run Plackett–Burman of the 24 Table 1 factors; the share follows the chosen "
+     "tolerances (camber ±0.5°, hard points ±1 mm): 22–68 % over the tolerances tried", "tests/unit/test_returnability.c: doe_contributions"},
+    {"DOE laterality share, caster trail (strut x + LCA x + wheel x)", "Fig. 10, §5.1", "28.6 %",
+     "28.0 %", NULL, SL_CHOSEN,
+     "the ±1 mm hard-point tolerance (chosen) happens to give the paper's share; 9–57 % over "
+     "the tolerances tried", "tests/unit/test_returnability.c: doe_contributions"},
+};
+
 const sl_model sl_model_returnability = {
     .name = "returnability",
     .title = "Low-speed steering return test: remaining angle and laterality with friction",
@@ -892,4 +1021,6 @@ const sl_model sl_model_returnability = {
     .default_sample_rate_hz = 50.0,
     .check = check,
     .run = run,
+    .validation = validation,
+    .nvalidation = SL_COUNT(validation),
 };

@@ -4,9 +4,11 @@
  *
  * Scheduling: a sweep keeps at most `concurrency` jobs alive ("chains"). A chain job claims
  * the next pending case under the lock, runs it unlocked, records it, then queues a fresh job
- * for the next case (so other work queued meanwhile — single runs, other sweeps — gets its
- * turn) or, when the queue is full, runs the next case in place, so a sweep never stalls on
- * its own and never has to wait for queue room. The last chain to end finishes the sweep. The
+ * for the next case as a continuation under the sweep's pool client (SL_POOL_REQUEUE: the
+ * queue limits admitted the sweep once and do not refuse it again), so the pool's round-robin
+ * gives other clients' work its turn between cases; only when the pool stops or memory runs
+ * out does it run the next case in place, so a sweep never stalls on its own and never has to
+ * wait for queue room. The last chain to end finishes the sweep. The
  * starter holds the sweep's lock while it queues the first jobs, so no job can end before the
  * chain count is known (a sweep cannot finish twice, nor inside sl_sweep_start). */
 #include <math.h>
@@ -16,9 +18,11 @@
 #include <string.h>
 #include <time.h>
 
+#include "calib_int.h"
 #include "sweep_spec.h"
 #include "steerlab/params.h"
 #include "steerlab/run.h"
+#include "steerlab/study.h"
 #include "steerlab/sweep.h"
 
 struct sl_sweep {
@@ -28,6 +32,7 @@ struct sl_sweep {
     size_t nm;               /* constant: spec->nmetrics */
     sl_pool *pool;           /* set once by sl_sweep_start, then constant */
     size_t concurrency;      /* set once by sl_sweep_start */
+    char client[SL_POOL_CLIENT_LEN]; /* constant after sl_sweep_start: the pool client */
     sl_sweep_observer obs;   /* constant after sl_sweep_start */
     void *obs_ctx;           /* constant after sl_sweep_start */
     atomic_int cancel;       /* atomic: raised by sl_sweep_cancel, read by every case's run */
@@ -44,6 +49,7 @@ struct sl_sweep {
     int ended;               /* lock: no job touches the sweep any more */
     struct timespec t0;      /* lock: start time (CLOCK_MONOTONIC) */
     double elapsed_final;    /* lock: frozen elapsed time once ended */
+    sl__calib_run *calib;    /* constant pointer (its own lock): a calibration study's fit */
 };
 
 static const char *const status_names[] = {"pending", "running", "ok", "failed", "canceled"};
@@ -113,6 +119,16 @@ int sl_sweep_create(sl_sweep **out, sl_sweep_spec *spec, const sl_shard *shard, 
     if (sw == NULL)
         goto err_nomem;
     sw->spec = spec;
+    if (spec->calib && whole.count > 1) {
+        free(sw);
+        sl_sweep_spec_free(spec);
+        return sl_error_set(err, SL_EPARAM, "shard", "a calibration is one fit: it cannot be "
+                                                     "sharded");
+    }
+    if (spec->calib && (sw->calib = sl__calib_run_create()) == NULL) {
+        free(sw);
+        goto err_nomem;
+    }
     sw->shard = whole;
     sw->total = shard_share(spec->cases.ncases, &whole);
     sw->nm = spec->nmetrics;
@@ -137,6 +153,7 @@ int sl_sweep_create(sl_sweep **out, sl_sweep_spec *spec, const sl_shard *shard, 
     return 0;
 
 err_tables:
+    sl__calib_run_destroy(sw->calib);
     free(sw->status);
     free(sw->metrics);
     free(sw->wall);
@@ -244,10 +261,67 @@ static void chain_job(void *arg, size_t worker)
         int more = !atomic_load(&sw->cancel) && sw->next < sw->total;
         pthread_mutex_unlock(&sw->lock);
         /* Hand the chain on as a new job; the sweep must not be touched once it is queued. */
-        if (more && sl_pool_submit(sw->pool, chain_job, sw) == 0)
+        /* A continuation of admitted work: the queue limits do not refuse it, so the chain
+         * goes back behind the other clients' jobs instead of running on in place. */
+        if (more && sl_pool_submit_as(sw->pool, sw->client, SL_POOL_REQUEUE, chain_job, sw,
+                                      NULL) == 0)
             return;
-        /* Queue full (run the next case here) or nothing left (end the chain). */
+        /* Stopping pool or no memory (run the next case here) or nothing left (end it). */
     }
+}
+
+void sl_sweep_set_client(sl_sweep *sw, const char *client)
+{
+    snprintf(sw->client, sizeof sw->client, "%s", client ? client : "");
+}
+
+/* A calibration study's one job: the fit (unlocked, its progress in sw->calib), then the
+ * fitted free values written into every case row (the cases' free-parameter columns) and each
+ * case — one per target — run at them, so the cases report the fitted model. A fit that fails
+ * marks every case failed (or canceled) with its error. */
+static void calib_job(void *arg, size_t worker)
+{
+    sl_sweep *sw = arg;
+    sl_sweep_spec *sp = sw->spec;
+    sl_caseset *cs = &sp->cases;
+    double fitted[SL_MAX_PARAMS];
+    sl_error err;
+    sl_error_clear(&err);
+    int rc = sl__calib_run_fit(sw->calib, sp, &sw->cancel, sl_pool_ws(sw->pool, worker), fitted,
+                               &err);
+    pthread_mutex_lock(&sw->lock);
+    if (rc == 0)
+        for (size_t j = 0; j < cs->nfactors; j++)
+            if (sl__calib_free_slot(sp->calib, cs->param[j]) >= 0)
+                for (size_t k = 0; k < cs->ncases; k++)
+                    cs->values[k * cs->nfactors + j] = fitted[cs->param[j]];
+    pthread_mutex_unlock(&sw->lock);
+    for (size_t k = 0; k < sw->total; k++) {
+        if (rc == 0) {
+            run_case(sw, k, worker);
+            if (sw->obs)
+                sw->obs(sw->obs_ctx, sw, k, 0);
+            continue;
+        }
+        sl_error *saved = rc != SL_ECANCELED ? malloc(sizeof *saved) : NULL;
+        if (saved)
+            *saved = err;
+        pthread_mutex_lock(&sw->lock);
+        sw->n_running--;
+        if (rc == SL_ECANCELED) {
+            sw->status[k] = SL_CASE_CANCELED;
+            sw->n_canceled++;
+        } else {
+            sw->status[k] = SL_CASE_FAILED;
+            sw->errors[k] = saved;
+            sw->n_failed++;
+        }
+        pthread_mutex_unlock(&sw->lock);
+        if (sw->obs)
+            sw->obs(sw->obs_ctx, sw, k, 0);
+    }
+    pthread_mutex_lock(&sw->lock);
+    chain_end_locked(sw);
 }
 
 int sl_sweep_start(sl_sweep *sw, sl_pool *pool, size_t concurrency, sl_error *err)
@@ -274,7 +348,19 @@ int sl_sweep_start(sl_sweep *sw, sl_pool *pool, size_t concurrency, sl_error *er
      * call — always happens on a pool thread, never inside this call (sl_pool_submit takes
      * only the pool's lock, and no pool code holds it while running a job). */
     size_t want = concurrency < sw->total ? concurrency : sw->total, queued = 0;
-    while (queued < want && sl_pool_submit(pool, chain_job, sw) == 0)
+    if (sw->calib) { /* one fit: every case runs in it */
+        for (size_t k = 0; k < sw->total; k++)
+            sw->status[k] = SL_CASE_RUNNING;
+        sw->n_running = sw->total;
+        if (sl_pool_submit_as(pool, sw->client, 0, calib_job, sw, NULL) == 0)
+            queued = 1;
+        else
+            for (size_t k = 0; k < sw->total; k++)
+                sw->status[k] = SL_CASE_PENDING;
+        sw->n_running = queued ? sw->total : 0;
+        want = 0;
+    }
+    while (queued < want && sl_pool_submit_as(pool, sw->client, 0, chain_job, sw, NULL) == 0)
         queued++;
     if (sw->total > 0 && queued == 0) {
         sw->state = SL_SWEEP_CREATED;
@@ -377,10 +463,10 @@ int sl_sweep_get_case(sl_sweep *sw, size_t k, sl_sweep_case *out, double *params
     if (k >= sw->total)
         return sl_error_set(err, SL_ENOTFOUND, "case", "case %zu does not exist (the sweep has "
                                                        "%zu)", k, sw->total);
+    pthread_mutex_lock(&sw->lock); /* a calibration writes its fitted values into the rows */
     if (params)
         sl_caseset_apply(&sw->spec->cases, global_index(sw, k), sw->spec->base,
                          sw->spec->model->nparams, params);
-    pthread_mutex_lock(&sw->lock);
     out->index = global_index(sw, k);
     out->status = sw->status[k];
     out->wall_s = sw->wall[k];
@@ -401,7 +487,7 @@ int sl_sweep_get_case(sl_sweep *sw, size_t k, sl_sweep_case *out, double *params
 static int analysable_locked(const sl_sweep *sw)
 {
     /* chains == 0: every case job has ended (the end observer sees it, before `ended`). */
-    return sw->shard.count <= 1 && (sw->ended || sw->chains == 0) &&
+    return sw->shard.count <= 1 && sw->calib == NULL && (sw->ended || sw->chains == 0) &&
            (sw->state == SL_SWEEP_DONE || sw->state == SL_SWEEP_CANCELED);
 }
 
@@ -409,6 +495,11 @@ static int analysable_locked(const sl_sweep *sw)
 static int analyse_locked(sl_sweep *sw, size_t r, double *y, sl_doe_analysis *out,
                           sl_error *err)
 {
+    if (sl_design_is_study(sw->spec->cases.kind))
+        return sl_error_set(err, SL_EPARAM, "design",
+                            "a %s study has its own analysis (the result document's "
+                            "\"analyses\", sl_sweep_study_json)",
+                            sl_design_kind_name(sw->spec->cases.kind));
     for (size_t k = 0; k < sw->total; k++)
         y[k] = sw->status[k] == SL_CASE_OK ? sw->metrics[k * sw->nm + r] : NAN;
     return sl_doe_analyse(&sw->spec->cases, y, out, err);
@@ -419,6 +510,9 @@ int sl_sweep_analyse(sl_sweep *sw, size_t r, sl_doe_analysis *out, sl_error *err
     if (r >= sw->nm)
         return sl_error_set(err, SL_ENOTFOUND, "metric",
                             "metric %zu is not recorded (the sweep records %zu)", r, sw->nm);
+    if (sw->calib)
+        return sl_error_set(err, SL_EPARAM, "calibrate", "a calibration has no design to "
+                                                         "analyse");
     if (sw->shard.count > 1)
         return sl_error_set(err, SL_EPARAM, "shard",
                             "shard %zu/%zu covers part of the design: merge the shards to "
@@ -547,7 +641,7 @@ void sl_sweep_json(sl_buf *b, sl_sweep *sw, int flags)
     sl_buf_json_string(b, m->name);
     sl_buf_printf(b, ",\"design\":\"%s\",\"ncases\":%zu,\"shard\":{\"index\":%zu,\"count\":%zu},"
                      "\"state\":\"%s\"},\n",
-                  sl_design_kind_name(cs->kind), cs->ncases, sw->shard.index, sw->shard.count,
+                  sw->calib ? "calibration" : sl_design_kind_name(cs->kind), cs->ncases, sw->shard.index, sw->shard.count,
                   sl_sweep_state_name(sw->state));
     sl_buf_printf(b, "\"spec\":%s,\n\"factors\":[", sp->text);
     for (size_t j = 0; j < cs->nfactors; j++) {
@@ -572,6 +666,8 @@ void sl_sweep_json(sl_buf *b, sl_sweep *sw, int flags)
     sl_buf_puts(b, ",\"eta_s\":");
     sl_buf_number(b, p.eta_s);
     sl_buf_puts(b, "}");
+    if (sw->calib)
+        sl__calib_run_json(b, sw->calib, sp);
     if (flags & SL_SWEEP_JSON_CASES) {
         sl_buf_puts(b, ",\n\"cases\":[");
         for (size_t k = 0; k < sw->total; k++) {
@@ -580,9 +676,12 @@ void sl_sweep_json(sl_buf *b, sl_sweep *sw, int flags)
         }
         sl_buf_puts(b, "\n]");
     }
+    int study = 0;
     if (flags & SL_SWEEP_JSON_ANALYSES) {
         sl_buf_puts(b, ",\n\"analyses\":");
-        if (!analysable_locked(sw) || a == NULL || y == NULL) {
+        if (sl_design_is_study(cs->kind)) {
+            study = 1; /* written below, outside the lock */
+        } else if (!analysable_locked(sw) || a == NULL || y == NULL) {
             sl_buf_puts(b, "null");
         } else {
             sl_buf_puts(b, "{");
@@ -598,10 +697,67 @@ void sl_sweep_json(sl_buf *b, sl_sweep *sw, int flags)
             sl_buf_puts(b, "\n}");
         }
     }
-    sl_buf_puts(b, "}");
+    if (!study)
+        sl_buf_puts(b, "}");
     pthread_mutex_unlock(&sw->lock);
     free(a);
     free(y);
+    if (study) {
+        if (sl_sweep_study_json(b, sw) != 0)
+            sl_buf_puts(b, "null");
+        sl_buf_puts(b, "}");
+    }
+}
+
+/* A copy of the outcomes and metrics of every case (for a study's analysis, computed outside
+ * the lock: a Sobol' bootstrap must not hold up the workers). *partial = 1 while cases may
+ * still change. */
+static int snapshot(sl_sweep *sw, double **y, unsigned char **outcome, int *partial)
+{
+    size_t n = sw->total ? sw->total : 1;
+    *y = malloc(n * (sw->nm ? sw->nm : 1) * sizeof **y);
+    *outcome = malloc(n);
+    if (*y == NULL || *outcome == NULL) {
+        free(*y), free(*outcome);
+        *y = NULL, *outcome = NULL;
+        return SL_ENOMEM;
+    }
+    pthread_mutex_lock(&sw->lock);
+    memcpy(*y, sw->metrics, sw->total * sw->nm * sizeof **y);
+    for (size_t k = 0; k < sw->total; k++)
+        (*outcome)[k] = sw->status[k] == SL_CASE_OK       ? SL_STUDY_OK
+                        : sw->status[k] == SL_CASE_FAILED ? SL_STUDY_FAILED
+                                                          : SL_STUDY_NONE;
+    *partial = !analysable_locked(sw);
+    pthread_mutex_unlock(&sw->lock);
+    return 0;
+}
+
+/* The study analysis as JSON (text < 0) or text (text = 0 table, 1 one line). */
+static int study_out(sl_buf *b, sl_sweep *sw, int text)
+{
+    const sl_sweep_spec *sp = sw->spec;
+    if (!sl_design_is_study(sp->cases.kind) || sw->shard.count > 1)
+        return SL_EPARAM;
+    double *y;
+    unsigned char *outcome;
+    int partial, rc = snapshot(sw, &y, &outcome, &partial);
+    if (rc == 0 && text < 0)
+        rc = sl_study_json(b, &sp->cases, sp->model, sp->metrics, sp->nmetrics, y, outcome,
+                           partial);
+    else if (rc == 0)
+        rc = sl_study_text(b, &sp->cases, sp->model, sp->metrics, sp->nmetrics, y, outcome,
+                           partial, text);
+    free(y);
+    free(outcome);
+    return rc;
+}
+
+int sl_sweep_study_json(sl_buf *b, sl_sweep *sw) { return study_out(b, sw, -1); }
+
+int sl_sweep_study_text(sl_buf *b, sl_sweep *sw, int oneline)
+{
+    return study_out(b, sw, oneline ? 1 : 0);
 }
 
 /* A CSV field: the number, or empty for NaN. */
@@ -823,10 +979,25 @@ void sl_sweep_destroy(sl_sweep *sw)
         free(sw->errors[k]);
     pthread_mutex_destroy(&sw->lock);
     pthread_cond_destroy(&sw->ended_cv);
+    sl__calib_run_destroy(sw->calib);
     free(sw->status);
     free(sw->metrics);
     free(sw->wall);
     free(sw->errors);
     sl_sweep_spec_free(sw->spec);
     free(sw);
+}
+
+int sl_sweep_calib_status(sl_sweep *sw, sl_calib_status *out)
+{
+    if (sw->calib == NULL)
+        return SL_EPARAM;
+    sl__calib_run_status(sw->calib, out);
+    return 0;
+}
+
+void sl_sweep_calib_table(sl_buf *b, sl_sweep *sw)
+{
+    if (sw->calib)
+        sl__calib_run_table(b, sw->calib, sw->spec);
 }

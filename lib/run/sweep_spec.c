@@ -12,8 +12,11 @@
 
 #include <cjson/cJSON.h>
 
+#include "calib_int.h"
 #include "json_util.h"
 #include "request_json.h"
+#include "staged.h"
+#include "study_spec.h"
 #include "sweep_spec.h"
 #include "steerlab/params.h"
 #include "steerlab/registry.h"
@@ -63,13 +66,8 @@ static int level_value(const sl_model *m, size_t p, const cJSON *item, double *o
 static int factor_param(const sl_model *m, const char *name, size_t *out, sl_error *err)
 {
     int i = sl_param_index(m, name);
-    if (i < 0) {
-        char near[160];
-        sl_params_closest(m, name, near, sizeof near, 3);
-        return sl_error_set(err, SL_EPARSE, name,
-                            "unknown parameter '%s' for model %s; closest: %s", name, m->name,
-                            near);
-    }
+    if (i < 0)
+        return sl_name_unknown(m, SL_NAME_PARAM, name, err);
     *out = (size_t)i;
     return 0;
 }
@@ -337,8 +335,9 @@ static int read_cases(const sl_model *m, const double *base, const cJSON *design
     return rc;
 }
 
-static int read_design(const sl_model *m, const double *base, const cJSON *design,
-                       size_t max_cases, sl_caseset *cs, sl_error *err)
+static int read_design(const sl_model *m, const double *base, const size_t *metrics,
+                       size_t nmetrics, const cJSON *design, size_t max_cases, sl_caseset *cs,
+                       sl_error *err)
 {
     if (design == NULL)
         return sl_error_set(err, SL_EPARSE, "design", "missing \"design\"");
@@ -348,13 +347,16 @@ static int read_design(const sl_model *m, const double *base, const cJSON *desig
     if (type == NULL || !cJSON_IsString(type))
         return sl_error_set(err, SL_EPARSE, "type",
                             "design.type must be one of grid, oat, factorial, plackett_burman, "
-                            "lhs, cases");
+                            "lhs, cases, montecarlo, morris, sobol, staged");
     int kind = sl_design_kind_find(type->valuestring);
     if (kind < 0)
         return sl_error_set(err, SL_EPARSE, "type",
                             "unknown design type '%s'; one of grid, oat, factorial, "
-                            "plackett_burman, lhs, cases",
+                            "plackett_burman, lhs, cases, montecarlo, morris, sobol, staged",
                             type->valuestring);
+    if (sl_design_is_study((sl_design_kind)kind)) /* lib/run/study_spec.c */
+        return sl__study_read_design(m, base, metrics, nmetrics, design, (sl_design_kind)kind,
+                                     max_cases, cs, err);
     static const char *const k_plain[] = {"type", "factors", NULL};
     static const char *const k_pb[] = {"type", "factors", "runs", NULL};
     static const char *const k_lhs[] = {"type", "factors", "samples", "seed", NULL};
@@ -438,8 +440,7 @@ static int read_metrics(const sl_model *m, const cJSON *list, sl_sweep_spec *spe
             return sl_error_set(err, SL_EPARSE, "metrics", "metrics must hold names (strings)");
         int r = sl_metric_index(m, c->valuestring);
         if (r < 0)
-            return sl_error_set(err, SL_ENOTFOUND, c->valuestring,
-                                "unknown metric '%s' for model %s", c->valuestring, m->name);
+            return sl_name_unknown(m, SL_NAME_METRIC, c->valuestring, err);
         for (size_t k = 0; k < spec->nmetrics; k++)
             if (spec->metrics[k] == (size_t)r)
                 return sl_error_set(err, SL_EPARSE, c->valuestring,
@@ -455,7 +456,8 @@ static int read_spec(const cJSON *root, sl_model_lookup find, size_t max_cases,
 {
     if (!cJSON_IsObject(root))
         return sl_error_set(err, SL_EPARSE, "", "a sweep spec must be a JSON object");
-    static const char *const keys[] = {"model", "base", "design", "metrics", "output", NULL};
+    static const char *const keys[] = {"model",   "base",   "design",    "metrics",
+                                       "output",  "calibrate", NULL};
     int rc = sl__json_check_keys(root, "the sweep spec", keys, err);
     if (rc != 0)
         return rc;
@@ -476,7 +478,7 @@ static int read_spec(const cJSON *root, sl_model_lookup find, size_t max_cases,
     const cJSON *base = get(root, "base"), *output = get(root, "output");
     rc = sl_request_begin(r, NULL, m, err);
     if (rc == 0 && base)
-        rc = sl__request_params_object(r, base, "base", err);
+        rc = sl__request_params_object(r, base, "base", 1, err);
     if (rc == 0 && output)
         rc = sl__request_output_object(r, output, output_keys, err);
     if (rc == 0)
@@ -490,7 +492,26 @@ static int read_spec(const cJSON *root, sl_model_lookup find, size_t max_cases,
         return rc;
     if ((rc = read_metrics(m, get(root, "metrics"), spec, err)))
         return rc;
-    if ((rc = read_design(m, spec->base, get(root, "design"), max_cases, &spec->cases, err)))
+    if (sl__staged_is(root)) { /* lib/run/staged.c: screen now, then read the derived spec */
+        cJSON *derived = NULL;
+        if ((rc = sl__staged_derive(root, find, max_cases, &derived, err)))
+            return rc;
+        memset(spec, 0, sizeof *spec);
+        rc = read_spec(derived, find, max_cases, spec, err);
+        cJSON_Delete(derived);
+        return rc;
+    }
+    const cJSON *calibrate = get(root, "calibrate");
+    if (calibrate && get(root, "design"))
+        return sl_error_set(err, SL_EPARSE, "calibrate",
+                            "a spec has either \"design\" (a sweep) or \"calibrate\" (a "
+                            "calibration), not both");
+    if (calibrate)
+        rc = sl__calib_spec_read(calibrate, spec, err);
+    else
+        rc = read_design(m, spec->base, spec->metrics, spec->nmetrics, get(root, "design"),
+                         max_cases, &spec->cases, err);
+    if (rc != 0)
         return rc;
     char *text = cJSON_PrintUnformatted(root);
     if (text == NULL)
@@ -507,6 +528,7 @@ void sl_sweep_spec_free(sl_sweep_spec *spec)
     if (spec == NULL)
         return;
     sl_caseset_free(&spec->cases);
+    sl__calib_spec_free(spec->calib);
     free(spec->text);
     free(spec);
 }

@@ -79,6 +79,26 @@ static void run_set(const double *base, const char *const *names, const double *
 
 static void defaults(double *p) { sl_params_defaults(model(), p); }
 
+/* The validation register (sl_model.validation): the row of a quantity, and the check that
+ * its `model` text is the value this test computed. */
+static const sl_validation *row(const char *quantity)
+{
+    const sl_model *m = model();
+    for (size_t i = 0; i < m->nvalidation; i++)
+        if (strcmp(m->validation[i].quantity, quantity) == 0)
+            return &m->validation[i];
+    fail_msg("no validation row '%s'", quantity);
+    return NULL;
+}
+
+static void check_row(const char *quantity, const char *text, const char *test)
+{
+    const sl_validation *v = row(quantity);
+    print_message("register: %s — paper %s, model %s\n", quantity, v->paper, text);
+    assert_string_equal(v->model, text);
+    assert_non_null(strstr(v->test, test));
+}
+
 /* ---- contract ---- */
 
 typedef struct counter {
@@ -272,7 +292,7 @@ static void eq7_is_virtual_work(void **state)
 /* ---- §3, Fig. 8: friction-free return ---- */
 
 static const char *const no_friction[] = {"rack_friction_n", "column_friction_nm",
-                                          "strut_friction_lh_nm", "strut_friction_rh_nm", NULL};
+                                          "strut_friction_left_nm", "strut_friction_right_nm", NULL};
 
 static void friction_free_returns_to_centre(void **state)
 {
@@ -292,7 +312,7 @@ static void friction_free_returns_to_centre(void **state)
     assert_true(fabs(a) < 0.05 && fabs(b) < 0.05);
     /* Fig. 8: friction leaves a remaining angle and slows the return */
     assert_true(metric(m, met_f, "remaining_angle_ccw_deg") > 10);
-    assert_true(metric(m, met_f, "peak_rate_ccw_deg_s") < metric(m, met, "peak_rate_ccw_deg_s"));
+    assert_true(metric(m, met_f, "peak_rate_ccw_deg_per_s") < metric(m, met, "peak_rate_ccw_deg_per_s"));
     /* with the driver aboard, both tests end at the same (off-centre) equilibrium */
     defaults(p);
     run_set(p, no_friction, zero, met);
@@ -319,7 +339,7 @@ static double laterality_of(const char *const *names, const double *vals)
 static void camber_direction_and_size(void **state)
 {
     (void)state;
-    const char *const n[] = {"camber_lh_deg", "camber_rh_deg", NULL};
+    const char *const n[] = {"camber_left_deg", "camber_right_deg", NULL};
     const double lh[] = {-0.75, -0.25}, rh[] = {-0.25, -0.75};
     double l1 = laterality_of(n, lh), l2 = laterality_of(n, rh);
     print_message("cross camber 0.5°: laterality %+.2f° (LH more negative), %+.2f° (RH); "
@@ -343,7 +363,7 @@ static void toe_direction_and_size(void **state)
     defaults(p);
     run_set(p, NULL, NULL, met);
     double ratio = metric(m, met, "overall_ratio_1");
-    const char *const n[] = {"toe_lh_deg", "toe_rh_deg", NULL};
+    const char *const n[] = {"toe_left_deg", "toe_right_deg", NULL};
     const double lh[] = {0.2, 0.0}, rh[] = {0.0, 0.2};
     double l1 = laterality_of(n, lh), l2 = laterality_of(n, rh);
     double predicted = 2 * 0.1 * ratio;
@@ -374,8 +394,8 @@ static void toe_direction_and_size(void **state)
 static void caster_direction_and_size(void **state)
 {
     (void)state;
-    const char *const nl[] = {"lca_dx_lh_mm", "strut_dx_lh_mm", NULL};
-    const char *const nr[] = {"lca_dx_rh_mm", "strut_dx_rh_mm", NULL};
+    const char *const nl[] = {"lower_ball_joint_left_dx_mm", "strut_top_left_dx_mm", NULL};
+    const char *const nr[] = {"lower_ball_joint_right_dx_mm", "strut_top_right_dx_mm", NULL};
     const double v[] = {1.0, -1.0};
     double l1 = laterality_of(nl, v), l2 = laterality_of(nr, v);
     print_message("caster hard points 1 mm: laterality %+.2f° (LH), %+.2f° (RH); paper §5.1.2 "
@@ -385,7 +405,7 @@ static void caster_direction_and_size(void **state)
     assert_true(fabs(l1 + l2) < 0.05);
     assert_true(l1 > 2.4 && l1 < 3.6); /* regression band, paper's 5–6° not reached */
     /* wheel centre 1 mm back on the LH side: also more LH trail, same direction */
-    const char *const nw[] = {"wheel_dx_lh_mm", NULL};
+    const char *const nw[] = {"wheel_centre_left_dx_mm", NULL};
     const double back[] = {-1.0};
     assert_true(laterality_of(nw, back) > 0);
 }
@@ -396,7 +416,7 @@ static void caster_direction_and_size(void **state)
 static void spring_direction_and_size(void **state)
 {
     (void)state;
-    const char *const n[] = {"spring_lh_kgf_per_mm", "spring_rh_kgf_per_mm", NULL};
+    const char *const n[] = {"spring_rate_left_kgf_per_mm", "spring_rate_right_kgf_per_mm", NULL};
     const double lh[] = {2.73, 2.47}, rh[] = {2.47, 2.73};
     double l1 = laterality_of(n, lh), l2 = laterality_of(n, rh);
     print_message("springs ±5 %%: laterality %+.2f° (LH stiffer), %+.2f° (RH); paper §5.1.3 "
@@ -442,6 +462,255 @@ static void remaining_angle_factors(void **state)
     assert_true(metric(m, hi, "remaining_angle_ccw_deg") > metric(m, lo, "remaining_angle_ccw_deg"));
 }
 
+/* ---- options the paper names but does not quantify: bush compliance, spring side load ---- */
+
+/* First frame (t = 0, the wheel held in the CCW test's steady turn) of a run with p. */
+typedef struct first_frame {
+    int got;
+    double v[64];
+} first_frame;
+
+static int keep_first(void *ctx, double t, const double *values, size_t n)
+{
+    (void)t;
+    first_frame *f = ctx;
+    if (!f->got) {
+        assert_true(n <= 64);
+        memcpy(f->v, values, n * sizeof *values);
+        f->got = 1;
+    }
+    return 0;
+}
+
+static void held_frame(const double *p, double *met, first_frame *f)
+{
+    const sl_model *m = model();
+    sl_run_options opt;
+    sl_run_options_init(&opt, m);
+    sl_sink sink = {.frame = keep_first, .ctx = f};
+    sl_error err;
+    memset(f, 0, sizeof *f);
+    if (sl_run(m, p, &opt, &sink, met, &err) != 0)
+        fail_msg("run failed: %s", err.message);
+    assert_true(f->got);
+}
+
+static double chan(const first_frame *f, const char *name)
+{
+    int i = sl_channel_index(model(), name);
+    assert_true(i >= 0);
+    return f->v[i];
+}
+
+/* Spring side load, by hand: with the wheel held, the lever L adds side·F_s·L about each
+ * kingpin (F_s = wheel load / motion ratio, toe-out positive, i.e. +z for LH and −z for RH),
+ * and nothing else changes (the held steering fixes the tyre forces and the steady turn), so
+ * the kingpin-moment channels (right positive) move by −F_z/0.95·L on LH and +F_z/0.95·L on RH
+ * at the frame's own wheel loads. Limit case: L → 0 moves every metric by an amount
+ * proportional to L (halving L halves the change, to 2 %) and L = 0 is the default. */
+static void spring_side_load_by_hand(void **state)
+{
+    (void)state;
+    const sl_model *m = model();
+    double p[SL_MAX_PARAMS], met0[SL_MAX_METRICS], met1[SL_MAX_METRICS];
+    first_frame f0, f1;
+    defaults(p);
+    held_frame(p, met0, &f0);
+    set(m, p, "spring_side_load_lever_mm", 10);
+    held_frame(p, met1, &f1);
+    double fz_l = chan(&f1, "wheel_load_left_n"), fz_r = chan(&f1, "wheel_load_right_n");
+    assert_true(fz_l == chan(&f0, "wheel_load_left_n"));
+    double dl = chan(&f1, "kingpin_moment_left_nm") - chan(&f0, "kingpin_moment_left_nm");
+    double dr = chan(&f1, "kingpin_moment_right_nm") - chan(&f0, "kingpin_moment_right_nm");
+    print_message("spring lever 10 mm, held: ΔM_KP LH %.4f (by hand %.4f), RH %.4f (%.4f) N·m\n",
+                  dl, -fz_l / 0.95 * 0.010, dr, fz_r / 0.95 * 0.010);
+    assert_true(fabs(dl + fz_l / 0.95 * 0.010) < 1e-9 * fz_l);
+    assert_true(fabs(dr - fz_r / 0.95 * 0.010) < 1e-9 * fz_r);
+
+    double ma[SL_MAX_METRICS], mb[SL_MAX_METRICS];
+    const char *const n[] = {"spring_side_load_lever_mm", "passengers", NULL};
+    const double a[] = {0.2, 0}, b[] = {0.1, 0}, z[] = {0, 0};
+    run_set(p, n, z, met0);
+    run_set(p, n, a, ma);
+    run_set(p, n, b, mb);
+    const char *names[] = {"remaining_angle_ccw_deg", "remaining_angle_cw_deg"};
+    for (size_t i = 0; i < 2; i++) {
+        double d1 = metric(m, ma, names[i]) - metric(m, met0, names[i]);
+        double d2 = metric(m, mb, names[i]) - metric(m, met0, names[i]);
+        assert_true(d1 != 0);
+        if (fabs(d2 / d1 - 0.5) > 0.02)
+            fail_msg("%s: change %g at 0.2 mm, %g at 0.1 mm", names[i], d1, d2);
+    }
+}
+
+/* Bush compliance, by hand: with the wheel held, each knuckle turns about its kingpin beyond
+ * the rack's angle by c·M (M the moment its tie rod carries, here the kingpin moment: the strut
+ * friction is 0 at rest); its heading on the ground turns by n_z·c·M to first order in the
+ * axis tilts, n_z = 1/√(1 + tan²ν + tan²λ) from the model's caster and inclination metrics —
+ * so the road-wheel channel (right positive) moves by n_z·c × the kingpin-moment channel of the
+ * same frame, to 1 % (the 10° steer and camber add 0.2 %). Limit case: c → 0 moves the remaining angles in
+ * proportion to c (halving c halves the change, to 3 %). */
+static void bush_compliance_by_hand(void **state)
+{
+    (void)state;
+    const sl_model *m = model();
+    double p[SL_MAX_PARAMS], met0[SL_MAX_METRICS], met1[SL_MAX_METRICS];
+    first_frame f0, f1;
+    defaults(p);
+    held_frame(p, met0, &f0);
+    double c = 0.01; /* deg/(N·m) */
+    set(m, p, "bush_compliance_steer_deg_per_nm", c);
+    held_frame(p, met1, &f1);
+    const char *rw[] = {"road_wheel_angle_left_deg", "road_wheel_angle_right_deg"};
+    const char *kp[] = {"kingpin_moment_left_nm", "kingpin_moment_right_nm"};
+    const char *nu[] = {"caster_left_deg", "caster_right_deg"};
+    const char *la[] = {"kingpin_inclination_left_deg", "kingpin_inclination_right_deg"};
+    for (int k = 0; k < 2; k++) {
+        double tn = tan(metric(m, met1, nu[k]) * DEG), tl = tan(metric(m, met1, la[k]) * DEG);
+        double nz = 1 / sqrt(1 + tn * tn + tl * tl);
+        double d = chan(&f1, rw[k]) - chan(&f0, rw[k]), want = nz * c * chan(&f1, kp[k]);
+        print_message("bush 0.01°/(N·m), held: %s moves %.5f°, n_z·c·M_KP %.5f°\n", rw[k], d,
+                      want);
+        assert_true(fabs(d - want) < 0.01 * fabs(want));
+        assert_true(fabs(d) > 0.05);
+    }
+    double ma[SL_MAX_METRICS], mb[SL_MAX_METRICS];
+    const char *const n[] = {"bush_compliance_steer_deg_per_nm", "passengers", NULL};
+    const double a[] = {0.0004, 0}, b[] = {0.0002, 0}, z[] = {0, 0};
+    run_set(p, n, z, met0);
+    run_set(p, n, a, ma);
+    run_set(p, n, b, mb);
+    const char *names[] = {"remaining_angle_ccw_deg", "remaining_angle_cw_deg"};
+    for (size_t i = 0; i < 2; i++) {
+        double d1 = metric(m, ma, names[i]) - metric(m, met0, names[i]);
+        double d2 = metric(m, mb, names[i]) - metric(m, met0, names[i]);
+        assert_true(d1 > 0);
+        if (fabs(d2 / d1 - 0.5) > 0.03)
+            fail_msg("%s: change %g at 0.0004, %g at 0.0002", names[i], d1, d2);
+    }
+}
+
+/* What the two options do to the §5.1 gaps (camber 4.35° vs 6–7°, caster 2.97° vs 5–6°),
+ * symmetric car. A prediction of the options, not a fit: no value closes both gaps — bush
+ * compliance raises the camber laterality a little and lowers the caster one; the spring lever
+ * moves the two in opposite directions and, at any lever that helps camber, throws the
+ * spring study (about 3°, matched without it) far off. The numbers printed are those of
+ * returnability.md's option table. */
+static void options_against_the_gaps(void **state)
+{
+    (void)state;
+    const char *const cam[] = {"camber_left_deg", "camber_right_deg", "", NULL};
+    const char *const cas[] = {"lower_ball_joint_left_dx_mm", "strut_top_left_dx_mm", "", NULL};
+    const char *const spr[] = {"spring_rate_left_kgf_per_mm", "spring_rate_right_kgf_per_mm", "", NULL};
+    const char *opts[] = {"bush_compliance_steer_deg_per_nm", "bush_compliance_steer_deg_per_nm",
+                          "spring_side_load_lever_mm", "spring_side_load_lever_mm",
+                          "spring_side_load_lever_mm", "spring_side_load_lever_mm"};
+    const double vals[] = {0.01, 0.05, -10, 10, -20, 20};
+    double lat[6][3];
+    for (size_t k = 0; k < 6; k++) {
+        const char *n1[] = {cam[0], cam[1], opts[k], NULL}, *n2[] = {cas[0], cas[1], opts[k], NULL},
+                   *n3[] = {spr[0], spr[1], opts[k], NULL};
+        const double v1[] = {-0.75, -0.25, vals[k]}, v2[] = {1, -1, vals[k]},
+                     v3[] = {2.73, 2.47, vals[k]};
+        lat[k][0] = laterality_of(n1, v1);
+        lat[k][1] = laterality_of(n2, v2);
+        lat[k][2] = laterality_of(n3, v3);
+        print_message("%s = %g: laterality camber %+.2f°, caster %+.2f°, spring %+.2f° "
+                      "(options off: +4.35, +2.97, +2.76; paper 6–7, 5–6, about 3)\n",
+                      opts[k], vals[k], lat[k][0], lat[k][1], lat[k][2]);
+    }
+    /* bush compliance: camber up a little, caster down, both short of the paper */
+    assert_true(lat[0][0] > 4.36 && lat[1][0] > lat[0][0] && lat[1][0] < 6);
+    assert_true(lat[0][1] < 2.95 && lat[1][1] < lat[0][1]);
+    /* spring lever: opposite effects on camber and caster; the spring study leaves its band */
+    assert_true(lat[2][0] > 4.36 && lat[2][1] < 2.95);
+    assert_true(lat[3][0] < 4.34 && lat[3][1] > 2.98);
+    assert_true(lat[2][2] > 4.0 && lat[3][2] < 2.0);
+    /* twice the lever: further the same ways, still short of 6–7° and 5–6° */
+    assert_true(lat[4][0] > lat[2][0] && lat[4][0] < 6 && lat[4][1] < lat[2][1]);
+    assert_true(lat[5][1] > lat[3][1] && lat[5][1] < 5 && lat[5][0] < lat[3][0]);
+}
+
+/* §5.1.1: "a larger camber angle improves return-ability". Symmetric car: −1.0° both 34.73°,
+ * 0° both 34.57° — 0.16°, and the more negative camber returns worse: NOT REPRODUCED if
+ * "larger" means more negative camber (the usual sense), reproduced in the opposite sense.
+ * A regression check of the model's own values. */
+static void larger_camber_claim(void **state)
+{
+    (void)state;
+    const char *const n[] = {"camber_left_deg", "camber_right_deg", "passengers", NULL};
+    const double neg[] = {-1, -1, 0}, zero[] = {0, 0, 0};
+    double p[SL_MAX_PARAMS], mn[SL_MAX_METRICS], mz[SL_MAX_METRICS];
+    defaults(p);
+    run_set(p, n, neg, mn);
+    run_set(p, n, zero, mz);
+    double a = metric(model(), mn, "remaining_angle_ccw_deg");
+    double b = metric(model(), mz, "remaining_angle_ccw_deg");
+    print_message("camber −1.0° both: remaining %.2f°, 0° both: %.2f°\n", a, b);
+    assert_true(fabs(a - 34.73) < 0.01 && fabs(b - 34.57) < 0.01);
+}
+
+/* Every row of the register whose test is this one, recomputed. */
+static void validation_register(void **state)
+{
+    (void)state;
+    const sl_model *m = model();
+    const char *T = "validation_register";
+    char text[64];
+    const char *const cam[] = {"camber_left_deg", "camber_right_deg", NULL};
+    const char *const toe[] = {"toe_left_deg", "toe_right_deg", NULL};
+    const char *const cas[] = {"lower_ball_joint_left_dx_mm", "strut_top_left_dx_mm", NULL};
+    const char *const spr[] = {"spring_rate_left_kgf_per_mm", "spring_rate_right_kgf_per_mm", NULL};
+    const double v_cam[] = {-0.75, -0.25}, v_toe[] = {0.2, 0}, v_cas[] = {1, -1},
+                 v_spr[] = {2.73, 2.47};
+    snprintf(text, sizeof text, "%+.2f°", laterality_of(cam, v_cam));
+    check_row("laterality, cross camber 0.5° (LH -0.75°, RH -0.25°), no occupants", text, T);
+    snprintf(text, sizeof text, "%+.2f°", laterality_of(toe, v_toe));
+    check_row("laterality, toe difference 0.2° (LH 0.2°, RH 0°), no occupants", text, T);
+    snprintf(text, sizeof text, "%+.2f°", laterality_of(cas, v_cas));
+    check_row("laterality, caster hard points 1 mm at LH, no occupants", text, T);
+    snprintf(text, sizeof text, "%+.2f°", laterality_of(spr, v_spr));
+    check_row("laterality, springs ±5 % (LH stiffer), no occupants", text, T);
+
+    double p[SL_MAX_PARAMS], lo[SL_MAX_METRICS], hi[SL_MAX_METRICS];
+    defaults(p);
+    const char *const nf[] = {"rack_friction_n", NULL};
+    const double f_lo[] = {135}, f_hi[] = {165};
+    run_set(p, nf, f_lo, lo);
+    run_set(p, nf, f_hi, hi);
+    snprintf(text, sizeof text, "%+.2f° / %+.2f°",
+             metric(m, hi, "remaining_angle_ccw_deg") - metric(m, lo, "remaining_angle_ccw_deg"),
+             metric(m, hi, "remaining_angle_cw_deg") - metric(m, lo, "remaining_angle_cw_deg"));
+    check_row("remaining angle change, rack friction 135 → 165 N (CCW / CW), driver aboard",
+              text, T);
+    snprintf(text, sizeof text, "%.3f° → %.3f°", metric(m, lo, "laterality_deg"),
+             metric(m, hi, "laterality_deg"));
+    check_row("laterality, rack friction 135 → 165 N, driver aboard", text, T);
+    const char *const ng[] = {"gear_ratio_mm_per_rev", NULL};
+    const double g_lo[] = {48}, g_hi[] = {52};
+    run_set(p, ng, g_lo, lo);
+    run_set(p, ng, g_hi, hi);
+    snprintf(text, sizeof text, "%.2f° → %.2f°", metric(m, lo, "remaining_angle_ccw_deg"),
+             metric(m, hi, "remaining_angle_ccw_deg"));
+    check_row("remaining angle CCW, gear ratio 48 → 52 mm/rev, driver aboard", text, T);
+    const char *const nc[] = {"camber_left_deg", "camber_right_deg", "passengers", NULL};
+    const double neg[] = {-1, -1, 0}, zero[] = {0, 0, 0};
+    run_set(p, nc, neg, lo);
+    run_set(p, nc, zero, hi);
+    snprintf(text, sizeof text, "%.2f° / %.2f°", metric(m, lo, "remaining_angle_ccw_deg"),
+             metric(m, hi, "remaining_angle_ccw_deg"));
+    check_row("remaining angle, camber -1.0° both / 0° both, no occupants", text, T);
+    const char *const nff[] = {"rack_friction_n", "column_friction_nm", "strut_friction_left_nm",
+                               "strut_friction_right_nm", "passengers", NULL};
+    const double ff[] = {0, 0, 0, 0, 0};
+    run_set(p, nff, ff, lo);
+    snprintf(text, sizeof text, "%.4f°",
+             fmax(fabs(metric(m, lo, "remaining_angle_ccw_deg")),
+                  fabs(metric(m, lo, "remaining_angle_cw_deg"))));
+    check_row("remaining angle without friction, no occupants", text, T);
+    assert_int_equal(m->nvalidation, 11);
+}
+
 /* ---- §4–5: the Plackett–Burman screening ---- */
 
 /* The 24 Table 1 factors and the chosen tolerance limits (returnability.md, "DOE levels"). The
@@ -462,19 +731,19 @@ static const char *const group_names[] = {
 static void fill_factors(factor *f, double hp_tol_mm, double camber_tol)
 {
     const factor base[24] = {
-        {"toe_lh_deg", 0.0, 0.2, 3},          {"toe_rh_deg", 0.0, 0.2, 3},
-        {"camber_lh_deg", -0.5 - camber_tol, -0.5 + camber_tol, 0},
-        {"camber_rh_deg", -0.5 - camber_tol, -0.5 + camber_tol, 0},
+        {"toe_left_deg", 0.0, 0.2, 3},          {"toe_right_deg", 0.0, 0.2, 3},
+        {"camber_left_deg", -0.5 - camber_tol, -0.5 + camber_tol, 0},
+        {"camber_right_deg", -0.5 - camber_tol, -0.5 + camber_tol, 0},
         {"rack_friction_n", 135, 165, 4},     {"column_friction_nm", 0.25, 0.35, 5},
         {"gear_ratio_mm_per_rev", 49, 51, 6}, {"passengers", 1, 2, 7},
-        {"spring_lh_kgf_per_mm", 2.47, 2.73, 2}, {"spring_rh_kgf_per_mm", 2.47, 2.73, 2},
-        {"strut_dx_lh_mm", -hp_tol_mm, hp_tol_mm, 1}, {"strut_dx_rh_mm", -hp_tol_mm, hp_tol_mm, 1},
-        {"lca_dx_lh_mm", -hp_tol_mm, hp_tol_mm, 1},   {"lca_dx_rh_mm", -hp_tol_mm, hp_tol_mm, 1},
-        {"tierod_dx_lh_mm", -hp_tol_mm, hp_tol_mm, 8}, {"tierod_dx_rh_mm", -hp_tol_mm, hp_tol_mm, 8},
-        {"wheel_dx_lh_mm", -hp_tol_mm, hp_tol_mm, 1}, {"wheel_dx_rh_mm", -hp_tol_mm, hp_tol_mm, 1},
-        {"wheel_dy_lh_mm", -hp_tol_mm, hp_tol_mm, 9}, {"wheel_dy_rh_mm", -hp_tol_mm, hp_tol_mm, 9},
-        {"wheel_dz_rh_mm", -hp_tol_mm, hp_tol_mm, 10}, {"wheel_dz_lh_mm", -hp_tol_mm, hp_tol_mm, 10},
-        {"strut_friction_lh_nm", 0.7, 1.3, 11}, {"strut_friction_rh_nm", 0.7, 1.3, 11},
+        {"spring_rate_left_kgf_per_mm", 2.47, 2.73, 2}, {"spring_rate_right_kgf_per_mm", 2.47, 2.73, 2},
+        {"strut_top_left_dx_mm", -hp_tol_mm, hp_tol_mm, 1}, {"strut_top_right_dx_mm", -hp_tol_mm, hp_tol_mm, 1},
+        {"lower_ball_joint_left_dx_mm", -hp_tol_mm, hp_tol_mm, 1},   {"lower_ball_joint_right_dx_mm", -hp_tol_mm, hp_tol_mm, 1},
+        {"tie_rod_outer_left_dx_mm", -hp_tol_mm, hp_tol_mm, 8}, {"tie_rod_outer_right_dx_mm", -hp_tol_mm, hp_tol_mm, 8},
+        {"wheel_centre_left_dx_mm", -hp_tol_mm, hp_tol_mm, 1}, {"wheel_centre_right_dx_mm", -hp_tol_mm, hp_tol_mm, 1},
+        {"wheel_centre_left_dy_mm", -hp_tol_mm, hp_tol_mm, 9}, {"wheel_centre_right_dy_mm", -hp_tol_mm, hp_tol_mm, 9},
+        {"wheel_centre_right_dz_mm", -hp_tol_mm, hp_tol_mm, 10}, {"wheel_centre_left_dz_mm", -hp_tol_mm, hp_tol_mm, 10},
+        {"strut_friction_left_nm", 0.7, 1.3, 11}, {"strut_friction_right_nm", 0.7, 1.3, 11},
     };
     memcpy(f, base, sizeof base);
 }
@@ -563,6 +832,12 @@ static void doe_contributions(void **state)
     (void)state;
     double lat[12], ccw[12], cw[12], resid;
     run_doe(1.0, 0.5, lat, ccw, cw, &resid, 1);
+    char text[32];
+    snprintf(text, sizeof text, "%.1f %%", lat[0]);
+    check_row("DOE laterality share, initial camber", text, "doe_contributions");
+    snprintf(text, sizeof text, "%.1f %%", lat[1]);
+    check_row("DOE laterality share, caster trail (strut x + LCA x + wheel x)", text,
+              "doe_contributions");
     for (int g = 0; g < 12; g++)
         assert_true(lat[0] >= lat[g]);
     int above = 0;
@@ -648,15 +923,15 @@ static void fig9_is_not_plackett_burman(void **state)
 /* The shipped study (returnability.md "DOE by one command") parses as a sweep spec. */
 static const char *const doe_spec =
     "{\"model\":\"returnability\",\"design\":{\"type\":\"plackett_burman\",\"runs\":48,"
-    "\"factors\":{\"toe_lh_deg\":[0,0.2],\"toe_rh_deg\":[0,0.2],"
-    "\"camber_lh_deg\":[-1,0],\"camber_rh_deg\":[-1,0],\"rack_friction_n\":[135,165],"
+    "\"factors\":{\"toe_left_deg\":[0,0.2],\"toe_right_deg\":[0,0.2],"
+    "\"camber_left_deg\":[-1,0],\"camber_right_deg\":[-1,0],\"rack_friction_n\":[135,165],"
     "\"column_friction_nm\":[0.25,0.35],\"gear_ratio_mm_per_rev\":[49,51],\"passengers\":[1,2],"
-    "\"spring_lh_kgf_per_mm\":[2.47,2.73],\"spring_rh_kgf_per_mm\":[2.47,2.73],"
-    "\"strut_dx_lh_mm\":[-1,1],\"strut_dx_rh_mm\":[-1,1],\"lca_dx_lh_mm\":[-1,1],"
-    "\"lca_dx_rh_mm\":[-1,1],\"tierod_dx_lh_mm\":[-1,1],\"tierod_dx_rh_mm\":[-1,1],"
-    "\"wheel_dx_lh_mm\":[-1,1],\"wheel_dx_rh_mm\":[-1,1],\"wheel_dy_lh_mm\":[-1,1],"
-    "\"wheel_dy_rh_mm\":[-1,1],\"wheel_dz_rh_mm\":[-1,1],\"wheel_dz_lh_mm\":[-1,1],"
-    "\"strut_friction_lh_nm\":[0.7,1.3],\"strut_friction_rh_nm\":[0.7,1.3]}},"
+    "\"spring_rate_left_kgf_per_mm\":[2.47,2.73],\"spring_rate_right_kgf_per_mm\":[2.47,2.73],"
+    "\"strut_top_left_dx_mm\":[-1,1],\"strut_top_right_dx_mm\":[-1,1],\"lower_ball_joint_left_dx_mm\":[-1,1],"
+    "\"lower_ball_joint_right_dx_mm\":[-1,1],\"tie_rod_outer_left_dx_mm\":[-1,1],\"tie_rod_outer_right_dx_mm\":[-1,1],"
+    "\"wheel_centre_left_dx_mm\":[-1,1],\"wheel_centre_right_dx_mm\":[-1,1],\"wheel_centre_left_dy_mm\":[-1,1],"
+    "\"wheel_centre_right_dy_mm\":[-1,1],\"wheel_centre_right_dz_mm\":[-1,1],\"wheel_centre_left_dz_mm\":[-1,1],"
+    "\"strut_friction_left_nm\":[0.7,1.3],\"strut_friction_right_nm\":[0.7,1.3]}},"
     "\"metrics\":[\"laterality_deg\",\"remaining_angle_ccw_deg\",\"remaining_angle_cw_deg\"]}";
 
 static void doe_spec_parses(void **state)
@@ -685,6 +960,11 @@ int main(void)
         cmocka_unit_test(caster_direction_and_size),
         cmocka_unit_test(spring_direction_and_size),
         cmocka_unit_test(remaining_angle_factors),
+        cmocka_unit_test(spring_side_load_by_hand),
+        cmocka_unit_test(bush_compliance_by_hand),
+        cmocka_unit_test(options_against_the_gaps),
+        cmocka_unit_test(larger_camber_claim),
+        cmocka_unit_test(validation_register),
         cmocka_unit_test(fig9_is_not_plackett_burman),
         cmocka_unit_test(doe_spec_parses),
         cmocka_unit_test(doe_contributions),

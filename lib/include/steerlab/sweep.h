@@ -15,7 +15,9 @@
  * Spec document (lib/doe/README.md has every design with examples):
  *   {"model":"stability",
  *    "base":{"speed_kph":80, …},                       optional: parameters off their defaults
- *    "design":{"type":"grid"|"oat"|"factorial"|"plackett_burman"|"lhs"|"cases", …},
+ *    "design":{"type":"grid"|"oat"|"factorial"|"plackett_burman"|"lhs"|"cases"
+ *              |"montecarlo"|"morris"|"sobol"|"staged", …},  (studies: steerlab/study.h)
+ *      or "calibrate":{…} for a calibration study (steerlab/calib_study.h),
  *    "metrics":["name", …],                             optional: default every metric
  *    "output":{"duration_s","sample_rate_hz","rtol","atol","max_steps","max_wall_s"}}  optional
  *
@@ -46,6 +48,8 @@ typedef const sl_model *(*sl_model_lookup)(const char *name);
  *   cases      the design's case set (cases.ncases is what a server checks against its limit)
  *   text       the spec as canonical compact JSON (NUL-terminated); echoed in result documents
  *              and compared by sl_sweep_merge
+ *   calib      a calibration study ("calibrate" in place of "design", steerlab/calib_study.h):
+ *              the fit's problem; NULL for a design
  * Owned by the caller until handed to sl_sweep_create. */
 typedef struct sl_sweep_spec {
     const sl_model *model;
@@ -55,6 +59,7 @@ typedef struct sl_sweep_spec {
     size_t nmetrics;
     sl_caseset cases;
     char *text;
+    struct sl_calib_spec *calib;
 } sl_sweep_spec;
 
 /* Parses and validates a spec (lib/run/sweep_spec.c): malformed JSON, depth, duplicate and
@@ -135,10 +140,13 @@ int sl_sweep_create(sl_sweep **out, sl_sweep_spec *spec, const sl_shard *shard, 
 
 /* Optional, before sl_sweep_start. */
 void sl_sweep_set_observer(sl_sweep *sw, sl_sweep_observer fn, void *ctx);
+/* Optional, before sl_sweep_start: the pool client (steerlab/pool.h) the cases are queued
+ * for, so the pool's round-robin weighs the whole sweep as one client's work ("" default). */
+void sl_sweep_set_client(sl_sweep *sw, const char *client);
 
 /* Starts the cases on pool, at most `concurrency` at a time (0: the pool's worker count). Each
- * case is its own pool job; a finished case queues the next with sl_pool_submit (and runs it
- * in place when the queue is full, so a sweep never stalls and never blocks the caller).
+ * case is its own pool job; a finished case queues the next as a continuation
+ * (SL_POOL_REQUEUE, not refused by the queue limits; run in place only when out of memory, so a sweep never stalls and never blocks the caller).
  * Returns 0, or SL_EBUSY when not even the first job could be queued (the sweep stays
  * CREATED and may be started again), SL_EPARAM when already started. An empty shard
  * finishes at once. */
@@ -184,12 +192,23 @@ int sl_sweep_analyse(sl_sweep *sw, size_t r, sl_doe_analysis *out, sl_error *err
  *                "factors":{"<param>":{"effect","mean_low","mean_high","ss",
  *                                      "contribution_pct","sensitivity"}}},…} | null}
  * One case per line and one analysis per line. "analyses" is null while running and for
- * shards. flags: SL_SWEEP_JSON_CASES includes "cases", SL_SWEEP_JSON_ANALYSES "analyses"
+ * shards; a study's (steerlab/study.h) is one object, sl_sweep_study_json's, partial while it
+ * runs. flags: SL_SWEEP_JSON_CASES includes "cases", SL_SWEEP_JSON_ANALYSES "analyses"
  * (left out entirely when the flag is clear). Choice levels print as their option names. */
 #define SL_SWEEP_JSON_CASES 1
 #define SL_SWEEP_JSON_ANALYSES 2
 #define SL_SWEEP_JSON_ALL 3
 void sl_sweep_json(sl_buf *b, sl_sweep *sw, int flags);
+
+/* The analysis of a study (design montecarlo, morris or sobol; steerlab/study.h), appended
+ * to b: the same object as the result document's "analyses", computed from the cases finished
+ * so far ("partial": true while the study runs). Callable while running, from any thread.
+ * SL_EPARAM (nothing appended) for other designs and for a shard. Study sweeps' "analyses" is
+ * this object (null for a shard) and sl_sweep_analyse refuses them. */
+int sl_sweep_study_json(sl_buf *b, sl_sweep *sw);
+
+/* The same as readable text (sl_study_text): oneline for progress lines, else a table. */
+int sl_sweep_study_text(sl_buf *b, sl_sweep *sw, int oneline);
 
 /* CSV of the cases: "case,status,<factor>…,<metric>…,error" then one line per case. */
 void sl_sweep_csv(sl_buf *b, sl_sweep *sw);
