@@ -336,10 +336,10 @@ static int side_geometry(const double *p, int side, sl_chain_side *s, sl_error *
     int rc = sl_chain_side_init(s, side, &hp, sl_v3(0, 1, 0), err);
     /* the axis part names no parameter: name the two heights that set its direction */
     if (rc == SL_EPARAM && err && strcmp(err->param, "kingpin") == 0)
-        sl_error_set(err, SL_EPARAM, "strut_top_z_mm",
-                     "strut_top_z_mm = %g and lower_ball_joint_z_mm = %g give no upward kingpin "
-                     "axis (its direction must climb at least 0.1 per unit length)",
-                     p[P_TOP_Z], p[P_LBJ_Z]);
+        sl_error_set(err, SL_EPARAM, params[P_TOP_Z].name,
+                     "%s = %g and %s = %g give no upward kingpin axis (its direction must climb "
+                     "at least 0.1 per unit length)",
+                     params[P_TOP_Z].name, p[P_TOP_Z], params[P_LBJ_Z].name, p[P_LBJ_Z]);
     return rc;
 }
 

@@ -710,9 +710,10 @@ static int setup(const double *p, rt *w, sl_error *err)
                 return sl_error_set(err, SL_EPARAM, "max_steer_deg",
                                     "max_steer_deg = %g needs %g mm of rack travel, beyond "
                                     "the reach of the %s tie rod (set by the hard points: "
-                                    "lca_y_mm = %g, tierod_y_mm = %g, rack_joint_y_mm = %g)",
+                                    "%s = %g, %s = %g, %s = %g)",
                                     p[P_MAX_STEER], xmax / MM, k == 0 ? "LH" : "RH",
-                                    p[P_LCA_Y], p[P_TRO_Y], p[P_TRI_Y]);
+                                    params[P_LCA_Y].name, p[P_LCA_Y], params[P_TRO_Y].name,
+                                    p[P_TRO_Y], params[P_TRI_Y].name, p[P_TRI_Y]);
         }
     return 0;
 }
@@ -844,7 +845,7 @@ static int one_test(sl_ode *ode, rt *w, const sl_run_options *opt, sl_frame_out 
     y[1] = 0;
     eval_out o;
     if (eval(w, y, &o) != 0)
-        return sl_error_set(err, SL_ESOLVER, "max_steer_deg",
+        return sl_error_set(err, SL_EPARAM, "max_steer_deg", /* valid input: 422, not 500 */
                             "linkage does not close at the held angle");
     st->torque = -dir * o.restore; /* towards centre positive */
     w->held = 0;
