@@ -51,7 +51,8 @@ static double now_s(void)
 }
 
 /* Settings that make one model stiff or long, by parameter name: the end of the range to use.
- * A name that a model no longer has is reported, not fatal (the corners above still run). */
+ * A renamed one is followed through the rename table; a name that a model no longer has is
+ * reported, not fatal (the corners above still run). */
 typedef struct slow_setting {
     const char *model, *param;
     int at_max;
@@ -60,12 +61,12 @@ typedef struct slow_setting {
 static const slow_setting slow[] = {
     {"eps", "worm_stiffness_nm_per_rad", 1},
     {"eps", "motor_torque_constant_nm_per_a", 1},
-    {"nibble", "duration_s", 1},
+    {"nibble", "analysis_duration_s", 1},
     {"nibble", "tie_rod_stiffness_n_per_m", 1},
-    {"returnability", "friction_reg_rate_deg_s", 0},
+    {"returnability", "friction_reg_rate_deg_per_s", 0},
     {"returnability", "hold_s", 1},
     {"stability", "response_window_s", 1},
-    {"stability", "steer_inertia_kgm2", 0},
+    {"stability", "steer_inertia_kg_m2", 0},
 };
 
 /* A frame sink that takes everything (so channel work is done too). */
@@ -220,6 +221,9 @@ static void every_model_every_limit(void **state)
             if (strcmp(slow[s].model, m->name) != 0)
                 continue;
             int i = sl_param_index(m, slow[s].param);
+            const char *now = i < 0 ? sl_name_renamed(m, SL_NAME_PARAM, slow[s].param) : NULL;
+            if (now) /* renamed since (lib/models/renames.tsv) */
+                i = sl_param_index(m, now);
             if (i < 0) {
                 print_message("note: %s has no parameter %s any more (update slow[])\n",
                               m->name, slow[s].param);
