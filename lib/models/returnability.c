@@ -709,8 +709,11 @@ static int setup(const double *p, rt *w, sl_error *err)
                 !(fabs(phi) < 60 * DEG))
                 return sl_error_set(err, SL_EPARAM, "max_steer_deg",
                                     "max_steer_deg = %g needs %g mm of rack travel, beyond "
-                                    "the reach of the %s tie rod",
-                                    p[P_MAX_STEER], xmax / MM, k == 0 ? "LH" : "RH");
+                                    "the reach of the %s tie rod (set by the hard points: "
+                                    "%s = %g, %s = %g, %s = %g)",
+                                    p[P_MAX_STEER], xmax / MM, k == 0 ? "LH" : "RH",
+                                    params[P_LCA_Y].name, p[P_LCA_Y], params[P_TRO_Y].name,
+                                    p[P_TRO_Y], params[P_TRI_Y].name, p[P_TRI_Y]);
         }
     return 0;
 }
@@ -842,7 +845,7 @@ static int one_test(sl_ode *ode, rt *w, const sl_run_options *opt, sl_frame_out 
     y[1] = 0;
     eval_out o;
     if (eval(w, y, &o) != 0)
-        return sl_error_set(err, SL_ESOLVER, "max_steer_deg",
+        return sl_error_set(err, SL_EPARAM, "max_steer_deg", /* valid input: 422, not 500 */
                             "linkage does not close at the held angle");
     st->torque = -dir * o.restore; /* towards centre positive */
     w->held = 0;

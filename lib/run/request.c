@@ -138,8 +138,16 @@ int sl_request_channel(sl_request *r, const char *name, sl_error *err)
 {
     const sl_model *m = r->model;
     int ci = sl_channel_index(m, name);
-    if (ci < 0)
-        return sl_name_unknown(m, SL_NAME_CHANNEL, name, err);
+    /* A bad value of a request field, so 400 naming the field and the value — not 404, which
+     * is for routes and resources (finding 10 of issue 15). */
+    if (ci < 0) {
+        sl_name_unknown(m, SL_NAME_CHANNEL, name, err); /* the message: value, any rename */
+        if (err) {
+            err->code = SL_EPARSE;
+            snprintf(err->param, sizeof err->param, "channels");
+        }
+        return SL_EPARSE;
+    }
     if (r->opt.nchannels >= SL_MAX_CHANNELS)
         return sl_error_set(err, SL_EPARAM, "channels", "too many channels (at most %d)",
                             SL_MAX_CHANNELS);

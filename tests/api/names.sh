@@ -50,10 +50,11 @@ while IFS=$'\t' read -r model kind old new _; do
   # One request per model and kind shows the path; the rest are the same code.
   [[ $seen == *" $model/$kind "* ]] && continue
   seen="$seen$model/$kind "
-  path=/v1/runs
+  path=/v1/runs want_param=$old
   case $kind in
     param) body=$(jq -cn --arg m "$model" --arg o "$old" '{model: $m, params: {($o): 1}}'); want_code=400 ;;
-    channel) body=$(jq -cn --arg m "$model" --arg o "$old" '{model: $m, output: {channels: [$o]}}'); want_code=404 ;;
+    # a bad value of the field output.channels: 400 naming the field (issue 15, finding 10)
+    channel) body=$(jq -cn --arg m "$model" --arg o "$old" '{model: $m, output: {channels: [$o]}}'); want_code=400 want_param=channels ;;
     metric)
       [ "$code" = 501 ] && continue
       body=$(jq -c --arg o "$old" '{model: .name, metrics: [$o],
@@ -61,8 +62,8 @@ while IFS=$'\t' read -r model kind old new _; do
       path=/v1/sweeps want_code=404 ;;
   esac
   got=$(http POST "$path" "$body")
-  if [[ $got == "$want_code" ]] && jq -e --arg o "$old" --arg n "$new" \
-      '.error.param == $o and (.error.message | contains("`" + $o + "` was renamed `" + $n + "`"))' "$TMP/body" >/dev/null; then
+  if [[ $got == "$want_code" ]] && jq -e --arg o "$old" --arg n "$new" --arg p "$want_param" \
+      '.error.param == $p and (.error.message | contains("`" + $o + "` was renamed `" + $n + "`"))' "$TMP/body" >/dev/null; then
     ok "$model $kind $old refused naming $new ($got)"
   else
     bad "$model $kind $old: status $got, body $(head -c 300 "$TMP/body")"

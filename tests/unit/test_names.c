@@ -165,12 +165,13 @@ static void refusal_requests(void **state)
                      SL_EPARSE);
     assert_non_null(strstr(err.message, RENAMED_MSG("lh_fy_n", "fy_left_n")));
     const char *chan = "{\"output\":{\"channels\":[\"handwheel_angle_deg\"]}}";
+    /* a bad value of the field output.channels: 400 naming the field (issue 15, finding 10) */
     assert_int_equal(sl_request_parse_json(chan, strlen(chan), &fake_eps, NULL, r, &err),
-                     SL_ENOTFOUND);
+                     SL_EPARSE);
     assert_non_null(strstr(err.message, RENAMED_MSG("handwheel_angle_deg", "sw_angle_deg")));
-    assert_string_equal(err.param, "handwheel_angle_deg");
+    assert_string_equal(err.param, "channels");
     assert_int_equal(sl_request_begin(r, NULL, &fake_eps, &err), 0);
-    assert_int_equal(sl_request_channel(r, "handwheel_angle_deg", &err), SL_ENOTFOUND);
+    assert_int_equal(sl_request_channel(r, "handwheel_angle_deg", &err), SL_EPARSE);
     assert_int_equal(sl_request_assign(r, "rh_mz_nm=3", &err), SL_EPARSE); /* chain's row */
     assert_non_null(strstr(err.message, "unknown parameter")); /* eps has no such row */
     free(r);
