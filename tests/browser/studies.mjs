@@ -114,10 +114,12 @@ const runsAt = async (model, channels, param, values) => {
   const s = Object.fromEntries(csv.rows.map((r) => [r[0], r[1]]));
   check("tornado: the API's sensitivities", csv.rows.length === 6 && csv.rows.every((r) => r[1] === doc.analyses.pull_distance_m.factors[r[0]].sensitivity));
   // lib/models/pull.md's table (paper 000 §6: the signs and the rank order)
-  const table = { bank_angle_deg: 0.510, caster_deg: 0.007, kingpin_deg: -0.0097, camber_deg: -0.086, rack_friction_n: -0.388, ars_stiffness_n_per_mm: -0.231 };
+  // pull.md's sensitivity table, the defaults' column (after the caster-lift sign fix: caster
+  // negative, kingpin from the drift's kinematic turn angle).
+  const table = { bank_angle_deg: 0.510, caster_deg: -0.0071, kingpin_deg: -0.0012, camber_deg: -0.0886, rack_friction_n: -0.399, ars_stiffness_n_per_mm: -0.238 };
   check("tornado values as pull.md's table (±0.001)", Object.entries(table).every(([k, v]) => near(s[k], v, 0.001)), JSON.stringify(s));
-  check("tornado order: bank, rack friction, ARS, camber, kingpin, caster",
-    csv.rows.map((r) => r[0]).join(",") === "bank_angle_deg,rack_friction_n,ars_stiffness_n_per_mm,camber_deg,kingpin_deg,caster_deg", csv.rows.map((r) => r[0]).join(","));
+  check("tornado order: bank, rack friction, ARS, camber, caster, kingpin",
+    csv.rows.map((r) => r[0]).join(",") === "bank_angle_deg,rack_friction_n,ars_stiffness_n_per_mm,camber_deg,caster_deg,kingpin_deg", csv.rows.map((r) => r[0]).join(","));
   await shot(page, "study-pull-tornado", page.locator("#card-tornado"));
 }
 await finish(b);
