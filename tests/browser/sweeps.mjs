@@ -128,9 +128,10 @@ await page.focus('#sw-cases th button[data-key="case"]');
 await page.keyboard.press("Enter");
 await page.keyboard.press("Enter");
 check("Enter on a column header sorts (case, descending)", (await page.$eval("#sw-cases tbody tr", (r) => r.id)) === "case-8");
-// 6. Cancel: a long Latin hypercube stopped from the page stops in the daemon.
+// 6. Cancel: a long Latin hypercube stopped from the page stops in the daemon (5,000 cases of 200 s
+// each: minutes of work on any machine, so it is still running when Cancel is pressed).
 await page.fill("#sw-spec", JSON.stringify({ model: "stability", design: { type: "lhs", samples: 5000, seed: 3,
-  factors: { caster_deg: [2, 8] } }, metrics: ["overshoot_pct"], output: { duration_s: 20 } }));
+  factors: { caster_deg: [2, 8] } }, metrics: ["overshoot_pct"], output: { duration_s: 200 } }));
 await page.click("#sw-run");
 await page.waitForFunction(() => !document.getElementById("sw-cancel").disabled && document.getElementById("sw-progress").value > 0, null, { timeout: 60000 });
 await page.click("#sw-cancel");

@@ -47,12 +47,13 @@ function showPresetDoc() {
   h.dataset.doc = h.textContent;
 }
 // The value of parameter p before the user's own: the preset's if it sets p, else the default.
-function baseValue(p) {
+// (Not "baseValue": sweeps.js has a global of that name, and the later script would win.)
+function formBaseValue(p) {
   const set = presetOf(model, $("preset").value);
   return set && p.name in set.values ? set.values[p.name] : p.default;
 }
 function presetChanged() {
-  for (const p of model.params) $("p-" + p.name).value = baseValue(p);
+  for (const p of model.params) $("p-" + p.name).value = formBaseValue(p);
   showPresetDoc();
 }
 
@@ -69,7 +70,7 @@ function selectModel(name, q) {
   const groups = new Map();
   for (const p of model.params) {
     if (!groups.has(p.group)) groups.set(p.group, el("fieldset", {}, el("legend", { text: p.group })));
-    const v = q && q.has(p.name) ? q.get(p.name) : baseValue(p);
+    const v = q && q.has(p.name) ? q.get(p.name) : formBaseValue(p);
     groups.get(p.group).append(field("p-" + p.name, "f-" + p.name, p, v));
   }
   $("groups").replaceChildren(...groups.values());
