@@ -25,7 +25,8 @@ RUN echo force-unsafe-io >/etc/dpkg/dpkg.cfg.d/02-unsafe-io \
       build-essential cmake pkg-config libcjson-dev libmicrohttpd-dev liblapacke-dev \
       libfftw3-dev libcminpack-dev libgsl-dev libcmocka-dev cyclonedds-dev cyclonedds-tools \
       libcurl4-openssl-dev libsundials-cvode6 libsundials-nvecserial6 libsundials-sunmatrix4 \
-      libdouble-conversion-dev libmatio-dev libsqlite3-dev nettle-dev zlib1g-dev \
+      libdouble-conversion-dev libmatio-dev libsqlite3-dev nettle-dev zlib1g-dev libzip-dev \
+      libxml2-dev \
     && rm -rf /var/lib/apt/lists/*
 RUN apt-get update \
     && cd /tmp && apt-get download libsundials-dev libsundials-sunlinsol3 \
@@ -50,6 +51,7 @@ RUN printf 'path-exclude /usr/share/doc/*\npath-exclude /usr/share/man/*\npath-e
       libcjson1 libmicrohttpd12 libsundials-cvode6 libsundials-nvecserial6 \
       libsundials-sunmatrix4 liblapacke libfftw3-double3 libcminpack1 libgsl27 \
       libddsc0debian libcurl4 curl libdouble-conversion3 libmatio11 libsqlite3-0 libnettle8 \
+      libzip4 \
     && rm -rf /var/lib/apt/lists/* /var/cache/apt/* /var/log/apt /var/log/dpkg.log \
       /etc/dpkg/dpkg.cfg.d/02-unsafe-io \
     && useradd --system --uid 10001 --user-group --no-create-home --home-dir /nonexistent \
