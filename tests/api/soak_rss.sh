@@ -41,7 +41,10 @@ while [ "$sent" -lt "$RUNS" ] && less_than "$(since "$t0")" 90; do
   done <"$TMP/batch"
   [ "$busy" -gt 0 ] && sleep 0.05
 done
-check "$sent runs accepted within 90 s ($busy times 429 while the queue was full)" test "$sent" = "$RUNS"
+# Batches of 20 with some 429s can overshoot RUNS by up to one batch: at least RUNS, at most
+# one batch more.
+check "$sent runs accepted within 90 s ($busy times 429 while the queue was full)" \
+  test "$sent" -ge "$RUNS" -a "$sent" -lt $((RUNS + 20))
 wait_state "$LAST" done >/dev/null
 sleep 0.5
 END=$(rss)
