@@ -168,6 +168,20 @@ int sl__json_number(const cJSON *item, const char *name, double *out, sl_error *
     return 0;
 }
 
+int sl__json_whole(const cJSON *item, const char *name, double min, double max, double *out,
+                   sl_error *err)
+{
+    double v;
+    int rc = sl__json_number(item, name, &v, err);
+    if (rc != 0)
+        return rc;
+    if (v != floor(v) || v < min || v > max)
+        return sl_error_set(err, SL_EPARAM, name, "%s = %g must be a whole number in %.0f to %.0f",
+                            name, v, min, max);
+    *out = v;
+    return 0;
+}
+
 /* One parameter value from JSON: a number, or for choices an option name. */
 static int apply_param(const sl_model *m, double *values, const cJSON *item, sl_error *err)
 {

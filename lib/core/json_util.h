@@ -15,6 +15,17 @@
  * element limits (steerlab/json.h) and duplicate keys. Caller cJSON_Delete()s *out. */
 int sl__json_parse(const char *buf, size_t len, cJSON **out, sl_error *err);
 
+/* obj's member `key` (case-sensitive), or NULL: the one lookup the spec readers use. */
+static inline const cJSON *sl__json_get(const cJSON *obj, const char *key)
+{
+    return cJSON_GetObjectItemCaseSensitive(obj, key);
+}
+
+/* A whole number in [min, max] named `name`: SL_EPARSE for a non-number (sl__json_number),
+ * SL_EPARAM naming it otherwise. */
+int sl__json_whole(const cJSON *item, const char *name, double min, double max, double *out,
+                   sl_error *err);
+
 /* Depth and duplicate-key check of a parsed tree. */
 int sl__json_check_tree(const cJSON *node, int depth, sl_error *err);
 

@@ -14,11 +14,6 @@
 #include "steerlab/params.h"
 #include "steerlab/registry.h"
 
-static const cJSON *get(const cJSON *obj, const char *key)
-{
-    return cJSON_GetObjectItemCaseSensitive(obj, key);
-}
-
 void sl__calib_spec_free(sl_calib_spec *c)
 {
     if (c == NULL)
@@ -70,7 +65,7 @@ static int read_free(const cJSON *obj, sl_sweep_spec *spec, sl_calib_spec *c, sl
             static const char *const keys[] = {"min", "max", "start", NULL};
             if ((rc = sl__json_check_keys(f, p->name, keys, err)))
                 return rc;
-            const cJSON *a = get(f, "min"), *b = get(f, "max"), *s = get(f, "start");
+            const cJSON *a = sl__json_get(f, "min"), *b = sl__json_get(f, "max"), *s = sl__json_get(f, "start");
             if ((a && (rc = sl__json_number(a, p->name, &lo, err))) ||
                 (b && (rc = sl__json_number(b, p->name, &hi, err))))
                 return rc;
@@ -131,8 +126,8 @@ static int read_targets(const cJSON *list, const sl_sweep_spec *spec, sl_calib_s
             return sl_error_set(err, SL_EPARSE, "targets", "target %zu must be an object", i);
         if ((rc = sl__json_check_keys(e, "a target", keys, err)))
             return rc;
-        const cJSON *metric = get(e, "metric"), *value = get(e, "value"),
-                    *scale = get(e, "scale"), *set = get(e, "set");
+        const cJSON *metric = sl__json_get(e, "metric"), *value = sl__json_get(e, "value"),
+                    *scale = sl__json_get(e, "scale"), *set = sl__json_get(e, "set");
         if (metric == NULL || !cJSON_IsString(metric))
             return sl_error_set(err, SL_EPARSE, "metric", "target %zu: \"metric\" (a metric "
                                 "name) is missing", i);
@@ -187,7 +182,7 @@ static int read_targets(const cJSON *list, const sl_sweep_spec *spec, sl_calib_s
 static int read_columns(const cJSON *obj, const sl_model *m, sl_calib_history *h,
                         sl_error *err)
 {
-    const cJSON *t = get(obj, "t");
+    const cJSON *t = sl__json_get(obj, "t");
     if (t == NULL || !cJSON_IsArray(t))
         return sl_error_set(err, SL_EPARSE, "measured", "measured.t (a list of times) is "
                             "missing");
@@ -328,22 +323,22 @@ int sl__calib_spec_read(const cJSON *obj, sl_sweep_spec *spec, sl_error *err)
     if (c == NULL)
         return sl_error_set(err, SL_ENOMEM, "", "out of memory for a calibration");
     spec->calib = c;
-    const cJSON *targets = get(obj, "targets"), *measured = get(obj, "measured"),
-                *mx = get(obj, "max_evals"), *tol = get(obj, "tol");
-    if ((rc = read_free(get(obj, "free"), spec, c, err)))
+    const cJSON *targets = sl__json_get(obj, "targets"), *measured = sl__json_get(obj, "measured"),
+                *mx = sl__json_get(obj, "max_evals"), *tol = sl__json_get(obj, "tol");
+    if ((rc = read_free(sl__json_get(obj, "free"), spec, c, err)))
         return rc;
     if ((targets == NULL) == (measured == NULL))
         return sl_error_set(err, SL_EPARSE, "calibrate",
                             "calibrate needs either \"targets\" (metrics) or \"measured\" (a "
                             "time history), not %s",
                             targets ? "both" : "neither");
-    if (get(obj, "channel_scale") && !measured)
+    if (sl__json_get(obj, "channel_scale") && !measured)
         return sl_error_set(err, SL_EPARSE, "channel_scale",
                             "channel_scale belongs to a \"measured\" calibration");
     if (targets)
         rc = read_targets(targets, spec, c, err);
     else
-        rc = read_measured(measured, get(obj, "channel_scale"), spec->model, c, err);
+        rc = read_measured(measured, sl__json_get(obj, "channel_scale"), spec->model, c, err);
     if (rc != 0)
         return rc;
     if (mx) {
@@ -356,7 +351,7 @@ int sl__calib_spec_read(const cJSON *obj, sl_sweep_spec *spec, sl_error *err)
                                 v);
         c->max_evals = (int)v;
     }
-    const cJSON *fd = get(obj, "fd_step");
+    const cJSON *fd = sl__json_get(obj, "fd_step");
     if (fd) {
         if ((rc = sl__json_number(fd, "fd_step", &c->fd_step, err)))
             return rc;
@@ -390,7 +385,7 @@ int sl_calib_spec_with_measured(const char *spec, size_t len, const char *csv, s
     int rc = sl__json_parse(spec, len, &root, err);
     if (rc != 0)
         return rc;
-    const cJSON *model = get(root, "model");
+    const cJSON *model = sl__json_get(root, "model");
     cJSON *cal = cJSON_GetObjectItemCaseSensitive(root, "calibrate");
     const sl_model *m = cJSON_IsString(model) ? (find ? find : sl_model_find)(model->valuestring)
                                               : NULL;
@@ -398,7 +393,7 @@ int sl_calib_spec_with_measured(const char *spec, size_t len, const char *csv, s
         rc = sl_error_set(err, SL_ENOTFOUND, "model", "the spec names no known model");
         goto done;
     }
-    if (!cJSON_IsObject(cal) || get(cal, "targets") || get(cal, "measured")) {
+    if (!cJSON_IsObject(cal) || sl__json_get(cal, "targets") || sl__json_get(cal, "measured")) {
         rc = sl_error_set(err, SL_EPARSE, "calibrate",
                           "--measured needs a spec with a \"calibrate\" object that has neither "
                           "\"targets\" nor \"measured\"");

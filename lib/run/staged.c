@@ -28,15 +28,10 @@
 #include "steerlab/run.h"
 #include "steerlab/study.h"
 
-static const cJSON *get(const cJSON *obj, const char *key)
-{
-    return cJSON_GetObjectItemCaseSensitive(obj, key);
-}
-
 int sl__staged_is(const cJSON *root)
 {
-    const cJSON *d = cJSON_IsObject(root) ? get(root, "design") : NULL;
-    const cJSON *t = cJSON_IsObject(d) ? get(d, "type") : NULL;
+    const cJSON *d = cJSON_IsObject(root) ? sl__json_get(root, "design") : NULL;
+    const cJSON *t = cJSON_IsObject(d) ? sl__json_get(d, "type") : NULL;
     return cJSON_IsString(t) && strcmp(t->valuestring, "staged") == 0;
 }
 
@@ -165,7 +160,7 @@ static cJSON *study_design(const cJSON *opts, const sl_sweep_spec *screen, const
         cJSON_AddStringToObject(f, "name", p->name);
         cJSON_AddNumberToObject(f, "share_pct", isfinite(share[j]) ? share[j] : 0);
         cJSON_AddNumberToObject(f, "rank", (double)rank[j]);
-        int in = get(factors, p->name) != NULL;
+        int in = sl__json_get(factors, p->name) != NULL;
         cJSON_AddBoolToObject(f, "kept", in);
         char why[200];
         if (in)
@@ -197,13 +192,13 @@ int sl__staged_derive(const cJSON *root, sl_model_lookup find, size_t max_cases,
                       cJSON **derived, sl_error *err)
 {
     *derived = NULL;
-    const cJSON *design = get(root, "design");
+    const cJSON *design = sl__json_get(root, "design");
     static const char *const keys[] = {"type", "keep", "screen", "study", NULL};
     int rc = sl__json_check_keys(design, "design", keys, err);
     if (rc != 0)
         return rc;
-    const cJSON *screen = get(design, "screen"), *study = get(design, "study"),
-                *keep_item = get(design, "keep");
+    const cJSON *screen = sl__json_get(design, "screen"), *study = sl__json_get(design, "study"),
+                *keep_item = sl__json_get(design, "keep");
     double keep = 0;
     if (!cJSON_IsObject(screen))
         return sl_error_set(err, SL_EPARSE, "screen",
@@ -211,7 +206,7 @@ int sl__staged_derive(const cJSON *root, sl_model_lookup find, size_t max_cases,
     if (study != NULL && !cJSON_IsObject(study))
         return sl_error_set(err, SL_EPARSE, "study", "design.study must be an object of "
                                                      "Sobol' options");
-    if (study && (get(study, "type") || get(study, "factors") || get(study, "screening")))
+    if (study && (sl__json_get(study, "type") || sl__json_get(study, "factors") || sl__json_get(study, "screening")))
         return sl_error_set(err, SL_EPARSE, "study",
                             "design.study takes the Sobol' options (samples, seed, sampling, "
                             "bootstrap, conf): its factors are the screen's kept ones");
@@ -222,7 +217,7 @@ int sl__staged_derive(const cJSON *root, sl_model_lookup find, size_t max_cases,
     if (keep != floor(keep) || keep < 1 || keep > SL_DOE_MAX_FACTORS)
         return sl_error_set(err, SL_EPARAM, "keep", "keep = %g must be a whole number >= 1",
                             keep);
-    const cJSON *st = get(screen, "type");
+    const cJSON *st = sl__json_get(screen, "type");
     if (cJSON_IsString(st) && (strcmp(st->valuestring, "staged") == 0 ||
                                strcmp(st->valuestring, "sobol") == 0 ||
                                strcmp(st->valuestring, "montecarlo") == 0))

@@ -20,29 +20,10 @@
 #include "study_spec.h"
 #include "steerlab/params.h"
 
-static const cJSON *get(const cJSON *obj, const char *key)
-{
-    return cJSON_GetObjectItemCaseSensitive(obj, key);
-}
-
-static int whole(const cJSON *item, const char *name, double min, double max, double *out,
-                 sl_error *err)
-{
-    double v;
-    int rc = sl__json_number(item, name, &v, err);
-    if (rc != 0)
-        return rc;
-    if (v != floor(v) || v < min || v > max)
-        return sl_error_set(err, SL_EPARAM, name, "%s = %g must be a whole number in %.0f to %.0f",
-                            name, v, min, max);
-    *out = v;
-    return 0;
-}
-
 /* An optional number: absent leaves *out. */
 static int opt_number(const cJSON *obj, const char *key, double *out, sl_error *err)
 {
-    const cJSON *v = get(obj, key);
+    const cJSON *v = sl__json_get(obj, key);
     return v ? sl__json_number(v, key, out, err) : 0;
 }
 
@@ -72,7 +53,7 @@ static int read_dist(const sl_model *m, size_t p, const double *base, const cJSO
     static const char *const keys[] = {"dist", "mean", "sd", "mode", "lower", "upper", NULL};
     if ((rc = sl__json_check_keys(item, row->name, keys, err)))
         return rc;
-    const cJSON *dist = get(item, "dist");
+    const cJSON *dist = sl__json_get(item, "dist");
     int k = cJSON_IsString(dist) ? sl_dist_kind_find(dist->valuestring) : -1;
     if (k < 0)
         return sl_error_set(err, SL_EPARSE, row->name,
@@ -83,11 +64,11 @@ static int read_dist(const sl_model *m, size_t p, const double *base, const cJSO
                                           [SL_DIST_NORMAL] = {"sd", NULL},
                                           [SL_DIST_TRIANGULAR] = {"lower", "upper", NULL}};
     for (size_t i = 0; need[k][i]; i++)
-        if (get(item, need[k][i]) == NULL)
+        if (sl__json_get(item, need[k][i]) == NULL)
             return sl_error_set(err, SL_EPARSE, row->name, "%s: a %s distribution needs \"%s\"",
                                 row->name, dist->valuestring, need[k][i]);
-    if ((k != SL_DIST_NORMAL && (get(item, "mean") || get(item, "sd"))) ||
-        (k != SL_DIST_TRIANGULAR && get(item, "mode")))
+    if ((k != SL_DIST_NORMAL && (sl__json_get(item, "mean") || sl__json_get(item, "sd"))) ||
+        (k != SL_DIST_TRIANGULAR && sl__json_get(item, "mode")))
         return sl_error_set(err, SL_EPARSE, row->name,
                             "%s: a %s distribution takes %s", row->name, dist->valuestring,
                             k == SL_DIST_NORMAL ? "mean, sd, lower, upper"
@@ -114,7 +95,7 @@ static int read_factors(const sl_model *m, const double *base, const cJSON *desi
                         sl_design_kind kind, size_t *nf, size_t *param, sl_study *st,
                         sl_error *err)
 {
-    const cJSON *fs = get(design, "factors");
+    const cJSON *fs = sl__json_get(design, "factors");
     if (!cJSON_IsObject(fs) || fs->child == NULL)
         return sl_error_set(err, SL_EPARSE, "factors",
                             "design.factors must be a non-empty object {\"parameter\": …}");
@@ -166,17 +147,17 @@ static int read_correlations(const sl_model *m, const cJSON *list, size_t nf,
     for (const cJSON *c = list->child; c; c = c->next) {
         int rc;
         if (!cJSON_IsObject(c) || (rc = sl__json_check_keys(c, "correlations", keys, err)) ||
-            !cJSON_IsArray(get(c, "factors")) || cJSON_GetArraySize(get(c, "factors")) != 2 ||
-            get(c, "rho") == NULL)
+            !cJSON_IsArray(sl__json_get(c, "factors")) || cJSON_GetArraySize(sl__json_get(c, "factors")) != 2 ||
+            sl__json_get(c, "rho") == NULL)
             return sl_error_set(err, SL_EPARSE, "correlations",
                                 "each correlation is {\"factors\":[a, b],\"rho\":r}");
         if (st->ncorr >= SL_DOE_MAX_FACTORS)
             return sl_error_set(err, SL_ELIMIT, "correlations", "too many correlations");
         sl_study_corr *q = &st->corr[st->ncorr++];
-        const cJSON *f = get(c, "factors");
+        const cJSON *f = sl__json_get(c, "factors");
         if ((rc = factor_of(m, nf, param, f->child, &q->a, err)) ||
             (rc = factor_of(m, nf, param, f->child->next, &q->b, err)) ||
-            (rc = sl__json_number(get(c, "rho"), "rho", &q->rho, err)))
+            (rc = sl__json_number(sl__json_get(c, "rho"), "rho", &q->rho, err)))
             return rc;
     }
     return 0;
@@ -224,14 +205,14 @@ static void read_screening(const sl_model *m, const cJSON *rec, sl_study *st)
 {
     if (!cJSON_IsObject(rec))
         return;
-    const cJSON *d = get(rec, "design"), *n = get(rec, "cases"), *fs = get(rec, "factors");
+    const cJSON *d = sl__json_get(rec, "design"), *n = sl__json_get(rec, "cases"), *fs = sl__json_get(rec, "factors");
     if (cJSON_IsString(d))
         snprintf(st->screen_design, sizeof st->screen_design, "%s", d->valuestring);
     if (cJSON_IsNumber(n) && n->valuedouble >= 0)
         st->screen_cases = (size_t)n->valuedouble;
     for (const cJSON *f = cJSON_IsArray(fs) ? fs->child : NULL;
          f && st->nscreened < SL_DOE_MAX_FACTORS; f = f->next) {
-        const cJSON *name = get(f, "name"), *share = get(f, "share_pct"), *kept = get(f, "kept");
+        const cJSON *name = sl__json_get(f, "name"), *share = sl__json_get(f, "share_pct"), *kept = sl__json_get(f, "kept");
         int p = cJSON_IsString(name) ? sl_param_index(m, name->valuestring) : -1;
         if (p < 0 || !cJSON_IsNumber(share))
             continue;
@@ -260,12 +241,12 @@ int sl__study_read_design(const sl_model *m, const double *base, const size_t *m
         return rc;
     /* "screening": the record a staged spec leaves in its derived sobol design (staged.c);
      * echoed with the spec, not read. */
-    if (get(design, "screening") && !cJSON_IsObject(get(design, "screening")))
+    if (sl__json_get(design, "screening") && !cJSON_IsObject(sl__json_get(design, "screening")))
         return sl_error_set(err, SL_EPARSE, "screening", "design.screening must be an object");
     sl_study *st = calloc(1, sizeof *st);
     if (st == NULL)
         return sl_error_set(err, SL_ENOMEM, "design", "out of memory for a study");
-    read_screening(m, get(design, "screening"), st);
+    read_screening(m, sl__json_get(design, "screening"), st);
     size_t nf = 0, param[SL_DOE_MAX_FACTORS];
     double v = 0;
     st->sampling = kind == SL_DESIGN_SOBOL ? SL_SAMPLING_SOBOL : SL_SAMPLING_MC;
@@ -274,14 +255,14 @@ int sl__study_read_design(const sl_model *m, const double *base, const size_t *m
     st->bootstrap = kind == SL_DESIGN_SOBOL ? 200 : 0;
     st->levels = kind == SL_DESIGN_MORRIS ? 4 : 0;
     const char *count_key = kind == SL_DESIGN_MORRIS ? "trajectories" : "samples";
-    const cJSON *cnt = get(design, count_key), *smp = get(design, "sampling");
+    const cJSON *cnt = sl__json_get(design, count_key), *smp = sl__json_get(design, "sampling");
     if ((rc = read_factors(m, base, design, kind, &nf, param, st, err)))
         goto done;
     if (cnt == NULL) {
         rc = sl_error_set(err, SL_EPARSE, count_key, "design.%s is missing", count_key);
         goto done;
     }
-    if ((rc = whole(cnt, count_key, 2, SL_DOE_MAX_CASES, &v, err)))
+    if ((rc = sl__json_whole(cnt, count_key, 2, SL_DOE_MAX_CASES, &v, err)))
         goto done;
     st->samples = (size_t)v;
     if (smp) {
@@ -293,18 +274,18 @@ int sl__study_read_design(const sl_model *m, const double *base, const size_t *m
         }
         st->sampling = (sl_sampling)s;
     }
-    if (get(design, "seed")) {
-        if ((rc = whole(get(design, "seed"), "seed", 0, 9007199254740992.0, &v, err)))
+    if (sl__json_get(design, "seed")) {
+        if ((rc = sl__json_whole(sl__json_get(design, "seed"), "seed", 0, 9007199254740992.0, &v, err)))
             goto done;
         st->seed = (uint64_t)v;
     }
-    if (get(design, "levels")) {
-        if ((rc = whole(get(design, "levels"), "levels", 2, 1000, &v, err)))
+    if (sl__json_get(design, "levels")) {
+        if ((rc = sl__json_whole(sl__json_get(design, "levels"), "levels", 2, 1000, &v, err)))
             goto done;
         st->levels = (size_t)v;
     }
-    if (get(design, "bootstrap")) {
-        if ((rc = whole(get(design, "bootstrap"), "bootstrap", 0, 10000, &v, err)))
+    if (sl__json_get(design, "bootstrap")) {
+        if ((rc = sl__json_whole(sl__json_get(design, "bootstrap"), "bootstrap", 0, 10000, &v, err)))
             goto done;
         st->bootstrap = (size_t)v;
     }
@@ -315,8 +296,8 @@ int sl__study_read_design(const sl_model *m, const double *base, const size_t *m
                           st->conf);
         goto done;
     }
-    if ((rc = read_correlations(m, get(design, "correlations"), nf, param, st, err)) ||
-        (rc = read_limits(m, get(design, "limits"), metrics, nmetrics, st, err)))
+    if ((rc = read_correlations(m, sl__json_get(design, "correlations"), nf, param, st, err)) ||
+        (rc = read_limits(m, sl__json_get(design, "limits"), metrics, nmetrics, st, err)))
         goto done;
     rc = kind == SL_DESIGN_MONTECARLO ? sl_caseset_montecarlo(cs, m, base, nf, param, st,
                                                               max_cases, err)

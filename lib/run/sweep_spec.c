@@ -22,26 +22,6 @@
 #include "steerlab/registry.h"
 #include "steerlab/run.h"
 
-static const cJSON *get(const cJSON *obj, const char *key)
-{
-    return cJSON_GetObjectItemCaseSensitive(obj, key);
-}
-
-/* A whole number in [min, max] named `name`. */
-static int whole(const cJSON *item, const char *name, double min, double max, double *out,
-                 sl_error *err)
-{
-    double v;
-    int rc = sl__json_number(item, name, &v, err);
-    if (rc != 0)
-        return rc;
-    if (v != floor(v) || v < min || v > max)
-        return sl_error_set(err, SL_EPARAM, name, "%s = %g must be a whole number in %.0f to %.0f",
-                            name, v, min, max);
-    *out = v;
-    return 0;
-}
-
 /* One level of parameter p: a number, or for a choice its option name. Range checks are left
  * to the case-set constructors (one place). */
 static int level_value(const sl_model *m, size_t p, const cJSON *item, double *out,
@@ -145,13 +125,13 @@ static int oat_factor(const sl_model *m, size_t p, const double *base, const cJS
     int rc = sl__json_check_keys(item, name, keys, err);
     if (rc != 0)
         return rc;
-    const cJSON *mn = get(item, "min"), *mx = get(item, "max"), *st = get(item, "steps");
-    const cJSON *dl = get(item, "delta"), *rl = get(item, "rel");
+    const cJSON *mn = sl__json_get(item, "min"), *mx = sl__json_get(item, "max"), *st = sl__json_get(item, "steps");
+    const cJSON *dl = sl__json_get(item, "delta"), *rl = sl__json_get(item, "rel");
     double steps = 0, a = 0, b = 0, d = 0;
     if (st == NULL)
         return sl_error_set(err, SL_EPARSE, name, "%s: \"steps\" (number of levels) is missing",
                             name);
-    if ((rc = whole(st, "steps", 2, SL_DOE_MAX_LEVELS, &steps, err)))
+    if ((rc = sl__json_whole(st, "steps", 2, SL_DOE_MAX_LEVELS, &steps, err)))
         return rc;
     int forms = (mn || mx) + (dl != NULL) + (rl != NULL);
     if (forms != 1)
@@ -207,8 +187,8 @@ static int range_factor(const sl_model *m, size_t p, const double *base, const c
     static const char *const mm[] = {"min", "max", NULL};
     if ((rc = sl__json_check_keys(item, name, lhs ? mm : two, err)))
         return rc;
-    const cJSON *a = get(item, lhs ? "min" : "low"), *b = get(item, lhs ? "max" : "high");
-    const cJSON *dl = lhs ? NULL : get(item, "delta"), *rl = lhs ? NULL : get(item, "rel");
+    const cJSON *a = sl__json_get(item, lhs ? "min" : "low"), *b = sl__json_get(item, lhs ? "max" : "high");
+    const cJSON *dl = lhs ? NULL : sl__json_get(item, "delta"), *rl = lhs ? NULL : sl__json_get(item, "rel");
     int forms = (a || b) + (dl != NULL) + (rl != NULL);
     if (forms != 1)
         return sl_error_set(err, SL_EPARSE, name,
@@ -242,7 +222,7 @@ static int range_factor(const sl_model *m, size_t p, const double *base, const c
 static int read_factors(const sl_model *m, const double *base, const cJSON *design,
                         sl_design_kind kind, factor_levels *f, sl_error *err)
 {
-    const cJSON *fs = get(design, "factors");
+    const cJSON *fs = sl__json_get(design, "factors");
     if (fs == NULL)
         return sl_error_set(err, SL_EPARSE, "factors", "design.factors is missing");
     if (!cJSON_IsObject(fs) || fs->child == NULL)
@@ -285,7 +265,7 @@ static int read_factors(const sl_model *m, const double *base, const cJSON *desi
 static int read_cases(const sl_model *m, const double *base, const cJSON *design,
                       size_t max_cases, sl_caseset *cs, sl_error *err)
 {
-    const cJSON *list = get(design, "cases");
+    const cJSON *list = sl__json_get(design, "cases");
     if (list == NULL || !cJSON_IsArray(list))
         return sl_error_set(err, SL_EPARSE, "cases",
                             "design.cases must be a list of parameter objects");
@@ -343,7 +323,7 @@ static int read_design(const sl_model *m, const double *base, const size_t *metr
         return sl_error_set(err, SL_EPARSE, "design", "missing \"design\"");
     if (!cJSON_IsObject(design))
         return sl_error_set(err, SL_EPARSE, "design", "design must be an object");
-    const cJSON *type = get(design, "type");
+    const cJSON *type = sl__json_get(design, "type");
     if (type == NULL || !cJSON_IsString(type))
         return sl_error_set(err, SL_EPARSE, "type",
                             "design.type must be one of grid, oat, factorial, plackett_burman, "
@@ -392,8 +372,8 @@ static int read_design(const sl_model *m, const double *base, const size_t *metr
         break;
     case SL_DESIGN_PB: {
         double runs = 0;
-        const cJSON *r = get(design, "runs");
-        if (r && (rc = whole(r, "runs", 4, SL_DOE_PB_MAX_RUNS, &runs, err)))
+        const cJSON *r = sl__json_get(design, "runs");
+        if (r && (rc = sl__json_whole(r, "runs", 4, SL_DOE_PB_MAX_RUNS, &runs, err)))
             break;
         rc = sl_caseset_pb(cs, m, base, f->nf, f->param, f->low, f->high, (size_t)runs,
                            max_cases, err);
@@ -401,14 +381,14 @@ static int read_design(const sl_model *m, const double *base, const size_t *metr
     }
     case SL_DESIGN_LHS: {
         double samples = 0, seed = 1;
-        const cJSON *s = get(design, "samples"), *sd = get(design, "seed");
+        const cJSON *s = sl__json_get(design, "samples"), *sd = sl__json_get(design, "seed");
         if (s == NULL) {
             rc = sl_error_set(err, SL_EPARSE, "samples", "design.samples is missing");
             break;
         }
-        if ((rc = whole(s, "samples", 2, SL_DOE_MAX_CASES, &samples, err)))
+        if ((rc = sl__json_whole(s, "samples", 2, SL_DOE_MAX_CASES, &samples, err)))
             break;
-        if (sd && (rc = whole(sd, "seed", 0, 9007199254740992.0, &seed, err)))
+        if (sd && (rc = sl__json_whole(sd, "seed", 0, 9007199254740992.0, &seed, err)))
             break;
         rc = sl_caseset_lhs(cs, m, base, f->nf, f->param, f->low, f->high, (size_t)samples,
                             (uint64_t)seed, max_cases, err);
@@ -461,7 +441,7 @@ static int read_spec(const cJSON *root, sl_model_lookup find, size_t max_cases,
     int rc = sl__json_check_keys(root, "the sweep spec", keys, err);
     if (rc != 0)
         return rc;
-    const cJSON *model = get(root, "model");
+    const cJSON *model = sl__json_get(root, "model");
     if (model == NULL || !cJSON_IsString(model))
         return sl_error_set(err, SL_EPARSE, "model", "\"model\" (a model name) is missing");
     spec->model = (find ? find : sl_model_find)(model->valuestring);
@@ -475,7 +455,7 @@ static int read_spec(const cJSON *root, sl_model_lookup find, size_t max_cases,
     sl_request *r = malloc(sizeof *r);
     if (r == NULL)
         return sl_error_set(err, SL_ENOMEM, "", "out of memory for a sweep spec");
-    const cJSON *base = get(root, "base"), *output = get(root, "output");
+    const cJSON *base = sl__json_get(root, "base"), *output = sl__json_get(root, "output");
     rc = sl_request_begin(r, NULL, m, err);
     if (rc == 0 && base)
         rc = sl__request_params_object(r, base, "base", 1, err);
@@ -490,7 +470,7 @@ static int read_spec(const cJSON *root, sl_model_lookup find, size_t max_cases,
     free(r);
     if (rc != 0)
         return rc;
-    if ((rc = read_metrics(m, get(root, "metrics"), spec, err)))
+    if ((rc = read_metrics(m, sl__json_get(root, "metrics"), spec, err)))
         return rc;
     if (sl__staged_is(root)) { /* lib/run/staged.c: screen now, then read the derived spec */
         cJSON *derived = NULL;
@@ -501,15 +481,15 @@ static int read_spec(const cJSON *root, sl_model_lookup find, size_t max_cases,
         cJSON_Delete(derived);
         return rc;
     }
-    const cJSON *calibrate = get(root, "calibrate");
-    if (calibrate && get(root, "design"))
+    const cJSON *calibrate = sl__json_get(root, "calibrate");
+    if (calibrate && sl__json_get(root, "design"))
         return sl_error_set(err, SL_EPARSE, "calibrate",
                             "a spec has either \"design\" (a sweep) or \"calibrate\" (a "
                             "calibration), not both");
     if (calibrate)
         rc = sl__calib_spec_read(calibrate, spec, err);
     else
-        rc = read_design(m, spec->base, spec->metrics, spec->nmetrics, get(root, "design"),
+        rc = read_design(m, spec->base, spec->metrics, spec->nmetrics, sl__json_get(root, "design"),
                          max_cases, &spec->cases, err);
     if (rc != 0)
         return rc;
@@ -594,7 +574,7 @@ static int code_of(const char *name)
 
 static int read_error(const cJSON *e, sl_error *out, sl_error *err)
 {
-    const cJSON *code = get(e, "code"), *msg = get(e, "message"), *param = get(e, "param");
+    const cJSON *code = sl__json_get(e, "code"), *msg = sl__json_get(e, "message"), *param = sl__json_get(e, "param");
     if (!cJSON_IsObject(e) || !cJSON_IsString(code) || !cJSON_IsString(msg))
         return sl_error_set(err, SL_EPARSE, "error",
                             "a failed case needs \"error\":{\"code\",\"message\"}");
@@ -615,8 +595,8 @@ static int read_case(const cJSON *c, const sl_sweep_spec *spec, sl__doc_case *dc
         return sl_error_set(err, SL_EPARSE, "cases", "each case record must be an object");
     if ((rc = sl__json_check_keys(c, "a case record", keys, err)))
         return rc;
-    const cJSON *ci = get(c, "case"), *st = get(c, "status"), *mt = get(c, "metrics");
-    if (ci == NULL || (rc = whole(ci, "case", 0, (double)spec->cases.ncases - 1, &idx, err)))
+    const cJSON *ci = sl__json_get(c, "case"), *st = sl__json_get(c, "status"), *mt = sl__json_get(c, "metrics");
+    if (ci == NULL || (rc = sl__json_whole(ci, "case", 0, (double)spec->cases.ncases - 1, &idx, err)))
         return rc ? rc : sl_error_set(err, SL_EPARSE, "case", "a case record has no \"case\"");
     dc->index = (size_t)idx;
     if (!cJSON_IsString(st) || status_of(st->valuestring, &dc->status) != 0)
@@ -627,7 +607,7 @@ static int read_case(const cJSON *c, const sl_sweep_spec *spec, sl__doc_case *dc
     for (size_t r = 0; r < spec->nmetrics; r++)
         dc->metrics[r] = NAN;
     if (dc->status == SL_CASE_FAILED)
-        return read_error(get(c, "error"), &dc->error, err);
+        return read_error(sl__json_get(c, "error"), &dc->error, err);
     if (dc->status != SL_CASE_OK)
         return 0;
     if (!cJSON_IsObject(mt))
@@ -635,7 +615,7 @@ static int read_case(const cJSON *c, const sl_sweep_spec *spec, sl__doc_case *dc
                             dc->index);
     for (size_t r = 0; r < spec->nmetrics; r++) {
         const char *name = m->metrics[spec->metrics[r]].name;
-        const cJSON *v = get(mt, name);
+        const cJSON *v = sl__json_get(mt, name);
         if (v == NULL)
             return sl_error_set(err, SL_EPARSE, name, "case %zu: metric %s is missing",
                                 dc->index, name);
@@ -664,33 +644,33 @@ int sl__doc_parse(const char *buf, size_t len, sl_model_lookup find, sl__doc *ou
     }
     if ((rc = sl__json_check_keys(root, "a sweep result", keys, err)))
         goto done;
-    if (get(root, "spec") == NULL) {
+    if (sl__json_get(root, "spec") == NULL) {
         rc = sl_error_set(err, SL_EPARSE, "spec", "the result has no \"spec\"");
         goto done;
     }
-    if ((rc = parse_tree(get(root, "spec"), find, 0, &out->spec, err)))
+    if ((rc = parse_tree(sl__json_get(root, "spec"), find, 0, &out->spec, err)))
         goto done;
-    sw = get(root, "sweep");
-    shard = sw ? get(sw, "shard") : NULL;
-    state = sw ? get(sw, "state") : NULL;
+    sw = sl__json_get(root, "sweep");
+    shard = sw ? sl__json_get(sw, "shard") : NULL;
+    state = sw ? sl__json_get(sw, "state") : NULL;
     if (!cJSON_IsObject(shard) || !cJSON_IsString(state)) {
         rc = sl_error_set(err, SL_EPARSE, "sweep", "the result has no sweep.shard / sweep.state");
         goto done;
     }
     double k = 0, n = 0;
-    if ((rc = whole(get(shard, "index"), "shard.index", 1, 100000, &k, err)) ||
-        (rc = whole(get(shard, "count"), "shard.count", 1, 100000, &n, err)))
+    if ((rc = sl__json_whole(sl__json_get(shard, "index"), "shard.index", 1, 100000, &k, err)) ||
+        (rc = sl__json_whole(sl__json_get(shard, "count"), "shard.count", 1, 100000, &n, err)))
         goto done;
     out->shard = (sl_shard){(size_t)k, (size_t)n};
     out->state = strcmp(state->valuestring, "done") == 0       ? SL_SWEEP_DONE
                  : strcmp(state->valuestring, "canceled") == 0 ? SL_SWEEP_CANCELED
                  : strcmp(state->valuestring, "running") == 0  ? SL_SWEEP_RUNNING
                                                                : SL_SWEEP_CREATED;
-    progress = get(root, "progress");
+    progress = sl__json_get(root, "progress");
     out->elapsed_s = 0;
-    if (cJSON_IsObject(progress) && cJSON_IsNumber(get(progress, "elapsed_s")))
-        out->elapsed_s = get(progress, "elapsed_s")->valuedouble;
-    cases = get(root, "cases");
+    if (cJSON_IsObject(progress) && cJSON_IsNumber(sl__json_get(progress, "elapsed_s")))
+        out->elapsed_s = sl__json_get(progress, "elapsed_s")->valuedouble;
+    cases = sl__json_get(root, "cases");
     if (!cJSON_IsArray(cases)) {
         rc = sl_error_set(err, SL_EPARSE, "cases", "the result has no \"cases\" list");
         goto done;
