@@ -26,6 +26,7 @@
 #define SL_MAX_PARAMS 160
 #define SL_MAX_CHANNELS 64
 #define SL_MAX_METRICS 96
+#define SL_MAX_INPUTS 8
 #define SL_MAX_WALL_S 1e7 /* upper bound of sl_run_options.max_wall_s */
 #define SL_MAX_DURATION_S 1e9     /* upper bound of sl_run_options.duration_s (31 years) */
 #define SL_MIN_SAMPLE_RATE_HZ 1e-3 /* bounds of sl_run_options.sample_rate_hz */
@@ -66,6 +67,23 @@ typedef struct sl_quantity {
     const char *doc;
 } sl_quantity;
 
+/* One row of an input-channel table: a time-varying input a run may be given (steerlab/input.h)
+ * instead of the model's built-in input shape. Column by column:
+ *   name, unit  unit-suffixed identifier and unit, as for parameters
+ *   min, max    inclusive range of every value of a table
+ *   interp      default interpolation: 0 linear, 1 hold (zero-order)
+ *   exclusive   inputs sharing a non-zero number exclude each other (an imposed angle and an
+ *               imposed torque on the same shaft)
+ *   doc         one line: what the input drives, and what the model does when it is given */
+typedef struct sl_input_channel {
+    const char *name;
+    const char *unit;
+    double min, max;
+    int interp;
+    int exclusive;
+    const char *doc;
+} sl_input_channel;
+
 /* Where frames go. frame() receives the frame time and the selected channel values (n of
  * them, in the order the caller selected); it returns 0 to continue or non-zero to ask the
  * model to stop (the run then ends with SL_ECANCELED unless the sink set its own error). */
@@ -86,8 +104,13 @@ typedef struct sl_sink {
  *   ws                          the calling thread's integrator workspace (steerlab/ode.h), whose
  *                               integrators the model reuses; NULL: the run makes its own. A
  *                               workspace belongs to one thread: the pool's worker passes its own
- *                               (sl_pool_ws), and the results are the same either way. */
+ *                               (sl_pool_ws), and the results are the same either way.
+ *   inputs                      input tables (steerlab/input.h), owned by the caller; NULL:
+ *                               none (the built-in shapes)
+ *   feed                        a live input feed instead (steerlab/input.h); NULL: none */
 typedef struct sl_ode_ws sl_ode_ws;
+typedef struct sl_input_set sl_input_set;
+typedef struct sl_input_feed sl_input_feed;
 typedef struct sl_run_options {
     double duration_s;
     double sample_rate_hz;
@@ -99,6 +122,8 @@ typedef struct sl_run_options {
     double max_wall_s;
     const atomic_int *cancel;
     sl_ode_ws *ws;
+    const sl_input_set *inputs;
+    sl_input_feed *feed;
 } sl_run_options;
 
 /* The sink a model writes to: always the full channel vector in table order. sl_run() builds
@@ -201,6 +226,9 @@ typedef struct sl_model {
     size_t npresets;
     const sl_validation *validation;
     size_t nvalidation;
+    /* Optional: the input channels (steerlab/input.h); NULL/0 for a model with none. */
+    const sl_input_channel *inputs;
+    size_t ninputs;
 } sl_model;
 
 /* Number of frames a run with these options delivers: floor(duration*rate + 1e-9) + 1. */
@@ -213,5 +241,6 @@ double sl_frame_time(long n, double sample_rate_hz);
 int sl_param_index(const sl_model *m, const char *name);
 int sl_channel_index(const sl_model *m, const char *name);
 int sl_metric_index(const sl_model *m, const char *name);
+int sl_input_index(const sl_model *m, const char *name);
 
 #endif

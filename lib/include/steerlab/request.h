@@ -1,7 +1,9 @@
 /* steerlab/request.h — the run request: one type and one parser for every interface.
  *
  * HTTP bodies and `steerlab run --params` files are JSON documents
- *   {"model":..,"preset":"NAME","params":{..},"output":{"duration_s","sample_rate_hz","channels":[..],
+ *   {"model":..,"preset":"NAME","params":{..},
+ *    "inputs":{"NAME":{"t":[..],"v":[..],"interp":"linear"|"hold"},..},
+ *    "output":{"duration_s","sample_rate_hz","channels":[..],
  *    "series":bool,"rtol","atol","max_steps","max_wall_s","pace","batch_frames"}}
  * parsed by sl_request_parse_json. DDS samples and CLI flags carry the same fields in their
  * own shapes and feed them through the same builder calls (sl_request_begin, _param_…,
@@ -14,14 +16,20 @@
  *     sl_request_param_number(&r, "speed_kph", 100, &err);
  *     sl_request_output_number(&r, "duration_s", 5, &err);
  *     sl_request_finish(&r, &limits, &err);             // validation, then the limits
- * Each call returns 0 or an SL_E… code with err naming the key; on error the request must be
- * dropped (it is plain memory: nothing to free). */
+ * Each call returns 0 or an SL_E… code with err naming the key; on error the request is
+ * dropped with sl_request_release.
+ *
+ * Ownership. A request is plain memory except its input tables (`inputs`, a reference to a
+ * shared, immutable sl_input_set). Copying a request by value moves that reference: exactly
+ * one copy is released (sl_request_release), the others are forgotten. A request without
+ * inputs holds nothing, and releasing it is a no-op. */
 #ifndef STEERLAB_REQUEST_H
 #define STEERLAB_REQUEST_H
 
 #include <stdint.h>
 
 #include "steerlab/buf.h"
+#include "steerlab/input.h"
 #include "steerlab/model.h"
 
 #define SL_REQUEST_MAX_PACE 1000.0    /* largest real-time factor of a paced run */
@@ -39,6 +47,7 @@
  *   preset     the named parameter set applied under the request's params (NULL: none); it
  *              points into the model's constant table
  *   client     who asked (peer address, DDS writer), for logs and ownership; may be empty
+ *   inputs     the input tables (NULL: none); opt.inputs points to the same set
  *   given      internal: bit i set once parameter i was given (duplicate detection) */
 typedef struct sl_request {
     const sl_model *model;
@@ -50,6 +59,7 @@ typedef struct sl_request {
     size_t batch_frames;
     const sl_preset *preset;
     char client[SL_REQUEST_CLIENT_LEN];
+    sl_input_set *inputs;
     uint64_t given[(SL_MAX_PARAMS + 63) / 64];
 } sl_request;
 
@@ -87,6 +97,14 @@ int sl_request_assign(sl_request *r, const char *assignment, sl_error *err);
  * SL_EPARSE. */
 int sl_request_preset(sl_request *r, const char *name, sl_error *err);
 
+/* Adds the table of input channel `name` (see sl_input_set_add in steerlab/input.h for the
+ * rules and messages; interp NULL: the channel's default). */
+int sl_request_input(sl_request *r, const char *name, const double *t, const double *v,
+                     size_t n, const char *interp, sl_error *err);
+
+/* Drops the request's input tables (see Ownership above); the rest is plain memory. */
+void sl_request_release(sl_request *r);
+
 /* Sets one numeric output option by its key: duration_s, sample_rate_hz, rtol, atol,
  * max_steps (whole, >= 0), max_wall_s, pace (0 … SL_REQUEST_MAX_PACE), batch_frames (whole,
  * 0 … SL_REQUEST_MAX_BATCH). Unknown key → SL_EPARSE listing the allowed ones. */
@@ -109,7 +127,8 @@ int sl_request_apply_limits(const sl_model *m, sl_run_options *opt, int series,
 int sl_request_parse_json(const char *buf, size_t len, const sl_model *default_model,
                           const sl_request_limits *limits, sl_request *r, sl_error *err);
 
-/* Re-points r->opt.channels into r's own array (after copying a request by value). */
+/* Re-points r->opt.channels into r's own array and opt.inputs at r->inputs (after copying a
+ * request by value). */
 void sl_request_fix(sl_request *r);
 
 /* The request as a canonical JSON run request (every parameter, resolved output options;
