@@ -121,6 +121,7 @@ int srv_jobs_create(srv_jobs **out, srv_app *app)
 
 static void job_free(srv_job *job)
 {
+    sl_request_release(&job->req);
     free(job->reply);
     free(job);
 }
@@ -363,13 +364,17 @@ static int start_job(srv_jobs *jobs, const sl_request *req, const char *client,
     job->jobs = jobs;
     job->req = *req;
     sl_request_fix(&job->req); /* point into our copy */
+    /* The job holds its own reference to the input tables: the caller releases its request
+     * whatever happens here. They count against the kept-bytes budget. */
+    job->req.inputs = sl_input_set_retain(req->inputs);
+    job->req.opt.inputs = job->req.inputs;
     atomic_init(&job->cancel, 0);
     job->req.opt.cancel = &job->cancel;
     if (o)
         job->out = *o;
     job->cancel_latency_s = NAN;
     snprintf(job->client, sizeof job->client, "%s", client ? client : "");
-    job->bytes = sizeof *job;
+    job->bytes = sizeof *job + 2 * sizeof(double) * sl_input_set_points(req->inputs);
     struct timespec wall;
     clock_gettime(CLOCK_REALTIME, &wall);
     job->created_wall = (double)wall.tv_sec + (double)wall.tv_nsec * 1e-9;

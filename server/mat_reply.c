@@ -105,6 +105,7 @@ static int stored_doc(sl_result_doc *d, const sl_store_run *r, const sl_store_se
                                 .t = s->t, .values = s->values};
         d->has_series = 1;
     }
+    sl_request_release(req);
     free(req);
     return rc;
 }

@@ -430,6 +430,8 @@ static srv_job *start_or_reply(srv_app *app, srv_ex *ex, const sl_request *req,
     return job;
 }
 
+static void post_parsed_run(srv_app *app, srv_ex *ex, const sl_request *reqp);
+
 static void post_run(srv_app *app, srv_ex *ex)
 {
     if (refuse_when_stopping(app, ex))
@@ -444,6 +446,17 @@ static void post_run(srv_app *app, srv_ex *ex)
         return;
     }
     snprintf(req.client, sizeof req.client, "%s", srv_ex_user(ex));
+    post_parsed_run(app, ex, &req);
+    sl_request_release(&req); /* a job took its own reference to the input tables */
+}
+
+/* POST /v1/runs with its request parsed: the stream, 202, cached or waiting answers. */
+static void post_parsed_run(srv_app *app, srv_ex *ex, const sl_request *reqp)
+{
+    sl_request req = *reqp; /* a local copy the answer may adjust (series); borrowed inputs */
+    sl_request_fix(&req);
+    sl_error err;
+    sl_error_clear(&err);
     srv_job *job = NULL;
     srv_job_output o;
     int format = stream_format(srv_ex_header(ex, "Accept"));

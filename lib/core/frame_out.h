@@ -4,6 +4,7 @@
 
 #include <time.h>
 
+#include "input_state.h"
 #include "steerlab/model.h"
 
 struct sl_frame_out {
@@ -16,6 +17,7 @@ struct sl_frame_out {
     int has_deadline;
     sl_error *err;               /* the run's error record (may be NULL) */
     double selected[SL_MAX_CHANNELS];
+    sl__input_state inputs;      /* the run's input tables or live feed */
 };
 
 /* Sets the wall-clock deadline max_wall_s from now (none when max_wall_s is 0). */

@@ -346,6 +346,29 @@ static void validation_table(sl_buf *b, const sl_model *m)
     sl_buf_puts(b, "]");
 }
 
+/* The "inputs" member of a model document: the input channels a run may be given. */
+static void inputs_table(sl_buf *b, const sl_model *m)
+{
+    sl_buf_puts(b, ",\"inputs\":[");
+    for (size_t i = 0; m->inputs && i < m->ninputs; i++) {
+        const sl_input_channel *c = &m->inputs[i];
+        sl_buf_puts(b, i ? ",{\"name\":" : "{\"name\":");
+        sl_buf_json_string(b, c->name);
+        sl_buf_puts(b, ",\"unit\":");
+        sl_buf_json_string(b, c->unit);
+        sl_buf_puts(b, ",\"min\":");
+        sl_buf_number(b, c->min);
+        sl_buf_puts(b, ",\"max\":");
+        sl_buf_number(b, c->max);
+        sl_buf_puts(b, ",\"interp\":");
+        sl_buf_json_string(b, c->interp ? "hold" : "linear");
+        sl_buf_printf(b, ",\"exclusive\":%d,\"doc\":", c->exclusive);
+        sl_buf_json_string(b, c->doc ? c->doc : "");
+        sl_buf_puts(b, "}");
+    }
+    sl_buf_puts(b, "]");
+}
+
 static const char *kind_name(sl_param_kind k)
 {
     return k == SL_INTEGER ? "integer" : k == SL_CHOICE ? "choice" : "real";
@@ -403,6 +426,38 @@ void sl_json_model(sl_buf *b, const sl_model *m)
     quantity_table(b, m->metrics, m->nmetrics);
     presets_table(b, m);
     validation_table(b, m);
+    inputs_table(b, m);
+    sl_buf_puts(b, "}");
+}
+
+void sl_json_inputs(sl_buf *b, const sl_input_set *s)
+{
+    sl_buf_puts(b, ",\"inputs\":{");
+    for (size_t i = 0; i < sl_input_set_count(s); i++) {
+        size_t ch, n;
+        const char *interp;
+        const double *t, *v;
+        sl_input_set_table(s, i, &ch, &interp, &t, &v, &n);
+        const sl_model *m = sl_input_set_model(s);
+        if (i)
+            sl_buf_puts(b, ",");
+        sl_buf_json_string(b, m->inputs[ch].name);
+        sl_buf_puts(b, ":{\"t\":[");
+        for (size_t j = 0; j < n; j++) {
+            if (j)
+                sl_buf_puts(b, ",");
+            sl_buf_number(b, t[j]);
+        }
+        sl_buf_puts(b, "],\"v\":[");
+        for (size_t j = 0; j < n; j++) {
+            if (j)
+                sl_buf_puts(b, ",");
+            sl_buf_number(b, v[j]);
+        }
+        sl_buf_puts(b, "],\"interp\":");
+        sl_buf_json_string(b, interp);
+        sl_buf_puts(b, "}");
+    }
     sl_buf_puts(b, "}");
 }
 

@@ -62,6 +62,7 @@ struct sl_ode {
     int stop_code;          /* set by the RHS wrapper when it stopped the solver */
     double min_step;        /* CVodeSetMinStep now (set_min_step) */
     double max_step;        /* CVodeSetMaxStep now, 0: none */
+    double tstop;           /* CVodeSetStopTime now (an input breakpoint), INFINITY: none */
 };
 
 /* A thread's integrators. Every field is touched only by the owning thread. */
@@ -319,6 +320,8 @@ int sl_ode_reset(sl_ode *ode, double t0, const double *y0, const sl_run_options 
     double rtol = opt && opt->rtol > 0 ? opt->rtol : ode->rtol;
     double atol = opt && opt->atol > 0 ? opt->atol : ode->atol;
     ode->min_step = 0;
+    ode->tstop = INFINITY;
+    sl__inputs_restarted(out, t0);
     if (CVodeReInit(ode->cvode, t0, ode->y) != CV_SUCCESS ||
         CVodeSStolerances(ode->cvode, rtol, atol) != CV_SUCCESS || set_min_step(ode, t0) != 0)
         return sl_error_set(err, SL_ESOLVER, "", "CVODE re-initialisation failed at t = %g", t0);
@@ -411,6 +414,11 @@ int sl_ode_advance(sl_ode *ode, double tout, double *y, sl_error *err)
     int rc = check_stop(ode, ode->t, err);
     if (rc != 0)
         return rc;
+    if (ode->out && ode->out->inputs.active) /* breakpoints are kept by the stream loop only */
+        return sl_error_set(err, SL_ESOLVER, "",
+                            "model %s reads inputs but integrates with sl_ode_advance (a bug "
+                            "in the model: use sl_ode_stream)",
+                            ode->out->model->name);
     if (tout > ode->t) {
         long left = ode->max_steps - sl_ode_steps(ode);
         if (left <= 0)
@@ -436,6 +444,33 @@ int sl_ode_advance(sl_ode *ode, double tout, double *y, sl_error *err)
     return 0;
 }
 
+/* Before a step from tn with inputs: restarts the method at a breakpoint that lies at tn (an
+ * input's kink or jump is never stepped across: CVodeReInit from the state at tn, as after a
+ * reset) and stops the step at the next breakpoint or a live feed's horizon (which may wait
+ * for the feed). */
+static int input_barrier(sl_ode *ode, sl_error *err)
+{
+    double tstop;
+    int restart;
+    int rc = sl__inputs_barrier(ode->out, ode->tn, &tstop, &restart, err);
+    if (rc != 0)
+        return rc;
+    if (restart) {
+        if ((ode->stepped && CVodeGetDky(ode->cvode, ode->tn, 0, ode->y) != CV_SUCCESS) ||
+            CVodeReInit(ode->cvode, ode->tn, ode->y) != CV_SUCCESS)
+            return sl_error_set(err, SL_ESOLVER, "", "CVODE restart at the input breakpoint "
+                                                     "t = %g s failed", ode->tn);
+        ode->tstop = INFINITY; /* CVodeReInit leaves no stop time behind it */
+        sl__inputs_restarted(ode->out, ode->tn);
+    }
+    if (tstop != ode->tstop && isfinite(tstop)) {
+        if (CVodeSetStopTime(ode->cvode, tstop) != CV_SUCCESS)
+            return sl_error_set(err, SL_ESOLVER, "", "CVODE refused the stop time %g s", tstop);
+        ode->tstop = tstop;
+    }
+    return 0;
+}
+
 /* Takes CVODE steps (one-step mode) until the last one covers t. `hint` is the tout of the
  * first call after a reset, from which CVODE sizes its first step. */
 static int step_past(sl_ode *ode, double t, double hint, sl_error *err)
@@ -443,6 +478,8 @@ static int step_past(sl_ode *ode, double t, double hint, sl_error *err)
     while (ode->tn < t) {
         int rc = check_stop(ode, ode->tn, err);
         if (rc != 0)
+            return rc;
+        if (ode->out && ode->out->inputs.active && (rc = input_barrier(ode, err)) != 0)
             return rc;
         if (sl_ode_steps(ode) >= ode->max_steps)
             return sl_error_set(err, SL_ELIMIT, "max_steps",
@@ -453,6 +490,8 @@ static int step_past(sl_ode *ode, double t, double hint, sl_error *err)
         int flag = CVode(ode->cvode, ode->stepped ? t : hint, ode->y, &tret, CV_ONE_STEP);
         if (flag < 0)
             return solver_error(ode, flag, tret, err);
+        if (flag == CV_TSTOP_RETURN) /* CVODE clears a stop time once it is reached */
+            ode->tstop = INFINITY;
         ode->stepped = 1;
         ode->tn = tret;
     }

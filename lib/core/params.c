@@ -310,6 +310,14 @@ int sl_metric_index(const sl_model *m, const char *name)
     return -1;
 }
 
+int sl_input_index(const sl_model *m, const char *name)
+{
+    for (size_t i = 0; m->inputs && i < m->ninputs; i++)
+        if (strcmp(m->inputs[i].name, name) == 0)
+            return (int)i;
+    return -1;
+}
+
 const sl_preset *sl_preset_find(const sl_model *m, const char *name)
 {
     for (size_t i = 0; m->presets && i < m->npresets; i++)

@@ -177,7 +177,12 @@ int sl_run(const sl_model *m, const double *params, const sl_run_options *opt_in
     sl__deadline_start(&out, opt.max_wall_s);
     for (size_t i = 0; i < m->nmetrics; i++)
         metrics[i] = NAN;
-    rc = m->run(params, &opt, &out, metrics, err);
+    /* Input tables are checked when they are built (sl_input_set_add); here only that they
+     * belong to this model. A live feed waits here for its first sample. */
+    rc = sl__inputs_start(&out, m, &opt, err);
+    if (rc == 0)
+        rc = m->run(params, &opt, &out, metrics, err);
+    sl__inputs_finish(&out);
     /* The frame count is part of the contract (header frames = delivered frames). */
     if (rc == 0 && out.frames != out.max_frames)
         rc = sl_error_set(err, SL_ESOLVER, "",

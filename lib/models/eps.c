@@ -61,6 +61,7 @@
 
 #include "../parts/eps_assist.h"
 #include "../parts/friction.h"
+#include "steerlab/input.h"
 #include "steerlab/ode.h"
 
 #define DEG (M_PI / 180.0)
@@ -80,6 +81,7 @@ static const char *const law_choices[] = {"coulomb", "tanh", "dahl", "lugre", NU
 enum { V_SIMPLIFIED, V_ELECTRIC };
 enum { LOC_COLUMN, LOC_PINION };
 enum { IN_ANGLE, IN_TORQUE };
+enum { I_HW_ANGLE, I_HW_TORQUE, I_SPEED, I_COUNT }; /* input channels */
 enum { SH_SINE, SH_STEP, SH_RAMP, SH_TABLE };
 enum { SP_CONSTANT, SP_RAMP };
 enum { SIDE_MOTOR, SIDE_WHEEL };
@@ -406,6 +408,9 @@ enum {
 
 /* Everything a run needs, converted to SI once. */
 typedef struct eps_ctx {
+    sl_frame_out *out; /* the run's output: input channels are read through it */
+    int drive;         /* the input channel driving the handwheel, or -1 (built-in shape) */
+    int speed_input;   /* 1: vehicle speed from input speed_kph */
     int variant, location, kind, shape, speed_profile, side;
     double amp, freq, tamp, delay, rise, tab_t[NTABLE], tab_v[NTABLE];
     double v0_kph, v1_kph, v_ramp;
@@ -437,6 +442,12 @@ static void input_signal(const eps_ctx *c, double t, double *s, double *ds, doub
 {
     double a = c->kind == IN_ANGLE ? c->amp : c->tamp;
     *s = *ds = *dds = 0;
+    if (c->drive >= 0) { /* a recorded input: its segment's value and slope, no curvature */
+        double k = c->kind == IN_ANGLE ? DEG : 1.0, slope;
+        *s = k * sl_input_value(c->out, (size_t)c->drive, t, &slope);
+        *ds = k * slope;
+        return;
+    }
     switch (c->shape) {
     case SH_SINE: {
         double w = 2 * M_PI * c->freq;
@@ -489,6 +500,8 @@ static void input_signal(const eps_ctx *c, double t, double *s, double *ds, doub
 
 static double vehicle_speed_kph(const eps_ctx *c, double t)
 {
+    if (c->speed_input)
+        return sl_input_value(c->out, I_SPEED, t, NULL);
     if (c->speed_profile == SP_CONSTANT || t >= c->v_ramp)
         return c->speed_profile == SP_CONSTANT ? c->v0_kph : c->v1_kph;
     return c->v0_kph + (c->v1_kph - c->v0_kph) * t / c->v_ramp;
@@ -888,6 +901,20 @@ static const sl_validation validation[] = {
      "larger at every Table 2 speed (hysteresis_chart7)", "test_eps.c: validation_register"},
 };
 
+/* Input channels (steerlab/input.h): the driver's input of §4 as a recorded table, and the
+ * vehicle speed. Ranges are those of the parameters they replace. */
+static const sl_input_channel inputs[] = {
+    [I_HW_ANGLE] = {"sw_angle_deg", "deg", -720, 720, 0, 1,
+                    "handwheel angle imposed (input_kind angle; the paper's §4 input): replaces "
+                    "input_shape; the handwheel rate is the table's slope"},
+    [I_HW_TORQUE] = {"sw_torque_nm", "N·m", -100, 100, 0, 1,
+                     "driver torque on a free handwheel (input_kind torque): replaces "
+                     "input_shape"},
+    [I_SPEED] = {"speed_kph", "km/h", 0, 250, 0, 0,
+                 "vehicle speed (the assist law's speed input, eq. 3): replaces speed_kph and "
+                 "speed_profile"},
+};
+
 /* Runs one case: builds the context, integrates with BDF (the motor electrics and the tie rods
  * are stiff), streams the frames and writes the metrics. */
 static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, double *m,
@@ -895,6 +922,18 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
 {
     eps_ctx c;
     setup(&c, p);
+    /* Input channels replace the built-in shapes: a given handwheel angle or torque fixes
+     * input_kind (the two exclude each other), a given speed the speed profile. */
+    c.out = out;
+    c.drive = -1;
+    if (sl_input_given(out, I_HW_ANGLE)) {
+        c.drive = I_HW_ANGLE;
+        c.kind = IN_ANGLE;
+    } else if (sl_input_given(out, I_HW_TORQUE)) {
+        c.drive = I_HW_TORQUE;
+        c.kind = IN_TORQUE;
+    }
+    c.speed_input = sl_input_given(out, I_SPEED);
     int rc = sl_assist_check(&c.assist, err);
     if (rc == 0)
         rc = sl_friction_check(&c.f_hw, "column friction", err);
@@ -909,7 +948,7 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
     double period = 1.0 / c.freq;
     /* The statistics window is fixed by the parameters, never by the output duration: input
      * period n + 1 of a sine (n = stats_settle_periods), or [0, stats_duration_s]. */
-    int sine = c.shape == SH_SINE;
+    int sine = c.shape == SH_SINE && c.drive < 0;
     double fa = p[P_STATS_RATE];
     c.t_win = sine ? p[P_SETTLE] * period : 0.0;
     c.t_end = sine ? (p[P_SETTLE] + 1) * period : p[P_STATS_DUR];
@@ -926,7 +965,7 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
     if (rc != 0)
         goto cleanup;
     /* Resolve the input: at most a twentieth of a period (sine) or of the rise time. */
-    double hmax = c.shape == SH_SINE ? period / 20 : c.rise / 5;
+    double hmax = sine ? period / 20 : c.rise / 5;
     rc = sl_ode_set_max_step(ode, hmax, err);
     if (rc != 0)
         goto cleanup;
@@ -1001,4 +1040,6 @@ const sl_model sl_model_eps = {
     .run = run,
     .validation = validation,
     .nvalidation = SL_COUNT(validation),
+    .inputs = inputs,
+    .ninputs = I_COUNT,
 };

@@ -58,6 +58,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "steerlab/input.h"
 #include "steerlab/linalg.h"
 #include "steerlab/ode.h"
 #include "steerlab/params.h"
@@ -100,6 +101,7 @@ enum {
 
 enum { VM_LINEAR = 0, VM_CAMBER_ROLL = 1 };
 enum { IN_TORQUE = 0, IN_WHEEL_ANGLE = 1 };
+enum { I_KINGPIN_TORQUE, I_HW_ANGLE, I_COUNT }; /* input channels */
 enum { COL_RIGID = 0, COL_COMPLIANT = 1 };
 
 static const char *const vehicle_models[] = {"linear_2dof", "camber_roll", NULL};
@@ -653,6 +655,9 @@ static double yaw_gain_closed_form(const veh *w, int sys)
 /* What the step response needs during the run. */
 typedef struct step_ctx {
     veh w;
+    sl_frame_out *out; /* the run's output: input channels are read through it */
+    int drive;         /* the input channel that drives the car, or -1 (the built-in step) */
+    double ratio;      /* steering_ratio_1: handwheel angle per road-wheel angle */
     int input;
     int sys; /* the integrated system: SYS_FREE (kingpin_torque), SYS_FIXED or SYS_COLUMN */
     double tq;        /* kingpin torque, N·m (kingpin_torque) */
@@ -672,7 +677,11 @@ typedef struct step_ctx {
 static double full_state(const step_ctx *s, double t, const double y[], double x[4])
 {
     double cmd = s->delta_cmd, cmd_rate = 0;
-    if (s->ramp_s > 0 && t < s->ramp_s) { /* the linear ramp of wheel_angle_ramp_s */
+    if (s->drive == I_HW_ANGLE) { /* a recorded handwheel angle through the steering ratio */
+        double slope;
+        cmd = sl_input_value(s->out, I_HW_ANGLE, t, &slope) * DEG / s->ratio;
+        cmd_rate = slope * DEG / s->ratio;
+    } else if (s->ramp_s > 0 && t < s->ramp_s) { /* the linear ramp of wheel_angle_ramp_s */
         cmd = s->delta_cmd * fmax(t, 0) / s->ramp_s;
         cmd_rate = s->delta_cmd / s->ramp_s;
     }
@@ -684,7 +693,10 @@ static double full_state(const step_ctx *s, double t, const double y[], double x
         return 0;
     }
     memcpy(x, y, 4 * sizeof *x);
-    return s->sys == SYS_COLUMN ? s->w.kcol * (cmd - y[2]) : s->tq;
+    if (s->sys == SYS_COLUMN)
+        return s->w.kcol * (cmd - y[2]);
+    return s->drive == I_KINGPIN_TORQUE ? sl_input_value(s->out, I_KINGPIN_TORQUE, t, NULL)
+                                        : s->tq;
 }
 
 /* Right-hand side: the state is [β, r, δ, δ'], or [β, r] for the rigid wheel_angle step. */
@@ -832,6 +844,18 @@ static void put_modes(const eig_summary *e, double *m)
 #define STATS_DT_MAX 0.05 /* s: coarsest statistics step */
 #define STATS_MAX_SAMPLES 200000.0 /* bounds the statistics step below by window / this */
 
+/* Input channels (steerlab/input.h): the two inputs of the paper's step responses as
+ * recorded tables; ranges are those of the step parameters they replace. */
+static const sl_input_channel input_channels[] = {
+    [I_KINGPIN_TORQUE] = {"kingpin_torque_nm", "N·m", -1000, 1000, 0, 1,
+                          "kingpin torque T(t) on the free-control system of eq. 7 (input "
+                          "kingpin_torque): replaces torque_step_nm; step-response metrics NaN"},
+    [I_HW_ANGLE] = {"sw_angle_deg", "deg", -720, 720, 0, 1,
+                    "handwheel angle θ(t), road-wheel angle θ/steering_ratio_1 (input "
+                    "wheel_angle, rigid or compliant column): replaces wheel_angle_step_deg; "
+                    "step-response metrics NaN"},
+};
+
 static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, double *m,
                sl_error *err)
 {
@@ -840,8 +864,17 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
     veh_from_params(p, &s.w);
     s.input = (int)p[P_INPUT];
     s.tq = p[P_TORQUE_STEP];
+    s.ratio = p[P_STEERING_RATIO];
     s.delta_cmd = p[P_WHEEL_STEP] * DEG / p[P_STEERING_RATIO];
-    s.ramp_s = (int)p[P_INPUT] == IN_WHEEL_ANGLE ? p[P_WHEEL_RAMP] : 0;
+    /* An input channel replaces the step: a kingpin torque drives the free-control system, a
+     * handwheel angle the wheel-angle system (the two exclude each other). */
+    s.out = out;
+    s.drive = sl_input_given(out, I_KINGPIN_TORQUE) ? I_KINGPIN_TORQUE
+              : sl_input_given(out, I_HW_ANGLE)     ? I_HW_ANGLE
+                                                    : -1;
+    if (s.drive >= 0)
+        s.input = s.drive == I_HW_ANGLE ? IN_WHEEL_ANGLE : IN_TORQUE;
+    s.ramp_s = s.input == IN_WHEEL_ANGLE && s.drive < 0 ? p[P_WHEEL_RAMP] : 0;
     const veh *w = &s.w;
 
     eig_summary free_sys, resp_sys;
@@ -885,6 +918,11 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
      * yaw rate, or of 1e-3 rad/s when there is no finite steady state. The run's rtol/atol
      * override both. */
     double scale = isfinite(s.r_ss) && s.r_ss != 0 ? fabs(s.r_ss) : 1e-3;
+    /* Driven by an input channel there is no step to measure a response to: the step-response
+     * metrics stay NaN (the scale above still comes from the step parameters, so a recorded
+     * input gets the same tolerances however it arrives). */
+    if (s.drive >= 0)
+        s.r_ss = NAN;
     if ((rc = sl_ode_acquire(&ode, opt->ws, n, rhs, &s, SL_ODE_ADAMS, 1e-6, 1e-5 * scale,
                              err)) != 0)
         return rc;
@@ -999,6 +1037,8 @@ const sl_model sl_model_stability = {
     .npresets = SL_COUNT(presets),
     .validation = validation,
     .nvalidation = SL_COUNT(validation),
+    .inputs = input_channels,
+    .ninputs = I_COUNT,
 };
 
 _Static_assert(SL_COUNT(params) == P_COUNT, "parameter table and enum differ");

@@ -5,6 +5,7 @@
  * free of it; cJSON is reached only through lib/core/json_util.h. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "json_util.h"
@@ -87,6 +88,28 @@ int sl_request_preset(sl_request *r, const char *name, sl_error *err)
     return sl_params_preset(r->model, name, r->params, r->given, &r->preset, err);
 }
 
+int sl_request_input(sl_request *r, const char *name, const double *t, const double *v,
+                     size_t n, const char *interp, sl_error *err)
+{
+    if (r->inputs == NULL) {
+        int rc = sl_input_set_create(&r->inputs, r->model, err);
+        if (rc != 0)
+            return rc;
+    }
+    int rc = sl_input_set_add(r->inputs, name, t, v, n, interp, err);
+    r->opt.inputs = r->inputs;
+    return rc;
+}
+
+void sl_request_release(sl_request *r)
+{
+    if (r == NULL)
+        return;
+    sl_input_set_release(r->inputs);
+    r->inputs = NULL;
+    r->opt.inputs = NULL;
+}
+
 /* The numeric output keys, in the order messages list them. */
 static const char *const output_number_keys[] = {"duration_s", "sample_rate_hz", "rtol",
                                                  "atol", "max_steps", "max_wall_s", "pace",
@@ -159,6 +182,7 @@ int sl_request_channel(sl_request *r, const char *name, sl_error *err)
 void sl_request_fix(sl_request *r)
 {
     r->opt.channels = r->opt.nchannels ? r->channels : NULL;
+    r->opt.inputs = r->inputs;
 }
 
 int sl_request_apply_limits(const sl_model *m, sl_run_options *o, int series,
@@ -198,12 +222,85 @@ int sl_request_finish(sl_request *r, const sl_request_limits *limits, sl_error *
         rc = sl_run_options_check(r->model, &r->opt, err);
     if (rc == 0)
         rc = sl_request_apply_limits(r->model, &r->opt, r->series, limits, err);
+    if (rc != 0) /* a refused request holds nothing */
+        sl_request_release(r);
     return rc;
 }
 
 /* ---- JSON ---- */
 
-static const char *const request_keys[] = {"model", "preset", "params", "output", NULL};
+static const char *const request_keys[] = {"model", "preset", "params", "inputs", "output",
+                                           NULL};
+static const char *const table_keys[] = {"t", "v", "interp", NULL};
+
+/* A JSON array of numbers into a new array (*n entries); at most SL_INPUT_MAX_POINTS. */
+static int number_array(const cJSON *a, const char *key, double **out, size_t *n, sl_error *err)
+{
+    *out = NULL;
+    *n = 0;
+    if (!cJSON_IsArray(a))
+        return sl_error_set(err, SL_EPARSE, key, "%s must be an array of numbers", key);
+    size_t count = 0;
+    for (const cJSON *e = a->child; e; e = e->next)
+        if (++count > SL_INPUT_MAX_POINTS)
+            return sl_error_set(err, SL_ELIMIT, key, "%s has more than %d points", key,
+                                SL_INPUT_MAX_POINTS);
+    double *v = malloc((count ? count : 1) * sizeof *v);
+    if (v == NULL)
+        return sl_error_set(err, SL_ENOMEM, key, "out of memory reading %s", key);
+    size_t i = 0;
+    for (const cJSON *e = a->child; e; e = e->next, i++) {
+        int rc = sl__json_number(e, key, &v[i], err);
+        if (rc != 0) {
+            free(v);
+            return rc;
+        }
+    }
+    *out = v;
+    *n = count;
+    return 0;
+}
+
+/* "inputs": {"NAME": {"t": [..], "v": [..], "interp": "linear"|"hold"}, ..} */
+static int inputs_object(sl_request *r, const cJSON *obj, sl_error *err)
+{
+    if (!cJSON_IsObject(obj))
+        return sl_error_set(err, SL_EPARSE, "inputs", "inputs must be an object of tables "
+                                                      "{\"NAME\":{\"t\":[..],\"v\":[..]}}");
+    for (const cJSON *c = obj->child; c; c = c->next) {
+        char key[SL_ERROR_PARAM_LEN];
+        snprintf(key, sizeof key, "inputs.%.40s", c->string);
+        if (!cJSON_IsObject(c))
+            return sl_error_set(err, SL_EPARSE, key, "%s must be an object {\"t\":[..],"
+                                                     "\"v\":[..]}", key);
+        int rc = sl__json_check_keys(c, key, table_keys, err);
+        if (rc != 0)
+            return rc;
+        const cJSON *jt = cJSON_GetObjectItemCaseSensitive(c, "t");
+        const cJSON *jv = cJSON_GetObjectItemCaseSensitive(c, "v");
+        const cJSON *ji = cJSON_GetObjectItemCaseSensitive(c, "interp");
+        if (jt == NULL || jv == NULL)
+            return sl_error_set(err, SL_EPARSE, key, "%s needs \"t\" and \"v\"", key);
+        if (ji && !cJSON_IsString(ji))
+            return sl_error_set(err, SL_EPARSE, key, "%s.interp must be \"linear\" or "
+                                                     "\"hold\"", key);
+        double *t = NULL, *v = NULL;
+        size_t nt = 0, nv = 0;
+        rc = number_array(jt, key, &t, &nt, err);
+        if (rc == 0)
+            rc = number_array(jv, key, &v, &nv, err);
+        if (rc == 0 && nt != nv)
+            rc = sl_error_set(err, SL_EPARSE, key, "%s has %zu times and %zu values", key, nt,
+                              nv);
+        if (rc == 0)
+            rc = sl_request_input(r, c->string, t, v, nt, ji ? ji->valuestring : NULL, err);
+        free(t);
+        free(v);
+        if (rc != 0)
+            return rc;
+    }
+    return 0;
+}
 static const char *const output_keys[] = {"duration_s", "sample_rate_hz", "channels", "series",
                                           "rtol", "atol", "max_steps", "max_wall_s", "pace",
                                           "batch_frames", NULL};
@@ -321,12 +418,17 @@ int sl_request_parse_json(const char *buf, size_t len, const sl_model *default_m
     const cJSON *preset = cJSON_GetObjectItemCaseSensitive(root, "preset");
     if (preset && (rc = sl__request_preset_item(r, preset, "preset", err)))
         goto done;
+    const cJSON *inputs = cJSON_GetObjectItemCaseSensitive(root, "inputs");
+    if (inputs && (rc = inputs_object(r, inputs, err)))
+        goto done;
     const cJSON *output = cJSON_GetObjectItemCaseSensitive(root, "output");
     if (output && (rc = sl__request_output_object(r, output, output_keys, err)))
         goto done;
     rc = sl_request_finish(r, limits, err);
 done:
     cJSON_Delete(root);
+    if (rc != 0)
+        sl_request_release(r);
     return rc;
 }
 
@@ -342,6 +444,8 @@ void sl_request_json(sl_buf *b, const sl_request *r)
     }
     sl_buf_puts(b, ",\"params\":");
     sl_json_params(b, m, r->params);
+    if (r->inputs)
+        sl_json_inputs(b, r->inputs);
     sl_buf_puts(b, ",\"output\":{\"duration_s\":");
     sl_buf_number(b, o->duration_s);
     sl_buf_puts(b, ",\"sample_rate_hz\":");

@@ -13,7 +13,7 @@ declare -A rank=([core]=0 [parts]=1 [models]=2 [doe]=3 [run]=4 [store]=5 [mat]=6
 
 # Public header → the layer that implements it (lib/<layer>/*.c defines its functions).
 declare -A public=(
-  [model.h]=core [params.h]=core [error.h]=core [buf.h]=core [json.h]=core [result.h]=core
+  [model.h]=core [input.h]=core [params.h]=core [error.h]=core [buf.h]=core [json.h]=core [result.h]=core
   [ode.h]=core [linalg.h]=core [spectrum.h]=core [calibrate.h]=core [run.h]=core
   [registry.h]=models [fmi.h]=models [doe.h]=doe [study.h]=doe [sensitivity.h]=doe
   [pool.h]=run [sweep.h]=run [calib_study.h]=run [request.h]=run [pace.h]=run [result_doc.h]=run [store.h]=store)

@@ -320,7 +320,7 @@ static void model_document(void **state)
     assert_non_null(strstr(b.data, "\"preset\":null,\"kind\":\"predicted\""));
     sl_buf_reset(&b);
     sl_json_model(&b, &toy_model);
-    assert_non_null(strstr(b.data, ",\"presets\":[],\"validation\":[]}"));
+    assert_non_null(strstr(b.data, ",\"presets\":[],\"validation\":[],\"inputs\":[]}"));
     sl_buf_free(&b);
 }
 

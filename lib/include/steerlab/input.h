@@ -62,6 +62,7 @@ void sl_input_set_release(sl_input_set *s);
 /* Reading a set back (documents, FMU tests, canonical JSON): the number of tables, and table
  * i's channel index (into the model's inputs), interpolation name, times, values and count. */
 size_t sl_input_set_count(const sl_input_set *s);
+const sl_model *sl_input_set_model(const sl_input_set *s);
 size_t sl_input_set_points(const sl_input_set *s);
 void sl_input_set_table(const sl_input_set *s, size_t i, size_t *channel, const char **interp,
                         const double **t, const double **v, size_t *n);

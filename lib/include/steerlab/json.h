@@ -13,6 +13,7 @@
 #define STEERLAB_JSON_H
 
 #include "steerlab/buf.h"
+#include "steerlab/input.h"
 #include "steerlab/model.h"
 #include "steerlab/result.h"
 
@@ -31,6 +32,9 @@ int sl_json_apply_params(const sl_model *m, const char *buf, size_t len, double 
 /* Documents (appended to b). */
 void sl_json_model(sl_buf *b, const sl_model *m);   /* full tables of one model */
 void sl_json_params(sl_buf *b, const sl_model *m, const double *values);  /* {"name":v,..} */
+/* `,"inputs":{"NAME":{"t":[..],"v":[..],"interp":".."},..}` (with the leading comma): the
+ * tables of a request, as the request document carries them (steerlab/request.h). */
+void sl_json_inputs(sl_buf *b, const sl_input_set *s);
 void sl_json_metrics(sl_buf *b, const sl_model *m, const double *metrics); /* {"name":v,..} */
 void sl_json_channels(sl_buf *b, const sl_model *m, const sl_run_options *opt); /* [..] */
 void sl_json_result(sl_buf *b, const sl_model *m, const double *params, const double *metrics,
