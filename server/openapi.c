@@ -315,6 +315,36 @@ static void quantities_object(sl_buf *b, const char *name, const sl_model *m,
     sl_buf_puts(b, "},");
 }
 
+/* A run request's "inputs": a table per input channel of the model, each point in the
+ * channel's range (steerlab/input.h). */
+static void inputs_schema(sl_buf *b, const sl_model *m)
+{
+    sl_buf_puts(b, "{\"type\":\"object\",\"additionalProperties\":false,\"description\":"
+                   "\"time-varying inputs replacing the model's built-in input shapes: t in s, "
+                   "strictly increasing from 0 or later, v in the channel's unit\","
+                   "\"properties\":{");
+    for (size_t i = 0; m->inputs && i < m->ninputs; i++) {
+        const sl_input_channel *c = &m->inputs[i];
+        sl_buf_puts(b, i ? "," : "");
+        sl_buf_json_string(b, c->name);
+        sl_buf_puts(b, ":{\"type\":\"object\",\"additionalProperties\":false,"
+                       "\"required\":[\"t\",\"v\"],\"description\":");
+        sl_buf_json_string(b, c->doc);
+        sl_buf_puts(b, ",\"properties\":{\"t\":{\"type\":\"array\",\"minItems\":1,"
+                       "\"maxItems\":100000,\"items\":{\"type\":\"number\",\"minimum\":0},"
+                       "\"x-unit\":\"s\"},\"v\":{\"type\":\"array\",\"minItems\":1,"
+                       "\"maxItems\":100000,\"items\":{\"type\":\"number\",\"minimum\":");
+        sl_buf_number(b, c->min);
+        sl_buf_puts(b, ",\"maximum\":");
+        sl_buf_number(b, c->max);
+        sl_buf_puts(b, "},\"x-unit\":");
+        sl_buf_json_string(b, c->unit);
+        sl_buf_printf(b, "},\"interp\":{\"type\":\"string\",\"enum\":[\"linear\",\"hold\"],"
+                         "\"default\":\"%s\"}}}", c->interp ? "hold" : "linear");
+    }
+    sl_buf_puts(b, "}}");
+}
+
 static void model_schemas(sl_buf *b, const sl_model *m)
 {
     params_schema(b, m);
@@ -330,6 +360,8 @@ static void model_schemas(sl_buf *b, const sl_model *m)
     preset_schema(b, m);
     sl_buf_puts(b, ",\"params\":");
     ref(b, "Params", m->name);
+    sl_buf_puts(b, ",\"inputs\":");
+    inputs_schema(b, m);
     sl_buf_puts(b, ",\"output\":");
     ref(b, "Output", m->name);
     sl_buf_puts(b, "}},");
@@ -403,7 +435,8 @@ static const char *const generic_schemas[] = {
     "\"group\":{\"type\":\"string\"},\"doc\":{\"type\":\"string\"}}},",
     "\"ModelDescription\":{\"type\":\"object\",\"additionalProperties\":false,"
     "\"required\":[\"name\",\"title\",\"doc\",\"source\",\"default_duration_s\","
-    "\"default_sample_rate_hz\",\"params\",\"channels\",\"metrics\",\"presets\",\"validation\"],"
+    "\"default_sample_rate_hz\",\"params\",\"channels\",\"metrics\",\"presets\",\"validation\","
+    "\"inputs\"],"
     "\"properties\":{"
     "\"name\":{\"type\":\"string\"},\"title\":{\"type\":\"string\"},\"doc\":{\"type\":\"string\"},"
     "\"source\":{\"type\":\"string\"},\"default_duration_s\":{\"type\":\"number\"},"
@@ -412,9 +445,19 @@ static const char *const generic_schemas[] = {
     "\"channels\":{\"type\":\"array\",\"items\":" REF("Quantity") "},"
     "\"metrics\":{\"type\":\"array\",\"items\":" REF("Quantity") "},"
     "\"presets\":{\"type\":\"array\",\"items\":" REF("Preset") "},"
+    "\"inputs\":{\"type\":\"array\",\"description\":\"input channels a run request's "
+    "\\\"inputs\\\" may give as tables\",\"items\":" REF("InputRow") "},"
     "\"validation\":{\"type\":\"array\",\"description\":\"the validation register: each "
     "comparison with the model's paper; only predicted values count as validation\","
     "\"items\":" REF("ValidationRow") "}}},",
+    "\"InputRow\":{\"type\":\"object\",\"additionalProperties\":false,"
+    "\"required\":[\"name\",\"unit\",\"min\",\"max\",\"interp\",\"exclusive\",\"doc\"],"
+    "\"properties\":{\"name\":{\"type\":\"string\"},\"unit\":{\"type\":\"string\"},"
+    "\"min\":{\"type\":\"number\"},\"max\":{\"type\":\"number\"},"
+    "\"interp\":{\"type\":\"string\",\"enum\":[\"linear\",\"hold\"],\"description\":"
+    "\"the default interpolation of a table\"},\"exclusive\":{\"type\":\"integer\","
+    "\"description\":\"inputs with the same non-zero number exclude each other\"},"
+    "\"doc\":{\"type\":\"string\"}}},"
     "\"Preset\":{\"type\":\"object\",\"additionalProperties\":false,"
     "\"required\":[\"name\",\"doc\",\"values\"],\"properties\":{"
     "\"name\":{\"type\":\"string\",\"description\":\"what a request's \\\"preset\\\" names\"},"
