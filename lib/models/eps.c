@@ -55,7 +55,15 @@
  * over input period stats_settle_periods + 1 for a sine input (default: the second period; the
  * first is the start-up transient), over [0, stats_duration_s] otherwise — fixed by the
  * parameters, never by the output duration or rate; the model integrates to the longer of the
- * window and the output duration. */
+ * window and the output duration.
+ *
+ * Input channels (steerlab/input.h, docs/inputs.md): sw_angle_deg (deg, −720…720) imposes θh(t)
+ * as in §4, with θ̇h the table's segment slope and θ̈h = 0 inside a segment (the paper gives no
+ * recorded input; a table's curvature lives in its breakpoints, where the integrator restarts);
+ * sw_torque_nm (N·m, −100…100) drives the free handwheel of eq. 4 (the two exclude each other);
+ * speed_kph (km/h, 0…250) is the assist law's speed of eq. 3. A given input replaces
+ * input_shape/input_kind or speed_kph/speed_profile; the statistics window is then
+ * [0, stats_duration_s] and the sine-loop metrics (hysteresis) are NaN. */
 #include <math.h>
 #include <string.h>
 

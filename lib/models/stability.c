@@ -54,7 +54,15 @@
  * Critical speed and minimum caster are searched along speed / caster with the Routh–Hurwitz
  * conditions of the same state matrix (cheap) and the final bracket is confirmed by the
  * eigenvalues (LAPACKE), so the boundary reported is the eigenvalues' one. The derivation of
- * the exact boundary, the Table 3 comparison and the claims checked are in stability.md. */
+ * the exact boundary, the Table 3 comparison and the claims checked are in stability.md.
+ *
+ * Input channels (steerlab/input.h, docs/inputs.md), beyond the paper's steps (§1, §4 only
+ * use steps): kingpin_torque_nm (N·m, −1000…1000) is T(t) of eq. 7 on the free-control
+ * system; sw_angle_deg (deg, −720…720) is θ_sw(t), δ_cmd = θ_sw / steering_ratio_1, on the
+ * rigid or compliant column system (the two exclude each other). Under an input the
+ * step-response metrics (overshoot, peak and reaction time, which are defined for a step) are
+ * NaN; the integrator's absolute tolerance keeps the step parameters' scale, so a recorded
+ * input gets the same tolerances however it arrives. */
 #include <math.h>
 #include <string.h>
 

@@ -566,6 +566,36 @@ static void request_runs_inputs(void **state)
     sl_request_release(&copy);
 }
 
+/* A one-point table is a constant: stability's held 20 N·m is its built-in torque step (20 N·m
+ * at t = 0), eps's speed_kph of 100 its default constant speed; the frames are the same
+ * doubles (the eigenvalue metrics too; the step-response metrics are NaN under an input). */
+static void constant_table_is_the_builtin(void **state)
+{
+    (void)state;
+    const struct {
+        const char *model, *input;
+        double value;
+    } cases[] = {{"stability", "kingpin_torque_nm", 20}, {"eps", "speed_kph", 100}};
+    for (size_t i = 0; i < 2; i++) {
+        const sl_model *m = sl_model_find(cases[i].model);
+        double t0 = 0, v0 = cases[i].value, ma[SL_MAX_METRICS], mb[SL_MAX_METRICS];
+        sl_series a, b;
+        run_table(m, cases[i].input, &t0, &v0, 1, NULL, 1.0, 0, 0, &a, ma);
+        double p[SL_MAX_PARAMS];
+        sl_params_defaults(m, p);
+        sl_run_options opt;
+        sl_run_options_init(&opt, m);
+        opt.duration_s = 1.0;
+        opt.sample_rate_hz = 1000;
+        sl_error err;
+        assert_int_equal(run_series(m, p, &opt, &b, mb, &err), 0);
+        assert_int_equal(a.len, b.len);
+        assert_memory_equal(a.values, b.values, a.len * m->nchannels * sizeof(double));
+        sl_series_free(&a);
+        sl_series_free(&b);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -576,6 +606,7 @@ int main(void)
         cmocka_unit_test(feed_stops),
         cmocka_unit_test(json_request_inputs),
         cmocka_unit_test(request_runs_inputs),
+        cmocka_unit_test(constant_table_is_the_builtin),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
