@@ -262,7 +262,7 @@ static int number_array(const cJSON *a, const char *key, double **out, size_t *n
 }
 
 /* "inputs": {"NAME": {"t": [..], "v": [..], "interp": "linear"|"hold"}, ..} */
-static int inputs_object(sl_request *r, const cJSON *obj, sl_error *err)
+int sl__request_inputs_object(sl_request *r, const cJSON *obj, sl_error *err)
 {
     if (!cJSON_IsObject(obj))
         return sl_error_set(err, SL_EPARSE, "inputs", "inputs must be an object of tables "
@@ -419,7 +419,7 @@ int sl_request_parse_json(const char *buf, size_t len, const sl_model *default_m
     if (preset && (rc = sl__request_preset_item(r, preset, "preset", err)))
         goto done;
     const cJSON *inputs = cJSON_GetObjectItemCaseSensitive(root, "inputs");
-    if (inputs && (rc = inputs_object(r, inputs, err)))
+    if (inputs && (rc = sl__request_inputs_object(r, inputs, err)))
         goto done;
     const cJSON *output = cJSON_GetObjectItemCaseSensitive(root, "output");
     if (output && (rc = sl__request_output_object(r, output, output_keys, err)))

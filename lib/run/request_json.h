@@ -17,6 +17,9 @@ int sl__request_params_object(sl_request *r, const cJSON *obj, const char *where
 /* A "preset" member (a string) applied with sl_request_preset; `where` names it in messages. */
 int sl__request_preset_item(sl_request *r, const cJSON *item, const char *where, sl_error *err);
 
+/* Applies an "inputs" object {"NAME":{"t":[..],"v":[..],"interp":..},..} (sl_request_input). */
+int sl__request_inputs_object(sl_request *r, const cJSON *obj, sl_error *err);
+
 /* Applies an "output" object whose keys must be in the NULL-terminated `allowed`. */
 int sl__request_output_object(sl_request *r, const cJSON *out, const char *const *allowed,
                               sl_error *err);

@@ -436,8 +436,8 @@ static int read_spec(const cJSON *root, sl_model_lookup find, size_t max_cases,
 {
     if (!cJSON_IsObject(root))
         return sl_error_set(err, SL_EPARSE, "", "a sweep spec must be a JSON object");
-    static const char *const keys[] = {"model",   "base",   "design",    "metrics",
-                                       "output",  "calibrate", NULL};
+    static const char *const keys[] = {"model",  "base",      "inputs", "design", "metrics",
+                                       "output", "calibrate", NULL};
     int rc = sl__json_check_keys(root, "the sweep spec", keys, err);
     if (rc != 0)
         return rc;
@@ -456,9 +456,12 @@ static int read_spec(const cJSON *root, sl_model_lookup find, size_t max_cases,
     if (r == NULL)
         return sl_error_set(err, SL_ENOMEM, "", "out of memory for a sweep spec");
     const cJSON *base = sl__json_get(root, "base"), *output = sl__json_get(root, "output");
+    const cJSON *inputs = sl__json_get(root, "inputs");
     rc = sl_request_begin(r, NULL, m, err);
     if (rc == 0 && base)
         rc = sl__request_params_object(r, base, "base", 1, err);
+    if (rc == 0 && inputs) /* every case runs with the same tables (shared, read-only) */
+        rc = sl__request_inputs_object(r, inputs, err);
     if (rc == 0 && output)
         rc = sl__request_output_object(r, output, output_keys, err);
     if (rc == 0)
@@ -466,6 +469,9 @@ static int read_spec(const cJSON *root, sl_model_lookup find, size_t max_cases,
     if (rc == 0) {
         memcpy(spec->base, r->params, sizeof spec->base);
         spec->opt = r->opt;
+        spec->inputs = r->inputs; /* the spec takes the request's reference */
+    } else {
+        sl_request_release(r);
     }
     free(r);
     if (rc != 0)
@@ -476,6 +482,7 @@ static int read_spec(const cJSON *root, sl_model_lookup find, size_t max_cases,
         cJSON *derived = NULL;
         if ((rc = sl__staged_derive(root, find, max_cases, &derived, err)))
             return rc;
+        sl_input_set_release(spec->inputs); /* the derived spec carries the same tables */
         memset(spec, 0, sizeof *spec);
         rc = read_spec(derived, find, max_cases, spec, err);
         cJSON_Delete(derived);
@@ -509,6 +516,7 @@ void sl_sweep_spec_free(sl_sweep_spec *spec)
         return;
     sl_caseset_free(&spec->cases);
     sl__calib_spec_free(spec->calib);
+    sl_input_set_release(spec->inputs);
     free(spec->text);
     free(spec);
 }

@@ -76,6 +76,26 @@ check "the NDJSON stream has the same yaw rates" bash -c "
   jq -c '.series.yaw_rate_deg_per_s[]' '$TMP/st_http.json' >'$TMP/b'
   cmp -s '$TMP/a' '$TMP/b'"
 
+# a sweep under a recorded input: every case runs with the same tables
+spec='{"model":"eps","inputs":{"sw_angle_deg":{"t":[0,0.5,1,1.5],"v":[0,30,-30,0]}},"design":{"type":"grid","factors":{"rack_friction_n":[100,400]}},"metrics":["peak_driver_torque_nm"],"output":{"duration_s":2}}'
+expect_status "a sweep with input tables" 202 POST /v1/sweeps "$spec"
+sid=$(jq -r .id "$TMP/body")
+for _ in $(seq 1 600); do
+  st=$(curl -s --max-time 5 "$URL/v1/sweeps/$sid" | jq -r .sweep.state)
+  [ "$st" = done ] && break; sleep 0.05
+done
+curl -s --max-time 10 "$URL/v1/sweeps/$sid" >"$TMP/sw.json"
+check "the sweep finished" test "$st" = done
+for f in 100 400; do
+  expect_status "the run of case rack_friction_n = $f" 200 POST /v1/runs \
+    "$(jq -c --argjson f "$f" 'del(.design, .metrics) | .params = {rack_friction_n: $f}' <<<"$spec")"
+  want=$(jq .metrics.peak_driver_torque_nm "$TMP/body")
+  check "sweep case rack_friction_n = $f has the run's metric ($want)" jq -e --argjson f "$f" --argjson w "$want" \
+    '[.cases[] | select(.params.rack_friction_n == $f) | .metrics.peak_driver_torque_nm] == [$w]' "$TMP/sw.json"
+done
+expect_status "a sweep with a bad table" 422 POST /v1/sweeps \
+  '{"model":"eps","inputs":{"speed_kph":{"t":[0,1],"v":[0,900]}},"design":{"type":"grid","factors":{"rack_friction_n":[100,400]}}}'
+
 # refusals: the input, its point and the rule
 refuse() { # refuse DESCRIPTION STATUS BODY JQ
   expect_status "$1" "$2" POST /v1/runs "$3" &&

@@ -15,6 +15,7 @@
  * Spec document (lib/doe/README.md has every design with examples):
  *   {"model":"stability",
  *    "base":{"speed_kph":80, …},                       optional: parameters off their defaults
+ *    "inputs":{"NAME":{"t":[…],"v":[…]}, …},           optional: input tables of every case
  *    "design":{"type":"grid"|"oat"|"factorial"|"plackett_burman"|"lhs"|"cases"
  *              |"montecarlo"|"morris"|"sobol"|"staged", …},  (studies: steerlab/study.h)
  *      or "calibrate":{…} for a calibration study (steerlab/calib_study.h),
@@ -50,6 +51,8 @@ typedef const sl_model *(*sl_model_lookup)(const char *name);
  *              and compared by sl_sweep_merge
  *   calib      a calibration study ("calibrate" in place of "design", steerlab/calib_study.h):
  *              the fit's problem; NULL for a design
+ *   inputs     the input tables every case runs with ("inputs", as a run request's; the
+ *              spec's reference, released with it; opt.inputs points to it), NULL: none
  * Owned by the caller until handed to sl_sweep_create. */
 typedef struct sl_sweep_spec {
     const sl_model *model;
@@ -60,6 +63,7 @@ typedef struct sl_sweep_spec {
     sl_caseset cases;
     char *text;
     struct sl_calib_spec *calib;
+    struct sl_input_set *inputs;
 } sl_sweep_spec;
 
 /* Parses and validates a spec (lib/run/sweep_spec.c): malformed JSON, depth, duplicate and
