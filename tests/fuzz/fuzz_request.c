@@ -35,5 +35,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         abort();
     sl_buf_free(&b);
     sl_buf_free(&b2);
+    sl_request_release(&again); /* input tables are the only owned part of a request */
+    sl_request_release(&r);
     return 0;
 }
