@@ -371,6 +371,13 @@ static void model_schemas(sl_buf *b, const sl_model *m)
     preset_schema(b, m);
     sl_buf_puts(b, ",\"params\":");
     ref(b, "ParamsFull", m->name);
+    sl_buf_puts(b, ",\"inputs\":{\"type\":\"object\",\"description\":\"the input tables the "
+                   "run was driven by (without their points)\",\"additionalProperties\":{"
+                   "\"type\":\"object\",\"additionalProperties\":false,\"required\":["
+                   "\"interp\",\"points\",\"t_first_s\",\"t_last_s\"],\"properties\":{"
+                   "\"interp\":{\"type\":\"string\",\"enum\":[\"linear\",\"hold\"]},"
+                   "\"points\":{\"type\":\"integer\",\"minimum\":1},"
+                   "\"t_first_s\":{\"type\":\"number\"},\"t_last_s\":{\"type\":\"number\"}}}}");
     sl_buf_puts(b, ",\"metrics\":");
     ref(b, "Metrics", m->name);
     sl_buf_puts(b, ",\"channels\":{\"type\":\"array\",\"items\":" REF("Channel") "},\"series\":");

@@ -516,6 +516,29 @@ void sl_json_channels(sl_buf *b, const sl_model *m, const sl_run_options *opt)
     sl_buf_puts(b, "]");
 }
 
+/* The input tables a run was driven by, without their points (the stored request keeps
+ * those): `,"inputs":{"NAME":{"interp":..,"points":n,"t_first_s":..,"t_last_s":..},..}`. */
+static void inputs_summary(sl_buf *b, const sl_input_set *s)
+{
+    const sl_model *m = sl_input_set_model(s);
+    sl_buf_puts(b, ",\"inputs\":{");
+    for (size_t i = 0; i < sl_input_set_count(s); i++) {
+        size_t ch, n;
+        const char *interp;
+        const double *t;
+        sl_input_set_table(s, i, &ch, &interp, &t, NULL, &n);
+        if (i)
+            sl_buf_puts(b, ",");
+        sl_buf_json_string(b, m->inputs[ch].name);
+        sl_buf_printf(b, ":{\"interp\":\"%s\",\"points\":%zu,\"t_first_s\":", interp, n);
+        sl_buf_number(b, t[0]);
+        sl_buf_puts(b, ",\"t_last_s\":");
+        sl_buf_number(b, t[n - 1]);
+        sl_buf_puts(b, "}");
+    }
+    sl_buf_puts(b, "}");
+}
+
 void sl_json_result(sl_buf *b, const sl_model *m, const double *params, const double *metrics,
                     const sl_run_options *opt, const sl_series *series)
 {
@@ -534,6 +557,8 @@ void sl_json_result_preset(sl_buf *b, const sl_model *m, const char *preset,
     }
     sl_buf_puts(b, ",\"params\":");
     sl_json_params(b, m, params);
+    if (opt && opt->inputs)
+        inputs_summary(b, opt->inputs);
     sl_buf_puts(b, ",\"metrics\":");
     sl_json_metrics(b, m, metrics);
     sl_buf_puts(b, ",\"channels\":");

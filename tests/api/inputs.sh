@@ -28,6 +28,8 @@ jq -cn '[range(0; 201)] | map(. / 100) as $t |
 expect_status "eps driven by a recorded angle" 200 POST /v1/runs "@$TMP/eps_req.json"
 cp "$TMP/body" "$TMP/eps_http.json"
 check "the answer was a store miss" test "$(header X-SteerLab-Cache)" = miss
+check "the result names the table that drove it (interp, points, time span)" \
+  jq -e '.inputs == {sw_angle_deg: {interp: "linear", points: 201, t_first_s: 0, t_last_s: 2}}' "$TMP/eps_http.json"
 # the frames' angle is the table's linear interpolation, recomputed here
 if python3 - "$TMP/eps_req.json" "$TMP/eps_http.json" >"$TMP/interp.out" 2>&1 <<'EOF'
 import json, sys, bisect

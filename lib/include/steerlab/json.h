@@ -2,6 +2,8 @@
  *
  * Result document (the same from CLI, HTTP and DDS):
  *   {"model":"pull","params":{...every parameter...},"metrics":{...},
+ *    ("inputs":{"NAME":{"interp","points","t_first_s","t_last_s"}} after "params" when the run
+ *    had input tables: what drove it, without the points),
  *    "channels":[{"name":..,"unit":..},...],"series":{"t":[...],"<channel>":[...]}}
  * "series" only when a series is given. Choices print as their option names, NaN as null.
  *
