@@ -407,6 +407,8 @@ static int check_stop(const sl_ode *ode, double t, sl_error *err)
     return 0;
 }
 
+static int advance_with_inputs(sl_ode *ode, double tout, double *y, sl_error *err);
+
 int sl_ode_advance(sl_ode *ode, double tout, double *y, sl_error *err)
 {
     /* Here and not only in the RHS: a call served by interpolation inside CVODE's last step
@@ -414,11 +416,8 @@ int sl_ode_advance(sl_ode *ode, double tout, double *y, sl_error *err)
     int rc = check_stop(ode, ode->t, err);
     if (rc != 0)
         return rc;
-    if (ode->out && ode->out->inputs.active) /* breakpoints are kept by the stream loop only */
-        return sl_error_set(err, SL_ESOLVER, "",
-                            "model %s reads inputs but integrates with sl_ode_advance (a bug "
-                            "in the model: use sl_ode_stream)",
-                            ode->out->model->name);
+    if (ode->out && ode->out->inputs.active && tout > ode->tn)
+        return advance_with_inputs(ode, tout, y, err);
     if (tout > ode->t) {
         long left = ode->max_steps - sl_ode_steps(ode);
         if (left <= 0)
@@ -511,6 +510,16 @@ static int state_at(sl_ode *ode, double t, double *y, sl_error *err)
     for (size_t i = 0; i < ode->n; i++)
         y[i] = src[i];
     return 0;
+}
+
+/* sl_ode_advance beyond the integration front with inputs: the stream loop's one-step
+ * driving, which stops and restarts at every breakpoint (and a live feed's horizon), then the
+ * state at tout from the step that covers it. (CVode's normal mode can return at a tout equal
+ * to its stop time without clearing it, and then refuses the next tout beyond it.) */
+static int advance_with_inputs(sl_ode *ode, double tout, double *y, sl_error *err)
+{
+    int rc = step_past(ode, tout, tout, err);
+    return rc ? rc : state_at(ode, tout, y, err);
 }
 
 int sl_ode_stream(sl_ode *ode, const sl_run_options *opt, sl_output_fn output, void *user_data,

@@ -42,7 +42,13 @@
  * rate changes the wheel loads (same free length: the preload difference warps the car and
  * shifts load diagonally), where the occupants sit (left-hand drive), column friction in N·m
  * (Table 1 prints "N"), and the time frame of a run (t: both tests back to back, the first
- * half of the duration after CCW steer, the second after CW). */
+ * half of the duration after CCW steer, the second after CW).
+ *
+ * Input channel (steerlab/input.h, docs/inputs.md), beyond the paper (whose driver lets go):
+ * driver_torque_nm (N·m, −50…50, clockwise positive), a hand torque on the steering wheel
+ * after release, added to eq. 9's balance on the wheel (J θ̈ = T_sw + T_driver); ignored while
+ * the wheel is held. Its table is on the run's clock, across both tests. None given: hands
+ * off, the paper's test. */
 #include <math.h>
 #include <string.h>
 
@@ -51,6 +57,7 @@
 #include "../parts/rack_pinion.h"
 #include "../parts/column.h"
 #include "../parts/return_moments.h"
+#include "steerlab/input.h"
 #include "steerlab/model.h"
 #include "steerlab/ode.h"
 
@@ -357,6 +364,8 @@ typedef struct rt {
     double motion;            /* spring-to-wheel motion ratio */
     sl_friction rack, column;
     int held;                 /* 1: steering wheel held (θ̇ = 0) */
+    sl_frame_out *out;        /* the run's output: the driver-torque input is read through it */
+    int driver_input;         /* 1: driver_torque_nm given */
 } rt;
 
 /* What eval() reports about one state (SAE signs: positive = clockwise / right). */
@@ -533,7 +542,6 @@ static int eval(const rt *w, const double y[], eval_out *o)
 
 static int rhs(double t, const double y[], double dydt[], void *user_data)
 {
-    (void)t;
     const rt *w = user_data;
     eval_out o;
     if (eval(w, y, &o) != 0)
@@ -542,8 +550,9 @@ static int rhs(double t, const double y[], double dydt[], void *user_data)
         dydt[0] = 0;
         dydt[1] = 0;
     } else {
+        double hand = w->driver_input ? sl_input_value(w->out, 0, t, NULL) : 0.0;
         dydt[0] = y[1];
-        dydt[1] = o.sw_torque / o.j_eq;
+        dydt[1] = (o.sw_torque + hand) / o.j_eq;
     }
     dydt[2] = o.fy_sum / w->m - w->u * y[3];  /* m (v̇ + u r) = ΣF_y */
     dydt[3] = o.mz_sum / w->iz;               /* I_z ṙ = ΣM_z */
@@ -910,6 +919,8 @@ static int run(const double *p, const sl_run_options *opt, sl_frame_out *out, do
                             "duration_s = %g leaves %g s per test; each test needs hold_s = %g "
                             "plus at least 0.5 s after release",
                             opt->duration_s, half, hold);
+    w.out = out;
+    w.driver_input = sl_input_given(out, 0);
     rc = sl_ode_acquire(&ode, opt->ws, 4, rhs, &w, SL_ODE_BDF, 1e-5, 1e-8, err);
     if (rc != 0)
         return rc;
@@ -960,6 +971,13 @@ cleanup:
  * one-factor studies and the DOE shares). Nothing is fitted; the tolerances of the studies
  * and the DOE are our choices where the paper gives none. The `model` texts are recomputed
  * by the test named in each row. */
+/* Input channels: a hand torque on the released wheel (see the top of this file). */
+static const sl_input_channel inputs[] = {
+    {"driver_torque_nm", "N·m", -50, 50, 0, 0,
+     "hand torque on the steering wheel after release, clockwise positive, added to eq. 9 "
+     "(ignored while held); none: hands off, the paper's test"},
+};
+
 static const sl_validation validation[] = {
     {"laterality, cross camber 0.5° (LH -0.75°, RH -0.25°), no occupants", "§5.1.1", "6–7°",
      "+4.35°", NULL, SL_PREDICTED,
@@ -1024,4 +1042,6 @@ const sl_model sl_model_returnability = {
     .run = run,
     .validation = validation,
     .nvalidation = SL_COUNT(validation),
+    .inputs = inputs,
+    .ninputs = SL_COUNT(inputs),
 };

@@ -28,8 +28,11 @@
 /* ---- an integrator model: x' = u(t), channels x and u ---- */
 
 enum { IX_CH_X, IX_CH_U, IX_NCH };
+static const char *const ix_loops[] = {"stream", "advance", NULL};
 static const sl_param ix_params[] = {
     {"u0", "1", SL_REAL, 0, -10, 10, NULL, "input", "u when no input is given"},
+    {"loop", "", SL_CHOICE, 0, 0, 1, ix_loops, "solver",
+     "sl_ode_stream (one-step mode) or sl_ode_advance frame by frame (normal mode)"},
 };
 static const sl_quantity ix_channels[] = {
     [IX_CH_X] = {"x", "1", "the integral of u"},
@@ -80,8 +83,14 @@ static int ix_run(const double *p, const sl_run_options *opt, sl_frame_out *out,
     if (rc != 0)
         return rc;
     rc = sl_ode_reset(ode, 0.0, y, opt, out, err);
-    if (rc == 0)
+    if (rc == 0 && p[1] == 0)
         rc = sl_ode_stream(ode, opt, ix_output, &c, y, values, out, err);
+    long n = sl_frame_count(opt->duration_s, opt->sample_rate_hz);
+    for (long k = 0; rc == 0 && p[1] == 1 && k < n; k++) {
+        double t = sl_frame_time(k, opt->sample_rate_hz);
+        if ((rc = sl_ode_advance(ode, t, y, err)) == 0 && (rc = ix_output(t, y, values, &c)) == 0)
+            rc = sl_emit(out, t, values);
+    }
     if (rc == 0)
         metrics[0] = y[0];
     sl_ode_destroy(ode);
@@ -94,7 +103,7 @@ static const sl_model ix_model = {
     .doc = "",
     .source = "",
     .params = ix_params,
-    .nparams = 1,
+    .nparams = 2,
     .channels = ix_channels,
     .nchannels = IX_NCH,
     .metrics = ix_metrics,
@@ -162,18 +171,22 @@ static void exact_integral(void **state)
 {
     (void)state;
     double t[] = {0, 0.35, 0.8, 1.25}, v[] = {1, -2, 3, 0.5};
-    for (int hold = 0; hold < 2; hold++) {
+    for (int variant = 0; variant < 4; variant++) {
+        int hold = variant & 1;
         sl_input_set *s;
         sl_error err;
         assert_int_equal(sl_input_set_create(&s, &ix_model, &err), 0);
         assert_int_equal(sl_input_set_add(s, "u", t, v, 4, hold ? "hold" : "linear", &err), 0);
-        double p[1] = {0}, m[1];
+        double p[2] = {0, variant >> 1}, m[1]; /* stream, then advance */
         sl_run_options opt;
         sl_run_options_init(&opt, &ix_model);
         opt.sample_rate_hz = 20; /* frames at 0.35, 0.8: on breakpoints */
         opt.inputs = s;
         sl_series ser;
-        assert_int_equal(run_series(&ix_model, p, &opt, &ser, m, &err), 0);
+        int rc = run_series(&ix_model, p, &opt, &ser, m, &err);
+        if (rc != 0)
+            print_error("variant %d: %s\n", variant, err.message);
+        assert_int_equal(rc, 0);
         double worst = 0;
         for (size_t k = 0; k < ser.len; k++) {
             double tk = ser.t[k], x = 0, u = v[3];
@@ -274,6 +287,15 @@ static void *feed_thread(void *arg)
     return NULL;
 }
 
+/* The defaults of m; for the integrator model, its loop from ix_loop (0 stream, 1 advance). */
+static int ix_loop;
+static void defaults(const sl_model *m, double *p)
+{
+    sl_params_defaults(m, p);
+    if (m == &ix_model)
+        p[1] = ix_loop;
+}
+
 /* The largest |a − b| of any channel relative to that channel's range in a. */
 static double max_rel_diff(const sl_model *m, const sl_series *a, const sl_series *b)
 {
@@ -303,7 +325,7 @@ static void run_table(const sl_model *m, const char *name, const double *t, cons
                       sl_series *out, double *metrics)
 {
     double p[SL_MAX_PARAMS];
-    sl_params_defaults(m, p);
+    defaults(m, p);
     sl_error err;
     sl_input_set *s;
     assert_int_equal(sl_input_set_create(&s, m, &err), 0);
@@ -326,7 +348,7 @@ static double feed_vs_table(const sl_model *m, const char *name, const double *t
                             double duration)
 {
     double p[SL_MAX_PARAMS], m1[SL_MAX_METRICS], m2[SL_MAX_METRICS];
-    sl_params_defaults(m, p);
+    defaults(m, p);
     sl_error err;
     sl_series a, b;
     run_table(m, name, t, v, n, interp, duration, 0, 0, &a, m1);
@@ -392,7 +414,9 @@ static void feed_equals_table(void **state)
     assert_true(feed_vs_table(eps, "sw_angle_deg", t, v, 201, "linear", 0, 2.0) == 0);
     double ts[] = {0, 0.2, 0.5, 1.0, 1.7}, tq[] = {0, 15, -5, 10, 0};
     assert_true(feed_vs_table(st, "kingpin_torque_nm", ts, tq, 5, "hold", 0, 2.0) == 0);
-    assert_true(feed_vs_table(&ix_model, "u", ts, tq, 5, "hold", 0, 2.0) == 0);
+    for (ix_loop = 0; ix_loop < 2; ix_loop++) /* sl_ode_stream, then sl_ode_advance */
+        assert_true(feed_vs_table(&ix_model, "u", ts, tq, 5, "hold", 0, 2.0) == 0);
+    ix_loop = 0;
 }
 
 /* FMU-style steps (a value held over each step, pushed when it changes, the horizon moved to
@@ -412,8 +436,10 @@ static void fmu_steps_within_tolerance(void **state)
     print_message("solver's own error (default tolerances vs rtol 1e-9): stability %.3g, eps "
                   "%.3g of a channel's range\n", st_err, eps_err);
     for (int ms = 1; ms <= 10; ms += 9) {
-        double d = feed_vs_table(&ix_model, "u", ts, tq, 5, "hold", ms, 2.0);
-        assert_true(d < 1e-12);
+        for (ix_loop = 0; ix_loop < 2; ix_loop++)
+            assert_true(feed_vs_table(&ix_model, "u", ts, tq, 5, "hold", ms, 2.0) < 1e-12);
+        ix_loop = 0;
+        double d;
         d = feed_vs_table(st, "kingpin_torque_nm", ts, tq, 5, "hold", ms, 2.0);
         print_message("stability, %d ms steps: largest difference %.3g of a channel's range\n",
                       ms, d);
@@ -430,7 +456,7 @@ static void fmu_steps_within_tolerance(void **state)
 static void feed_stops(void **state)
 {
     (void)state;
-    double p[1] = {0}, m[1];
+    double p[2] = {0, 0}, m[1];
     sl_error err;
     const char *names[] = {"u"};
     double t[] = {0, 0.5}, v[] = {1, 2};
@@ -596,6 +622,43 @@ static void constant_table_is_the_builtin(void **state)
     }
 }
 
+/* returnability's driver torque goes through sl_ode_advance (normal stepping) and its reset
+ * at release: a zero table is the paper's hands-off test to the bit; a clockwise hand torque
+ * turns the wheel clockwise (less remaining angle after the counter-clockwise steer, more after
+ * the clockwise one); fed sample by sample, the same frames to the bit. */
+static void returnability_driver_torque(void **state)
+{
+    (void)state;
+    const sl_model *m = sl_model_find("returnability");
+    int k_ccw = sl_metric_index(m, "remaining_angle_ccw_deg");
+    int k_cw = sl_metric_index(m, "remaining_angle_cw_deg");
+    assert_true(k_ccw >= 0 && k_cw >= 0);
+    double p[SL_MAX_PARAMS], m0[SL_MAX_METRICS], mz[SL_MAX_METRICS], mt[SL_MAX_METRICS];
+    sl_params_defaults(m, p);
+    sl_run_options opt;
+    sl_run_options_init(&opt, m);
+    opt.duration_s = 6;
+    sl_error err;
+    sl_series a, b, c;
+    assert_int_equal(run_series(m, p, &opt, &a, m0, &err), 0);
+    double t0 = 0, zero = 0, two = 2;
+    run_table(m, "driver_torque_nm", &t0, &zero, 1, NULL, 6, 0, 0, &b, mz);
+    run_table(m, "driver_torque_nm", &t0, &two, 1, NULL, 6, 0, 0, &c, mt);
+    opt.sample_rate_hz = 1000; /* run_table's rate */
+    sl_series_free(&a);
+    assert_int_equal(run_series(m, p, &opt, &a, m0, &err), 0);
+    assert_memory_equal(a.values, b.values, a.len * m->nchannels * sizeof(double));
+    assert_true(mz[k_ccw] == m0[k_ccw] && mz[k_cw] == m0[k_cw]);
+    print_message("returnability remaining angle ccw/cw: hands off %.3f / %.3f deg, 2 N·m "
+                  "clockwise %.3f / %.3f deg\n", m0[k_ccw], m0[k_cw], mt[k_ccw], mt[k_cw]);
+    assert_true(mt[k_ccw] < m0[k_ccw] && mt[k_cw] > m0[k_cw]);
+    sl_series_free(&a);
+    sl_series_free(&b);
+    sl_series_free(&c);
+    double ts[] = {0, 1.5, 2.5, 4.2, 5}, tq[] = {0, 1, -1, 0.5, 0};
+    assert_true(feed_vs_table(m, "driver_torque_nm", ts, tq, 5, "hold", 0, 6) == 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -607,6 +670,7 @@ int main(void)
         cmocka_unit_test(json_request_inputs),
         cmocka_unit_test(request_runs_inputs),
         cmocka_unit_test(constant_table_is_the_builtin),
+        cmocka_unit_test(returnability_driver_torque),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
