@@ -199,6 +199,21 @@ void sl_input_set_table(const sl_input_set *s, size_t i, size_t *channel, const 
 
 /* ---- live feeds ---- */
 
+/* Grows times *t and values *v (width per time) to cap times; 0, or -1 (the arrays that did
+ * grow stay valid). */
+static int grow_pair(double **t, double **v, size_t cap, size_t width)
+{
+    double *nt = realloc(*t, cap * sizeof *nt);
+    if (nt == NULL)
+        return -1;
+    *t = nt;
+    double *nv = realloc(*v, cap * width * sizeof *nv);
+    if (nv == NULL)
+        return -1;
+    *v = nv;
+    return 0;
+}
+
 struct sl_input_feed {
     pthread_mutex_t mu;
     pthread_cond_t cv; /* signalled on every push, advance, end and close */
@@ -281,15 +296,10 @@ int sl_input_feed_push(sl_input_feed *f, double t, const double *values, sl_erro
     }
     if (f->n == f->cap) {
         size_t cap = f->cap ? 2 * f->cap : 256;
-        double *nt = realloc(f->t, cap * sizeof *nt);
-        if (nt)
-            f->t = nt;
-        double *nv = nt ? realloc(f->v, cap * f->nch * sizeof *nv) : NULL;
-        if (nv == NULL) {
+        if (grow_pair(&f->t, &f->v, cap, f->nch) != 0) {
             rc = sl_error_set(err, SL_ENOMEM, "inputs", "out of memory for input samples");
             goto done;
         }
-        f->v = nv;
         f->cap = cap;
     }
     f->t[f->n] = t;
@@ -365,16 +375,10 @@ static int pull_locked(sl__input_state *st, sl_input_feed *f, sl_error *err)
         for (size_t i = 0; i < st->ntracks; i++) {
             sl__input_track *tr = &st->track[i];
             if (f->n > tr->cap) {
-                size_t cap = f->cap;
-                double *nt = realloc(tr->own_t, cap * sizeof *nt);
-                if (nt)
-                    tr->own_t = nt;
-                double *nv = nt ? realloc(tr->own_v, cap * sizeof *nv) : NULL;
-                if (nv == NULL)
+                if (grow_pair(&tr->own_t, &tr->own_v, f->cap, 1) != 0)
                     return sl_error_set(err, SL_ENOMEM, "inputs",
                                         "out of memory copying input samples");
-                tr->own_v = nv;
-                tr->cap = cap;
+                tr->cap = f->cap;
             }
             for (size_t j = have; j < f->n; j++) {
                 tr->own_t[j] = f->t[j];

@@ -63,6 +63,8 @@ struct sl_ode {
     double min_step;        /* CVodeSetMinStep now (set_min_step) */
     double max_step;        /* CVodeSetMaxStep now, 0: none */
     double tstop;           /* CVodeSetStopTime now (an input breakpoint), INFINITY: none */
+    long steps_before;      /* steps before the last restart at a breakpoint (CVodeReInit
+                               counts from 0 again; the run's count and limit do not) */
 };
 
 /* A thread's integrators. Every field is touched only by the owning thread. */
@@ -321,6 +323,7 @@ int sl_ode_reset(sl_ode *ode, double t0, const double *y0, const sl_run_options 
     double atol = opt && opt->atol > 0 ? opt->atol : ode->atol;
     ode->min_step = 0;
     ode->tstop = INFINITY;
+    ode->steps_before = 0;
     sl__inputs_restarted(out, t0);
     if (CVodeReInit(ode->cvode, t0, ode->y) != CV_SUCCESS ||
         CVodeSStolerances(ode->cvode, rtol, atol) != CV_SUCCESS || set_min_step(ode, t0) != 0)
@@ -345,7 +348,7 @@ long sl_ode_steps(const sl_ode *ode)
 {
     long nst = 0;
     CVodeGetNumSteps(ode->cvode, &nst);
-    return nst;
+    return ode->steps_before + nst;
 }
 
 /* Turns a failed CVode call into the run's error: cancel and wall-time limit (raised in the
@@ -455,6 +458,7 @@ static int input_barrier(sl_ode *ode, sl_error *err)
     if (rc != 0)
         return rc;
     if (restart) {
+        ode->steps_before = sl_ode_steps(ode);
         if ((ode->stepped && CVodeGetDky(ode->cvode, ode->tn, 0, ode->y) != CV_SUCCESS) ||
             CVodeReInit(ode->cvode, ode->tn, ode->y) != CV_SUCCESS)
             return sl_error_set(err, SL_ESOLVER, "", "CVODE restart at the input breakpoint "

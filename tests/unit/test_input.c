@@ -659,6 +659,49 @@ static void returnability_driver_torque(void **state)
     assert_true(feed_vs_table(m, "driver_torque_nm", ts, tq, 5, "hold", 0, 6) == 0);
 }
 
+/* A restart at a breakpoint starts CVODE's own step count again; the run's count and its
+ * max_steps limit do not: 2,000 breakpoints under max_steps 500 stop with limit_exceeded,
+ * and the steps reported with the limit lifted exceed the breakpoints. */
+static void step_limit_across_breakpoints(void **state)
+{
+    (void)state;
+    enum { N = 2000 };
+    static double t[N], v[N];
+    for (int i = 0; i < N; i++) {
+        t[i] = i * 1e-3;
+        v[i] = (i % 2) ? 1 : -1;
+    }
+    for (ix_loop = 0; ix_loop < 2; ix_loop++) {
+        sl_input_set *s;
+        sl_error err;
+        assert_int_equal(sl_input_set_create(&s, &ix_model, &err), 0);
+        assert_int_equal(sl_input_set_add(s, "u", t, v, N, "hold", &err), 0);
+        double p[2] = {0, ix_loop}, m[1];
+        sl_run_options opt;
+        sl_run_options_init(&opt, &ix_model);
+        opt.inputs = s;
+        opt.max_steps = 500;
+        sl_series ser;
+        assert_int_equal(run_series(&ix_model, p, &opt, &ser, m, &err), SL_ELIMIT);
+        assert_string_equal(err.param, "max_steps");
+        sl_series_free(&ser);
+        sl_input_set_release(s);
+    }
+    ix_loop = 0;
+    const sl_model *eps = sl_model_find("eps");
+    double steps[2];
+    for (int i = 0; i < 2; i++) {
+        sl_series ser;
+        double m[SL_MAX_METRICS];
+        run_table(eps, "sw_angle_deg", t, v, i ? N : 1, "hold", 1.0, 0, 0, &ser, m);
+        steps[i] = m[sl_metric_index(eps, "steps_count")];
+        sl_series_free(&ser);
+    }
+    print_message("eps steps_count over 1 s: %g with a constant input, %g with %d breakpoints\n",
+                  steps[0], steps[1], (int)N);
+    assert_true(steps[1] > 1000 && steps[1] > steps[0]);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -671,6 +714,7 @@ int main(void)
         cmocka_unit_test(request_runs_inputs),
         cmocka_unit_test(constant_table_is_the_builtin),
         cmocka_unit_test(returnability_driver_torque),
+        cmocka_unit_test(step_limit_across_breakpoints),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

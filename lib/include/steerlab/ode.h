@@ -88,7 +88,8 @@ int sl_ode_advance(sl_ode *ode, double tout, double *y, sl_error *err);
 /* Limits the step size (e.g. to resolve a forcing period); 0 removes the limit. */
 int sl_ode_set_max_step(sl_ode *ode, double hmax, sl_error *err);
 
-/* Total steps taken since the last reset. */
+/* Total steps taken since the last reset (restarts at input breakpoints included: the run's
+ * max_steps holds across them). */
 long sl_ode_steps(const sl_ode *ode);
 
 /* A statistics clock: samples k = first … last (none when last < first) at
