@@ -21,8 +21,10 @@ int cli_sweep_format_option(const char *arg, int *format);
 int cli_sweep_output(struct sl_sweep *sw, int format);
 
 /* Reads a whole file into a NUL-terminated malloc'd buffer (free() it); NULL with err set
- * (SL_EPARSE: cannot open, empty or unreadable). */
+ * (SL_EPARSE: cannot open, empty or unreadable). cli_read_file_max refuses a file of more than
+ * max bytes (SL_ELIMIT) having read at most 128 KiB more; max 0: no bound. */
 char *cli_read_file(const char *path, size_t *len, sl_error *err);
+char *cli_read_file_max(const char *path, size_t max, size_t *len, sl_error *err);
 
 /* Prints "steerlab: <message>" on stderr and returns the exit status for err->code. */
 int cli_fail(const sl_error *err);

@@ -1,4 +1,5 @@
-/* cmd_models.c — `steerlab models` and `steerlab describe`: the registry's tables, as text,
+/* cmd_models.c — `steerlab models` and `steerlab describe`: the registry's tables (parameters,
+ * input channels, channels, metrics, presets, validation register), as text,
  * JSON, or the Markdown tables that lib/models/<name>.md carry between their GENERATED TABLES
  * markers (lib/models/gen_docs.sh writes them; tests/cli/docs.sh checks them). */
 #include <stdio.h>
@@ -254,6 +255,29 @@ static int describe_markdown(const sl_model *m)
     return fflush(stdout) == 0 && !ferror(stdout) ? 0 : 1;
 }
 
+/* The input channels as text: name, unit, range, default interpolation, the inputs each one
+ * excludes, and its meaning. */
+static void text_inputs(const sl_model *m)
+{
+    if (m->ninputs == 0) {
+        printf("\nInputs: none (the built-in input shapes of the parameters above)\n");
+        return;
+    }
+    printf("\nInputs (run --input NAME=FILE.csv; a channel not given keeps its built-in "
+           "shape)\n");
+    for (size_t i = 0; i < m->ninputs; i++) {
+        const sl_input_channel *c = &m->inputs[i];
+        char range[64];
+        snprintf(range, sizeof range, "[%g, %g]", c->min, c->max);
+        printf("  %-32s %-10s %-18s %s", c->name, c->unit, range,
+               c->interp ? "hold" : "linear");
+        for (size_t k = 0, n = 0; c->exclusive && k < m->ninputs; k++)
+            if (k != i && m->inputs[k].exclusive == c->exclusive)
+                printf("%s%s", n++ ? ", " : ", excludes ", m->inputs[k].name);
+        printf("\n      %s\n", c->doc ? c->doc : "");
+    }
+}
+
 /* The text of `steerlab describe MODEL`, the same for a local model and a daemon's. */
 static int describe_text(const sl_model *m)
 {
@@ -274,6 +298,7 @@ static int describe_text(const sl_model *m)
                    p->min, p->max, p->doc);
         }
     }
+    text_inputs(m);
     print_quantities("Channels", m->channels, m->nchannels);
     print_quantities("Metrics", m->metrics, m->nmetrics);
     text_presets_validation(m);

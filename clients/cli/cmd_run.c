@@ -1,9 +1,9 @@
 /* cmd_run.c — `steerlab run MODEL …`: one run in-process, no daemon needed.
  *
  * Parameters come from the model's defaults, then --params FILE.json (a run request document
- * {"model":..,"params":{..},"output":{..}}), then each --set NAME=VALUE in order; --preset NAME
- * lies under all of those (a preset value only where neither the file nor --set gave one). The
- * result is
+ * {"model":..,"params":{..},"inputs":{..},"output":{..}}), then each --set NAME=VALUE in order;
+ * --preset NAME lies under all of those (a preset value only where neither the file nor --set
+ * gave one); --input NAME=FILE.csv gives an input channel a recorded table. The result is
  * a readable table, or with --json the result document. --csv streams every frame to a file as
  * it is computed; --series adds the whole series to the output. With --server URL the run goes
  * to a daemon and comes back as the same table, CSV, MAT file or document. */
@@ -160,7 +160,8 @@ int cli_run(int argc, char **argv)
     sl_error err = {0};
     int rc = 0;
     cli_run_args args;
-    if (cli_run_parse(argc, argv, cli_read_file, req, &args, &err) != 0) {
+    if (cli_run_parse(argc, argv, cli_read_file_max, req, &args, &err) != 0) {
+        sl_request_release(req);
         free(req);
         return cli_fail(&err);
     }
@@ -247,6 +248,7 @@ int cli_run(int argc, char **argv)
     }
     sl_series_free(&series);
 done:
+    sl_request_release(req);
     free(req);
     return rc;
 }

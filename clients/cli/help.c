@@ -15,15 +15,17 @@ static const struct {
      "List every registered model: name and title.\n"
      "  --json        the full tables (parameters, channels, metrics) as JSON\n"
      "  --server URL  ask a steerlabd instead (GET /v1/models)\n"},
-    {"describe", "a model's parameter, channel and metric tables",
+    {"describe", "a model's parameter, input, channel and metric tables",
      "usage: steerlab describe MODEL [--json|--markdown] [--server URL]\n"
-     "Print MODEL's parameter table (name, unit, default, range, meaning), its channels\n"
-     "(time-history outputs) and metrics (scalar results), each with its unit.\n"
+     "Print MODEL's parameter table (name, unit, default, range, meaning), its input\n"
+     "channels (name, unit, range, default interpolation: what run --input drives), its\n"
+     "channels (time-history outputs) and metrics (scalar results), each with its unit.\n"
      "  --json        the same as JSON (what GET /v1/models/MODEL answers)\n"
      "  --markdown    the tables as Markdown (the generated part of lib/models/MODEL.md)\n"
      "  --server URL  ask a steerlabd instead\n"},
     {"run", "run a model in-process and print its result",
      "usage: steerlab run MODEL [--set NAME=VALUE]... [--params FILE.json] [--json]\n"
+     "                  [--input NAME[:linear|:hold]=FILE.csv]...\n"
      "                  [--series] [--csv FILE] [--mat FILE] [--duration S] [--rate HZ]\n"
      "                  [--channels a,b,...] [--pace R] [--preset NAME] [--quiet]\n"
      "                  [--server URL | --dds]\n"
@@ -32,7 +34,14 @@ static const struct {
      "  --preset NAME       start from the model's named parameter set NAME instead of the\n"
      "                      defaults (steerlab describe MODEL lists them); --set and --params\n"
      "                      values still win\n"
-     "  --params FILE.json  a run request {\"model\":..,\"params\":{..},\"output\":{..}}\n"
+     "  --params FILE.json  a run request {\"model\":..,\"params\":{..},\"inputs\":{..},\n"
+     "                      \"output\":{..}}\n"
+     "  --input NAME=FILE.csv  drive input channel NAME (steerlab describe MODEL lists them)\n"
+     "                      with a recorded table instead of the model's built-in input:\n"
+     "                      lines time_s,value (an optional header line, # comments), times\n"
+     "                      increasing, values in the channel's unit and range; repeatable,\n"
+     "                      one per channel. NAME:hold= or NAME:linear= chooses the\n"
+     "                      interpolation (default: the channel's)\n"
      "  --json              print the result document instead of a table\n"
      "  --series            include every frame (t and each channel) in the output\n"
      "  --csv FILE          stream every frame to FILE as CSV while it is computed\n"

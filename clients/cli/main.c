@@ -41,6 +41,11 @@ int cli_usage(const char *fmt, ...)
 
 char *cli_read_file(const char *path, size_t *len, sl_error *err)
 {
+    return cli_read_file_max(path, 0, len, err);
+}
+
+char *cli_read_file_max(const char *path, size_t max, size_t *len, sl_error *err)
+{
     FILE *f = fopen(path, "rb");
     if (f == NULL) {
         sl_error_set(err, SL_EPARSE, "", "cannot open %s", path);
@@ -49,9 +54,14 @@ char *cli_read_file(const char *path, size_t *len, sl_error *err)
     sl_buf b = {0};
     char chunk[65536];
     size_t n;
-    while ((n = fread(chunk, 1, sizeof chunk, f)) > 0)
+    while ((n = fread(chunk, 1, sizeof chunk, f)) > 0 && !(max && b.len > max))
         sl_buf_append(&b, chunk, n);
     fclose(f);
+    if (max && b.len > max) {
+        sl_buf_free(&b);
+        sl_error_set(err, SL_ELIMIT, "", "%s is larger than %zu bytes", path, max);
+        return NULL;
+    }
     if (b.failed || b.data == NULL) {
         sl_buf_free(&b);
         sl_error_set(err, SL_EPARSE, "", "%s is empty or unreadable", path);

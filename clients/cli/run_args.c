@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "input_csv.h"
 #include "steerlab/registry.h"
 
 /* Replaces the request's channel subset with "a,b,c". */
@@ -33,11 +34,54 @@ static int parse_number_option(const char *opt, const char *text, double *out, s
     return 0;
 }
 
+/* --input NAME[:INTERP]=FILE.csv: the file read through read_file (bounded), parsed
+ * (input_csv.h) and given to the request as channel NAME's table; lib judges the name, the
+ * range and the rest, and its message gets the file's name in front. */
+static int add_input(sl_request *req, const char *spec, cli_read_file_fn read_file,
+                     sl_error *err)
+{
+    const char *eq = strchr(spec, '=');
+    char name[128];
+    size_t n = eq ? (size_t)(eq - spec) : 0;
+    if (eq == NULL || n == 0 || eq[1] == '\0')
+        return sl_error_set(err, SL_EPARSE, "", "--input '%s' is not of the form NAME=FILE.csv "
+                            "(or NAME:linear=FILE.csv, NAME:hold=FILE.csv)", spec);
+    if (n >= sizeof name)
+        return sl_error_set(err, SL_EPARSE, "", "--input: the name before '=' is too long");
+    memcpy(name, spec, n);
+    name[n] = '\0';
+    const char *interp = NULL;
+    char *colon = strchr(name, ':');
+    if (colon) {
+        *colon = '\0';
+        interp = colon + 1;
+        if (strcmp(interp, "linear") != 0 && strcmp(interp, "hold") != 0)
+            return sl_error_set(err, SL_EPARSE, "", "--input %s: interpolation '%s' is not "
+                                "linear or hold", name, interp);
+    }
+    const char *path = eq + 1;
+    if (read_file == NULL)
+        return sl_error_set(err, SL_EPARSE, "", "--input: files are not read here");
+    size_t len = 0;
+    char *text = read_file(path, CLI_INPUT_MAX_BYTES, &len, err);
+    if (text == NULL)
+        return err->code;
+    cli_input_table tab;
+    int rc = cli_input_csv_parse(text, len, path, &tab, err);
+    free(text);
+    if (rc == 0 && (rc = sl_request_input(req, name, tab.t, tab.v, tab.n, interp, err)) != 0) {
+        sl_error lib = *err;
+        sl_error_set(err, lib.code, lib.param, "%s: %s", path, lib.message);
+    }
+    cli_input_table_free(&tab);
+    return rc;
+}
+
 static int takes_value(const char *a)
 {
     static const char *const opts[] = {"--set", "--params", "--csv", "--duration", "--rate",
                                        "--channels", "--server", "--pace", "--mat", "--preset",
-                                       NULL};
+                                       "--input", NULL};
     for (size_t i = 0; opts[i]; i++)
         if (strcmp(a, opts[i]) == 0)
             return 1;
@@ -64,7 +108,8 @@ int cli_run_parse(int argc, char **argv, cli_read_file_fn read_file, sl_request 
             if (read_file == NULL)
                 return sl_error_set(err, SL_EPARSE, "", "--params: files are not read here");
             size_t len = 0;
-            char *text = read_file(argv[i + 1], &len, err);
+            char *text = read_file(argv[i + 1], 0, &len, err);
+            sl_request_release(req); /* a second --params replaces the first, tables too */
             int rc = text == NULL ? err->code : sl_request_parse_json(text, len, m, NULL, req, err);
             free(text);
             if (rc != 0)
@@ -96,6 +141,8 @@ int cli_run_parse(int argc, char **argv, cli_read_file_fn read_file, sl_request 
                 rc = sl_request_output_number(req, key, v, err);
         } else if (strcmp(o, "--channels") == 0) {
             rc = set_channels(req, next, err);
+        } else if (strcmp(o, "--input") == 0) {
+            rc = add_input(req, next, read_file, err);
         } else if (strcmp(o, "--dds") == 0) {
             a->dds = 1;
         } else if (strcmp(o, "--json") == 0) {

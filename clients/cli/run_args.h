@@ -15,13 +15,19 @@ typedef struct cli_run_args {
     const char *server;       /* --server URL */
 } cli_run_args;
 
+/* Reads a whole file into a NUL-terminated malloc'd buffer of *len bytes, refusing one of
+ * more than max bytes (0: no bound) without reading further; NULL with err set. */
+typedef char *(*cli_read_file_fn)(const char *path, size_t max, size_t *len, sl_error *err);
+
 /* Parses argv = {"run", MODEL, options…}: the model's defaults, then --params FILE (read
  * with read_file, which may be NULL to refuse files), then every --preset, --set,
- * --duration, --rate, --pace and --channels in order (a preset lies under the params
- * whatever the order); checks option combinations and finishes req (validation,
- * no server limits). Returns 0, or SL_E… with err (usage errors are SL_EPARSE; every code
- * maps to exit status 2). */
-typedef char *(*cli_read_file_fn)(const char *path, size_t *len, sl_error *err);
+ * --duration, --rate, --pace, --channels and --input in order (a preset lies under the
+ * params whatever the order); checks option combinations and finishes req (validation,
+ * no server limits). --input NAME[:linear|:hold]=FILE.csv reads FILE (input_csv.h) with
+ * read_file too, at most CLI_INPUT_MAX_BYTES of it, and adds it as input channel NAME's table.
+ * Returns 0, or SL_E… with err (usage errors are SL_EPARSE; every code but SL_ENOMEM maps to
+ * exit status 2). Either way req may hold input tables: the caller drops it with
+ * sl_request_release. */
 int cli_run_parse(int argc, char **argv, cli_read_file_fn read_file, sl_request *req,
                   cli_run_args *a, sl_error *err);
 

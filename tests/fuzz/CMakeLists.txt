@@ -3,7 +3,8 @@
 # and runs them for a bounded time; `deploy/local.sh fuzz HOURS` runs them for hours.
 # Two harnesses compile the code they test from outside lib: fuzz_dds_request the sample →
 # request builder of steerlabd (server/dds_request.c, with the idlc-generated types), and
-# fuzz_cli_args the `steerlab run` argument parser (clients/cli/run_args.c).
+# fuzz_cli_args the `steerlab run` argument parser (clients/cli/run_args.c) with its CSV input
+# table reader (input_csv.c).
 file(GLOB SL_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.c)
 foreach(src ${SL_FUZZ_SOURCES})
   get_filename_component(name ${src} NAME_WE)
@@ -17,6 +18,7 @@ if(TARGET fuzz_dds_request)
   target_link_libraries(fuzz_dds_request PRIVATE steerlab_idl)
 endif()
 if(TARGET fuzz_cli_args)
-  target_sources(fuzz_cli_args PRIVATE ${PROJECT_SOURCE_DIR}/clients/cli/run_args.c)
+  target_sources(fuzz_cli_args PRIVATE ${PROJECT_SOURCE_DIR}/clients/cli/run_args.c
+                                       ${PROJECT_SOURCE_DIR}/clients/cli/input_csv.c)
   target_include_directories(fuzz_cli_args PRIVATE ${PROJECT_SOURCE_DIR}/clients/cli)
 endif()
