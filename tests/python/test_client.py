@@ -181,6 +181,100 @@ class Runs(unittest.TestCase):
             steerlab.Client("http://127.0.0.1:1", timeout=5).models()
 
 
+class Inputs(unittest.TestCase):
+    """Recorded input tables (issue 20): run(..., inputs={...}) against `steerlab run
+    --input NAME=FILE.csv` in-process, the same table written as CSV."""
+
+    T = [i / 100 for i in range(101)]                       # 1 s at 100 Hz
+    V = [60 * math.sin(2 * math.pi * 1.3 * t) for t in T]   # degrees
+
+    def setUp(self):
+        self.c = steerlab.Client(URL, timeout=60)
+
+    def cli_with_csv(self, spec, *args):
+        """`steerlab run eps --input SPEC=FILE.csv ARGS --json` with the table as CSV (repr:
+        the digits json.dumps sends, so both sides read the same doubles)."""
+        path = os.path.join(os.environ.get("TMPDIR", "/tmp"), "pyclient_in_%d.csv" % os.getpid())
+        with open(path, "w") as f:
+            f.write("time_s,handwheel_angle_deg\n")
+            f.writelines("%r,%r\n" % tv for tv in zip(self.T, self.V))
+        try:
+            return cli_json("run", "eps", "--input", "%s=%s" % (spec, path), *args)
+        finally:
+            os.remove(path)
+
+    def test_run_with_table_equals_cli(self):
+        kw = dict(duration_s=1.5, sample_rate_hz=250, series=True)
+        r = self.c.run("eps", inputs={"handwheel_angle_deg": {"t": self.T, "v": self.V}}, **kw)
+        want = self.cli_with_csv("handwheel_angle_deg", "--duration", "1.5", "--rate", "250",
+                                 "--series")
+        self.assertEqual(r.metrics, want["metrics"])
+        self.assertEqual(r.series, want["series"])
+        builtin = self.c.run("eps", **kw)
+        self.assertNotEqual(r.series["sw_angle_deg"], builtin.series["sw_angle_deg"])
+        # The pair form (t, v), tuples and generators' lists alike, is the same request.
+        pair = self.c.run("eps", inputs={"handwheel_angle_deg": (tuple(self.T), self.V)}, **kw)
+        self.assertEqual(pair.series, r.series)
+
+    def test_hold_and_stream(self):
+        table = {"t": self.T, "v": self.V, "interp": "hold"}
+        r = self.c.run("eps", inputs={"handwheel_angle_deg": table}, duration_s=1,
+                       sample_rate_hz=300, series=True)
+        want = self.cli_with_csv("handwheel_angle_deg:hold", "--duration", "1", "--rate", "300",
+                                 "--series")
+        self.assertEqual(r.series, want["series"])
+        linear = self.c.run("eps", inputs={"handwheel_angle_deg": (self.T, self.V)},
+                            duration_s=1, sample_rate_hz=300, series=True)
+        self.assertNotEqual(r.series["sw_angle_deg"], linear.series["sw_angle_deg"])
+        t = []
+        with self.c.stream("eps", inputs={"handwheel_angle_deg": table}, duration_s=1,
+                           sample_rate_hz=300) as s:
+            for b in s:
+                t.extend(b.t)
+        self.assertEqual(t, r.series["t"])
+        self.assertEqual(s.result.metrics, r.metrics)
+
+    def test_readme_block(self):
+        """The README's inputs block (after <!-- inputs -->), run with its client `c`."""
+        path = os.path.join(os.environ["SOURCE_DIR"], "clients", "python", "README.md")
+        with open(path) as f:
+            text = f.read().split("<!-- inputs -->", 1)[1]
+        block = text.split("```python\n", 1)[1].split("```", 1)[0]
+        names = {"c": self.c, "math": math}
+        exec(compile(block, "README.md inputs block", "exec"), names)
+        self.assertIsInstance(names["r"], steerlab.RunResult)
+        self.assertEqual(names["r"].model, "eps")
+
+    @unittest.skipIf(numpy is None, "numpy not installed")
+    def test_numpy_arrays(self):
+        r = self.c.run("eps", inputs={"handwheel_angle_deg": (numpy.array(self.T),
+                                                              numpy.array(self.V))},
+                       duration_s=1, series=True)
+        ref = self.c.run("eps", inputs={"handwheel_angle_deg": (self.T, self.V)}, duration_s=1,
+                         series=True)
+        self.assertEqual(r.series, ref.series)
+
+    def test_refusals(self):
+        with self.assertRaises(steerlab.InvalidParam) as cm:  # out of range: the daemon's
+            self.c.run("eps", inputs={"handwheel_angle_deg": ([0, 1], [0, 800])})
+        self.assertIn("handwheel_angle_deg", cm.exception.param)
+        self.assertIn("800", cm.exception.message)
+        with self.assertRaises(steerlab.SteerlabError) as cm:
+            self.c.run("eps", inputs={"no_such_input": ([0, 1], [0, 1])})
+        self.assertIn("handwheel_angle_deg", cm.exception.message)  # lists the inputs
+        with self.assertRaises(steerlab.SteerlabError):               # times not increasing
+            self.c.run("eps", inputs={"handwheel_angle_deg": ([0, 1, 0.5], [0, 1, 2])})
+        with self.assertRaises(steerlab.SteerlabError):               # angle and torque
+            self.c.run("eps", inputs={"handwheel_angle_deg": ([0], [1]),
+                                      "handwheel_torque_nm": ([0], [1])})
+        with self.assertRaises(ValueError):                          # caught here: no NaN in JSON
+            self.c.run("eps", inputs={"handwheel_angle_deg": ([0, 1], [0, float("nan")])})
+        with self.assertRaises(TypeError):
+            self.c.run("eps", inputs={"handwheel_angle_deg": {"t": [0], "values": [1]}})
+        with self.assertRaises(TypeError):
+            self.c.run("eps", inputs={"handwheel_angle_deg": [1, 2, 3]})
+
+
 class Sweeps(unittest.TestCase):
     SPEC = {"model": "pull", "design": {"type": "grid", "factors": {"speed_kph": [60, 80, 100],
                                                                     "bank_angle_deg": [0.7, 1.6]}},

@@ -14,6 +14,7 @@ Errors raise the typed exceptions of steerlab.errors with the server's code, mes
 param; nothing is retried behind the caller's back (a Busy error carries retry_after).
 """
 import json
+import math
 import time
 import urllib.error
 import urllib.parse
@@ -26,7 +27,46 @@ _OUTPUT_KEYS = ("duration_s", "sample_rate_hz", "channels", "series", "rtol", "a
                 "max_steps", "max_wall_s")
 
 
-def _run_request(model, params, output, series, kw, preset=None):
+def _numbers(name, key, seq):
+    """A sequence (list, tuple, numpy array, ...) as a list of finite floats: JSON has no
+    NaN or Infinity, so they are refused here rather than sent as text the daemon rejects."""
+    try:
+        out = [float(x) for x in seq]
+    except (TypeError, ValueError):
+        raise TypeError("inputs[%r][%r] must be a sequence of numbers" % (name, key)) from None
+    for i, x in enumerate(out):
+        if math.isnan(x) or math.isinf(x):
+            raise ValueError("inputs[%r][%r][%d] = %r is not a finite number" % (name, key, i, x))
+    return out
+
+
+def _inputs(inputs):
+    """The request's "inputs" member: per input channel a table {"t", "v"[, "interp"]}, given
+    as such a dict or as a pair of sequences (t, v). Names, ranges, monotonic time and sizes
+    are the daemon's to judge (the same rules as for every interface)."""
+    out = {}
+    for name, table in dict(inputs).items():
+        if isinstance(table, dict):
+            unknown = set(table) - {"t", "v", "interp"}
+            if unknown or "t" not in table or "v" not in table:
+                raise TypeError("inputs[%r] must be {\"t\": [...], \"v\": [...], \"interp\": "
+                                "\"linear\"|\"hold\"} or a pair (t, v)" % name)
+            t, v, interp = table["t"], table["v"], table.get("interp")
+        else:
+            try:
+                t, v = table
+            except (TypeError, ValueError):
+                raise TypeError("inputs[%r] must be a pair (t, v) or a dict with t and v"
+                                % name) from None
+            interp = None
+        entry = {"t": _numbers(name, "t", t), "v": _numbers(name, "v", v)}
+        if interp is not None:
+            entry["interp"] = interp
+        out[name] = entry
+    return out
+
+
+def _run_request(model, params, output, series, kw, preset=None, inputs=None):
     """The POST /v1/runs body from the arguments of run/stream/submit."""
     out = dict(output or {})
     for k in list(kw):
@@ -40,6 +80,8 @@ def _run_request(model, params, output, series, kw, preset=None):
         body["preset"] = preset
     if params:
         body["params"] = dict(params)
+    if inputs:
+        body["inputs"] = _inputs(inputs)
     if out:
         body["output"] = out
     return body
@@ -118,28 +160,36 @@ class Client:
 
     # -- runs --------------------------------------------------------------------------------
 
-    def run(self, model, params=None, output=None, series=None, preset=None, **output_kw):
+    def run(self, model, params=None, output=None, series=None, preset=None, inputs=None,
+            **output_kw):
         """Runs a model and waits for its result document (RunResult).
 
         ``params`` a dict of parameter values (the rest keep their defaults, or the values of
         ``preset``, one of the model's named parameter sets: ``model(name)["presets"]``);
-        output options either as ``output={...}`` or as keywords: duration_s,
-        sample_rate_hz, channels, series, rtol, atol, max_steps, max_wall_s."""
+        ``inputs`` a dict of recorded input tables by input channel (``model(name)["inputs"]``
+        lists them), each ``{"t": [...], "v": [...], "interp": "linear"|"hold"}`` ("interp"
+        optional: the channel's default) or a pair ``(t, v)``; output options either as
+        ``output={...}`` or as keywords: duration_s, sample_rate_hz, channels, series, rtol,
+        atol, max_steps, max_wall_s."""
         doc, _ = self._json("POST", "/v1/runs",
-                            _run_request(model, params, output, series, output_kw, preset))
+                            _run_request(model, params, output, series, output_kw, preset,
+                                         inputs))
         return RunResult(doc)
 
-    def stream(self, model, params=None, output=None, preset=None, **output_kw):
+    def stream(self, model, params=None, output=None, preset=None, inputs=None, **output_kw):
         """Runs a model and streams its frames: a Stream, iterable over FrameBatch objects
         as the daemon computes them; ``stream.header`` is known at once, ``stream.result``
-        (a RunResult without series) once the iteration ends. An error line raises."""
-        body = _run_request(model, params, output, None, output_kw, preset)
+        (a RunResult without series) once the iteration ends. An error line raises.
+        ``inputs`` as for run."""
+        body = _run_request(model, params, output, None, output_kw, preset, inputs)
         return Stream(self._open("POST", "/v1/runs", body, accept="application/x-ndjson"))
 
-    def submit(self, model, params=None, output=None, preset=None, **output_kw):
-        """Queues a run without waiting (POST /v1/runs?wait=false): a Run handle."""
+    def submit(self, model, params=None, output=None, preset=None, inputs=None, **output_kw):
+        """Queues a run without waiting (POST /v1/runs?wait=false): a Run handle. ``inputs``
+        as for run."""
         doc, _ = self._json("POST", "/v1/runs?wait=false",
-                            _run_request(model, params, output, None, output_kw, preset))
+                            _run_request(model, params, output, None, output_kw, preset,
+                                         inputs))
         return Run(self, doc["id"], doc)
 
     def get_run(self, run_id):
