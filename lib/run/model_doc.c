@@ -19,6 +19,7 @@ struct sl_model_doc {
     sl_preset *presets;
     sl_preset_value *values;
     sl_validation *validation;
+    sl_input_channel inputs[SL_MAX_INPUTS];
 };
 
 static const char *text(const cJSON *obj, const char *key)
@@ -165,6 +166,26 @@ static int read_validation(sl_model_doc *d, const cJSON *arr, sl_error *err)
     return 0;
 }
 
+/* "inputs" (lib/core/json.c's inputs_table); absent: a model without input channels. */
+static int read_inputs(sl_model_doc *d, const cJSON *arr, sl_error *err)
+{
+    if (arr == NULL)
+        return 0;
+    if (!cJSON_IsArray(arr) || cJSON_GetArraySize(arr) > SL_MAX_INPUTS)
+        return bad(err, "\"inputs\" is not a list of at most SL_MAX_INPUTS rows");
+    size_t i = 0;
+    for (const cJSON *it = arr->child; it; it = it->next, i++) {
+        const cJSON *ex = cJSON_GetObjectItemCaseSensitive(it, "exclusive");
+        d->inputs[i] = (sl_input_channel){
+            .name = text(it, "name"), .unit = text(it, "unit"), .min = number(it, "min"),
+            .max = number(it, "max"), .interp = strcmp(text(it, "interp"), "hold") == 0,
+            .exclusive = cJSON_IsNumber(ex) ? ex->valueint : 0, .doc = text(it, "doc")};
+    }
+    d->model.inputs = d->inputs;
+    d->model.ninputs = i;
+    return 0;
+}
+
 int sl_model_doc_read(const char *json, size_t len, sl_model_doc **out, sl_error *err)
 {
     *out = NULL;
@@ -195,6 +216,8 @@ int sl_model_doc_read(const char *json, size_t len, sl_model_doc **out, sl_error
         rc = read_presets(d, cJSON_GetObjectItemCaseSensitive(r, "presets"), err);
     if (rc == 0)
         rc = read_validation(d, cJSON_GetObjectItemCaseSensitive(r, "validation"), err);
+    if (rc == 0)
+        rc = read_inputs(d, cJSON_GetObjectItemCaseSensitive(r, "inputs"), err);
     if (rc != 0) {
         sl_model_doc_free(d);
         return rc;

@@ -24,7 +24,7 @@ cd "$TMP" || exit 1
 # A hand-wheel angle recorded at 100 Hz: 3 s of a 0.7 Hz sine of 90° amplitude, with a
 # comment, a header and a blank line, as a logger might write it.
 awk 'BEGIN { pi = atan2(0, -1)
-  print "# hand-wheel angle, 100 Hz"; print "time_s,handwheel_angle_deg"; print ""
+  print "# hand-wheel angle, 100 Hz"; print "time_s,sw_angle_deg"; print ""
   for (i = 0; i <= 300; i++) printf "%.2f,%.10f\n", i / 100, 90 * sin(2 * pi * 0.7 * i / 100) }' \
   >sine.csv
 
@@ -50,9 +50,9 @@ follows() {
 }
 
 # (a) linear (the channel's default) and hold
-"$STEERLAB" run eps --input handwheel_angle_deg=sine.csv --duration 3.5 --rate 250 \
+"$STEERLAB" run eps --input sw_angle_deg=sine.csv --duration 3.5 --rate 250 \
   --csv a.csv --quiet >a.out 2>a.err
-check "(a) eps --input handwheel_angle_deg=sine.csv runs" test -s a.csv
+check "(a) eps --input sw_angle_deg=sine.csv runs" test -s a.csv
 c=$(col a.csv sw_angle_deg)
 read -r worst frames <<<"$(follows sine.csv a.csv "$c" linear)"
 check "(a) 876 frames (got $frames)" test "$frames" = 876
@@ -62,7 +62,7 @@ check "(a) sw_angle_deg is the table linearly interpolated: max error $worst deg
 awk -F, '/^[0-9]/ { printf "%.2f,%s\n", $1 + 0.01, $2; next } { print }' sine.csv >late.csv
 read -r wlate _ <<<"$(follows late.csv a.csv "$c" linear)"
 check "(a) ... and not a delayed table (error $wlate deg > 1)" awk -v w="$wlate" 'BEGIN { exit !(w > 1) }'
-"$STEERLAB" run eps --input handwheel_angle_deg:hold=sine.csv --duration 3.5 --rate 250 \
+"$STEERLAB" run eps --input sw_angle_deg:hold=sine.csv --duration 3.5 --rate 250 \
   --csv h.csv --quiet >/dev/null 2>&1
 read -r worst frames <<<"$(follows sine.csv h.csv "$c" hold)"
 check "(a) :hold: sw_angle_deg holds the last point before each frame: max error $worst deg < 1e-9" \
@@ -70,30 +70,30 @@ check "(a) :hold: sw_angle_deg holds the last point before each frame: max error
 check "(a) :hold and linear differ" bash -c "! cmp -s a.csv h.csv"
 "$STEERLAB" run eps --duration 3.5 --rate 250 --csv builtin.csv --quiet >/dev/null 2>&1
 check "(a) the table replaces the built-in input" bash -c "! cmp -s a.csv builtin.csv"
-"$STEERLAB" run eps --input handwheel_angle_deg=sine.csv --duration 3.5 --rate 250 --json \
+"$STEERLAB" run eps --input sw_angle_deg=sine.csv --duration 3.5 --rate 250 --json \
   >a.json 2>/dev/null
 check "(a) --json: a result document of eps" jq -e '.model == "eps" and (.metrics | length > 0)' a.json
 
 # (b) the same table in a --params document ("inputs"), numbers as the CSV writes them
 awk -F, '/^[0-9]/ { t = t sep $1; v = v sep $2; sep = "," }
-  END { printf "{\"model\":\"eps\",\"inputs\":{\"handwheel_angle_deg\":{\"t\":[%s],\"v\":[%s]}},", t, v
+  END { printf "{\"model\":\"eps\",\"inputs\":{\"sw_angle_deg\":{\"t\":[%s],\"v\":[%s]}},", t, v
         printf "\"output\":{\"duration_s\":3.5,\"sample_rate_hz\":250}}\n" }' sine.csv >p.json
 "$STEERLAB" run eps --params p.json --csv b.csv --quiet >/dev/null 2>b.err
 check "(b) --params with \"inputs\": byte-identical CSV" cmp -s a.csv b.csv
-sed 's/"handwheel_angle_deg":{/"handwheel_angle_deg":{"interp":"hold",/' p.json >ph.json
+sed 's/"sw_angle_deg":{/"sw_angle_deg":{"interp":"hold",/' p.json >ph.json
 "$STEERLAB" run eps --params ph.json --csv bh.csv --quiet >/dev/null 2>&1
 check "(b) --params with \"interp\":\"hold\": the :hold CSV" cmp -s h.csv bh.csv
 
 # (c) the same run on a daemon
 start_daemon
-"$STEERLAB" run eps --input handwheel_angle_deg=sine.csv --duration 3.5 --rate 250 \
+"$STEERLAB" run eps --input sw_angle_deg=sine.csv --duration 3.5 --rate 250 \
   --csv c.csv --server "$URL" >c.out 2>c.err
 check "(c) --server: the same frames (CSV)" cmp -s a.csv c.csv
-"$STEERLAB" run eps --input handwheel_angle_deg:hold=sine.csv --duration 3.5 --rate 250 \
+"$STEERLAB" run eps --input sw_angle_deg:hold=sine.csv --duration 3.5 --rate 250 \
   --csv ch.csv --server "$URL" >/dev/null 2>&1
 check "(c) --server with :hold: the same frames" cmp -s h.csv ch.csv
-"$STEERLAB" run eps --input handwheel_angle_deg=sine.csv --duration 3.5 --rate 250 >t.local 2>&1
-"$STEERLAB" run eps --input handwheel_angle_deg=sine.csv --duration 3.5 --rate 250 \
+"$STEERLAB" run eps --input sw_angle_deg=sine.csv --duration 3.5 --rate 250 >t.local 2>&1
+"$STEERLAB" run eps --input sw_angle_deg=sine.csv --duration 3.5 --rate 250 \
   --server "$URL" >t.remote 2>&1
 check "(c) --server: the same metrics table" cmp -s t.local t.remote
 
@@ -150,48 +150,48 @@ refused() { # refused DESCRIPTION FRAGMENT ARGS...
   else bad "(e) $d: exit $rc (wanted 2), stderr: $(head -c 300 r.err) (wanted '$frag')"; fi
 }
 refused "unknown input name" "no_such_input" run eps --input no_such_input=sine.csv
-refused "unknown input name lists the model's inputs" "handwheel_angle_deg" \
+refused "unknown input name lists the model's inputs" "sw_angle_deg" \
   run eps --input no_such_input=sine.csv
 printf 'time_s,value\n0,0\n1,10\n0.5,20\n' >back.csv
 refused "time not increasing" "back.csv:4: column 1: time 0.5 is not above 1" \
-  run eps --input handwheel_angle_deg=back.csv
+  run eps --input sw_angle_deg=back.csv
 printf '0,0\n1,10\n1,20\n' >same.csv
-refused "a repeated time" "same.csv:3" run eps --input handwheel_angle_deg=same.csv
+refused "a repeated time" "same.csv:3" run eps --input sw_angle_deg=same.csv
 printf '0,0\n1,800\n' >range.csv
-refused "value out of range names the file" "range.csv" run eps --input handwheel_angle_deg=range.csv
-refused "value out of range names the value" "800" run eps --input handwheel_angle_deg=range.csv
+refused "value out of range names the file" "range.csv" run eps --input sw_angle_deg=range.csv
+refused "value out of range names the value" "800" run eps --input sw_angle_deg=range.csv
 printf '0,0\n0.5,1\n1,1x\n' >mal.csv
 refused "malformed line" "mal.csv:3: column 2: '1x' is not a number" \
-  run eps --input handwheel_angle_deg=mal.csv
+  run eps --input sw_angle_deg=mal.csv
 printf '0,0\n0.5\n' >cols.csv
-refused "one column" "cols.csv:2: 1 column, expected 2" run eps --input handwheel_angle_deg=cols.csv
+refused "one column" "cols.csv:2: 1 column, expected 2" run eps --input sw_angle_deg=cols.csv
 printf '0,0,1\n' >cols3.csv
-refused "three columns" "cols3.csv:1: 3 columns" run eps --input handwheel_angle_deg=cols3.csv
+refused "three columns" "cols3.csv:1: 3 columns" run eps --input sw_angle_deg=cols3.csv
 printf '0,0\n1,nan\n' >nan.csv
-refused "nan" "nan.csv:2: column 2: 'nan'" run eps --input handwheel_angle_deg=nan.csv
+refused "nan" "nan.csv:2: column 2: 'nan'" run eps --input sw_angle_deg=nan.csv
 printf '0,0\n1e999,1\n' >inf.csv
-refused "1e999" "inf.csv:2: column 1" run eps --input handwheel_angle_deg=inf.csv
+refused "1e999" "inf.csv:2: column 1" run eps --input sw_angle_deg=inf.csv
 printf '# nothing\ntime_s,value\n\n' >empty.csv
-refused "no points" "empty.csv: no points" run eps --input handwheel_angle_deg=empty.csv
+refused "no points" "empty.csv: no points" run eps --input sw_angle_deg=empty.csv
 printf '0,0\n1,2\n' >torque.csv
-refused "angle and torque together" "handwheel_torque_nm" \
-  run eps --input handwheel_angle_deg=sine.csv --input handwheel_torque_nm=torque.csv
-refused "the same input twice" "handwheel_angle_deg" \
-  run eps --input handwheel_angle_deg=sine.csv --input handwheel_angle_deg=sine.csv
+refused "angle and torque together" "sw_torque_nm" \
+  run eps --input sw_angle_deg=sine.csv --input sw_torque_nm=torque.csv
+refused "the same input twice" "sw_angle_deg" \
+  run eps --input sw_angle_deg=sine.csv --input sw_angle_deg=sine.csv
 refused "a bad interpolation" "interpolation 'cubic' is not linear or hold" \
-  run eps --input handwheel_angle_deg:cubic=sine.csv
-refused "no '='" "is not of the form NAME=FILE.csv" run eps --input handwheel_angle_deg
-refused "a missing file" "cannot open nowhere.csv" run eps --input handwheel_angle_deg=nowhere.csv
+  run eps --input sw_angle_deg:cubic=sine.csv
+refused "no '='" "is not of the form NAME=FILE.csv" run eps --input sw_angle_deg
+refused "a missing file" "cannot open nowhere.csv" run eps --input sw_angle_deg=nowhere.csv
 refused "no value" "--input needs a value" run eps --input
 refused "refused locally before --server" "back.csv:4" \
-  run eps --input handwheel_angle_deg=back.csv --server "$URL"
+  run eps --input sw_angle_deg=back.csv --server "$URL"
 # Size bounds: one point more than SL_INPUT_MAX_POINTS (1000000), and a file over 64 MB.
 awk 'BEGIN { for (i = 0; i <= 1000000; i++) printf "%d,0\n", i }' >big.csv
 refused "more than SL_INPUT_MAX_POINTS points" "big.csv:1000001: more than 1000000 points" \
-  run eps --input handwheel_angle_deg=big.csv
+  run eps --input sw_angle_deg=big.csv
 { echo "0,0"; head -c 64000001 /dev/zero | tr '\0' '#'; } >huge.csv
 refused "a file over the byte bound" "huge.csv is larger than 64000000 bytes" \
-  run eps --input handwheel_angle_deg=huge.csv
+  run eps --input sw_angle_deg=huge.csv
 rm -f big.csv huge.csv
 
 # (f) the README's --input examples (the block after <!-- cli-inputs -->), run here with its
@@ -216,5 +216,5 @@ check "README --input examples run ($nr)" test "$nr" -ge 3
 msg=$(tr '\n' ' ' <"$SRC/README.md" | sed -n 's/.*line and column *(`\([^`]*\)`).*/\1/p')
 sed '4s/30/3O/' angle.csv >typo.csv
 refused "the README's example message ($msg)" "${msg/angle.csv/typo.csv}" \
-  run eps --input handwheel_angle_deg=typo.csv
+  run eps --input sw_angle_deg=typo.csv
 finish

@@ -196,7 +196,7 @@ class Inputs(unittest.TestCase):
         the digits json.dumps sends, so both sides read the same doubles)."""
         path = os.path.join(os.environ.get("TMPDIR", "/tmp"), "pyclient_in_%d.csv" % os.getpid())
         with open(path, "w") as f:
-            f.write("time_s,handwheel_angle_deg\n")
+            f.write("time_s,sw_angle_deg\n")
             f.writelines("%r,%r\n" % tv for tv in zip(self.T, self.V))
         try:
             return cli_json("run", "eps", "--input", "%s=%s" % (spec, path), *args)
@@ -205,29 +205,29 @@ class Inputs(unittest.TestCase):
 
     def test_run_with_table_equals_cli(self):
         kw = dict(duration_s=1.5, sample_rate_hz=250, series=True)
-        r = self.c.run("eps", inputs={"handwheel_angle_deg": {"t": self.T, "v": self.V}}, **kw)
-        want = self.cli_with_csv("handwheel_angle_deg", "--duration", "1.5", "--rate", "250",
+        r = self.c.run("eps", inputs={"sw_angle_deg": {"t": self.T, "v": self.V}}, **kw)
+        want = self.cli_with_csv("sw_angle_deg", "--duration", "1.5", "--rate", "250",
                                  "--series")
         self.assertEqual(r.metrics, want["metrics"])
         self.assertEqual(r.series, want["series"])
         builtin = self.c.run("eps", **kw)
         self.assertNotEqual(r.series["sw_angle_deg"], builtin.series["sw_angle_deg"])
         # The pair form (t, v), tuples and generators' lists alike, is the same request.
-        pair = self.c.run("eps", inputs={"handwheel_angle_deg": (tuple(self.T), self.V)}, **kw)
+        pair = self.c.run("eps", inputs={"sw_angle_deg": (tuple(self.T), self.V)}, **kw)
         self.assertEqual(pair.series, r.series)
 
     def test_hold_and_stream(self):
         table = {"t": self.T, "v": self.V, "interp": "hold"}
-        r = self.c.run("eps", inputs={"handwheel_angle_deg": table}, duration_s=1,
+        r = self.c.run("eps", inputs={"sw_angle_deg": table}, duration_s=1,
                        sample_rate_hz=300, series=True)
-        want = self.cli_with_csv("handwheel_angle_deg:hold", "--duration", "1", "--rate", "300",
+        want = self.cli_with_csv("sw_angle_deg:hold", "--duration", "1", "--rate", "300",
                                  "--series")
         self.assertEqual(r.series, want["series"])
-        linear = self.c.run("eps", inputs={"handwheel_angle_deg": (self.T, self.V)},
+        linear = self.c.run("eps", inputs={"sw_angle_deg": (self.T, self.V)},
                             duration_s=1, sample_rate_hz=300, series=True)
         self.assertNotEqual(r.series["sw_angle_deg"], linear.series["sw_angle_deg"])
         t = []
-        with self.c.stream("eps", inputs={"handwheel_angle_deg": table}, duration_s=1,
+        with self.c.stream("eps", inputs={"sw_angle_deg": table}, duration_s=1,
                            sample_rate_hz=300) as s:
             for b in s:
                 t.extend(b.t)
@@ -247,32 +247,32 @@ class Inputs(unittest.TestCase):
 
     @unittest.skipIf(numpy is None, "numpy not installed")
     def test_numpy_arrays(self):
-        r = self.c.run("eps", inputs={"handwheel_angle_deg": (numpy.array(self.T),
+        r = self.c.run("eps", inputs={"sw_angle_deg": (numpy.array(self.T),
                                                               numpy.array(self.V))},
                        duration_s=1, series=True)
-        ref = self.c.run("eps", inputs={"handwheel_angle_deg": (self.T, self.V)}, duration_s=1,
+        ref = self.c.run("eps", inputs={"sw_angle_deg": (self.T, self.V)}, duration_s=1,
                          series=True)
         self.assertEqual(r.series, ref.series)
 
     def test_refusals(self):
         with self.assertRaises(steerlab.InvalidParam) as cm:  # out of range: the daemon's
-            self.c.run("eps", inputs={"handwheel_angle_deg": ([0, 1], [0, 800])})
-        self.assertIn("handwheel_angle_deg", cm.exception.param)
+            self.c.run("eps", inputs={"sw_angle_deg": ([0, 1], [0, 800])})
+        self.assertIn("sw_angle_deg", cm.exception.param)
         self.assertIn("800", cm.exception.message)
         with self.assertRaises(steerlab.SteerlabError) as cm:
             self.c.run("eps", inputs={"no_such_input": ([0, 1], [0, 1])})
-        self.assertIn("handwheel_angle_deg", cm.exception.message)  # lists the inputs
+        self.assertIn("sw_angle_deg", cm.exception.message)  # lists the inputs
         with self.assertRaises(steerlab.SteerlabError):               # times not increasing
-            self.c.run("eps", inputs={"handwheel_angle_deg": ([0, 1, 0.5], [0, 1, 2])})
+            self.c.run("eps", inputs={"sw_angle_deg": ([0, 1, 0.5], [0, 1, 2])})
         with self.assertRaises(steerlab.SteerlabError):               # angle and torque
-            self.c.run("eps", inputs={"handwheel_angle_deg": ([0], [1]),
-                                      "handwheel_torque_nm": ([0], [1])})
+            self.c.run("eps", inputs={"sw_angle_deg": ([0], [1]),
+                                      "sw_torque_nm": ([0], [1])})
         with self.assertRaises(ValueError):                          # caught here: no NaN in JSON
-            self.c.run("eps", inputs={"handwheel_angle_deg": ([0, 1], [0, float("nan")])})
+            self.c.run("eps", inputs={"sw_angle_deg": ([0, 1], [0, float("nan")])})
         with self.assertRaises(TypeError):
-            self.c.run("eps", inputs={"handwheel_angle_deg": {"t": [0], "values": [1]}})
+            self.c.run("eps", inputs={"sw_angle_deg": {"t": [0], "values": [1]}})
         with self.assertRaises(TypeError):
-            self.c.run("eps", inputs={"handwheel_angle_deg": [1, 2, 3]})
+            self.c.run("eps", inputs={"sw_angle_deg": [1, 2, 3]})
 
 
 class Sweeps(unittest.TestCase):
