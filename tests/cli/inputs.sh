@@ -21,6 +21,13 @@ STEERLAB=${STEERLAB:?}
 SRC=${SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
 cd "$TMP" || exit 1
 
+# steer ARGS...: a steerlab run that must succeed (exit 0: under ASan also no leak), its stdout
+# into $OUT (default: nowhere).
+steer() {
+  "$STEERLAB" "$@" >"${OUT:-/dev/null}" 2>steer.err; local rc=$?
+  [ "$rc" = 0 ] || bad "steerlab $* exited $rc: $(head -c 300 steer.err)"
+}
+
 # A hand-wheel angle recorded at 100 Hz: 3 s of a 0.7 Hz sine of 90° amplitude, with a
 # comment, a header and a blank line, as a logger might write it.
 awk 'BEGIN { pi = atan2(0, -1)
@@ -50,8 +57,8 @@ follows() {
 }
 
 # (a) linear (the channel's default) and hold
-"$STEERLAB" run eps --input sw_angle_deg=sine.csv --duration 3.5 --rate 250 \
-  --csv a.csv --quiet >a.out 2>a.err
+OUT=a.out steer run eps --input sw_angle_deg=sine.csv --duration 3.5 --rate 250 \
+  --csv a.csv --quiet
 check "(a) eps --input sw_angle_deg=sine.csv runs" test -s a.csv
 c=$(col a.csv sw_angle_deg)
 read -r worst frames <<<"$(follows sine.csv a.csv "$c" linear)"
@@ -62,53 +69,52 @@ check "(a) sw_angle_deg is the table linearly interpolated: max error $worst deg
 awk -F, '/^[0-9]/ { printf "%.2f,%s\n", $1 + 0.01, $2; next } { print }' sine.csv >late.csv
 read -r wlate _ <<<"$(follows late.csv a.csv "$c" linear)"
 check "(a) ... and not a delayed table (error $wlate deg > 1)" awk -v w="$wlate" 'BEGIN { exit !(w > 1) }'
-"$STEERLAB" run eps --input sw_angle_deg:hold=sine.csv --duration 3.5 --rate 250 \
-  --csv h.csv --quiet >/dev/null 2>&1
+steer run eps --input sw_angle_deg:hold=sine.csv --duration 3.5 --rate 250 \
+  --csv h.csv --quiet
 read -r worst frames <<<"$(follows sine.csv h.csv "$c" hold)"
 check "(a) :hold: sw_angle_deg holds the last point before each frame: max error $worst deg < 1e-9" \
   awk -v w="$worst" 'BEGIN { exit !(w < 1e-9) }'
 check "(a) :hold and linear differ" bash -c "! cmp -s a.csv h.csv"
-"$STEERLAB" run eps --duration 3.5 --rate 250 --csv builtin.csv --quiet >/dev/null 2>&1
+steer run eps --duration 3.5 --rate 250 --csv builtin.csv --quiet
 check "(a) the table replaces the built-in input" bash -c "! cmp -s a.csv builtin.csv"
-"$STEERLAB" run eps --input sw_angle_deg=sine.csv --duration 3.5 --rate 250 --json \
-  >a.json 2>/dev/null
+OUT=a.json steer run eps --input sw_angle_deg=sine.csv --duration 3.5 --rate 250 --json
 check "(a) --json: a result document of eps" jq -e '.model == "eps" and (.metrics | length > 0)' a.json
 
 # (b) the same table in a --params document ("inputs"), numbers as the CSV writes them
 awk -F, '/^[0-9]/ { t = t sep $1; v = v sep $2; sep = "," }
   END { printf "{\"model\":\"eps\",\"inputs\":{\"sw_angle_deg\":{\"t\":[%s],\"v\":[%s]}},", t, v
         printf "\"output\":{\"duration_s\":3.5,\"sample_rate_hz\":250}}\n" }' sine.csv >p.json
-"$STEERLAB" run eps --params p.json --csv b.csv --quiet >/dev/null 2>b.err
+steer run eps --params p.json --csv b.csv --quiet
 check "(b) --params with \"inputs\": byte-identical CSV" cmp -s a.csv b.csv
 sed 's/"sw_angle_deg":{/"sw_angle_deg":{"interp":"hold",/' p.json >ph.json
-"$STEERLAB" run eps --params ph.json --csv bh.csv --quiet >/dev/null 2>&1
+steer run eps --params ph.json --csv bh.csv --quiet
 check "(b) --params with \"interp\":\"hold\": the :hold CSV" cmp -s h.csv bh.csv
 
 # (c) the same run on a daemon
 start_daemon
-"$STEERLAB" run eps --input sw_angle_deg=sine.csv --duration 3.5 --rate 250 \
-  --csv c.csv --server "$URL" >c.out 2>c.err
+OUT=c.out steer run eps --input sw_angle_deg=sine.csv --duration 3.5 --rate 250 \
+  --csv c.csv --server "$URL"
 check "(c) --server: the same frames (CSV)" cmp -s a.csv c.csv
-"$STEERLAB" run eps --input sw_angle_deg:hold=sine.csv --duration 3.5 --rate 250 \
-  --csv ch.csv --server "$URL" >/dev/null 2>&1
+steer run eps --input sw_angle_deg:hold=sine.csv --duration 3.5 --rate 250 \
+  --csv ch.csv --server "$URL"
 check "(c) --server with :hold: the same frames" cmp -s h.csv ch.csv
-"$STEERLAB" run eps --input sw_angle_deg=sine.csv --duration 3.5 --rate 250 >t.local 2>&1
-"$STEERLAB" run eps --input sw_angle_deg=sine.csv --duration 3.5 --rate 250 \
-  --server "$URL" >t.remote 2>&1
+OUT=t.local steer run eps --input sw_angle_deg=sine.csv --duration 3.5 --rate 250
+OUT=t.remote steer run eps --input sw_angle_deg=sine.csv --duration 3.5 --rate 250 \
+  --server "$URL"
 check "(c) --server: the same metrics table" cmp -s t.local t.remote
 
 # (d) stability, kingpin torque. Tight tolerances so "the same to solver tolerance" is 1e-6
 # of each channel's peak.
 out='"output":{"duration_s":6,"sample_rate_hz":100,"rtol":1e-10,"atol":1e-12}'
 echo "{\"model\":\"stability\",$out}" >tight.json
-"$STEERLAB" run stability --params tight.json --csv s_step.csv --quiet >/dev/null 2>&1
+steer run stability --params tight.json --csv s_step.csv --quiet
 awk 'BEGIN { print "time_s,kingpin_torque_nm"; for (i = 0; i <= 12; i++) printf "%g,20\n", i / 2 }' >k20.csv
-"$STEERLAB" run stability --params tight.json --input kingpin_torque_nm=k20.csv \
-  --csv s_k20.csv --quiet >/dev/null 2>s.err
+steer run stability --params tight.json --input kingpin_torque_nm=k20.csv \
+  --csv s_k20.csv --quiet
 check "(d) stability --input kingpin_torque_nm=k20.csv runs" test -s s_k20.csv
 printf '0,20\n2,40\n' >k_step2.csv
-"$STEERLAB" run stability --params tight.json --input kingpin_torque_nm:hold=k_step2.csv \
-  --csv s_k2.csv --quiet >/dev/null 2>&1
+steer run stability --params tight.json --input kingpin_torque_nm:hold=k_step2.csv \
+  --csv s_k2.csv --quiet
 # rel_err A B SHIFT: over the state channels (yaw rate, sideslip, steer angle), the largest
 # |B(t) − A(t) − [t ≥ SHIFT] A(t − SHIFT)| over the channel's peak |B|; SHIFT in frames.
 rel_err() {
@@ -138,8 +144,8 @@ check "(d) a held step to 40 N·m at 2 s = step + step delayed 2 s (rel. error $
 e=$(rel_err s_step.csv s_k2.csv 0)
 check "(d) ... which the undelayed step alone is not (rel. error $e > 0.1)" \
   awk -v e="$e" 'BEGIN { exit !(e > 0.1) }'
-"$STEERLAB" run stability --params tight.json --input kingpin_torque_nm=k20.csv \
-  --csv s_k20r.csv --server "$URL" >/dev/null 2>&1
+steer run stability --params tight.json --input kingpin_torque_nm=k20.csv \
+  --csv s_k20r.csv --server "$URL"
 check "(d) --server: the same stability frames" cmp -s s_k20.csv s_k20r.csv
 
 # (e) refusals: exit status 2, the message on stderr
