@@ -46,7 +46,10 @@ function interactions(opts) {
           addEventListener("mousemove", move);
           addEventListener("mouseup", up);
         }, { capture: true });
+        // uPlot fires "ready" at its first draw, a microtask later: a chart replaced in the
+        // same task (render() twice, as "to form" does) is already out of the page by then.
         const box = u.root.parentElement;
+        if (!box) return;
         box.addEventListener("keydown", (e) => {
           const k = e.key;
           if (k === "ArrowLeft") pan(u, -0.1, 0);

@@ -58,10 +58,12 @@ function presetChanged() {
 }
 
 // Fills the form for model `name`; q (URLSearchParams or a Map-like) overrides defaults (or
-// the values of the preset q names).
-function selectModel(name, q) {
+// the values of the preset q names); tables (name → {t, v, interp, file}) fill the inputs
+// fieldset (by default it keeps its tables for the same model and starts empty for another).
+function selectModel(name, q, tables) {
   if (controller) controller.abort();
   const changed = !model || model.name !== name;
+  const keepTables = tables !== undefined ? tables : changed ? null : loadedTables();
   model = models.find((m) => m.name === name);
   document.querySelectorAll("nav button").forEach((b) => b.classList.toggle("on", b.id === "model-" + name));
   $("title").textContent = model.name + " — " + model.title;
@@ -79,6 +81,7 @@ function selectModel(name, q) {
   const chosen = q && q.has("channels") ? String(q.get("channels")).split(",") : [model.channels[0].name];
   $("chans").replaceChildren(...model.channels.map((c) => el("label", { title: c.doc },
     el("input", { type: "checkbox", value: c.name, checked: chosen.includes(c.name) }), ` ${c.name} (${c.unit})`)));
+  buildInputs(keepTables);
   clearErrors();
   $("metrics").hidden = true;
   $("run").disabled = false;
@@ -87,6 +90,7 @@ function selectModel(name, q) {
   $("psd-from").value = model.params.some((p) => p.name === "warmup_s") ? $("p-warmup_s").value : 0;
   renderHistory();
   render();
+  renderInputPreview();
   if (changed) sweepModelChanged();      // the sweep builder starts over for another model
 }
 
@@ -140,10 +144,14 @@ function readForm() {
   if (output.channels.length === 0) { ok = false; showError("channels", "choose at least one channel"); }
   const req = { model: model.name, params, output };
   if ($("preset").value) req.preset = $("preset").value;
+  const inputs = readInputs(check);
+  if (inputs === null) ok = false;
+  else if (inputs) req.inputs = inputs;
   return ok ? req : null;
 }
 
 // The link that reproduces a run: the model and every value that differs from its default.
+// Input tables do not fit in an address: the note beside the link says so (run()).
 function runLink(req) {
   const m = models.find((x) => x.name === req.model);
   const q = new URLSearchParams({ model: req.model });
@@ -164,6 +172,7 @@ async function run(ev) {
   const link = runLink(req);
   history.replaceState(null, "", link);
   $("run-link").href = link;
+  $("run-link-note").hidden = !req.inputs;
   controller = new AbortController();
   const mine = controller;
   $("run").disabled = true;
@@ -173,6 +182,8 @@ async function run(ev) {
   setState($("state"), "running");
   const r = { n: runs.reduce((a, x) => Math.max(a, x.n), 0) + 1, id: "", model: req.model, preset: req.preset || "", params: req.params,
               output: req.output, channels: [], t: [], ys: [], metrics: null, state: "running", got: 0, frames: 0, every: 1 };
+  const ins = inputsOfRun(req.inputs);
+  if (ins.summary) { r.inputs = ins.summary; r.tables = ins.tables; }
   try {
     const res = await fetch("/v1/runs", {
       method: "POST", body: JSON.stringify(req), signal: mine.signal,
@@ -236,6 +247,7 @@ function onLine(r, msg) {
     if (!drawQueued) { drawQueued = true; requestAnimationFrame(() => { drawQueued = false; liveUpdate(); }); }
   } else if (msg.type === "result") {
     r.metrics = msg.metrics;
+    if (msg.inputs) r.result_inputs = msg.inputs;   // the daemon's own account of the tables it ran on
     r.state = "done";
     showMetrics(msg.metrics);
     setState($("state"), "done");
@@ -279,17 +291,22 @@ function differing(list) {
   const m = models.find((x) => x.name === list[0].model), names = [];
   for (const p of m.params) if (new Set(list.map((r) => String(r.params[p.name]))).size > 1) names.push(p.name);
   for (const k of ["duration_s", "sample_rate_hz"]) if (new Set(list.map((r) => String(r.output[k]))).size > 1) names.push(k);
+  if (new Set(list.map((r) => inputsText(r.inputs))).size > 1) names.push("inputs");
   return names;
 }
 function settingOf(r, k) { return k in r.params ? r.params[k] : r.output[k]; }
+// A run's legend label: its number, the settings that differ among the overlaid runs, and the
+// input channels it was driven by (tables are named, not compared point by point).
 function runLabel(r, names) {
-  const d = names.map((k) => `${k}=${fmt(settingOf(r, k))}`).join(", ");
-  return `#${r.n}` + (d ? " " + d : "");
+  const d = names.filter((k) => k !== "inputs").map((k) => `${k}=${fmt(settingOf(r, k))}`).join(", ");
+  const ins = r.inputs ? Object.keys(r.inputs).join("+") : "";
+  return `#${r.n}` + (d ? " " + d : "") + (ins ? ` inputs: ${ins}` : "");
 }
 function fromDefaults(r) {
   const m = models.find((x) => x.name === r.model);
   const diff = m.params.filter((p) => String(r.params[p.name]) !== String(p.default)).map((p) => `${p.name}=${fmt(r.params[p.name])}`).join(", ") || "defaults";
-  return r.preset ? `preset ${r.preset}: ${diff}` : diff;
+  const base = r.preset ? `preset ${r.preset}: ${diff}` : diff;
+  return r.inputs ? `${base}; inputs: ${inputsText(r.inputs)}` + (r.tables ? "" : " (tables not kept)") : base;
 }
 
 function renderHistory() {
@@ -309,7 +326,10 @@ function toForm(r) {
   if (r.preset) q.set("preset", r.preset);
   q.set("duration_s", r.output.duration_s); q.set("sample_rate_hz", r.output.sample_rate_hz); q.set("channels", r.output.channels.join(","));
   const keep = shown;
-  selectModel(r.model, q);
+  selectModel(r.model, q, r.tables || {});
+  if (r.inputs && !r.tables) {
+    showError("inputs", `run #${r.n}'s input tables were not kept (more than ${INPUT_KEEP_POINTS} points): load ${Object.values(r.inputs).map((s) => s.file).join(", ")} again`);
+  }
   shown = keep;
   renderHistory();
   render();

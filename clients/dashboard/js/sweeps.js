@@ -222,7 +222,9 @@ function openCase(c) {
   if (out.sample_rate_hz !== undefined) q.set("sample_rate_hz", out.sample_rate_hz);
   const keep = model.name === m.name ? [...$("chans").querySelectorAll("input:checked")].map((x) => x.value) : [m.channels[0].name];
   q.set("channels", keep.join(","));
-  selectModel(m.name, q);
+  // a spec's "inputs" drove every case: the run takes the same tables (none: the built-in input)
+  const tables = Object.fromEntries(Object.entries(doc.spec.inputs || {}).map(([k, t]) => [k, { t: t.t, v: t.v, interp: t.interp, file: "the sweep's spec" }]));
+  selectModel(m.name, q, tables);
   showTab("run");
   $("form").requestSubmit();
 }
