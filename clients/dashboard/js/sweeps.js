@@ -112,6 +112,8 @@ function buildSpec() {
   spec.metrics = [...$("sw-metrics").querySelectorAll("input:checked")].map((c) => c.value);
   if (Number($("o-duration_s").value) !== model.default_duration_s) spec.output = { duration_s: Number($("o-duration_s").value) };
   $("sw-base").textContent = Object.entries(base).map(([k, v]) => `${k}=${v}`).join(", ") || "none (every parameter at its default)";
+  const tables = Object.keys(loadedTables());
+  $("sw-base").textContent += tables.length ? `; the Run tab's input tables (${tables.join(", ")}) are not put into the spec: paste an "inputs" object to sweep under them` : "";
   $("sw-spec").value = JSON.stringify(spec, null, 1);
 }
 
