@@ -138,6 +138,14 @@ await page.click(`#run-${first} button:has-text("to form")`);
 check(`to form: the table is back in its row (${await page.textContent("#is-" + IN)})`,
   (await page.getAttribute("#is-" + IN, "data-points")) === String(T.length));
 
+// ---- stability has its own rows ----
+const stab = models.find((m) => m.name === "stability");
+if (stab) {
+  await page.click("#model-stability");
+  const sn = await page.$$eval("#input-rows .input-row", (rs) => rs.map((r) => r.id.slice("f-inputs.".length)));
+  check(`stability: its rows (${sn.join(", ")})`, (await page.isVisible("#inputs")) && JSON.stringify(sn) === JSON.stringify(stab.inputs.map((c) => c.name)));
+}
+
 // ---- a model without inputs hides the fieldset; back to eps starts with no table ----
 await page.click("#model-" + without.name);
 check(`${without.name} has no input channels: the fieldset is hidden`, !(await page.isVisible("#inputs")));

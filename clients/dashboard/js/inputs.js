@@ -7,6 +7,8 @@
 // points in all (about 40 bytes a point as JSON: 400 kB); a larger run keeps the summary, and
 // "to form" asks for the files again.
 const INPUT_KEEP_POINTS = 10000;
+// A file larger than the daemon's largest --max-body (64 MiB) cannot be sent: not read at all.
+const INPUT_MAX_FILE = 67108864;
 let inputState = {};                // name → { t, v, file } of a loaded table, or { error } of a refused file
 
 // Parses a CSV into { t, v }; throws an Error whose message names the line. `ch` is the
@@ -99,6 +101,7 @@ async function loadInput(ch, picker) {
   clearInputError(ch.name);
   if (!f) return;
   try {
+    if (f.size > INPUT_MAX_FILE) throw new Error(`${f.size} bytes is more than any daemon takes in a request (--max-body is at most ${INPUT_MAX_FILE})`);
     const tab = parseInputCsv(await f.text(), ch, query.get("check") !== "0");
     inputState[ch.name] = { t: tab.t, v: tab.v, file: f.name };
   } catch (e) {
