@@ -219,6 +219,35 @@ static void text_presets_validation(const sl_model *m)
 /* The parameter, channel and metric tables as Markdown, then the presets and the validation
  * register: the block between the markers of lib/models/<name>.md. A choice's bounds are its
  * option names. */
+/* The input channels as a markdown table (docs/inputs.md explains them). */
+static void md_inputs(const sl_model *m)
+{
+    printf("\n### Inputs\n\n");
+    if (m->ninputs == 0) {
+        printf("None: the built-in input shapes of the parameters above.\n");
+        return;
+    }
+    printf("Time histories a run may be given instead of the built-in shapes "
+           "([docs/inputs.md](../../docs/inputs.md)).\n\n"
+           "| name | unit | min | max | interpolation | excludes | meaning |\n"
+           "|---|---|---|---|---|---|---|\n");
+    for (size_t i = 0; i < m->ninputs; i++) {
+        const sl_input_channel *c = &m->inputs[i];
+        md_name(c->name);
+        md_cell(c->unit);
+        md_number(c->min);
+        md_number(c->max);
+        md_cell(c->interp ? "hold" : "linear");
+        fputs("| ", stdout);
+        for (size_t k = 0, n = 0; c->exclusive && k < m->ninputs; k++)
+            if (k != i && m->inputs[k].exclusive == c->exclusive)
+                printf("%s`%s`", n++ ? ", " : "", m->inputs[k].name);
+        fputs(" ", stdout);
+        md_cell(c->doc);
+        puts("|");
+    }
+}
+
 static int describe_markdown(const sl_model *m)
 {
     printf("Names follow [docs/names.md](../../docs/names.md).\n\n"
@@ -251,6 +280,7 @@ static int describe_markdown(const sl_model *m)
     }
     md_quantities("Channels", m->channels, m->nchannels);
     md_quantities("Metrics", m->metrics, m->nmetrics);
+    md_inputs(m);
     md_presets_validation(m);
     return fflush(stdout) == 0 && !ferror(stdout) ? 0 : 1;
 }

@@ -10,16 +10,6 @@ SRC=${SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
 start_daemon
 cd "$TMP" && ln -s "$SRC/docs" docs || exit 1
 
-wait_sweep() { # wait_sweep ID → polls until the sweep has ended (60 s)
-  local s
-  for _ in $(seq 1 600); do
-    s=$(curl -s --max-time 5 "$URL/v1/sweeps/$1" | jq -r .sweep.state)
-    [ "$s" = done ] || [ "$s" = canceled ] && { echo "$s"; return 0; }
-    sleep 0.1
-  done
-  echo "$s"; return 1
-}
-
 # 1. the doc's two curl commands, in order, on a fresh daemon (so the study is s-1)
 n=0
 while IFS= read -r c; do

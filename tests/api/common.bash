@@ -96,6 +96,18 @@ wait_state() {
   echo "$s"; return 1
 }
 
+# wait_sweep ID: polls GET /v1/sweeps/{id} until the sweep has ended (done or canceled, 60 s);
+# prints the last state seen.
+wait_sweep() {
+  local s
+  for _ in $(seq 1 600); do
+    s=$(curl -s --max-time 5 "$URL/v1/sweeps/$1" | jq -r .sweep.state)
+    [ "$s" = done ] || [ "$s" = canceled ] && { echo "$s"; return 0; }
+    sleep 0.1
+  done
+  echo "$s"; return 1
+}
+
 # A model and a request that keeps a worker busy for a long time (bounded by max_wall_s):
 # the first registered model at its default rate for ~5 million frames, no sink.
 long_body() {

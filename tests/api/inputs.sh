@@ -82,10 +82,7 @@ check "the NDJSON stream has the same yaw rates" bash -c "
 spec='{"model":"eps","inputs":{"sw_angle_deg":{"t":[0,0.5,1,1.5],"v":[0,30,-30,0]}},"design":{"type":"grid","factors":{"rack_friction_n":[100,400]}},"metrics":["peak_driver_torque_nm"],"output":{"duration_s":2}}'
 expect_status "a sweep with input tables" 202 POST /v1/sweeps "$spec"
 sid=$(jq -r .id "$TMP/body")
-for _ in $(seq 1 600); do
-  st=$(curl -s --max-time 5 "$URL/v1/sweeps/$sid" | jq -r .sweep.state)
-  [ "$st" = done ] && break; sleep 0.05
-done
+st=$(wait_sweep "$sid")
 curl -s --max-time 10 "$URL/v1/sweeps/$sid" >"$TMP/sw.json"
 check "the sweep finished" test "$st" = done
 for f in 100 400; do

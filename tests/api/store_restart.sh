@@ -18,10 +18,7 @@ expect_status "a failing request is not stored" 422 POST /v1/runs '{"model":"pul
 spec='{"model":"stability","design":{"type":"grid","factors":{"speed_kph":[40,60,80]}}}'
 expect_status "a sweep" 202 POST /v1/sweeps "$spec"
 S1=$(jq -r .id "$TMP/body")
-for _ in $(seq 1 300); do
-  st=$(curl -s --max-time 5 "$URL/v1/sweeps/$S1" | jq -r .sweep.state)
-  [ "$st" = done ] && break; sleep 0.1
-done
+st=$(wait_sweep "$S1")
 check "the sweep finished ($st)" test "$st" = done
 curl -s --max-time 5 "$URL/v1/sweeps/$S1" >"$TMP/s1.json"
 

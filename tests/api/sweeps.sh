@@ -33,16 +33,6 @@ design() { # design TYPE → the design object
   esac
 }
 
-wait_sweep() { # wait_sweep ID → polls until done/canceled (60 s)
-  local s
-  for _ in $(seq 1 600); do
-    s=$(curl -s --max-time 5 "$URL/v1/sweeps/$1" | jq -r .sweep.state)
-    [ "$s" = done ] || [ "$s" = canceled ] && { echo "$s"; return 0; }
-    sleep 0.1
-  done
-  echo "$s"; return 1
-}
-
 for type in grid oat factorial plackett_burman lhs cases; do
   spec=$(jq -cn --arg m "$M" --argjson d "$(design $type)" '{model: $m, design: $d}')
   code=$(http POST /v1/sweeps "$spec")
