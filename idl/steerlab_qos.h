@@ -21,6 +21,9 @@
  * SweepRequest     as RunRequest
  * SweepProgress    as RunStatus
  * SweepCaseResult  reliable             transient-local  keep-last 1/key    (key: sweep, case)
+ * InputSample      reliable, block 1 s  volatile         keep-all           reader 65536 samples,
+ *                  + deadline SL_DDS_INPUT_DEADLINE                         4096 per request
+ *                  (requested by the daemon's reader, offered by the bench's writer)
  */
 #ifndef STEERLAB_QOS_H
 #define STEERLAB_QOS_H
@@ -34,6 +37,7 @@
 #define SL_DDS_TOPIC_SWEEP_REQUEST "steerlab/SweepRequest"
 #define SL_DDS_TOPIC_SWEEP_PROGRESS "steerlab/SweepProgress"
 #define SL_DDS_TOPIC_SWEEP_CASE "steerlab/SweepCaseResult"
+#define SL_DDS_TOPIC_INPUT_SAMPLE "steerlab/InputSample"
 
 /* RunStatus.state / SweepProgress.state values beyond the job states. */
 enum { SL_DDS_QUEUED = 0, SL_DDS_RUNNING = 1, SL_DDS_DONE = 2, SL_DDS_FAILED = 3,
@@ -50,6 +54,17 @@ enum { SL_DDS_QUEUED = 0, SL_DDS_RUNNING = 1, SL_DDS_DONE = 2, SL_DDS_FAILED = 3
  * least every half of it while it keeps up with the wall clock. A reader that requests this
  * deadline (or a longer one) matches only the paced writer. */
 #define SL_DDS_PACED_DEADLINE DDS_MSECS(100)
+
+/* The deadline of InputSample, per request (instance): the daemon's reader requests it, so a
+ * writer must offer it or a shorter one to match (a writer offering none does not match).
+ * A lock-step bench writes a sample at least this often while its run goes on (it writes one
+ * per step of its loop, and its loop waits only for the frames of the previous step); each
+ * lapse is counted in RunStatus.input_deadline_missed and logged. It is a report, not a
+ * limit: the run fails only after RunRequest.input_timeout_s without a sample. */
+#define SL_DDS_INPUT_DEADLINE DDS_SECS(1)
+/* InputSample samples the daemon's reader holds before it stops acknowledging (the listener
+ * takes them at once; the bound only matters while it is held up). */
+#define SL_DDS_INPUT_READER_DEPTH 4096
 
 /* Sends XCDR1 (writers) / accepts XCDR1 and XCDR2 (readers). */
 static inline void sl_dds_qos_repr(dds_qos_t *q, int writer)
@@ -109,6 +124,26 @@ static inline dds_qos_t *sl_dds_qos_frames(int writer, int paced)
                                  SL_DDS_FRAME_READER_DEPTH);
     if (paced)
         dds_qset_deadline(q, SL_DDS_PACED_DEADLINE);
+    sl_dds_qos_repr(q, writer);
+    return q;
+}
+
+/* InputSample: reliable, keep-all within a resource limit on the reader, volatile (a sample
+ * belongs to a run going on now), and the deadline SL_DDS_INPUT_DEADLINE (requested by the
+ * reader, offered by the writer). Unregistering the instance (a bench whose input ended)
+ * stops the deadline watch; it is not a dispose, which means nothing here. */
+static inline dds_qos_t *sl_dds_qos_input(int writer)
+{
+    dds_qos_t *q = dds_create_qos();
+    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+    dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+    dds_qset_deadline(q, SL_DDS_INPUT_DEADLINE);
+    if (!writer)
+        dds_qset_resource_limits(q, 16 * SL_DDS_INPUT_READER_DEPTH, DDS_LENGTH_UNLIMITED,
+                                 SL_DDS_INPUT_READER_DEPTH);
+    else
+        dds_qset_writer_data_lifecycle(q, false);
     sl_dds_qos_repr(q, writer);
     return q;
 }

@@ -4,7 +4,8 @@ add_executable(steerlabd main.c config.c auth.c openapi.c http.c conns.c hangup.
                          sweeps.c reply.c stream.c stream_output.c metrics.c cpu_quota.c
                          store_glue.c store_routes.c mat_reply.c)
 if(SL_DDS)
-  target_sources(steerlabd PRIVATE dds.c dds_runs.c dds_request.c dds_frames.c dds_sweeps.c)
+  target_sources(steerlabd PRIVATE dds.c dds_runs.c dds_request.c dds_frames.c dds_sweeps.c
+                 dds_inputs.c)
   target_include_directories(steerlabd PRIVATE ${PROJECT_SOURCE_DIR}/idl)
   target_link_libraries(steerlabd PRIVATE steerlab_idl)
   target_compile_definitions(steerlabd PRIVATE SL_HAVE_DDS SL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

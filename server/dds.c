@@ -231,7 +231,9 @@ static const char *make_entities(srv_dds *d)
     dds_entity_t t_sreq = make_topic(d, &steerlab_SweepRequest_desc, SL_DDS_TOPIC_SWEEP_REQUEST);
     dds_entity_t t_sp = make_topic(d, &steerlab_SweepProgress_desc, SL_DDS_TOPIC_SWEEP_PROGRESS);
     dds_entity_t t_sc = make_topic(d, &steerlab_SweepCaseResult_desc, SL_DDS_TOPIC_SWEEP_CASE);
-    if (t_req < 0 || t_st < 0 || t_fr < 0 || t_res < 0 || t_sreq < 0 || t_sp < 0 || t_sc < 0)
+    dds_entity_t t_in = make_topic(d, &steerlab_InputSample_desc, SL_DDS_TOPIC_INPUT_SAMPLE);
+    if (t_req < 0 || t_st < 0 || t_fr < 0 || t_res < 0 || t_sreq < 0 || t_sp < 0 || t_sc < 0 ||
+        t_in < 0)
         return "topics";
     d->t_frames = t_fr;
     d->wr_status = make_writer(d, t_st, sl_dds_qos_state(1), NULL);
@@ -256,7 +258,14 @@ static const char *make_entities(srv_dds *d)
     d->rd_sweep = dds_create_reader(d->participant, t_sreq, q, l);
     dds_delete_qos(q);
     dds_delete_listener(l);
-    return d->rd_run < 0 || d->rd_sweep < 0 ? "readers" : NULL;
+    l = dds_create_listener(d);
+    dds_lset_data_available(l, srv__dds_input_listener);
+    dds_lset_requested_deadline_missed(l, srv__dds_input_deadline_missed);
+    q = sl_dds_qos_input(0);
+    d->rd_input = dds_create_reader(d->participant, t_in, q, l);
+    dds_delete_qos(q);
+    dds_delete_listener(l);
+    return d->rd_run < 0 || d->rd_sweep < 0 || d->rd_input < 0 ? "readers" : NULL;
 }
 
 static int listen_once(srv_app *app)
@@ -290,6 +299,7 @@ int srv_dds_start(srv_app *app, srv_dds **out)
     pthread_cond_init(&d->cond, NULL);
     atomic_init(&d->closing, 0);
     atomic_init(&d->deadline_missed, 0);
+    atomic_init(&d->input_missed, 0);
     const char *what = "domain";
     if (uri[0]) {
         d->domain = dds_create_domain((dds_domainid_t)c->dds_domain, uri);
@@ -358,8 +368,11 @@ static int wait_own_work_locked(srv_dds *d, const struct timespec *until)
 static void cancel_own_work_locked(srv_dds *d, double wait_s)
 {
     for (drun *r = d->active; r; r = r->next)
-        if (r->job && !r->ended)
+        if (r->job && !r->ended) {
             srv_job_cancel(r->job);
+            if (r->feed) /* a lock-step run waiting for a sample ends now */
+                sl_input_feed_close(r->feed);
+        }
     pthread_mutex_unlock(&d->lock);
     srv__dds_sweeps_cancel(d);
     pthread_mutex_lock(&d->lock);
@@ -389,6 +402,7 @@ void srv_dds_stop(srv_dds *d, double grace_s)
      * run just before closing rose. */
     dds_delete(d->rd_run);
     dds_delete(d->rd_sweep);
+    dds_delete(d->rd_input);
     pthread_mutex_lock(&d->lock);
     if (d->active || srv__dds_sweeps_running_locked(d))
         cancel_own_work_locked(d, 30);
@@ -400,6 +414,7 @@ void srv_dds_stop(srv_dds *d, double grace_s)
     hook_dds = NULL;
     pthread_rwlock_unlock(&hook_lock);
     long missed = atomic_load(&d->deadline_missed);
+    long input_missed = atomic_load(&d->input_missed);
     /* Deleting the domain (or participant) deletes every entity below it; readers elsewhere
      * see the writers' liveliness end. */
     if (d->domain > 0)
@@ -418,8 +433,8 @@ void srv_dds_stop(srv_dds *d, double grace_s)
         pthread_mutex_destroy(&d->lock);
         free(d);
     }
-    srv_log(SRV_LOG_INFO, "dds_left", "paced_deadline_missed=%ld leftover_runs=%d", missed,
-            leftover);
+    srv_log(SRV_LOG_INFO, "dds_left", "paced_deadline_missed=%ld input_deadline_missed=%ld "
+            "leftover_runs=%d", missed, input_missed, leftover);
 }
 
 const char *srv_dds_describe(const srv_dds *d, char *buf, size_t n)

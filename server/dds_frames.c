@@ -11,6 +11,13 @@
  * next frame), and go out on a second writer that offers the deadline SL_DDS_PACED_DEADLINE,
  * so a reader requesting it is told when the model falls behind.
  *
+ * Lock-step runs (a live input feed, dds_inputs.c) publish a batch as soon as the model is
+ * about to wait for input: when the next frame's time lies past the feed's horizon (the
+ * latest InputSample stamp), the frames computed so far go out at once, so the bench gets the
+ * frames up to its sample's stamp without waiting for FLUSH_S or a full batch. Between two
+ * samples the frames batch as usual (one batch per sample in a closed loop); once the feed has
+ * ended the run goes on as a free-running one.
+ *
  * Per-client isolation: reliability is per writer–reader pair, so a reader that stops
  * reading holds back every run on the writer it is matched with. A RunRequest names the
  * partition of its client's frame reader (RunRequest.partition); the daemon keeps one
@@ -350,6 +357,11 @@ int srv__dds_frames_frame(void *ctx, double t, const double *values, size_t n)
         if (floor(t_next / slot) > floor(t / slot))
             return flush_batch(r, 0);
         return 0;
+    }
+    if (r->feed) {
+        long next = (long)(r->first + (long long)r->fill);
+        if (sl_frame_time(next, r->req.opt.sample_rate_hz) > sl_input_feed_horizon(r->feed))
+            return flush_batch(r, 0); /* the model waits for the next sample now */
     }
     if (srv_now() - r->last_flush >= FLUSH_S)
         return flush_batch(r, 0);

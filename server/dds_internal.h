@@ -7,6 +7,8 @@
  *   dds_frames.c  the job output's frames: batching, pacing, the partition-writer pool
  *   dds_sweeps.c  SweepRequest → the one sweep registry; SweepProgress/SweepCaseResult of
  *                 every sweep (HTTP-started ones keyed by their id "s-N")
+ *   dds_inputs.c  InputSample → the live input feed of a lock-step run (owner check,
+ *                 deadline misses)
  *
  * Locks: srv_dds.lock guards every field marked `lock` and is held around each RunStatus /
  * SweepProgress write, so a later state never gets overwritten by an earlier one. Fields
@@ -73,6 +75,16 @@ struct drun {
     dpart *part;                  /* lock: the client's partition, NULL: the default */
     dds_entity_t writer;          /* worker (set by begin for a partition): the free or the
                                      paced frame writer */
+    /* Lock-step runs (RunRequest.lockstep): */
+    sl_input_feed *feed;          /* constant: the live feed (a reference), NULL otherwise */
+    size_t nlive;                 /* constant: values per InputSample (live inputs) */
+    dds_guid_t owner_pp;          /* constant: the participant of the request's writer */
+    int owner_pp_known;           /* constant: owner_pp was found (else no sample is taken) */
+    dds_instance_handle_t input_writer; /* lock: an InputSample writer found to be the owner's */
+    dds_instance_handle_t input_ih; /* lock: the InputSample instance (0 before a sample) */
+    long long input_samples, input_dropped, input_missed; /* lock: RunStatus counters */
+    double horizon;               /* lock: the latest stamp pushed (-1 before any) */
+    sl_error feed_err;            /* lock: a bad sample of the owner that failed the run */
     drun *next;                   /* lock: active list */
 };
 
@@ -102,7 +114,7 @@ struct srv_dds {
     int domain_id;                /* constant */
     dds_entity_t domain;          /* constant: 0 when CYCLONEDDS_URI configures it */
     dds_entity_t participant;     /* constant */
-    dds_entity_t rd_run, rd_sweep; /* constant */
+    dds_entity_t rd_run, rd_sweep, rd_input; /* constant */
     dds_entity_t wr_status, wr_frames, wr_paced, wr_result, wr_sprog, wr_scase; /* constant */
     dds_entity_t t_frames;        /* constant: the FrameBatch topic */
     pthread_mutex_t lock;
@@ -119,6 +131,7 @@ struct srv_dds {
     size_t nkept_sweeps;          /* lock */
     atomic_int closing;           /* raised by srv_dds_stop: requests are refused */
     atomic_long deadline_missed;  /* offered-deadline misses of the paced writer */
+    atomic_long input_missed;     /* requested-deadline misses of the InputSample reader */
 };
 
 /* ---- dds.c ---- */
@@ -149,6 +162,16 @@ void srv__dds_run_writer_matched(dds_entity_t reader, const dds_subscription_mat
 void srv__dds_job_listener(void *ctx, srv_job *job, srv_job_state state);
 /* Writes one RunStatus of a DDS run (lock held). err: of a failed/canceled/rejected run. */
 void srv__dds_write_status_locked(srv_dds *d, drun *r, const sl_error *err);
+
+/* The run of request id not yet ended (lock held), or NULL. */
+drun *srv__dds_find_active_locked(srv_dds *d, const char *id);
+/* The GUID of writer ih matched by reader as 32 hex digits, or "unknown". */
+void srv__dds_writer_guid(dds_entity_t reader, dds_instance_handle_t ih, char *buf, size_t n);
+
+/* ---- dds_inputs.c ---- */
+void srv__dds_input_listener(dds_entity_t reader, void *arg);
+void srv__dds_input_deadline_missed(dds_entity_t reader,
+                                    const dds_requested_deadline_missed_status_t st, void *arg);
 
 /* ---- dds_frames.c ---- */
 /* The job output's begin and frame functions; close publishes the closing batch (end). */

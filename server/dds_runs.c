@@ -26,7 +26,13 @@
  * another writer has disposed the instance, the owner's own dispose changes no instance
  * state and so never reaches us; the owner then cancels by leaving, or over HTTP. This binds a run
  * to a writer, not to a person: any participant can still choose an unused id, and without
- * DDS Security nothing proves who a writer is (docs/security.md, "DDS"). */
+ * DDS Security nothing proves who a writer is (docs/security.md, "DDS").
+ *
+ * Lock-step runs (RunRequest.lockstep = 1) get a live input feed (steerlab/input.h) fed by
+ * dds_inputs.c from InputSample samples of the owner's participant. Every way a run is
+ * canceled here (dispose, the owner leaving, shutdown) also closes its feed, so a run waiting
+ * for a sample ends at once rather than at its input timeout; end() closes it too, so a
+ * sample arriving after the run is refused. */
 #include "dds_internal.h"
 #include "dds_request.h"
 
@@ -47,6 +53,9 @@ typedef struct status_src {
     int state;
     long long frames, batches;
     double lag_s, wall_s;
+    int lockstep;
+    double horizon;
+    long long input_samples, input_dropped, input_missed;
 } status_src;
 
 static void write_status(srv_dds *d, const status_src *x, const sl_error *err)
@@ -85,6 +94,11 @@ static void write_status(srv_dds *d, const status_src *x, const sl_error *err)
     s.pace = x->req ? x->req->pace : 0;
     s.lag_s = x->lag_s;
     s.wall_s = x->wall_s;
+    s.lockstep = x->lockstep;
+    s.input_horizon_s = x->horizon;
+    s.input_samples = x->input_samples;
+    s.input_dropped = x->input_dropped;
+    s.input_deadline_missed = x->input_missed;
     dds_return_t rc = dds_write(d->wr_status, &s);
     if (rc != DDS_RETCODE_OK)
         srv_log(SRV_LOG_WARN, "dds_write_failed", "topic=RunStatus request=%s rc=%d", x->key,
@@ -100,11 +114,16 @@ void srv__dds_write_status_locked(srv_dds *d, drun *r, const sl_error *err)
                     .frames = r->frames,
                     .batches = r->batches,
                     .lag_s = r->lag_s,
-                    .wall_s = r->t_start > 0 ? srv_now() - r->t_start : 0};
+                    .wall_s = r->t_start > 0 ? srv_now() - r->t_start : 0,
+                    .lockstep = r->feed != NULL,
+                    .horizon = r->feed ? r->horizon : 0,
+                    .input_samples = r->input_samples,
+                    .input_dropped = r->input_dropped,
+                    .input_missed = r->input_missed};
     write_status(d, &x, err);
 }
 
-static drun *find_active_locked(srv_dds *d, const char *id)
+drun *srv__dds_find_active_locked(srv_dds *d, const char *id)
 {
     for (drun *r = d->active; r; r = r->next)
         if (!r->ended && strcmp(r->id, id) == 0)
@@ -128,6 +147,28 @@ static void out_detach(void *ctx, srv_job *job)
     drun *r = ctx;
     pthread_mutex_lock(&r->dds->lock);
     r->job = NULL;
+    pthread_mutex_unlock(&r->dds->lock);
+}
+
+/* A lock-step run the daemon cancels (lock held): its cancel flag, and its feed closed so a
+ * run waiting for a sample sees it now. */
+static void cancel_run_locked(drun *r)
+{
+    srv_job_cancel(r->job);
+    if (r->feed)
+        sl_input_feed_close(r->feed);
+}
+
+/* On the worker when the run failed: a bad InputSample of the owner closed the feed (the run
+ * saw SL_ECANCELED); the sample's error is the run's. */
+static void out_explain(void *ctx, srv_job *job, int rc, sl_error *err)
+{
+    (void)job;
+    (void)rc;
+    drun *r = ctx;
+    pthread_mutex_lock(&r->dds->lock);
+    if (r->feed_err.code != 0)
+        *err = r->feed_err;
     pthread_mutex_unlock(&r->dds->lock);
 }
 
@@ -182,6 +223,8 @@ static void out_end(void *ctx, srv_job *job, srv_job_state state, const double *
         err = *err_in;
     else
         sl_error_clear(&err);
+    if (r->feed) /* a sample from now on is refused, not queued for nobody */
+        sl_input_feed_close(r->feed);
     int rc = srv__dds_frames_close(r);
     if (rc == SL_EIO && state == SRV_JOB_DONE) {
         state = SRV_JOB_FAILED;
@@ -255,8 +298,11 @@ void srv__dds_job_listener(void *ctx, srv_job *job, srv_job_state state)
         publish_foreign_locked(d, job, state);
     }
     pthread_mutex_unlock(&d->lock);
-    if (r && state >= SRV_JOB_DONE)
+    if (r && state >= SRV_JOB_DONE) {
+        sl_input_feed_release(r->feed);
+        sl_request_release(&r->req);
         free(r);
+    }
     srv__dds_release();
 }
 
@@ -291,9 +337,9 @@ static int check_id(const char *id, sl_error *err)
 
 /* The GUID of a matched writer as 32 hex digits (its participant's prefix first), or
  * "unknown" once it has gone. */
-static void writer_guid(srv_dds *d, dds_instance_handle_t ih, char *buf, size_t n)
+void srv__dds_writer_guid(dds_entity_t reader, dds_instance_handle_t ih, char *buf, size_t n)
 {
-    dds_builtintopic_endpoint_t *ep = dds_get_matched_publication_data(d->rd_run, ih);
+    dds_builtintopic_endpoint_t *ep = dds_get_matched_publication_data(reader, ih);
     if (ep == NULL) {
         snprintf(buf, n, "unknown");
         return;
@@ -309,7 +355,7 @@ static void log_not_owner(srv_dds *d, const char *id, dds_instance_handle_t writ
                           const char *what)
 {
     char guid[40];
-    writer_guid(d, writer, guid, sizeof guid);
+    srv__dds_writer_guid(d->rd_run, writer, guid, sizeof guid);
     srv_log(SRV_LOG_WARN, "dds_not_owner", "request=%s what=%s writer=%s", id, what, guid);
 }
 
@@ -317,7 +363,7 @@ static void log_not_owner(srv_dds *d, const char *id, dds_instance_handle_t writ
 static int owned_by_other(srv_dds *d, const char *id, dds_instance_handle_t writer)
 {
     pthread_mutex_lock(&d->lock);
-    drun *r = find_active_locked(d, id);
+    drun *r = srv__dds_find_active_locked(d, id);
     int other = r != NULL && r->owner != writer;
     pthread_mutex_unlock(&d->lock);
     return other;
@@ -353,16 +399,33 @@ static void on_run_request(srv_dds *d, const steerlab_RunRequest *s, dds_instanc
         rc = sl_error_set(&err, SL_EUNAVAILABLE, "", "steerlabd is shutting down");
     if (rc == 0)
         rc = srv_dds_build_request(s, srv_jobs_limits(d->app->jobs), &req, &err);
+    sl_input_feed *feed = NULL;
+    if (rc == 0)
+        rc = srv_dds_build_feed(s, &req, &feed, &err);
+    /* The owner's participant: only its writers may feed a lock-step run (dds_inputs.c). */
+    dds_guid_t owner_pp;
+    memset(&owner_pp, 0, sizeof owner_pp);
+    int owner_pp_known = 0;
+    if (rc == 0 && feed) {
+        dds_builtintopic_endpoint_t *ep = dds_get_matched_publication_data(d->rd_run, writer);
+        if (ep) {
+            memcpy(&owner_pp, &ep->participant_key, sizeof owner_pp);
+            owner_pp_known = 1;
+            dds_builtintopic_free_endpoint(ep);
+        }
+    }
     if (rc == 0 && (strlen(part) > SRV_DDS_MAX_PART || strpbrk(part, "*?")))
         rc = sl_error_set(&err, SL_EPARAM, "partition",
                           "partition must be at most %d characters without '*' or '?' (got "
                           "%zu characters)", SRV_DDS_MAX_PART, strlen(part));
     drun *r = NULL;
     pthread_mutex_lock(&d->lock);
-    drun *cur = find_active_locked(d, idbuf);
+    drun *cur = srv__dds_find_active_locked(d, idbuf);
     if (cur && cur->owner != writer) { /* taken by another writer since the check above */
         pthread_mutex_unlock(&d->lock);
         log_not_owner(d, idbuf, writer, "request");
+        sl_input_feed_release(feed);
+        sl_request_release(&req);
         return;
     }
     if (rc == 0 && cur)
@@ -376,13 +439,22 @@ static void on_run_request(srv_dds *d, const steerlab_RunRequest *s, dds_instanc
         free(r);
         reject_locked(d, idbuf, &req, &err);
         pthread_mutex_unlock(&d->lock);
+        sl_input_feed_release(feed);
+        sl_request_release(&req);
         return;
     }
     r->dds = d;
     r->owner = writer;
     snprintf(r->id, sizeof r->id, "%s", idbuf);
-    r->req = req;
+    r->req = req; /* a reference of its own to the input tables: the job gets req's */
+    r->req.inputs = sl_input_set_retain(req.inputs);
     sl_request_fix(&r->req);
+    r->feed = feed; /* the creator's reference; the job's run uses it through opt.feed */
+    r->owner_pp = owner_pp;
+    r->owner_pp_known = owner_pp_known;
+    r->nlive = s->live_inputs._length;
+    r->horizon = -1;
+    req.opt.feed = feed;
     r->batch = srv__dds_batch_size(&req);
     r->writer = r->part ? 0 : req.pace > 0 ? d->wr_paced : d->wr_frames;
     r->state = SL_DDS_QUEUED;
@@ -396,6 +468,7 @@ static void on_run_request(srv_dds *d, const steerlab_RunRequest *s, dds_instanc
                         .detach = out_detach,
                         .begin = srv__dds_frames_begin,
                         .sink = {.frame = srv__dds_frames_frame, .ctx = r},
+                        .explain = out_explain,
                         .end = out_end,
                         .ctx = r,
                         .streaming = 1,
@@ -411,12 +484,16 @@ static void on_run_request(srv_dds *d, const steerlab_RunRequest *s, dds_instanc
         srv__dds_part_release_locked(r->part);
         reject_locked(d, idbuf, &req, &err);
         pthread_mutex_unlock(&d->lock);
+        sl_input_feed_release(r->feed);
+        sl_request_release(&r->req);
+        sl_request_release(&req); /* not queued: the job did not take it */
         free(r);
         return;
     }
-    srv_log(SRV_LOG_INFO, "dds_run", "request=%s job=%s model=%s client=%s partition=%s pace=%g",
-            idbuf, srv_job_id(job), req.model->name, s->client && s->client[0] ? s->client : "-",
-            part[0] ? part : "-", req.pace);
+    srv_log(SRV_LOG_INFO, "dds_run", "request=%s job=%s model=%s client=%s partition=%s "
+            "pace=%g lockstep=%d inputs=%zu", idbuf, srv_job_id(job), req.model->name,
+            s->client && s->client[0] ? s->client : "-", part[0] ? part : "-", req.pace,
+            feed != NULL, req.inputs ? sl_input_set_count(req.inputs) : (size_t)0);
     srv_job_unref(job); /* r->job stays valid until the final listener call */
 }
 
@@ -428,14 +505,14 @@ static void on_run_gone(srv_dds *d, const steerlab_RunRequest *key, int disposed
     if (key->request_id == NULL)
         return;
     pthread_mutex_lock(&d->lock);
-    drun *r = find_active_locked(d, key->request_id);
+    drun *r = srv__dds_find_active_locked(d, key->request_id);
     if (r && disposed && r->owner != writer) { /* only the owner's dispose cancels */
         pthread_mutex_unlock(&d->lock);
         log_not_owner(d, key->request_id, writer, "dispose");
         return;
     }
     if (r && r->job) {
-        srv_job_cancel(r->job);
+        cancel_run_locked(r);
         srv_log(SRV_LOG_INFO, "dds_cancel", "request=%s job=%s why=%s", r->id,
                 srv_job_id(r->job), disposed ? "disposed" : "no_writers");
     }
@@ -472,7 +549,7 @@ void srv__dds_run_writer_matched(dds_entity_t reader, const dds_subscription_mat
     pthread_mutex_lock(&d->lock);
     for (drun *r = d->active; r; r = r->next)
         if (!r->ended && r->job && r->owner == st.last_publication_handle) {
-            srv_job_cancel(r->job);
+            cancel_run_locked(r);
             srv_log(SRV_LOG_INFO, "dds_cancel", "request=%s job=%s why=owner_left", r->id,
                     srv_job_id(r->job));
         }
