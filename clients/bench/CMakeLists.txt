@@ -1,6 +1,6 @@
 # The DDS test bench: `steerlab-bench` (bench.c) on the client library `steerlab_ddsclient`
 # (clients/ddsclient). Included from the top level only when SL_DDS is on.
-add_executable(steerlab_bench bench.c bench_sweep.c)
+add_executable(steerlab_bench bench.c bench_sweep.c bench_lockstep.c bench_csv.c)
 set_target_properties(steerlab_bench PROPERTIES OUTPUT_NAME steerlab-bench)
 target_link_libraries(steerlab_bench PRIVATE steerlab_ddsclient)
 

@@ -5,6 +5,11 @@
  *                  [--csv FILE] [--id PREFIX] [--timeout S] [--paced-reader]
  *                  [--stall-after N --stall-for S] [--reader-depth N] [--cancel-after S]
  *                  [--result-json FILE] [--partition NAME] [--wait-file FILE]
+ *                  [--input NAME=FILE.csv]... [--hold]
+ *   steerlab-bench lockstep MODEL --input NAME=FILE.csv... [--set NAME=VALUE]...
+ *                  [--duration S] [--rate HZ] [--hold] [--input-timeout S] [--batch N]
+ *                  [--stop-after N] [--csv FILE] [--id PREFIX] [--timeout S]
+ *   steerlab-bench inject ID --t T --values V[,V]... [--last]
  *   steerlab-bench sweep SPEC.json [--csv FILE] [--concurrency N] [--id ID] [--timeout S]
  *   steerlab-bench follow-sweep ID [--csv FILE] [--timeout S]
  *   steerlab-bench status [--timeout S] [--want ID]   (a late-joining status reader)
@@ -28,6 +33,14 @@
  * started over HTTP (POST /v1/sweeps). `cancel` disposes a RunRequest (or, with --sweep, a
  * SweepRequest) instance: a request id of this or another bench, or a daemon id "r-N" /
  * "s-N" of a run or sweep started over HTTP.
+ *
+ * `--input NAME=FILE.csv` sends an input table (CSV: time_s and one or more value columns,
+ * bench_csv.c) with the request (RunRequest.inputs); `--hold` makes every table zero-order
+ * hold instead of the channels' default interpolation.
+ *
+ * `lockstep` plays the same CSV into a lock-step run (RunRequest.lockstep, InputSample) in a
+ * closed loop, then runs the same tables offline and compares the frames (bench_lockstep.c);
+ * `inject` writes one InputSample from a participant of its own (the ownership test).
  *
  * The sweep, follow-sweep, status and cancel commands are in bench_sweep.c.
  *
@@ -64,6 +77,11 @@ void bench_usage(void)
           "         [--csv FILE] [--id PREFIX] [--timeout S] [--paced-reader]\n"
           "         [--stall-after N --stall-for S] [--reader-depth N] [--cancel-after S]\n"
           "         [--result-json FILE] [--partition NAME] [--wait-file FILE]\n"
+          "         [--input NAME=FILE.csv]... [--hold]\n"
+          "       steerlab-bench lockstep MODEL --input NAME=FILE.csv... [--set NAME=VALUE]...\n"
+          "         [--duration S] [--rate HZ] [--hold] [--input-timeout S] [--batch N]\n"
+          "         [--stop-after N] [--csv FILE] [--id PREFIX] [--timeout S]\n"
+          "       steerlab-bench inject ID --t T --values V[,V]... [--last]\n"
           "       steerlab-bench sweep SPEC.json [--csv FILE] [--concurrency N] [--id ID]\n"
           "         [--timeout S]\n"
           "       steerlab-bench follow-sweep ID [--csv FILE] [--timeout S]\n"
@@ -83,6 +101,26 @@ int bench_num(const char *opt, const char *text, double *out)
     }
     *out = v;
     return 0;
+}
+
+int bench_param(const char *v, steerlab_Param *p)
+{
+    const char *eq = v ? strchr(v, '=') : NULL;
+    if (eq == NULL) {
+        fprintf(stderr, "steerlab-bench: --set wants NAME=VALUE, not '%s'\n", v ? v : "");
+        return -1;
+    }
+    p->name = strndup(v, (size_t)(eq - v));
+    char *end = NULL;
+    double x = strtod(eq + 1, &end);
+    if (end != eq + 1 && *end == '\0') {
+        p->value = x;
+        p->text = "";
+    } else {
+        p->value = 0;
+        p->text = (char *)eq + 1;
+    }
+    return p->name ? 0 : -1;
 }
 
 /* CSV of frames: "t,<ch>…" for one run, "request_id,t,<ch>…" for several. */
@@ -167,6 +205,8 @@ static int cmd_run(int argc, char **argv, int domain)
     memset(&req, 0, sizeof req);
     req.model = argv[1];
     req.client = "steerlab-bench";
+    static bench_inputs inputs;
+    static steerlab_InputTable tables[BENCH_MAX_INPUTS];
     double count = 1, timeout = 60, stall_after = 0, stall_for = 0, reader_depth = 0,
            cancel_after = 0, batch = 0;
     int sequential = 0, paced_reader = 0;
@@ -177,21 +217,15 @@ static int cmd_run(int argc, char **argv, int domain)
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         int rc = 0, takes = 1;
         if (strcmp(a, "--set") == 0 && v) {
-            const char *eq = strchr(v, '=');
-            if (eq == NULL || nparams >= MAX_PARAMS) {
-                fprintf(stderr, "steerlab-bench: --set wants NAME=VALUE, not '%s'\n", v);
-                return 2;
-            }
-            params[nparams].name = strndup(v, (size_t)(eq - v));
-            char *end = NULL;
-            double x = strtod(eq + 1, &end);
-            if (end != eq + 1 && *end == '\0') {
-                params[nparams].value = x;
-                params[nparams].text = "";
-            } else {
-                params[nparams].text = (char *)eq + 1;
-            }
+            if (nparams >= MAX_PARAMS || bench_param(v, &params[nparams]) != 0)
+                goto bad_args;
             nparams++;
+        } else if (strcmp(a, "--input") == 0 && v) {
+            if (bench_inputs_add(&inputs, v) != 0)
+                goto bad_args;
+        } else if (strcmp(a, "--hold") == 0) {
+            inputs.interp = "hold";
+            takes = 0;
         } else if (strcmp(a, "--duration") == 0)
             rc = bench_num(a, v, &req.duration_s);
         else if (strcmp(a, "--rate") == 0)
@@ -236,22 +270,23 @@ static int cmd_run(int argc, char **argv, int domain)
         } else {
             fprintf(stderr, "steerlab-bench: unknown option '%s' (or missing value)\n", a);
             bench_usage();
-            return 2;
+            goto bad_args;
         }
         if (rc)
-            return 2;
+            goto bad_args;
         if (takes) {
             if (v == NULL) {
                 fprintf(stderr, "steerlab-bench: %s needs a value\n", a);
-                return 2;
+                goto bad_args;
             }
             i++;
         }
     }
     if (count < 1 || count > MAX_RUNS) {
         fprintf(stderr, "steerlab-bench: --count must be 1 … %d\n", MAX_RUNS);
-        return 2;
+        goto bad_args;
     }
+    bench_inputs_tables(&inputs, tables, &req);
     req.params._length = req.params._maximum = (uint32_t)nparams;
     req.params._buffer = params;
     req.channels._length = req.channels._maximum = (uint32_t)nchan;
@@ -396,8 +431,14 @@ done:
     free(lat);
     for (size_t i = 0; i < nparams; i++)
         free((char *)params[i].name);
+    bench_inputs_free(&inputs);
     sl_ddsc_destroy(c);
     return status;
+bad_args:
+    for (size_t i = 0; i < nparams; i++)
+        free((char *)params[i].name);
+    bench_inputs_free(&inputs);
+    return 2;
 }
 
 int main(int argc, char **argv)
@@ -424,6 +465,10 @@ int main(int argc, char **argv)
     sigaction(SIGINT, &sa, NULL);
     if (strcmp(argv[1], "run") == 0)
         return cmd_run(argc - 1, argv + 1, domain);
+    if (strcmp(argv[1], "lockstep") == 0)
+        return bench_lockstep(argc - 1, argv + 1, domain);
+    if (strcmp(argv[1], "inject") == 0)
+        return bench_inject(argc - 1, argv + 1, domain);
     if (strcmp(argv[1], "sweep") == 0)
         return bench_sweep(argc - 1, argv + 1, domain, 0);
     if (strcmp(argv[1], "follow-sweep") == 0)

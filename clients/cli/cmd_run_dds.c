@@ -3,7 +3,8 @@
  * SL_DDS=ON. The request was built and validated locally (cmd_run.c, the same builder the
  * daemon uses); the daemon validates it again and answers a rejection with the same
  * message. Frames are checked for continuity like the bench does; a gap or a duplicate fails
- * the command (exit 1). */
+ * the command (exit 1). Input tables (--input NAME=FILE.csv, read into req->inputs by the
+ * CLI) go out as RunRequest.inputs, each with its interpolation. */
 #include "cli_dds.h"
 
 #include <stdio.h>
@@ -59,6 +60,19 @@ int cli_run_dds(const sl_request *req, const char *csv_path, int json)
     }
     for (size_t i = 0; i < req->opt.nchannels; i++)
         chans[i] = (char *)m->channels[req->opt.channels[i]].name;
+    steerlab_InputTable tables[SL_MAX_INPUTS];
+    size_t ntab = req->inputs ? sl_input_set_count(req->inputs) : 0;
+    for (size_t i = 0; i < ntab && i < SL_MAX_INPUTS; i++) {
+        size_t ch, n;
+        const char *interp;
+        const double *t, *v;
+        sl_input_set_table(req->inputs, i, &ch, &interp, &t, &v, &n);
+        tables[i] = (steerlab_InputTable){
+            .name = (char *)m->inputs[ch].name,
+            .interp = (char *)(interp ? interp : ""),
+            .t = {._length = (uint32_t)n, ._maximum = (uint32_t)n, ._buffer = (double *)t},
+            .v = {._length = (uint32_t)n, ._maximum = (uint32_t)n, ._buffer = (double *)v}};
+    }
     char id[64];
     snprintf(id, sizeof id, "cli-%ld-%ld", (long)getpid(), (long)(sl_ddsc_now() * 1e3));
     steerlab_RunRequest r = {
@@ -78,6 +92,7 @@ int cli_run_dds(const sl_request *req, const char *csv_path, int json)
         .pace = req->pace,
         .client = "steerlab-cli",
         .preset = req->preset ? (char *)req->preset->name : "",
+        .inputs = {._length = (uint32_t)ntab, ._maximum = (uint32_t)ntab, ._buffer = tables},
     };
     const char *dom = getenv("STEERLAB_DDS_DOMAIN");
     sl_ddsc_options o = {.domain = dom ? atoi(dom) : 0};

@@ -15,7 +15,7 @@
 
 struct sl_ddsc {
     dds_entity_t participant;
-    dds_entity_t wr_req, wr_sweep;
+    dds_entity_t wr_req, wr_sweep, wr_input;
     dds_entity_t rd_status, rd_frames, rd_result, rd_sprog, rd_scase;
     dds_entity_t ws;
     char partition[129];  /* the frame reader's partition, "" the default one */
@@ -69,12 +69,18 @@ int sl_ddsc_create(sl_ddsc **out, const sl_ddsc_options *opt, char *msg, size_t 
                                          SL_DDS_TOPIC_SWEEP_PROGRESS, NULL, NULL);
     dds_entity_t t_sc = dds_create_topic(c->participant, &steerlab_SweepCaseResult_desc,
                                          SL_DDS_TOPIC_SWEEP_CASE, NULL, NULL);
-    if (t_req < 0 || t_st < 0 || t_fr < 0 || t_res < 0 || t_sreq < 0 || t_sp < 0 || t_sc < 0)
+    dds_entity_t t_in = dds_create_topic(c->participant, &steerlab_InputSample_desc,
+                                         SL_DDS_TOPIC_INPUT_SAMPLE, NULL, NULL);
+    if (t_req < 0 || t_st < 0 || t_fr < 0 || t_res < 0 || t_sreq < 0 || t_sp < 0 || t_sc < 0 ||
+        t_in < 0)
         goto err;
     what = "endpoints";
     dds_qos_t *q = sl_dds_qos_request(1);
     c->wr_req = dds_create_writer(c->participant, t_req, q, NULL);
     c->wr_sweep = dds_create_writer(c->participant, t_sreq, q, NULL);
+    dds_delete_qos(q);
+    q = sl_dds_qos_input(1);
+    c->wr_input = dds_create_writer(c->participant, t_in, q, NULL);
     dds_delete_qos(q);
     q = sl_dds_qos_state(0);
     c->rd_status = dds_create_reader(c->participant, t_st, q, NULL);
@@ -116,7 +122,7 @@ int sl_ddsc_create(sl_ddsc **out, const sl_ddsc_options *opt, char *msg, size_t 
     c->rd_frames = dds_create_reader(frames_parent, t_fr, q, NULL);
     dds_delete_qos(q);
     c->paced = opt->paced_reader;
-    if (c->wr_req < 0 || c->wr_sweep < 0 || c->rd_status < 0 || c->rd_result < 0 ||
+    if (c->wr_req < 0 || c->wr_sweep < 0 || c->wr_input < 0 || c->rd_status < 0 || c->rd_result < 0 ||
         c->rd_sprog < 0 || c->rd_scase < 0 || c->rd_frames < 0)
         goto err;
     what = "waitset";
@@ -295,6 +301,12 @@ static void take_status(sl_ddsc *c, sl_ddsc_run **runs, size_t n)
             r->error_code = s->error_code;
             r->lag_s = s->lag_s;
             copy_str(r->error_name, sizeof r->error_name, s->error_name);
+            copy_str(r->error_param, sizeof r->error_param, s->error_param);
+            r->lockstep = s->lockstep;
+            r->input_horizon_s = s->input_horizon_s;
+            r->input_samples = s->input_samples;
+            r->input_dropped = s->input_dropped;
+            r->input_deadline_missed = s->input_deadline_missed;
             copy_str(r->message, sizeof r->message, s->message);
             r->nch = s->channels._length < 64 ? s->channels._length : 64;
             for (size_t j = 0; j < r->nch; j++)
@@ -388,8 +400,10 @@ static int take_frames(sl_ddsc *c, sl_ddsc_run **runs, size_t n, sl_ddsc_frame_f
     return stop;
 }
 
-int sl_ddsc_pump(sl_ddsc *c, sl_ddsc_run **runs, size_t n, double timeout_s,
-                 long long stall_after, sl_ddsc_frame_fn fn, void *ctx)
+/* sl_ddsc_pump, and with want_frames >= 0 also returning 0 once runs[0] has that many
+ * frames. */
+static int pump(sl_ddsc *c, sl_ddsc_run **runs, size_t n, double timeout_s,
+                long long stall_after, long long want_frames, sl_ddsc_frame_fn fn, void *ctx)
 {
     double until = sl_ddsc_now() + timeout_s;
     int stalled = 0;
@@ -408,7 +422,8 @@ int sl_ddsc_pump(sl_ddsc *c, sl_ddsc_run **runs, size_t n, double timeout_s,
         size_t done = 0;
         for (size_t i = 0; i < n; i++)
             done += runs[i]->complete != 0;
-        if (done == n)
+        if (done == n ||
+            (want_frames >= 0 && runs[0]->state >= 0 && runs[0]->frames >= want_frames))
             return 0;
         /* The daemon's status writer lost liveliness (it stopped or died): nothing more
          * will come. */
@@ -423,6 +438,53 @@ int sl_ddsc_pump(sl_ddsc *c, sl_ddsc_run **runs, size_t n, double timeout_s,
         dds_attach_t trig[8];
         dds_waitset_wait(c->ws, trig, 8, DDS_SECS(left < 0.2 ? left : 0.2));
     }
+}
+
+int sl_ddsc_pump(sl_ddsc *c, sl_ddsc_run **runs, size_t n, double timeout_s,
+                 long long stall_after, sl_ddsc_frame_fn fn, void *ctx)
+{
+    return pump(c, runs, n, timeout_s, stall_after, -1, fn, ctx);
+}
+
+int sl_ddsc_pump_frames(sl_ddsc *c, sl_ddsc_run *run, long long frames, double timeout_s,
+                        sl_ddsc_frame_fn fn, void *ctx)
+{
+    sl_ddsc_run *runs[1] = {run};
+    return pump(c, runs, 1, timeout_s, 0, frames, fn, ctx);
+}
+
+int sl_ddsc_wait_input(sl_ddsc *c, double timeout_s)
+{
+    double until = sl_ddsc_now() + timeout_s;
+    for (;;) {
+        dds_publication_matched_status_t pm;
+        if (dds_get_publication_matched_status(c->wr_input, &pm) == DDS_RETCODE_OK &&
+            pm.current_count >= 1)
+            return 0;
+        if (sl_ddsc_now() >= until)
+            return -1;
+        dds_sleepfor(DDS_MSECS(10));
+    }
+}
+
+int sl_ddsc_send_input(sl_ddsc *c, const char *request_id, double t, const double *values,
+                       size_t n, int last)
+{
+    steerlab_InputSample s = {.request_id = (char *)request_id, .t = t, .last = last ? 1 : 0};
+    s.values._length = s.values._maximum = (uint32_t)n;
+    s.values._buffer = (double *)values;
+    return (int)dds_write(c->wr_input, &s);
+}
+
+int sl_ddsc_flush_input(sl_ddsc *c, double timeout_s)
+{
+    return (int)dds_wait_for_acks(c->wr_input, DDS_SECS(timeout_s));
+}
+
+int sl_ddsc_end_input(sl_ddsc *c, const char *request_id)
+{
+    steerlab_InputSample key = {.request_id = (char *)request_id};
+    return (int)dds_unregister_instance(c->wr_input, &key);
 }
 
 int sl_ddsc_submit_sweep(sl_ddsc *c, const char *sweep_id, const char *spec_json,

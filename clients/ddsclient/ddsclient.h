@@ -9,6 +9,11 @@
  * ended, that every time is t_n = n / rate, that a last batch closes the stream and that the
  * frame count matches the daemon's. Samples of other runs (other clients) are ignored.
  *
+ * Lock-step runs (RunRequest.lockstep = 1): the client's InputSample writer sends the live
+ * inputs (sl_ddsc_send_input); it is in the same participant as the request writer, which is
+ * what makes the daemon take its samples for our runs. sl_ddsc_pump_frames follows a run
+ * until a number of its frames has arrived, so a bench can close the loop sample by sample.
+ *
  * Configuration: Cyclone reads CYCLONEDDS_URI; when it is unset the client uses
  * deploy/cyclonedds/loopback.xml of the source tree (never Cyclone's defaults). */
 #ifndef SL_DDSCLIENT_H
@@ -56,6 +61,7 @@ typedef struct sl_ddsc_run {
     long long frames_total;  /* frames the run should deliver */
     long error_code;
     char error_name[32];
+    char error_param[64];    /* the failure's parameter or field ("input_timeout_s"), "" */
     char message[384];
     size_t nch;
     char channels[64][64];
@@ -66,6 +72,10 @@ typedef struct sl_ddsc_run {
     double lag_s;            /* last RunStatus lag (paced) */
     double t_last_batch;     /* monotonic time of the latest batch */
     double max_gap_s;        /* longest wall time between two consecutive batches */
+    /* Lock-step, from the latest RunStatus: */
+    int lockstep;
+    double input_horizon_s;
+    long long input_samples, input_dropped, input_deadline_missed;
 } sl_ddsc_run;
 
 /* Creates the participant and endpoints. Returns 0 or -1 with msg. */
@@ -94,6 +104,27 @@ int sl_ddsc_cancel_sweep(sl_ddsc *c, const char *sweep_id);
  * to stop, 4 when the daemon left (its writers lost liveliness) before the runs completed. */
 int sl_ddsc_pump(sl_ddsc *c, sl_ddsc_run **runs, size_t n, double timeout_s,
                  long long stall_after, sl_ddsc_frame_fn fn, void *ctx);
+
+/* Like sl_ddsc_pump for one run, but returns 0 as soon as a RunStatus of it has arrived and
+ * `frames` of its frames have (0: the first RunStatus only — the daemon has the run), or it is
+ * complete (check run->complete); fn sees every frame. Returns as sl_ddsc_pump. */
+int sl_ddsc_pump_frames(sl_ddsc *c, sl_ddsc_run *run, long long frames, double timeout_s,
+                        sl_ddsc_frame_fn fn, void *ctx);
+
+/* Waits until the daemon's InputSample reader is matched (at most timeout_s): a sample
+ * written before that reaches no one (the topic is volatile). Returns 0 or -1. */
+int sl_ddsc_wait_input(sl_ddsc *c, double timeout_s);
+
+/* Writes one InputSample of request_id: stamp t and values[n] (one per live input of the
+ * request), last = 1 for the final one (n may then be 0). Returns 0 or the DDS return code. */
+int sl_ddsc_send_input(sl_ddsc *c, const char *request_id, double t, const double *values,
+                       size_t n, int last);
+/* Waits until every InputSample written has been acknowledged (at most timeout_s). Returns 0
+ * or the DDS return code. */
+int sl_ddsc_flush_input(sl_ddsc *c, double timeout_s);
+/* Unregisters request_id's InputSample instance (after the last sample: the daemon stops
+ * watching its deadline). */
+int sl_ddsc_end_input(sl_ddsc *c, const char *request_id);
 
 /* The frame reader's partition ("" the default one). */
 const char *sl_ddsc_partition(const sl_ddsc *c);
