@@ -11,8 +11,8 @@
  * Only the run's owner may feed it: a sample whose writer belongs to another participant
  * than the RunRequest's writer (DataWriters of one participant share its GUID prefix, the
  * participant key of the matched-publication data) is dropped, counted in
- * RunStatus.input_dropped and logged as dds_not_owner (the first and every power of two, so a
- * flood cannot fill the log). A sample for no lock-step run is dropped and logged the same
+ * RunStatus.input_dropped and logged as dds_not_owner (the first and every power of two, each
+ * time with a RunStatus, so a flood can fill neither the log nor the status topic). A sample for no lock-step run is dropped and logged the same
  * way (dds_input_unmatched). A sample the feed refuses (a stamp not above the previous one, a
  * value out of range, the wrong number of values) fails the run with that message: the feed is
  * closed and out_explain (dds_runs.c) words the failure with the sample's error.
@@ -70,6 +70,8 @@ static void on_sample(srv_dds *d, const steerlab_InputSample *s, const dds_sampl
     }
     if (!from_owner_locked(d, r, info->publication_handle)) {
         long long n = ++r->input_dropped;
+        if (pow2(n)) /* the owner sees it in RunStatus.input_dropped (keep-last: no wait) */
+            srv__dds_write_status_locked(d, r, NULL);
         pthread_mutex_unlock(&d->lock);
         if (pow2(n)) {
             srv__dds_writer_guid(d->rd_input, info->publication_handle, guid, sizeof guid);

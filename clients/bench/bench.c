@@ -70,6 +70,8 @@ static void on_signal(int sig)
     stop_requested = 1;
 }
 
+int bench_stopped(void) { return stop_requested != 0; }
+
 void bench_usage(void)
 {
     fputs("usage: steerlab-bench run MODEL [--set NAME=VALUE]... [--duration S] [--rate HZ]\n"

@@ -30,6 +30,8 @@ void bench_inputs_tables(const bench_inputs *in, steerlab_InputTable *buf,
                          steerlab_RunRequest *req);
 
 void bench_usage(void);
+/* Non-zero once SIGTERM or SIGINT arrived (leave through sl_ddsc_destroy). */
+int bench_stopped(void);
 /* Parses text as a number for option opt; -1 with a message on stderr. */
 int bench_num(const char *opt, const char *text, double *out);
 /* "NAME=VALUE" of --set into p (a number, or text as typed); p->name is malloc'd. */

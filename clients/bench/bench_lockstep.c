@@ -101,6 +101,23 @@ static long long frames_upto(double t, double rate, long long total)
     return n + 1 < total ? n + 1 : total;
 }
 
+/* sl_ddsc_pump_frames (want >= 0) or sl_ddsc_pump (want < 0) in slices, so SIGTERM ends the
+ * wait (returns 5). */
+static int follow(sl_ddsc *c, sl_ddsc_run *run, long long want, double timeout, frames *f)
+{
+    double until = sl_ddsc_now() + timeout;
+    for (;;) {
+        double left = until - sl_ddsc_now();
+        double slice = left < 0.25 ? left : 0.25;
+        int p = want >= 0 ? sl_ddsc_pump_frames(c, run, want, slice, collect, f)
+                          : sl_ddsc_pump(c, (sl_ddsc_run *[]){run}, 1, slice, 0, collect, f);
+        if (p != 1 || left <= 0.25)
+            return p;
+        if (bench_stopped())
+            return 5;
+    }
+}
+
 static void print_run(const char *what, const sl_ddsc_run *r, const frames *f)
 {
     printf("%s request=%s job=%s state=%d state_name=%s frames=%zu expected=%lld batches=%lld "
@@ -251,7 +268,7 @@ int bench_lockstep(int argc, char **argv, int domain)
         goto done;
     }
     /* A sample before the daemon has the run would find no run: wait for its first status. */
-    int p = sl_ddsc_pump_frames(c, &run, 0, timeout, collect, &fl);
+    int p = follow(c, &run, 0, timeout, &fl);
     if (p != 0) {
         fprintf(stderr, "steerlab-bench: no RunStatus for %s within %g s\n", id, timeout);
         goto done;
@@ -273,7 +290,7 @@ int bench_lockstep(int argc, char **argv, int domain)
         long long want = frames_upto(in.t[0][k], rate, total);
         if (want <= have)
             continue; /* no frame completes at this stamp: the next row goes at once */
-        p = sl_ddsc_pump_frames(c, &run, want, timeout, collect, &fl);
+        p = follow(c, &run, want, timeout, &fl);
         if (p != 0 || run.complete)
             break;
         lat[nlat++] = (sl_ddsc_now() - ts) * 1e3;
@@ -285,8 +302,19 @@ int bench_lockstep(int argc, char **argv, int domain)
             fprintf(stderr, "steerlab-bench: writing the last InputSample failed\n");
         sl_ddsc_end_input(c, id);
     }
-    if (p == 0 || p == 3)
-        p = sl_ddsc_pump(c, (sl_ddsc_run *[]){&run}, 1, timeout, 0, collect, &fl);
+    if (p == 0 && stop_after >= 0) { /* a test waits for this line before it acts */
+        printf("holding samples=%zu t=%.17g frames=%zu\n", sent,
+               sent ? in.t[0][sent - 1] : -1.0, fl.n);
+        fflush(stdout);
+    }
+    if (p == 0)
+        p = follow(c, &run, -1, timeout, &fl);
+    if (p == 5) {
+        /* Cyclone's receive thread may wait on a full reader: read what is there first. */
+        sl_ddsc_pump(c, (sl_ddsc_run *[]){&run}, 1, 0.2, 0, collect, &fl);
+        printf("stopped by signal\n");
+        goto done;
+    }
     print_run("lockstep", &run, &fl);
     if (run.state == SL_DDS_REJECTED)
         status = 2;
@@ -305,7 +333,8 @@ int bench_lockstep(int argc, char **argv, int domain)
         fprintf(stderr, "steerlab-bench: writing RunRequest %s failed\n", id);
         goto done;
     }
-    sl_ddsc_pump(c, (sl_ddsc_run *[]){&off}, 1, timeout, 0, collect, &fo);
+    if (follow(c, &off, -1, timeout, &fo) == 5)
+        goto done;
     print_run("offline", &off, &fo);
     if (!run_good(&off, &fo))
         goto done;

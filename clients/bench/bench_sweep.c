@@ -167,6 +167,12 @@ static void print_status(void *ctx, const steerlab_RunStatus *s)
     printf("status request=%s job=%s model=%s state=%s frames=%lld/%lld error=%s message=\"%s\"\n",
            s->request_id, s->job_id, s->model, s->state_name, (long long)s->frames,
            (long long)s->frames_total, s->error_name[0] ? s->error_name : "-", s->message);
+    if (s->lockstep) /* after the message, so the fields above keep their places */
+        printf("status-lockstep request=%s input_samples=%lld input_dropped=%lld "
+               "input_deadline_missed=%lld input_horizon_s=%.17g error_param=%s\n",
+               s->request_id, (long long)s->input_samples, (long long)s->input_dropped,
+               (long long)s->input_deadline_missed, s->input_horizon_s,
+               s->error_param[0] ? s->error_param : "-");
 }
 
 int bench_status(int argc, char **argv, int domain)
