@@ -57,10 +57,14 @@ static void on_sample(srv_dds *d, const steerlab_InputSample *s, const dds_sampl
     pthread_mutex_lock(&d->lock);
     drun *r = srv__dds_find_active_locked(d, id);
     if (r == NULL || r->feed == NULL) {
+        /* Logged for each new request id, and the first and every power of two of a run
+         * of samples for the same one (a bench that goes on after its run ended). */
+        long n = ++d->input_unmatched;
+        int fresh = strcmp(d->unmatched_id, id) != 0;
+        if (fresh)
+            snprintf(d->unmatched_id, sizeof d->unmatched_id, "%s", id);
         pthread_mutex_unlock(&d->lock);
-        static atomic_long unmatched;
-        long n = atomic_fetch_add(&unmatched, 1) + 1;
-        if (pow2(n)) {
+        if (fresh || pow2(n)) {
             srv__dds_writer_guid(d->rd_input, info->publication_handle, guid, sizeof guid);
             srv_log(SRV_LOG_WARN, "dds_input_unmatched", "request=%s writer=%s total=%ld "
                     "reason=\"no lock-step run with this request_id is queued or running\"",

@@ -132,6 +132,8 @@ struct srv_dds {
     atomic_int closing;           /* raised by srv_dds_stop: requests are refused */
     atomic_long deadline_missed;  /* offered-deadline misses of the paced writer */
     atomic_long input_missed;     /* requested-deadline misses of the InputSample reader */
+    long input_unmatched;         /* lock: InputSample samples for no lock-step run */
+    char unmatched_id[SRV_DDS_MAX_ID + 1]; /* lock: the request id last logged as such */
 };
 
 /* ---- dds.c ---- */
