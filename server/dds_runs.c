@@ -446,7 +446,7 @@ static void on_run_request(srv_dds *d, const steerlab_RunRequest *s, dds_instanc
     r->dds = d;
     r->owner = writer;
     snprintf(r->id, sizeof r->id, "%s", idbuf);
-    r->req = req; /* a reference of its own to the input tables: the job gets req's */
+    r->req = req; /* a reference of its own to the input tables (the job takes another) */
     r->req.inputs = sl_input_set_retain(req.inputs);
     sl_request_fix(&r->req);
     r->feed = feed; /* the creator's reference; the job's run uses it through opt.feed */
@@ -486,7 +486,7 @@ static void on_run_request(srv_dds *d, const steerlab_RunRequest *s, dds_instanc
         pthread_mutex_unlock(&d->lock);
         sl_input_feed_release(r->feed);
         sl_request_release(&r->req);
-        sl_request_release(&req); /* not queued: the job did not take it */
+        sl_request_release(&req); /* the job (if any) took its own reference */
         free(r);
         return;
     }
@@ -494,6 +494,7 @@ static void on_run_request(srv_dds *d, const steerlab_RunRequest *s, dds_instanc
             "pace=%g lockstep=%d inputs=%zu", idbuf, srv_job_id(job), req.model->name,
             s->client && s->client[0] ? s->client : "-", part[0] ? part : "-", req.pace,
             feed != NULL, req.inputs ? sl_input_set_count(req.inputs) : (size_t)0);
+    sl_request_release(&req); /* the job and r hold their own references */
     srv_job_unref(job); /* r->job stays valid until the final listener call */
 }
 

@@ -267,9 +267,14 @@ int bench_lockstep(int argc, char **argv, int domain)
         fprintf(stderr, "steerlab-bench: writing RunRequest %s failed\n", id);
         goto done;
     }
-    /* A sample before the daemon has the run would find no run: wait for its first status. */
+    /* A sample before the daemon has the run would find no run: wait for its first status,
+     * and then for "running" (the worker has its frame writer matched to our reader), so the
+     * first round trip times the loop, not the start-up. */
     int p = follow(c, &run, 0, timeout, &fl);
-    if (p != 0) {
+    for (double until = sl_ddsc_now() + timeout;
+         p == 0 && run.state < SL_DDS_RUNNING && !run.complete && sl_ddsc_now() < until;)
+        p = sl_ddsc_pump(c, (sl_ddsc_run *[]){&run}, 1, 0.01, 0, collect, &fl) == 1 ? 0 : 1;
+    if (p != 0 || run.state < SL_DDS_RUNNING) {
         fprintf(stderr, "steerlab-bench: no RunStatus for %s within %g s\n", id, timeout);
         goto done;
     }

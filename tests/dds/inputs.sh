@@ -3,7 +3,7 @@
 # (RunRequest.inputs, `steerlab-bench run --input NAME=FILE.csv`) gives the same run as the
 # same table over HTTP ("inputs" in POST /v1/runs): the RunResult document equals HTTP's byte
 # for byte and every frame equals HTTP's series. Checked for eps driven by
-# handwheel_angle_deg and stability driven by kingpin_torque_nm, linear and held; the table
+# sw_angle_deg and stability driven by kingpin_torque_nm, linear and held; the table
 # changes the result (it is not ignored); a bad table is rejected over DDS with HTTP's message;
 # `steerlab run --dds --input` equals the in-process run when the CLI has --input.
 source "$(dirname "$0")/common.bash"
@@ -27,7 +27,7 @@ post() { curl -s --max-time 60 -o "$2" -w '%{http_code}' -H 'Content-Type: appli
 mk_csv "$TMP/eps.csv" '(t < 0.3 ? 0 : 40 * sin(2 * pi * 0.8 * (t - 0.3)))' 41 0.05
 mk_csv "$TMP/stab.csv" '(t < 0.2 ? 0 : (t < 0.6 ? 15 : -5))' 41 0.05
 
-for c in "eps handwheel_angle_deg $TMP/eps.csv" "stability kingpin_torque_nm $TMP/stab.csv"; do
+for c in "eps sw_angle_deg $TMP/eps.csv" "stability kingpin_torque_nm $TMP/stab.csv"; do
   set -- $c
   m=$1 in=$2 csv=$3
   for ip in "" hold; do
@@ -42,7 +42,8 @@ for c in "eps handwheel_angle_deg $TMP/eps.csv" "stability kingpin_torque_nm $TM
     fi
     body "$m" "$in" "$csv" "$ip" 0 >"$TMP/body.json"
     code=$(post "$TMP/body.json" "$TMP/http.json")
-    [ "$code" = 200 ] && cmp -s "$TMP/dds.json" "$TMP/http.json" &&
+    # The bench writes the document with a newline, HTTP's body has none.
+    [ "$code" = 200 ] && cmp -s "$TMP/dds.json" <(cat "$TMP/http.json"; echo) &&
       ok "$tag: RunResult.document equals POST /v1/runs byte for byte" ||
       bad "$tag: HTTP $code, documents differ: $(diff <(jq -S . "$TMP/dds.json") <(jq -S . "$TMP/http.json") 2>&1 | head -6)"
     body "$m" "$in" "$csv" "$ip" 1 >"$TMP/body.json"
@@ -56,43 +57,43 @@ for c in "eps handwheel_angle_deg $TMP/eps.csv" "stability kingpin_torque_nm $TM
     else
       bad "$tag: frames differ from HTTP's series (HTTP $code, $(wc -l <"$TMP/http.csv") vs $(wc -l <"$TMP/dds.csv") lines)"
     fi
-    cp "$TMP/dds.json" "$TMP/$m$ip.json"
+    cp "$TMP/dds.csv" "$TMP/frames-$m$ip.csv"
   done
-  # The table is used: without it (the built-in input), and linear against held, differ.
-  bench run "$m" --duration 2 --rate 100 --id "in-$m-none" --result-json "$TMP/none.json"
-  ! cmp -s <(jq -S .metrics "$TMP/none.json") <(jq -S .metrics "$TMP/$m.json") &&
-    ! cmp -s <(jq -S .metrics "$TMP/$m.json") <(jq -S .metrics "$TMP/${m}hold.json") &&
-    ok "$m: the table changes the metrics (none, linear and hold all differ)" ||
-    bad "$m: metrics do not depend on the table"
+  # The table is used: the frames without it (the built-in input), with it linear and with it
+  # held all differ (stability's step metrics are null under a table, so frames, not metrics).
+  bench run "$m" --duration 2 --rate 100 --id "in-$m-none" --csv "$TMP/none.csv"
+  ! cmp -s "$TMP/none.csv" "$TMP/frames-$m.csv" && ! cmp -s "$TMP/frames-$m.csv" "$TMP/frames-${m}hold.csv" &&
+    ok "$m: the table changes the frames (none, linear and hold all differ)" ||
+    bad "$m: frames do not depend on the table"
 done
 
 # A bad table: rejected over DDS with the message HTTP gives.
 printf 'time_s,value\n0,0\n0.5,900\n1,0\n' >"$TMP/bad.csv"
-bench run eps --input handwheel_angle_deg="$TMP/bad.csv" --duration 2 --rate 100 --id in-bad --timeout 30
+bench run eps --input sw_angle_deg="$TMP/bad.csv" --duration 2 --rate 100 --id in-bad --timeout 30
 rc=$?
 dmsg=$(sed -n 's/^steerlab-bench: in-bad-0 rejected: //p' "$TMP/err")
-body eps handwheel_angle_deg "$TMP/bad.csv" "" 0 >"$TMP/body.json"
+body eps sw_angle_deg "$TMP/bad.csv" "" 0 >"$TMP/body.json"
 code=$(post "$TMP/body.json" "$TMP/http.json")
 hmsg=$(jq -r .error.message "$TMP/http.json")
 [ "$rc" = 2 ] && [ -n "$dmsg" ] && [ "$dmsg" = "$hmsg" ] &&
   ok "an out-of-range table is rejected (HTTP $code), same message: $dmsg" ||
   bad "bad table: exit $rc, DDS '$dmsg' vs HTTP $code '$hmsg'"
 printf 'time_s,value\n0,0\n0.5,10\n0.5,20\n' >"$TMP/bad.csv"
-bench run eps --input handwheel_angle_deg="$TMP/bad.csv" --id in-bad2 --timeout 30
+bench run eps --input sw_angle_deg="$TMP/bad.csv" --id in-bad2 --timeout 30
 rc=$?
-body eps handwheel_angle_deg "$TMP/bad.csv" "" 0 >"$TMP/body.json"
+body eps sw_angle_deg "$TMP/bad.csv" "" 0 >"$TMP/body.json"
 post "$TMP/body.json" "$TMP/http.json" >/dev/null
 [ "$rc" = 2 ] && grep -qF "$(jq -r .error.message "$TMP/http.json")" "$TMP/err" &&
   ok "a table whose times do not increase is rejected like HTTP" || bad "bad times: exit $rc $(cat "$TMP/err")"
 bench run eps --input no_such_input="$TMP/eps.csv" --id in-bad3 --timeout 30
-[ $? = 2 ] && grep -q 'handwheel_angle_deg' "$TMP/err" && ok "an unknown input is rejected, naming the model's inputs" ||
+[ $? = 2 ] && grep -q 'sw_angle_deg' "$TMP/err" && ok "an unknown input is rejected, naming the model's inputs" ||
   bad "unknown input: $(cat "$TMP/err")"
 
 # The CLI over DDS sends its tables too (once `steerlab run` has --input).
 export STEERLAB_DDS_DOMAIN=$DDS_DOMAIN
 if "$STEERLAB" run --help 2>&1 | grep -q -- '--input'; then
-  timeout 60 "$STEERLAB" run eps --duration 2 --rate 100 --input handwheel_angle_deg="$TMP/eps.csv" --dds --json >"$TMP/cli-dds.json" 2>"$TMP/err"; rc=$?
-  "$STEERLAB" run eps --duration 2 --rate 100 --input handwheel_angle_deg="$TMP/eps.csv" --json >"$TMP/cli.json" 2>&1
+  timeout 60 "$STEERLAB" run eps --duration 2 --rate 100 --input sw_angle_deg="$TMP/eps.csv" --dds --json >"$TMP/cli-dds.json" 2>"$TMP/err"; rc=$?
+  "$STEERLAB" run eps --duration 2 --rate 100 --input sw_angle_deg="$TMP/eps.csv" --json >"$TMP/cli.json" 2>&1
   [ $rc = 0 ] && cmp -s "$TMP/cli-dds.json" "$TMP/cli.json" && ok "steerlab run --dds --input equals the in-process run" ||
     bad "CLI --dds --input: exit $rc $(head -c 300 "$TMP/err")"
 else

@@ -5,12 +5,12 @@
 # `--domain`, the CLI gets STEERLAB_DDS_DOMAIN, and a synopsis's optional [...] groups are
 # left out. The ids the block names exist by then: s-2 is a sweep started over HTTP (the
 # block's own sweep is s-1) and r-3 one of the block's runs. Files are written in a temporary
-# folder holding examples/pull-sweep.json and examples/handwheel-sine.csv.
+# folder holding examples/pull-sweep.json and examples/sw-angle-sine.csv.
 source "$(dirname "$0")/common.bash"
 README=$SOURCE_DIR/README.md
 start_daemon
 work=$TMP/work
-mkdir -p "$work" && cp "$SOURCE_DIR/examples/pull-sweep.json" "$SOURCE_DIR/examples/handwheel-sine.csv" "$work/"
+mkdir -p "$work" && cp "$SOURCE_DIR/examples/pull-sweep.json" "$SOURCE_DIR/examples/sw-angle-sine.csv" "$work/"
 cd "$work" || exit 1
 
 # The block after "**Test bench**", up to its closing fence.
