@@ -49,6 +49,17 @@ static int from_owner_locked(srv_dds *d, drun *r, dds_instance_handle_t ih)
     return same;
 }
 
+/* r if it is still listed (lock held): a run leaves the active list, under the lock, before it
+ * is freed, so a listed pointer is valid; the feed (which we hold) tells it from a new run
+ * allocated at the same address. */
+static drun *still_listed_locked(srv_dds *d, drun *r, const sl_input_feed *feed)
+{
+    for (drun *x = d->active; x; x = x->next)
+        if (x == r && x->feed == feed)
+            return x;
+    return NULL;
+}
+
 /* One sample for run id. */
 static void on_sample(srv_dds *d, const steerlab_InputSample *s, const dds_sample_info_t *info)
 {
@@ -101,12 +112,13 @@ static void on_sample(srv_dds *d, const steerlab_InputSample *s, const dds_sampl
     if (rc == 0 && s->last)
         sl_input_feed_end(feed);
     pthread_mutex_lock(&d->lock);
-    if (rc == 0) {
+    r = still_listed_locked(d, r, feed); /* it may have ended meanwhile */
+    if (r && rc == 0) {
         r->input_samples++;
         if (nv > 0 || !s->last)
             r->horizon = s->t;
-    } else if (rc != SL_ECANCELED && r->feed_err.code == 0) {
-        r->feed_err = err; /* the run fails with it (out_explain) */
+    } else if (r && rc != SL_ECANCELED && r->feed_err.code == 0) {
+        r->feed_err = err; /* the run fails with it (out_explain, out_end) */
     }
     pthread_mutex_unlock(&d->lock);
     if (rc != 0 && rc != SL_ECANCELED) {

@@ -160,7 +160,8 @@ static void cancel_run_locked(drun *r)
 }
 
 /* On the worker when the run failed: a bad InputSample of the owner closed the feed (the run
- * saw SL_ECANCELED); the sample's error is the run's. */
+ * saw SL_ECANCELED); the sample's error is the run's. The registry counts such a run as
+ * canceled (its state follows the return code); its RunStatus says failed (out_end). */
 static void out_explain(void *ctx, srv_job *job, int rc, sl_error *err)
 {
     (void)job;
@@ -234,6 +235,12 @@ static void out_end(void *ctx, srv_job *job, srv_job_state state, const double *
         sl_error_set(&err, SL_EIO, "", "FrameBatch writes of %s were blocked for %g s (a "
                      "reliable reader stopped reading); run stopped", r->id,
                      d->app->cfg->stream_stall_s);
+    pthread_mutex_lock(&d->lock);
+    if (state == SRV_JOB_CANCELED && r->feed_err.code != 0) { /* a bad sample, not a cancel */
+        state = SRV_JOB_FAILED;
+        err = r->feed_err;
+    }
+    pthread_mutex_unlock(&d->lock);
     if (state == SRV_JOB_DONE)
         write_result(d, r, job, metrics);
     /* Before the run leaves the active list: srv_dds_stop frees the partitions once it is

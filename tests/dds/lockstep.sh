@@ -6,7 +6,8 @@
 # kingpin_torque_nm, linear and held, with stamps on and off the frame grid. Then the stop
 # behaviour: inputs that stop hold the run at the last stamp and fail it after
 # input_timeout_s with limit_exceeded naming input_timeout_s (RunStatus), the deadline misses
-# counted; an InputSample from another participant is dropped and logged; the owner leaving
+# counted; a sample the feed refuses fails the run with its message; an InputSample from
+# another participant is dropped and logged; the owner leaving
 # cancels a run that is waiting for input; a sample for no run is logged. Every wait is on a
 # condition or bounded; no check depends on the build's speed (a lock-step run only moves
 # when the bench sends, and the timeouts are seconds against steps of milliseconds).
@@ -42,6 +43,15 @@ ls_check "eps, batch_frames 1" eps --input sw_angle_deg="$TMP/eps-off.csv" --bat
 bench lockstep eps --input no_such_input="$TMP/eps.csv" --id ls-bad --timeout 30
 [ $? = 2 ] && grep -q 'state_name=rejected' "$TMP/out" && grep -q 'sw_angle_deg' "$TMP/out" &&
   ok "a lock-step request with an unknown live input is rejected" || bad "unknown live input: $(head -c 400 "$TMP/out")"
+
+# A sample the feed refuses (row 12, t = 0.11, repeats row 11's time 0.10) fails the run with its message.
+awk -F, 'NR == 13 { $1 = "0.1000" } { print }' OFS=, "$TMP/eps.csv" >"$TMP/eps-dup.csv"
+bench lockstep eps --input sw_angle_deg="$TMP/eps-dup.csv" --duration 2 --rate 100 --id ls-dup --timeout 60
+line=$(grep '^lockstep ' "$TMP/out")
+echo "$line" | grep -q 'state_name=failed .*error=invalid_param ' && grep -q '^lockstep message=.*0.1' "$TMP/out" &&
+  grep -q 'msg=dds_input_refused request=ls-dup-loop' "$LOG" &&
+  ok "a sample whose time does not increase fails the run: $(sed -n 's/^lockstep message=//p' "$TMP/out")" ||
+  bad "repeated stamp: $line $(grep '^lockstep message' "$TMP/out")"
 
 # Inputs stop after 50 samples (t = 0.49): the run holds there, then fails after 3 s.
 bench lockstep eps --input sw_angle_deg="$TMP/eps.csv" --duration 2 --rate 100 \
