@@ -7,8 +7,10 @@
  * SweepRequest is started by srv_sweeps_start with the same spec parser as POST /v1/sweeps
  * and is the sweep "s-N" of the registry. DDS listens to both registries, so runs and
  * sweeps started over HTTP are published too (RunStatus keyed "r-N"; SweepProgress and
- * SweepCaseResult keyed "s-N"). Files: dds.c (entities, configuration, start/stop),
- * dds_runs.c, dds_frames.c, dds_sweeps.c (dds_internal.h). Topics, keys and QoS:
+ * SweepCaseResult keyed "s-N"). A lock-step run (RunRequest.lockstep) takes its inputs live
+ * from InputSample samples of its owner's participant. Files: dds.c (entities,
+ * configuration, start/stop), dds_runs.c, dds_frames.c, dds_sweeps.c, dds_inputs.c
+ * (dds_internal.h). Topics, keys and QoS:
  * idl/steerlab.idl, idl/steerlab_qos.h and README.md ("DDS interface").
  *
  * Configuration: the domain is cfg->dds_domain. CYCLONEDDS_URI, when set, is Cyclone's

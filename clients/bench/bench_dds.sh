@@ -4,7 +4,12 @@
 #   1. FrameBatch throughput of one long run (stability, 1,000,001 frames in 256-frame
 #      batches) — samples/s and MB/s — beside `ddsperf pub`/`sub` at the same payload size;
 #   2. latency from RunRequest written to first FrameBatch received (200 sequential `pull`
-#      runs, median and p99) beside the `ddsperf ping`/`pong` round-trip time.
+#      runs, median and p99) beside the `ddsperf ping`/`pong` round-trip time;
+#   3. the lock-step loop's round trip (InputSample written → the frame at its stamp
+#      received), median and p99, for eps driven by sw_angle_deg: 10 s of a 100 Hz table at
+#      100 Hz frames (one frame per sample) and at 1 kHz frames (ten per sample), each with the
+#      daemon's flush-when-waiting batches and with batch_frames 1; every loop also checks its
+#      frames against the offline run (match=1).
 # Prints `key=value` figures; never fails on a figure (benches measure, tests assert).
 # Environment: STEERLABD, BENCH (built binaries), SOURCE_DIR; DDS domains 40 to 42.
 set -u
@@ -50,5 +55,18 @@ timeout 20 ddsperf -D 5 -i $((D + 2)) ping 100Hz size 64 >"$TMP/ping" 2>&1
 line=$(grep ' 50% ' "$TMP/ping" | tail -1)
 pct() { echo "$line" | sed -n "s/.* $1% \([0-9.]*\)us.*/\1/p"; }
 echo "ddsperf_pingpong size=64 rtt_median_us=$(pct 50) rtt_p99_us=$(pct 99)"
+
+# 3. lock-step round trip
+awk 'BEGIN { print "time_s,sw_angle_deg"; pi = atan2(0, -1)
+  for (i = 0; i <= 1000; i++) { t = i * 0.01; printf "%.2f,%.6f\n", t, (t < 0.3 ? 0 : 40 * sin(2 * pi * 0.8 * (t - 0.3))) } }' >"$TMP/sw.csv"
+for rate in 100 1000; do
+  for batch in 0 1; do
+    "$BENCH" --domain $D lockstep eps --input sw_angle_deg="$TMP/sw.csv" --rate $rate --batch $batch \
+      --id "bench-ls-$rate-$batch" --timeout 120 >"$TMP/ls" 2>&1
+    c=$(grep '^compare' "$TMP/ls")
+    g() { echo "$c" | grep -o "\b$1=[^ ]*" | cut -d= -f2; }
+    echo "dds_lockstep_roundtrip model=eps samples=$(g samples) frames=$(g frames) rate_hz=$rate batch_frames=$batch match=$(g match) median_ms=$(g latency_ms_median) p99_ms=$(g latency_ms_p99) loop_s=$(g loop_s)"
+  done
+done
 for p in "${PIDS[@]}"; do kill -TERM "$p" 2>/dev/null; wait "$p" 2>/dev/null; done
 PIDS=()
