@@ -12,8 +12,8 @@
  * than the RunRequest's writer (DataWriters of one participant share its GUID prefix, the
  * participant key of the matched-publication data) is dropped, counted in
  * RunStatus.input_dropped and logged as dds_not_owner (the first and every power of two, each
- * time with a RunStatus, so a flood can fill neither the log nor the status topic). A sample for no lock-step run is dropped and logged the same
- * way (dds_input_unmatched). A sample the feed refuses (a stamp not above the previous one, a
+ * time with a RunStatus, so a flood can fill neither the log nor the status topic). A sample
+ * for no lock-step run is dropped and logged the same way (dds_input_unmatched). A sample the feed refuses (a stamp not above the previous one, a
  * value out of range, the wrong number of values) fails the run with that message: the feed is
  * closed and out_explain (dds_runs.c) words the failure with the sample's error.
  *

@@ -24,9 +24,10 @@
  * run holds, then fails after --input-timeout with limit_exceeded naming input_timeout_s);
  * it prints the outcome and exits 1, as no offline comparison is possible.
  *
- * Output: a `lockstep …` line (the loop run), an `offline …` line, and a `compare …` line with
- * match=1|0, the frame counts, max_abs_diff and the latency median and p99 in ms. Exit 0 only
- * when both runs are done and the frames match; 2 on bad arguments or a rejected request. */
+ * Output: a `lockstep …` line (the loop run), an `offline …` line, and a `compare …` line
+ * with match=1|0, the frame counts, max_abs_diff and the latency median and p99 in ms. Exit 0
+ * only when both runs are done and the frames match; 2 on bad arguments or a rejected
+ * request. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

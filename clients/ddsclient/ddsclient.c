@@ -122,8 +122,8 @@ int sl_ddsc_create(sl_ddsc **out, const sl_ddsc_options *opt, char *msg, size_t 
     c->rd_frames = dds_create_reader(frames_parent, t_fr, q, NULL);
     dds_delete_qos(q);
     c->paced = opt->paced_reader;
-    if (c->wr_req < 0 || c->wr_sweep < 0 || c->wr_input < 0 || c->rd_status < 0 || c->rd_result < 0 ||
-        c->rd_sprog < 0 || c->rd_scase < 0 || c->rd_frames < 0)
+    if (c->wr_req < 0 || c->wr_sweep < 0 || c->wr_input < 0 || c->rd_status < 0 ||
+        c->rd_result < 0 || c->rd_sprog < 0 || c->rd_scase < 0 || c->rd_frames < 0)
         goto err;
     what = "waitset";
     c->ws = dds_create_waitset(c->participant);
