@@ -150,8 +150,8 @@ static void out_detach(void *ctx, srv_job *job)
     pthread_mutex_unlock(&r->dds->lock);
 }
 
-/* A lock-step run the daemon cancels (lock held): its cancel flag, and its feed closed so a
- * run waiting for a sample sees it now. */
+/* A run the daemon cancels (lock held): its cancel flag and, for a lock-step run, its feed
+ * closed, so a run waiting for a sample ends now instead of at its next poll. */
 static void cancel_run_locked(drun *r)
 {
     srv_job_cancel(r->job);
