@@ -9,7 +9,35 @@
  * communication step must be a whole number of frames; the outputs at the communication
  * points are then exactly the frames `steerlab run --rate <frame_rate_hz>` gives. The run
  * lasts from startTime to stopTime (the default experiment's when the master gives none).
- * Parameters are fixed: set in Instantiated or Initialization Mode. */
+ * Parameters are fixed: set in Instantiated or Initialization Mode.
+ *
+ * Inputs (value references 2001…, steerlab/fmi.h) reach the model through a live input feed
+ * (steerlab/input.h) with interpolation "hold": FMI holds an input over a communication step.
+ *   - Given or not. An input the master sets in Instantiated or Initialization Mode is given
+ *     to the model for the whole run; one it never sets keeps the model's built-in input
+ *     shape (its parameters), so an FMU with no input connected runs exactly
+ *     `steerlab run` of its parameters.
+ *   - Set first in Step Mode: refused (fmi3Error, with the reason logged). The feed's
+ *     channels are fixed when the model's thread starts, at fmi3ExitInitializationMode. The
+ *     other choice, feeding every declared input from the start with its start value, is not
+ *     open here: exclusive inputs (eps's hand-wheel angle and torque, stability's kingpin
+ *     torque and hand-wheel angle) cannot be fed together, and it would replace every
+ *     built-in shape by a constant. Refusing is also what a foreign master expects to work
+ *     with: FMI 3.0's initialization has the master set its connected inputs before
+ *     fmi3ExitInitializationMode (Simulink and Dymola do, to compute consistent initial
+ *     outputs), so a connected input is given from the start and an unconnected one is never
+ *     set. A master that drives every port (an unconnected Simulink inport reads 0) sets both
+ *     of an exclusive pair and is refused at fmi3ExitInitializationMode with the pair named.
+ *   - Steps. fmi3ExitInitializationMode pushes the values set so far as the sample at
+ *     startTime. fmi3DoStep(t_c, h) pushes the current values as a sample at t_c only when one
+ *     changed since the last push, then promises the feed's horizon t_c + h: the model
+ *     integrates [t_c, t_c + h] with the values set before the step, and a table given to
+ *     `steerlab run` with its breakpoints at communication points is the same input. A value
+ *     changed after fmi3ExitInitializationMode but before the first step (at startTime, where
+ *     a sample was pushed already) is refused: the outputs at startTime used the other one.
+ *   - Timeout. The master drives every step, so a model waiting for it must not fail while it
+ *     is slow: the feed's timeout is the longest allowed (SL_INPUT_MAX_TIMEOUT_S), and
+ *     fmi3Terminate / fmi3FreeInstance close the feed, which ends a waiting run at once. */
 #include <math.h>
 #include <pthread.h>
 #include <stdarg.h>
@@ -20,6 +48,7 @@
 
 #include "fmi3.h"
 #include "steerlab/fmi.h"
+#include "steerlab/input.h"
 #include "steerlab/params.h"
 #include "steerlab/registry.h"
 #include "steerlab/run.h"
@@ -39,6 +68,13 @@ typedef struct fmu {
     double start_s, stop_s, tolerance;
     int tolerance_defined;
     long current;           /* the frame the master is at */
+    /* Inputs, the master's thread only (the feed itself is thread-safe). */
+    double in_values[SL_MAX_INPUTS]; /* the last value set, or the start value */
+    int in_set[SL_MAX_INPUTS];       /* set at least once */
+    size_t fed[SL_MAX_INPUTS], nfed; /* the inputs the feed carries, in its order */
+    double pushed[SL_MAX_INPUTS];    /* the last sample pushed, in feed order */
+    double pushed_t;                 /* its time (the run's clock) */
+    sl_input_feed *feed;             /* NULL when no input is given */
     pthread_t thread;
     int started;
     pthread_mutex_t mu;
@@ -86,6 +122,7 @@ static void *run_main(void *arg)
     fmu *f = arg;
     sl_run_options opt;
     sl_run_options_init(&opt, f->m);
+    opt.feed = f->feed;
     opt.duration_s = f->stop_s - f->start_s;
     opt.sample_rate_hz = f->frame_rate_hz;
     opt.cancel = &f->cancel;
@@ -119,16 +156,85 @@ static int wait_frame(fmu *f, long k)
     return ok ? 0 : -1;
 }
 
+/* Ends the model's thread (a run waiting for inputs ends when the feed closes) and drops the
+ * feed. */
 static void stop_run(fmu *f)
 {
-    if (!f->started)
-        return;
-    pthread_mutex_lock(&f->mu);
-    atomic_store(&f->cancel, 1);
-    pthread_cond_broadcast(&f->cv);
-    pthread_mutex_unlock(&f->mu);
-    pthread_join(f->thread, NULL);
-    f->started = 0;
+    if (f->feed)
+        sl_input_feed_close(f->feed);
+    if (f->started) {
+        pthread_mutex_lock(&f->mu);
+        atomic_store(&f->cancel, 1);
+        pthread_cond_broadcast(&f->cv);
+        pthread_mutex_unlock(&f->mu);
+        pthread_join(f->thread, NULL);
+        f->started = 0;
+    }
+    sl_input_feed_release(f->feed);
+    f->feed = NULL;
+    f->nfed = 0;
+}
+
+static void inputs_to_start(fmu *f)
+{
+    for (size_t k = 0; k < f->m->ninputs; k++) {
+        f->in_values[k] = sl_fmi_input_start(&f->m->inputs[k]);
+        f->in_set[k] = 0;
+    }
+}
+
+/* The feed of the inputs the master set before the run (none: no feed, the built-in shapes
+ * act), with their values as the sample at the run's t = 0. */
+static int open_feed(fmu *f, sl_error *err)
+{
+    const char *names[SL_MAX_INPUTS], *interp[SL_MAX_INPUTS];
+    f->nfed = 0;
+    for (size_t k = 0; k < f->m->ninputs; k++)
+        if (f->in_set[k]) {
+            names[f->nfed] = f->m->inputs[k].name;
+            interp[f->nfed] = "hold";
+            f->pushed[f->nfed] = f->in_values[k];
+            f->fed[f->nfed++] = k;
+        }
+    if (f->nfed == 0)
+        return 0;
+    int rc = sl_input_feed_create(&f->feed, f->m, names, f->nfed, interp,
+                                  SL_INPUT_MAX_TIMEOUT_S, err);
+    if (rc == 0)
+        rc = sl_input_feed_push(f->feed, 0.0, f->pushed, err);
+    f->pushed_t = 0.0;
+    return rc;
+}
+
+/* Before a step from run time t to t_next: the sample at t if a value changed since the last
+ * push, then the promise that the inputs hold to t_next. */
+static int feed_step(fmu *f, double t, double t_next)
+{
+    double v[SL_MAX_INPUTS];
+    int changed = 0;
+    for (size_t i = 0; i < f->nfed; i++) {
+        v[i] = f->in_values[f->fed[i]];
+        changed |= v[i] != f->pushed[i];
+    }
+    if (changed) {
+        if (!(t > f->pushed_t)) {
+            logf_(f, fmi3Error, "an input changed at startTime after "
+                  "fmi3ExitInitializationMode, whose outputs at startTime used the value set "
+                  "in Initialization Mode: set the inputs' values at startTime before "
+                  "fmi3ExitInitializationMode");
+            return -1;
+        }
+        sl_error err;
+        sl_error_clear(&err);
+        if (sl_input_feed_push(f->feed, t, v, &err) != 0) {
+            logf_(f, fmi3Error, "input sample at t = %g: %s", t, err.message);
+            return -1;
+        }
+        memcpy(f->pushed, v, f->nfed * sizeof *v);
+        f->pushed_t = t;
+    }
+    sl_input_feed_advance(f->feed, t_next);
+    return 0;
 }
 
 /* ---- common functions ---- */
@@ -190,6 +296,7 @@ SL_FMI3_EXPORT fmi3Instance fmi3InstantiateCoSimulation(
     f->log = logMessage;
     f->env = instanceEnvironment;
     sl_params_defaults(m, f->params);
+    inputs_to_start(f);
     f->frame_rate_hz = SL_FMI_DEFAULT_FRAME_RATE_HZ;
     f->delivered = -1;
     pthread_mutex_init(&f->mu, NULL);
@@ -242,6 +349,12 @@ SL_FMI3_EXPORT fmi3Status fmi3ExitInitializationMode(fmi3Instance instance)
         f->state = ST_FAILED;
         return fmi3Error;
     }
+    if (open_feed(f, &err) != 0) {
+        logf_(f, fmi3Error, "inputs: %s", err.message);
+        stop_run(f);
+        f->state = ST_FAILED;
+        return fmi3Error;
+    }
     if (pthread_create(&f->thread, NULL, run_main, f) != 0) {
         logf_(f, fmi3Error, "cannot start the model's thread");
         f->state = ST_FAILED;
@@ -275,6 +388,7 @@ SL_FMI3_EXPORT fmi3Status fmi3Reset(fmi3Instance instance)
         return fmi3Error;
     stop_run(f);
     sl_params_defaults(f->m, f->params);
+    inputs_to_start(f);
     f->frame_rate_hz = SL_FMI_DEFAULT_FRAME_RATE_HZ;
     f->delivered = -1;
     f->allowed = 0;
@@ -306,6 +420,8 @@ SL_FMI3_EXPORT fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueR
         else if (r >= SL_FMI_VR_CHANNEL0 && r < SL_FMI_VR_CHANNEL0 + f->m->nchannels &&
                  f->delivered >= 0)
             values[i] = f->values[r - SL_FMI_VR_CHANNEL0];
+        else if (r >= SL_FMI_VR_INPUT0 && r < SL_FMI_VR_INPUT0 + f->m->ninputs)
+            values[i] = f->in_values[r - SL_FMI_VR_INPUT0];
         else
             st = fmi3Error;
     }
@@ -315,14 +431,54 @@ SL_FMI3_EXPORT fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueR
     return st;
 }
 
+/* An input value from the master (see the top of this file): in range; before the run, or
+ * during it for an input given since before the run. */
+static fmi3Status set_input(fmu *f, size_t k, double v)
+{
+    const sl_input_channel *in = &f->m->inputs[k];
+    char name[160];
+    sl_fmi_input_name(name, sizeof name, f->m, k);
+    if (f->state != ST_INSTANTIATED && f->state != ST_INIT && f->state != ST_STEP) {
+        logf_(f, fmi3Error, "input %s: inputs are set in Instantiated, Initialization or Step "
+              "Mode", name);
+        return fmi3Error;
+    }
+    if (!(v >= in->min && v <= in->max)) {
+        logf_(f, fmi3Error, "input %s = %g %s is outside [%g, %g]", name, v, in->unit, in->min,
+              in->max);
+        return fmi3Error;
+    }
+    if (f->state == ST_STEP && !f->in_set[k]) {
+        logf_(f, fmi3Error, "input %s was not set before fmi3ExitInitializationMode, so the "
+              "model runs its built-in input shape for it: set it in Initialization Mode to "
+              "drive it", name);
+        return fmi3Error;
+    }
+    f->in_values[k] = v;
+    f->in_set[k] = 1;
+    return fmi3OK;
+}
+
 /* A parameter value from the master: fixed parameters only before the run starts. */
 static fmi3Status set_param(fmu *f, fmi3ValueReference r, double v, int integer)
 {
+    int input = r >= SL_FMI_VR_INPUT0 && r < SL_FMI_VR_INPUT0 + f->m->ninputs;
+    if ((input || r == VR_FRAME_RATE) && integer) {
+        logf_(f, fmi3Error, "value reference %u is Float64: set it with fmi3SetFloat64", r);
+        return fmi3Error;
+    }
+    if (input)
+        return set_input(f, r - SL_FMI_VR_INPUT0, v);
+    if (r != VR_FRAME_RATE && (r < SL_FMI_VR_PARAM0 || r >= SL_FMI_VR_PARAM0 + f->m->nparams)) {
+        logf_(f, fmi3Error, "value reference %u is not a variable the master sets (time, an "
+              "output, or none)", r);
+        return fmi3Error;
+    }
     if (f->state != ST_INSTANTIATED && f->state != ST_INIT) {
         logf_(f, fmi3Error, "value reference %u: parameters are fixed once the run started", r);
         return fmi3Error;
     }
-    if (r == VR_FRAME_RATE && !integer) {
+    if (r == VR_FRAME_RATE) {
         if (!(v >= SL_MIN_SAMPLE_RATE_HZ && v <= SL_MAX_SAMPLE_RATE_HZ)) {
             logf_(f, fmi3Error, "frame_rate_hz = %g is outside [%g, %g]", v,
                   SL_MIN_SAMPLE_RATE_HZ, SL_MAX_SAMPLE_RATE_HZ);
@@ -331,8 +487,6 @@ static fmi3Status set_param(fmu *f, fmi3ValueReference r, double v, int integer)
         f->frame_rate_hz = v;
         return fmi3OK;
     }
-    if (r < SL_FMI_VR_PARAM0 || r >= SL_FMI_VR_PARAM0 + f->m->nparams)
-        return fmi3Error;
     const sl_param *p = &f->m->params[r - SL_FMI_VR_PARAM0];
     if ((p->kind == SL_REAL) == integer) {
         logf_(f, fmi3Error, "%s is %s: set it with fmi3Set%s", p->name,
@@ -351,15 +505,43 @@ static fmi3Status set_param(fmu *f, fmi3ValueReference r, double v, int integer)
     return fmi3OK;
 }
 
+/* The values a set call may change, kept so that a refused call changes none of them. */
+typedef struct settable {
+    double params[SL_MAX_PARAMS];
+    double frame_rate_hz;
+    double in_values[SL_MAX_INPUTS];
+    int in_set[SL_MAX_INPUTS];
+} settable;
+
+static void save(const fmu *f, settable *s)
+{
+    memcpy(s->params, f->params, sizeof s->params);
+    s->frame_rate_hz = f->frame_rate_hz;
+    memcpy(s->in_values, f->in_values, sizeof s->in_values);
+    memcpy(s->in_set, f->in_set, sizeof s->in_set);
+}
+
+static void restore(fmu *f, const settable *s)
+{
+    memcpy(f->params, s->params, sizeof s->params);
+    f->frame_rate_hz = s->frame_rate_hz;
+    memcpy(f->in_values, s->in_values, sizeof s->in_values);
+    memcpy(f->in_set, s->in_set, sizeof s->in_set);
+}
+
 SL_FMI3_EXPORT fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference vr[],
                                          size_t nvr, const fmi3Float64 values[], size_t nValues)
 {
     fmu *f = instance;
     if (f == NULL || nvr != nValues)
         return fmi3Error;
+    settable saved;
+    save(f, &saved);
     for (size_t i = 0; i < nvr; i++)
-        if (set_param(f, vr[i], values[i], 0) != fmi3OK)
+        if (set_param(f, vr[i], values[i], 0) != fmi3OK) {
+            restore(f, &saved);
             return fmi3Error;
+        }
     return fmi3OK;
 }
 
@@ -385,9 +567,13 @@ SL_FMI3_EXPORT fmi3Status fmi3SetInt32(fmi3Instance instance, const fmi3ValueRef
     fmu *f = instance;
     if (f == NULL || nvr != nValues)
         return fmi3Error;
+    settable saved;
+    save(f, &saved);
     for (size_t i = 0; i < nvr; i++)
-        if (set_param(f, vr[i], (double)values[i], 1) != fmi3OK)
+        if (set_param(f, vr[i], (double)values[i], 1) != fmi3OK) {
+            restore(f, &saved);
             return fmi3Error;
+        }
     return fmi3OK;
 }
 
@@ -420,6 +606,10 @@ SL_FMI3_EXPORT fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentC
     if (fabs(currentCommunicationPoint - now) > 1e-9 * fmax(1.0, fabs(now)) + 0.5 / rate) {
         logf_(f, fmi3Error, "currentCommunicationPoint %.17g is not the FMU's time %.17g",
               currentCommunicationPoint, now);
+        return fmi3Error;
+    }
+    if (f->feed && feed_step(f, (double)f->current / rate, (double)(f->current + k) / rate) != 0) {
+        f->state = ST_FAILED;
         return fmi3Error;
     }
     if (wait_frame(f, f->current + k) != 0) {

@@ -9,6 +9,10 @@
 
 #include "steerlab/fmi.h"
 
+/* The blocks of value references (steerlab/fmi.h) must not run into each other. */
+_Static_assert(SL_FMI_VR_PARAM0 + SL_MAX_PARAMS <= SL_FMI_VR_FRAME_RATE, "parameter block");
+_Static_assert(SL_FMI_VR_CHANNEL0 + SL_MAX_CHANNELS <= SL_FMI_VR_INPUT0, "channel block");
+
 void sl_fmi_model_identifier(char *out, size_t size, const sl_model *m)
 {
     snprintf(out, size, "steerlab_%s", m->name);
@@ -32,7 +36,25 @@ void sl_fmi_instantiation_token(char *out, size_t size, const sl_model *m)
     }
     for (size_t j = 0; j < m->nchannels; j++)
         h = fnv(fnv(h, m->channels[j].name), m->channels[j].unit);
+    for (size_t k = 0; k < m->ninputs; k++) {
+        const sl_input_channel *in = &m->inputs[k];
+        snprintf(num, sizeof num, "input %.17g %.17g", in->min, in->max);
+        h = fnv(fnv(fnv(h, in->name), in->unit), num);
+    }
     snprintf(out, size, "{steerlab:%s:%016llx}", m->name, (unsigned long long)h);
+}
+
+void sl_fmi_input_name(char *out, size_t size, const sl_model *m, size_t k)
+{
+    const char *name = m->inputs[k].name;
+    int taken = sl_param_index(m, name) >= 0 || sl_channel_index(m, name) >= 0 ||
+                strcmp(name, "time") == 0 || strcmp(name, "frame_rate_hz") == 0;
+    snprintf(out, size, "%s%s", taken ? "input_" : "", name);
+}
+
+double sl_fmi_input_start(const sl_input_channel *in)
+{
+    return in->min > 0 ? in->min : in->max < 0 ? in->max : 0.0;
 }
 
 /* An attribute value: the text with XML's five special characters escaped. */
@@ -70,7 +92,7 @@ static int seen_unit(const char **units, size_t n, const char *u)
 
 static void unit_definitions(sl_buf *b, const sl_model *m)
 {
-    const char *units[SL_MAX_PARAMS + SL_MAX_CHANNELS + 2];
+    const char *units[SL_MAX_PARAMS + SL_MAX_CHANNELS + SL_MAX_INPUTS + 2];
     size_t n = 0;
     units[n++] = "s";  /* time */
     units[n++] = "Hz"; /* frame_rate_hz */
@@ -81,6 +103,9 @@ static void unit_definitions(sl_buf *b, const sl_model *m)
     for (size_t j = 0; j < m->nchannels; j++)
         if (m->channels[j].unit[0] && !seen_unit(units, n, m->channels[j].unit))
             units[n++] = m->channels[j].unit;
+    for (size_t k = 0; k < m->ninputs; k++)
+        if (m->inputs[k].unit[0] && !seen_unit(units, n, m->inputs[k].unit))
+            units[n++] = m->inputs[k].unit;
     sl_buf_puts(b, "  <UnitDefinitions>\n");
     for (size_t i = 0; i < n; i++) {
         sl_buf_puts(b, "    <Unit");
@@ -114,6 +139,31 @@ static void parameter(sl_buf *b, const sl_param *p, unsigned vr)
         attr_number(b, "max", p->max);
         attr_number(b, "start", p->def);
     }
+    sl_buf_puts(b, "/>\n");
+}
+
+/* An input channel: continuous Float64 (FMI 3.0: an input needs a start value and takes no
+ * `initial`). Its description says what happens when the master never sets it. */
+static void input(sl_buf *b, const sl_model *m, size_t k)
+{
+    const sl_input_channel *in = &m->inputs[k];
+    char name[160];
+    sl_fmi_input_name(name, sizeof name, m, k);
+    sl_buf_puts(b, "    <Float64");
+    attr(b, "name", name);
+    sl_buf_printf(b, " valueReference=\"%u\" causality=\"input\" variability=\"continuous\"",
+                  SL_FMI_VR_INPUT0 + (unsigned)k);
+    sl_buf doc = {0};
+    sl_buf_printf(&doc, "%s (held over each communication step; drives the model only when "
+                        "set before fmi3ExitInitializationMode, else the built-in input shape "
+                        "of the parameters acts)", in->doc ? in->doc : "");
+    attr(b, "description", doc.failed ? in->doc : doc.data);
+    sl_buf_free(&doc);
+    if (in->unit[0])
+        attr(b, "unit", in->unit);
+    attr_number(b, "min", in->min);
+    attr_number(b, "max", in->max);
+    attr_number(b, "start", sl_fmi_input_start(in));
     sl_buf_puts(b, "/>\n");
 }
 
@@ -165,6 +215,8 @@ void sl_fmi_model_description(sl_buf *b, const sl_model *m, const char *version)
             attr(b, "unit", q->unit);
         sl_buf_puts(b, "/>\n");
     }
+    for (size_t k = 0; k < m->ninputs; k++)
+        input(b, m, k);
     sl_buf_puts(b, "  </ModelVariables>\n  <ModelStructure>\n");
     for (size_t j = 0; j < m->nchannels; j++)
         sl_buf_printf(b, "    <Output valueReference=\"%u\"/>\n",

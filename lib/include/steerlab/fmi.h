@@ -11,6 +11,10 @@
  *   1000            `frame_rate_hz`, the FMU's frame clock (parameter, fixed; default 1000 Hz):
  *                   a communication step must be a whole number of its frames
  *   1001 … 1000+nch the channels in table order (causality output, variability continuous)
+ *   2001 … 2000+nin the input channels in table order (causality input, variability
+ *                   continuous): Float64 with unit, min, max and start (sl_fmi_input_start)
+ * The numbers of the earlier blocks do not move when a block grows: SL_MAX_PARAMS and
+ * SL_MAX_CHANNELS stay below the gaps (checked at compile time in fmi_description.c).
  * The instantiation token names the model and a hash of these tables, so a binary refuses a
  * description written for other tables. */
 #ifndef STEERLAB_FMI_H
@@ -24,12 +28,27 @@
 #define SL_FMI_VR_FRAME_RATE 1000u
 #define SL_FMI_DEFAULT_FRAME_RATE_HZ 1000.0
 #define SL_FMI_VR_CHANNEL0 1001u /* + channel index */
+#define SL_FMI_VR_INPUT0 2001u   /* + input-channel index */
 
 /* The FMU's modelIdentifier (binary and C-symbol-safe name): "steerlab_<model>". */
 void sl_fmi_model_identifier(char *out, size_t size, const sl_model *m);
 
-/* "{steerlab:<model>:<16 hex digits>}", the hash over the parameter and channel tables. */
+/* "{steerlab:<model>:<16 hex digits>}", the hash over the parameter, channel and input
+ * tables. */
 void sl_fmi_instantiation_token(char *out, size_t size, const sl_model *m);
+
+/* The FMU variable name of input channel k: the channel's name, or "input_<name>" when a
+ * parameter or output has that name (eps's speed_kph is both the constant-speed parameter and
+ * a time-varying input; FMI 3.0 wants every variable name unique). */
+void sl_fmi_input_name(char *out, size_t size, const sl_model *m, size_t k);
+
+/* The start value the description gives input channel k: 0 clipped into [min, max]. Not the
+ * built-in shape's value at t = 0, because that depends on parameters the master sets after
+ * reading the description (the shape, its amplitude, a table's first point); and an input
+ * the master never sets does not use this value at all (it keeps the built-in shape, see
+ * clients/fmu/fmu.c). 0 is "no hand-wheel angle, no torque, no speed": a master that starts
+ * an input at its start value starts that input at rest. */
+double sl_fmi_input_start(const sl_input_channel *in);
 
 /* The whole modelDescription.xml (UTF-8) appended to b; version is the generating tool's. */
 void sl_fmi_model_description(sl_buf *b, const sl_model *m, const char *version);
