@@ -2,9 +2,12 @@
 checked offline on a SteerLab FMU's modelDescription.xml, without the standard's XSD (not
 available offline here): the root's required attributes, a CoSimulation element whose
 modelIdentifier names a binary in the FMU, unique names and value references, exactly one
-independent variable, valid causality/variability pairs, start values inside [min, max], every
-unit declared in UnitDefinitions, every output listed once as Output and as InitialUnknown, and
-a DefaultExperiment with stopTime > startTime. Prints each violation; exit 1 if any."""
+independent variable, valid causality/variability pairs (continuous only for Float32/Float64),
+start values inside [min, max] and min <= max, every unit declared in UnitDefinitions, every
+output listed once as Output and as InitialUnknown (and with initial="calculated", no start),
+inputs with a start value and no `initial` attribute (FMI 3.0 2.4.7.5: an input's start is
+required, its `initial` not allowed), and a DefaultExperiment with stopTime > startTime.
+Prints each violation; exit 1 if any."""
 import os
 import sys
 import xml.etree.ElementTree as ET
@@ -32,7 +35,7 @@ valid = {  # causality -> allowed variabilities (FMI 3.0 table in 2.4.7.4)
     "input": {"discrete", "continuous"}, "output": {"constant", "discrete", "continuous"},
     "local": {"constant", "fixed", "tunable", "discrete", "continuous"},
     "independent": {"continuous"}, "structuralParameter": {"fixed", "tunable"}}
-names, vrs, outputs, independents = set(), set(), [], 0
+names, vrs, outputs, inputs, independents = set(), set(), [], [], 0
 for v in root.find("ModelVariables"):
     n, vr = v.get("name"), v.get("valueReference")
     if n in names:
@@ -43,18 +46,29 @@ for v in root.find("ModelVariables"):
     c, var = v.get("causality", "local"), v.get("variability", "continuous")
     if var not in valid.get(c, set()):
         problems.append("%s: causality %s with variability %s" % (n, c, var))
+    if var == "continuous" and v.tag not in ("Float32", "Float64"):
+        problems.append("%s: a %s cannot be continuous" % (n, v.tag))
     if c == "independent":
         independents += 1
         if v.get("start") is not None:
             problems.append("independent %s has a start value" % n)
     if c == "output":
         outputs.append(vr)
+        if v.get("initial") == "calculated" and v.get("start") is not None:
+            problems.append("output %s is initial=calculated with a start value" % n)
+    if c == "input":
+        inputs.append(vr)
+        if v.get("start") is None:
+            problems.append("input %s has no start value" % n)
+        if v.get("initial") is not None:
+            problems.append("input %s has an initial attribute" % n)
     if c == "parameter" and v.get("start") is None:
         problems.append("parameter %s has no start value" % n)
-    if v.get("start") is not None and v.get("min") is not None:
-        s, lo, hi = float(v.get("start")), float(v.get("min")), float(v.get("max"))
-        if not lo <= s <= hi:
-            problems.append("%s: start %g outside [%g, %g]" % (n, s, lo, hi))
+    lo, hi = float(v.get("min", "-inf")), float(v.get("max", "inf"))
+    if not lo <= hi:
+        problems.append("%s: min %g above max %g" % (n, lo, hi))
+    if v.get("start") is not None and not lo <= float(v.get("start")) <= hi:
+        problems.append("%s: start %s outside [%g, %g]" % (n, v.get("start"), lo, hi))
     if v.get("unit") is not None and v.get("unit") not in units:
         problems.append("%s: unit %r not in UnitDefinitions" % (n, v.get("unit")))
 if independents != 1:
@@ -69,5 +83,6 @@ if de is None or not float(de.get("stopTime")) > float(de.get("startTime", "0"))
     problems.append("DefaultExperiment missing or stopTime <= startTime")
 for p in problems:
     print("FAIL - modelDescription.xml: " + p)
-print("%d variables, %d outputs, %d problem(s)" % (len(names), len(outputs), len(problems)))
+print("%d variables, %d inputs, %d outputs, %d problem(s)"
+      % (len(names), len(inputs), len(outputs), len(problems)))
 sys.exit(1 if problems else 0)

@@ -4,6 +4,10 @@
 # (check_description.py), then loaded by tests/fmu/importer.c (dlopen, instantiate, set
 # parameters by name, step, get outputs) with communication steps of 1 ms and 10 ms and
 # compared with `steerlab run --rate 1000 --csv` of the same parameters (compare.py).
+# With no input set, the FMU runs the built-in input shapes and equals the run bit for bit.
+# Inputs: the importer plays a table into an input (a master's zero-order hold, set before
+# every step) and the run is given the same table ("interp":"hold", request.py); those two
+# agree to the solver's tolerance (compare.py --rtol explains the bound).
 set -u
 : "${SOURCE_DIR:?}" "${STEERLAB:?}" "${FMU_IMPORTER:?}"
 PY=/usr/bin/python3
@@ -56,6 +60,82 @@ grep -q "caster_deg" "$tmp/e2" && ok "an out-of-range parameter is refused by na
 sed -i 's/instantiationToken="{steerlab:stability:[0-9a-f]*}"/instantiationToken="{steerlab:stability:0000000000000000}"/' "$tmp/stability/modelDescription.xml"
 "$FMU_IMPORTER" "$tmp/stability" 0.01 0.1 >/dev/null 2>"$tmp/e3" && fail "a wrong token was accepted"
 grep -q "instantiation token" "$tmp/e3" && ok "a token for other tables is refused" || fail "wrong token: $(cat "$tmp/e3")"
+
+# ---- inputs ----
+# The description's rule for inputs can fail: an input without its start value is caught.
+if grep -q 'causality="input"' "$tmp/eps/modelDescription.xml"; then
+  mkdir -p "$tmp/bad" && cp -r "$tmp/eps/binaries" "$tmp/bad/"
+  awk '!done && /causality="input"/ { sub(/ start="[^"]*"/, ""); done = 1 } { print }' \
+    "$tmp/eps/modelDescription.xml" >"$tmp/bad/modelDescription.xml"
+  if $PY "$SOURCE_DIR/tests/fmu/check_description.py" "$tmp/bad" >"$tmp/bad.out"; then
+    fail "an input without start passed check_description.py"
+  else
+    grep -q "has no start value" "$tmp/bad.out" && ok "an input without start fails check_description.py" ||
+      fail "no start: $(cat "$tmp/bad.out")"
+  fi
+else
+  fail "eps: modelDescription.xml declares no input"
+fi
+
+# input_case MODEL STOP RTOL NAME TABLE.csv [--set P=V]...: the table played into the FMU at
+# 1 ms and 10 ms steps against the run given the same table. TABLE's breakpoints are on
+# multiples of 10 ms, where both step sizes have a communication point.
+input_case() {
+  local m=$1 stop=$2 rtol=$3 name=$4 table=$5; shift 5
+  local sets=() fmusets=()
+  while [ $# -gt 0 ]; do sets+=(--set "$2"); fmusets+=("$2"); shift 2; done
+  $PY "$SOURCE_DIR/tests/fmu/request.py" "$m" "$rtol" "$name=$table" "${sets[@]}" >"$tmp/$m.$name.json"
+  "$STEERLAB" run "$m" --params "$tmp/$m.$name.json" --duration "$stop" --rate 1000 \
+    --csv "$tmp/$m.$name.run.csv" >/dev/null 2>"$tmp/$m.$name.run.err" ||
+    { fail "$m: steerlab run with the $name table: $(head -c 400 "$tmp/$m.$name.run.err")"; return; }
+  for step in 0.001 0.01; do
+    local every; every=$(awk -v s="$step" 'BEGIN { printf "%d", s * 1000 + 0.5 }')
+    local out="$tmp/$m.$name.$step"
+    if "$FMU_IMPORTER" "$tmp/$m" "$step" "$stop" --tolerance "$rtol" --input "$name=$table" \
+      "${fmusets[@]}" >"$out.csv" 2>"$out.err"; then
+      if $PY "$SOURCE_DIR/tests/fmu/compare.py" "$out.csv" "$tmp/$m.$name.run.csv" "$every" \
+        --rtol "$rtol" --show "$name" >"$out.cmp"; then
+        ok "$m: $name played at $step s steps equals steerlab run with the table (rtol $rtol)"
+      else
+        fail "$m: $name played at $step s steps differs from the run"
+      fi
+      sed 's/^/     /' "$out.cmp"
+    else
+      fail "$m: importer with $name at $step s steps exited $?: $(head -c 400 "$out.err")"
+    fi
+  done
+}
+# A staircase of hand-wheel angles, a staircase of driver torques (the hand-wheel free), a
+# kingpin torque sampled every 10 ms (a recorded signal), a staircase of hand-wheel angles.
+printf 't,v\n0,0\n0.1,20\n0.25,-15\n0.4,30\n0.6,5\n0.8,-10\n' >"$tmp/angle.csv"
+printf 't,v\n0,0\n0.05,2\n0.3,-1.5\n0.6,0\n' >"$tmp/torque.csv"
+awk 'BEGIN { print "t,v"; for (k = 0; k <= 200; k++) printf "%.2f,%.17g\n", k / 100, 20 * sin(3.141592653589793 * k / 100) }' >"$tmp/kingpin.csv"
+printf 't,v\n0,0\n0.1,45\n0.5,90\n1.2,0\n' >"$tmp/hw.csv"
+input_case eps 1 1e-5 handwheel_angle_deg "$tmp/angle.csv" --set speed_kph=60
+input_case eps 1 1e-5 handwheel_torque_nm "$tmp/torque.csv" --set speed_kph=60
+input_case stability 2 1e-6 kingpin_torque_nm "$tmp/kingpin.csv" --set caster_deg=5
+input_case stability 2 1e-6 handwheel_angle_deg "$tmp/hw.csv" --set caster_deg=5
+
+# Refusals (the importer exits 1 with the FMU's log): an out-of-range input value, before
+# the run and during it; a parameter and an output set during stepping; an input set for the
+# first time during stepping; the two exclusive inputs of eps both set.
+refused() { # refused WHAT PATTERN IMPORTER-ARGS...
+  local what=$1 pat=$2; shift 2
+  if "$FMU_IMPORTER" "$@" >/dev/null 2>"$tmp/refused.err"; then
+    fail "$what was accepted"
+  elif grep -q -- "$pat" "$tmp/refused.err"; then
+    ok "$what is refused: $(grep -m1 -- "$pat" "$tmp/refused.err" | sed 's/^fmu \[[^]]*\]: //')"
+  else
+    fail "$what: not the reason expected ($pat): $(head -c 300 "$tmp/refused.err")"
+  fi
+}
+refused "handwheel_angle_deg = 1e4 before the run" "outside" "$tmp/eps" 0.01 0.1 handwheel_angle_deg=1e4
+refused "handwheel_angle_deg = 1e4 during stepping" "outside" "$tmp/eps" 0.01 0.1 --input "handwheel_angle_deg=$tmp/angle.csv" --late handwheel_angle_deg=1e4
+refused "a parameter set during stepping" "fixed once the run started" "$tmp/eps" 0.01 0.1 --late speed_kph=80
+out1=$(awk -F'"' '/causality="output"/ { for (i = 1; i < NF; i++) if ($i ~ / name=$/) { print $(i + 1); exit } }' "$tmp/eps/modelDescription.xml")
+refused "an output ($out1) set during stepping" "not a variable the master sets" "$tmp/eps" 0.01 0.1 --late "$out1=1"
+refused "an input first set during stepping" "was not set before fmi3ExitInitializationMode" "$tmp/eps" 0.01 0.1 --late handwheel_angle_deg=10
+refused "both exclusive inputs of eps" "inputs: .*handwheel" "$tmp/eps" 0.01 0.1 handwheel_angle_deg=1 handwheel_torque_nm=1
 
 [ "$fails" = 0 ] && echo "fmu: all checks passed" || echo "fmu: $fails failure(s)"
 [ "$fails" = 0 ]

@@ -4,8 +4,15 @@
  * instantiates for co-simulation, sets parameters by name (Float64 or Int32, as the
  * description declares them), steps from 0 to STOP with communication step STEP and prints
  * CSV: `t` and every output, at every communication point (%.17g).
- *   importer FMU_DIR STEP STOP [NAME=VALUE]...
- * Exit 0, or 1 with the FMU's log on stderr. Test-only (tests/fmu/fmu.sh). */
+ *   importer FMU_DIR STEP STOP [NAME=VALUE]... [--input NAME=FILE.csv]... [--late NAME=VALUE]
+ *   NAME=VALUE           set in Instantiated Mode (a parameter, or an input held constant)
+ *   --input NAME=FILE    an input played from a table (CSV rows "t,v", an optional header),
+ *                        as a master's zero-order hold does it: the value of the last row with
+ *                        t_i <= t is set in Initialization Mode (t = 0) and before every
+ *                        fmi3DoStep(t, STEP), every step whether it changed or not
+ *   --late NAME=VALUE    set after the first fmi3DoStep (a refusal is an exit 1)
+ *   --tolerance RTOL     fmi3EnterInitializationMode's tolerance (the run's rtol)
+ * Exit 0, or 1 with the FMU's log on stderr. Test-only (tests/fmu/fmu.sh, bench_fmu.sh). */
 #include <dlfcn.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,6 +24,8 @@
 #include "fmi3.h"
 
 #define MAX_VARS 512
+#define MAX_TABLES 8
+#define MAX_ROWS 200000
 
 typedef struct var {
     char name[128];
@@ -27,6 +36,59 @@ typedef struct var {
 
 static var vars[MAX_VARS];
 static size_t nvars;
+
+/* An input played from a table (--input). */
+typedef struct table {
+    unsigned vr;
+    double *t, *v;
+    size_t n;
+} table;
+
+static table tables[MAX_TABLES];
+static size_t ntables;
+
+static var *find_var(const char *name, size_t len)
+{
+    for (size_t k = 0; k < nvars; k++)
+        if (strncmp(vars[k].name, name, len) == 0 && vars[k].name[len] == '\0')
+            return &vars[k];
+    return NULL;
+}
+
+static int read_table(table *tb, const char *path)
+{
+    FILE *fp = fopen(path, "r");
+    if (fp == NULL)
+        return -1;
+    tb->t = malloc(MAX_ROWS * sizeof *tb->t);
+    tb->v = malloc(MAX_ROWS * sizeof *tb->v);
+    char line[256];
+    while (tb->t && tb->v && tb->n < MAX_ROWS && fgets(line, sizeof line, fp))
+        if (sscanf(line, "%lf,%lf", &tb->t[tb->n], &tb->v[tb->n]) == 2)
+            tb->n++;
+    fclose(fp);
+    return tb->n ? 0 : -1;
+}
+
+/* The zero-order hold a master applies: the last row at or before t (the first before it).
+ * Communication points are n·STEP, computed, so a row at t_i counts from t_i − 1e-9·STEP. */
+static double held(const table *tb, double t, double step)
+{
+    size_t i = 0;
+    while (i + 1 < tb->n && tb->t[i + 1] <= t + 1e-9 * step)
+        i++;
+    return tb->v[i];
+}
+
+static fmi3Status set_tables(fmi3SetFloat64TYPE *set, fmi3Instance inst, double t, double step)
+{
+    for (size_t i = 0; i < ntables; i++) {
+        double v = held(&tables[i], t, step);
+        if (set(inst, &tables[i].vr, 1, &v, 1) != fmi3OK)
+            return fmi3Error;
+    }
+    return fmi3OK;
+}
 
 static void on_log(fmi3InstanceEnvironment env, fmi3Status st, fmi3String cat, fmi3String msg)
 {
@@ -124,20 +186,39 @@ int main(int argc, char **argv)
     if (inst == NULL)
         return 1;
     int rc = 0;
+    const char *late = NULL;
+    double tolerance = 0;
     for (int i = 4; i < argc && rc == 0; i++) { /* NAME=VALUE, typed by the description */
+        int is_table = strcmp(argv[i], "--input") == 0 && i + 1 < argc;
+        if (strcmp(argv[i], "--late") == 0 && i + 1 < argc) {
+            late = argv[++i];
+            continue;
+        }
+        if (strcmp(argv[i], "--tolerance") == 0 && i + 1 < argc) {
+            tolerance = atof(argv[++i]);
+            continue;
+        }
+        if (is_table)
+            i++;
         char *eq = strchr(argv[i], '=');
-        size_t k = 0;
-        while (eq && k < nvars && strncmp(vars[k].name, argv[i], (size_t)(eq - argv[i])) != 0)
-            k++;
-        if (eq == NULL || k == nvars || vars[k].name[eq - argv[i]] != '\0') {
+        var *x = eq ? find_var(argv[i], (size_t)(eq - argv[i])) : NULL;
+        if (x == NULL) {
             fprintf(stderr, "importer: no variable for %s\n", argv[i]);
             rc = 1;
-        } else if (vars[k].is_int) {
+        } else if (is_table) {
+            table *tb = ntables < MAX_TABLES ? &tables[ntables++] : NULL;
+            if (tb == NULL || read_table(tb, eq + 1) != 0) {
+                fprintf(stderr, "importer: cannot read the table %s\n", eq + 1);
+                rc = 1;
+            } else {
+                tb->vr = x->vr;
+            }
+        } else if (x->is_int) {
             fmi3Int32 v = atoi(eq + 1);
-            rc = fmi3SetInt32(inst, &vars[k].vr, 1, &v, 1) != fmi3OK;
+            rc = fmi3SetInt32(inst, &x->vr, 1, &v, 1) != fmi3OK;
         } else {
             fmi3Float64 v = atof(eq + 1);
-            rc = fmi3SetFloat64(inst, &vars[k].vr, 1, &v, 1) != fmi3OK;
+            rc = fmi3SetFloat64(inst, &x->vr, 1, &v, 1) != fmi3OK;
         }
     }
     fmi3ValueReference outs[MAX_VARS];
@@ -151,15 +232,25 @@ int main(int argc, char **argv)
     printf("\n");
     double values[MAX_VARS];
     if (rc == 0)
-        rc = fmi3EnterInitializationMode(inst, false, 0, 0, true, stop) != fmi3OK ||
+        rc = fmi3EnterInitializationMode(inst, tolerance > 0, tolerance, 0, true, stop) != fmi3OK ||
+             set_tables(fmi3SetFloat64, inst, 0.0, step) != fmi3OK ||
              fmi3ExitInitializationMode(inst) != fmi3OK;
     long nsteps = (long)(stop / step + 0.5);
     for (long n = 0; rc == 0 && n <= nsteps; n++) {
         if (n > 0) {
             fmi3Boolean event, terminate, early;
             fmi3Float64 last;
-            rc = fmi3DoStep(inst, (double)(n - 1) * step, step, true, &event, &terminate, &early,
-                            &last) != fmi3OK;
+            double t = (double)(n - 1) * step;
+            rc = set_tables(fmi3SetFloat64, inst, t, step) != fmi3OK ||
+                 fmi3DoStep(inst, t, step, true, &event, &terminate, &early, &last) != fmi3OK;
+            if (rc == 0 && n == 1 && late) { /* NAME=VALUE after the first step */
+                char *eq = strchr(late, '=');
+                var *x = eq ? find_var(late, (size_t)(eq - late)) : NULL;
+                fmi3Float64 v = eq ? atof(eq + 1) : 0;
+                rc = x == NULL || fmi3SetFloat64(inst, &x->vr, 1, &v, 1) != fmi3OK;
+                if (rc)
+                    fprintf(stderr, "importer: --late %s refused\n", late);
+            }
             if (rc)
                 break;
         }
@@ -172,5 +263,7 @@ int main(int argc, char **argv)
     fmi3Terminate(inst);
     fmi3FreeInstance(inst);
     dlclose(lib);
+    for (size_t i = 0; i < ntables; i++)
+        free(tables[i].t), free(tables[i].v);
     return rc;
 }
