@@ -31,6 +31,7 @@ target_include_directories(steerlab_fmu_importer PRIVATE ${PROJECT_SOURCE_DIR}/c
 target_link_libraries(steerlab_fmu_importer PRIVATE PkgConfig::LIBXML2 ${CMAKE_DL_LIBS})
 add_custom_target(bench_fmu
   COMMAND env STEERLAB=$<TARGET_FILE:steerlab_cli> FMU_IMPORTER=$<TARGET_FILE:steerlab_fmu_importer>
+          SOURCE_DIR=${PROJECT_SOURCE_DIR}
           bash ${PROJECT_SOURCE_DIR}/tests/bench/bench_fmu.sh
   DEPENDS steerlab_cli steerlab_fmu_importer steerlab_fmu USES_TERMINAL VERBATIM)
 cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL add_dependencies bench bench_fmu)

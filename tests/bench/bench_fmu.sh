@@ -3,29 +3,47 @@
 # FMU (steerlab fmu) stepped by tests/fmu/importer.c at 1 ms and 10 ms over STOP seconds,
 # against `steerlab run --rate 1000` of the same span (which computes the same frames). CPU
 # seconds (user + system) of the whole process, best of 3; the µs per step are the FMU's CPU
-# time over its steps. `cmake --build build/release --target bench_fmu`.
+# time over its steps.
+# Two rows per model and step: with no input set (the built-in input shape), and with an input
+# played from a table sampled every 10 ms (a recorded signal: eps's hand-wheel angle, a 1 Hz
+# sine of 30°; stability's kingpin torque, a 0.5 Hz sine of 20 N·m), the importer setting it
+# before every step and the FMU feeding it as a held sample whenever it changed; the run beside
+# it is `steerlab run --params` with the same table ("interp":"hold").
+# `cmake --build build/release --target bench_fmu`.
 set -u
-: "${STEERLAB:?}" "${FMU_IMPORTER:?}"
+: "${STEERLAB:?}" "${FMU_IMPORTER:?}" "${SOURCE_DIR:?}"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cpu() { # cpu CMD...: best-of-3 CPU seconds of CMD
   local best=
   for _ in 1 2 3; do
     local t
-    /usr/bin/time -o "$tmp/time" -f '%U %S' "$@" >/dev/null 2>&1
+    /usr/bin/time -o "$tmp/time" -f '%U %S' "$@" >/dev/null 2>&1 || { echo "failed: $*" >&2; echo nan; return; }
     t=$(awk '{ print $1 + $2 }' "$tmp/time")
     best=$(awk -v a="${best:-1e9}" -v b="$t" 'BEGIN { print (b < a) ? b : a }')
   done
   echo "$best"
 }
-printf '%-10s %6s %10s %12s %12s %12s\n' model stop_s step_s fmu_cpu_s run_cpu_s us_per_step
+printf '%-10s %-20s %6s %8s %10s %10s %12s\n' model input stop_s step_s fmu_cpu_s run_cpu_s us_per_step
 for m in stability eps; do
-  stop=$([ "$m" = eps ] && echo 4 || echo 10)
+  if [ "$m" = eps ]; then
+    stop=4 name=handwheel_angle_deg amp=30 hz=1 rtol=1e-5
+  else
+    stop=10 name=kingpin_torque_nm amp=20 hz=0.5 rtol=1e-6
+  fi
   "$STEERLAB" fmu "$m" -o "$tmp/$m.fmu" && mkdir -p "$tmp/$m" && (cd "$tmp/$m" && unzip -q "../$m.fmu")
+  awk -v T="$stop" -v a="$amp" -v f="$hz" 'BEGIN { print "t,v"; for (k = 0; k <= T * 100; k++)
+    printf "%.2f,%.17g\n", k / 100, a * sin(2 * 3.141592653589793 * f * k / 100) }' >"$tmp/$m.csv"
+  python3 "$SOURCE_DIR/tests/fmu/request.py" "$m" "$rtol" "$name=$tmp/$m.csv" >"$tmp/$m.json"
   run=$(cpu "$STEERLAB" run "$m" --duration "$stop" --rate 1000 --quiet)
+  run_in=$(cpu "$STEERLAB" run "$m" --params "$tmp/$m.json" --duration "$stop" --rate 1000 --quiet)
   for step in 0.001 0.01; do
     f=$(cpu "$FMU_IMPORTER" "$tmp/$m" "$step" "$stop")
-    printf '%-10s %6s %10s %12s %12s %12.1f\n' "$m" "$stop" "$step" "$f" "$run" \
-      "$(awk -v f="$f" -v s="$step" -v T="$stop" 'BEGIN { print 1e6 * f / (T / s) }')"
+    f_in=$(cpu "$FMU_IMPORTER" "$tmp/$m" "$step" "$stop" --tolerance "$rtol" --input "$name=$tmp/$m.csv")
+    for row in "none $f $run" "$name $f_in $run_in"; do
+      set -- $row
+      printf '%-10s %-20s %6s %8s %10s %10s %12.1f\n' "$m" "$1" "$stop" "$step" "$2" "$3" \
+        "$(awk -v f="$2" -v s="$step" -v T="$stop" 'BEGIN { print 1e6 * f / (T / s) }')"
+    done
   done
 done
