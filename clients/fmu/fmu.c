@@ -475,7 +475,8 @@ static fmi3Status set_param(fmu *f, fmi3ValueReference r, double v, int integer)
         return fmi3Error;
     }
     if (f->state != ST_INSTANTIATED && f->state != ST_INIT) {
-        logf_(f, fmi3Error, "value reference %u: parameters are fixed once the run started", r);
+        logf_(f, fmi3Error, "%s (value reference %u): parameters are fixed once the run started",
+              r == VR_FRAME_RATE ? "frame_rate_hz" : f->m->params[r - SL_FMI_VR_PARAM0].name, r);
         return fmi3Error;
     }
     if (r == VR_FRAME_RATE) {

@@ -46,10 +46,7 @@ void sl_fmi_instantiation_token(char *out, size_t size, const sl_model *m)
 
 void sl_fmi_input_name(char *out, size_t size, const sl_model *m, size_t k)
 {
-    const char *name = m->inputs[k].name;
-    int taken = sl_param_index(m, name) >= 0 || sl_channel_index(m, name) >= 0 ||
-                strcmp(name, "time") == 0 || strcmp(name, "frame_rate_hz") == 0;
-    snprintf(out, size, "%s%s", taken ? "input_" : "", name);
+    snprintf(out, size, "input_%s", m->inputs[k].name);
 }
 
 double sl_fmi_input_start(const sl_input_channel *in)

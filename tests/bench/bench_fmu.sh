@@ -27,7 +27,7 @@ cpu() { # cpu CMD...: best-of-3 CPU seconds of CMD
 printf '%-10s %-20s %6s %8s %10s %10s %12s\n' model input stop_s step_s fmu_cpu_s run_cpu_s us_per_step
 for m in stability eps; do
   if [ "$m" = eps ]; then
-    stop=4 name=handwheel_angle_deg amp=30 hz=1 rtol=1e-5
+    stop=4 name=sw_angle_deg amp=30 hz=1 rtol=1e-5
   else
     stop=10 name=kingpin_torque_nm amp=20 hz=0.5 rtol=1e-6
   fi
@@ -39,7 +39,7 @@ for m in stability eps; do
   run_in=$(cpu "$STEERLAB" run "$m" --params "$tmp/$m.json" --duration "$stop" --rate 1000 --quiet)
   for step in 0.001 0.01; do
     f=$(cpu "$FMU_IMPORTER" "$tmp/$m" "$step" "$stop")
-    f_in=$(cpu "$FMU_IMPORTER" "$tmp/$m" "$step" "$stop" --tolerance "$rtol" --input "$name=$tmp/$m.csv")
+    f_in=$(cpu "$FMU_IMPORTER" "$tmp/$m" "$step" "$stop" --tolerance "$rtol" --input "input_$name=$tmp/$m.csv")
     for row in "none $f $run" "$name $f_in $run_in"; do
       set -- $row
       printf '%-10s %-20s %6s %8s %10s %10s %12.1f\n' "$m" "$1" "$stop" "$step" "$2" "$3" \

@@ -7,7 +7,8 @@
 # With no input set, the FMU runs the built-in input shapes and equals the run bit for bit.
 # Inputs: the importer plays a table into an input (a master's zero-order hold, set before
 # every step) and the run is given the same table ("interp":"hold", request.py); those two
-# agree to the solver's tolerance (compare.py --rtol explains the bound).
+# agree to the solver's tolerance, checked against 100·rtol and against the run's own error
+# measured with a tight-tolerance run of the same table (compare.py --rtol --ref explains).
 set -u
 : "${SOURCE_DIR:?}" "${STEERLAB:?}" "${FMU_IMPORTER:?}"
 PY=/usr/bin/python3
@@ -57,9 +58,11 @@ fi
 grep -q "whole number of frames" "$tmp/e1" && ok "a 1.5 ms step is refused with its reason" || fail "1.5 ms step: $(cat "$tmp/e1")"
 "$FMU_IMPORTER" "$tmp/stability" 0.01 0.1 caster_deg=1e9 >/dev/null 2>"$tmp/e2" && fail "caster_deg=1e9 was accepted"
 grep -q "caster_deg" "$tmp/e2" && ok "an out-of-range parameter is refused by name" || fail "caster_deg=1e9: $(cat "$tmp/e2")"
+cp "$tmp/stability/modelDescription.xml" "$tmp/stability.xml"
 sed -i 's/instantiationToken="{steerlab:stability:[0-9a-f]*}"/instantiationToken="{steerlab:stability:0000000000000000}"/' "$tmp/stability/modelDescription.xml"
 "$FMU_IMPORTER" "$tmp/stability" 0.01 0.1 >/dev/null 2>"$tmp/e3" && fail "a wrong token was accepted"
 grep -q "instantiation token" "$tmp/e3" && ok "a token for other tables is refused" || fail "wrong token: $(cat "$tmp/e3")"
+cp "$tmp/stability.xml" "$tmp/stability/modelDescription.xml"
 
 # ---- inputs ----
 # The description's rule for inputs can fail: an input without its start value is caught.
@@ -85,16 +88,21 @@ input_case() {
   local sets=() fmusets=()
   while [ $# -gt 0 ]; do sets+=(--set "$2"); fmusets+=("$2"); shift 2; done
   $PY "$SOURCE_DIR/tests/fmu/request.py" "$m" "$rtol" "$name=$table" "${sets[@]}" >"$tmp/$m.$name.json"
-  "$STEERLAB" run "$m" --params "$tmp/$m.$name.json" --duration "$stop" --rate 1000 \
-    --csv "$tmp/$m.$name.run.csv" >/dev/null 2>"$tmp/$m.$name.run.err" ||
-    { fail "$m: steerlab run with the $name table: $(head -c 400 "$tmp/$m.$name.run.err")"; return; }
+  $PY "$SOURCE_DIR/tests/fmu/request.py" "$m" 1e-10 --atol 1e-13 "$name=$table" "${sets[@]}" >"$tmp/$m.$name.ref.json"
+  local r
+  for r in run ref; do
+    local req="$tmp/$m.$name.json"; [ $r = ref ] && req="$tmp/$m.$name.ref.json"
+    "$STEERLAB" run "$m" --params "$req" --duration "$stop" --rate 1000 \
+      --csv "$tmp/$m.$name.$r.csv" >/dev/null 2>"$tmp/$m.$name.$r.err" ||
+      { fail "$m: steerlab run ($r) with the $name table: $(head -c 400 "$tmp/$m.$name.$r.err")"; return; }
+  done
   for step in 0.001 0.01; do
     local every; every=$(awk -v s="$step" 'BEGIN { printf "%d", s * 1000 + 0.5 }')
     local out="$tmp/$m.$name.$step"
-    if "$FMU_IMPORTER" "$tmp/$m" "$step" "$stop" --tolerance "$rtol" --input "$name=$table" \
+    if "$FMU_IMPORTER" "$tmp/$m" "$step" "$stop" --tolerance "$rtol" --input "input_$name=$table" \
       "${fmusets[@]}" >"$out.csv" 2>"$out.err"; then
       if $PY "$SOURCE_DIR/tests/fmu/compare.py" "$out.csv" "$tmp/$m.$name.run.csv" "$every" \
-        --rtol "$rtol" --show "$name" >"$out.cmp"; then
+        --rtol "$rtol" --ref "$tmp/$m.$name.ref.csv" --show "$name" >"$out.cmp"; then
         ok "$m: $name played at $step s steps equals steerlab run with the table (rtol $rtol)"
       else
         fail "$m: $name played at $step s steps differs from the run"
@@ -111,14 +119,15 @@ printf 't,v\n0,0\n0.1,20\n0.25,-15\n0.4,30\n0.6,5\n0.8,-10\n' >"$tmp/angle.csv"
 printf 't,v\n0,0\n0.05,2\n0.3,-1.5\n0.6,0\n' >"$tmp/torque.csv"
 awk 'BEGIN { print "t,v"; for (k = 0; k <= 200; k++) printf "%.2f,%.17g\n", k / 100, 20 * sin(3.141592653589793 * k / 100) }' >"$tmp/kingpin.csv"
 printf 't,v\n0,0\n0.1,45\n0.5,90\n1.2,0\n' >"$tmp/hw.csv"
-input_case eps 1 1e-5 handwheel_angle_deg "$tmp/angle.csv" --set speed_kph=60
-input_case eps 1 1e-5 handwheel_torque_nm "$tmp/torque.csv" --set speed_kph=60
+input_case eps 1 1e-5 sw_angle_deg "$tmp/angle.csv" --set speed_kph=60
+input_case eps 1 1e-5 sw_torque_nm "$tmp/torque.csv" --set speed_kph=60
 input_case stability 2 1e-6 kingpin_torque_nm "$tmp/kingpin.csv" --set caster_deg=5
-input_case stability 2 1e-6 handwheel_angle_deg "$tmp/hw.csv" --set caster_deg=5
+input_case stability 2 1e-6 sw_angle_deg "$tmp/hw.csv" --set caster_deg=5
 
 # Refusals (the importer exits 1 with the FMU's log): an out-of-range input value, before
 # the run and during it; a parameter and an output set during stepping; an input set for the
-# first time during stepping; the two exclusive inputs of eps both set.
+# first time during stepping; the two exclusive inputs of eps both set; a value changed at
+# startTime after the outputs there were computed.
 refused() { # refused WHAT PATTERN IMPORTER-ARGS...
   local what=$1 pat=$2; shift 2
   if "$FMU_IMPORTER" "$@" >/dev/null 2>"$tmp/refused.err"; then
@@ -129,13 +138,14 @@ refused() { # refused WHAT PATTERN IMPORTER-ARGS...
     fail "$what: not the reason expected ($pat): $(head -c 300 "$tmp/refused.err")"
   fi
 }
-refused "handwheel_angle_deg = 1e4 before the run" "outside" "$tmp/eps" 0.01 0.1 handwheel_angle_deg=1e4
-refused "handwheel_angle_deg = 1e4 during stepping" "outside" "$tmp/eps" 0.01 0.1 --input "handwheel_angle_deg=$tmp/angle.csv" --late handwheel_angle_deg=1e4
+refused "input_sw_angle_deg = 1e4 before the run" "outside" "$tmp/eps" 0.01 0.1 input_sw_angle_deg=1e4
+refused "input_sw_angle_deg = 1e4 during stepping" "outside" "$tmp/eps" 0.01 0.1 --input "input_sw_angle_deg=$tmp/angle.csv" --late input_sw_angle_deg=1e4
 refused "a parameter set during stepping" "fixed once the run started" "$tmp/eps" 0.01 0.1 --late speed_kph=80
 out1=$(awk -F'"' '/causality="output"/ { for (i = 1; i < NF; i++) if ($i ~ / name=$/) { print $(i + 1); exit } }' "$tmp/eps/modelDescription.xml")
 refused "an output ($out1) set during stepping" "not a variable the master sets" "$tmp/eps" 0.01 0.1 --late "$out1=1"
-refused "an input first set during stepping" "was not set before fmi3ExitInitializationMode" "$tmp/eps" 0.01 0.1 --late handwheel_angle_deg=10
-refused "both exclusive inputs of eps" "inputs: .*handwheel" "$tmp/eps" 0.01 0.1 handwheel_angle_deg=1 handwheel_torque_nm=1
+refused "an input first set during stepping" "was not set before fmi3ExitInitializationMode" "$tmp/eps" 0.01 0.1 --late input_sw_angle_deg=10
+refused "eps's two exclusive inputs set together" "inputs: .*sw_" "$tmp/eps" 0.01 0.1 input_sw_angle_deg=1 input_sw_torque_nm=1
+refused "an input changed at startTime after fmi3ExitInitializationMode" "changed at startTime" "$tmp/eps" 0.01 0.1 --input "input_sw_angle_deg=$tmp/angle.csv" --early input_sw_angle_deg=3
 
 [ "$fails" = 0 ] && echo "fmu: all checks passed" || echo "fmu: $fails failure(s)"
 [ "$fails" = 0 ]

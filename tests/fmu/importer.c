@@ -10,7 +10,8 @@
  *                        as a master's zero-order hold does it: the value of the last row with
  *                        t_i <= t is set in Initialization Mode (t = 0) and before every
  *                        fmi3DoStep(t, STEP), every step whether it changed or not
- *   --late NAME=VALUE    set after the first fmi3DoStep (a refusal is an exit 1)
+ *   --early NAME=VALUE   set after fmi3ExitInitializationMode, before the first fmi3DoStep
+ *   --late NAME=VALUE    set after the first fmi3DoStep (a refusal of either is an exit 1)
  *   --tolerance RTOL     fmi3EnterInitializationMode's tolerance (the run's rtol)
  * Exit 0, or 1 with the FMU's log on stderr. Test-only (tests/fmu/fmu.sh, bench_fmu.sh). */
 #include <dlfcn.h>
@@ -78,6 +79,19 @@ static double held(const table *tb, double t, double step)
     while (i + 1 < tb->n && tb->t[i + 1] <= t + 1e-9 * step)
         i++;
     return tb->v[i];
+}
+
+/* NAME=VALUE (a Float64) set now; 1 when there is no such variable or the FMU refuses. */
+static int set_named(fmi3SetFloat64TYPE *set, fmi3Instance inst, const char *arg)
+{
+    const char *eq = strchr(arg, '=');
+    var *x = eq ? find_var(arg, (size_t)(eq - arg)) : NULL;
+    fmi3Float64 v = eq ? atof(eq + 1) : 0;
+    if (x == NULL || set(inst, &x->vr, 1, &v, 1) != fmi3OK) {
+        fprintf(stderr, "importer: setting %s refused\n", arg);
+        return 1;
+    }
+    return 0;
 }
 
 static fmi3Status set_tables(fmi3SetFloat64TYPE *set, fmi3Instance inst, double t, double step)
@@ -186,12 +200,16 @@ int main(int argc, char **argv)
     if (inst == NULL)
         return 1;
     int rc = 0;
-    const char *late = NULL;
+    const char *late = NULL, *early = NULL;
     double tolerance = 0;
     for (int i = 4; i < argc && rc == 0; i++) { /* NAME=VALUE, typed by the description */
         int is_table = strcmp(argv[i], "--input") == 0 && i + 1 < argc;
         if (strcmp(argv[i], "--late") == 0 && i + 1 < argc) {
             late = argv[++i];
+            continue;
+        }
+        if (strcmp(argv[i], "--early") == 0 && i + 1 < argc) {
+            early = argv[++i];
             continue;
         }
         if (strcmp(argv[i], "--tolerance") == 0 && i + 1 < argc) {
@@ -238,19 +256,17 @@ int main(int argc, char **argv)
     long nsteps = (long)(stop / step + 0.5);
     for (long n = 0; rc == 0 && n <= nsteps; n++) {
         if (n > 0) {
-            fmi3Boolean event, terminate, early;
+            fmi3Boolean event, terminate, returned_early;
             fmi3Float64 last;
             double t = (double)(n - 1) * step;
-            rc = set_tables(fmi3SetFloat64, inst, t, step) != fmi3OK ||
-                 fmi3DoStep(inst, t, step, true, &event, &terminate, &early, &last) != fmi3OK;
-            if (rc == 0 && n == 1 && late) { /* NAME=VALUE after the first step */
-                char *eq = strchr(late, '=');
-                var *x = eq ? find_var(late, (size_t)(eq - late)) : NULL;
-                fmi3Float64 v = eq ? atof(eq + 1) : 0;
-                rc = x == NULL || fmi3SetFloat64(inst, &x->vr, 1, &v, 1) != fmi3OK;
-                if (rc)
-                    fprintf(stderr, "importer: --late %s refused\n", late);
-            }
+            if (n == 1 && early) /* NAME=VALUE instead of the tables' values at t = 0 */
+                rc = set_named(fmi3SetFloat64, inst, early);
+            else
+                rc = set_tables(fmi3SetFloat64, inst, t, step) != fmi3OK;
+            rc = rc || fmi3DoStep(inst, t, step, true, &event, &terminate, &returned_early,
+                                  &last) != fmi3OK;
+            if (rc == 0 && n == 1 && late) /* NAME=VALUE after the first step */
+                rc = set_named(fmi3SetFloat64, inst, late);
             if (rc)
                 break;
         }

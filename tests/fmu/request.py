@@ -1,16 +1,20 @@
-"""request.py MODEL RTOL [NAME=TABLE.csv]... [--set P=V]... — the `steerlab run --params`
+"""request.py MODEL RTOL [--atol ATOL] [NAME=TABLE.csv]... [--set P=V]... — the `steerlab run --params`
 request that gives the same input tables the FMU importer plays (tests/fmu/importer.c
 --input): {"model":..,"params":{..},"inputs":{NAME:{"t":[..],"v":[..],"interp":"hold"}},
-"output":{"rtol":RTOL}} on stdout. TABLE.csv has rows "t,v" (a header line is skipped), the
+"output":{"rtol":RTOL[,"atol":ATOL]}} on stdout. TABLE.csv has rows "t,v" (a header line is skipped), the
 numbers written back with repr, so both sides read the same doubles."""
 import json
 import sys
 
 model, rtol = sys.argv[1], float(sys.argv[2])
-params, inputs = {}, {}
+params, inputs, output = {}, {}, {"rtol": rtol}
 args = sys.argv[3:]
 i = 0
 while i < len(args):
+    if args[i] == "--atol":
+        output["atol"] = float(args[i + 1])
+        i += 2
+        continue
     if args[i] == "--set":
         k, v = args[i + 1].split("=", 1)
         params[k] = float(v)
@@ -26,4 +30,4 @@ while i < len(args):
             continue
     inputs[name] = {"t": t, "v": v, "interp": "hold"}
     i += 1
-print(json.dumps({"model": model, "params": params, "inputs": inputs, "output": {"rtol": rtol}}))
+print(json.dumps({"model": model, "params": params, "inputs": inputs, "output": output}))

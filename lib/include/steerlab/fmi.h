@@ -37,9 +37,11 @@ void sl_fmi_model_identifier(char *out, size_t size, const sl_model *m);
  * tables. */
 void sl_fmi_instantiation_token(char *out, size_t size, const sl_model *m);
 
-/* The FMU variable name of input channel k: the channel's name, or "input_<name>" when a
- * parameter or output has that name (eps's speed_kph is both the constant-speed parameter and
- * a time-varying input; FMI 3.0 wants every variable name unique). */
+/* The FMU variable name of input channel k: "input_<name>". FMI 3.0 wants every variable name
+ * unique, and an input's name is often taken: eps's speed_kph is also the constant-speed
+ * parameter, its sw_angle_deg and sw_torque_nm also output channels (the angle that acted).
+ * One rule for every input of every model, so the same input has the same port name in every
+ * model's FMU. */
 void sl_fmi_input_name(char *out, size_t size, const sl_model *m, size_t k);
 
 /* The start value the description gives input channel k: 0 clipped into [min, max]. Not the
