@@ -2,8 +2,10 @@
 # bench_fmu.sh — the cost of one FMU communication step beside an in-process run: each model's
 # FMU (steerlab fmu) stepped by tests/fmu/importer.c at 1 ms and 10 ms over STOP seconds,
 # against `steerlab run --rate 1000` of the same span (which computes the same frames). CPU
-# seconds (user + system) of the whole process, best of 3; the µs per step are the FMU's CPU
-# time over its steps.
+# seconds (user + system) of the whole process, best of 3; us_per_step is the FMU's CPU time
+# over its steps, extra_us the FMU's CPU time beyond the run's over its steps (what stepping
+# through the FMI interface adds: the thread hand-over, and with an input the integrator's
+# stop at every communication point). /usr/bin/time counts in 10 ms.
 # Two rows per model and step: with no input set (the built-in input shape), and with an input
 # played from a table sampled every 10 ms (a recorded signal: eps's hand-wheel angle, a 1 Hz
 # sine of 30°; stability's kingpin torque, a 0.5 Hz sine of 20 N·m), the importer setting it
@@ -24,7 +26,8 @@ cpu() { # cpu CMD...: best-of-3 CPU seconds of CMD
   done
   echo "$best"
 }
-printf '%-10s %-20s %6s %8s %10s %10s %12s\n' model input stop_s step_s fmu_cpu_s run_cpu_s us_per_step
+printf '%-10s %-20s %6s %8s %10s %10s %12s %9s\n' model input stop_s step_s fmu_cpu_s run_cpu_s \
+  us_per_step extra_us
 for m in stability eps; do
   if [ "$m" = eps ]; then
     stop=4 name=sw_angle_deg amp=30 hz=1 rtol=1e-5
@@ -42,8 +45,9 @@ for m in stability eps; do
     f_in=$(cpu "$FMU_IMPORTER" "$tmp/$m" "$step" "$stop" --tolerance "$rtol" --input "input_$name=$tmp/$m.csv")
     for row in "none $f $run" "$name $f_in $run_in"; do
       set -- $row
-      printf '%-10s %-20s %6s %8s %10s %10s %12.1f\n' "$m" "$1" "$stop" "$step" "$2" "$3" \
-        "$(awk -v f="$2" -v s="$step" -v T="$stop" 'BEGIN { print 1e6 * f / (T / s) }')"
+      printf '%-10s %-20s %6s %8s %10s %10s %12.1f %9.1f\n' "$m" "$1" "$stop" "$step" "$2" "$3" \
+        "$(awk -v f="$2" -v s="$step" -v T="$stop" 'BEGIN { print 1e6 * f / (T / s) }')" \
+        "$(awk -v f="$2" -v r="$3" -v s="$step" -v T="$stop" 'BEGIN { print 1e6 * (f - r) / (T / s) }')"
     done
   done
 done
