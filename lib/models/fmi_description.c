@@ -49,6 +49,12 @@ void sl_fmi_input_name(char *out, size_t size, const sl_model *m, size_t k)
     snprintf(out, size, "input_%s", m->inputs[k].name);
 }
 
+void sl_fmi_output_name(char *out, size_t size, const sl_model *m, size_t j)
+{
+    const char *name = m->channels[j].name;
+    snprintf(out, size, "%s%s", sl_param_index(m, name) >= 0 ? "output_" : "", name);
+}
+
 double sl_fmi_input_start(const sl_input_channel *in)
 {
     return in->min > 0 ? in->min : in->max < 0 ? in->max : 0.0;
@@ -203,8 +209,10 @@ void sl_fmi_model_description(sl_buf *b, const sl_model *m, const char *version)
         parameter(b, &m->params[i], SL_FMI_VR_PARAM0 + (unsigned)i);
     for (size_t j = 0; j < m->nchannels; j++) {
         const sl_quantity *q = &m->channels[j];
+        char name[160];
+        sl_fmi_output_name(name, sizeof name, m, j);
         sl_buf_puts(b, "    <Float64");
-        attr(b, "name", q->name);
+        attr(b, "name", name);
         sl_buf_printf(b, " valueReference=\"%u\" causality=\"output\" variability=\"continuous\""
                          " initial=\"calculated\"", SL_FMI_VR_CHANNEL0 + (unsigned)j);
         attr(b, "description", q->doc);

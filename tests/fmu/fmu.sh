@@ -64,6 +64,15 @@ sed -i 's/instantiationToken="{steerlab:stability:[0-9a-f]*}"/instantiationToken
 grep -q "instantiation token" "$tmp/e3" && ok "a token for other tables is refused" || fail "wrong token: $(cat "$tmp/e3")"
 cp "$tmp/stability.xml" "$tmp/stability/modelDescription.xml"
 
+# Every model's description keeps the offline rules (unique names included: a channel that has
+# a parameter's name is output_NAME).
+for m in $("$STEERLAB" models --json | $PY -c 'import json, sys; print(" ".join(x["name"] for x in json.load(sys.stdin)["models"]))'); do
+  [ -d "$tmp/$m" ] && continue
+  mkdir -p "$tmp/all/$m" && "$STEERLAB" fmu "$m" -o "$tmp/all/$m.fmu" && (cd "$tmp/all/$m" && unzip -q "../$m.fmu") &&
+    $PY "$SOURCE_DIR/tests/fmu/check_description.py" "$tmp/all/$m" >"$tmp/all/$m.out" &&
+    ok "$m: modelDescription.xml rules ($(tail -1 "$tmp/all/$m.out"))" || fail "$m: $(cat "$tmp/all/$m.out")"
+done
+
 # ---- inputs ----
 # The description's rule for inputs can fail: an input without its start value is caught.
 if grep -q 'causality="input"' "$tmp/eps/modelDescription.xml"; then

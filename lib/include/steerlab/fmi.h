@@ -10,7 +10,8 @@
  *                   the description)
  *   1000            `frame_rate_hz`, the FMU's frame clock (parameter, fixed; default 1000 Hz):
  *                   a communication step must be a whole number of its frames
- *   1001 … 1000+nch the channels in table order (causality output, variability continuous)
+ *   1001 … 1000+nch the channels in table order (causality output, variability continuous),
+ *                   named as the channel unless a parameter has the name (sl_fmi_output_name)
  *   2001 … 2000+nin the input channels in table order (causality input, variability
  *                   continuous): Float64 with unit, min, max and start (sl_fmi_input_start)
  * The numbers of the earlier blocks do not move when a block grows: SL_MAX_PARAMS and
@@ -43,6 +44,11 @@ void sl_fmi_instantiation_token(char *out, size_t size, const sl_model *m);
  * One rule for every input of every model, so the same input has the same port name in every
  * model's FMU. */
 void sl_fmi_input_name(char *out, size_t size, const sl_model *m, size_t k);
+
+/* The FMU variable name of channel j: the channel's name, or "output_<name>" when a
+ * parameter has that name (chain's sw_angle_deg, returnability's friction settings echoed as
+ * channels). Parameters keep their names; FMI 3.0 wants every variable name unique. */
+void sl_fmi_output_name(char *out, size_t size, const sl_model *m, size_t j);
 
 /* The start value the description gives input channel k: 0 clipped into [min, max]. Not the
  * built-in shape's value at t = 0, because that depends on parameters the master sets after
