@@ -22,12 +22,14 @@
  *     other choice, feeding every declared input from the start with its start value, is not
  *     open here: exclusive inputs (eps's hand-wheel angle and torque, stability's kingpin
  *     torque and hand-wheel angle) cannot be fed together, and it would replace every
- *     built-in shape by a constant. Refusing is also what a foreign master expects to work
- *     with: FMI 3.0's initialization has the master set its connected inputs before
- *     fmi3ExitInitializationMode (Simulink and Dymola do, to compute consistent initial
- *     outputs), so a connected input is given from the start and an unconnected one is never
- *     set. A master that drives every port (an unconnected Simulink inport reads 0) sets both
- *     of an exclusive pair and is refused at fmi3ExitInitializationMode with the pair named.
+ *     built-in shape by a constant. Refusing fits the way a foreign master (Simulink, Dymola)
+ *     initializes: FMI 3.0 lets the master set inputs in Initialization Mode because the
+ *     outputs at startTime depend on them, so a master that propagates its connections there
+ *     sets every connected input before fmi3ExitInitializationMode: a connected input is
+ *     given from the start, an unconnected one never set. (Not tried with Simulink or Dymola
+ *     here: neither is available offline.) A master that sets every input port, connected or
+ *     not, sets both of an exclusive pair and is refused at fmi3ExitInitializationMode with
+ *     the pair named.
  *   - Steps. fmi3ExitInitializationMode pushes the values set so far as the sample at
  *     startTime. fmi3DoStep(t_c, h) pushes the current values as a sample at t_c only when one
  *     changed since the last push, then promises the feed's horizon t_c + h: the model
