@@ -63,6 +63,8 @@ struct sl_ode {
     double min_step;        /* CVodeSetMinStep now (set_min_step) */
     double max_step;        /* CVodeSetMaxStep now, 0: none */
     double tstop;           /* CVodeSetStopTime now (an input breakpoint), INFINITY: none */
+    long steps_before;      /* steps before the last restart at a breakpoint (CVodeReInit
+                               counts from 0 again; the run's count and limit do not) */
 };
 
 /* A thread's integrators. Every field is touched only by the owning thread. */
@@ -321,6 +323,7 @@ int sl_ode_reset(sl_ode *ode, double t0, const double *y0, const sl_run_options 
     double atol = opt && opt->atol > 0 ? opt->atol : ode->atol;
     ode->min_step = 0;
     ode->tstop = INFINITY;
+    ode->steps_before = 0;
     sl__inputs_restarted(out, t0);
     if (CVodeReInit(ode->cvode, t0, ode->y) != CV_SUCCESS ||
         CVodeSStolerances(ode->cvode, rtol, atol) != CV_SUCCESS || set_min_step(ode, t0) != 0)
@@ -345,7 +348,7 @@ long sl_ode_steps(const sl_ode *ode)
 {
     long nst = 0;
     CVodeGetNumSteps(ode->cvode, &nst);
-    return nst;
+    return ode->steps_before + nst;
 }
 
 /* Turns a failed CVode call into the run's error: cancel and wall-time limit (raised in the
@@ -407,6 +410,8 @@ static int check_stop(const sl_ode *ode, double t, sl_error *err)
     return 0;
 }
 
+static int advance_with_inputs(sl_ode *ode, double tout, double *y, sl_error *err);
+
 int sl_ode_advance(sl_ode *ode, double tout, double *y, sl_error *err)
 {
     /* Here and not only in the RHS: a call served by interpolation inside CVODE's last step
@@ -414,11 +419,8 @@ int sl_ode_advance(sl_ode *ode, double tout, double *y, sl_error *err)
     int rc = check_stop(ode, ode->t, err);
     if (rc != 0)
         return rc;
-    if (ode->out && ode->out->inputs.active) /* breakpoints are kept by the stream loop only */
-        return sl_error_set(err, SL_ESOLVER, "",
-                            "model %s reads inputs but integrates with sl_ode_advance (a bug "
-                            "in the model: use sl_ode_stream)",
-                            ode->out->model->name);
+    if (ode->out && ode->out->inputs.active && tout > ode->tn)
+        return advance_with_inputs(ode, tout, y, err);
     if (tout > ode->t) {
         long left = ode->max_steps - sl_ode_steps(ode);
         if (left <= 0)
@@ -456,6 +458,7 @@ static int input_barrier(sl_ode *ode, sl_error *err)
     if (rc != 0)
         return rc;
     if (restart) {
+        ode->steps_before = sl_ode_steps(ode);
         if ((ode->stepped && CVodeGetDky(ode->cvode, ode->tn, 0, ode->y) != CV_SUCCESS) ||
             CVodeReInit(ode->cvode, ode->tn, ode->y) != CV_SUCCESS)
             return sl_error_set(err, SL_ESOLVER, "", "CVODE restart at the input breakpoint "
@@ -511,6 +514,16 @@ static int state_at(sl_ode *ode, double t, double *y, sl_error *err)
     for (size_t i = 0; i < ode->n; i++)
         y[i] = src[i];
     return 0;
+}
+
+/* sl_ode_advance beyond the integration front with inputs: the stream loop's one-step
+ * driving, which stops and restarts at every breakpoint (and a live feed's horizon), then the
+ * state at tout from the step that covers it. (CVode's normal mode can return at a tout equal
+ * to its stop time without clearing it, and then refuses the next tout beyond it.) */
+static int advance_with_inputs(sl_ode *ode, double tout, double *y, sl_error *err)
+{
+    int rc = step_past(ode, tout, tout, err);
+    return rc ? rc : state_at(ode, tout, y, err);
 }
 
 int sl_ode_stream(sl_ode *ode, const sl_run_options *opt, sl_output_fn output, void *user_data,

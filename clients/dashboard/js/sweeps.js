@@ -112,6 +112,8 @@ function buildSpec() {
   spec.metrics = [...$("sw-metrics").querySelectorAll("input:checked")].map((c) => c.value);
   if (Number($("o-duration_s").value) !== model.default_duration_s) spec.output = { duration_s: Number($("o-duration_s").value) };
   $("sw-base").textContent = Object.entries(base).map(([k, v]) => `${k}=${v}`).join(", ") || "none (every parameter at its default)";
+  const tables = Object.keys(loadedTables());
+  $("sw-base").textContent += tables.length ? `; the Run tab's input tables (${tables.join(", ")}) are not put into the spec: paste an "inputs" object to sweep under them` : "";
   $("sw-spec").value = JSON.stringify(spec, null, 1);
 }
 
@@ -222,7 +224,9 @@ function openCase(c) {
   if (out.sample_rate_hz !== undefined) q.set("sample_rate_hz", out.sample_rate_hz);
   const keep = model.name === m.name ? [...$("chans").querySelectorAll("input:checked")].map((x) => x.value) : [m.channels[0].name];
   q.set("channels", keep.join(","));
-  selectModel(m.name, q);
+  // a spec's "inputs" drove every case: the run takes the same tables (none: the built-in input)
+  const tables = Object.fromEntries(Object.entries(doc.spec.inputs || {}).map(([k, t]) => [k, { t: t.t, v: t.v, interp: t.interp, file: "the sweep's spec" }]));
+  selectModel(m.name, q, tables);
   showTab("run");
   $("form").requestSubmit();
 }
