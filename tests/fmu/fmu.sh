@@ -101,9 +101,7 @@ input_case() {
   local r
   for r in run ref; do
     local req="$tmp/$m.$name.json"; [ $r = ref ] && req="$tmp/$m.$name.ref.json"
-    # detect_leaks=0: main's cmd_run.c does not release a request's input tables at exit
-    # (fixed on branch cli-inputs); drop it once that is merged.
-    ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" "$STEERLAB" run "$m" --params "$req" --duration "$stop" --rate 1000 \
+    "$STEERLAB" run "$m" --params "$req" --duration "$stop" --rate 1000 \
       --csv "$tmp/$m.$name.$r.csv" >/dev/null 2>"$tmp/$m.$name.$r.err" ||
       { fail "$m: steerlab run ($r) with the $name table: $(head -c 400 "$tmp/$m.$name.$r.err")"; return; }
   done
