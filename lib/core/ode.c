@@ -324,7 +324,10 @@ int sl_ode_reset(sl_ode *ode, double t0, const double *y0, const sl_run_options 
     ode->min_step = 0;
     ode->tstop = INFINITY;
     ode->steps_before = 0;
-    sl__inputs_restarted(out, t0);
+    /* Nothing is integrated from t0 yet: a frame at t0 shows the input up to t0 (the left
+     * limit, as at every breakpoint), which a live feed knows from its sample at t0 alone;
+     * the first step restarts at t0 (input_barrier) once the segment after t0 is known. */
+    sl__inputs_restarted(out, -INFINITY);
     if (CVodeReInit(ode->cvode, t0, ode->y) != CV_SUCCESS ||
         CVodeSStolerances(ode->cvode, rtol, atol) != CV_SUCCESS || set_min_step(ode, t0) != 0)
         return sl_error_set(err, SL_ESOLVER, "", "CVODE re-initialisation failed at t = %g", t0);
@@ -490,7 +493,14 @@ static int step_past(sl_ode *ode, double t, double hint, sl_error *err)
                                 ode->max_steps, ode->tn);
         set_min_step(ode, ode->tn);
         sunrealtype tret = ode->tn;
-        int flag = CVode(ode->cvode, ode->stepped ? t : hint, ode->y, &tret, CV_ONE_STEP);
+        /* tout sizes a first step (after a reset or a restart): its trial evaluations
+         * (cvHin) probe up to a tenth of the way to tout, so tout is kept at the stop point;
+         * past it a live feed's inputs are not known yet, and a probe there would make the
+         * steps depend on when samples arrived. */
+        double tout = ode->stepped ? t : hint;
+        if (tout > ode->tstop)
+            tout = ode->tstop;
+        int flag = CVode(ode->cvode, tout, ode->y, &tret, CV_ONE_STEP);
         if (flag < 0)
             return solver_error(ode, flag, tret, err);
         if (flag == CV_TSTOP_RETURN) /* CVODE clears a stop time once it is reached */

@@ -371,9 +371,13 @@ static double feed_vs_table(const sl_model *m, const char *name, const double *t
     pthread_join(th, NULL);
     double worst = max_rel_diff(m, &a, &b);
     if (fmu_steps == 0)
-        for (size_t k = 0; k < m->nmetrics; k++)
-            assert_true(memcmp(&m1[k], &m2[k], sizeof(double)) == 0 ||
-                        (isnan(m1[k]) && isnan(m2[k])));
+        for (size_t k = 0; k < m->nmetrics; k++) {
+            int same = memcmp(&m1[k], &m2[k], sizeof(double)) == 0 || (isnan(m1[k]) && isnan(m2[k]));
+            if (!same)
+                print_error("%s metric %s: %.17g whole, %.17g fed\n", m->name, m->metrics[k].name,
+                            m1[k], m2[k]);
+            assert_true(same);
+        }
     sl_series_free(&a);
     sl_series_free(&b);
     sl_input_feed_release(opt.feed);

@@ -18,7 +18,9 @@
  * and restarts there (CVodeReInit), so a kink or a jump of an input is never stepped across.
  * Inside a segment [b_k, b_k+1] the value a model reads is the segment's own: at t = b_k+1 a
  * held input still gives v_k (the left limit) until the integrator restarts at b_k+1. A frame
- * at a breakpoint therefore shows the input that acted up to that frame.
+ * at a breakpoint therefore shows the input that acted up to that frame; at the run's start
+ * (before the first step) that is the input's value with no slope, the input having been
+ * constant before its first point.
  *
  * A live feed has a horizon: the time up to which its inputs are known (the last sample's
  * stamp, or a later time an FMU's step promises). The run never integrates past it: it waits
