@@ -15,7 +15,9 @@
  * time with a RunStatus, so a flood can fill neither the log nor the status topic). A sample
  * for no lock-step run is dropped and logged the same way (dds_input_unmatched). A sample the feed refuses (a stamp not above the previous one, a
  * value out of range, the wrong number of values) fails the run with that message: the feed is
- * closed and out_explain (dds_runs.c) words the failure with the sample's error.
+ * failed with the sample's error (sl_input_feed_fail), which the waiting run returns, so the
+ * job registry and RunStatus both say failed; out_explain (dds_runs.c) covers a run that had
+ * already passed its wait.
  *
  * Deadline: the reader requests SL_DDS_INPUT_DEADLINE per instance (request). A lapse means a
  * lock-step run went that long without a sample while its owner's instance was alive; it is
@@ -125,7 +127,7 @@ static void on_sample(srv_dds *d, const steerlab_InputSample *s, const dds_sampl
         char q[512];
         srv_log(SRV_LOG_WARN, "dds_input_refused", "request=%s t=%.17g code=%s error=%s", id,
                 s->t, sl_strerror(rc), srv_log_quote(q, sizeof q, err.message));
-        sl_input_feed_close(feed);
+        sl_input_feed_fail(feed, &err); /* the run fails with the sample's error */
     }
     sl_input_feed_release(feed);
 }

@@ -159,9 +159,10 @@ static void cancel_run_locked(drun *r)
         sl_input_feed_close(r->feed);
 }
 
-/* On the worker when the run failed: a bad InputSample of the owner closed the feed (the run
- * saw SL_ECANCELED); the sample's error is the run's. The registry counts such a run as
- * canceled (its state follows the return code); its RunStatus says failed (out_end). */
+/* On the worker when the run failed: a bad InputSample of the owner failed the feed with its
+ * error (sl_input_feed_fail), which the run returns; a run that was past its wait when the
+ * sample was refused gets the sample's error here. The registry and the RunStatus agree:
+ * failed. */
 static void out_explain(void *ctx, srv_job *job, int rc, sl_error *err)
 {
     (void)job;

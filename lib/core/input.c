@@ -227,6 +227,7 @@ struct sl_input_feed {
     double *t, *v; /* n times; n × nch values, sample by sample */
     double horizon;
     int ended, closed;
+    sl_error failure; /* why the producer closed it (code 0: an ordinary close) */
 };
 
 int sl_input_feed_create(sl_input_feed **out, const sl_model *m, const char *const *names,
@@ -338,6 +339,16 @@ double sl_input_feed_horizon(sl_input_feed *f)
     return h;
 }
 
+void sl_input_feed_fail(sl_input_feed *f, const sl_error *why)
+{
+    pthread_mutex_lock(&f->mu);
+    if (!f->closed && why && why->code != 0)
+        f->failure = *why;
+    f->closed = 1;
+    pthread_cond_broadcast(&f->cv);
+    pthread_mutex_unlock(&f->mu);
+}
+
 void sl_input_feed_close(sl_input_feed *f)
 {
     pthread_mutex_lock(&f->mu);
@@ -426,6 +437,12 @@ static int feed_wait(sl_frame_out *out, double tn, sl_error *err)
             break;
         if (f->ended) { /* ended with no sample at all */
             rc = sl_error_set(err, SL_EPARAM, "inputs", "the input feed ended without a sample");
+            break;
+        }
+        if (f->closed && f->failure.code != 0) { /* the producer refused an input */
+            if (err)
+                *err = f->failure;
+            rc = f->failure.code;
             break;
         }
         if (f->closed) {

@@ -101,6 +101,11 @@ double sl_input_feed_horizon(sl_input_feed *f);
  * waiting run fails at once with SL_ECANCELED. Thread-safe. */
 void sl_input_feed_close(sl_input_feed *f);
 
+/* Closes the feed because its producer refused the input (a bad sample): as
+ * sl_input_feed_close, but a waiting run fails with this error (its code and message)
+ * instead of SL_ECANCELED. The first error given is kept. Thread-safe. */
+void sl_input_feed_fail(sl_input_feed *f, const sl_error *why);
+
 /* Shares / drops a reference (producer and run each hold one). NULL is a no-op. */
 sl_input_feed *sl_input_feed_retain(sl_input_feed *f);
 void sl_input_feed_release(sl_input_feed *f);
