@@ -72,6 +72,17 @@ static void on_signal(int sig)
 
 int bench_stopped(void) { return stop_requested != 0; }
 
+sl_ddsc *bench_client(const sl_ddsc_options *o)
+{
+    sl_ddsc *c = NULL;
+    char msg[256];
+    if (sl_ddsc_create(&c, o, msg, sizeof msg) != 0) {
+        fprintf(stderr, "steerlab-bench: %s\n", msg);
+        return NULL;
+    }
+    return c;
+}
+
 void bench_usage(void)
 {
     fputs("usage: steerlab-bench run MODEL [--set NAME=VALUE]... [--duration S] [--rate HZ]\n"
@@ -297,12 +308,9 @@ static int cmd_run(int argc, char **argv, int domain)
 
     sl_ddsc_options o = {.domain = domain, .paced_reader = paced_reader,
                          .reader_depth = (int)reader_depth, .partition = partition};
-    sl_ddsc *c = NULL;
-    char msg[256];
-    if (sl_ddsc_create(&c, &o, msg, sizeof msg) != 0) {
-        fprintf(stderr, "steerlab-bench: %s\n", msg);
+    sl_ddsc *c = bench_client(&o);
+    if (c == NULL)
         return 1;
-    }
     int status = 1;
     size_t n = (size_t)count;
     sl_ddsc_run *runs = calloc(n, sizeof *runs);

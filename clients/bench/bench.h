@@ -5,6 +5,7 @@
 
 #include <stddef.h>
 
+#include "ddsclient.h"
 #include "steerlab.h"
 
 #define BENCH_MAX_INPUTS 8         /* the IDL's MAX_INPUTS */
@@ -28,6 +29,9 @@ void bench_inputs_free(bench_inputs *in);
 /* Points req->inputs at buf[0 … in->n-1], which refer to in's arrays (no copy). */
 void bench_inputs_tables(const bench_inputs *in, steerlab_InputTable *buf,
                          steerlab_RunRequest *req);
+
+/* A DDS client with options o, or NULL with the reason on stderr. */
+sl_ddsc *bench_client(const sl_ddsc_options *o);
 
 void bench_usage(void);
 /* Non-zero once SIGTERM or SIGINT arrived (leave through sl_ddsc_destroy). */

@@ -240,7 +240,6 @@ int bench_lockstep(int argc, char **argv, int domain)
     status = 1;
     sl_ddsc_options o = {.domain = domain};
     sl_ddsc *c = NULL;
-    char msg[256];
     frames fl = {0}, fo = {0};
     double *lat = calloc(rows, sizeof *lat), *vals = calloc(in.n, sizeof *vals);
     size_t nlat = 0;
@@ -249,10 +248,8 @@ int bench_lockstep(int argc, char **argv, int domain)
     memset(&off, 0, sizeof off);
     if (lat == NULL || vals == NULL)
         goto done;
-    if (sl_ddsc_create(&c, &o, msg, sizeof msg) != 0) {
-        fprintf(stderr, "steerlab-bench: %s\n", msg);
+    if ((c = bench_client(&o)) == NULL)
         goto done;
-    }
     if (sl_ddsc_wait_daemon(c, 10, 0) != 0 || sl_ddsc_wait_input(c, 10) != 0) {
         fprintf(stderr, "steerlab-bench: no steerlabd (with an InputSample reader) on DDS "
                 "domain %d within 10 s\n", domain);
@@ -429,12 +426,9 @@ int bench_inject(int argc, char **argv, int domain)
         i++;
     }
     sl_ddsc_options o = {.domain = domain};
-    sl_ddsc *c = NULL;
-    char msg[256];
-    if (sl_ddsc_create(&c, &o, msg, sizeof msg) != 0) {
-        fprintf(stderr, "steerlab-bench: %s\n", msg);
+    sl_ddsc *c = bench_client(&o);
+    if (c == NULL)
         return 1;
-    }
     int rc = 1;
     if (sl_ddsc_wait_input(c, 10) != 0)
         fprintf(stderr, "steerlab-bench: no InputSample reader on DDS domain %d\n", domain);

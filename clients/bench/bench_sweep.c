@@ -114,11 +114,9 @@ int bench_sweep(int argc, char **argv, int domain, int follow)
     }
     sl_ddsc_options o = {.domain = domain};
     sl_ddsc *c = NULL;
-    char msg[256];
     int status = 1;
     case_csv csv = {0};
-    if (sl_ddsc_create(&c, &o, msg, sizeof msg) != 0) {
-        fprintf(stderr, "steerlab-bench: %s\n", msg);
+    if ((c = bench_client(&o)) == NULL) {
         free(spec);
         return 1;
     }
@@ -191,12 +189,9 @@ int bench_status(int argc, char **argv, int domain)
         }
     }
     sl_ddsc_options o = {.domain = domain};
-    sl_ddsc *c = NULL;
-    char msg[256];
-    if (sl_ddsc_create(&c, &o, msg, sizeof msg) != 0) {
-        fprintf(stderr, "steerlab-bench: %s\n", msg);
+    sl_ddsc *c = bench_client(&o);
+    if (c == NULL)
         return 1;
-    }
     long n = sl_ddsc_read_status(c, timeout, want, print_status, NULL);
     printf("summary status_samples=%ld daemon_alive=%d\n", n, sl_ddsc_daemon_alive(c));
     sl_ddsc_destroy(c);
@@ -213,12 +208,9 @@ int bench_cancel(int argc, char **argv, int domain)
         return 2;
     }
     sl_ddsc_options o = {.domain = domain};
-    sl_ddsc *c = NULL;
-    char msg[256];
-    if (sl_ddsc_create(&c, &o, msg, sizeof msg) != 0) {
-        fprintf(stderr, "steerlab-bench: %s\n", msg);
+    sl_ddsc *c = bench_client(&o);
+    if (c == NULL)
         return 1;
-    }
     int status = 1;
     if (sl_ddsc_wait_daemon(c, 10, sweep) != 0) {
         fprintf(stderr, "steerlab-bench: no steerlabd found on DDS domain %d\n", domain);
