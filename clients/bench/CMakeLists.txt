@@ -1,8 +1,11 @@
 # The DDS test bench: `steerlab-bench` (bench.c) on the client library `steerlab_ddsclient`
 # (clients/ddsclient). Included from the top level only when SL_DDS is on.
-add_executable(steerlab_bench bench.c bench_sweep.c bench_lockstep.c bench_csv.c)
+# The input files are read by the CLI's CSV reader (one format and one set of messages).
+add_executable(steerlab_bench bench.c bench_sweep.c bench_lockstep.c bench_csv.c
+                              ${PROJECT_SOURCE_DIR}/clients/cli/input_csv.c)
 set_target_properties(steerlab_bench PROPERTIES OUTPUT_NAME steerlab-bench)
-target_link_libraries(steerlab_bench PRIVATE steerlab_ddsclient)
+target_include_directories(steerlab_bench PRIVATE ${PROJECT_SOURCE_DIR}/clients/cli)
+target_link_libraries(steerlab_bench PRIVATE steerlab_ddsclient steerlab)
 
 # `cmake --build … --target bench_dds` (and the top-level `bench`): DDS throughput and latency
 # beside ddsperf in the same run (bench_dds.sh prints the figures).

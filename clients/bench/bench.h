@@ -9,7 +9,6 @@
 #include "steerlab.h"
 
 #define BENCH_MAX_INPUTS 8         /* the IDL's MAX_INPUTS */
-#define BENCH_MAX_POINTS 1000000   /* rows of one file (lib: points of all tables together) */
 
 /* Input tables read from CSV files (bench_csv.c): channel i is name[i] with npts[i] points
  * t[i][k], v[i][k]; interp "hold"/"linear" for every table, NULL: the channels' defaults. */

@@ -67,9 +67,9 @@ static int add_input(sl_request *req, const char *spec, cli_read_file_fn read_fi
     if (text == NULL)
         return err->code;
     cli_input_table tab;
-    int rc = cli_input_csv_parse(text, len, path, &tab, err);
+    int rc = cli_input_csv_parse(text, len, path, 1, &tab, err);
     free(text);
-    if (rc == 0 && (rc = sl_request_input(req, name, tab.t, tab.v, tab.n, interp, err)) != 0) {
+    if (rc == 0 && (rc = sl_request_input(req, name, tab.t, tab.v[0], tab.n, interp, err)) != 0) {
         sl_error lib = *err;
         sl_error_set(err, lib.code, lib.param, "%s: %s", path, lib.message);
     }

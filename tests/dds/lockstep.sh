@@ -44,14 +44,22 @@ bench lockstep eps --input no_such_input="$TMP/eps.csv" --id ls-bad --timeout 30
 [ $? = 2 ] && grep -q 'state_name=rejected' "$TMP/out" && grep -q 'sw_angle_deg' "$TMP/out" &&
   ok "a lock-step request with an unknown live input is rejected" || bad "unknown live input: $(head -c 400 "$TMP/out")"
 
-# A sample the feed refuses (row 12, t = 0.11, repeats row 11's time 0.10) fails the run with its message.
-awk -F, 'NR == 13 { $1 = "0.1000" } { print }' OFS=, "$TMP/eps.csv" >"$TMP/eps-dup.csv"
+# A sample the feed refuses (row 12, t = 0.11, a value of 9999° outside ±720°: the bench's
+# reader checks numbers and times, the daemon the ranges) fails the run with its message.
+awk -F, 'NR == 13 { $2 = "9999" } { print }' OFS=, "$TMP/eps.csv" >"$TMP/eps-dup.csv"
 bench lockstep eps --input sw_angle_deg="$TMP/eps-dup.csv" --duration 2 --rate 100 --id ls-dup --timeout 60
 line=$(grep '^lockstep ' "$TMP/out")
-echo "$line" | grep -q 'state_name=failed .*error=invalid_param ' && grep -q '^lockstep message=.*0.1' "$TMP/out" &&
+echo "$line" | grep -q 'state_name=failed .*error=invalid_param ' && grep -q '^lockstep message=.*outside' "$TMP/out" &&
   grep -q 'msg=dds_input_refused request=ls-dup-loop' "$LOG" &&
-  ok "a sample whose time does not increase fails the run: $(sed -n 's/^lockstep message=//p' "$TMP/out")" ||
-  bad "repeated stamp: $line $(grep '^lockstep message' "$TMP/out")"
+  ok "a sample out of range fails the run: $(sed -n 's/^lockstep message=//p' "$TMP/out")" ||
+  bad "out-of-range sample: $line $(grep '^lockstep message' "$TMP/out")"
+# A time that does not increase is refused by the bench's reader (the CLI's), naming the line.
+awk -F, 'NR == 13 { $1 = "0.1000" } { print }' OFS=, "$TMP/eps.csv" >"$TMP/eps-rep.csv"
+bench lockstep eps --input sw_angle_deg="$TMP/eps-rep.csv" --duration 2 --rate 100 --id ls-rep --timeout 60
+rc=$?
+[ $rc != 0 ] && grep -q "eps-rep.csv:13: column 1: time 0.10000000000000001 is not above" "$TMP/err" &&
+  ok "a repeated time is refused before any request, naming the line (exit $rc)" ||
+  bad "repeated time: exit $rc, $(head -c 300 "$TMP/err")"
 
 # Inputs stop after 50 samples (t = 0.49): the run holds there, then fails after 3 s.
 bench lockstep eps --input sw_angle_deg="$TMP/eps.csv" --duration 2 --rate 100 \
