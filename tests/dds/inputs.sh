@@ -78,13 +78,14 @@ hmsg=$(jq -r .error.message "$TMP/http.json")
 [ "$rc" = 2 ] && [ -n "$dmsg" ] && [ "$dmsg" = "$hmsg" ] &&
   ok "an out-of-range table is rejected (HTTP $code), same message: $dmsg" ||
   bad "bad table: exit $rc, DDS '$dmsg' vs HTTP $code '$hmsg'"
+# Times that do not increase are refused by the bench's reader (the CLI's, clients/cli/
+# input_csv.c) before any request, naming the file and line, as `steerlab run --input` does.
 printf 'time_s,value\n0,0\n0.5,10\n0.5,20\n' >"$TMP/bad.csv"
 bench run eps --input sw_angle_deg="$TMP/bad.csv" --id in-bad2 --timeout 30
 rc=$?
-body eps sw_angle_deg "$TMP/bad.csv" "" 0 >"$TMP/body.json"
-post "$TMP/body.json" "$TMP/http.json" >/dev/null
-[ "$rc" = 2 ] && grep -qF "$(jq -r .error.message "$TMP/http.json")" "$TMP/err" &&
-  ok "a table whose times do not increase is rejected like HTTP" || bad "bad times: exit $rc $(cat "$TMP/err")"
+[ "$rc" = 2 ] && grep -qF "bad.csv:4: column 1: time 0.5 is not above 0.5 of line 3" "$TMP/err" &&
+  ok "a table whose times do not increase is refused before any request, naming the line" ||
+  bad "bad times: exit $rc $(cat "$TMP/err")"
 bench run eps --input no_such_input="$TMP/eps.csv" --id in-bad3 --timeout 30
 [ $? = 2 ] && grep -q 'sw_angle_deg' "$TMP/err" && ok "an unknown input is rejected, naming the model's inputs" ||
   bad "unknown input: $(cat "$TMP/err")"
