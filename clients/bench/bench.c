@@ -46,6 +46,7 @@
  *
  * Every participant reads CYCLONEDDS_URI; unset, the loopback configuration of the source
  * tree is used. */
+#include <errno.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -71,6 +72,47 @@ static void on_signal(int sig)
 }
 
 int bench_stopped(void) { return stop_requested != 0; }
+
+char *bench_read_file(const char *path, size_t max, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        fprintf(stderr, "steerlab-bench: cannot read %s: %s\n", path, strerror(errno));
+        return NULL;
+    }
+    size_t cap = 1 << 16, n = 0;
+    char *buf = malloc(cap);
+    const char *why = buf ? NULL : "out of memory";
+    while (why == NULL) {
+        if (n + 1 == cap) { /* room for the NUL */
+            char *nb = cap > max ? NULL : realloc(buf, cap * 2);
+            if (nb == NULL) {
+                why = cap > max ? "the file is too large" : "out of memory";
+                break;
+            }
+            buf = nb;
+            cap *= 2;
+        }
+        size_t got = fread(buf + n, 1, cap - 1 - n, f);
+        n += got;
+        if (got == 0)
+            break;
+    }
+    if (why == NULL && ferror(f))
+        why = "a read error";
+    if (why == NULL && n > max)
+        why = "the file is too large";
+    fclose(f);
+    if (why) {
+        fprintf(stderr, "steerlab-bench: cannot read %s: %s (at most %zu bytes)\n", path, why,
+                max);
+        free(buf);
+        return NULL;
+    }
+    buf[n] = '\0';
+    *len = n;
+    return buf;
+}
 
 sl_ddsc *bench_client(const sl_ddsc_options *o)
 {

@@ -29,6 +29,12 @@ void bench_inputs_free(bench_inputs *in);
 void bench_inputs_tables(const bench_inputs *in, steerlab_InputTable *buf,
                          steerlab_RunRequest *req);
 
+#define BENCH_MAX_SPEC_BYTES ((size_t)64 << 20) /* a sweep spec file: the daemon's --max-body cap */
+
+/* The whole of file path, NUL-terminated (*len bytes before the NUL), at most max bytes; NULL
+ * with the reason on stderr (cannot open, larger than max, a read error, out of memory). */
+char *bench_read_file(const char *path, size_t max, size_t *len);
+
 /* A DDS client with options o, or NULL with the reason on stderr. */
 sl_ddsc *bench_client(const sl_ddsc_options *o);
 

@@ -4,56 +4,12 @@
  * the file (bounded), naming the columns (from --input or the header) and keeping the tables.
  * Times and values are checked by the reader as numbers and increasing times only: the daemon
  * judges ranges and names with the same messages as HTTP. */
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "bench.h"
 #include "input_csv.h"
-
-/* Reads the whole of path (at most CLI_INPUT_MAX_BYTES) into a new buffer. */
-static char *slurp(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        fprintf(stderr, "steerlab-bench: cannot read %s: %s\n", path, strerror(errno));
-        return NULL;
-    }
-    size_t cap = 1 << 16, n = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        if (n == cap) {
-            if (cap > CLI_INPUT_MAX_BYTES) {
-                fprintf(stderr, "steerlab-bench: %s is larger than %zu bytes\n", path,
-                        (size_t)CLI_INPUT_MAX_BYTES);
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            char *nb = realloc(buf, cap * 2);
-            if (nb == NULL) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = nb;
-            cap *= 2;
-        }
-        size_t got = fread(buf + n, 1, cap - n, f);
-        n += got;
-        if (got == 0)
-            break;
-    }
-    if (buf && ferror(f)) {
-        fprintf(stderr, "steerlab-bench: reading %s failed\n", path);
-        free(buf);
-        buf = NULL;
-    }
-    fclose(f);
-    *len = n;
-    return buf;
-}
 
 /* Splits a copy of "NAME1,NAME2" at commas into at most max names; returns the count. */
 static size_t split_names(char *s, char **out, size_t max)
@@ -75,7 +31,7 @@ static size_t split_names(char *s, char **out, size_t max)
 static int read_file(bench_inputs *in, const char *path, const char *names)
 {
     size_t len = 0;
-    char *text = slurp(path, &len);
+    char *text = bench_read_file(path, CLI_INPUT_MAX_BYTES, &len);
     if (text == NULL)
         return -1;
     cli_input_table tab;

@@ -42,33 +42,6 @@ static int case_line(void *ctx, const steerlab_SweepCaseResult *s)
     return 0;
 }
 
-static char *read_all(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (f == NULL)
-        return NULL;
-    size_t cap = 4096, len = 0;
-    char *buf = malloc(cap);
-    size_t k;
-    while (buf && (k = fread(buf + len, 1, cap - len - 1, f)) > 0) {
-        len += k;
-        if (cap - len < 2) {
-            char *nb = realloc(buf, cap * 2);
-            if (nb == NULL) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = nb;
-            cap *= 2;
-        }
-    }
-    fclose(f);
-    if (buf)
-        buf[len] = '\0';
-    return buf;
-}
-
 /* `sweep SPEC.json` (follow = 0) or `follow-sweep ID` (follow = 1). */
 int bench_sweep(int argc, char **argv, int domain, int follow)
 {
@@ -100,11 +73,10 @@ int bench_sweep(int argc, char **argv, int domain, int follow)
         }
         i++;
     }
-    char *spec = follow ? NULL : read_all(argv[1]);
-    if (!follow && spec == NULL) {
-        fprintf(stderr, "steerlab-bench: cannot read %s\n", argv[1]);
+    size_t spec_len = 0;
+    char *spec = follow ? NULL : bench_read_file(argv[1], BENCH_MAX_SPEC_BYTES, &spec_len);
+    if (!follow && spec == NULL)
         return 2;
-    }
     char idbuf[64];
     if (follow)
         id = argv[1];
