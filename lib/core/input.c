@@ -199,18 +199,13 @@ void sl_input_set_table(const sl_input_set *s, size_t i, size_t *channel, const 
 
 /* ---- live feeds ---- */
 
-/* Grows times *t and values *v (width per time) to cap times; 0, or -1 (the arrays that did
- * grow stay valid). */
-static int grow_pair(double **t, double **v, size_t cap, size_t width)
+/* Grows *a to n doubles; 0, or -1 (*a is left as it was). */
+static int grow(double **a, size_t n)
 {
-    double *nt = realloc(*t, cap * sizeof *nt);
-    if (nt == NULL)
+    double *p = realloc(*a, n * sizeof *p);
+    if (p == NULL)
         return -1;
-    *t = nt;
-    double *nv = realloc(*v, cap * width * sizeof *nv);
-    if (nv == NULL)
-        return -1;
-    *v = nv;
+    *a = p;
     return 0;
 }
 
@@ -297,7 +292,7 @@ int sl_input_feed_push(sl_input_feed *f, double t, const double *values, sl_erro
     }
     if (f->n == f->cap) {
         size_t cap = f->cap ? 2 * f->cap : 256;
-        if (grow_pair(&f->t, &f->v, cap, f->nch) != 0) {
+        if (grow(&f->t, cap) != 0 || grow(&f->v, cap * f->nch) != 0) {
             rc = sl_error_set(err, SL_ENOMEM, "inputs", "out of memory for input samples");
             goto done;
         }
@@ -383,19 +378,21 @@ static int pull_locked(sl__input_state *st, sl_input_feed *f, sl_error *err)
 {
     size_t have = st->track[0].n;
     if (f->n > have) {
+        if (f->n > st->feed_cap) {
+            int bad = grow(&st->feed_t, f->cap);
+            for (size_t i = 0; i < st->ntracks && !bad; i++)
+                bad = grow(&st->track[i].own_v, f->cap);
+            if (bad)
+                return sl_error_set(err, SL_ENOMEM, "inputs",
+                                    "out of memory copying input samples");
+            st->feed_cap = f->cap;
+        }
+        memcpy(st->feed_t + have, f->t + have, (f->n - have) * sizeof *f->t);
         for (size_t i = 0; i < st->ntracks; i++) {
             sl__input_track *tr = &st->track[i];
-            if (f->n > tr->cap) {
-                if (grow_pair(&tr->own_t, &tr->own_v, f->cap, 1) != 0)
-                    return sl_error_set(err, SL_ENOMEM, "inputs",
-                                        "out of memory copying input samples");
-                tr->cap = f->cap;
-            }
-            for (size_t j = have; j < f->n; j++) {
-                tr->own_t[j] = f->t[j];
+            for (size_t j = have; j < f->n; j++)
                 tr->own_v[j] = f->v[j * f->nch + i];
-            }
-            tr->t = tr->own_t;
+            tr->t = st->feed_t;
             tr->v = tr->own_v;
             tr->n = f->n;
         }
@@ -526,10 +523,9 @@ int sl__inputs_start(sl_frame_out *out, const sl_model *m, const sl_run_options 
 void sl__inputs_finish(sl_frame_out *out)
 {
     sl__input_state *st = &out->inputs;
-    for (size_t i = 0; i < st->ntracks; i++) {
-        free(st->track[i].own_t);
+    for (size_t i = 0; i < st->ntracks; i++)
         free(st->track[i].own_v);
-    }
+    free(st->feed_t);
     if (st->feed) {
         sl_input_feed_close(st->feed);
         sl_input_feed_release(st->feed);

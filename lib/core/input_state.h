@@ -11,9 +11,8 @@ typedef struct sl__input_track {
     size_t channel;      /* index into the model's inputs */
     int interp;          /* 0 linear, 1 hold */
     size_t n;            /* points */
-    const double *t, *v; /* the set's arrays, or own_t/own_v */
-    double *own_t, *own_v;
-    size_t cap;    /* capacity of own_t/own_v */
+    const double *t, *v; /* the set's arrays, or feed_t and own_v */
+    double *own_v;       /* a live feed's values of this channel, copied (feed_cap of them) */
     size_t cursor; /* lookup hint: the last segment found */
     size_t next;   /* first point after the last barrier query */
 } sl__input_track;
@@ -24,6 +23,8 @@ typedef struct sl__input_state {
     sl__input_track track[SL_MAX_INPUTS];
     int track_of[SL_MAX_INPUTS];    /* channel → track, -1 not given */
     sl_input_feed *feed;            /* a live feed (a reference), or NULL */
+    double *feed_t;                 /* its sample times, copied: one array for every track */
+    size_t feed_cap;                /* capacity of feed_t and each track's own_v */
     double horizon;                 /* known up to here (INFINITY: whole tables, or ended) */
     double seg_t0;                  /* the breakpoint the integrator last (re)started from */
     double timeout_s;

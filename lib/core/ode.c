@@ -415,6 +415,9 @@ static int check_stop(const sl_ode *ode, double t, sl_error *err)
 
 static int advance_with_inputs(sl_ode *ode, double tout, double *y, sl_error *err);
 
+/* Non-zero when the run has input tables or a feed: its breakpoints are kept. */
+static int has_inputs(const sl_ode *ode) { return ode->out && ode->out->inputs.active; }
+
 int sl_ode_advance(sl_ode *ode, double tout, double *y, sl_error *err)
 {
     /* Here and not only in the RHS: a call served by interpolation inside CVODE's last step
@@ -422,7 +425,7 @@ int sl_ode_advance(sl_ode *ode, double tout, double *y, sl_error *err)
     int rc = check_stop(ode, ode->t, err);
     if (rc != 0)
         return rc;
-    if (ode->out && ode->out->inputs.active && tout > ode->tn)
+    if (has_inputs(ode) && tout > ode->tn)
         return advance_with_inputs(ode, tout, y, err);
     if (tout > ode->t) {
         long left = ode->max_steps - sl_ode_steps(ode);
@@ -485,7 +488,7 @@ static int step_past(sl_ode *ode, double t, double hint, sl_error *err)
         int rc = check_stop(ode, ode->tn, err);
         if (rc != 0)
             return rc;
-        if (ode->out && ode->out->inputs.active && (rc = input_barrier(ode, err)) != 0)
+        if (has_inputs(ode) && (rc = input_barrier(ode, err)) != 0)
             return rc;
         if (sl_ode_steps(ode) >= ode->max_steps)
             return sl_error_set(err, SL_ELIMIT, "max_steps",
