@@ -233,18 +233,15 @@ static const char *const request_keys[] = {"model", "preset", "params", "inputs"
                                            NULL};
 static const char *const table_keys[] = {"t", "v", "interp", NULL};
 
-/* A JSON array of numbers into a new array (*n entries); at most SL_INPUT_MAX_POINTS. */
+/* A JSON array of numbers into a new array (*n entries). Its length is bounded already by the
+ * parser (SL_JSON_MAX_ELEMENTS); the points of a request by sl_input_set_add. */
 static int number_array(const cJSON *a, const char *key, double **out, size_t *n, sl_error *err)
 {
     *out = NULL;
     *n = 0;
     if (!cJSON_IsArray(a))
         return sl_error_set(err, SL_EPARSE, key, "%s must be an array of numbers", key);
-    size_t count = 0;
-    for (const cJSON *e = a->child; e; e = e->next)
-        if (++count > SL_INPUT_MAX_POINTS)
-            return sl_error_set(err, SL_ELIMIT, key, "%s has more than %d points", key,
-                                SL_INPUT_MAX_POINTS);
+    size_t count = (size_t)cJSON_GetArraySize(a);
     double *v = malloc((count ? count : 1) * sizeof *v);
     if (v == NULL)
         return sl_error_set(err, SL_ENOMEM, key, "out of memory reading %s", key);
