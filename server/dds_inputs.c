@@ -15,9 +15,8 @@
  * time with a RunStatus, so a flood can fill neither the log nor the status topic). A sample
  * for no lock-step run is dropped and logged the same way (dds_input_unmatched). A sample the feed refuses (a stamp not above the previous one, a
  * value out of range, the wrong number of values) fails the run with that message: the feed is
- * failed with the sample's error (sl_input_feed_fail), which the waiting run returns, so the
- * job registry and RunStatus both say failed; out_explain (dds_runs.c) covers a run that had
- * already passed its wait.
+ * failed with the sample's error (sl_input_feed_fail), which the run returns at its next wait
+ * for input, so the job registry and RunStatus both say failed with that message.
  *
  * Deadline: the reader requests SL_DDS_INPUT_DEADLINE per instance (request). A lapse means a
  * lock-step run went that long without a sample while its owner's instance was alive; it is
@@ -119,8 +118,6 @@ static void on_sample(srv_dds *d, const steerlab_InputSample *s, const dds_sampl
         r->input_samples++;
         if (nv > 0 || !s->last)
             r->horizon = s->t;
-    } else if (r && rc != SL_ECANCELED && r->feed_err.code == 0) {
-        r->feed_err = err; /* the run fails with it (out_explain, out_end) */
     }
     pthread_mutex_unlock(&d->lock);
     if (rc != 0 && rc != SL_ECANCELED) {

@@ -84,7 +84,6 @@ struct drun {
     dds_instance_handle_t input_ih; /* lock: the InputSample instance (0 before a sample) */
     long long input_samples, input_dropped, input_missed; /* lock: RunStatus counters */
     double horizon;               /* lock: the latest stamp pushed (-1 before any) */
-    sl_error feed_err;            /* lock: a bad sample of the owner that failed the run */
     drun *next;                   /* lock: active list */
 };
 

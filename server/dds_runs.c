@@ -159,21 +159,6 @@ static void cancel_run_locked(drun *r)
         sl_input_feed_close(r->feed);
 }
 
-/* On the worker when the run failed: a bad InputSample of the owner failed the feed with its
- * error (sl_input_feed_fail), which the run returns; a run that was past its wait when the
- * sample was refused gets the sample's error here. The registry and the RunStatus agree:
- * failed. */
-static void out_explain(void *ctx, srv_job *job, int rc, sl_error *err)
-{
-    (void)job;
-    (void)rc;
-    drun *r = ctx;
-    pthread_mutex_lock(&r->dds->lock);
-    if (r->feed_err.code != 0)
-        *err = r->feed_err;
-    pthread_mutex_unlock(&r->dds->lock);
-}
-
 /* Fills the Metric sequence of a result (names and units point into the model's table). */
 static void fill_metrics(dds_sequence_steerlab_Metric *seq, steerlab_Metric *buf,
                          const sl_model *m, const double *metrics)
@@ -236,12 +221,6 @@ static void out_end(void *ctx, srv_job *job, srv_job_state state, const double *
         sl_error_set(&err, SL_EIO, "", "FrameBatch writes of %s were blocked for %g s (a "
                      "reliable reader stopped reading); run stopped", r->id,
                      d->app->cfg->stream_stall_s);
-    pthread_mutex_lock(&d->lock);
-    if (state == SRV_JOB_CANCELED && r->feed_err.code != 0) { /* a bad sample, not a cancel */
-        state = SRV_JOB_FAILED;
-        err = r->feed_err;
-    }
-    pthread_mutex_unlock(&d->lock);
     if (state == SRV_JOB_DONE)
         write_result(d, r, job, metrics);
     /* Before the run leaves the active list: srv_dds_stop frees the partitions once it is
@@ -476,7 +455,6 @@ static void on_run_request(srv_dds *d, const steerlab_RunRequest *s, dds_instanc
                         .detach = out_detach,
                         .begin = srv__dds_frames_begin,
                         .sink = {.frame = srv__dds_frames_frame, .ctx = r},
-                        .explain = out_explain,
                         .end = out_end,
                         .ctx = r,
                         .streaming = 1,
