@@ -532,8 +532,10 @@ static void restore(fmu *f, const settable *s)
     memcpy(f->in_set, s->in_set, sizeof s->in_set);
 }
 
-SL_FMI3_EXPORT fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference vr[],
-                                         size_t nvr, const fmi3Float64 values[], size_t nValues)
+/* Sets every value of one fmi3Set… call (Float64 from dv, or Int32 from iv), or none: a call
+ * that is refused part-way changes nothing. */
+static fmi3Status set_values(fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr,
+                             size_t nValues, const fmi3Float64 *dv, const fmi3Int32 *iv)
 {
     fmu *f = instance;
     if (f == NULL || nvr != nValues)
@@ -541,11 +543,17 @@ SL_FMI3_EXPORT fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueR
     settable saved;
     save(f, &saved);
     for (size_t i = 0; i < nvr; i++)
-        if (set_param(f, vr[i], values[i], 0) != fmi3OK) {
+        if (set_param(f, vr[i], dv ? dv[i] : (double)iv[i], dv == NULL) != fmi3OK) {
             restore(f, &saved);
             return fmi3Error;
         }
     return fmi3OK;
+}
+
+SL_FMI3_EXPORT fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference vr[],
+                                         size_t nvr, const fmi3Float64 values[], size_t nValues)
+{
+    return set_values(instance, vr, nvr, nValues, values, NULL);
 }
 
 SL_FMI3_EXPORT fmi3Status fmi3GetInt32(fmi3Instance instance, const fmi3ValueReference vr[],
@@ -567,17 +575,7 @@ SL_FMI3_EXPORT fmi3Status fmi3GetInt32(fmi3Instance instance, const fmi3ValueRef
 SL_FMI3_EXPORT fmi3Status fmi3SetInt32(fmi3Instance instance, const fmi3ValueReference vr[],
                                        size_t nvr, const fmi3Int32 values[], size_t nValues)
 {
-    fmu *f = instance;
-    if (f == NULL || nvr != nValues)
-        return fmi3Error;
-    settable saved;
-    save(f, &saved);
-    for (size_t i = 0; i < nvr; i++)
-        if (set_param(f, vr[i], (double)values[i], 1) != fmi3OK) {
-            restore(f, &saved);
-            return fmi3Error;
-        }
-    return fmi3OK;
+    return set_values(instance, vr, nvr, nValues, NULL, values);
 }
 
 /* ---- co-simulation ---- */
