@@ -530,14 +530,21 @@ done:
     return rc;
 }
 
-static void ctx_init(fit_ctx *c, const sl_model *m, const double *base, const int *free_ix,
-                     size_t nfree, const sl_calib_options *copt)
+/* A new fit context for the free parameters free_ix (nfree, bounds lo/hi); NULL when out of
+ * memory. */
+static fit_ctx *ctx_new(const sl_model *m, const double *base, const int *free_ix, size_t nfree,
+                        const double *lo, const double *hi, const sl_calib_options *copt)
 {
+    fit_ctx *c = malloc(sizeof *c);
+    if (c == NULL)
+        return NULL;
     memset(c, 0, sizeof *c);
     c->m = m;
     c->base = base;
     c->free_ix = free_ix;
     c->nfree = nfree;
+    memcpy(c->lo, lo, nfree * sizeof *lo);
+    memcpy(c->hi, hi, nfree * sizeof *hi);
     if (copt && copt->run)
         c->opt = *copt->run;
     else
@@ -547,6 +554,7 @@ static void ctx_init(fit_ctx *c, const sl_model *m, const double *base, const in
         c->progress = copt->progress;
         c->progress_ctx = copt->progress_ctx;
     }
+    return c;
 }
 
 int sl_calibrate(const sl_model *m, const double *base, const char *const *free_names,
@@ -569,12 +577,9 @@ int sl_calibrate(const sl_model *m, const double *base, const char *const *free_
         rc = sl_params_validate(m, base, err);
     if (rc != 0)
         return rc;
-    fit_ctx *c = malloc(sizeof *c);
+    fit_ctx *c = ctx_new(m, base, free_ix, nfree, lo, hi, copt);
     if (c == NULL)
         return sl_error_set(err, SL_ENOMEM, "", "out of memory for a calibration");
-    ctx_init(c, m, base, free_ix, nfree, copt);
-    memcpy(c->lo, lo, sizeof lo);
-    memcpy(c->hi, hi, sizeof hi);
     c->targets = targets;
     c->tix = tix;
     c->nres = ntargets;
@@ -601,12 +606,9 @@ int sl_calibrate_history(const sl_model *m, const double *base, const char *cons
     if ((rc = resolve_free(m, free_names, nfree, nres, copt, free_ix, lo, hi, err)) != 0 ||
         (rc = sl_params_validate(m, base, err)) != 0)
         return rc;
-    fit_ctx *c = malloc(sizeof *c);
+    fit_ctx *c = ctx_new(m, base, free_ix, nfree, lo, hi, copt);
     if (c == NULL)
         return sl_error_set(err, SL_ENOMEM, "", "out of memory for a calibration");
-    ctx_init(c, m, base, free_ix, nfree, copt);
-    memcpy(c->lo, lo, sizeof lo);
-    memcpy(c->hi, hi, sizeof hi);
     c->hist = hist;
     c->nres = nres;
     for (size_t k = 0; k < hist->nchannels; k++) {
