@@ -588,19 +588,24 @@ void sl_json_result_preset(sl_buf *b, const sl_model *m, const char *preset,
 }
 
 /* {"code":..,"message":..,"param":..} */
-static void error_body(sl_buf *b, const sl_error *err)
+/* {"code","message","param"}; an empty param as null (error documents) or "" (sweeps). */
+static void error_fields(sl_buf *b, const sl_error *err, int empty_param_null)
 {
     sl_buf_puts(b, "{\"code\":");
     sl_buf_json_string(b, sl_strerror(err->code));
     sl_buf_puts(b, ",\"message\":");
     sl_buf_json_string(b, err->message);
     sl_buf_puts(b, ",\"param\":");
-    if (err->param[0])
+    if (err->param[0] || !empty_param_null)
         sl_buf_json_string(b, err->param);
     else
         sl_buf_puts(b, "null");
     sl_buf_puts(b, "}");
 }
+
+static void error_body(sl_buf *b, const sl_error *err) { error_fields(b, err, 1); }
+
+void sl_json_error_fields(sl_buf *b, const sl_error *err) { error_fields(b, err, 0); }
 
 void sl_json_error(sl_buf *b, const sl_error *err)
 {

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "calib_int.h"
+#include "steerlab/json.h"
 #include "steerlab/params.h"
 #include "steerlab/run.h"
 
@@ -143,17 +144,6 @@ void sl__calib_run_status(sl__calib_run *r, sl_calib_status *out)
     pthread_mutex_unlock(&r->lock);
 }
 
-static void put_error(sl_buf *b, const sl_error *e)
-{
-    sl_buf_puts(b, "{\"code\":");
-    sl_buf_json_string(b, sl_strerror(e->code));
-    sl_buf_puts(b, ",\"message\":");
-    sl_buf_json_string(b, e->message);
-    sl_buf_puts(b, ",\"param\":");
-    sl_buf_json_string(b, e->param);
-    sl_buf_puts(b, "}");
-}
-
 static void put_num(sl_buf *b, const char *key, double v)
 {
     sl_buf_printf(b, ",\"%s\":", key);
@@ -275,7 +265,7 @@ void sl__calib_run_json(sl_buf *b, sl__calib_run *r, const sl_sweep_spec *spec)
     }
     if (r->state == ST_REFUSED || r->state == ST_FAILED || r->state == ST_CANCELED) {
         sl_buf_puts(b, ",\"error\":");
-        put_error(b, &r->err);
+        sl_json_error_fields(b, &r->err);
     }
     sl_buf_puts(b, "}");
     pthread_mutex_unlock(&r->lock);

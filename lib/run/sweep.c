@@ -20,6 +20,7 @@
 
 #include "calib_int.h"
 #include "sweep_spec.h"
+#include "steerlab/json.h"
 #include "steerlab/params.h"
 #include "steerlab/run.h"
 #include "steerlab/study.h"
@@ -554,17 +555,6 @@ static void put_case_params(sl_buf *b, const sl_sweep *sw, size_t g)
     sl_buf_puts(b, "}");
 }
 
-static void put_error(sl_buf *b, const sl_error *e)
-{
-    sl_buf_puts(b, "{\"code\":");
-    sl_buf_json_string(b, sl_strerror(e->code));
-    sl_buf_puts(b, ",\"message\":");
-    sl_buf_json_string(b, e->message);
-    sl_buf_puts(b, ",\"param\":");
-    sl_buf_json_string(b, e->param);
-    sl_buf_puts(b, "}");
-}
-
 static void put_case_locked(sl_buf *b, const sl_sweep *sw, size_t k)
 {
     const sl_model *m = sw->spec->model;
@@ -586,7 +576,7 @@ static void put_case_locked(sl_buf *b, const sl_sweep *sw, size_t k)
         sl_error_set(&lost, SL_ENOMEM, "", "the case failed (its message was lost: out of "
                                             "memory)");
         sl_buf_puts(b, ",\"error\":");
-        put_error(b, sw->errors[k] ? sw->errors[k] : &lost);
+        sl_json_error_fields(b, sw->errors[k] ? sw->errors[k] : &lost);
     }
     sl_buf_puts(b, "}");
 }

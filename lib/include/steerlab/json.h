@@ -50,6 +50,9 @@ void sl_json_result_preset(sl_buf *b, const sl_model *m, const char *preset,
  * also the list of validation kinds' names, "predicted", "fitted", "chosen"). */
 const char *sl_validation_kind_name(sl_validation_kind k);
 void sl_json_error(sl_buf *b, const sl_error *err); /* {"error":{"code","message","param"}} */
+/* The inner {"code","message","param"} with param always a string ("" when none): a failed
+ * case's or calibration's "error" member in sweep documents. */
+void sl_json_error_fields(sl_buf *b, const sl_error *err);
 
 /* Stream lines. */
 void sl_json_header_line(sl_buf *b, const sl_model *m, const double *params,
